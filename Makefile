@@ -1,0 +1,50 @@
+# Two commands set everything up on a fresh machine: `make book` and `make test`.
+# Both first make sure .venv holds exactly requirements.txt and the package (re-installed only when
+# requirements.txt or pyproject.toml changed).
+
+SHELL := /bin/bash
+PYTHON ?= python3.11
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+# The notebooks' "python3" kernel must be this environment's interpreter.
+export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: book test notebooks bench clean env
+
+env: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml
+	@command -v $(PYTHON) >/dev/null 2>&1 || command -v python3 >/dev/null 2>&1 || { \
+	  echo "error: no Python 3.11 found: install python3.11 (with its venv module) and retry"; exit 1; }
+	@py=$$(command -v $(PYTHON) || command -v python3); \
+	  $$py -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' || { \
+	  echo "error: $$py is not Python 3.11; run 'make PYTHON=/path/to/python3.11 ...'"; exit 1; }; \
+	  [ -x $(PY) ] || $$py -m venv $(VENV) || { \
+	  echo "error: '$$py -m venv' failed: install the venv module (Debian: apt-get install python3-venv) and retry"; exit 1; }
+	@echo "Installing the pinned environment into $(VENV) (requirements.txt) ..."
+	@$(PY) -m pip install --quiet -r requirements.txt || { \
+	  echo "error: installing requirements.txt failed (see pip's message above); check network access to PyPI and retry"; exit 1; }
+	@$(PY) -m pip install --quiet --no-deps -e . || { \
+	  echo "error: installing the replicate package failed (see pip's message above)"; exit 1; }
+	@touch $(STAMP)
+
+book: $(STAMP)
+	@start=$$(date +%s); \
+	  $(VENV)/bin/jupyter-book build . -W -n --keep-going || exit 1; \
+	  echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/_build/html/index.html"
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+notebooks: $(STAMP)
+	$(PY) scripts/execute_notebooks.py book
+
+bench: $(STAMP)
+	$(PY) benchmarks/run.py
+
+clean:
+	rm -rf _build .pytest_cache .hypothesis
+	find . -name __pycache__ -type d -prune -not -path './$(VENV)/*' -exec rm -rf {} +

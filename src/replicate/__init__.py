@@ -1,0 +1,26 @@
+"""replicate: an open replication of an abrasion model for ogive-nose projectiles in concrete.
+
+The paper's Eqs. (1)-(7) live in :mod:`replicate.laws`, the forcing function Eq. (17) in
+:mod:`replicate.forcing`, the projectile geometry in :mod:`replicate.geometry`, the numerical
+procedure Eqs. (8)-(22) in :mod:`replicate.procedure` (spatial parts in
+:mod:`replicate.hamilton_jacobi` and :mod:`replicate.lagrangian`), closed-form depths in
+:mod:`replicate.closed_form`, the paper's two cases in :mod:`replicate.cases`, the data tables
+in :mod:`replicate.data` and one function per paper figure in :mod:`replicate.figures`.
+Everything is SI: m, kg, s, Pa.
+"""
+
+from .closed_form import forrestal_depth, rigid_depth
+from .forcing import Forcing, forrestal_s
+from .geometry import Projectile
+from .laws import (P_PAPER, Q_PAPER, abrasion_coefficient, abrasion_velocity, mass_loss_eq1,
+                   mass_loss_eq2, mass_loss_exact)
+from .procedure import Numerics, Nose, Result, simulate, sweep
+from .target import Target
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Forcing", "Nose", "Numerics", "P_PAPER", "Projectile", "Q_PAPER", "Result", "Target",
+    "abrasion_coefficient", "abrasion_velocity", "forrestal_depth", "forrestal_s", "mass_loss_eq1",
+    "mass_loss_eq2", "mass_loss_exact", "rigid_depth", "simulate", "sweep",
+]

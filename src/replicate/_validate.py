@@ -1,0 +1,50 @@
+"""Input checks shared by every public function: one clear ``ValueError`` per bad value.
+
+Every message names the parameter, the value it got and what is allowed, for example
+``velocity must be a finite number > 0 m/s, got -5``.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Integral, Real
+
+
+def finite(name: str, value, *, gt: float | None = None, ge: float | None = None,
+           le: float | None = None, unit: str = "") -> float:
+    """Return ``value`` as a float, or raise ``ValueError`` naming the parameter and the allowed range.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    value : real
+        The value to check.
+    gt, ge, le : float, optional
+        Strict lower, inclusive lower and inclusive upper bounds.
+    unit : str
+        Unit shown in the message (for example ``"m/s"``).
+    """
+    bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
+    allowed = "a finite number" + (" " + " and ".join(bounds) if bounds else "") + (f" {unit}" if unit else "")
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+    x = float(value)
+    ok = math.isfinite(x) and (gt is None or x > gt) and (ge is None or x >= ge) and (le is None or x <= le)
+    if not ok:
+        raise ValueError(f"{name} must be {allowed}, got {x:g}")
+    return x
+
+
+def integer(name: str, value, *, ge: int) -> int:
+    """Return ``value`` as an int >= ``ge`` or raise ``ValueError`` naming the parameter."""
+    if isinstance(value, bool) or not isinstance(value, Integral) or int(value) < ge:
+        raise ValueError(f"{name} must be an integer >= {ge}, got {value!r}")
+    return int(value)
+
+
+def choice(name: str, value, allowed: tuple[str, ...]) -> str:
+    """Return ``value`` if it is one of ``allowed``, else raise ``ValueError`` listing them."""
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value

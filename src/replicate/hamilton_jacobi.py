@@ -1,0 +1,240 @@
+"""The default scheme (``scheme="godunov"``): the eroding nose as a Hamilton-Jacobi front.
+
+Each point of the nose surface moves along its inward normal at the abrasion velocity v_a of
+Eq. (7). Written for the profile h = f(r, t) (axial position of the surface at radius r, measured
+from the original tip), that motion is the Hamilton-Jacobi equation
+
+    f_t = v_a sqrt(1 + f_r^2) = k Vz^(2q-1) g(|f_r|, Vz),
+    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
+
+since sin(theta) = 1/sqrt(1 + f_r^2) and cos(theta) = f_r/sqrt(1 + f_r^2), theta being the angle
+between the tangent and the axis as in the paper, and k the coefficient of Eq. (13). The axial
+force is the integral of the same g, F = int_0^a 2 pi r g(|f_r|) dr (Eqs. (19)-(20)), so the
+discrete mass loss obeys Eq. (4) exactly, including the material that the receding surface
+removes behind the nose-shank junction plane.
+
+The tip is a kink of the profile. Godunov's numerical Hamiltonian picks the viscosity solution
+there: the orientation that abrades fastest (a face normal to the axis) appears at the tip and
+blunts it, instead of the needle that the paper's node scheme grows.
+
+Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
+the axis and linear extrapolation at the shank junction r = a. Time: explicit midpoint (second
+order) or forward Euler, with the front's CFL number kept below ``cfl``; the last step ends
+where Vz = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .forcing import Forcing
+from .geometry import Projectile
+
+
+class RadialGrid:
+    """Nodes, quadrature weights and the intact profile of the default scheme.
+
+    Parameters
+    ----------
+    projectile : Projectile
+    nodes : int
+        Number of cells N on the radius [0, a].
+
+    Attributes
+    ----------
+    r : ndarray, shape (N+1,)
+        Node radii in m.
+    dr : float
+        Cell width in m.
+    weights : ndarray, shape (N+1,)
+        Weights w_k in m^2 with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
+        piecewise-linear interpolant of phi; so sum_k w_k (f_k - f0_k) is the exact volume
+        between two polyline profiles.
+    f0 : ndarray, shape (N+1,)
+        The intact ogive h = f0(r) in m.
+    """
+
+    def __init__(self, projectile: Projectile, nodes: int):
+        a = projectile.radius
+        self.r = np.linspace(0.0, a, nodes + 1)
+        self.dr = a / nodes
+        rk, dr = self.r[:-1], self.dr
+        w = np.zeros(nodes + 1)
+        w[:-1] += 2 * np.pi * (rk * dr / 2 + dr**2 / 6)
+        w[1:] += 2 * np.pi * (rk * dr / 2 + dr**2 / 3)
+        self.weights = w
+        self.f0 = projectile.nose_height(self.r)
+
+
+@njit(cache=True)
+def surface_load(s, v, A, B, C, mu):
+    """g(s, V) = sigma_n(V sin theta) (1 + mu s) in Pa, with s = |f_r| = cot(theta), Eq. (17)."""
+    c2 = 1.0 / (1.0 + s * s)                      # sin^2(theta)
+    return (A + B * v * np.sqrt(c2) + C * v * v * c2) * (1.0 + mu * s)
+
+
+@njit(cache=True)
+def _ghost(f, j):
+    n = f.size - 1
+    if j < 0:
+        return f[-j]                              # mirror symmetry about the axis
+    if j > n:
+        return f[n] + (j - n) * (f[n] - f[n - 1])  # linear extrapolation past the junction
+    return f[j]
+
+
+@njit(cache=True)
+def _minmod(x, y):
+    if x * y <= 0.0:
+        return 0.0
+    return x if abs(x) < abs(y) else y
+
+
+@njit(cache=True)
+def eno2_slopes(f, dr, pm, pp):
+    """Fill ``pm``, ``pp`` with the left and right slopes of ``f`` at every node (second-order ENO)."""
+    for k in range(f.size):
+        fm2, fm1, fc = _ghost(f, k - 2), _ghost(f, k - 1), f[k]
+        fp1, fp2 = _ghost(f, k + 1), _ghost(f, k + 2)
+        d2m, d2c, d2p = fc - 2.0 * fm1 + fm2, fp1 - 2.0 * fc + fm1, fp2 - 2.0 * fp1 + fc
+        pm[k] = (fc - fm1 + 0.5 * _minmod(d2m, d2c)) / dr
+        pp[k] = (fp1 - fc - 0.5 * _minmod(d2c, d2p)) / dr
+
+
+@njit(cache=True)
+def godunov_load(pm, pp, v, A, B, C, mu, s_star):
+    """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
+
+    The maximum of g over [p-, p+] where p- <= p+, the minimum over [p+, p-] where p- > p+.
+    g is quasi-convex in s = |p| (decreasing for mu = 0, with one minimum s* for mu > 0): its
+    maximum lies at an end of the range of |p|, its minimum at s* clipped to that range.
+    """
+    a, b = abs(pm), abs(pp)
+    s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
+    s_hi = max(a, b)
+    if pm <= pp:
+        return max(surface_load(s_lo, v, A, B, C, mu), surface_load(s_hi, v, A, B, C, mu))
+    return surface_load(min(max(s_star, s_lo), s_hi), v, A, B, C, mu)
+
+
+def load_argmin(v_max: float, forcing: Forcing, friction: float, samples: int = 129):
+    """Table (V, s*(V)) of the minimiser of g(s, V) over s >= 0, for 0 <= V <= v_max (m/s).
+
+    With no friction g decreases in s and s* is infinite. Otherwise golden-section search on
+    arctan(s) in [0, pi/2), vectorised over the table.
+    """
+    v = np.linspace(0.0, v_max, samples)
+    if friction == 0:
+        return v, np.full(samples, np.inf)
+    lo, hi = np.zeros_like(v), np.full_like(v, 0.5 * np.pi * (1 - 1e-9))
+    ratio = 0.5 * (np.sqrt(5.0) - 1.0)
+
+    def g(t):
+        c2 = np.cos(t) ** 2
+        return (forcing.A + forcing.B * v * np.sqrt(c2) + forcing.C * v * v * c2) * (1 + friction * np.tan(t))
+
+    for _ in range(80):
+        x1, x2 = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+        left = g(x1) <= g(x2)
+        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
+    return v, np.tan(0.5 * (lo + hi))
+
+
+@njit(cache=True)
+def load_slope_bound(v, A, B, C, mu):
+    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition.
+
+    From max |d sin(theta)/ds| = 0.385, max |d sin^2(theta)/ds| = 0.650,
+    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5.
+    """
+    bv, cv2 = B * v, C * v * v
+    return bv * 0.385 * (1.0 + mu) + cv2 * (0.650 + 0.5 * mu) + mu * (A + bv + cv2)
+
+
+@njit(cache=True)
+def velocity_power(v, q):
+    """Vz^(2q-1), taken as 0 at Vz = 0 (where the paper's V^(2q-2)(Vn + mu Vt) is 0 times infinity)."""
+    return v ** (2.0 * q - 1.0) if v > 0.0 else 0.0
+
+
+@njit(cache=True)
+def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load):
+    """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa)."""
+    eno2_slopes(f, dr, pm, pp)
+    s_star = np.interp(v, tab_v, tab_s) if mu > 0.0 else np.inf
+    force, volume = 0.0, 0.0
+    for j in range(f.size):
+        load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_star)
+        force += w[j] * load[j]
+        volume += w[j] * (f[j] - f0[j])
+    mass = m0 - rho * volume
+    return -force / mass, mass
+
+
+@njit(cache=True)
+def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_s,
+        dt_max, cfl, t_max, max_steps, midpoint, record):
+    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
+
+    ``reason``: 0 stopped (Vz = 0), 1 nose exhausted, 2 time limit, 3 step limit. With ``record``
+    False only the first and the last history rows are kept.
+    """
+    n = f0.size
+    f, f_half = f0.copy(), f0.copy()
+    pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    z, v, t, steps, reason = 0.0, v0, 0.0, 0, 0
+    acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load)
+    hist = np.empty((1024 if record else 2, 5))
+    hist[0] = (t, z, v, -acc, mass)
+    rows = 1
+    while True:
+        dt = dt_max
+        if k > 0.0:
+            speed = k * velocity_power(v, q) * load_slope_bound(v, A, B, C, mu)
+            if speed * dt > cfl * dr:
+                dt = cfl * dr / speed
+        final = v + acc * dt <= 0.0
+        if final:
+            dt = v / -acc
+        if midpoint:
+            v_half = v + 0.5 * dt * acc
+            c = 0.5 * dt * k * velocity_power(v, q)
+            for j in range(n):
+                f_half[j] = f[j] + c * load[j]
+            acc_half, _ = _rates(v_half, f_half, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s,
+                                 pm, pp, load_half)
+            z += dt * v_half
+            v_new = v + dt * acc_half
+            c = dt * k * velocity_power(v_half, q)
+            for j in range(n):
+                f[j] += c * load_half[j]
+        else:
+            z += dt * v
+            v_new = v + dt * acc
+            c = dt * k * velocity_power(v, q)
+            for j in range(n):
+                f[j] += c * load[j]
+        v = 0.0 if (final or v_new < 0.0) else v_new
+        t += dt
+        steps += 1
+        acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load)
+        if record and rows == hist.shape[0]:
+            grown = np.empty((2 * rows, 5))
+            grown[:rows] = hist
+            hist = grown
+        hist[rows if record else 1] = (t, z, v, -acc, mass)
+        rows = rows + 1 if record else 2
+        if v <= 0.0:
+            reason = 0
+            break
+        if f.max() >= length or mass <= 0.0:
+            reason = 1
+            break
+        if t >= t_max:
+            reason = 2
+            break
+        if steps >= max_steps:
+            reason = 3
+            break
+    return hist[:rows], steps, reason, f

@@ -1,0 +1,143 @@
+"""The paper's scheme (``scheme="paper"``): nodes on the nose contour moved along averaged normals.
+
+Eqs. (8)-(22) in the paper's order, with a_0 = 0 and the deceleration held constant over each
+step, and with the two fixes the paper needs (see the book's errata table):
+
+* Eq. (16): the angle of segment j is arctan((r_{j+1} - r_j)/(h_{j+1} - h_j)) with both
+  differences at the same time level (the paper mixes h^{i+1} and h^i in the denominator).
+* Eq. (18): the mass of segment j is the frustum (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1}-h_j) rho_p;
+  the paper's (pi/2)(r_{j+1} + r_j)(h_{j+1} - h_j) rho_p is an area times a density. The shank keeps
+  the rest of the initial mass.
+
+Choices the paper leaves open, made here and listed in the book:
+
+* Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
+* Eq. (11) averages the angles of the two segments that meet at a node. At the tip the other
+  segment is the mirror image of the first (angle -theta_0), so the tip's angle is 0; at the
+  junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
+* A node whose radius would become negative is put on the axis (r = 0).
+* The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .geometry import Projectile
+from .hamilton_jacobi import velocity_power
+
+
+class Contour:
+    """The initial node contour of the paper's scheme.
+
+    Parameters
+    ----------
+    projectile : Projectile
+    nodes : int
+        Number of segments J; nodes j = 0 (tip) .. J (shank junction).
+
+    Attributes
+    ----------
+    r, h : ndarray, shape (J+1,)
+        Node radius and axial position in m.
+    shank_mass : float
+        m0 minus the frustum mass of the initial contour, in kg, so that Eq. (18) gives m0 at t = 0.
+    """
+
+    def __init__(self, projectile: Projectile, nodes: int):
+        self.h = np.linspace(0.0, projectile.nose_length, nodes + 1)
+        self.r = projectile.nose_radius(self.h)
+        self.r[-1] = projectile.radius
+        self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
+
+
+@njit(cache=True)
+def segment_angle(dr, dh):
+    """Eq. (16) (fixed): arctan(dr/dh) in rad, as printed (in (-pi/2, pi/2]); 0 for a zero-length segment."""
+    return np.arctan2(-dr if dh < 0.0 else dr, abs(dh))
+
+
+@njit(cache=True)
+def node_angles(r, h, phi):
+    """Eqs. (11)-(12): fill ``phi`` with the angle at each node, the mean of its two segments' angles."""
+    n = r.size - 1
+    previous = -segment_angle(r[1] - r[0], h[1] - h[0])        # mirror image of the first segment
+    for j in range(n):
+        current = segment_angle(r[j + 1] - r[j], h[j + 1] - h[j])
+        phi[j] = 0.5 * (previous + current)
+        previous = current
+    phi[n] = 0.5 * previous                                     # the shank beyond has angle 0
+
+
+@njit(cache=True)
+def frustum_volume(r, h):
+    """Eq. (18) (fixed) without rho_p: the sum of frustum volumes between nodes, in m^3."""
+    volume = 0.0
+    for j in range(r.size - 1):
+        volume += np.pi / 3.0 * (r[j] ** 2 + r[j] * r[j + 1] + r[j + 1] ** 2) * (h[j + 1] - h[j])
+    return volume
+
+
+@njit(cache=True)
+def axial_force(sigma, r, h, mu):
+    """Eqs. (19)-(20): the total axial force in N from the nodal normal stresses ``sigma`` (Pa)."""
+    force = 0.0
+    for j in range(r.size - 1):
+        area = r[j + 1] ** 2 - r[j] ** 2 + 2.0 * mu * r[j] * (h[j + 1] - h[j])
+        force += 0.5 * np.pi * (sigma[j + 1] + sigma[j]) * area
+    return force
+
+
+@njit(cache=True)
+def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, max_steps, record):
+    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
+
+    ``reason``: 0 stopped (Vz = 0), 1 nose exhausted, 2 time limit, 3 step limit.
+    """
+    n = r0.size
+    r, h = r0.copy(), h0.copy()
+    phi, sigma = np.empty(n), np.empty(n)
+    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, 0                 # a_0 = 0
+    mass = shank_mass + rho * frustum_volume(r, h)
+    hist = np.empty((1024 if record else 2, 5))
+    hist[0] = (t, z, v, -a, mass)
+    rows = 1
+    while True:
+        dt = dt_max
+        final = v + a * dt <= 0.0                                       # Vz reaches 0 in this step
+        if final:
+            dt = v / -a
+        z += v * dt + 0.5 * a * dt * dt                                 # Eqs. (8)-(9)
+        v = 0.0 if final else v + a * dt                                # Eq. (10)
+        t += dt                                                         # Eq. (22)
+        node_angles(r, h, phi)                                          # angles at time level i
+        c = k * velocity_power(v, q) * dt
+        for j in range(n):
+            vn = v * np.sin(phi[j])                                     # Eq. (11)
+            sigma[j] = A + B * vn + C * vn * vn                         # Eq. (17)
+            va = c * sigma[j] * (np.sin(phi[j]) + mu * np.cos(phi[j]))  # Eq. (13) as Eq. (7), times dt
+            r[j] = max(r[j] - va * np.cos(phi[j]), 0.0)                 # Eq. (14), clipped at the axis
+            h[j] += va * np.sin(phi[j])                                 # Eq. (15)
+        mass = shank_mass + rho * frustum_volume(r, h)                  # Eq. (18), fixed
+        a = -axial_force(sigma, r, h, mu) / mass                        # Eqs. (19)-(21)
+        steps += 1
+        if record and rows == hist.shape[0]:
+            grown = np.empty((2 * rows, 5))
+            grown[:rows] = hist
+            hist = grown
+        hist[rows if record else 1] = (t, z, v, -a, mass)
+        rows = rows + 1 if record else 2
+        if v <= 0.0:
+            reason = 0
+            break
+        if h.max() >= length or mass <= 0.0:
+            reason = 1
+            break
+        if t >= t_max:
+            reason = 2
+            break
+        if steps >= max_steps:
+            reason = 3
+            break
+    return hist[:rows], steps, reason, r, h

@@ -1,0 +1,131 @@
+"""Mass-loss laws and the abrasion velocity: the paper's Eqs. (1)-(7).
+
+The group ``Moh rho_t / (2 Y_p)`` (s^2/m^2) times ``Vs^2`` is the dimensionless argument of Eq. (2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validate as check
+from .geometry import Projectile
+from .target import Target
+
+#: Eq. (2) constants fitted by the paper (section 2), dimensionless.
+P_PAPER = 0.0162
+Q_PAPER = 0.805
+
+
+def velocities(velocity, name: str = "velocity") -> np.ndarray:
+    """Return ``velocity`` (m/s, scalar or array) as a float array, every value finite and > 0."""
+    v = np.asarray(velocity, dtype=float) if not isinstance(velocity, str) else None
+    if v is None or v.size == 0 or not np.all(np.isfinite(v)) or not np.all(v > 0):
+        bad = velocity if v is None or v.size == 0 else v[~(np.isfinite(v) & (v > 0))].ravel()[0]
+        raise ValueError(f"{name} must be finite numbers > 0 m/s, got {bad!r}")
+    return v
+
+
+def check_pq(p: float, q: float) -> tuple[float, float]:
+    """Validate the Eq. (2) constants: both finite and > 0."""
+    return check.finite("p", p, gt=0), check.finite("q", q, gt=0)
+
+
+def hardness_group(projectile: Projectile, target: Target) -> float:
+    """The coefficient Moh rho_t / (2 Y_p) of Eq. (2), in s^2/m^2."""
+    return target.require_mohs() * target.density / (2.0 * projectile.yield_strength)
+
+
+def mass_loss_eq1(velocity, c0: float):
+    """Silling and Forrestal's mass-loss law, Eq. (1): dm/m0 = c0 Vs^2 / 2.
+
+    Parameters
+    ----------
+    velocity : float or array
+        Striking velocity Vs in m/s.
+    c0 : float
+        Empirical constant in s^2/m^2 (the paper: 0.13 s^2/km^2 = 0.13e-6 s^2/m^2 for case 3,
+        0.067e-6 for case 5).
+
+    Returns
+    -------
+    float or ndarray
+        Mass loss as a fraction of the initial mass.
+    """
+    v = velocities(velocity)
+    c0 = check.finite("c0", c0, gt=0, unit="s^2/m^2")
+    return _scalar(0.5 * c0 * v**2)
+
+
+def mass_loss_eq2(velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER,
+                  q: float = Q_PAPER):
+    """The paper's dimensionless mass-loss law, Eq. (2): dm/m0 = p (Moh rho_t Vs^2 / (2 Y_p))^q.
+
+    Parameters
+    ----------
+    velocity : float or array
+        Striking velocity Vs in m/s.
+    projectile, target : Projectile, Target
+        Supply Y_p (Pa), rho_t (kg/m^3) and the aggregate's Mohs hardness.
+    p, q : float
+        Dimensionless constants (paper: 0.0162 and 0.805).
+
+    Returns
+    -------
+    float or ndarray
+        Mass loss as a fraction of the initial mass.
+    """
+    v = velocities(velocity)
+    p, q = check_pq(p, q)
+    return _scalar(p * (hardness_group(projectile, target) * v**2) ** q)
+
+
+def mass_loss_exact(velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER,
+                    q: float = Q_PAPER):
+    """Exact integral of Eq. (4) over the whole penetration: dm/m0 = 1 - exp(-p (Moh rho_t Vs^2/(2 Y_p))^q).
+
+    Eq. (4) states dm/m = p (Moh rho_t/(2 Y_p))^q d(Vz^(2q)); integrating from Vs to 0 gives this
+    whatever the forcing function and nose shape. Eq. (2) is its first-order expansion.
+    """
+    return _scalar(-np.expm1(-np.asarray(mass_loss_eq2(velocity, projectile, target, p=p, q=q))))
+
+
+def abrasion_coefficient(projectile: Projectile, target: Target, *, p: float = P_PAPER,
+                         q: float = Q_PAPER) -> float:
+    """The factor (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in m^3/kg (s/m)^(2q).
+
+    Multiplied by Vz^(2q-1) sigma_n (sin theta + mu cos theta) it gives the abrasion velocity in m/s.
+    """
+    p, q = check_pq(p, q)
+    return 2.0 * p * q / projectile.density * hardness_group(projectile, target) ** q
+
+
+def abrasion_velocity(vz, sigma_n, theta, projectile: Projectile, target: Target, *,
+                      p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0):
+    """Abrasion velocity of the nose surface, Eq. (7), in m/s.
+
+    v_a = (2pq/rho_p) (Moh rho_t/(2 Y_p))^q Vz^(2q-1) sigma_n (sin theta + mu cos theta).
+
+    Parameters
+    ----------
+    vz : float or array
+        Projectile velocity Vz in m/s (>= 0).
+    sigma_n : float or array
+        Normal stress on the surface in Pa.
+    theta : float or array
+        Angle between the surface tangent and the axis in rad.
+    friction : float
+        Friction coefficient mu (>= 0).
+    """
+    mu = check.finite("friction", friction, ge=0)
+    vz = np.asarray(vz, dtype=float)
+    if not np.all(np.isfinite(vz) & (vz >= 0)):
+        raise ValueError(f"vz must be finite numbers >= 0 m/s, got {vz!r}")
+    k = abrasion_coefficient(projectile, target, p=p, q=q)
+    theta = np.asarray(theta, dtype=float)
+    return _scalar(k * vz ** (2 * q - 1) * np.asarray(sigma_n, dtype=float)
+                   * (np.sin(theta) + mu * np.cos(theta)))
+
+
+def _scalar(x):
+    x = np.asarray(x, dtype=float)
+    return float(x) if x.ndim == 0 else x

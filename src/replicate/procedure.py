@@ -1,0 +1,253 @@
+"""The numerical procedure, Eqs. (8)-(22): time-stepping of the decelerating, abrading projectile.
+
+Two schemes share the model (Eqs. (7), (13), (17)) and differ in how they represent the nose:
+
+``scheme="godunov"`` (default)
+    The nose profile h = f(r) on a radial grid, moved as a Hamilton-Jacobi front with Godunov's
+    flux (:mod:`replicate.hamilton_jacobi`); explicit midpoint time integration (second order) or
+    forward Euler. Converges to the viscosity solution, keeps the contour valid, and removes
+    exactly the mass that Eq. (4) prescribes.
+``scheme="paper"``
+    Nodes on the contour moved along averaged normals, Eqs. (8)-(22) in the paper's order with
+    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.lagrangian`).
+
+Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
+the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit. Every array
+is SI: m, kg, s, m/s, Pa.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from . import _validate as check
+from . import hamilton_jacobi as hj
+from . import lagrangian as lg
+from .forcing import Forcing
+from .geometry import Projectile
+from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
+from .target import Target
+
+SCHEMES = ("godunov", "paper")
+INTEGRATORS = ("midpoint", "euler")
+REASONS = ("stopped", "nose exhausted", "time limit", "step limit")
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Numerical parameters of the procedure.
+
+    Parameters
+    ----------
+    dt : float
+        Largest time step Delta t in s. The default scheme also keeps the front's CFL number
+        below ``cfl``; the paper scheme uses ``dt`` throughout (Eq. (22)).
+    nodes : int
+        Number of cells on the nose (radial cells for ``godunov``, contour segments for ``paper``).
+    integrator : {"midpoint", "euler"}
+        Time integration of the default scheme (ignored by ``paper``, which is Euler-type).
+    cfl : float
+        Largest Courant number of the front, 0 < cfl <= 1.
+    t_max : float
+        Time limit in s.
+    max_steps : int
+        Step limit.
+
+    Notes
+    -----
+    The defaults come from the book's convergence study: depth and mass loss converged to
+    better than 0.1 % over 200-1500 m/s for the paper's two cases.
+    """
+
+    dt: float = 2e-6
+    nodes: int = 64
+    integrator: str = "midpoint"
+    cfl: float = 0.5
+    t_max: float = 0.1
+    max_steps: int = 2_000_000
+
+    def __post_init__(self):
+        object.__setattr__(self, "dt", check.finite("dt", self.dt, gt=0, unit="s"))
+        object.__setattr__(self, "nodes", check.integer("nodes", self.nodes, ge=4))
+        check.choice("integrator", self.integrator, INTEGRATORS)
+        object.__setattr__(self, "cfl", check.finite("cfl", self.cfl, gt=0, le=1))
+        object.__setattr__(self, "t_max", check.finite("t_max", self.t_max, gt=0, unit="s"))
+        object.__setattr__(self, "max_steps", check.integer("max_steps", self.max_steps, ge=1))
+
+
+@dataclass(frozen=True)
+class Nose:
+    """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
+
+    ``h`` is measured from the original tip towards the tail.
+    """
+
+    r: np.ndarray
+    h: np.ndarray
+
+    @property
+    def length(self) -> float:
+        """Axial distance in m from the front of the body (first point off the axis, or the tip)
+        to the shank junction. Zero-radius needles (paper scheme) hold no material and are not counted."""
+        off_axis = np.flatnonzero(self.r > 0)
+        front = self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1]
+        return float(self.h[-1] - front)
+
+    @property
+    def valid(self) -> bool:
+        """True if r >= 0 everywhere and h does not decrease from tip to junction (no self-intersection)."""
+        return bool(np.all(self.r >= 0) and np.all(np.diff(self.h) >= 0))
+
+
+@dataclass(frozen=True)
+class Result:
+    """Outcome of one penetration: final values, time histories and the final nose.
+
+    Attributes
+    ----------
+    velocity : float
+        Striking velocity Vs in m/s.
+    depth : float
+        Depth of penetration in m.
+    mass_loss : float
+        (m0 - m_final) / m0, a fraction.
+    reason : str
+        Why the run ended: "stopped", "nose exhausted", "time limit" or "step limit".
+    t, z, v, a, m : ndarray
+        Histories of time (s), depth (m), velocity (m/s), deceleration (m/s^2, positive) and mass (kg).
+    nose, nose_initial : Nose
+        Final and initial contours.
+    """
+
+    velocity: float
+    depth: float
+    mass_loss: float
+    reason: str
+    t: np.ndarray
+    z: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    m: np.ndarray
+    nose: Nose
+    nose_initial: Nose
+    scheme: str
+    abrasion: bool
+    steps: int
+    numerics: Numerics
+    inputs: dict = field(repr=False)
+
+    @property
+    def duration(self) -> float:
+        """Time from impact to the end of the run in s."""
+        return float(self.t[-1])
+
+
+def simulate(projectile: Projectile, target: Target, velocity: float, *, forcing: Forcing | None = None,
+             abrasion: bool = True, p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0,
+             scheme: str = "godunov", numerics: Numerics | None = None) -> Result:
+    """Run the procedure of Eqs. (8)-(22) for one striking velocity.
+
+    Parameters
+    ----------
+    projectile, target : Projectile, Target
+    velocity : float
+        Striking velocity Vs in m/s (> 0).
+    forcing : Forcing, optional
+        Eq. (17) coefficients; default :meth:`Forcing.forrestal` of the target.
+    abrasion : bool
+        Abrade the nose (Eq. (13)); False gives the rigid projectile.
+    p, q : float
+        Constants of Eq. (2), dimensionless.
+    friction : float
+        Friction coefficient mu >= 0 (the paper uses 0).
+    scheme : {"godunov", "paper"}
+    numerics : Numerics, optional
+
+    Returns
+    -------
+    Result
+    """
+    v = check.finite("velocity", velocity, gt=0, unit="m/s")
+    return _run(projectile, target, np.array([v]), forcing, abrasion, p, q, friction, scheme,
+                numerics, record=True)[0]
+
+
+def sweep(projectile: Projectile, target: Target, velocities_m_s, *, forcing: Forcing | None = None,
+          abrasion: bool = True, p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0,
+          scheme: str = "godunov", numerics: Numerics | None = None) -> pd.DataFrame:
+    """Run the procedure for many striking velocities at once (batched), one row per velocity.
+
+    Parameters are those of :func:`simulate`, with ``velocities_m_s`` an array of velocities in m/s.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``striking_velocity_m_s``, ``depth_m``, ``mass_loss`` (fraction), ``final_mass_kg``,
+        ``nose_length_m``, ``duration_s``, ``steps``, ``reason``.
+    """
+    v = velocities(velocities_m_s, "velocities").ravel()
+    results = _run(projectile, target, v, forcing, abrasion, p, q, friction, scheme, numerics, record=False)
+    return pd.DataFrame({
+        "striking_velocity_m_s": v,
+        "depth_m": [r.depth for r in results],
+        "mass_loss": [r.mass_loss for r in results],
+        "final_mass_kg": [float(r.m[-1]) for r in results],
+        "nose_length_m": [r.nose.length for r in results],
+        "duration_s": [r.duration for r in results],
+        "steps": [r.steps for r in results],
+        "reason": [r.reason for r in results],
+    })
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record):
+    """Validate the inputs once, then run the chosen scheme's kernel for each striking velocity."""
+    if not isinstance(projectile, Projectile):
+        raise ValueError(f"projectile must be a replicate.Projectile, got {type(projectile).__name__}")
+    if not isinstance(target, Target):
+        raise ValueError(f"target must be a replicate.Target, got {type(target).__name__}")
+    forcing = Forcing.forrestal(target) if forcing is None else forcing
+    if not isinstance(forcing, Forcing):
+        raise ValueError(f"forcing must be a replicate.Forcing, got {type(forcing).__name__}")
+    p, q = check_pq(p, q)
+    mu = check.finite("friction", friction, ge=0)
+    check.choice("scheme", scheme, SCHEMES)
+    numerics = Numerics() if numerics is None else numerics
+    if not isinstance(numerics, Numerics):
+        raise ValueError(f"numerics must be a replicate.Numerics, got {type(numerics).__name__}")
+    if not isinstance(abrasion, bool):
+        raise ValueError(f"abrasion must be True or False, got {abrasion!r}")
+    k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
+    coeffs = (forcing.A, forcing.B, forcing.C, mu)
+    inputs = dict(projectile=projectile, target=target, forcing=forcing, p=p, q=q, friction=mu)
+    if scheme == "godunov":
+        grid = hj.RadialGrid(projectile, numerics.nodes)
+        table = hj.load_argmin(float(np.max(v0)), forcing, mu)
+        nose0 = Nose(grid.r.copy(), grid.f0.copy())
+    else:
+        contour = lg.Contour(projectile, numerics.nodes)
+        nose0 = Nose(contour.r.copy(), contour.h.copy())
+    results = []
+    for vs in v0:
+        if scheme == "godunov":
+            hist, steps, reason, f = hj.run(
+                grid.f0, grid.weights, grid.dr, projectile.mass, projectile.density, projectile.length,
+                float(vs), k, q, *coeffs, *table, numerics.dt, numerics.cfl, numerics.t_max,
+                numerics.max_steps, numerics.integrator == "midpoint", record)
+            nose = Nose(grid.r.copy(), f)
+        else:
+            hist, steps, reason, r, h = lg.run(
+                contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length,
+                float(vs), k, q, *coeffs, numerics.dt, numerics.t_max, numerics.max_steps, record)
+            nose = Nose(r, h)
+        t, z, v, a, m = hist.T.copy()
+        results.append(Result(
+            velocity=float(vs), depth=float(z[-1]), mass_loss=float(1.0 - m[-1] / projectile.mass),
+            reason=REASONS[reason], t=t, z=z, v=v, a=a, m=m, nose=nose, nose_initial=nose0,
+            scheme=scheme, abrasion=abrasion, steps=int(steps), numerics=numerics, inputs=inputs))
+    return results

@@ -1,0 +1,39 @@
+"""The concrete target (paper, section 3): density, unconfined compressive strength, aggregate hardness."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import _validate as check
+
+
+@dataclass(frozen=True)
+class Target:
+    """A concrete (or grout) target.
+
+    Parameters
+    ----------
+    density : float
+        Target density rho_t in kg/m^3.
+    strength : float
+        Unconfined compressive strength f_c (the paper's Y_t) in Pa.
+    mohs : float or None
+        Mohs hardness of the aggregate (1 to 10): 7 for quartz, 3 for limestone. Required by the
+        abrasion law, Eq. (2); may be None for rigid-projectile runs.
+    """
+
+    density: float
+    strength: float
+    mohs: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "density", check.finite("density", self.density, gt=0, unit="kg/m^3"))
+        object.__setattr__(self, "strength", check.finite("strength", self.strength, gt=0, unit="Pa"))
+        if self.mohs is not None:
+            object.__setattr__(self, "mohs", check.finite("mohs", self.mohs, ge=1, le=10))
+
+    def require_mohs(self) -> float:
+        """Return the Mohs hardness, or raise ``ValueError`` if the target has none."""
+        if self.mohs is None:
+            raise ValueError("target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None")
+        return self.mohs
