@@ -34,6 +34,8 @@ from .target import Target
 SCHEMES = ("godunov", "paper")
 INTEGRATORS = ("midpoint", "euler")
 REASONS = ("stopped", "nose exhausted", "time limit", "step limit")
+#: Default largest time step per scheme in s (see :class:`Numerics`).
+DEFAULT_DT = {"godunov": 1e-5, "paper": 2.5e-7}
 
 
 @dataclass(frozen=True)
@@ -42,9 +44,10 @@ class Numerics:
 
     Parameters
     ----------
-    dt : float
-        Largest time step Delta t in s. The default scheme also keeps the front's CFL number
-        below ``cfl``; the paper scheme uses ``dt`` throughout (Eq. (22)).
+    dt : float or None
+        Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`. The
+        default scheme also keeps the front's CFL number below ``cfl``; the paper scheme uses
+        ``dt`` throughout (Eq. (22)).
     nodes : int
         Number of cells on the nose (radial cells for ``godunov``, contour segments for ``paper``).
     integrator : {"midpoint", "euler"}
@@ -58,19 +61,22 @@ class Numerics:
 
     Notes
     -----
-    The defaults come from the book's convergence study: depth and mass loss converged to
-    better than 0.1 % over 200-1500 m/s for the paper's two cases.
+    The defaults come from the book's convergence study: with them the default scheme's depth
+    and mass loss are within 0.1 % of the refined solution over 200-1500 m/s for the paper's
+    two cases. The paper's scheme is first order in time (a_0 = 0 and a constant deceleration
+    per step), so it needs a much smaller step.
     """
 
-    dt: float = 2e-6
-    nodes: int = 64
+    dt: float | None = None
+    nodes: int = 128
     integrator: str = "midpoint"
     cfl: float = 0.5
     t_max: float = 0.1
     max_steps: int = 2_000_000
 
     def __post_init__(self):
-        object.__setattr__(self, "dt", check.finite("dt", self.dt, gt=0, unit="s"))
+        if self.dt is not None:
+            object.__setattr__(self, "dt", check.finite("dt", self.dt, gt=0, unit="s"))
         object.__setattr__(self, "nodes", check.integer("nodes", self.nodes, ge=4))
         check.choice("integrator", self.integrator, INTEGRATORS)
         object.__setattr__(self, "cfl", check.finite("cfl", self.cfl, gt=0, le=1))
@@ -223,6 +229,7 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     if not isinstance(abrasion, bool):
         raise ValueError(f"abrasion must be True or False, got {abrasion!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
+    dt = DEFAULT_DT[scheme] if numerics.dt is None else numerics.dt
     coeffs = (forcing.A, forcing.B, forcing.C, mu)
     inputs = dict(projectile=projectile, target=target, forcing=forcing, p=p, q=q, friction=mu)
     if scheme == "godunov":
@@ -237,13 +244,13 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
         if scheme == "godunov":
             hist, steps, reason, f = hj.run(
                 grid.f0, grid.weights, grid.dr, projectile.mass, projectile.density, projectile.length,
-                float(vs), k, q, *coeffs, *table, numerics.dt, numerics.cfl, numerics.t_max,
+                float(vs), k, q, *coeffs, *table, dt, numerics.cfl, numerics.t_max,
                 numerics.max_steps, numerics.integrator == "midpoint", record)
             nose = Nose(grid.r.copy(), f)
         else:
             hist, steps, reason, r, h = lg.run(
                 contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length,
-                float(vs), k, q, *coeffs, numerics.dt, numerics.t_max, numerics.max_steps, record)
+                float(vs), k, q, *coeffs, dt, numerics.t_max, numerics.max_steps, record)
             nose = Nose(r, h)
         t, z, v, a, m = hist.T.copy()
         results.append(Result(

@@ -1,0 +1,79 @@
+"""The paper's two comparison cases (section 3), read from ``data/cases.csv``.
+
+Case 3: quartz-aggregate concrete (rho_t 2300 kg/m^3, f_c 63 MPa, Moh 7; A 540 MPa, C 2300 kg/m^3).
+Case 5: limestone-aggregate concrete (2320 kg/m^3, 58.4 MPa, Moh 3; A 530 MPa, C 2320 kg/m^3).
+Both with the 0.478 kg, 20.3 mm, CRH 3, L/D 10 projectile of 4340 Rc 45 steel (Y_p 1481 MPa,
+rho_p 7810 kg/m^3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import data
+from .forcing import Forcing
+from .geometry import Projectile
+from .target import Target
+
+
+@dataclass(frozen=True)
+class Case:
+    """One of the paper's cases: the projectile, the target, the paper's forcing and its data.
+
+    Attributes
+    ----------
+    number : int
+        3 or 5.
+    label, aggregate : str
+    projectile : Projectile
+    target : Target
+    forcing : Forcing
+        The paper's rounded A, B, C (section 3).
+    c0 : float
+        The constant of Eq. (1) the paper uses for this case, in s^2/m^2.
+    shots_set : str
+        The ``set`` of ``data/shots.csv`` holding the case's test shots.
+    source : str
+    """
+
+    number: int
+    label: str
+    aggregate: str
+    projectile: Projectile
+    target: Target
+    forcing: Forcing
+    c0: float
+    shots_set: str
+    source: str
+
+    def shots(self):
+        """The case's test shots from ``data/shots.csv`` (SI units), as a DataFrame."""
+        shots = data.load("shots")
+        return shots[shots["set"] == self.shots_set].reset_index(drop=True)
+
+
+def case(number: int, data_dir=None) -> Case:
+    """Return the paper's case ``number`` (3 or 5) from ``data/cases.csv``."""
+    table = data.load("cases", data_dir)
+    rows = table[table["case"] == number]
+    if isinstance(number, bool) or rows.empty:
+        allowed = ", ".join(str(n) for n in table["case"])
+        raise ValueError(f"case must be one of {allowed}, got {number!r}")
+    row = rows.iloc[0]
+    return Case(
+        number=int(row["case"]), label=str(row["label"]), aggregate=str(row["aggregate"]),
+        projectile=Projectile(
+            mass=float(row["projectile_mass_kg"]), diameter=float(row["projectile_diameter_m"]),
+            crh=float(row["crh"]), length=float(row["projectile_length_m"]),
+            density=float(row["projectile_density_kg_m3"]),
+            yield_strength=float(row["projectile_yield_strength_Pa"])),
+        target=Target(density=float(row["target_density_kg_m3"]), strength=float(row["target_strength_Pa"]),
+                      mohs=float(row["mohs"])),
+        forcing=Forcing(A=float(row["forcing_A_Pa"]), B=float(row["forcing_B_Pa_s_m"]),
+                        C=float(row["forcing_C_kg_m3"])),
+        c0=float(row["c0_s2_m2"]), shots_set=str(row["shots_set"]), source=str(row["source"]))
+
+
+def all_cases(data_dir=None) -> list[Case]:
+    """Both cases, in the order of ``data/cases.csv``."""
+    return [case(int(n), data_dir) for n in data.load("cases", data_dir)["case"]]
