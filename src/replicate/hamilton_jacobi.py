@@ -103,42 +103,47 @@ def eno2_slopes(f, dr, pm, pp):
 
 
 @njit(cache=True)
-def godunov_load(pm, pp, v, A, B, C, mu, s_star):
+def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
     """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
 
     The maximum of g over [p-, p+] where p- <= p+, the minimum over [p+, p-] where p- > p+.
-    g is quasi-convex in s = |p| (decreasing for mu = 0, with one minimum s* for mu > 0): its
-    maximum lies at an end of the range of |p|, its minimum at s* clipped to that range.
+    With mu = 0, g decreases in s = |p|. With mu > 0 it rises from s = 0 to a local maximum at
+    ``s_max``, falls to a local minimum at ``s_min`` and rises again (friction grows with s), so
+    the extremes over a range of |p| lie at its ends or at ``s_max`` / ``s_min`` clipped to it.
     """
     a, b = abs(pm), abs(pp)
     s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
     s_hi = max(a, b)
+    if mu == 0.0:
+        return surface_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0)
+    g_lo, g_hi = surface_load(s_lo, v, A, B, C, mu), surface_load(s_hi, v, A, B, C, mu)
     if pm <= pp:
-        return max(surface_load(s_lo, v, A, B, C, mu), surface_load(s_hi, v, A, B, C, mu))
-    return surface_load(min(max(s_star, s_lo), s_hi), v, A, B, C, mu)
+        return max(g_lo, g_hi, surface_load(min(max(s_max, s_lo), s_hi), v, A, B, C, mu))
+    return min(g_lo, g_hi, surface_load(min(max(s_min, s_lo), s_hi), v, A, B, C, mu))
 
 
-def load_argmin(v_max: float, forcing: Forcing, friction: float, samples: int = 129):
-    """Table (V, s*(V)) of the minimiser of g(s, V) over s >= 0, for 0 <= V <= v_max (m/s).
+def load_extrema(v_max: float, forcing: Forcing, friction: float, samples: int = 129,
+                 resolution: int = 4096):
+    """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
-    With no friction g decreases in s and s* is infinite. Otherwise golden-section search on
-    arctan(s) in [0, pi/2), vectorised over the table.
+    For 0 <= V <= v_max (m/s). Found on a grid of ``resolution`` angles arctan(s) in [0, pi/2)
+    (g is flat at its extremes, so the grid error in g is second order). Where g has no interior
+    extremum both are 0; with no friction, g decreases and the table is (0, inf).
     """
     v = np.linspace(0.0, v_max, samples)
     if friction == 0:
-        return v, np.full(samples, np.inf)
-    lo, hi = np.zeros_like(v), np.full_like(v, 0.5 * np.pi * (1 - 1e-9))
-    ratio = 0.5 * (np.sqrt(5.0) - 1.0)
-
-    def g(t):
-        c2 = np.cos(t) ** 2
-        return (forcing.A + forcing.B * v * np.sqrt(c2) + forcing.C * v * v * c2) * (1 + friction * np.tan(t))
-
-    for _ in range(80):
-        x1, x2 = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
-        left = g(x1) <= g(x2)
-        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
-    return v, np.tan(0.5 * (lo + hi))
+        return v, np.zeros(samples), np.full(samples, np.inf)
+    s = np.tan(np.linspace(0.0, 0.5 * np.pi, resolution, endpoint=False))
+    g = surface_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction)
+    rising = np.diff(g, axis=1) > 0
+    s_max, s_min = np.zeros(samples), np.zeros(samples)
+    for i in range(samples):
+        falls = np.flatnonzero(rising[i, :-1] & ~rising[i, 1:])
+        if falls.size:
+            s_max[i] = s[falls[0] + 1]
+            rises = np.flatnonzero(~rising[i, falls[0]:-1] & rising[i, falls[0] + 1:])
+            s_min[i] = s[falls[0] + rises[0] + 1] if rises.size else np.inf
+    return v, s_max, s_min
 
 
 @njit(cache=True)
@@ -159,13 +164,14 @@ def velocity_power(v, q):
 
 
 @njit(cache=True)
-def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load):
+def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load):
     """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa)."""
     eno2_slopes(f, dr, pm, pp)
-    s_star = np.interp(v, tab_v, tab_s) if mu > 0.0 else np.inf
+    s_max = np.interp(v, tab_v, tab_max) if mu > 0.0 else 0.0
+    s_min = np.interp(v, tab_v, tab_min) if mu > 0.0 else np.inf
     force, volume = 0.0, 0.0
     for j in range(f.size):
-        load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_star)
+        load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_max, s_min)
         force += w[j] * load[j]
         volume += w[j] * (f[j] - f0[j])
     mass = m0 - rho * volume
@@ -173,7 +179,7 @@ def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load):
 
 
 @njit(cache=True)
-def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_s,
+def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_min,
         dt_max, cfl, t_max, max_steps, midpoint, record):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
 
@@ -184,7 +190,7 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_s,
     f, f_half = f0.copy(), f0.copy()
     pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     z, v, t, steps, reason = 0.0, v0, 0.0, 0, 0
-    acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load)
+    acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
     hist = np.empty((1024 if record else 2, 5))
     hist[0] = (t, z, v, -acc, mass)
     rows = 1
@@ -202,8 +208,8 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_s,
             c = 0.5 * dt * k * velocity_power(v, q)
             for j in range(n):
                 f_half[j] = f[j] + c * load[j]
-            acc_half, _ = _rates(v_half, f_half, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s,
-                                 pm, pp, load_half)
+            acc_half, _ = _rates(v_half, f_half, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max,
+                                 tab_min, pm, pp, load_half)
             z += dt * v_half
             v_new = v + dt * acc_half
             c = dt * k * velocity_power(v_half, q)
@@ -218,7 +224,7 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_s,
         v = 0.0 if (final or v_new < 0.0) else v_new
         t += dt
         steps += 1
-        acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_s, pm, pp, load)
+        acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
         if record and rows == hist.shape[0]:
             grown = np.empty((2 * rows, 5))
             grown[:rows] = hist

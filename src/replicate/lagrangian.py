@@ -17,6 +17,8 @@ Choices the paper leaves open, made here and listed in the book:
   junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
 * A node whose radius would become negative is put on the axis (r = 0).
 * The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i).
+* The run ends as "nose exhausted" if the contour collapses onto the axis (no resisting force
+  left), which the literal scheme can do at high velocity, most readily with friction.
 """
 
 from __future__ import annotations
@@ -120,7 +122,8 @@ def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, m
             r[j] = max(r[j] - va * np.cos(phi[j]), 0.0)                 # Eq. (14), clipped at the axis
             h[j] += va * np.sin(phi[j])                                 # Eq. (15)
         mass = shank_mass + rho * frustum_volume(r, h)                  # Eq. (18), fixed
-        a = -axial_force(sigma, r, h, mu) / mass                        # Eqs. (19)-(21)
+        force = axial_force(sigma, r, h, mu)                            # Eqs. (19)-(20)
+        a = -force / mass                                               # Eq. (21)
         steps += 1
         if record and rows == hist.shape[0]:
             grown = np.empty((2 * rows, 5))
@@ -131,7 +134,7 @@ def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, m
         if v <= 0.0:
             reason = 0
             break
-        if h.max() >= length or mass <= 0.0:
+        if h.max() >= length or mass <= 0.0 or force <= 0.0:   # contour collapsed onto the axis
             reason = 1
             break
         if t >= t_max:

@@ -234,7 +234,7 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     inputs = dict(projectile=projectile, target=target, forcing=forcing, p=p, q=q, friction=mu)
     if scheme == "godunov":
         grid = hj.RadialGrid(projectile, numerics.nodes)
-        table = hj.load_argmin(float(np.max(v0)), forcing, mu)
+        table = hj.load_extrema(float(np.max(v0)), forcing, mu)
         nose0 = Nose(grid.r.copy(), grid.f0.copy())
     else:
         contour = lg.Contour(projectile, numerics.nodes)

@@ -1,0 +1,420 @@
+"""Tests of replicate.data: the tables of data/, their SI loading and their validation.
+
+Broken copies of data/ are written to tmp_path only; the real data/ is never modified.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from replicate import data
+
+REAL = data.DATA_DIR
+
+CASE3_ROWS = {240, 246, 247, 254, 256, 258}
+CASE5_ROWS = {71, 72, 74, 75, 76}
+AERMET_ROWS = {73, 79, 82, 88, 93}
+ROWS_58_7 = {71, 72, 73, 74, 75, 76, 77, 79, 80, 82, 88, 89, 90, 91, 92, 93}
+
+
+@pytest.fixture(scope="module")
+def shots() -> pd.DataFrame:
+    return data.load("shots").set_index("compilation_row", drop=False)
+
+
+@pytest.fixture
+def copy(tmp_path: Path) -> Path:
+    dst = tmp_path / "data"
+    shutil.copytree(REAL, dst)
+    return dst
+
+
+def edit_csv(path: Path, line: int, column: str, value: str) -> None:
+    """Set one cell of a CSV (line 1 = header) in a copy, keeping everything else verbatim."""
+    import csv
+
+    rows = list(csv.reader(path.read_text(encoding="utf-8").splitlines()))
+    rows[line - 1][rows[0].index(column)] = value
+    with path.open("w", encoding="utf-8", newline="") as fh:
+        csv.writer(fh, lineterminator="\n").writerows(rows)
+
+
+# --------------------------------------------------------------------------------------------
+# the real tables
+
+
+def test_every_table_loads_and_validates():
+    assert data.validate() == {"shots": 96, "cases": 2, "paper_constants": 11, "mass_loss": 0}
+    for name in data.TABLES:
+        assert isinstance(data.load(name), pd.DataFrame)
+
+
+def test_mass_loss_has_no_rows():
+    """No source of per-shot mass loss was reachable: adding rows must be a deliberate change."""
+    ml = data.load("mass_loss")
+    assert len(ml) == 0
+    assert (REAL / "mass_loss.csv").read_text(encoding="utf-8").count("\n") == 1
+    assert {"set", "paper_case", "striking_velocity_m_s", "mass_loss", "reference_key", "source",
+            "method", "digitized_from"} <= set(ml.columns)
+
+
+def test_shots_columns_and_dtypes(shots):
+    expected = ["shot_id", "compilation_row", "set", "paper_case", "flags", "projectile_material",
+                "projectile_uts_Pa", "projectile_yield_strength_Pa", "projectile_mass_kg",
+                "projectile_diameter_m", "projectile_length_m", "crh", "projectile_density_kg_m3",
+                "target_label", "target_density_kg_m3", "target_strength_Pa", "target_thickness_m",
+                "target_face_area_m2", "striking_velocity_m_s", "depth_m", "cited_article",
+                "reference_key", "compilation_author_label"]
+    assert list(shots.columns) == expected
+    assert str(shots["paper_case"].dtype) == "Int64"
+    assert shots["shot_id"].is_unique and shots["compilation_row"].is_unique
+    assert len(shots) == 96
+
+
+def test_si_conversion_row_39(shots):
+    r = shots.loc[39]
+    assert r.striking_velocity_m_s == 800.0
+    assert r.depth_m == pytest.approx(0.958, rel=1e-12)
+    assert r.target_strength_Pa == pytest.approx(32.4e6, rel=1e-12)
+    assert r.projectile_diameter_m == pytest.approx(0.0269, rel=1e-12)
+    assert r.projectile_length_m == pytest.approx(0.2424, rel=1e-12)
+    assert r.projectile_yield_strength_Pa == pytest.approx(1170e6, rel=1e-12)
+    assert r.shot_id == "shot-039"
+
+
+def test_shots_csv_keeps_published_units():
+    header = (REAL / "shots.csv").read_text(encoding="utf-8").splitlines()[0].split(",")
+    assert {"projectile_diameter_mm", "target_fc_MPa", "penetration_depth_mm", "cited_article",
+            "compilation_row"} <= set(header)
+    line39 = next(ln for ln in (REAL / "shots.csv").read_text(encoding="utf-8").splitlines()
+                  if ln.startswith("shot-039,"))
+    assert ",32.4,1.83,1.47411726,800,958," in line39
+
+
+def flags(shots, row):
+    return set(filter(None, shots.loc[row, "flags"].split(";")))
+
+
+def test_case3_shots(shots):
+    case3 = shots[shots["paper_case"] == 3]
+    assert set(case3.index) == CASE3_ROWS
+    assert set(case3["set"]) == {"forrestal1996_62.8MPa_0.478kg"}
+    assert set(case3["reference_key"]) == {"forrestal1996"}
+    assert all("18(5), 465-476" in c for c in case3["cited_article"])
+    for row in CASE3_ROWS:
+        assert {"secondary_source", "generic_4340_strength", "concrete_labelled_grout"} <= flags(shots, row)
+        assert shots.loc[row, "target_label"] == "Grout"
+        assert shots.loc[row, "target_strength_Pa"] == pytest.approx(62.8e6)
+    # the two fastest shots go less deep than 926 m/s: depth saturation (caveat 4)
+    assert shots.loc[246, "striking_velocity_m_s"] == 1024 and shots.loc[247, "striking_velocity_m_s"] == 987
+    assert {row for row in CASE3_ROWS if "depth_saturation" in flags(shots, row)} == {246, 247}
+    assert shots.loc[[246, 247], "depth_m"].max() < shots.loc[256, "depth_m"]
+
+
+def test_case5_shots(shots):
+    case5 = shots[shots["paper_case"] == 5]
+    assert set(case5.index) == CASE5_ROWS
+    assert set(case5["set"]) == {"frew1998_58.7MPa_0.478kg"}
+    assert set(case5["reference_key"]) == {"frew1998"}
+    assert set(case5["projectile_material"]) == {"4340 Rc 45"}
+    assert (case5["projectile_mass_kg"] == 0.478).all()
+    assert case5["projectile_yield_strength_Pa"].eq(1481e6).all()
+    assert all(c.startswith("Frew, D.J., Forrestal, M.J., Cargile, J.D., 2006") for c in case5["cited_article"])
+    for row in CASE5_ROWS:
+        assert flags(shots, row) == {"secondary_source", "credited_2006_probably_frew1998",
+                                     "strength_differs_from_paper"}
+
+
+def test_aermet_and_other_58_7_rows_are_kept_apart(shots):
+    sel = shots[shots["target_strength_Pa"] == 58.7e6]
+    assert set(sel.index) == ROWS_58_7
+    assert {r for r in ROWS_58_7 if "aermet_steel" in flags(shots, r)} == AERMET_ROWS
+    assert set(shots.index[shots["flags"].str.contains("aermet_steel")]) == AERMET_ROWS
+    assert sel.loc[sorted(AERMET_ROWS), "paper_case"].isna().all()
+    assert set(sel.loc[sorted(AERMET_ROWS), "set"]) == {"frew1998_58.7MPa_0.478kg_aermet",
+                                                       "frew1998_58.7MPa_1.62kg_aermet"}
+    assert set(sel.loc[sorted(ROWS_58_7 - CASE5_ROWS - AERMET_ROWS), "set"]) == {"frew1998_58.7MPa_1.62kg"}
+    assert all("credited_2006_probably_frew1998" in flags(shots, r) for r in ROWS_58_7)
+
+
+def test_other_caveats_row_by_row(shots):
+    assert set(shots.index[shots["flags"].str.contains("suspicious")]) == {261}
+    assert set(shots.index[shots["flags"].str.contains("quoted_forrestal1994_shot14")]) == {52}
+    assert set(shots.index[shots["flags"].str.contains("provenance_unresolved")]) == set(range(39, 56))
+    assert set(shots.loc[list(range(39, 56)), "reference_key"]) == {"forrestal2003"}
+    assert shots["flags"].str.contains("secondary_source").all()
+    assert set(shots.loc[list(range(56, 71)), "reference_key"]) == {"forrestal1994"}
+    assert set(shots.loc[[78, 81, 83, 84, 85, 86, 87], "reference_key"]) == {"frew2006"}
+    assert set(shots.loc[list(range(236, 277)), "reference_key"]) == {"forrestal1996"}
+    assert shots["paper_case"].notna().sum() == len(CASE3_ROWS) + len(CASE5_ROWS)
+
+
+def test_flags_come_from_the_vocabulary(shots):
+    desc = data.read_descriptor()
+    fld = next(f for f in data._resource(desc, "shots")["schema"]["fields"] if f["name"] == "flags")
+    vocab = [v["value"] for v in fld["vocabulary"]]
+    used = {t for f in shots["flags"] for t in f.split(";") if t}
+    assert used == set(vocab)
+    assert all(v["description"] for v in fld["vocabulary"])
+
+
+def test_sets_are_homogeneous(shots):
+    for _, grp in shots.groupby("set"):
+        for col in ("projectile_material", "projectile_diameter_m", "crh", "target_density_kg_m3",
+                    "reference_key"):
+            assert grp[col].nunique() == 1, (grp["set"].iloc[0], col)
+    assert shots["set"].nunique() == 18
+
+
+def test_cases_table():
+    cases = data.load("cases").set_index("case")
+    assert list(data.load("cases").columns) == [
+        "case", "label", "aggregate", "projectile_mass_kg", "projectile_diameter_m", "projectile_length_m",
+        "crh", "projectile_density_kg_m3", "projectile_yield_strength_Pa", "target_density_kg_m3",
+        "target_strength_Pa", "mohs", "forcing_A_Pa", "forcing_B_Pa_s_m", "forcing_C_kg_m3", "c0_s2_m2",
+        "shots_set", "source"]
+    assert cases.loc[3, "target_strength_Pa"] == 63e6 and cases.loc[5, "target_strength_Pa"] == 58.4e6
+    assert cases.loc[3, "mohs"] == 7 and cases.loc[5, "mohs"] == 3
+    assert cases.loc[3, "forcing_A_Pa"] == 540e6 and cases.loc[5, "forcing_A_Pa"] == 530e6
+    assert cases.loc[3, "c0_s2_m2"] == pytest.approx(0.13e-6) and cases.loc[5, "c0_s2_m2"] == pytest.approx(0.067e-6)
+    assert (cases["projectile_length_m"] / cases["projectile_diameter_m"]).round(9).eq(10).all()
+    assert cases.loc[3, "shots_set"] == "forrestal1996_62.8MPa_0.478kg"
+    assert cases.loc[5, "shots_set"] == "frew1998_58.7MPa_0.478kg"
+
+
+def test_paper_constants():
+    pc = data.load("paper_constants").set_index("name")
+    assert pc.loc["p", "value"] == 0.0162 and pc.loc["q", "value"] == 0.805
+    assert pc.loc["c0_case3", "paper_value"] == 0.13 and pc.loc["c0_case3", "paper_unit"] == "s^2/km^2"
+    assert pc.loc["c0_case5", "value"] == pytest.approx(0.067e-6, rel=1e-12)
+    assert pc.loc["A_case5", "value"] == 530e6 and pc.loc["C_case3", "value"] == 2300
+    assert pc.loc["p", "case"] is pd.NA and pc.loc["A_case3", "case"] == 3
+
+
+def test_descriptor_sources_and_units():
+    desc = json.loads((REAL / "datapackage.json").read_text(encoding="utf-8"))
+    assert desc["profile"] == "tabular-data-package"
+    shots_sources = data._resource(desc, "shots")["sources"]
+    assert shots_sources[0]["commit"] == "3463a15d33f619fd3677e362c449ff1576b4b937"
+    assert shots_sources[0]["sha256"] == "7a9bc4a8ae1b4ce3346ebbc05ca070e18a1bf0b84d7e89726cc001ad415acfac"
+    for res in desc["resources"]:
+        assert res["profile"] == "tabular-data-resource" and res["sources"]
+        for f in res["schema"]["fields"]:
+            if f["type"] in ("integer", "number"):
+                assert f["unit"]
+
+
+def test_describe_and_schema():
+    d = data.describe()
+    assert list(d["name"]) == list(data.TABLES)
+    assert dict(zip(d["name"], d["rows"])) == {"shots": 96, "cases": 2, "paper_constants": 11, "mass_loss": 0}
+    assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
+    s = data.schema("shots").set_index("field")
+    assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
+    assert s.loc["penetration_depth_mm", "unit"] == "mm" and s.loc["penetration_depth_mm", "loaded_unit"] == "m"
+    assert s.loc["target_fc_MPa", "loaded_as"] == "target_strength_Pa"
+    assert "minimum 0" in s.loc["striking_velocity_m_s", "constraints"]
+
+
+def test_unknown_table():
+    with pytest.raises(ValueError, match=r"unknown table 'shot' \(tables: shots, cases"):
+        data.load("shot")
+
+
+def test_project_does_not_read_shared():
+    for mod in ("data.py", "digitize.py"):
+        assert "shared" not in (Path(data.__file__).parent / mod).read_text(encoding="utf-8")
+
+
+# --------------------------------------------------------------------------------------------
+# broken copies
+
+
+def test_missing_column(copy):
+    path = copy / "shots.csv"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    lines[0] = lines[0].replace(",crh,", ",crh_x,")
+    path.write_text("".join(lines), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value).startswith("shots.csv line 1 (header), column crh: the column is missing")
+
+
+def test_negative_velocity(copy):
+    edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value) == "shots.csv row 12 (line 13), column striking_velocity_m_s: -850 is below the minimum 0"
+    with pytest.raises(ValueError, match="row 12"):
+        data.validate(copy)
+
+
+def test_text_in_number_column(copy):
+    edit_csv(copy / "shots.csv", 5, "penetration_depth_mm", "deep")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value) == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a number"
+
+
+def test_text_in_integer_column(copy):
+    edit_csv(copy / "cases.csv", 2, "case", "3.0")
+    with pytest.raises(ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0' is not an integer$"):
+        data.load("cases", copy)
+
+
+def test_duplicated_shot(copy):
+    path = copy / "shots.csv"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    path.write_text("".join(lines + [lines[5]]), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value).startswith("shots.csv row 97 (line 98), column shot_id: shot-043 is already in row 5")
+
+
+def test_duplicated_shot_with_new_id(copy):
+    path = copy / "shots.csv"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    path.write_text("".join(lines + [lines[5].replace("shot-043", "shot-999", 1)]), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value).startswith("shots.csv row 97 (line 98), column compilation_row: 43 is already in row 5")
+
+
+def test_identical_row_except_primary_key(copy):
+    path = copy / "paper_constants.csv"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    path.write_text("".join(lines + [lines[3].replace("p,p,", "p_again,p,", 1)]), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("paper_constants", copy)
+    assert str(err.value) == ("paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
+                              "column but the primary key (a duplicated row)")
+
+
+def test_enum_and_flag_vocabulary(copy):
+    edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;made_up")
+    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'made_up' is not in the vocabulary"):
+        data.load("shots", copy)
+    edit_csv(copy / "shots.csv", 3, "flags", "secondary_source")
+    edit_csv(copy / "shots.csv", 3, "paper_case", "4")
+    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column paper_case: 4 is not one of the allowed values: 3, 5$"):
+        data.load("shots", copy)
+
+
+def test_required_cell_and_short_row(copy):
+    edit_csv(copy / "shots.csv", 10, "cited_article", "")
+    with pytest.raises(ValueError, match=r"^shots.csv row 9 \(line 10\), column cited_article: the cell is empty, but a value is required$"):
+        data.load("shots", copy)
+    path = copy / "cases.csv"
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    lines[2] = lines[2].rsplit(",", 1)[0] + "\n"
+    path.write_text("".join(lines), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\), column source: the row has 17 cells, the header 18$"):
+        data.load("cases", copy)
+
+
+def test_missing_source_in_descriptor(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    del desc["resources"][2]["sources"]
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value).startswith("datapackage.json resource paper_constants: 'sources' is missing or empty")
+
+
+def test_source_without_title(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    desc["resources"][0]["sources"][1]["title"] = " "
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^datapackage.json resource shots, source 2: needs a non-empty 'title'$"):
+        data.validate(copy)
+
+
+def test_wrong_unit_in_descriptor(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    fld = next(f for f in desc["resources"][0]["schema"]["fields"] if f["name"] == "penetration_depth_mm")
+    fld["unit"] = "m"
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.load("shots", copy)
+    assert str(err.value).startswith("datapackage.json resource shots, field penetration_depth_mm: unit 'm' is "
+                                     "not the expected 'mm'")
+
+
+def test_missing_unit_in_descriptor(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    del desc["resources"][1]["schema"]["fields"][3]["unit"]
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^datapackage.json resource cases, field projectile_mass_kg: numeric field without a 'unit'$"):
+        data.validate(copy)
+
+
+def test_invalid_json(copy):
+    (copy / "datapackage.json").write_text('{"profile": "tabular-data-package",\n  oops}', encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^datapackage.json line 2, column 3: invalid JSON"):
+        data.validate(copy)
+
+
+def test_wrong_column_order(copy):
+    path = copy / "cases.csv"
+    text = path.read_text(encoding="utf-8").replace("case,label,", "label,case,", 1)
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'"):
+        data.load("cases", copy)
+
+
+def test_cross_check_cases_against_constants(copy):
+    edit_csv(copy / "cases.csv", 3, "forcing_A_Pa", "531e6")
+    data.load("cases", copy)  # the table alone is valid
+    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\), column forcing_A_Pa: 531000000 differs from A_case5"):
+        data.validate(copy)
+
+
+def test_cross_check_paper_constants_units(copy):
+    edit_csv(copy / "paper_constants.csv", 2, "value", "0.13")
+    with pytest.raises(ValueError, match=r"^paper_constants.csv row 1 \(line 2\), column value: 0.13 is not paper_value 0.13 s\^2/km\^2 in s\^2/m\^2"):
+        data.load("paper_constants", copy)
+
+
+def test_cross_check_stray_paper_case(copy):
+    edit_csv(copy / "shots.csv", 2, "paper_case", "3")
+    with pytest.raises(ValueError, match=r"column paper_case: set 'forrestal2003_32-40MPa_0.9kg' mixes values"):
+        data.validate(copy)
+
+
+# --------------------------------------------------------------------------------------------
+# command line
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="replicate")
+    sub = p.add_subparsers(dest="command", required=True)
+    data.register_cli(sub)
+    return p
+
+
+def test_cli_lists_tables(capsys):
+    args = parser().parse_args(["data"])
+    assert args.func(args) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"^shots\s+96 rows", out, re.M) and re.search(r"^mass_loss\s+0 rows", out, re.M)
+    assert "3463a15d33f619fd3677e362c449ff1576b4b937" in out
+
+
+def test_cli_check(capsys, copy):
+    args = parser().parse_args(["data", "--check", "--data-dir", str(copy)])
+    assert args.func(args) == 0
+    assert "data OK" in capsys.readouterr().out
+    edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
+    with pytest.raises(ValueError, match="row 12"):
+        args.func(args)
