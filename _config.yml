@@ -3,7 +3,7 @@ title: "Abrasion of ogive-nose projectiles in concrete: an open replication"
 author: The abrasion-replication contributors
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, "**.ipynb_checkpoints", README.md, data, tests, benchmarks, scripts, src, .ci, .github]
+exclude_patterns: [_build, .venv, "**.ipynb_checkpoints", .pytest_cache, .hypothesis, README.md, data, tests, benchmarks, scripts, src, .ci, .github]
 
 execute:
   execute_notebooks: force
@@ -42,7 +42,10 @@ latex:
 
 sphinx:
   extra_extensions:
-    - sphinx_mathjax_offline
+    - sphinx-mathjax-offline
+  # book/_ext/book_fixes.py: removes two browser-console errors of JB1 + Sphinx 7.4 (see its docstring).
+  local_extensions:
+    book_fixes: book/_ext
   config:
     bibtex_reference_style: author_year
     numfig: true
