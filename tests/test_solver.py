@@ -83,8 +83,7 @@ def test_godunov_load_is_the_extreme_over_the_slope_interval():
 
 def test_paper_node_angles_average_neighbouring_segments():
     r, h = np.array([0.0, 1.0, 1.5, 2.0]), np.array([0.0, 1.0, 2.0, 3.0])
-    phi = np.empty(4)
-    lg.node_angles(r, h, phi)
+    phi = lg.node_angles(r, h)
     th = np.arctan(np.diff(r) / np.diff(h))
     assert np.allclose(phi, [0.0, (th[0] + th[1]) / 2, (th[1] + th[2]) / 2, th[2] / 2])
 

@@ -4,3 +4,7 @@ Figs. 1, 2, 4 (mass loss): :mod:`replicate.figures.mass_loss`. Figs. 3, 5, 6, 7 
 depth, nose shapes): :mod:`replicate.figures.penetration`. Figures beyond the paper:
 :mod:`replicate.figures.beyond`.
 """
+
+from .mass_loss import fig1, fig2, fig4
+
+__all__ = ["fig1", "fig2", "fig4"]
