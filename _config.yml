@@ -50,7 +50,7 @@ sphinx:
     bibtex_reference_style: author_year
     numfig: true
     math_numfig: true
-    math_eqref_format: "Eq. ({number})"
+    math_eqref_format: "({number})"
     nb_execution_show_tb: true
     suppress_warnings: ["mystnb.unknown_mime_type"]
     html_show_copyright: false

@@ -1,5 +1,23 @@
 # Table of contents: chapters in reading order.
 format: jb-book
 root: book/intro
-chapters:
-  - file: book/mass_loss_laws
+parts:
+  - caption: The paper, step by step
+    chapters:
+      - file: book/mass_loss_laws
+      - file: book/rederivation
+      - file: book/procedure
+      - file: book/fig4_mass_loss
+      - file: book/fig5_depth
+      - file: book/fig6_7_nose_shapes
+  - caption: Beyond the paper
+    chapters:
+      - file: book/beyond_validation
+      - file: book/beyond_sensitivity
+  - caption: Appendices
+    chapters:
+      - file: book/appendix_data
+      - file: book/deviations
+      - file: book/appendix_environment
+      - file: book/appendix_performance
+      - file: book/bibliography

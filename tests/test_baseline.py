@@ -1,5 +1,5 @@
 """The plain-Python transcription of Eqs. (8)-(22) (benchmarks/baseline.py) against scheme="paper",
-and the data behind the performance appendix's figures (src/replicate/figures_performance.py)."""
+and the data behind the performance appendix's figures (src/replicate/figures/performance.py)."""
 
 import math
 import sys
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import replicate as rp
-from replicate import figures_performance as fp
+from replicate.figures import performance as fp
 from replicate.cases import case
 
 ROOT = Path(__file__).resolve().parents[1]

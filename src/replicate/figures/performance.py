@@ -32,7 +32,7 @@ __all__ = [
 ]
 
 #: Default location of the benchmark results: ``benchmarks/results.json`` in the repository.
-RESULTS = Path(__file__).resolve().parents[2] / "benchmarks" / "results.json"
+RESULTS = Path(__file__).resolve().parents[3] / "benchmarks" / "results.json"
 
 _METHOD_STYLE = {
     "paper": ("tab:red", "s"),
