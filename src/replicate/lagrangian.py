@@ -29,10 +29,6 @@ from numba import njit
 from .geometry import Projectile
 from .hamilton_jacobi import velocity_power
 
-# Let LLVM reorder and fuse floating-point operations in the hot loop (about 1.4x faster); NaN
-# and infinity semantics are kept. Results change in the last bits only.
-FAST = {"contract", "arcp", "afn", "reassoc", "nsz"}
-
 
 class Contour:
     """The initial node contour of the paper's scheme.
@@ -58,31 +54,33 @@ class Contour:
         self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def segment_angle(dr, dh):
     """Eq. (16) (fixed): arctan(dr/dh) in rad, as printed (in (-pi/2, pi/2]); 0 for a zero-length segment."""
     return np.arctan2(-dr if dh < 0.0 else dr, abs(dh))
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def _unit(dr, dh):
     """Unit vector (h, r) of a segment, turned so that its angle is that of Eq. (16)'s arctan."""
     length = np.sqrt(dr * dr + dh * dh)
     if length == 0.0:
         return 1.0, 0.0
-    if dh < 0.0:
-        return -dh / length, -dr / length
-    return dh / length, dr / length
+    inv = (-1.0 if dh < 0.0 else 1.0) / length
+    return dh * inv, dr * inv
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def _bisector(c1, s1, c2, s2):
     x, y = c1 + c2, s1 + s2
     length = np.sqrt(x * x + y * y)
-    return (1.0, 0.0) if length == 0.0 else (x / length, y / length)
+    if length == 0.0:
+        return 1.0, 0.0
+    inv = 1.0 / length
+    return x * inv, y * inv
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def node_directions(r, h, cos_phi, sin_phi):
     """Eqs. (11)-(12): fill cos and sin of each node's angle, the mean of its two segments' angles.
 
@@ -100,17 +98,14 @@ def node_directions(r, h, cos_phi, sin_phi):
     cos_phi[n], sin_phi[n] = _bisector(pc, ps, 1.0, 0.0)       # the shank beyond has angle 0
 
 
-def node_angles(r, h, out=None):
+def node_angles(r, h):
     """The angle at each node (Eqs. (11)-(12)), in rad: the mean of its two segments' angles."""
     c, s = np.empty(r.size), np.empty(r.size)
     node_directions(np.asarray(r, float), np.asarray(h, float), c, s)
-    if out is None:
-        return np.arctan2(s, c)
-    out[:] = np.arctan2(s, c)
-    return out
+    return np.arctan2(s, c)
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def _volume_and_force(sigma, r, h, mu):
     """Eqs. (18)-(20) in one pass over the segments: volume of the frustums (m^3) and axial force (N).
 
@@ -135,7 +130,7 @@ def axial_force(sigma, r, h, mu):
     return _volume_and_force(sigma, r, h, mu)[1]
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True)
 def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, max_steps, record):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
 

@@ -6,5 +6,6 @@ depth, nose shapes): :mod:`replicate.figures.penetration`. Figures beyond the pa
 """
 
 from .mass_loss import fig1, fig2, fig4
+from .penetration import fig3, fig5, fig6, fig7
 
-__all__ = ["fig1", "fig2", "fig4"]
+__all__ = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7"]

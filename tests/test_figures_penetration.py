@@ -1,0 +1,182 @@
+"""Figs. 3, 5, 6, 7 and the procedure chapter's helper figures: the plotted data against the solver."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import replicate as rp  # noqa: E402
+from replicate.cases import case  # noqa: E402
+from replicate.figures import penetration as pen  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _close():
+    yield
+    plt.close("all")
+
+
+@pytest.fixture(scope="module", params=[3, 5])
+def fig5_data(request):
+    fig, data = pen.fig5(request.param)
+    plt.close(fig)
+    return request.param, data
+
+
+# ------------------------------------------------------------------------------------ Fig. 3
+def test_fig3_geometry_is_the_projectile():
+    c = case(3)
+    p = c.projectile
+    fig, data = pen.fig3()
+    nose = data["contour"][data["contour"]["part"] == "nose"]
+    upper = nose[nose["side"] == 1]
+    assert upper["h_m"].min() == 0.0
+    assert upper["h_m"].max() == pytest.approx(p.nose_length, rel=1e-12)
+    assert upper["r_m"].max() == pytest.approx(p.radius, rel=1e-12)
+    assert np.allclose(upper["r_m"], p.nose_radius(upper["h_m"]), atol=1e-9)
+    assert np.allclose(nose[nose["side"] == -1]["X_m"], -upper["X_m"].to_numpy())
+    shank = data["contour"][data["contour"]["part"] == "shank"]
+    assert np.allclose(shank["r_m"], p.radius)
+    # global and local frames: Z = Z_tip - h, X = r on the upper side
+    z_tip = upper["Z_m"].iloc[0]
+    assert np.allclose(upper["Z_m"], z_tip - upper["h_m"])
+    nodes = data["nodes"]
+    assert nodes["h_m"].iloc[-1] == pytest.approx(p.nose_length)
+    assert np.allclose(nodes["r_m"], p.nose_radius(nodes["h_m"]), atol=1e-12)
+    theta = np.arctan2(np.diff(nodes["r_m"]), np.diff(nodes["h_m"]))
+    assert np.allclose(nodes["segment_angle_rad"].iloc[:-1], theta)
+    assert nodes["node_angle_rad"].iloc[0] == 0.0                      # the tip does not move with mu = 0
+    assert np.allclose(nodes["node_angle_rad"].iloc[1:-1], 0.5 * (theta[:-1] + theta[1:]))
+    # the v_a arrow points along the inward normal of node j+1: into the body, normal to the mean tangent
+    arrow = data["vectors"].set_index("name").loc["inward normal, v_a"]
+    phi = nodes["node_angle_rad"].iloc[3]
+    assert (arrow["dX_m"] < 0) and (arrow["dZ_m"] < 0)
+    assert np.isclose(arrow["dZ_m"] * np.cos(phi) * -1 + arrow["dX_m"] * np.sin(phi), 0.0, atol=1e-15)
+
+
+def test_fig3_rejects_a_bad_node():
+    with pytest.raises(ValueError, match="node must be"):
+        pen.fig3(nodes=6, node=5)
+
+
+# ------------------------------------------------------------------------------------ Fig. 5
+def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
+    n, data = fig5_data
+    c = case(n)
+    row = data["curves"][data["curves"]["striking_velocity_m_s"] == 800.0]
+    assert len(row) == 1
+    row = row.iloc[0]
+    for column, kwargs in (("depth_rigid_m", {"abrasion": False}), ("depth_godunov_m", {}),
+                           ("depth_paper_m", {"scheme": "paper"})):
+        res = rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing, **kwargs)
+        assert row[column] == pytest.approx(res.depth, rel=1e-12), column
+    assert row["depth_forrestal_m"] == pytest.approx(
+        rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing), rel=1e-12)
+    # the rigid curve is the exact rigid depth of the model
+    assert row["depth_rigid_m"] == pytest.approx(rp.rigid_depth(c.projectile, c.forcing, 800.0), rel=1e-3)
+
+
+def test_fig5_has_every_test_shot_of_the_case(fig5_data):
+    n, data = fig5_data
+    shots = case(n).shots()
+    plotted = data["shots"].set_index("shot_id")
+    assert set(plotted.index) == set(shots["shot_id"])
+    for _, s in shots.iterrows():
+        assert plotted.loc[s["shot_id"], "striking_velocity_m_s"] == s["striking_velocity_m_s"]
+        assert plotted.loc[s["shot_id"], "depth_m"] == s["depth_m"]
+
+
+def test_fig5_marks_the_saturation_shots_of_case_3():
+    shots = case(3).shots()
+    marked = pen.marked_flags(shots)
+    saturated = shots.loc[shots["flags"].str.contains("depth_saturation"), "shot_id"]
+    assert set(shots.loc[marked != "", "shot_id"]) == set(saturated)
+    assert set(saturated) and (marked[marked != ""] == "depth_saturation").all()
+    assert (pen.marked_flags(case(5).shots()) == "").all()
+
+
+def test_depth_comparison_and_abrasion_effect_are_the_solver():
+    c = case(5)
+    table = pen.depth_comparison(5)
+    assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
+    last = table.iloc[-1]
+    res = rp.simulate(c.projectile, c.target, last["striking_velocity_m_s"], forcing=c.forcing, scheme="paper")
+    assert last["depth_paper_m"] == pytest.approx(res.depth, rel=1e-12)
+    assert last["error_paper_percent"] == pytest.approx(100 * (res.depth / last["depth_m"] - 1))
+    effect = pen.abrasion_effect(5, [900.0])
+    rigid = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, abrasion=False).depth
+    godunov = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing).depth
+    assert effect["effect_godunov_percent"].iloc[0] == pytest.approx(100 * (godunov / rigid - 1))
+
+
+# ------------------------------------------------------------------------------ Figs. 6 and 7
+@pytest.mark.parametrize("number, func", [(3, pen.fig6), (5, pen.fig7)])
+def test_nose_contours_are_the_solver_noses(number, func):
+    c = case(number)
+    fig, data = func()
+    contours, summary = data["contours"], data["summary"]
+    shots = c.shots()
+    assert set(summary["shot_id"]) == set(shots["shot_id"])
+    assert NO_SILHOUETTES_IN(fig)
+    for _, s in shots.iterrows():
+        v = float(s["striking_velocity_m_s"])
+        d = contours[(contours["shot_id"] == s["shot_id"]) & (contours["part"] == "nose")]
+        for scheme in ("godunov", "paper"):
+            res = rp.simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)
+            e = d[d["curve"] == scheme]
+            assert np.array_equal(e["r_m"].to_numpy(), res.nose.r)
+            assert np.array_equal(e["h_m"].to_numpy(), res.nose.h)
+            row = summary[summary["shot_id"] == s["shot_id"]].iloc[0]
+            assert row[f"nose_length_{scheme}_m"] == res.nose.length
+            assert row[f"mass_loss_{scheme}"] == res.mass_loss
+        original = d[d["curve"] == "original"]
+        assert np.allclose(original["h_m"], c.projectile.nose_height(original["r_m"]), atol=1e-12)
+
+
+def NO_SILHOUETTES_IN(fig):
+    return pen.NO_SILHOUETTES_NOTE in fig.get_suptitle()
+
+
+# --------------------------------------------------------------------- procedure-chapter helpers
+def test_verification_against_the_exact_results():
+    v = [300.0, 900.0]
+    fig, data = pen.verification_figure(v, case_numbers=(3,))
+    c = case(3)
+    g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
+    assert np.allclose(g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, np.array(v)))
+    assert np.allclose(g["mass_loss_exact"], rp.mass_loss_exact(np.array(v), c.projectile, c.target))
+    # the default scheme meets both exact results within 0.1 %
+    assert (g["rigid_rel_error"].abs() < 1e-3).all() and (g["mass_loss_rel_error"].abs() < 1e-3).all()
+    res = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, scheme="paper")
+    p = data[data["scheme"] == "paper"].set_index("striking_velocity_m_s")
+    assert p.loc[900.0, "mass_loss"] == res.mass_loss
+    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(100 * (res.depth / g.loc[900.0, "depth_m"] - 1))
+    diff = pen.scheme_differences(data).set_index("striking_velocity_m_s")
+    assert diff.loc[900.0, "depth_paper_m"] == res.depth
+
+
+def test_tip_figure_shows_needle_and_face():
+    fig, data = pen.tip_figure(velocities=(1000.0,), case_numbers=(3,))
+    c = case(3)
+    s = data["summary"].set_index("scheme")
+    paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
+    godunov = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing)
+    assert s.loc["paper", "tip_h_m"] == 0.0                              # the tip node never moves
+    assert s.loc["paper", "nodes_on_axis"] == int(np.sum(paper.nose.r[1:] == 0.0)) > 0
+    assert s.loc["godunov", "tip_h_m"] == pytest.approx(godunov.nose.h[0]) and godunov.nose.h[0] > 0
+    assert s.loc["godunov", "front_face_radius_m"] > 0.0 == s.loc["paper", "front_face_radius_m"]
+    e = data["contours"]
+    assert np.array_equal(e.loc[e["scheme"] == "paper", "r_m"].to_numpy(), paper.nose.r)
+
+
+def test_convergence_figure_errors_are_against_the_reference():
+    from replicate import convergence as cv
+    runs = cv.refinement_runs(3, [500.0], parameter="dt", levels=3)
+    study = {"runs": runs, "summary": cv.summarize(runs)}
+    fig, data = pen.convergence_figure(study)
+    d = data[data["quantity"] == "depth_m"].sort_values("level")
+    ref = cv.extrapolate(runs.sort_values("level")["depth_m"].to_numpy()).value
+    assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
