@@ -61,41 +61,31 @@ def segment_angle(dr, dh):
 
 
 @njit(cache=True)
-def _unit(dr, dh):
-    """Unit vector (h, r) of a segment, turned so that its angle is that of Eq. (16)'s arctan."""
-    length = np.sqrt(dr * dr + dh * dh)
-    if length == 0.0:
-        return 1.0, 0.0
-    inv = (-1.0 if dh < 0.0 else 1.0) / length
-    return dh * inv, dr * inv
-
-
-@njit(cache=True)
-def _bisector(c1, s1, c2, s2):
-    x, y = c1 + c2, s1 + s2
-    length = np.sqrt(x * x + y * y)
-    if length == 0.0:
-        return 1.0, 0.0
-    inv = 1.0 / length
-    return x * inv, y * inv
-
-
-@njit(cache=True)
 def node_directions(r, h, cos_phi, sin_phi):
     """Eqs. (11)-(12): fill cos and sin of each node's angle, the mean of its two segments' angles.
 
-    Both segments' angles lie in (-pi/2, pi/2], so their mean is the direction of the sum of the
-    two unit vectors: no trigonometric function is needed. At the tip the other segment is the
-    mirror image of the first; at the junction it is the shank (angle 0).
+    Each segment's angle is Eq. (16)'s arctan(dr/dh), in (-pi/2, pi/2]: the direction of its unit
+    vector turned to point towards the tail (a zero-length segment has angle 0). The mean of two
+    such angles is the direction of the sum of the two unit vectors, so no trigonometric function
+    is needed. At the tip the other segment is the mirror image of the first; at the junction it
+    is the shank (angle 0). The two loops are branch-free so that the compiler vectorises them.
     """
     n = r.size - 1
-    pc, ps = _unit(r[1] - r[0], h[1] - h[0])
-    ps = -ps                                                    # mirror image of the first segment
-    for j in range(n):
-        c, s = _unit(r[j + 1] - r[j], h[j + 1] - h[j])
-        cos_phi[j], sin_phi[j] = _bisector(pc, ps, c, s)
-        pc, ps = c, s
-    cos_phi[n], sin_phi[n] = _bisector(pc, ps, 1.0, 0.0)       # the shank beyond has angle 0
+    for j in range(n):                              # unit vectors of the segments, stored in place
+        dr, dh = r[j + 1] - r[j], h[j + 1] - h[j]
+        length = np.sqrt(dr * dr + dh * dh)
+        inv = (-1.0 if dh < 0.0 else 1.0) / (length if length > 0.0 else 1.0)
+        cos_phi[j + 1] = dh * inv if length > 0.0 else 1.0
+        sin_phi[j + 1] = dr * inv
+    cos_phi[0], sin_phi[0] = cos_phi[1], -sin_phi[1]    # mirror image of the first segment
+    for j in range(n + 1):                          # bisect segment j-1 and segment j
+        c1, s1 = cos_phi[j], sin_phi[j]
+        c2, s2 = (cos_phi[j + 1], sin_phi[j + 1]) if j < n else (1.0, 0.0)
+        x, y = c1 + c2, s1 + s2
+        length = np.sqrt(x * x + y * y)
+        inv = 1.0 / (length if length > 0.0 else 1.0)
+        cos_phi[j] = x * inv if length > 0.0 else 1.0
+        sin_phi[j] = y * inv
 
 
 def node_angles(r, h):
