@@ -48,8 +48,8 @@ sphinx:
     book_fixes: book/_ext
   config:
     bibtex_reference_style: author_year
-    numfig: true
-    math_numfig: true
+    numfig: false
+    math_numfig: false
     math_eqref_format: "({number})"
     nb_execution_show_tb: true
     suppress_warnings: ["mystnb.unknown_mime_type"]

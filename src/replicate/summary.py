@@ -13,6 +13,10 @@ from .procedure import sweep
 #: Striking velocities (m/s) of the model curves in the book.
 VELOCITIES = np.linspace(200.0, 1500.0, 27)
 
+#: Book chapters (page stems) where each claim is worked out, with a short title.
+CHAPTERS = {"mass_loss_laws": "Eqs. (1)-(2), Figs. 1-2", "procedure": "Eqs. (8)-(22)",
+            "fig4_mass_loss": "Fig. 4", "fig5_depth": "Fig. 5", "fig6_7_nose_shapes": "Figs. 6-7"}
+
 
 def case_numbers(case) -> dict:
     """Headline numbers of one paper case (fractions, not percent).
@@ -49,8 +53,9 @@ def case_numbers(case) -> dict:
 def at_a_glance() -> pd.DataFrame:
     """One row per claim of the paper: the claim, the paper's statement, what this replication finds.
 
-    Columns: ``claim``, ``paper``, ``replicated``, ``chapter``. Percentages are formatted to
-    two or three significant digits.
+    Columns: ``claim``, ``paper``, ``replicated``, ``chapter`` (a page stem of the book, see
+    :data:`CHAPTERS`). Percentages are formatted to two significant digits; model ranges are
+    200-1500 m/s.
     """
     n = {c.number: case_numbers(c) for c in all_cases()}
 
@@ -58,10 +63,10 @@ def at_a_glance() -> pd.DataFrame:
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
 
     rows = [
-        ("Numerical mass loss vs Eq. (2)", "almost identical (Fig. 4)",
+        ("Numerical mass loss vs Eq. (2), 200-1500 m/s", "almost identical (Fig. 4)",
          both(lambda v: f"within {100 * v['eq2_gap']['godunov']:.2g} % (default scheme), "
                         f"{100 * v['eq2_gap']['paper']:.2g} % (paper's scheme)"), "fig4_mass_loss"),
-        ("Numerical mass loss vs the exact integral of Eq. (4)", "not stated",
+        ("Numerical mass loss vs the exact integral of Eq. (4), 200-1500 m/s", "not stated",
          both(lambda v: f"{100 * v['exact_gap']['godunov']:.2g} % (default), "
                         f"{100 * v['exact_gap']['paper']:.2g} % (paper's scheme)"), "procedure"),
         ("Eq. (2) fits the measured mass loss better than Eq. (1); data collapse in Fig. 2",
