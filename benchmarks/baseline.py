@@ -20,7 +20,8 @@ The numerics are exactly those of ``scheme="paper"`` (``replicate.lagrangian``):
 * a_0 = 0; the deceleration is constant over a step; the step in which Vz would become negative
   is shortened to end at Vz = 0;
 * the run stops when Vz = 0 ("stopped"), when a node reaches the tail or the mass is used up
-  ("nose exhausted"), at t >= t_max ("time limit") or after max_steps steps ("step limit").
+  ("nose exhausted"; also when every node is within 1 % of the shank radius from the axis),
+  at t >= t_max ("time limit") or after max_steps steps ("step limit").
 
 Everything is SI: m, kg, s, m/s, Pa.
 """
@@ -185,7 +186,7 @@ def simulate(projectile, target, velocity, *, forcing, abrasion=True, p=0.0162, 
         if v <= 0.0:
             reason = 0
             break
-        if max(h) >= projectile.length or mass <= 0.0:
+        if max(h) >= projectile.length or mass <= 0.0 or max(r) < 0.01 * projectile.radius:
             reason = 1
             break
         if t >= t_max:

@@ -183,6 +183,15 @@ def test_nose_exhausted_is_a_stated_reason_not_nan():
     assert np.isfinite(res.depth) and np.isfinite(res.mass_loss)
 
 
+def test_paper_scheme_reports_a_collapsed_contour():
+    """At a coarse step the literal scheme can erode its whole contour onto the axis."""
+    proj = rp.Projectile(mass=0.478, diameter=0.0203, crh=3.0, length=0.203, density=7810, yield_strength=1481e6)
+    targ = rp.Target(density=2300, strength=20e6, mohs=10)
+    res = rp.simulate(proj, targ, 1175.0, scheme="paper", numerics=rp.Numerics(dt=2e-6, nodes=32))
+    assert res.reason == "nose exhausted" and res.nose.r.max() < 0.01 * proj.radius
+    assert rp.simulate(proj, targ, 1175.0).reason == "stopped"     # the default scheme does not collapse
+
+
 def test_time_limit_is_a_stated_reason():
     res = rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing, numerics=rp.Numerics(t_max=1e-4))
     assert res.reason == "time limit" and res.v[-1] > 0

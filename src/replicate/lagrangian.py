@@ -17,8 +17,9 @@ Choices the paper leaves open, made here and listed in the book:
   junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
 * A node whose radius would become negative is put on the axis (r = 0).
 * The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i).
-* The run ends as "nose exhausted" if the contour collapses onto the axis (no resisting force
-  left), which the literal scheme can do at high velocity, most readily with friction.
+* The run ends as "nose exhausted" if the contour collapses onto the axis (every node within
+  ``COLLAPSED`` = 1 % of the shank radius from it, so that almost no resisting force is left),
+  which the literal scheme can do at high velocity, most readily with friction or a coarse step.
 """
 
 from __future__ import annotations
@@ -28,6 +29,9 @@ from numba import njit
 
 from .geometry import Projectile
 from .hamilton_jacobi import velocity_power
+
+#: The contour counts as collapsed onto the axis when all its radii are below this fraction of a.
+COLLAPSED = 0.01
 
 
 class Contour:
@@ -163,7 +167,7 @@ def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, m
         if v <= 0.0:
             reason = 0
             break
-        if h.max() >= length or mass <= 0.0 or force <= 0.0:   # reached the tail, or collapsed onto the axis
+        if h.max() >= length or mass <= 0.0 or r.max() < COLLAPSED * r0[n - 1]:  # reached the tail, or collapsed
             reason = 1
             break
         if t >= t_max:
