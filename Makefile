@@ -10,6 +10,8 @@ STAMP := $(VENV)/.installed
 # The notebooks' "python3" kernel must be this environment's interpreter.
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# A non-inline matplotlib backend would leave every figure out of the notebooks and the book.
+unexport MPLBACKEND
 
 .PHONY: book test notebooks bench clean env
 

@@ -10,6 +10,7 @@ unchanged file. Stops with the notebook's name and the error on the first failin
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -41,6 +42,7 @@ def execute(path: Path) -> float:
 
 
 def main(argv: list[str]) -> int:
+    os.environ.pop("MPLBACKEND", None)  # figures must come out inline (image/png)
     targets = [Path(a) for a in argv] or [Path("book")]
     paths = sorted(p for t in targets for p in (t.glob("*.ipynb") if t.is_dir() else [t]))
     for path in paths:

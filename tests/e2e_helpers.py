@@ -171,7 +171,7 @@ def build_book(repo: Path, out: Path, timeout: float = 900) -> tuple[Path | None
     exe = bindir / "jupyter-book"
     env = dict(os.environ)
     env["PATH"] = f"{bindir}{os.pathsep}{env.get('PATH', '')}"
-    env.setdefault("MPLBACKEND", "Agg")
+    env.pop("MPLBACKEND", None)  # a non-inline backend would leave every figure out of the pages
     cmd = [str(exe), "build", str(repo), "--path-output", str(out), "-W", "-n", "--keep-going"]
     try:
         proc = subprocess.run(

@@ -41,3 +41,7 @@ def test_notebook_is_clean_and_listed(path):
             for bare in ("np.float64(", "dtype: ", "array(["):
                 assert bare not in text, f"bare repr {bare!r} in an output of {path.name}"
     assert f"book/{path.stem}" in toc_files(), f"{path.name} is not in _toc.yml"
+    for cell in nb["cells"]:
+        if cell["cell_type"] == "code" and "plt.show()" in "".join(cell["source"]):
+            kinds = {k for out in cell.get("outputs", []) for k in out.get("data", {})}
+            assert "image/png" in kinds, f"a plotting cell of {path.name} has no image (non-inline backend?)"
