@@ -30,6 +30,7 @@ from numba import njit
 
 from .forcing import Forcing
 from .geometry import Projectile
+from .stepping import RUNNING, add_row, new_history, stop_reason, velocity_power
 
 
 class RadialGrid:
@@ -158,12 +159,6 @@ def load_slope_bound(v, A, B, C, mu):
 
 
 @njit(cache=True)
-def velocity_power(v, q):
-    """Vz^(2q-1), taken as 0 at Vz = 0 (where the paper's V^(2q-2)(Vn + mu Vt) is 0 times infinity)."""
-    return v ** (2.0 * q - 1.0) if v > 0.0 else 0.0
-
-
-@njit(cache=True)
 def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load):
     """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa)."""
     eno2_slopes(f, dr, pm, pp)
@@ -189,12 +184,10 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_m
     n = f0.size
     f, f_half = f0.copy(), f0.copy()
     pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    z, v, t, steps, reason = 0.0, v0, 0.0, 0, 0
+    z, v, t, steps, reason = 0.0, v0, 0.0, 0, RUNNING
     acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
-    hist = np.empty((1024 if record else 2, 5))
-    hist[0] = (t, z, v, -acc, mass)
-    rows = 1
-    while True:
+    hist, rows = new_history(record, t, z, v, -acc, mass), 1
+    while reason == RUNNING:
         dt = dt_max
         if k > 0.0:
             speed = k * velocity_power(v, q) * load_slope_bound(v, A, B, C, mu)
@@ -225,22 +218,6 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_m
         t += dt
         steps += 1
         acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
-        if record and rows == hist.shape[0]:
-            grown = np.empty((2 * rows, 5))
-            grown[:rows] = hist
-            hist = grown
-        hist[rows if record else 1] = (t, z, v, -acc, mass)
-        rows = rows + 1 if record else 2
-        if v <= 0.0:
-            reason = 0
-            break
-        if f.max() >= length or mass <= 0.0:
-            reason = 1
-            break
-        if t >= t_max:
-            reason = 2
-            break
-        if steps >= max_steps:
-            reason = 3
-            break
+        hist, rows = add_row(hist, rows, record, t, z, v, -acc, mass)
+        reason = stop_reason(v, f.max() >= length or mass <= 0.0, t, t_max, steps, max_steps)
     return hist[:rows], steps, reason, f

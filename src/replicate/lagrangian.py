@@ -28,7 +28,7 @@ import numpy as np
 from numba import njit
 
 from .geometry import Projectile
-from .hamilton_jacobi import velocity_power
+from .stepping import RUNNING, add_row, new_history, stop_reason, velocity_power
 
 #: The contour counts as collapsed onto the axis when all its radii are below this fraction of a.
 COLLAPSED = 0.01
@@ -133,12 +133,10 @@ def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, m
     n = r0.size
     r, h = r0.copy(), h0.copy()
     cos_phi, sin_phi, sigma = np.empty(n), np.empty(n), np.zeros(n)
-    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, 0                 # a_0 = 0
+    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, RUNNING           # a_0 = 0
     mass = shank_mass + rho * _volume_and_force(sigma, r, h, 0.0)[0]
-    hist = np.empty((1024 if record else 2, 5))
-    hist[0] = (t, z, v, -a, mass)
-    rows = 1
-    while True:
+    hist, rows = new_history(record, t, z, v, -a, mass), 1
+    while reason == RUNNING:
         dt = dt_max
         final = v + a * dt <= 0.0                                       # Vz reaches 0 in this step
         if final:
@@ -158,22 +156,7 @@ def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, m
         mass = shank_mass + rho * volume
         a = -force / mass                                               # Eq. (21)
         steps += 1
-        if record and rows == hist.shape[0]:
-            grown = np.empty((2 * rows, 5))
-            grown[:rows] = hist
-            hist = grown
-        hist[rows if record else 1] = (t, z, v, -a, mass)
-        rows = rows + 1 if record else 2
-        if v <= 0.0:
-            reason = 0
-            break
-        if h.max() >= length or mass <= 0.0 or r.max() < COLLAPSED * r0[n - 1]:  # reached the tail, or collapsed
-            reason = 1
-            break
-        if t >= t_max:
-            reason = 2
-            break
-        if steps >= max_steps:
-            reason = 3
-            break
+        hist, rows = add_row(hist, rows, record, t, z, v, -a, mass)
+        collapsed = r.max() < COLLAPSED * r0[n - 1]                     # the contour is on the axis
+        reason = stop_reason(v, h.max() >= length or mass <= 0.0 or collapsed, t, t_max, steps, max_steps)
     return hist[:rows], steps, reason, r, h
