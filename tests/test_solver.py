@@ -131,6 +131,13 @@ def test_default_numerics_are_converged(velocity):
         assert abs(a.mass_loss / b.mass_loss - 1) < 1e-3
 
 
+def test_default_scheme_converges_with_friction():
+    """The junction with the unloaded shank must not recede at a rate set by the last cell."""
+    depths = [rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing, friction=0.2,
+                          numerics=rp.Numerics(nodes=n)).depth for n in (128, 256, 512)]
+    assert abs(depths[1] / depths[2] - 1) < 1e-3 and abs(depths[0] / depths[1] - 1) < 2e-3
+
+
 def test_observed_order_in_nodes_is_positive():
     c = C5
     depths = [rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing,

@@ -18,7 +18,13 @@ there: the orientation that abrades fastest (a face normal to the axis) appears 
 blunts it, instead of the needle that the paper's node scheme grows.
 
 Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
-the axis and linear extrapolation at the shank junction r = a. Time: explicit midpoint (second
+the axis. Beyond the shank junction r = a the ghost values continue the profile as a face normal to
+the axis (f = f(a)): the eroding nose meets the unloaded shank there in a corner, and Godunov's
+minimum over the slopes of that corner lets it recede along the shank no faster than such a face.
+Without friction this is the same as extrapolating the slope (g falls with the slope, and the
+information travels outwards, away from the axis); with friction, where the load grows with the
+slope, it is what keeps the junction from receding at a rate set by the last cell, so that the
+friction runs converge under refinement. Time: explicit midpoint (second
 order) or forward Euler, with the front's CFL number kept below ``cfl``; the last step ends
 where Vz = 0.
 """
@@ -81,7 +87,7 @@ def _ghost(f, j):
     if j < 0:
         return f[-j]                              # mirror symmetry about the axis
     if j > n:
-        return f[n] + (j - n) * (f[n] - f[n - 1])  # linear extrapolation past the junction
+        return f[n]                               # beyond r = a: a face normal to the axis
     return f[j]
 
 
