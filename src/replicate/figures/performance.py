@@ -222,6 +222,22 @@ def fig_spatial_convergence(results=None):
     return fig, data
 
 
+def _power_law_panel(ax, table, x, y, fit_from, series, symbol, exponent):
+    """Draw each method's cost ``y`` against ``x`` on log axes with its power law fitted from
+    ``x >= fit_from``; the legend gives the exponent stored in results.json. Returns the fits."""
+    fits = []
+    for key, d in table.groupby("_key", sort=False):
+        colour, marker = _METHOD_STYLE[key]
+        e, name = exponent(key), d[series].iloc[0]
+        ax.loglog(d[x], d[y], marker=marker, color=colour, ls="none", ms=5, label=f"{name}: {symbol}^{e:.2f}")
+        big = d[d[x] >= fit_from]
+        coef = np.polyfit(np.log(big[x]), np.log(big[y]), 1)
+        ends = np.array([big[x].min(), big[x].max()], dtype=float)
+        ax.loglog(ends, np.exp(np.polyval(coef, np.log(ends))), color=colour, lw=1)
+        fits.append({"panel": x, "series": name, "exponent": e})
+    return fits
+
+
 def fig_scaling(results=None):
     """Cost against the node count (per step) and against the number of steps (per run).
 
@@ -248,33 +264,16 @@ def fig_scaling(results=None):
                                      "dt_s": [r["dt_s"] for r in m["rows"]],
                                      "cpu_s": [r["seconds"] for r in m["rows"]], "_key": k})
                        for k, m in wp["methods"].items()], ignore_index=True)
-    fits = []
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8.0, 4.6))
-    for key, d in nodes.groupby("_key", sort=False):
-        colour, marker = _METHOD_STYLE[key]
-        e = sc["nodes"]["exponent_seconds_per_step"][key]["nodes_ge_64"]
-        ax1.loglog(d["nodes"], d["cpu_s_per_step"], marker=marker, color=colour, ls="none", ms=5,
-                   label=f"{d['implementation'].iloc[0]}: N^{e:.2f}")
-        big = d[d["nodes"] >= 64]
-        coef = np.polyfit(np.log(big["nodes"]), np.log(big["cpu_s_per_step"]), 1)
-        x = np.array([big["nodes"].min(), big["nodes"].max()], dtype=float)
-        ax1.loglog(x, np.exp(np.polyval(coef, np.log(x))), color=colour, lw=1)
-        fits.append({"panel": "nodes", "series": d["implementation"].iloc[0], "exponent": e})
+    fits = _power_law_panel(ax1, nodes, "nodes", "cpu_s_per_step", 64, "implementation", "N",
+                            lambda key: sc["nodes"]["exponent_seconds_per_step"][key]["nodes_ge_64"])
     ax1.set_xscale("log", base=2)
     ax1.set_xlabel("nodes")
     ax1.set_ylabel("CPU time per step (s)")
     ax1.set_title(f"cost per step, dt {sc['nodes']['dt_s']:.3g} s")
     ax1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18))
-    for key, d in steps.groupby("_key", sort=False):
-        colour, marker = _METHOD_STYLE[key]
-        e = sc["steps"]["exponent_seconds_per_run"][key]
-        ax2.loglog(d["steps"], d["cpu_s"], marker=marker, color=colour, ls="none", ms=5,
-                   label=f"{d['method'].iloc[0]}: steps^{e:.2f}")
-        big = d[d["steps"] >= 500]
-        coef = np.polyfit(np.log(big["steps"]), np.log(big["cpu_s"]), 1)
-        x = np.array([big["steps"].min(), big["steps"].max()], dtype=float)
-        ax2.loglog(x, np.exp(np.polyval(coef, np.log(x))), color=colour, lw=1)
-        fits.append({"panel": "steps", "series": d["method"].iloc[0], "exponent": e})
+    fits += _power_law_panel(ax2, steps, "steps", "cpu_s", 500, "method", "steps",
+                             lambda key: sc["steps"]["exponent_seconds_per_run"][key])
     ax2.set_xlabel("time steps per run")
     ax2.set_ylabel("CPU time per run (s)")
     ax2.set_title(f"cost per run, {sc['steps']['nodes']} nodes")
