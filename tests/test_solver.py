@@ -4,11 +4,13 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import integrate
 
 import replicate as rp
-from replicate import hamilton_jacobi as hj, lagrangian as lg
+from replicate import hamilton_jacobi as hj
+from replicate import lagrangian as lg
 from replicate.cases import case
 from replicate.procedure import DEFAULT_DT
 
@@ -31,11 +33,15 @@ def test_nose_geometry_matches_the_tangent_ogive():
 
 def test_nose_factor_is_the_integral_of_sin2_over_the_nose():
     for crh in (0.5, 1.5, 3.0, 6.0):
-        p = rp.Projectile(mass=1.0, diameter=0.02, crh=crh, length=0.2, density=7800, yield_strength=1e9)
+        p = rp.Projectile(
+            mass=1.0, diameter=0.02, crh=crh, length=0.2, density=7800, yield_strength=1e9
+        )
         r = np.linspace(0, p.radius, 20001)
         slope = np.gradient(p.nose_height(r), r)
         integrand = 2 * r / (1 + slope**2)
-        assert integrate.trapezoid(integrand, r) / p.radius**2 == pytest.approx(p.nose_factor, rel=2e-3)
+        assert integrate.trapezoid(integrand, r) / p.radius**2 == pytest.approx(
+            p.nose_factor, rel=2e-3
+        )
 
 
 def test_forrestal_recipe_gives_the_paper_A_within_its_rounding():
@@ -58,7 +64,9 @@ def test_abrasion_velocity_is_eq7():
     p, t = C3.projectile, C3.target
     k = 2 * 0.0162 * 0.805 / 7810 * (7 * 2300 / (2 * 1481e6)) ** 0.805
     va = rp.abrasion_velocity(900.0, 1e9, 0.4, p, t, friction=0.1)
-    assert va == pytest.approx(k * 900.0 ** (2 * 0.805 - 1) * 1e9 * (math.sin(0.4) + 0.1 * math.cos(0.4)))
+    assert va == pytest.approx(
+        k * 900.0 ** (2 * 0.805 - 1) * 1e9 * (math.sin(0.4) + 0.1 * math.cos(0.4))
+    )
 
 
 def test_godunov_weights_integrate_exactly():
@@ -72,8 +80,18 @@ def test_godunov_load_is_the_extreme_over_the_slope_interval():
     _, s_max, s_min = hj.load_extrema(v, rp.Forcing(A, B, C), mu, samples=2)
     s = np.linspace(-40, 40, 800001)
     g = hj.surface_load(np.abs(s), v, A, B, C, mu)
-    for pm, pp in [(-1.0, 1.0), (0.2, 3.0), (3.0, 0.2), (2.5, -0.5), (0.5, 0.6), (0.1, 30.0),
-                   (30.0, 0.1), (-0.3, 0.2), (1.5, 2.0), (2.0, 1.5)]:
+    for pm, pp in [
+        (-1.0, 1.0),
+        (0.2, 3.0),
+        (3.0, 0.2),
+        (2.5, -0.5),
+        (0.5, 0.6),
+        (0.1, 30.0),
+        (30.0, 0.1),
+        (-0.3, 0.2),
+        (1.5, 2.0),
+        (2.0, 1.5),
+    ]:
         lo, hi = min(pm, pp), max(pm, pp)
         inside = (s >= lo) & (s <= hi)
         expected = g[inside].max() if pm <= pp else g[inside].min()
@@ -92,7 +110,9 @@ def test_paper_node_angles_average_neighbouring_segments():
 @pytest.mark.parametrize("c", CASES, ids=["case3", "case5"])
 def test_rigid_limit_matches_the_closed_form(c):
     for scheme in ("godunov", "paper"):
-        table = rp.sweep(c.projectile, c.target, V_RANGE, forcing=c.forcing, abrasion=False, scheme=scheme)
+        table = rp.sweep(
+            c.projectile, c.target, V_RANGE, forcing=c.forcing, abrasion=False, scheme=scheme
+        )
         exact = rp.rigid_depth(c.projectile, c.forcing, V_RANGE)
         assert np.max(np.abs(table["depth_m"] / exact - 1)) < 2e-3, scheme
 
@@ -108,7 +128,9 @@ def test_default_scheme_obeys_the_exact_mass_law(c):
 def test_mass_oracle_holds_with_friction_and_a_linear_term():
     forcing = rp.Forcing(A=5e8, B=2e5, C=2300.0)
     res = rp.simulate(C3.projectile, C3.target, 1100.0, forcing=forcing, friction=0.1)
-    assert res.mass_loss == pytest.approx(rp.mass_loss_exact(1100.0, C3.projectile, C3.target), rel=1e-2)
+    assert res.mass_loss == pytest.approx(
+        rp.mass_loss_exact(1100.0, C3.projectile, C3.target), rel=1e-2
+    )
 
 
 def test_paper_scheme_departs_from_the_oracle_at_high_velocity():
@@ -133,15 +155,32 @@ def test_default_numerics_are_converged(velocity):
 
 def test_default_scheme_converges_with_friction():
     """The junction with the unloaded shank must not recede at a rate set by the last cell."""
-    depths = [rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing, friction=0.2,
-                          numerics=rp.Numerics(nodes=n)).depth for n in (128, 256, 512)]
+    depths = [
+        rp.simulate(
+            C3.projectile,
+            C3.target,
+            1000.0,
+            forcing=C3.forcing,
+            friction=0.2,
+            numerics=rp.Numerics(nodes=n),
+        ).depth
+        for n in (128, 256, 512)
+    ]
     assert abs(depths[1] / depths[2] - 1) < 1e-3 and abs(depths[0] / depths[1] - 1) < 2e-3
 
 
 def test_observed_order_in_nodes_is_positive():
     c = C5
-    depths = [rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing,
-                          numerics=rp.Numerics(dt=2e-6, nodes=n)).depth for n in (32, 64, 128)]
+    depths = [
+        rp.simulate(
+            c.projectile,
+            c.target,
+            1000.0,
+            forcing=c.forcing,
+            numerics=rp.Numerics(dt=2e-6, nodes=n),
+        ).depth
+        for n in (32, 64, 128)
+    ]
     order = math.log2(abs(depths[1] - depths[0]) / abs(depths[2] - depths[1]))
     assert 0.8 < order < 3
 
@@ -150,7 +189,9 @@ def test_observed_order_in_nodes_is_positive():
 def test_abrasion_lowers_depth_more_at_higher_velocity():
     v = np.array([300.0, 700.0, 1100.0, 1500.0])
     for scheme in ("godunov", "paper"):
-        rigid = rp.sweep(C3.projectile, C3.target, v, forcing=C3.forcing, abrasion=False, scheme=scheme)
+        rigid = rp.sweep(
+            C3.projectile, C3.target, v, forcing=C3.forcing, abrasion=False, scheme=scheme
+        )
         worn = rp.sweep(C3.projectile, C3.target, v, forcing=C3.forcing, scheme=scheme)
         reduction = 1 - worn["depth_m"] / rigid["depth_m"]
         assert (reduction > 0).all() and np.all(np.diff(reduction) > 0), scheme
@@ -159,24 +200,39 @@ def test_abrasion_lowers_depth_more_at_higher_velocity():
 def test_default_scheme_blunts_the_tip_and_the_paper_scheme_keeps_it():
     godunov = rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing)
     paper = rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing, scheme="paper")
-    assert godunov.nose.h[0] > 1e-3              # the tip recedes by millimetres
-    assert paper.nose.h[0] == 0.0                # the paper's tip node never moves with mu = 0
+    assert godunov.nose.h[0] > 1e-3  # the tip recedes by millimetres
+    assert paper.nose.h[0] == 0.0  # the paper's tip node never moves with mu = 0
     assert godunov.nose.valid
 
 
 @settings(max_examples=25, deadline=None)
-@given(velocity=st.floats(100, 1800), crh=st.floats(1.0, 6.0), mohs=st.floats(1, 10),
-       strength=st.floats(20e6, 120e6), friction=st.sampled_from([0.0, 0.1]),
-       scheme=st.sampled_from(["godunov", "paper"]))
+@given(
+    velocity=st.floats(100, 1800),
+    crh=st.floats(1.0, 6.0),
+    mohs=st.floats(1, 10),
+    strength=st.floats(20e6, 120e6),
+    friction=st.sampled_from([0.0, 0.1]),
+    scheme=st.sampled_from(["godunov", "paper"]),
+)
 def test_histories_are_physical(velocity, crh, mohs, strength, friction, scheme):
-    proj = rp.Projectile(mass=0.478, diameter=0.0203, crh=crh, length=0.203, density=7810, yield_strength=1481e6)
+    proj = rp.Projectile(
+        mass=0.478, diameter=0.0203, crh=crh, length=0.203, density=7810, yield_strength=1481e6
+    )
     targ = rp.Target(density=2300, strength=strength, mohs=mohs)
-    res = rp.simulate(proj, targ, velocity, friction=friction, scheme=scheme,
-                      numerics=rp.Numerics(dt=2e-6 if scheme == "paper" else None, nodes=32))
+    res = rp.simulate(
+        proj,
+        targ,
+        velocity,
+        friction=friction,
+        scheme=scheme,
+        numerics=rp.Numerics(dt=2e-6 if scheme == "paper" else None, nodes=32),
+    )
     for x in (res.t, res.z, res.v, res.a, res.m, res.nose.r, res.nose.h):
         assert np.all(np.isfinite(x))
     assert np.all(np.diff(res.z) >= 0) and np.all(np.diff(res.v) <= 0) and 0 <= res.mass_loss < 1
-    if scheme == "paper":  # it may collapse its contour onto the axis, and gain "mass" when it self-intersects
+    if (
+        scheme == "paper"
+    ):  # it may collapse its contour onto the axis, and gain "mass" when it self-intersects
         assert res.reason in ("stopped", "nose exhausted")
     else:
         assert res.reason == "stopped" and res.v[-1] == 0.0
@@ -192,61 +248,109 @@ def test_nose_exhausted_is_a_stated_reason_not_nan():
 
 def test_paper_scheme_reports_a_collapsed_contour():
     """At a coarse step the literal scheme can erode its whole contour onto the axis."""
-    proj = rp.Projectile(mass=0.478, diameter=0.0203, crh=3.0, length=0.203, density=7810, yield_strength=1481e6)
+    proj = rp.Projectile(
+        mass=0.478, diameter=0.0203, crh=3.0, length=0.203, density=7810, yield_strength=1481e6
+    )
     targ = rp.Target(density=2300, strength=20e6, mohs=10)
     res = rp.simulate(proj, targ, 1175.0, scheme="paper", numerics=rp.Numerics(dt=2e-6, nodes=32))
     assert res.reason == "nose exhausted" and res.nose.r.max() < 0.01 * proj.radius
-    assert rp.simulate(proj, targ, 1175.0).reason == "stopped"     # the default scheme does not collapse
+    assert (
+        rp.simulate(proj, targ, 1175.0).reason == "stopped"
+    )  # the default scheme does not collapse
 
 
 def test_time_limit_is_a_stated_reason():
-    res = rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing, numerics=rp.Numerics(t_max=1e-4))
+    res = rp.simulate(
+        C3.projectile, C3.target, 1000.0, forcing=C3.forcing, numerics=rp.Numerics(t_max=1e-4)
+    )
     assert res.reason == "time limit" and res.v[-1] > 0
 
 
 # ---------------------------------------------------------------- bad input
-P = dict(mass=0.478, diameter=0.0203, crh=3.0, length=0.203, density=7810.0, yield_strength=1481e6)
+P = {
+    "mass": 0.478,
+    "diameter": 0.0203,
+    "crh": 3.0,
+    "length": 0.203,
+    "density": 7810.0,
+    "yield_strength": 1481e6,
+}
 
 
-@pytest.mark.parametrize("field,value,words", [
-    ("mass", 0.0, "mass must be"), ("mass", float("nan"), "mass must be"), ("diameter", -1.0, "diameter"),
-    ("length", 0.0, "length"), ("density", -5.0, "density"), ("yield_strength", 0.0, "yield_strength"),
-    ("crh", 0.4, "crh must be"), ("length", 0.02, "nose length"), ("mass", 0.01, "solid nose"),
-    ("mass", "heavy", "mass must be"),
-])
+@pytest.mark.parametrize(
+    "field,value,words",
+    [
+        ("mass", 0.0, "mass must be"),
+        ("mass", float("nan"), "mass must be"),
+        ("diameter", -1.0, "diameter"),
+        ("length", 0.0, "length"),
+        ("density", -5.0, "density"),
+        ("yield_strength", 0.0, "yield_strength"),
+        ("crh", 0.4, "crh must be"),
+        ("length", 0.02, "nose length"),
+        ("mass", 0.01, "solid nose"),
+        ("mass", "heavy", "mass must be"),
+    ],
+)
 def test_bad_projectile(field, value, words):
     with pytest.raises(ValueError, match=words):
         rp.Projectile(**{**P, field: value})
 
 
-@pytest.mark.parametrize("kwargs,words", [
-    (dict(density=0.0, strength=63e6), "density"), (dict(density=2300.0, strength=-1.0), "strength"),
-    (dict(density=2300.0, strength=63e6, mohs=11), "mohs"), (dict(density=2300.0, strength=63e6, mohs=0.5), "mohs"),
-])
+@pytest.mark.parametrize(
+    "kwargs,words",
+    [
+        ({"density": 0.0, "strength": 63e6}, "density"),
+        ({"density": 2300.0, "strength": -1.0}, "strength"),
+        ({"density": 2300.0, "strength": 63e6, "mohs": 11}, "mohs"),
+        ({"density": 2300.0, "strength": 63e6, "mohs": 0.5}, "mohs"),
+    ],
+)
 def test_bad_target(kwargs, words):
     with pytest.raises(ValueError, match=words):
         rp.Target(**kwargs)
 
 
-@pytest.mark.parametrize("kwargs,words", [
-    (dict(velocity=0.0), "velocity"), (dict(velocity=float("inf")), "velocity"), (dict(velocity=-3.0), "-3"),
-    (dict(p=0.0), "p must be"), (dict(q=-1.0), "q must be"), (dict(friction=-0.1), "friction"),
-    (dict(scheme="magic"), "scheme"), (dict(numerics="fine"), "numerics"),
-])
+@pytest.mark.parametrize(
+    "kwargs,words",
+    [
+        ({"velocity": 0.0}, "velocity"),
+        ({"velocity": float("inf")}, "velocity"),
+        ({"velocity": -3.0}, "-3"),
+        ({"p": 0.0}, "p must be"),
+        ({"q": -1.0}, "q must be"),
+        ({"friction": -0.1}, "friction"),
+        ({"scheme": "magic"}, "scheme"),
+    ],
+)
 def test_bad_simulate_arguments(kwargs, words):
-    args = dict(velocity=800.0)
+    args = {"velocity": 800.0}
     args.update(kwargs)
     with pytest.raises(ValueError, match=words):
         rp.simulate(C3.projectile, C3.target, args.pop("velocity"), forcing=C3.forcing, **args)
 
 
-@pytest.mark.parametrize("kwargs,words", [
-    (dict(dt=0.0), "dt must be"), (dict(dt=-1e-6), "dt"), (dict(nodes=2), "nodes"), (dict(nodes=10.5), "nodes"),
-    (dict(cfl=2.0), "cfl"), (dict(integrator="rk4"), "integrator"),
-])
+@pytest.mark.parametrize(
+    "kwargs,words",
+    [
+        ({"dt": 0.0}, "dt must be"),
+        ({"dt": -1e-6}, "dt"),
+        ({"nodes": 2}, "nodes"),
+        ({"nodes": 10.5}, "nodes"),
+        ({"cfl": 2.0}, "cfl"),
+        ({"integrator": "rk4"}, "integrator"),
+    ],
+)
 def test_bad_numerics(kwargs, words):
     with pytest.raises(ValueError, match=words):
         rp.Numerics(**kwargs)
+
+
+def test_wrong_types_are_type_errors():
+    with pytest.raises(TypeError, match="numerics must be a replicate.Numerics"):
+        rp.simulate(C3.projectile, C3.target, 800.0, numerics="fine")
+    with pytest.raises(TypeError, match="projectile must be a replicate.Projectile"):
+        rp.simulate(None, C3.target, 800.0)
 
 
 def test_other_bad_inputs():
@@ -262,3 +366,21 @@ def test_other_bad_inputs():
         rp.mass_loss_eq1(500.0, c0=0.0)
     with pytest.raises(ValueError, match="case must be one of 3, 5"):
         case(4)
+
+
+# ---------------------------------------------------------------- validity and the tip
+def test_tip_depth_and_validity_columns():
+    v = np.array([400.0, 1000.0])
+    rigid = rp.sweep(C3.projectile, C3.target, v, forcing=C3.forcing, abrasion=False)
+    assert (rigid["tip_depth_m"] == rigid["depth_m"]).all() and (
+        rigid["tip_recession_m"] == 0
+    ).all()
+    for scheme in ("godunov", "paper"):
+        worn = rp.sweep(C3.projectile, C3.target, v, forcing=C3.forcing, scheme=scheme)
+        assert worn["valid"].dtype == bool and worn["valid"].all()
+        assert (worn["tip_recession_m"] > 0).all()
+        assert np.allclose(
+            worn["tip_depth_m"], worn["depth_m"] - worn["tip_recession_m"], rtol=0, atol=0
+        )
+    res = rp.simulate(C3.projectile, C3.target, 1000.0, forcing=C3.forcing)
+    assert res.tip_recession == pytest.approx(res.nose.h[0] - res.nose_initial.h[0], abs=0)

@@ -10,8 +10,20 @@ import math
 from numbers import Integral, Real
 
 
-def finite(name: str, value, *, gt: float | None = None, ge: float | None = None,
-           le: float | None = None, unit: str = "") -> float:
+class InputTypeError(TypeError, ValueError):
+    """An input of the wrong type. Also a ``ValueError``, so that code catching the package's
+    input errors as ``ValueError`` (the command line) catches it too."""
+
+
+def finite(
+    name: str,
+    value,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    le: float | None = None,
+    unit: str = "",
+) -> float:
     """Return ``value`` as a float, or raise ``ValueError`` naming the parameter and the allowed range.
 
     Parameters
@@ -26,11 +38,20 @@ def finite(name: str, value, *, gt: float | None = None, ge: float | None = None
         Unit shown in the message (for example ``"m/s"``).
     """
     bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
-    allowed = "a finite number" + (" " + " and ".join(bounds) if bounds else "") + (f" {unit}" if unit else "")
+    allowed = (
+        "a finite number"
+        + (" " + " and ".join(bounds) if bounds else "")
+        + (f" {unit}" if unit else "")
+    )
     if isinstance(value, bool) or not isinstance(value, Real):
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+        raise InputTypeError(f"{name} must be {allowed}, got {value!r}")
     x = float(value)
-    ok = math.isfinite(x) and (gt is None or x > gt) and (ge is None or x >= ge) and (le is None or x <= le)
+    ok = (
+        math.isfinite(x)
+        and (gt is None or x > gt)
+        and (ge is None or x >= ge)
+        and (le is None or x <= le)
+    )
     if not ok:
         raise ValueError(f"{name} must be {allowed}, got {x:g}")
     return x
@@ -47,4 +68,13 @@ def choice(name: str, value, allowed: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``allowed``, else raise ``ValueError`` listing them."""
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
+def instance(name: str, value, cls: type):
+    """Return ``value`` if it is a ``cls``, else raise :class:`InputTypeError` naming the parameter."""
+    if not isinstance(value, cls):
+        raise InputTypeError(
+            f"{name} must be a replicate.{cls.__name__}, got {type(value).__name__} {value!r:.60}"
+        )
     return value

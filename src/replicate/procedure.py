@@ -34,6 +34,8 @@ from .target import Target
 SCHEMES = ("godunov", "paper")
 INTEGRATORS = ("midpoint", "euler")
 REASONS = ("stopped", "nose exhausted", "time limit", "step limit")
+#: Mass may rise by this fraction of m0 within a run (floating-point rounding of the sums).
+MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
 DEFAULT_DT = {"godunov": 1e-5, "paper": 2.5e-7}
 
@@ -95,12 +97,21 @@ class Nose:
     h: np.ndarray
 
     @property
-    def length(self) -> float:
-        """Axial distance in m from the front of the body (first point off the axis, or the tip)
-        to the shank junction. Zero-radius needles (paper scheme) hold no material and are not counted."""
+    def front(self) -> float:
+        """Axial position in m of the foremost point of nose material, measured like ``h``.
+
+        That is the last point on the axis before the first point off it (the tip, h = f(0), for
+        the default scheme). Nodes of the paper scheme that sit on the axis in front of it form a
+        zero-radius needle that holds no material, so they do not count; a contour with no point
+        off the axis has its front at the junction.
+        """
         off_axis = np.flatnonzero(self.r > 0)
-        front = self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1]
-        return float(self.h[-1] - front)
+        return float(self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1])
+
+    @property
+    def length(self) -> float:
+        """Axial distance in m from :attr:`front` to the shank junction."""
+        return float(self.h[-1] - self.front)
 
     @property
     def valid(self) -> bool:
@@ -121,7 +132,21 @@ class Result:
     mass_loss : float
         (m0 - m_final) / m0, a fraction.
     reason : str
-        Why the run ended: "stopped", "nose exhausted", "time limit" or "step limit".
+        Why the run ended, one of :data:`REASONS`: "stopped", "nose exhausted", "time limit" or
+        "step limit".
+    valid : bool
+        True only if the run ended with ``reason == "stopped"`` and its history is physical:
+        velocity and mass never increase (mass up to a rounding tolerance of
+        :data:`MASS_ROUNDING` m0), the final nose is valid (:attr:`Nose.valid`) and the depth is
+        finite. With ``record=False`` (:func:`sweep`) only the first and last rows are kept.
+    depth : float
+        Displacement of the body in m (of the original tip position) at the end of the run.
+    tip_recession : float
+        How far in m the foremost point of nose material (:attr:`Nose.front`) has moved back from
+        the original tip; 0 for rigid runs.
+    tip_depth : float
+        Final position in m of the foremost point of the nose in the target: ``depth -
+        tip_recession``.
     t, z, v, a, m : ndarray
         Histories of time (s), depth (m), velocity (m/s), deceleration (m/s^2, positive) and mass (kg).
     nose, nose_initial : Nose
@@ -132,6 +157,9 @@ class Result:
     depth: float
     mass_loss: float
     reason: str
+    valid: bool
+    tip_depth: float
+    tip_recession: float
     t: np.ndarray
     z: np.ndarray
     v: np.ndarray
@@ -151,9 +179,19 @@ class Result:
         return float(self.t[-1])
 
 
-def simulate(projectile: Projectile, target: Target, velocity: float, *, forcing: Forcing | None = None,
-             abrasion: bool = True, p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0,
-             scheme: str = "godunov", numerics: Numerics | None = None) -> Result:
+def simulate(
+    projectile: Projectile,
+    target: Target,
+    velocity: float,
+    *,
+    forcing: Forcing | None = None,
+    abrasion: bool = True,
+    p: float = P_PAPER,
+    q: float = Q_PAPER,
+    friction: float = 0.0,
+    scheme: str = "godunov",
+    numerics: Numerics | None = None,
+) -> Result:
     """Run the procedure of Eqs. (8)-(22) for one striking velocity.
 
     Parameters
@@ -177,13 +215,34 @@ def simulate(projectile: Projectile, target: Target, velocity: float, *, forcing
     Result
     """
     v = check.finite("velocity", velocity, gt=0, unit="m/s")
-    return _run(projectile, target, np.array([v]), forcing, abrasion, p, q, friction, scheme,
-                numerics, record=True)[0]
+    return _run(
+        projectile,
+        target,
+        np.array([v]),
+        forcing,
+        abrasion,
+        p,
+        q,
+        friction,
+        scheme,
+        numerics,
+        record=True,
+    )[0]
 
 
-def sweep(projectile: Projectile, target: Target, velocities_m_s, *, forcing: Forcing | None = None,
-          abrasion: bool = True, p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0,
-          scheme: str = "godunov", numerics: Numerics | None = None) -> pd.DataFrame:
+def sweep(
+    projectile: Projectile,
+    target: Target,
+    velocities_m_s,
+    *,
+    forcing: Forcing | None = None,
+    abrasion: bool = True,
+    p: float = P_PAPER,
+    q: float = Q_PAPER,
+    friction: float = 0.0,
+    scheme: str = "godunov",
+    numerics: Numerics | None = None,
+) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
     Parameters are those of :func:`simulate`, with ``velocities_m_s`` an array of velocities in m/s.
@@ -191,21 +250,29 @@ def sweep(projectile: Projectile, target: Target, velocities_m_s, *, forcing: Fo
     Returns
     -------
     pandas.DataFrame
-        Columns ``striking_velocity_m_s``, ``depth_m``, ``mass_loss`` (fraction), ``final_mass_kg``,
-        ``nose_length_m``, ``duration_s``, ``steps``, ``reason``.
+        Columns ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``, ``tip_recession_m``,
+        ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
+        ``reason``, ``valid`` (see :class:`Result`).
     """
     v = velocities(velocities_m_s, "velocities").ravel()
-    results = _run(projectile, target, v, forcing, abrasion, p, q, friction, scheme, numerics, record=False)
-    return pd.DataFrame({
-        "striking_velocity_m_s": v,
-        "depth_m": [r.depth for r in results],
-        "mass_loss": [r.mass_loss for r in results],
-        "final_mass_kg": [float(r.m[-1]) for r in results],
-        "nose_length_m": [r.nose.length for r in results],
-        "duration_s": [r.duration for r in results],
-        "steps": [r.steps for r in results],
-        "reason": [r.reason for r in results],
-    })
+    results = _run(
+        projectile, target, v, forcing, abrasion, p, q, friction, scheme, numerics, record=False
+    )
+    return pd.DataFrame(
+        {
+            "striking_velocity_m_s": v,
+            "depth_m": [r.depth for r in results],
+            "tip_depth_m": [r.tip_depth for r in results],
+            "tip_recession_m": [r.tip_recession for r in results],
+            "mass_loss": [r.mass_loss for r in results],
+            "final_mass_kg": [float(r.m[-1]) for r in results],
+            "nose_length_m": [r.nose.length for r in results],
+            "duration_s": [r.duration for r in results],
+            "steps": [r.steps for r in results],
+            "reason": [r.reason for r in results],
+            "valid": np.array([r.valid for r in results], dtype=bool),
+        }
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -213,25 +280,27 @@ def sweep(projectile: Projectile, target: Target, velocities_m_s, *, forcing: Fo
 
 def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record):
     """Validate the inputs once, then run the chosen scheme's kernel for each striking velocity."""
-    if not isinstance(projectile, Projectile):
-        raise ValueError(f"projectile must be a replicate.Projectile, got {type(projectile).__name__}")
-    if not isinstance(target, Target):
-        raise ValueError(f"target must be a replicate.Target, got {type(target).__name__}")
+    check.instance("projectile", projectile, Projectile)
+    check.instance("target", target, Target)
     forcing = Forcing.forrestal(target) if forcing is None else forcing
-    if not isinstance(forcing, Forcing):
-        raise ValueError(f"forcing must be a replicate.Forcing, got {type(forcing).__name__}")
+    check.instance("forcing", forcing, Forcing)
     p, q = check_pq(p, q)
     mu = check.finite("friction", friction, ge=0)
     check.choice("scheme", scheme, SCHEMES)
-    numerics = Numerics() if numerics is None else numerics
-    if not isinstance(numerics, Numerics):
-        raise ValueError(f"numerics must be a replicate.Numerics, got {type(numerics).__name__}")
+    numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     if not isinstance(abrasion, bool):
-        raise ValueError(f"abrasion must be True or False, got {abrasion!r}")
+        raise check.InputTypeError(f"abrasion must be True or False, got {abrasion!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
     dt = DEFAULT_DT[scheme] if numerics.dt is None else numerics.dt
     coeffs = (forcing.A, forcing.B, forcing.C, mu)
-    inputs = dict(projectile=projectile, target=target, forcing=forcing, p=p, q=q, friction=mu)
+    inputs = {
+        "projectile": projectile,
+        "target": target,
+        "forcing": forcing,
+        "p": p,
+        "q": q,
+        "friction": mu,
+    }
     if scheme == "godunov":
         grid = hj.RadialGrid(projectile, numerics.nodes)
         table = hj.load_extrema(float(np.max(v0)), forcing, mu)
@@ -243,18 +312,72 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     for vs in v0:
         if scheme == "godunov":
             hist, steps, reason, f = hj.run(
-                grid.f0, grid.weights, grid.dr, projectile.mass, projectile.density, projectile.length,
-                float(vs), k, q, *coeffs, *table, dt, numerics.cfl, numerics.t_max,
-                numerics.max_steps, numerics.integrator == "midpoint", record)
+                grid.f0,
+                grid.weights,
+                grid.dr,
+                projectile.mass,
+                projectile.density,
+                projectile.length,
+                float(vs),
+                k,
+                q,
+                *coeffs,
+                *table,
+                dt,
+                numerics.cfl,
+                numerics.t_max,
+                numerics.max_steps,
+                numerics.integrator == "midpoint",
+                record,
+            )
             nose = Nose(grid.r.copy(), f)
         else:
             hist, steps, reason, r, h = lg.run(
-                contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length,
-                float(vs), k, q, *coeffs, dt, numerics.t_max, numerics.max_steps, record)
+                contour.r,
+                contour.h,
+                contour.shank_mass,
+                projectile.density,
+                projectile.length,
+                float(vs),
+                k,
+                q,
+                *coeffs,
+                dt,
+                numerics.t_max,
+                numerics.max_steps,
+                record,
+            )
             nose = Nose(r, h)
         t, z, v, a, m = hist.T.copy()
-        results.append(Result(
-            velocity=float(vs), depth=float(z[-1]), mass_loss=float(1.0 - m[-1] / projectile.mass),
-            reason=REASONS[reason], t=t, z=z, v=v, a=a, m=m, nose=nose, nose_initial=nose0,
-            scheme=scheme, abrasion=abrasion, steps=int(steps), numerics=numerics, inputs=inputs))
+        recession = nose.front - nose0.front
+        valid = bool(
+            REASONS[reason] == "stopped"
+            and nose.valid
+            and np.isfinite(z[-1])
+            and np.all(np.diff(v) <= 0.0)
+            and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
+        )
+        results.append(
+            Result(
+                velocity=float(vs),
+                depth=float(z[-1]),
+                mass_loss=float(1.0 - m[-1] / projectile.mass),
+                reason=REASONS[reason],
+                valid=valid,
+                tip_depth=float(z[-1] - recession),
+                tip_recession=float(recession),
+                t=t,
+                z=z,
+                v=v,
+                a=a,
+                m=m,
+                nose=nose,
+                nose_initial=nose0,
+                scheme=scheme,
+                abrasion=abrasion,
+                steps=int(steps),
+                numerics=numerics,
+                inputs=inputs,
+            )
+        )
     return results
