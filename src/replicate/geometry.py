@@ -2,6 +2,11 @@
 
 Coordinates follow the paper's local frame: ``h`` is measured along the axis from the nose tip
 towards the tail, ``r`` is the distance from the axis. All lengths in m, masses in kg.
+
+The tip may be rounded (``tip_radius`` b > 0) by the standard blunted-ogive construction: a
+sphere of radius b with its centre on the axis, tangent to the ogive where the ogive's normal
+passes through that centre. ``h`` is then measured from the rounded tip, and the nose is shorter
+than the sharp ogive's by the height of the tip that the rounding removes.
 """
 
 from __future__ import annotations
@@ -11,6 +16,24 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as check
+
+#: Allowed ranges (inclusive) of the material inputs, with the units a slip most likely came from.
+DENSITY_RANGE = (500.0, 30_000.0)  # kg/m^3: from balsa-like fillers to beyond tungsten alloys
+YIELD_RANGE = (50e6, 20e9)  # Pa: from soft aluminium to beyond maraging steel
+#: Largest diameter in m: a 2 m penetrator is a unit slip (mm given as m), not a projectile.
+DIAMETER_MAX = 2.0
+
+
+def _in_range(name: str, value: float, lo: float, hi: float, unit: str, scales) -> float:
+    """Refuse ``value`` outside [lo, hi], suggesting the scale (of ``scales``) that brings it in."""
+    if lo <= value <= hi:
+        return value
+    message = f"{name} {value:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}"
+    for factor, label in scales:
+        if lo <= value * factor <= hi:
+            message += f"; did you mean {value:g}e{round(np.log10(factor))} ({label})?"
+            break
+    raise ValueError(message)
 
 
 @dataclass(frozen=True)
@@ -22,15 +45,26 @@ class Projectile:
     mass : float
         Initial total mass m0 in kg.
     diameter : float
-        Shank diameter d = 2a in m.
+        Shank diameter d = 2a in m, at most :data:`DIAMETER_MAX`.
     crh : float
         Caliber radius head psi: ogive radius s = psi d. At least 0.5 (a hemisphere).
     length : float
         Overall length L in m (tip to tail); must exceed the nose length.
     density : float
-        Density of the projectile steel rho_p in kg/m^3.
+        Density of the projectile steel rho_p in kg/m^3, within :data:`DENSITY_RANGE`.
     yield_strength : float
-        Yield strength Y_p in Pa (enters Eq. (2)).
+        Yield strength Y_p in Pa (enters Eq. (2)), within :data:`YIELD_RANGE`.
+    tip_radius : float
+        Radius b in m of the spherical cap that rounds the tip, 0 <= b < a; 0 (the default) is the
+        sharp ogive of the paper.
+
+    Raises
+    ------
+    ValueError
+        For a value out of range, naming the parameter, the value, the range and the likely unit
+        slip (for example a yield strength given in MPa).
+    TypeError
+        For a value that is not a real number.
 
     Notes
     -----
@@ -44,18 +78,40 @@ class Projectile:
     length: float
     density: float
     yield_strength: float
+    tip_radius: float = 0.0
 
     def __post_init__(self):
-        for name, unit in (("mass", "kg"), ("diameter", "m"), ("length", "m"),
-                           ("density", "kg/m^3"), ("yield_strength", "Pa")):
+        for name, unit in (
+            ("mass", "kg"),
+            ("diameter", "m"),
+            ("length", "m"),
+            ("density", "kg/m^3"),
+            ("yield_strength", "Pa"),
+        ):
             object.__setattr__(self, name, check.finite(name, getattr(self, name), gt=0, unit=unit))
         object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5))
+        tip = check.finite("tip_radius", self.tip_radius, ge=0, unit="m")
+        object.__setattr__(self, "tip_radius", tip)
+        _in_range("diameter", self.diameter, 0.0, DIAMETER_MAX, "m", ((1e-3, "mm"),))
+        _in_range("density", self.density, *DENSITY_RANGE, "kg/m^3", ((1e3, "g/cm^3"),))
+        _in_range(
+            "yield_strength", self.yield_strength, *YIELD_RANGE, "Pa", ((1e6, "MPa"), (1e9, "GPa"))
+        )
+        if tip >= self.radius:
+            raise ValueError(
+                f"tip_radius must be >= 0 m and below the shank radius {self.radius:g} m, "
+                f"got {tip:g}"
+            )
         if self.nose_length > self.length:
-            raise ValueError(f"length must be at least the nose length {self.nose_length:.6g} m "
-                             f"(crh {self.crh:g}, diameter {self.diameter:g} m), got {self.length:g}")
+            raise ValueError(
+                f"length must be at least the nose length {self.nose_length:.6g} m "
+                f"(crh {self.crh:g}, diameter {self.diameter:g} m), got {self.length:g}"
+            )
         if self.nose_mass >= self.mass:
-            raise ValueError(f"mass must exceed the mass of the solid nose, {self.nose_mass:.6g} kg, "
-                             f"got {self.mass:g}")
+            raise ValueError(
+                f"mass must exceed the mass of the solid nose, {self.nose_mass:.6g} kg, "
+                f"got {self.mass:g}"
+            )
 
     @property
     def radius(self) -> float:
@@ -68,25 +124,72 @@ class Projectile:
         return 2.0 * self.crh * self.radius
 
     @property
-    def nose_length(self) -> float:
-        """Nose length l = a sqrt(4 psi - 1) in m."""
+    def sharp_nose_length(self) -> float:
+        """Length l = a sqrt(4 psi - 1) in m of the sharp ogive (from its point to the junction)."""
         return self.radius * np.sqrt(4.0 * self.crh - 1.0)
 
     @property
+    def cap(self) -> tuple[float, float, float]:
+        """The rounding of the tip in the sharp ogive's frame (h from the sharp point), in m.
+
+        Returns (h_c, r_t, h_t): the cap centre on the axis at h_c, tangent to the ogive at the
+        point (r_t, h_t). From the ogive centre (-(s - a), l) to the cap centre the distance is
+        s - b, so l - h_c = sqrt((s - b)^2 - (s - a)^2); the tangent point lies on the same line
+        at the distance s from the ogive centre. All three are 0 for a sharp tip.
+        """
+        b = self.tip_radius
+        if b == 0.0:
+            return 0.0, 0.0, 0.0
+        s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
+        depth = np.sqrt((s - b) ** 2 - (s - a) ** 2)
+        return float(l - depth), float((s - a) * b / (s - b)), float(l - s * depth / (s - b))
+
+    @property
+    def tip_offset(self) -> float:
+        """Height in m of the sharp point that the rounding removes: h_c - b (0 for a sharp tip)."""
+        return self.cap[0] - self.tip_radius
+
+    @property
+    def nose_length(self) -> float:
+        """Nose length in m from the tip to the junction: l = a sqrt(4 psi - 1), less the rounding."""
+        return self.sharp_nose_length - self.tip_offset
+
+    @property
     def nose_factor(self) -> float:
-        """Forrestal's nose shape factor N = (8 psi - 1) / (24 psi^2) (dimensionless).
+        """Forrestal's nose shape factor N* = (2/a^2) int_0^a r sin^2(theta) dr (dimensionless).
 
         The axial force of the forcing function A + C Vn^2 on the intact nose is
-        pi a^2 (A + N C Vz^2).
+        pi a^2 (A + N* C Vz^2). For the sharp ogive N* = (8 psi - 1) / (24 psi^2); with a rounded
+        tip the cap (sin^2 theta = 1 - r^2/b^2) and the ogive (cos theta = (r + s - a)/s) are
+        integrated in closed form.
         """
-        return (8.0 * self.crh - 1.0) / (24.0 * self.crh**2)
+        if self.tip_radius == 0.0:
+            return (8.0 * self.crh - 1.0) / (24.0 * self.crh**2)
+        a, b, s = self.radius, self.tip_radius, self.ogive_radius
+        c, rt = s - a, self.cap[1]
+
+        def ogive(r):  # antiderivative of r (1 - (r + c)^2 / s^2)
+            return r**2 / 2 - (r**4 / 4 + 2 * c * r**3 / 3 + c**2 * r**2 / 2) / s**2
+
+        cap = rt**2 / 2 - rt**4 / (4 * b**2)
+        return float(2.0 / a**2 * (cap + ogive(a) - ogive(rt)))
 
     @property
     def nose_volume(self) -> float:
-        """Volume of the solid tangent-ogive nose in m^3 (exact integral of pi r(h)^2 dh)."""
-        a, s, l = self.radius, self.ogive_radius, self.nose_length
-        return np.pi * (s**2 * l - l**3 / 3.0 + (s - a) ** 2 * l
-                        - (s - a) * (l * (s - a) + s**2 * np.arcsin(l / s)))
+        """Volume of the solid nose in m^3 (exact integral of pi r(h)^2 dh, cap included)."""
+        a, s, l = self.radius, self.ogive_radius, self.sharp_nose_length
+        h_c, _, h_t = self.cap
+        u = l - h_t  # the ogive runs from h_t to l, u = l - h in [0, l - h_t]
+        # sqrt(s^2 - l^2) is s - a exactly: keep the sharp nose's volume bit-identical
+        root = (s - a) if self.tip_radius == 0.0 else np.sqrt(s**2 - u**2)
+        ogive = np.pi * (
+            s**2 * u
+            - u**3 / 3.0
+            + (s - a) ** 2 * u
+            - (s - a) * (u * root + s**2 * np.arcsin(u / s))
+        )
+        height = h_t - (h_c - self.tip_radius)
+        return float(ogive + np.pi * height**2 * (3.0 * self.tip_radius - height) / 3.0)
 
     @property
     def nose_mass(self) -> float:
@@ -94,21 +197,44 @@ class Projectile:
         return self.density * self.nose_volume
 
     def nose_radius(self, h):
-        """Radius r(h) = sqrt(s^2 - (l - h)^2) - (s - a) of the intact nose, in m, for 0 <= h <= l."""
+        """Radius r(h) of the intact nose in m, for 0 <= h <= :attr:`nose_length` (h from the tip).
+
+        The ogive r = sqrt(s^2 - (l - h)^2) - (s - a) for a sharp tip; with a rounded tip the cap
+        sqrt(b^2 - (h - b)^2) in front of the tangent point, and behind it the ogive shifted by
+        :attr:`tip_offset`.
+        """
         h = np.asarray(h, dtype=float)
-        s, a, l = self.ogive_radius, self.radius, self.nose_length
-        return np.sqrt(np.maximum(s**2 - (l - h) ** 2, 0.0)) - (s - a)
+        s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
+        if self.tip_radius == 0.0:
+            return np.sqrt(np.maximum(s**2 - (l - h) ** 2, 0.0)) - (s - a)
+        b, offset = self.tip_radius, self.tip_offset
+        ogive = np.sqrt(np.maximum(s**2 - (l - h - offset) ** 2, 0.0)) - (s - a)
+        cap = np.sqrt(np.maximum(h * (2.0 * b - h), 0.0))  # b^2 - (h - b)^2, exact at the tip
+        return np.where(h < self.cap[2] - offset, cap, ogive)
 
     def nose_height(self, r):
-        """Axial position h(r) = l - sqrt(s^2 - (r + s - a)^2) of the intact nose, in m, for 0 <= r <= a.
+        """Axial position h(r) of the intact nose in m, for 0 <= r <= a (h from the tip).
 
-        This is the profile ``f0(r)`` that the default scheme evolves.
+        The ogive h = l - sqrt(s^2 - (r + s - a)^2) for a sharp tip; with a rounded tip the cap
+        b - sqrt(b^2 - r^2) inside the tangent radius r_t, the ogive less :attr:`tip_offset`
+        outside it. This is the
+        profile ``f0(r)`` that the default scheme evolves.
         """
         r = np.asarray(r, dtype=float)
-        s, a, l = self.ogive_radius, self.radius, self.nose_length
-        return l - np.sqrt(np.maximum(s**2 - (r + s - a) ** 2, 0.0))
+        s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
+        ogive = l - np.sqrt(np.maximum(s**2 - (r + s - a) ** 2, 0.0))
+        if self.tip_radius == 0.0:
+            return ogive
+        b = self.tip_radius
+        cap = b - np.sqrt(np.maximum(b**2 - r**2, 0.0))
+        return np.where(r < self.cap[1], cap, ogive - self.tip_offset)
 
     @property
     def tip_angle(self) -> float:
-        """Angle theta between the surface tangent and the axis at the tip, in rad."""
+        """Angle theta between the surface tangent and the axis at the tip, in rad.
+
+        pi/2 for a rounded tip (the cap meets the axis normal to it).
+        """
+        if self.tip_radius > 0.0:
+            return 0.5 * np.pi
         return float(np.arctan2(self.nose_length, self.ogive_radius - self.radius))
