@@ -1,0 +1,107 @@
+"""Figures of the calibration chapter (:mod:`replicate.studies.calibration`): each returns ``(fig, data)``.
+
+They only draw the grids they are given (:class:`~replicate.studies.calibration.LikelihoodGrid`).
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+__all__ = ["LEVELS", "fig_kappa", "fig_likelihood"]
+
+#: Contours of the relative likelihood L / L_max drawn: Delta ln L = 0.5, 2 and 4.5 (the 1, 2
+#: and 3 standard-deviation levels of a Gaussian likelihood in one parameter).
+LEVELS = (np.exp(-4.5), np.exp(-2.0), np.exp(-0.5))
+
+
+def _long(grid) -> pd.DataFrame:
+    rel = np.exp(grid.log_likelihood - np.max(grid.log_likelihood))
+    A, k = np.meshgrid(grid.A_Pa, grid.kappa, indexing="ij")
+    return pd.DataFrame(
+        {
+            "series": grid.series.label,
+            "A_Pa": A.ravel(),
+            "kappa": k.ravel(),
+            "relative_likelihood": rel.ravel(),
+            "all_valid": grid.valid.all(axis=-1).ravel(),
+        }
+    )
+
+
+def fig_likelihood(grids, reference_A_Pa: dict | None = None):
+    """Relative likelihood L / L_max of (kappa, A) for each series, two panels per row.
+
+    Filled contours at :data:`LEVELS`, kappa = 0 (rigid) and kappa = 1 (the paper's law) as
+    vertical lines, the maximum as a cross and the series' reference A (the paper's, Eq. (17)) as
+    a dotted horizontal line. Grid points with an invalid run (no likelihood) are drawn as grey x.
+
+    Parameters
+    ----------
+    grids : list of LikelihoodGrid
+    reference_A_Pa : dict, optional
+        Series label -> A in Pa to draw; default each series' reference forcing.
+
+    Returns
+    -------
+    fig, data
+        ``data``: ``series``, ``A_Pa``, ``kappa``, ``relative_likelihood``, ``all_valid``, one row
+        per grid point.
+    """
+    data = pd.concat([_long(g) for g in grids], ignore_index=True)
+    ncols = 2 if len(grids) > 1 else 1
+    nrows = int(np.ceil(len(grids) / ncols))
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(7.0, 3.0 * nrows + 0.6), squeeze=False, sharex=True
+    )
+    colours = ["#c6dbef", "#6baed6", "#08519c"]
+    for ax, g in zip(axes.flat, grids):
+        rel = np.exp(g.log_likelihood - np.max(g.log_likelihood))
+        ax.contourf(g.kappa, g.A_Pa / 1e6, rel, levels=[*LEVELS, 1.0001], colors=colours)
+        ax.contour(g.kappa, g.A_Pa / 1e6, rel, levels=LEVELS, colors="k", linewidths=0.6)
+        i, j = np.unravel_index(np.argmax(g.log_likelihood), rel.shape)
+        ax.plot(g.kappa[j], g.A_Pa[i] / 1e6, "+", color="tab:red", ms=12, mew=2)
+        bad = ~g.valid.all(axis=-1)
+        if bad.any():
+            A, k = np.meshgrid(g.A_Pa, g.kappa, indexing="ij")
+            ax.plot(k[bad], A[bad] / 1e6, "x", color="0.5", ms=4)
+        for kappa, label in ((0.0, "rigid"), (1.0, "paper")):
+            ax.axvline(kappa, color="tab:red" if kappa else "k", lw=1.2, ls="--")
+            ax.text(kappa + 0.04, 0.97, label, transform=ax.get_xaxis_transform(), va="top")
+        ref = g.series.forcing.A if reference_A_Pa is None else reference_A_Pa[g.series.label]
+        ax.axhline(ref / 1e6, color="0.3", lw=0.9, ls=":")
+        ax.set_title(g.series.label)
+        ax.set_ylabel("A (MPa)")
+    for ax in axes[-1]:
+        ax.set_xlabel("abrasion multiplier κ")
+    for ax in list(axes.flat)[len(grids) :]:
+        ax.set_axis_off()
+    return fig, data
+
+
+def fig_kappa(grids):
+    """Marginal posterior density of kappa for each series (flat priors over the grid).
+
+    Returns
+    -------
+    fig, data
+        ``data``: ``series``, ``kappa``, ``posterior_density`` (per unit kappa).
+    """
+    frames = []
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    for g in grids:
+        step = np.gradient(g.kappa)
+        density = g.marginal_kappa() / step
+        frames.append(
+            pd.DataFrame({"series": g.series.label, "kappa": g.kappa, "posterior_density": density})
+        )
+        ax.plot(g.kappa, density, lw=1.8, label=g.series.label)
+    for kappa in (0.0, 1.0):
+        ax.axvline(kappa, color="tab:red" if kappa else "k", lw=1.0, ls="--")
+    ax.set_xlabel("abrasion multiplier κ (0: rigid, 1: the paper's law)")
+    ax.set_ylabel("posterior density")
+    ax.set_xlim(g.kappa[0], g.kappa[-1])
+    ax.set_ylim(bottom=0)
+    ax.legend()
+    return fig, pd.concat(frames, ignore_index=True)

@@ -1,0 +1,74 @@
+"""Shot rows of ``data/shots.csv`` as model inputs: one :class:`~replicate.Projectile` and one
+:class:`~replicate.Target` per row, shared by every study."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from ..geometry import Projectile
+from ..target import Target
+
+__all__ = [
+    "DEPTH_FLAGS",
+    "PROJECTILE_KEYS",
+    "TARGET_KEYS",
+    "depth_flagged",
+    "shot_projectile",
+    "shot_target",
+]
+
+#: Columns of ``data/shots.csv`` that define a shot's projectile (SI units).
+PROJECTILE_KEYS = [
+    "projectile_mass_kg",
+    "projectile_diameter_m",
+    "projectile_length_m",
+    "crh",
+    "projectile_density_kg_m3",
+    "projectile_yield_strength_Pa",
+]
+#: Columns of ``data/shots.csv`` that define a shot's target (SI units).
+TARGET_KEYS = ["target_density_kg_m3", "target_strength_Pa"]
+#: Flags of ``data/shots.csv`` that question the measured depth itself (not only its source).
+DEPTH_FLAGS = ("suspicious", "depth_saturation")
+
+
+def _missing(value) -> bool:
+    return value is None or value is pd.NA or (isinstance(value, float) and math.isnan(value))
+
+
+def shot_projectile(row) -> Projectile:
+    """The :class:`~replicate.Projectile` of one shot (a row of ``data.load("shots")``).
+
+    Raises ``ValueError`` naming the column if a value is missing, and (from
+    :class:`~replicate.Projectile`) if the length is shorter than the nose or the mass is not
+    larger than the solid nose of the given density.
+    """
+    values = {k: row[k] for k in PROJECTILE_KEYS}
+    for k, v in values.items():
+        if _missing(v):
+            raise ValueError(f"{k} is missing")
+    return Projectile(
+        mass=float(values["projectile_mass_kg"]),
+        diameter=float(values["projectile_diameter_m"]),
+        length=float(values["projectile_length_m"]),
+        crh=float(values["crh"]),
+        density=float(values["projectile_density_kg_m3"]),
+        yield_strength=float(values["projectile_yield_strength_Pa"]),
+    )
+
+
+def shot_target(row, mohs: float | None = None) -> Target:
+    """The :class:`~replicate.Target` of one shot with aggregate Mohs hardness ``mohs`` (1-10)."""
+    return Target(
+        density=float(row["target_density_kg_m3"]),
+        strength=float(row["target_strength_Pa"]),
+        mohs=mohs,
+    )
+
+
+def depth_flagged(shots: pd.DataFrame) -> pd.Series:
+    """True for each shot whose measured depth carries one of :data:`DEPTH_FLAGS`."""
+    flags = shots["flags"].fillna("").astype(str).str.split(";")
+    return flags.map(lambda fs: any(f in DEPTH_FLAGS for f in fs)).astype(bool)

@@ -1,0 +1,220 @@
+"""The depth verdict: which model fits the measured depths of the paper's cases 3 and 5.
+
+For each case and each model of :data:`MODELS` (rigid, Forrestal's closed form with its crater,
+the paper scheme and the default scheme), :func:`verdict` gives the mean absolute error and the
+bias of the predicted depth against the measured one, over all shots, over the shots whose
+measured depth is not flagged (:data:`replicate.studies.adapters.DEPTH_FLAGS`) and above
+:data:`FAST` m/s; once with the paper's forcing constant A (Eq. (17)) and once with A refitted,
+per model, on the shots at or below :data:`FIT_MAX_VELOCITY` (so that the high-velocity
+comparison isolates abrasion from the forcing function).
+
+A measured depth of penetration is where the nose tip ended up, so every prediction is the tip
+depth (:attr:`replicate.Result.tip_depth`, sweep column ``tip_depth_m``), not the body's
+displacement. Runs that are not valid (:attr:`replicate.Result.valid` False) are left out of
+the statistics and counted in ``n_invalid``. SI units; errors in percent.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import minimize_scalar
+
+from ..cases import case
+from ..closed_form import forrestal_depth
+from ..forcing import Forcing
+from ..geometry import Projectile
+from ..procedure import Numerics, sweep
+from ..target import Target
+from .adapters import depth_flagged
+
+__all__ = [
+    "FAST",
+    "FIT_MAX_VELOCITY",
+    "FORCINGS",
+    "MODELS",
+    "SUBSETS",
+    "fit_A",
+    "predict",
+    "table",
+    "verdict",
+]
+
+#: Models compared: display label -> keyword arguments of :func:`replicate.sweep` (None:
+#: Forrestal's closed form, :func:`replicate.forrestal_depth`). A new model is one entry here.
+MODELS: dict[str, dict | None] = {
+    "rigid": {"abrasion": False},
+    "Forrestal (crater)": None,
+    "paper scheme": {"scheme": "paper"},
+    "default scheme": {"scheme": "godunov"},
+}
+#: Striking velocity in m/s above which a shot counts as fast (a chosen criterion).
+FAST = 900.0
+#: A is refitted on the shots at or below this striking velocity in m/s (a chosen criterion).
+FIT_MAX_VELOCITY = 830.0
+#: The two forcings of the verdict: the paper's A, and A refitted on the slow shots.
+FORCINGS = ("paper A", f"A refit on Vs <= {FIT_MAX_VELOCITY:.0f} m/s")
+#: Subsets of shots the errors are averaged over.
+SUBSETS = ("all shots", "unflagged shots", f"Vs > {FAST:.0f} m/s")
+#: Bounds of the refitted A, as factors of the paper's A.
+_A_BOUNDS = (0.3, 3.0)
+
+
+def predict(
+    model: dict | None,
+    projectile: Projectile,
+    target: Target,
+    velocities_m_s,
+    forcing: Forcing,
+    numerics: Numerics | None = None,
+) -> pd.DataFrame:
+    """Predicted tip depths of one model (an entry of :data:`MODELS`) at the given velocities.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``tip_depth_m`` (m) and ``valid`` (closed-form depths are always valid), one row per velocity.
+    """
+    v = np.atleast_1d(np.asarray(velocities_m_s, dtype=float))
+    if model is None:
+        depth = np.atleast_1d(forrestal_depth(projectile, target, v, forcing=forcing))
+        return pd.DataFrame({"tip_depth_m": depth, "valid": np.ones(v.size, dtype=bool)})
+    runs = sweep(projectile, target, v, forcing=forcing, numerics=numerics, **model)
+    return runs[["tip_depth_m", "valid"]]
+
+
+def _squared_error(model, projectile, target, v, depth, forcing, numerics) -> float:
+    pred = predict(model, projectile, target, v, forcing, numerics)
+    ok = pred["valid"].to_numpy()
+    if not ok.any():
+        return np.inf
+    return float(np.sum((pred["tip_depth_m"].to_numpy()[ok] / depth[ok] - 1.0) ** 2))
+
+
+def fit_A(
+    model: dict | None,
+    projectile: Projectile,
+    target: Target,
+    velocities_m_s,
+    depths_m,
+    forcing: Forcing,
+    numerics: Numerics | None = None,
+) -> float:
+    """The forcing constant A in Pa (Eq. (17)) that fits the model to the measured depths.
+
+    Least squares on the relative residuals predicted/measured - 1 of the valid runs, over
+    log A within 0.3-3 times ``forcing.A`` (bounded Brent); B and C are kept.
+    """
+    v = np.asarray(velocities_m_s, dtype=float)
+    depth = np.asarray(depths_m, dtype=float)
+    if v.size == 0 or v.shape != depth.shape:
+        raise ValueError(
+            f"velocities_m_s and depths_m must be non-empty and of equal length, got "
+            f"{v.size} and {depth.size}"
+        )
+
+    def cost(log_a):
+        trial = Forcing(A=float(np.exp(log_a)), B=forcing.B, C=forcing.C)
+        return _squared_error(model, projectile, target, v, depth, trial, numerics)
+
+    lo, hi = (np.log(forcing.A * f) for f in _A_BOUNDS)
+    best = minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-4})
+    return float(np.exp(best.x))
+
+
+def _stats(err: pd.Series) -> dict:
+    return {
+        "n": int(err.notna().sum()),
+        "mean_abs_err_pct": float(err.abs().mean()),
+        "bias_pct": float(err.mean()),
+    }
+
+
+def verdict(
+    case_numbers=(3, 5), models: dict | None = None, numerics: Numerics | None = None
+) -> dict[str, pd.DataFrame]:
+    """Errors of each model's tip depth against the measured depths of the paper's cases.
+
+    Parameters
+    ----------
+    case_numbers : sequence of int
+        Paper cases (:func:`replicate.cases.case`), with their projectile, target and forcing.
+    models : dict, optional
+        Label -> :func:`predict` model; default :data:`MODELS`.
+    numerics : Numerics, optional
+        Passed to the solver (default: each scheme's defaults).
+
+    Returns
+    -------
+    dict of DataFrames
+        ``"shots"``: one row per case, forcing (:data:`FORCINGS`), model and shot: ``case``,
+        ``forcing``, ``model``, ``A_Pa``, ``shot_id``, ``striking_velocity_m_s``, ``depth_m``
+        (measured), ``flagged`` (measured depth flagged), ``tip_depth_m`` (predicted),
+        ``valid``, ``err_pct`` (100 (predicted/measured - 1), NaN for invalid runs).
+        ``"summary"``: ``case``, ``forcing``, ``model``, ``A_Pa``, ``subset``
+        (:data:`SUBSETS`), ``n`` (valid runs), ``n_invalid``, ``mean_abs_err_pct``, ``bias_pct``.
+    """
+    models = MODELS if models is None else models
+    rows, summary = [], []
+    for number in case_numbers:
+        c = case(number)
+        shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
+        v = shots["striking_velocity_m_s"].to_numpy(float)
+        depth = shots["depth_m"].to_numpy(float)
+        slow = v <= FIT_MAX_VELOCITY
+        subsets = dict(zip(SUBSETS, (np.ones(v.size, bool), ~depth_flagged(shots), v > FAST)))
+        for label, model in models.items():
+            refit = fit_A(model, c.projectile, c.target, v[slow], depth[slow], c.forcing, numerics)
+            for forcing_label, a in zip(FORCINGS, (c.forcing.A, refit)):
+                forcing = Forcing(A=a, B=c.forcing.B, C=c.forcing.C)
+                pred = predict(model, c.projectile, c.target, v, forcing, numerics)
+                valid = pred["valid"].to_numpy()
+                tip = pred["tip_depth_m"].to_numpy()
+                err = pd.Series(np.where(valid, 100.0 * (tip / depth - 1.0), np.nan))
+                keys = {"case": number, "forcing": forcing_label, "model": label, "A_Pa": a}
+                rows.append(
+                    pd.DataFrame(
+                        {
+                            **keys,
+                            "shot_id": shots["shot_id"],
+                            "striking_velocity_m_s": v,
+                            "depth_m": depth,
+                            "flagged": depth_flagged(shots).to_numpy(),
+                            "tip_depth_m": tip,
+                            "valid": valid,
+                            "err_pct": err,
+                        }
+                    )
+                )
+                for subset, mask in subsets.items():
+                    mask = np.asarray(mask, bool)
+                    summary.append(
+                        {
+                            **keys,
+                            "subset": subset,
+                            "n_invalid": int((mask & ~valid).sum()),
+                            **_stats(err[mask]),
+                        }
+                    )
+    return {"shots": pd.concat(rows, ignore_index=True), "summary": pd.DataFrame(summary)}
+
+
+def table(summary: pd.DataFrame, forcing: str = FORCINGS[0]) -> pd.DataFrame:
+    """The verdict as a compact table of strings: one row per case and subset, one column per model.
+
+    Each cell reads "mean |error| / bias" in percent, two significant digits after the point at
+    most ("11.3 / +6.9"); a model with invalid runs in the subset adds "(k invalid left out)".
+    """
+    sel = summary[summary["forcing"] == forcing]
+    out = {}
+    for (number, subset), g in sel.groupby(["case", "subset"], sort=False):
+        row = {}
+        for _, r in g.iterrows():
+            cell = (
+                f"{r['mean_abs_err_pct']:.1f} / {r['bias_pct']:+.1f}" if r["n"] else "no valid run"
+            )
+            if r["n_invalid"]:
+                cell += f" ({r['n_invalid']} invalid left out)"
+            row[r["model"]] = cell
+        out[f"case {number}, {subset} ({int(g['n'].max() + g['n_invalid'].max())})"] = row
+    return pd.DataFrame.from_dict(out, orient="index")
