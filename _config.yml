@@ -29,12 +29,25 @@ html:
   home_page_in_navbar: true
   extra_footer: "Code: MIT licence. Data: see the data appendix for the sources and their terms."
 
+# Launch buttons (Binder, Colab) on every chapter. They are links, not requests: the build and the
+# built pages stay offline. No repository URL of this project is recorded yet, and none may be
+# invented, so they are off (book/_ext/launch_buttons.py switches a service off while it cannot
+# be served). THE ONE STEP that turns them on: set `url:` below to the public repository, e.g.
+# https://github.com/ORG/REPO (Colab needs GitHub; Binder takes any git host), and `branch:` to the
+# branch the book is published from; then run `make notebooks` so that each chapter's first,
+# hidden cell (which pip-installs the package when a chapter runs where `replicate` is missing)
+# carries the same URL (scripts/execute_notebooks.py writes it from this file).
+repository:
+  url: ""
+  branch: main
+  path_to_book: ""
+
 launch_buttons:
   notebook_interface: classic
-  binderhub_url: ""
+  binderhub_url: "https://mybinder.org"
+  colab_url: "https://colab.research.google.com"
   jupyterhub_url: ""
   thebe: false
-  colab_url: ""
 
 latex:
   latex_documents:
@@ -43,13 +56,21 @@ latex:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline
-  # book/_ext/book_fixes.py: removes two browser-console errors of JB1 + Sphinx 7.4 (see its docstring).
+  # book/_ext (see each module's docstring): book_fixes removes two browser-console errors of
+  # JB1 + Sphinx 7.4; numbering removes Sphinx's automatic figure/table numbers (JB1 forces numfig
+  # on, so `numfig: false` has no effect) and numbers the book's own equations (B.n) so that only the
+  # paper's equations (their \tag{1}-\tag{22}) and figures ("Paper Fig. N:" captions) carry plain
+  # numbers; launch_buttons keeps the launch buttons off until `repository: url:` is set;
+  # bib_style gives the bibliography author-year labels matching the author-year citations.
   local_extensions:
     book_fixes: book/_ext
+    numbering: book/_ext
+    launch_buttons: book/_ext
+    bib_style: book/_ext
   config:
     bibtex_reference_style: author_year
-    numfig: false
-    math_numfig: false
+    bibtex_default_style: authoryear
+    book_equation_format: "B.{n}"
     math_eqref_format: "({number})"
     nb_execution_show_tb: true
     suppress_warnings: ["mystnb.unknown_mime_type"]

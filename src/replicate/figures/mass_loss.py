@@ -126,7 +126,6 @@ def _no_data(ax, text=NO_DATA_NOTE):
         transform=ax.transAxes,
         ha="center",
         va="top",
-        fontsize=8.5,
         bbox={"boxstyle": "round", "facecolor": "lightyellow", "edgecolor": "0.6"},
     )
 
@@ -477,7 +476,7 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     )
 
 
-def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=(8.0, 3.6)):
+def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=(7.0, 3.8)):
     """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper).
 
     Left: dm/m0 of both laws against Vs; right: the relative departure Eq. (2)/exact - 1 in %.

@@ -1,0 +1,53 @@
+"""Author-year labels in the bibliography, to match the author-year citations of the text.
+
+The text cites with ``bibtex_reference_style: author_year`` ("Silling and Forrestal (2007)");
+pybtex's default list style ("alpha") would label the same entry [SF07]. The style registered here,
+``authoryear`` (set as ``bibtex_default_style`` in _config.yml), labels it "Silling and Forrestal,
+2007" ("Forrestal et al., 1996" for three or more authors, the title for an entry without
+authors) and sorts the list by author, year and title.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from pybtex.plugin import register_plugin
+from pybtex.style.formatting.unsrt import Style as UnsrtStyle
+from pybtex.style.labels import BaseLabelStyle
+
+
+def _names(entry) -> str:
+    people = entry.persons.get("author") or entry.persons.get("editor") or []
+    last = [" ".join(p.last_names) for p in people]
+    if not last:
+        return entry.fields.get("title", entry.key).replace("{", "").replace("}", "")
+    if len(last) == 1:
+        return last[0]
+    if len(last) == 2:
+        return f"{last[0]} and {last[1]}"
+    return f"{last[0]} et al."
+
+
+class AuthorYearLabels(BaseLabelStyle):
+    def format_labels(self, sorted_entries):
+        labels = []
+        for entry in sorted_entries:
+            year = entry.fields.get("year")
+            labels.append(f"{_names(entry)}, {year}" if year else _names(entry))
+        count, seen = Counter(labels), Counter()
+        for label in labels:
+            if count[label] == 1:
+                yield label
+            else:  # "Wen, 2000a", "Wen, 2000b"
+                yield label + chr(ord("a") + seen[label])
+                seen[label] += 1
+
+
+class AuthorYearStyle(UnsrtStyle):
+    default_label_style = AuthorYearLabels
+    default_sorting_style = "author_year_title"
+
+
+def setup(app):
+    register_plugin("pybtex.style.formatting", "authoryear", AuthorYearStyle)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
