@@ -1,14 +1,16 @@
-"""Tests of replicate.data: the tables of data/, their SI loading and their validation.
+"""Tests of replicate.data and replicate.datacheck: the data package, its SI loading, its checks.
 
-Broken copies of data/ are written to tmp_path only; the real data/ is never modified.
+The Table Schema is checked by frictionless (``data.validate`` and a direct run below); the
+project's own checks (units, plausibility, cross-table, provenance) by ``replicate.datacheck``.
+Broken copies of the data are written to tmp_path only; the real data are never modified.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
-import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -51,7 +53,8 @@ def edit_csv(path: Path, line: int, column: str, value: str) -> None:
 
 
 def test_every_table_loads_and_validates():
-    assert data.validate() == {"shots": 96, "cases": 2, "paper_constants": 11, "mass_loss": 0}
+    assert data.validate() == {"shots": 96, "cases": 2, "paper_constants": 11,
+                               "second_transcription": 18, "mass_loss": 0}
     for name in data.TABLES:
         assert isinstance(data.load(name), pd.DataFrame)
 
@@ -71,7 +74,7 @@ def test_shots_columns_and_dtypes(shots):
                 "projectile_diameter_m", "projectile_length_m", "crh", "projectile_density_kg_m3",
                 "target_label", "target_density_kg_m3", "target_strength_Pa", "target_thickness_m",
                 "target_face_area_m2", "striking_velocity_m_s", "depth_m", "cited_article",
-                "reference_key", "compilation_author_label"]
+                "reference_key", "compilation_author_label", "original_shot", "original_table"]
     assert list(shots.columns) == expected
     assert str(shots["paper_case"].dtype) == "Int64"
     assert shots["shot_id"].is_unique and shots["compilation_row"].is_unique
@@ -158,7 +161,7 @@ def test_other_caveats_row_by_row(shots):
 
 def test_flags_come_from_the_vocabulary(shots):
     desc = data.read_descriptor()
-    fld = next(f for f in data._resource(desc, "shots")["schema"]["fields"] if f["name"] == "flags")
+    fld = data.field(data.resource(desc, "shots"), "flags")
     vocab = [v["value"] for v in fld["vocabulary"]]
     used = {t for f in shots["flags"] for t in f.split(";") if t}
     assert used == set(vocab)
@@ -201,7 +204,7 @@ def test_paper_constants():
 def test_descriptor_sources_and_units():
     desc = json.loads((REAL / "datapackage.json").read_text(encoding="utf-8"))
     assert desc["profile"] == "tabular-data-package"
-    shots_sources = data._resource(desc, "shots")["sources"]
+    shots_sources = data.resource(desc, "shots")["sources"]
     assert shots_sources[0]["commit"] == "3463a15d33f619fd3677e362c449ff1576b4b937"
     assert shots_sources[0]["sha256"] == "7a9bc4a8ae1b4ce3346ebbc05ca070e18a1bf0b84d7e89726cc001ad415acfac"
     for res in desc["resources"]:
@@ -214,7 +217,8 @@ def test_descriptor_sources_and_units():
 def test_describe_and_schema():
     d = data.describe()
     assert list(d["name"]) == list(data.TABLES)
-    assert dict(zip(d["name"], d["rows"])) == {"shots": 96, "cases": 2, "paper_constants": 11, "mass_loss": 0}
+    assert dict(zip(d["name"], d["rows"])) == {"shots": 96, "cases": 2, "paper_constants": 11,
+                                               "second_transcription": 18, "mass_loss": 0}
     assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
     s = data.schema("shots").set_index("field")
     assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
@@ -229,41 +233,89 @@ def test_unknown_table():
 
 
 def test_project_does_not_read_shared():
-    for mod in ("data.py", "digitize.py"):
+    for mod in ("data.py", "datacheck.py", "digitize.py"):
         assert "shared" not in (Path(data.__file__).parent / mod).read_text(encoding="utf-8")
 
 
 # --------------------------------------------------------------------------------------------
-# broken copies
+# the second transcription (provenance of case 5 and of the 51.0 MPa, 1.6 kg series)
 
 
-def test_missing_column(copy):
-    path = copy / "shots.csv"
-    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    lines[0] = lines[0].replace(",crh,", ",crh_x,")
-    path.write_text("".join(lines), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
-        data.load("shots", copy)
-    assert str(err.value).startswith("shots.csv line 1 (header), column crh: the column is missing")
+def test_frictionless_validates_the_shipped_package():
+    import frictionless
+
+    report = frictionless.validate(str(REAL / "datapackage.json"))
+    assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])
+    assert len(report.tasks) == len(data.TABLES)
+
+
+def test_second_transcription_matches_the_compilation(shots):
+    tr = data.load("second_transcription")
+    assert len(tr) == 18 and tr["shot"].is_unique
+    for t in tr.itertuples(index=False):
+        # the match is unique: exactly one shot of the series has this velocity and depth
+        cands = shots[(shots["striking_velocity_m_s"] == t.striking_velocity_m_s)
+                      & ((shots["depth_m"] - t.depth_m).abs() < 1e-9)]
+        assert list(cands["compilation_row"]) == [t.compilation_row], t.shot
+        assert cands["original_shot"].iloc[0] == t.shot
+    frew = tr[tr["series"] == "FREW98"].set_index("compilation_row")
+    assert set(frew.index) == CASE5_ROWS | (AERMET_ROWS & {73, 79, 93})
+    assert (frew["target_strength_Pa"] == 58.4e6).all()  # the paper's 58.4 MPa, not 58.7
+    assert set(frew.loc[sorted(CASE5_ROWS), "original_table"]) == {"Frew et al. 1998, Table 1 (p. 490)"}
+    assert set(shots.loc[sorted(CASE5_ROWS), "original_shot"]) == {
+        "1-0354", "1-0355", "1-0356", "1-0357", "1-0358"}
+    for1996 = tr[tr["series"] == "FOR96"]
+    assert set(for1996["compilation_row"]) == set(shots.index[shots["set"] == "forrestal1996_51.0MPa_1.6kg"])
+    # the 1.62 kg Frew shots are not in the transcription: their attribution stays open
+    assert (shots.loc[shots["set"].str.startswith("frew1998_58.7MPa_1.62kg"), "original_shot"] == "").all()
+
+
+def test_transcription_mismatch_is_reported(copy):
+    edit_csv(copy / "second_transcription.csv", 2, "penetration_depth_m", "0.288")
+    with pytest.raises(ValueError, match=r"^second_transcription.csv row 1 \(line 2\), column "
+                       r"compilation_row: shot 1-0354 \(442 m/s, 0.288 m\) does not match shots.csv "
+                       r"row 76 \(442 m/s, 0.287 m\)$"):
+        data.validate(copy)
+
+
+def test_original_shot_must_agree_with_transcription(copy):
+    line = next(k for k, ln in enumerate((copy / "shots.csv").read_text().splitlines(), 1)
+                if ln.startswith("shot-076,"))
+    edit_csv(copy / "shots.csv", line, "original_shot", "1-0359")
+    with pytest.raises(ValueError, match=r"shots.csv compilation_row 76, column original_shot: '1-0359'"):
+        data.validate(copy)
+
+
+# --------------------------------------------------------------------------------------------
+# broken copies: the Table Schema (frictionless), every error reported with row and column
 
 
 def test_negative_velocity(copy):
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
     with pytest.raises(ValueError) as err:
-        data.load("shots", copy)
-    assert str(err.value) == "shots.csv row 12 (line 13), column striking_velocity_m_s: -850 is below the minimum 0"
-    with pytest.raises(ValueError, match="row 12"):
         data.validate(copy)
+    assert str(err.value).startswith("shots.csv row 12 (line 13), column striking_velocity_m_s: "
+                                     "'-850': constraint error")
+    assert 'constraint "minimum" is "0"' in str(err.value)
 
 
-def test_text_in_number_column(copy):
+def test_every_schema_error_is_reported(copy):
+    edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
+    edit_csv(copy / "shots.csv", 20, "paper_case", "4")
+    edit_csv(copy / "cases.csv", 2, "case", "3.0")
+    with pytest.raises(ValueError) as err:
+        data.validate(copy)
+    lines = str(err.value).splitlines()
+    assert len(lines) == 4  # frictionless adds: the primary key of that row is then empty
+    assert lines[1].startswith("shots.csv row 19 (line 20), column paper_case: '4': constraint error")
+    assert lines[2].startswith("cases.csv row 1 (line 2), column case: '3.0': type error")
+
+
+def test_text_in_number_column_on_load(copy):
     edit_csv(copy / "shots.csv", 5, "penetration_depth_mm", "deep")
     with pytest.raises(ValueError) as err:
         data.load("shots", copy)
-    assert str(err.value) == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a number"
-
-
-def test_text_in_integer_column(copy):
+    assert str(err.value) == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a finite number"
     edit_csv(copy / "cases.csv", 2, "case", "3.0")
     with pytest.raises(ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0' is not an integer$"):
         data.load("cases", copy)
@@ -274,17 +326,8 @@ def test_duplicated_shot(copy):
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
     path.write_text("".join(lines + [lines[5]]), encoding="utf-8")
     with pytest.raises(ValueError) as err:
-        data.load("shots", copy)
-    assert str(err.value).startswith("shots.csv row 97 (line 98), column shot_id: shot-043 is already in row 5")
-
-
-def test_duplicated_shot_with_new_id(copy):
-    path = copy / "shots.csv"
-    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    path.write_text("".join(lines + [lines[5].replace("shot-043", "shot-999", 1)]), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
-        data.load("shots", copy)
-    assert str(err.value).startswith("shots.csv row 97 (line 98), column compilation_row: 43 is already in row 5")
+        data.validate(copy)
+    assert str(err.value).startswith("shots.csv row 97 (line 98), column shot_id: 'shot-043': unique error")
 
 
 def test_identical_row_except_primary_key(copy):
@@ -292,31 +335,41 @@ def test_identical_row_except_primary_key(copy):
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
     path.write_text("".join(lines + [lines[3].replace("p,p,", "p_again,p,", 1)]), encoding="utf-8")
     with pytest.raises(ValueError) as err:
-        data.load("paper_constants", copy)
+        data.validate(copy)
     assert str(err.value) == ("paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
                               "column but the primary key (a duplicated row)")
 
 
 def test_enum_and_flag_vocabulary(copy):
+    edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;secondary_source")
+    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source' appears more than once$"):
+        data.validate(copy)
     edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;made_up")
-    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'made_up' is not in the vocabulary"):
-        data.load("shots", copy)
-    edit_csv(copy / "shots.csv", 3, "flags", "secondary_source")
-    edit_csv(copy / "shots.csv", 3, "paper_case", "4")
-    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column paper_case: 4 is not one of the allowed values: 3, 5$"):
-        data.load("shots", copy)
+    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source;made_up': constraint error"):
+        data.validate(copy)
 
 
 def test_required_cell_and_short_row(copy):
     edit_csv(copy / "shots.csv", 10, "cited_article", "")
-    with pytest.raises(ValueError, match=r"^shots.csv row 9 \(line 10\), column cited_article: the cell is empty, but a value is required$"):
-        data.load("shots", copy)
+    with pytest.raises(ValueError, match=r"^shots.csv row 9 \(line 10\), column cited_article: constraint error \(constraint \"required\""):
+        data.validate(copy)
     path = copy / "cases.csv"
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
     lines[2] = lines[2].rsplit(",", 1)[0] + "\n"
     path.write_text("".join(lines), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\), column source: the row has 17 cells, the header 18$"):
+    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\): 17 cells, the header 18"):
         data.load("cases", copy)
+
+
+def test_wrong_column_order(copy):
+    path = copy / "cases.csv"
+    path.write_text(path.read_text(encoding="utf-8").replace("case,label,", "label,case,", 1), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'"):
+        data.load("cases", copy)
+
+
+# --------------------------------------------------------------------------------------------
+# broken copies: what the standard cannot say
 
 
 def test_missing_source_in_descriptor(copy):
@@ -324,35 +377,32 @@ def test_missing_source_in_descriptor(copy):
     desc = json.loads(path.read_text(encoding="utf-8"))
     del desc["resources"][2]["sources"]
     path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
-        data.load("shots", copy)
-    assert str(err.value).startswith("datapackage.json resource paper_constants: 'sources' is missing or empty")
-
-
-def test_source_without_title(copy):
-    path = copy / "datapackage.json"
-    desc = json.loads(path.read_text(encoding="utf-8"))
-    desc["resources"][0]["sources"][1]["title"] = " "
-    path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^datapackage.json resource shots, source 2: needs a non-empty 'title'$"):
+    with pytest.raises(ValueError, match=r"^datapackage.json resource paper_constants: 'sources' is missing or empty"):
         data.validate(copy)
 
 
-def test_wrong_unit_in_descriptor(copy):
+def test_source_without_title_or_bad_commit(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    desc["resources"][0]["sources"][1]["title"] = " "
+    desc["resources"][0]["sources"][0]["commit"] = "3463a15"
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        data.validate(copy)
+    assert str(err.value).splitlines() == [
+        "datapackage.json resource shots, source 1: commit '3463a15' is not a 40-digit hash",
+        "datapackage.json resource shots, source 2: needs a non-empty 'title'"]
+
+
+def test_wrong_or_missing_unit_in_descriptor(copy):
     path = copy / "datapackage.json"
     desc = json.loads(path.read_text(encoding="utf-8"))
     fld = next(f for f in desc["resources"][0]["schema"]["fields"] if f["name"] == "penetration_depth_mm")
     fld["unit"] = "m"
     path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
+    with pytest.raises(ValueError, match=r"^datapackage.json resource shots, field penetration_depth_mm: unit 'm' is not the expected 'mm'"):
         data.load("shots", copy)
-    assert str(err.value).startswith("datapackage.json resource shots, field penetration_depth_mm: unit 'm' is "
-                                     "not the expected 'mm'")
-
-
-def test_missing_unit_in_descriptor(copy):
-    path = copy / "datapackage.json"
-    desc = json.loads(path.read_text(encoding="utf-8"))
+    fld["unit"] = "mm"
     del desc["resources"][1]["schema"]["fields"][3]["unit"]
     path.write_text(json.dumps(desc), encoding="utf-8")
     with pytest.raises(ValueError, match=r"^datapackage.json resource cases, field projectile_mass_kg: numeric field without a 'unit'$"):
@@ -365,17 +415,43 @@ def test_invalid_json(copy):
         data.validate(copy)
 
 
-def test_wrong_column_order(copy):
+@pytest.mark.parametrize("value, message", [
+    ("0", r"column striking_velocity_m_s: 0 m/s; a shot needs a striking velocity > 0$"),
+    ("0.85", r"column striking_velocity_m_s: 0.85 m/s looks like km/s \(values are in m/s; did you mean 850\?\)$"),
+])
+def test_velocity_zero_or_in_km_s(copy, value, message):
+    edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", value)
+    with pytest.raises(ValueError, match=r"^shots.csv row 12 \(line 13\), " + message):
+        data.validate(copy)
+
+
+def test_depth_in_m_in_a_mm_column(copy):
+    edit_csv(copy / "shots.csv", 13, "penetration_depth_mm", "0.45")
+    with pytest.raises(ValueError, match=r"^shots.csv row 12 \(line 13\), column penetration_depth_mm: 0.45 mm looks like metres \(values are in mm; did you mean 450\?\)$"):
+        data.validate(copy)
+
+
+def test_case_shorter_than_its_nose(copy):
+    edit_csv(copy / "cases.csv", 2, "projectile_length_m", "0.03")
+    with pytest.raises(ValueError, match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: projectile length 0.03 m is not longer than its nose"):
+        data.validate(copy)
+
+
+@pytest.mark.parametrize("damage, message", [
+    (lambda b: b"\xef\xbb\xbf" + b, r"^cases.csv line 1: starts with a UTF-8 byte-order mark"),
+    (lambda b: b.replace(b"quartz", b"qu\x00rtz", 1), r"^cases.csv line 2: holds a NUL byte"),
+])
+def test_bom_and_nul_bytes_are_refused(copy, damage, message):
     path = copy / "cases.csv"
-    text = path.read_text(encoding="utf-8").replace("case,label,", "label,case,", 1)
-    path.write_text(text, encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'"):
-        data.load("cases", copy)
+    path.write_bytes(damage(path.read_bytes()))
+    for check in (data.load, lambda _name, d: data.validate(d)):
+        with pytest.raises(ValueError, match=message):
+            check("cases", copy)
 
 
 def test_cross_check_cases_against_constants(copy):
     edit_csv(copy / "cases.csv", 3, "forcing_A_Pa", "531e6")
-    data.load("cases", copy)  # the table alone is valid
+    data.load("cases", copy)  # the table alone loads
     with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\), column forcing_A_Pa: 531000000 differs from A_case5"):
         data.validate(copy)
 
@@ -383,7 +459,7 @@ def test_cross_check_cases_against_constants(copy):
 def test_cross_check_paper_constants_units(copy):
     edit_csv(copy / "paper_constants.csv", 2, "value", "0.13")
     with pytest.raises(ValueError, match=r"^paper_constants.csv row 1 \(line 2\), column value: 0.13 is not paper_value 0.13 s\^2/km\^2 in s\^2/m\^2"):
-        data.load("paper_constants", copy)
+        data.validate(copy)
 
 
 def test_cross_check_stray_paper_case(copy):
@@ -393,28 +469,24 @@ def test_cross_check_stray_paper_case(copy):
 
 
 # --------------------------------------------------------------------------------------------
-# command line
+# command line (all of it in replicate.cli)
 
 
-def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="replicate")
-    sub = p.add_subparsers(dest="command", required=True)
-    data.register_cli(sub)
-    return p
+def run_cli(*argv, cwd=None):
+    return subprocess.run([sys.executable, "-m", "replicate", *argv], capture_output=True,
+                          text=True, cwd=cwd)
 
 
-def test_cli_lists_tables(capsys):
-    args = parser().parse_args(["data"])
-    assert args.func(args) == 0
-    out = capsys.readouterr().out
-    assert re.search(r"^shots\s+96 rows", out, re.M) and re.search(r"^mass_loss\s+0 rows", out, re.M)
-    assert "3463a15d33f619fd3677e362c449ff1576b4b937" in out
-
-
-def test_cli_check(capsys, copy):
-    args = parser().parse_args(["data", "--check", "--data-dir", str(copy)])
-    assert args.func(args) == 0
-    assert "data OK" in capsys.readouterr().out
+def test_cli_lists_tables_and_checks(copy, tmp_path):
+    proc = run_cli("data", cwd=tmp_path)
+    assert proc.returncode == 0
+    assert "shots                    96 rows" in proc.stdout and "3463a15d33f619fd3677e362c449ff1576b4b937" in proc.stdout
+    proc = run_cli("data", "--check", "--data-dir", str(copy))
+    assert proc.returncode == 0 and proc.stdout.startswith("data OK")
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
-    with pytest.raises(ValueError, match="row 12"):
-        args.func(args)
+    edit_csv(copy / "shots.csv", 14, "striking_velocity_m_s", "-851")
+    proc = run_cli("data", "--check", "--data-dir", str(copy))
+    assert proc.returncode == 1 and proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 3 and "row 12 (line 13)" in lines[0] and "row 13 (line 14)" in lines[1]
+    assert lines[2].endswith("2 problem(s) in " + str(copy))

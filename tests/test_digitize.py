@@ -5,7 +5,6 @@ Every import writes into a copy of data/ under tmp_path; the real data/ is never
 
 from __future__ import annotations
 
-import argparse
 import hashlib
 import re
 import shutil
@@ -14,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from replicate import data, digitize
+from replicate.cli import main
 
 FIX = Path(__file__).parent / "fixtures"
 SET3 = "forrestal1996_62.8MPa_0.478kg"
@@ -67,9 +67,62 @@ def test_dry_run_writes_nothing(copy):
 
 def test_same_file_twice_is_refused(copy):
     digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv: this file \(sha256 [0-9a-f]{12}\.\.\.\) is already imported"):
+    with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv: 3 of 3 points are already in "
+                       r"mass_loss.csv for set 'forrestal1996_62.8MPa_0.478kg'"):
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
     assert len(data.load("mass_loss", copy)) == 3
+
+
+@pytest.mark.parametrize("text, y_unit", [
+    ("500,0.01\r\n800,0.02\r\n1000,0.03\r\n", "fraction"),  # CRLF line endings
+    ("X,Y\n500,0.01\n800,0.02\n1000,0.03\n", "fraction"),  # WebPlotDigitizer's header
+    ("500,1\n800,2\n1000,3\n", "percent"),  # the same points in percent
+    ("\ufeff500,0.010000001\n", "fraction"),  # BOM, one point within the tolerance
+])
+def test_same_points_in_another_file_are_refused(tmp_path, copy, text, y_unit):
+    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    f = tmp_path / "synthetic_again.csv"
+    f.write_bytes(text.encode("utf-8"))
+    before = (copy / "mass_loss.csv").read_bytes()
+    with pytest.raises(ValueError, match=r"synthetic_again.csv: \d of \d points are already in mass_loss.csv"):
+        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy, y_unit=y_unit)
+    assert (copy / "mass_loss.csv").read_bytes() == before
+
+
+def test_failed_validation_writes_nothing_and_retry_works(copy):
+    """A problem found only by validating the whole package leaves mass_loss.csv untouched."""
+    cases = copy / "cases.csv"
+    good = cases.read_bytes()
+    cases.write_bytes(good.replace(b",530e6,", b",531e6,"))  # disagrees with paper_constants.csv
+    before = (copy / "mass_loss.csv").read_bytes()
+    with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv: the data package with the new "
+                       r"rows is not valid, nothing written: cases.csv row 2 \(line 3\), column forcing_A_Pa"):
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    assert (copy / "mass_loss.csv").read_bytes() == before
+    cases.write_bytes(good)  # the retry is not refused as "already imported"
+    rows = digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    assert len(rows) == 3 and len(data.load("mass_loss", copy)) == 3
+
+
+def test_write_is_atomic(copy, monkeypatch):
+    """If the write fails midway, the table keeps its old content and no temporary file stays."""
+    before = (copy / "mass_loss.csv").read_bytes()
+
+    def fail(*_args):
+        raise OSError("disk full (simulated)")
+
+    monkeypatch.setattr(digitize.os, "replace", fail)
+    with pytest.raises(OSError, match="disk full"):
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    assert (copy / "mass_loss.csv").read_bytes() == before
+    assert sorted(p.name for p in copy.iterdir() if p.name.startswith(".")) == []
+
+
+def test_nul_byte_in_input_is_refused(tmp_path, copy):
+    f = tmp_path / "synthetic_nul.csv"
+    f.write_bytes(b"500,0.01\x00\n")
+    with pytest.raises(ValueError, match=r"synthetic_nul.csv: holds a NUL byte"):
+        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
 
 
 @pytest.mark.parametrize("name, message", [
@@ -113,27 +166,19 @@ def test_bad_arguments_are_refused(copy, kwargs, message):
     assert re.search(message, str(err.value)), str(err.value)
 
 
-def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="replicate")
-    sub = p.add_subparsers(dest="command", required=True)
-    data.register_cli(sub)
-    digitize.register_cli(sub)
-    return p
-
-
 def test_cli_digitize(copy, capsys):
     argv = ["digitize", str(FIX / "synthetic_wpd_header.csv"), "--set", SET3, "--source", "SYNTHETIC",
             "--x", "velocity_squared", "--x-unit", "km^2/s^2", "--y-unit", "percent", "--case", "3",
             "--figure", "synthetic", "--data-dir", str(copy)]
-    args = parser().parse_args(argv + ["--dry-run"])
-    assert args.func(args) == 0
+    assert main(argv + ["--dry-run"]) == 0
     assert "dry run: 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 0
-    args = parser().parse_args(argv)
-    assert args.func(args) == 0
+    assert main(argv) == 0
     assert "appended 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 2
-    bad = parser().parse_args(["digitize", str(FIX / "synthetic_bad_text.csv"), "--set", SET3,
-                               "--source", "SYNTHETIC", "--data-dir", str(copy)])
-    with pytest.raises(ValueError, match=r"synthetic_bad_text.csv line 2"):
-        bad.func(bad)
+    bad = ["digitize", str(FIX / "synthetic_bad_text.csv"), "--set", SET3, "--source", "SYNTHETIC",
+           "--data-dir", str(copy)]
+    assert main(bad) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("replicate: error: ") and "synthetic_bad_text.csv line 2" in err
+    assert len(err.strip().splitlines()) == 1

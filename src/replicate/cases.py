@@ -1,4 +1,4 @@
-"""The paper's two comparison cases (section 3), read from ``data/cases.csv``.
+"""The paper's two comparison cases (section 3), read from the data package's ``cases.csv``.
 
 Case 3: quartz-aggregate concrete (rho_t 2300 kg/m^3, f_c 63 MPa, Moh 7; A 540 MPa, C 2300 kg/m^3).
 Case 5: limestone-aggregate concrete (2320 kg/m^3, 58.4 MPa, Moh 3; A 530 MPa, C 2320 kg/m^3).
@@ -9,6 +9,9 @@ rho_p 7810 kg/m^3).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
 
 from . import data
 from .forcing import Forcing
@@ -46,14 +49,31 @@ class Case:
     shots_set: str
     source: str
 
-    def shots(self):
-        """The case's test shots from ``data/shots.csv`` (SI units), as a DataFrame."""
-        shots = data.load("shots")
+    def shots(self, data_dir: str | Path | None = None) -> pd.DataFrame:
+        """The case's test shots from ``shots.csv`` (SI units, see :func:`replicate.data.load`)."""
+        shots = data.load("shots", data_dir)
         return shots[shots["set"] == self.shots_set].reset_index(drop=True)
 
 
-def case(number: int, data_dir=None) -> Case:
-    """Return the paper's case ``number`` (3 or 5) from ``data/cases.csv``."""
+def case(number: int, data_dir: str | Path | None = None) -> Case:
+    """Return the paper's case ``number`` (3 or 5) from ``cases.csv``.
+
+    Parameters
+    ----------
+    number : int
+        3 or 5.
+    data_dir : str or Path, optional
+        Data folder; defaults to the package's data (:data:`replicate.data.DATA_DIR`).
+
+    Returns
+    -------
+    Case
+
+    Raises
+    ------
+    ValueError
+        If ``number`` is not a case of ``cases.csv``.
+    """
     table = data.load("cases", data_dir)
     rows = table[table["case"] == number]
     if isinstance(number, bool) or rows.empty:
@@ -61,19 +81,33 @@ def case(number: int, data_dir=None) -> Case:
         raise ValueError(f"case must be one of {allowed}, got {number!r}")
     row = rows.iloc[0]
     return Case(
-        number=int(row["case"]), label=str(row["label"]), aggregate=str(row["aggregate"]),
+        number=int(row["case"]),
+        label=str(row["label"]),
+        aggregate=str(row["aggregate"]),
         projectile=Projectile(
-            mass=float(row["projectile_mass_kg"]), diameter=float(row["projectile_diameter_m"]),
-            crh=float(row["crh"]), length=float(row["projectile_length_m"]),
+            mass=float(row["projectile_mass_kg"]),
+            diameter=float(row["projectile_diameter_m"]),
+            crh=float(row["crh"]),
+            length=float(row["projectile_length_m"]),
             density=float(row["projectile_density_kg_m3"]),
-            yield_strength=float(row["projectile_yield_strength_Pa"])),
-        target=Target(density=float(row["target_density_kg_m3"]), strength=float(row["target_strength_Pa"]),
-                      mohs=float(row["mohs"])),
-        forcing=Forcing(A=float(row["forcing_A_Pa"]), B=float(row["forcing_B_Pa_s_m"]),
-                        C=float(row["forcing_C_kg_m3"])),
-        c0=float(row["c0_s2_m2"]), shots_set=str(row["shots_set"]), source=str(row["source"]))
+            yield_strength=float(row["projectile_yield_strength_Pa"]),
+        ),
+        target=Target(
+            density=float(row["target_density_kg_m3"]),
+            strength=float(row["target_strength_Pa"]),
+            mohs=float(row["mohs"]),
+        ),
+        forcing=Forcing(
+            A=float(row["forcing_A_Pa"]),
+            B=float(row["forcing_B_Pa_s_m"]),
+            C=float(row["forcing_C_kg_m3"]),
+        ),
+        c0=float(row["c0_s2_m2"]),
+        shots_set=str(row["shots_set"]),
+        source=str(row["source"]),
+    )
 
 
-def all_cases(data_dir=None) -> list[Case]:
-    """Both cases, in the order of ``data/cases.csv``."""
+def all_cases(data_dir: str | Path | None = None) -> list[Case]:
+    """Both cases, in the order of ``cases.csv``."""
     return [case(int(n), data_dir) for n in data.load("cases", data_dir)["case"]]

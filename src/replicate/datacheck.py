@@ -1,0 +1,343 @@
+"""Checks of the data package: the Table Schema by ``frictionless``, then the project's own rules.
+
+:func:`schema_problems` runs Frictionless Data's validator (``frictionless``, pinned in
+``requirements.txt``) on ``datapackage.json``: field types, required cells, ranges, enums,
+patterns, unique fields, primary keys, the header, blank and ragged rows. It reports every error.
+
+:func:`project_problems` checks, on the loaded SI tables, what a Table Schema cannot say:
+
+* descriptor: every resource has a primary key and sources with a title; a ``commit`` is a
+  40-digit git hash and a ``sha256`` 64 hex digits;
+* ``shots.flags``: each tag from the field's ``vocabulary``, none repeated;
+* no row repeats another in every column but the primary key (a row pasted twice);
+* plausibility, for unit slips a range cannot catch: a striking velocity of 0, or one below
+  :data:`KM_S_BELOW` m/s (km/s written in a m/s column); a depth below :data:`M_IN_MM_BELOW` mm
+  in a mm column (metres written in a mm column); a projectile no longer than its tangent-ogive
+  nose, l = a sqrt(4 psi - 1) (a CRH or a length in the wrong unit);
+* ``paper_constants``: ``value`` is ``paper_value`` converted from ``paper_unit``;
+* agreement between tables: one ``paper_case`` and one ``reference_key`` per set; the sets
+  enumerated in the schemas are the sets of ``shots.csv``; each case's ``shots_set`` holds the
+  case's shots and no other shot has a ``paper_case``; ``cases.csv`` repeats the constants of
+  ``paper_constants.csv``; each mass-loss point has its set's case; each row of
+  ``second_transcription`` matches its ``shots.csv`` row in striking velocity and depth, and
+  ``shots.original_shot``/``original_table`` say the same as the transcription.
+
+Every problem is one line naming the file, the data row (1-based, header not counted) and its
+line, and the column.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pandas as pd
+
+__all__ = ["KM_S_BELOW", "M_IN_MM_BELOW", "PAPER_UNITS", "project_problems", "schema_problems"]
+
+#: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
+KM_S_BELOW = 20.0
+#: A depth below this (mm) in a mm column is a depth written in m: the shallowest shot is 110 mm.
+M_IN_MM_BELOW = 10.0
+#: paper_constants: unit as printed -> (SI unit, factor); value == paper_value * factor.
+PAPER_UNITS = {
+    "MPa": ("Pa", 1e6),
+    "s^2/km^2": ("s^2/m^2", 1e-6),
+    "kg/m^3": ("kg/m^3", 1.0),
+    "1": ("1", 1.0),
+}
+
+_HEX40 = re.compile(r"[0-9a-f]{40}")
+_HEX64 = re.compile(r"[0-9a-f]{64}")
+
+
+def schema_problems(descriptor: str | Path) -> list[str]:
+    """Validate a data package against its Table Schemas with ``frictionless``.
+
+    Parameters
+    ----------
+    descriptor : str or Path
+        Path of ``datapackage.json``.
+
+    Returns
+    -------
+    list of str
+        Every error, one line each (``"shots.csv row 12 (line 13), column crh: ..."``); empty if
+        the package is valid.
+    """
+    import frictionless  # imported here: 0.25 s, needed only when validating
+
+    path = Path(descriptor)
+    report = frictionless.validate(str(path))
+    problems = [f"{path.name}: {e.message}" for e in report.errors]
+    for task in report.tasks:
+        problems += [_message(Path(task.place).name, e) for e in task.errors]
+    return problems
+
+
+def _message(fname: str, error) -> str:
+    row = getattr(error, "row_number", None)
+    col = getattr(error, "field_name", None)
+    if row is not None:
+        where = f"{fname} row {row - 1} (line {row})"
+    elif col is not None:
+        where = f"{fname} line 1 (header)"
+    else:
+        where = fname
+    if col:
+        where += f", column {col}"
+    cell = getattr(error, "cell", None)
+    label = getattr(error, "label", None)
+    shown = f"{cell!r}: " if cell else (f"header {label!r}: " if label and row is None else "")
+    return f"{where}: {shown}{error.title.lower()}" + (f" ({error.note})" if error.note else "")
+
+
+def _where(fname: str, index: int, column: str) -> str:
+    return f"{fname} row {index + 1} (line {index + 2}), column {column}"
+
+
+def _fmt(value: float) -> str:
+    return format(value, ".12g")
+
+
+def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
+    """The project's checks on a package that passed :func:`schema_problems`.
+
+    Parameters
+    ----------
+    desc : dict
+        The descriptor (``replicate.data.read_descriptor``).
+    tables : dict of str to pandas.DataFrame
+        Every table as loaded by ``replicate.data.load`` (SI units).
+
+    Returns
+    -------
+    list of str
+        Every problem, one line each; empty if none.
+    """
+    res = {r["name"]: r for r in desc["resources"]}
+    return (
+        _descriptor(desc)
+        + _vocabulary(res["shots"], tables["shots"])
+        + [p for name in res for p in _repeated_rows(res[name], tables[name], res[name]["path"])]
+        + _plausibility(tables)
+        + _paper_constants(tables["paper_constants"])
+        + _cross_tables(res, tables)
+        + _transcription(tables["shots"], tables["second_transcription"])
+    )
+
+
+def _descriptor(desc: dict) -> list[str]:
+    out = []
+    for r in desc["resources"]:
+        where = f"datapackage.json resource {r['name']}"
+        if not r.get("schema", {}).get("primaryKey"):
+            out.append(f"{where}: schema has no primaryKey")
+        sources = r.get("sources")
+        if not isinstance(sources, list) or not sources:
+            out.append(f"{where}: 'sources' is missing or empty (every resource needs a source)")
+            continue
+        for k, src in enumerate(sources, 1):
+            title = src.get("title") if isinstance(src, dict) else None
+            if not isinstance(title, str) or not title.strip():
+                out.append(f"{where}, source {k}: needs a non-empty 'title'")
+            elif "commit" in src and not _HEX40.fullmatch(str(src["commit"])):
+                out.append(f"{where}, source {k}: commit {src['commit']!r} is not a 40-digit hash")
+            elif "sha256" in src and not _HEX64.fullmatch(str(src["sha256"])):
+                out.append(f"{where}, source {k}: sha256 {src['sha256']!r} is not 64 hex digits")
+    return out
+
+
+def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
+    fld = next(f for f in res["schema"]["fields"] if f["name"] == "flags")
+    allowed = [v["value"] for v in fld["vocabulary"]]
+    out = []
+    for i, text in enumerate(shots["flags"]):
+        tags = text.split(fld.get("separator", ";")) if text else []
+        for tag in dict.fromkeys(tags):
+            if tag not in allowed:
+                out.append(
+                    f"{_where('shots.csv', i, 'flags')}: {tag!r} is not in the vocabulary "
+                    f"({', '.join(allowed)})"
+                )
+            elif tags.count(tag) > 1:
+                out.append(f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once")
+    return out
+
+
+def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
+    """Rows equal in every column but the primary key: a row pasted twice under a new key."""
+    pk = res["schema"].get("primaryKey", [])
+    pk = [pk] if isinstance(pk, str) else list(pk)
+    names = {f["name"] for f in res["schema"]["fields"]}
+    loaded_pk = [c for c in table.columns if c in set(pk) & names]
+    body = table.drop(columns=loaded_pk).astype(str).apply(tuple, axis=1)
+    first: dict[tuple, int] = {}
+    out = []
+    for i, cells in body.items():
+        j = first.setdefault(cells, int(i))
+        if j != i:
+            out.append(
+                f"{_where(fname, int(i), ','.join(pk))}: the row repeats row {j + 1} in every "
+                "column but the primary key (a duplicated row)"
+            )
+    return out
+
+
+def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
+    out = []
+    for name, vcol, fname in (
+        ("shots", "striking_velocity_m_s", "shots.csv"),
+        ("mass_loss", "striking_velocity_m_s", "mass_loss.csv"),
+    ):
+        for i, v in tables[name][vcol].items():
+            if v == 0:
+                out.append(f"{_where(fname, i, vcol)}: 0 m/s; a shot needs a striking velocity > 0")
+            elif v < KM_S_BELOW:
+                out.append(
+                    f"{_where(fname, i, vcol)}: {_fmt(v)} m/s looks like km/s (values are "
+                    f"in m/s; did you mean {_fmt(v * 1e3)}?)"
+                )
+    for i, d in tables["shots"]["depth_m"].items():
+        if d * 1e3 < M_IN_MM_BELOW:
+            out.append(
+                f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
+                f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
+            )
+    for name, lcol, fname in (
+        ("shots", "projectile_length_mm", "shots.csv"),
+        ("cases", "projectile_length_m", "cases.csv"),
+    ):
+        t = tables[name]
+        nose = 0.5 * t["projectile_diameter_m"] * (4.0 * t["crh"] - 1.0).clip(lower=0.0) ** 0.5
+        for i in t.index[t["projectile_length_m"] <= nose]:
+            out.append(
+                f"{_where(fname, int(i), lcol)}: projectile length "
+                f"{_fmt(t.at[i, 'projectile_length_m'])} m is not longer than its nose "
+                f"({_fmt(nose[i])} m for diameter {_fmt(t.at[i, 'projectile_diameter_m'])} m, "
+                f"CRH {_fmt(t.at[i, 'crh'])}): a length or CRH in the wrong unit?"
+            )
+    return out
+
+
+def _paper_constants(pc: pd.DataFrame) -> list[str]:
+    out = []
+    for i, r in pc.iterrows():
+        si_unit, factor = PAPER_UNITS.get(r.paper_unit, (r.unit, 1.0))
+        if r.paper_unit and r.paper_unit not in PAPER_UNITS:
+            out.append(
+                f"{_where('paper_constants.csv', i, 'paper_unit')}: {r.paper_unit!r} is not a "
+                f"known paper unit ({', '.join(PAPER_UNITS)}, or empty)"
+            )
+        elif si_unit != r.unit:
+            out.append(
+                f"{_where('paper_constants.csv', i, 'unit')}: {r.unit!r} does not match "
+                f"paper_unit {r.paper_unit!r} (expected {si_unit!r})"
+            )
+        elif not math.isclose(r.value, r.paper_value * factor, rel_tol=1e-12, abs_tol=0.0):
+            out.append(
+                f"{_where('paper_constants.csv', i, 'value')}: {_fmt(r.value)} is not "
+                f"paper_value {_fmt(r.paper_value)} {r.paper_unit} in {r.unit} "
+                f"({_fmt(r.paper_value * factor)})"
+            )
+    return out
+
+
+def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
+    shots, cases, consts, ml = (
+        tables[n] for n in ("shots", "cases", "paper_constants", "mass_loss")
+    )
+    out = []
+    for key in ("paper_case", "reference_key"):
+        for set_name, grp in shots.groupby("set", sort=False):
+            vals = grp[key].astype(object).where(grp[key].notna(), "")
+            if vals.nunique() > 1:
+                i = int(vals.index[vals != vals.iloc[0]][0])
+                out.append(
+                    f"{_where('shots.csv', i, key)}: set {set_name!r} mixes values "
+                    f"{', '.join(map(str, vals.unique()))}; one value per set"
+                )
+    present = sorted(shots["set"].unique())
+    for name, fld in (("shots", "set"), ("cases", "shots_set"), ("mass_loss", "set")):
+        f = next(f for f in res[name]["schema"]["fields"] if f["name"] == fld)
+        enum = sorted(f.get("constraints", {}).get("enum", []))
+        if enum != present:
+            out.append(
+                f"datapackage.json resource {name}, field {fld}: enum {enum} differs from "
+                f"the sets present in shots.csv {present}"
+            )
+    for i, c in cases.iterrows():
+        if not (shots.loc[shots["set"] == c.shots_set, "paper_case"] == c.case).all():
+            out.append(
+                f"{_where('cases.csv', i, 'shots_set')}: the shots of set {c.shots_set!r} "
+                f"do not all have paper_case {c.case} in shots.csv"
+            )
+    stray = shots[shots["paper_case"].notna() & ~shots["set"].isin(cases["shots_set"])]
+    for i, r in stray.iterrows():
+        out.append(
+            f"{_where('shots.csv', i, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
+            "no case's shots_set in cases.csv"
+        )
+    by_name = dict(zip(consts["name"], consts["value"]))
+    for i, c in cases.iterrows():
+        for col, const in (
+            ("forcing_A_Pa", "A"),
+            ("forcing_B_Pa_s_m", "B"),
+            ("forcing_C_kg_m3", "C"),
+            ("c0_s2_m2", "c0"),
+        ):
+            key = f"{const}_case{c.case}"
+            if key not in by_name:
+                out.append(
+                    f"paper_constants.csv: no row named {key!r} (needed by cases.csv row {i + 1})"
+                )
+            elif not math.isclose(c[col], by_name[key], rel_tol=1e-12, abs_tol=0.0):
+                out.append(
+                    f"{_where('cases.csv', i, col)}: {_fmt(c[col])} differs from {key} = "
+                    f"{_fmt(by_name[key])} in paper_constants.csv"
+                )
+    set_case = shots.groupby("set")["paper_case"].first()
+    for i, p in ml.iterrows():
+        expected = set_case.get(p.set)
+        if not pd.isna(p.paper_case) and (pd.isna(expected) or int(p.paper_case) != int(expected)):
+            shown = "empty" if pd.isna(expected) else int(expected)
+            out.append(
+                f"{_where('mass_loss.csv', i, 'paper_case')}: {p.paper_case} but the shots "
+                f"of set {p.set!r} have paper_case {shown}"
+            )
+    return out
+
+
+def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
+    out = []
+    by_row = shots.set_index("compilation_row")
+    for i, t in tr.iterrows():
+        where = _where("second_transcription.csv", i, "compilation_row")
+        if t.compilation_row not in by_row.index:
+            out.append(f"{where}: {t.compilation_row} is no compilation_row of shots.csv")
+            continue
+        s = by_row.loc[t.compilation_row]
+        same = math.isclose(
+            s.striking_velocity_m_s, t.striking_velocity_m_s, rel_tol=1e-12
+        ) and math.isclose(s.depth_m, t.depth_m, rel_tol=1e-12)
+        if not same:
+            out.append(
+                f"{where}: shot {t.shot} ({_fmt(t.striking_velocity_m_s)} m/s, "
+                f"{_fmt(t.depth_m)} m) does not match shots.csv row {t.compilation_row} "
+                f"({_fmt(s.striking_velocity_m_s)} m/s, {_fmt(s.depth_m)} m)"
+            )
+        if (s.original_shot, s.original_table) != (t.shot, t.original_table):
+            out.append(
+                f"shots.csv compilation_row {t.compilation_row}, column original_shot: "
+                f"{s.original_shot!r} ({s.original_table!r}), but second_transcription.csv "
+                f"row {i + 1} gives {t.shot!r} ({t.original_table!r})"
+            )
+    listed = set(tr["compilation_row"])
+    for i, s in shots[shots["original_shot"].ne("") | shots["original_table"].ne("")].iterrows():
+        if s.compilation_row not in listed:
+            out.append(
+                f"{_where('shots.csv', int(i), 'original_shot')}: {s.original_shot!r} but "
+                "second_transcription.csv has no row for this shot"
+            )
+    return out
