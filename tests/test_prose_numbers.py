@@ -1,0 +1,249 @@
+"""Numbers in the chapters' prose come from the cells that compute them (myst-nb glue).
+
+Every markdown cell of every book/*.ipynb is scanned for a number followed by a unit or % ("21 %",
+"0.94 m", "1024 m/s", "58.4 MPa", "1.5 km/s", "0.13 s^2/km^2", "200-1500 m/s"). Numbers inside a
+glue role ({glue:text}`key:.1f`, {glue}`key`), inside math ($...$, $$...$$, ```{math}```,
+\\begin{...}...\\end{...}), inside code (`...`, fenced blocks) or inside any other role's target
+({ref}`...`, {cite:p}`...`) are not prose and are skipped. Each remaining one must be listed, exactly
+as written (whitespace collapsed), in the notebook's metadata:
+
+    nb.metadata["replicate"]["typed_numbers"] = ["0.1 %", "800 m/s", ...]
+
+and the list may only hold values that were chosen (criteria, inputs) or quoted (from the paper or
+the data); every computed number goes through glue. The test also fails when a listed number is no
+longer in the prose (a stale list), and when the prose uses a glue key that no cell of the notebook
+glues (the committed outputs are searched; under `jupyter-book build -W` myst-nb's warning for a
+missing key would fail the build, but only after a full execution).
+
+The test_selfcheck_* tests run the same functions on synthetic notebooks, so each check is shown
+to be able to fail.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
+
+# Units, longest first so that "mm" is not read as "m" and "MPa" not as "Pa".
+UNITS = sorted(
+    [
+        "%",
+        "per cent",
+        "‰",
+        "km/s",
+        "m/s",
+        "mm/s",
+        "m/s²",
+        "m/s^2",
+        "km²/s²",
+        "km^2/s^2",
+        "m²/s²",
+        "m^2/s^2",
+        "s²/km²",
+        "s^2/km^2",
+        "s²/m²",
+        "s^2/m^2",
+        "kg/m³",
+        "kg/m3",
+        "kg/m^3",
+        "g/cm³",
+        "g/cm3",
+        "km",
+        "m",
+        "cm",
+        "mm",
+        "µm",
+        "μm",
+        "nm",
+        "in",
+        "kg",
+        "g",
+        "t",
+        "s",
+        "ms",
+        "µs",
+        "μs",
+        "ns",
+        "min",
+        "h",
+        "Pa",
+        "kPa",
+        "MPa",
+        "GPa",
+        "N",
+        "kN",
+        "MN",
+        "J",
+        "kJ",
+        "MJ",
+        "W",
+        "Hz",
+        "kHz",
+        "°",
+        "°C",
+        "K",
+        "px",
+        "pt",
+        "dpi",
+        "MB",
+        "kB",
+        "GB",
+    ],
+    key=len,
+    reverse=True,
+)
+_NUM = r"[-−+]?\d+(?:[.,]\d+)*(?:\s*[×x]\s*10(?:\^\{?[-−]?\d+\}?|[⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+))?"
+# "in" is a unit only after a number of inches ("7 in wide"), never in running text ("2 in the"):
+# it is left out of the pattern; "t" (tonne) likewise ("3 times" is safe, but "case 3 t..." is not).
+_UNIT = "|".join(re.escape(u) for u in UNITS if u not in ("in", "t"))
+TYPED = re.compile(
+    rf"(?<![\w.,/^_-]){_NUM}(?:\s*(?:-|–|−|to)\s*{_NUM})?[ \u00a0\u202f]?(?:{_UNIT})(?![\w²³⁻/^])"
+)
+
+GLUE_ROLE = re.compile(r"\{glue(?::[a-z]+)?\}`([^`]*)`")
+GLUE_DIRECTIVE = re.compile(r"^```\{glue(?::[a-z]+)?\}\s+(\S+)", re.MULTILINE)
+# What is not prose, removed before the scan (in this order).
+NOT_PROSE = [
+    re.compile(r"^(```+|~~~+).*?^\1[ \t]*$", re.MULTILINE | re.DOTALL),  # fenced blocks, {math}
+    re.compile(r"\$\$.*?\$\$", re.DOTALL),
+    re.compile(r"\\begin\{(\w+\*?)\}.*?\\end\{\1\}", re.DOTALL),
+    re.compile(r"(?<![\\$])\$(?!\$)(?:\\.|[^$\\])+?\$"),
+    re.compile(r"\{[\w:.-]+\}`[^`]*`"),  # any role: glue, ref, cite, doc, download, ...
+    re.compile(r"`[^`]*`"),
+    re.compile(r"<!--.*?-->", re.DOTALL),
+    re.compile(r"\]\([^)]*\)"),  # link targets
+    re.compile(r"<[^>]+>"),  # HTML tags and their attributes
+]
+
+
+def prose(markdown: str) -> str:
+    """The markdown with math, code, roles, links and HTML removed (each replaced by a space)."""
+    for pattern in NOT_PROSE:
+        markdown = pattern.sub(" ", markdown)
+    return markdown
+
+
+def normalise(token: str) -> str:
+    return re.sub(r"[\s\u00a0\u202f]+", " ", token).strip()
+
+
+def typed_numbers(markdown: str) -> list[str]:
+    """The numbers with a unit or % in the prose of one markdown text, as written."""
+    return [normalise(m.group(0)) for m in TYPED.finditer(prose(markdown))]
+
+
+def glue_keys_used(markdown: str) -> set[str]:
+    keys = {m.group(1).split(":")[0].strip() for m in GLUE_ROLE.finditer(markdown)}
+    keys |= set(GLUE_DIRECTIVE.findall(markdown))
+    return {k for k in keys if "::" not in k}  # "notebook::key" is glued in another notebook
+
+
+def glue_keys_defined(nb) -> set[str]:
+    """Keys glued by the notebook's code cells (myst-nb stores them in the outputs' metadata)."""
+    keys = set()
+    for cell in nb.cells:
+        for out in cell.get("outputs", []) if cell.cell_type == "code" else []:
+            name = out.get("metadata", {}).get("scrapbook", {}).get("name")
+            if name:
+                keys.add(name)
+    return keys
+
+
+def problems(nb) -> list[str]:
+    """Everything wrong with the numbers and glue keys of one notebook (empty: all good)."""
+    listed = list(nb.metadata.get("replicate", {}).get("typed_numbers", []))
+    found: list[str] = []
+    used: set[str] = set()
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            found += typed_numbers(cell.source)
+            used |= glue_keys_used(cell.source)
+    out = []
+    unlisted = sorted(set(found) - set(listed), key=found.index)
+    if unlisted:
+        out.append(
+            "typed numbers in the prose that are not in metadata.replicate.typed_numbers "
+            f"(glue them if a cell computes them, list them if chosen or quoted): {unlisted}"
+        )
+    stale = [n for n in listed if n not in found]
+    if stale:
+        out.append(f"listed in metadata.replicate.typed_numbers but not in the prose: {stale}")
+    missing = sorted(used - glue_keys_defined(nb))
+    if missing:
+        out.append(f"glue keys used in the prose that no cell glues: {missing}")
+    return out
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_prose_numbers_come_from_cells(path):
+    found = problems(nbformat.read(path, as_version=4))
+    assert not found, f"{path.name}:\n  " + "\n  ".join(found)
+
+
+# --------------------------------------------------------------------------------------------
+# Self-checks on synthetic notebooks
+# --------------------------------------------------------------------------------------------
+
+
+def _nb(markdown: list[str], listed=None, glued=()):
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell(m) for m in markdown]
+    code = nbformat.v4.new_code_cell("glue(...)")
+    code.outputs = [
+        nbformat.v4.new_output(
+            "display_data", data={"text/plain": "1"}, metadata={"scrapbook": {"name": k}}
+        )
+        for k in glued
+    ]
+    nb.cells.append(code)
+    if listed is not None:
+        nb.metadata["replicate"] = {"typed_numbers": listed}
+    return nb
+
+
+def test_selfcheck_finds_typed_numbers_with_units():
+    text = (
+        "Mass loss 6.4 % and -21.2 %, depth 0.94 m at 1024 m/s, 58.4 MPa, 1.5 km/s, "
+        "c0 = 0.13 s^2/km^2 (0.067 s²/km²), over 200-1500 m/s, 3 to 4 %, 7.8 × 10⁻⁸ s²/m², "
+        "2320 kg/m³, 20.3 mm."
+    )
+    assert typed_numbers(text) == [
+        "6.4 %", "-21.2 %", "0.94 m", "1024 m/s", "58.4 MPa", "1.5 km/s", "0.13 s^2/km^2",
+        "0.067 s²/km²", "200-1500 m/s", "3 to 4 %", "7.8 × 10⁻⁸ s²/m²", "2320 kg/m³", "20.3 mm",
+    ]  # fmt: skip
+
+
+def test_selfcheck_skips_what_is_not_prose():
+    text = (
+        "Case 3 at {glue:text}`v:.0f` m/s gives {glue}`loss` %; $V_s = 800$ m/s is math, so is "
+        "$$x = 5 \\%$$ and\n```{math}\n y = 3 m\n```\n\\begin{align} z &= 2 m \\end{align}\n"
+        "code `dt = 2 s`, a ref {ref}`1 m <eq-1>`, [a link](page.html#x-5-m), "
+        "<span title='4 m'>x</span>, case 3 mass, 2 meshes, 128 nodes, Eq. (2) s."
+    )
+    assert typed_numbers(text) == []
+
+
+def test_selfcheck_unlisted_stale_and_missing_glue_are_reported():
+    nb = _nb(["Loss 6.4 % at 1024 m/s.", "Speed {glue:text}`v_max:.0f` m/s."], ["1024 m/s", "7 %"])
+    found = problems(nb)
+    assert len(found) == 3, found
+    assert "['6.4 %']" in found[0] and "not in metadata" in found[0]
+    assert "['7 %']" in found[1] and "not in the prose" in found[1]
+    assert "['v_max']" in found[2]
+
+
+def test_selfcheck_clean_notebook_passes():
+    nb = _nb(
+        ["Loss {glue:text}`loss:.1f` % at 1024 m/s, criterion 0.1 %.", "```{glue:figure} fig\n```"],
+        ["1024 m/s", "0.1 %"],
+        glued=("loss", "fig"),
+    )
+    assert problems(nb) == []
+    assert problems(_nb(["No number here."])) == []
+    assert problems(_nb(["At 800 m/s."])) != []  # no metadata at all: unlisted
