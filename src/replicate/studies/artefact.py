@@ -1,0 +1,383 @@
+"""Is the paper's small abrasion effect an artefact of its node scheme? (issue 13)
+
+Four studies on the paper's two test shots (case 3 at 1024 m/s, case 5 at 1162 m/s, the paper's
+forcing, mu = 0):
+
+* :func:`variant_runs`: the same shot under each scheme, tip rule and local wear law that
+  :func:`replicate.simulate` offers (:func:`variants`), at three node counts: depth, mass loss,
+  tip recession, validity, the nose factor its own scheme sees, and the final nose.
+* :func:`rounded_tip_runs`: continuity in the initial data: both schemes started from noses whose
+  tip is rounded with radius 0.1-2 mm (:class:`replicate.Projectile` ``tip_radius``), at three
+  node counts.
+* :func:`convergence_map`: for which striking velocities each scheme converges (every level
+  valid, no erratic sequence, the default numerics within :data:`TOLERANCE` of the reference),
+  refining the nodes and the time step with :mod:`replicate.convergence`.
+* :func:`verdict`: the sentence that the tables support about "within a few percent".
+
+Tip rules and wear laws are read from ``replicate.procedure.TIP_RULES`` and
+``replicate.procedure.LAWS`` where they exist and :func:`replicate.simulate` accepts the ``tip``
+and ``law`` keywords; otherwise only today's rule (the mirror segment) and Eq. (7)'s law are run.
+Nothing is filled in for a rule or law that the solver does not have.
+
+Everything is SI: m, m/s; mass loss, abrasion effect and errors are fractions.
+"""
+
+from __future__ import annotations
+
+import inspect
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+
+from .. import procedure
+from ..admissibility import scheme_nose_factor
+from ..cases import case
+from ..closed_form import rigid_depth
+from ..convergence import extrapolate, refined_numerics
+from ..laws import mass_loss_exact
+from ..procedure import Numerics, simulate, sweep
+
+#: The paper's test shot of each case (striking velocity in m/s) at which the book quotes the effect.
+SHOTS = {3: 1024.0, 5: 1162.0}
+#: Node counts of the refinement studies (the default, 128, in the middle).
+NODES = (64, 128, 256)
+#: Tip radii of the rounded-tip study, in m.
+TIP_RADII = (0.0, 1e-4, 5e-4, 1e-3, 2e-3)
+#: Largest relative error of the default numerics (against the refined reference) for a
+#: velocity to count as converged in :func:`convergence_map`; a chosen criterion.
+TOLERANCE = 0.01
+#: A sequence whose values change by less than this (relative) from level to level has
+#: converged even if its tiny changes have no trend (extrapolate calls it "erratic"); a chosen
+#: noise floor, well below :data:`TOLERANCE`.
+NOISE = 1e-4
+#: A depth within this fraction of the rigid depth is "within a few percent" (a chosen reading).
+FEW_PERCENT = 0.05
+
+
+def _keywords() -> set[str]:
+    return set(inspect.signature(simulate).parameters)
+
+
+def tip_rules() -> tuple[str, ...]:
+    """The paper scheme's tip rules the solver offers (``("mirror",)`` until ``tip=`` exists)."""
+    rules = getattr(procedure, "TIP_RULES", None)
+    return tuple(rules) if rules and "tip" in _keywords() else ("mirror",)
+
+
+def wear_laws() -> tuple[str, ...]:
+    """The local wear laws the solver offers (``("paper",)``, Eq. (7), until ``law=`` exists)."""
+    laws = getattr(procedure, "LAWS", None)
+    return tuple(laws) if laws and "law" in _keywords() else ("paper",)
+
+
+def variants() -> pd.DataFrame:
+    """The variants to compare: the default scheme under each wear law, the paper scheme under
+    each tip rule (Eq. (7)'s law). Columns ``variant`` (a label), ``scheme``, ``tip``, ``law``."""
+    rows = [{"scheme": "godunov", "tip": "", "law": law} for law in wear_laws()]
+    rows += [{"scheme": "paper", "tip": rule, "law": "paper"} for rule in tip_rules()]
+    for row in rows:
+        law = "Eq. (7)" if row["law"] == "paper" else f"{row['law']} law"
+        row["variant"] = (
+            f"default, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
+        )
+    return pd.DataFrame(rows, columns=["variant", "scheme", "tip", "law"])
+
+
+def _options(tip: str, law: str) -> dict:
+    """Keywords for :func:`replicate.simulate`: only those it accepts and that differ from today."""
+    keywords = _keywords()
+    out = {}
+    if tip and "tip" in keywords:
+        out["tip"] = tip
+    if law and "law" in keywords:
+        out["law"] = law
+    return out
+
+
+def _row(res, rigid: float) -> dict:
+    exact = float(
+        mass_loss_exact(
+            res.velocity,
+            res.inputs["projectile"],
+            res.inputs["target"],
+            p=res.inputs["p"],
+            q=res.inputs["q"],
+        )
+    )
+    return {
+        "depth_m": res.depth,
+        "tip_depth_m": res.tip_depth,
+        "rigid_depth_m": rigid,
+        "abrasion_effect": res.depth / rigid - 1.0,
+        "mass_loss": res.mass_loss,
+        "mass_loss_exact": exact,
+        "tip_recession_m": res.tip_recession,
+        "nose_factor": scheme_nose_factor(res),
+        "valid": res.valid,
+        "reason": res.reason,
+    }
+
+
+def variant_runs(case_numbers=(3, 5), nodes=NODES) -> dict[str, pd.DataFrame]:
+    """Every variant (:func:`variants`) on each case's test shot (:data:`SHOTS`) at each node count.
+
+    Returns
+    -------
+    dict of pandas.DataFrame
+        ``"runs"``: one row per case, variant and node count with ``case``, ``variant``,
+        ``scheme``, ``tip``, ``law``, ``nodes``, ``striking_velocity_m_s``, ``depth_m``,
+        ``tip_depth_m``, ``rigid_depth_m`` (exact, :func:`replicate.rigid_depth`),
+        ``abrasion_effect`` (depth / rigid depth - 1), ``mass_loss``, ``mass_loss_exact``
+        (Eq. (4)), ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
+        :func:`replicate.admissibility.scheme_nose_factor`), ``valid``, ``reason``.
+        ``"noses"``: the final contours, one row per point: ``case``, ``variant``, ``nodes``,
+        ``r_m``, ``h_m``.
+    """
+    rows, noses = [], []
+    for n in case_numbers:
+        c = case(n)
+        v = SHOTS[n]
+        rigid = float(rigid_depth(c.projectile, c.forcing, v))
+        for var in variants().itertuples(index=False):
+            for count in nodes:
+                res = simulate(
+                    c.projectile,
+                    c.target,
+                    v,
+                    forcing=c.forcing,
+                    scheme=var.scheme,
+                    numerics=Numerics(nodes=count),
+                    **_options(var.tip, var.law),
+                )
+                key = {"case": n, "variant": var.variant, "nodes": count}
+                rows.append(
+                    {
+                        **key,
+                        "scheme": var.scheme,
+                        "tip": var.tip,
+                        "law": var.law,
+                        "striking_velocity_m_s": v,
+                        **_row(res, rigid),
+                    }
+                )
+                noses.append(pd.DataFrame({**key, "r_m": res.nose.r, "h_m": res.nose.h}))
+    return {"runs": pd.DataFrame(rows), "noses": pd.concat(noses, ignore_index=True)}
+
+
+def sequence_converges(values) -> bool:
+    """True if a refinement sequence (coarsest first) converges: it is not erratic
+    (:func:`replicate.convergence.extrapolate`), or all its level-to-level changes are below
+    :data:`NOISE` (relative)."""
+    values = np.asarray(values, dtype=float)
+    if extrapolate(values).status != "erratic":
+        return True
+    return bool(np.all(np.abs(np.diff(values) / values[1:]) <= NOISE))
+
+
+def refinement_status(values, valid) -> str:
+    """ "invalid" if a level is not valid, else "converged" if :func:`sequence_converges`, else
+    "erratic"."""
+    if not np.all(valid):
+        return "invalid"
+    return "converged" if sequence_converges(values) else "erratic"
+
+
+def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
+    """One row per group of ``keys``: the values at 128 nodes and the refinement status.
+
+    Columns: ``keys``, then ``depth_m``, ``tip_depth_m``, ``abrasion_effect``, ``mass_loss``,
+    ``tip_recession_m``, ``nose_factor``, ``valid`` (at the default 128 nodes),
+    ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status` over the node counts),
+
+    ``depth_change`` (|depth(finest) / depth(128) - 1|) and ``converged`` (both statuses
+    "converged").
+    """
+    out = []
+    for key, g in runs.sort_values("nodes").groupby(list(keys), sort=False):
+        base = g[g["nodes"] == Numerics().nodes].iloc[0]
+        depth = refinement_status(g["depth_m"], g["valid"])
+        loss = refinement_status(g["mass_loss"], g["valid"])
+        out.append(
+            {
+                **dict(zip(keys, key if isinstance(key, tuple) else (key,))),
+                **{
+                    c: base[c]
+                    for c in (
+                        "depth_m",
+                        "tip_depth_m",
+                        "abrasion_effect",
+                        "mass_loss",
+                        "tip_recession_m",
+                        "nose_factor",
+                        "valid",
+                    )
+                },
+                "depth_status": depth,
+                "mass_loss_status": loss,
+                "depth_change": abs(g["depth_m"].iloc[-1] / base["depth_m"] - 1.0),
+                "converged": depth == "converged" and loss == "converged",
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.DataFrame:
+    """Both schemes (today's tip rule, Eq. (7)) from noses rounded with each tip radius.
+
+    One row per case, scheme, tip radius and node count: ``case``, ``scheme``, ``tip_radius_m``,
+    ``nodes``, ``striking_velocity_m_s`` and the columns of :func:`variant_runs` (the rigid
+    depth is that of the rounded projectile, whose nose factor is larger).
+    """
+    rows = []
+    for n in case_numbers:
+        c = case(n)
+        v = SHOTS[n]
+        for b in radii:
+            p = replace(c.projectile, tip_radius=b)
+            rigid = float(rigid_depth(p, c.forcing, v))
+            for scheme in procedure.SCHEMES:
+                for count in nodes:
+                    res = simulate(
+                        p,
+                        c.target,
+                        v,
+                        forcing=c.forcing,
+                        scheme=scheme,
+                        numerics=Numerics(nodes=count),
+                    )
+                    rows.append(
+                        {
+                            "case": n,
+                            "scheme": scheme,
+                            "tip_radius_m": b,
+                            "nodes": count,
+                            "striking_velocity_m_s": v,
+                            **_row(res, rigid),
+                        }
+                    )
+    return pd.DataFrame(rows)
+
+
+def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -> pd.DataFrame:
+    """For each scheme, case and striking velocity: does the default-numerics result converge?
+
+    The nodes and (separately) the time step are refined by 2 per level from the defaults
+    (:func:`replicate.convergence.refined_numerics`, ``levels`` levels each). A velocity counts
+    as converged if every run is valid, every sequence of the depth and the mass loss converges
+    (:func:`sequence_converges`) and the defaults are within :data:`TOLERANCE` of both
+    references (:func:`replicate.convergence.extrapolate`). Default velocities: 200-1000 m/s by
+    100 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown begins.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``case``, ``scheme``, ``striking_velocity_m_s``, ``all_valid``, ``depth_error`` and
+        ``mass_loss_error`` (largest relative error of the defaults over both parameters; NaN
+        where a sequence is erratic or invalid), ``mass_loss_exact_error`` (finest level against
+        Eq. (4), relative, signed; the two refinements' largest magnitude), ``converged``.
+    """
+    if velocities_m_s is None:
+        velocities_m_s = np.r_[np.arange(200.0, 1000.0, 100.0), np.arange(1000.0, 1501.0, 50.0)]
+    v = np.asarray(velocities_m_s, dtype=float)
+    rows = []
+    for n in case_numbers:
+        c = case(n)
+        exact = mass_loss_exact(v, c.projectile, c.target)
+        for scheme in procedure.SCHEMES:
+            runs = {
+                parameter: [
+                    sweep(
+                        c.projectile,
+                        c.target,
+                        v,
+                        forcing=c.forcing,
+                        scheme=scheme,
+                        numerics=refined_numerics(parameter, level, scheme=scheme),
+                    )
+                    for level in range(levels)
+                ]
+                for parameter in ("nodes", "dt")
+            }
+            for i, vs in enumerate(v):
+                valid = all(bool(r["valid"].iloc[i]) for seq in runs.values() for r in seq)
+                errors = {"depth_m": [], "mass_loss": []}
+                ok = valid
+                for seq in runs.values():
+                    for quantity, found in errors.items():
+                        values = [float(r[quantity].iloc[i]) for r in seq]
+                        ok = ok and sequence_converges(values)
+                        found.append(abs(values[0] / extrapolate(values).value - 1.0))
+                finest = [
+                    float(seq[-1]["mass_loss"].iloc[i]) / exact[i] - 1.0 for seq in runs.values()
+                ]
+                depth_err, loss_err = max(errors["depth_m"]), max(errors["mass_loss"])
+                rows.append(
+                    {
+                        "case": n,
+                        "scheme": scheme,
+                        "striking_velocity_m_s": float(vs),
+                        "all_valid": valid,
+                        "depth_error": depth_err if ok else np.nan,
+                        "mass_loss_error": loss_err if ok else np.nan,
+                        "mass_loss_exact_error": max(finest, key=abs),
+                        "converged": bool(ok and max(depth_err, loss_err) <= TOLERANCE),
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def converged_range(cmap: pd.DataFrame) -> pd.DataFrame:
+    """Per case and scheme, the velocity range in m/s from the lowest velocity of
+    :func:`convergence_map` over which every velocity converges (``converged_to_m_s``; NaN if
+    the lowest does not), and the lowest velocity that does not (``first_failure_m_s``, NaN if
+    none)."""
+    out = []
+    for (n, scheme), g in cmap.sort_values("striking_velocity_m_s").groupby(
+        ["case", "scheme"], sort=True
+    ):
+        v, ok = g["striking_velocity_m_s"].to_numpy(), g["converged"].to_numpy()
+        bad = np.flatnonzero(~ok)
+        first = bad[0] if bad.size else v.size
+        out.append(
+            {
+                "case": n,
+                "scheme": scheme,
+                "from_m_s": float(v[0]),
+                "converged_to_m_s": float(v[first - 1]) if first > 0 else np.nan,
+                "first_failure_m_s": float(v[first]) if bad.size else np.nan,
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def verdict(summary: pd.DataFrame) -> str:
+    """The sentence the variant table supports about the paper's "within a few percent".
+
+    ``summary`` is :func:`summarize_refinement` of :func:`variant_runs` by case and variant.
+    "A few percent" is read as an abrasion effect (depth / rigid depth - 1) of at most
+    :data:`FEW_PERCENT` in magnitude; only converged variants count.
+    """
+    ok = summary[summary["converged"]]
+    small = ok[ok["abrasion_effect"].abs() <= FEW_PERCENT]
+    lines = []
+    for n, g in ok.groupby("case", sort=True):
+        parts = ", ".join(f"{r.variant} {100 * r.abrasion_effect:+.1f} %" for r in g.itertuples())
+        lines.append(f"case {n}: {parts}")
+    not_ok = summary[~summary["converged"]]
+    head = (
+        f"Of the converged variants, {len(small)} of {len(ok)} keep the depth within "
+        f"{100 * FEW_PERCENT:.0f} % of the rigid depth"
+    )
+    if len(small):
+        head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
+    head += ". Converged abrasion effects: " + "; ".join(lines) + "."
+    if len(not_ok):
+        head += (
+            " Not converged under refinement (not counted): "
+            + "; ".join(
+                f"case {r.case}, {r.variant} ({r.depth_status})" for r in not_ok.itertuples()
+            )
+            + "."
+        )
+    return head
