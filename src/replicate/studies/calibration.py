@@ -233,6 +233,8 @@ def likelihood_grid(
     tip = np.array([r[0] for r in rows])
     valid = np.array([r[1] for r in rows])
     sq = np.sum((tip / s.depths - 1.0) ** 2, axis=-1)
+    # a perfect fit (S = 0) would give log L = +inf and no posterior: floor S at the tiniest float
+    sq = np.maximum(sq, np.finfo(float).tiny)
     loglik = np.where(valid.all(axis=-1), -0.5 * s.depths.size * np.log(sq), -np.inf)
     return LikelihoodGrid(s, A, k, tip, valid, loglik)
 

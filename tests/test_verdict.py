@@ -1,0 +1,124 @@
+"""Tests of replicate.studies.verdict: the depth verdict of the paper's cases.
+
+Expected values come from independent package functions (rigid_depth, forrestal_depth, sweep) or
+from the definitions of the statistics, never from a stored run.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import replicate as rp
+from replicate.cases import case
+from replicate.studies import verdict as vd
+from replicate.studies.adapters import depth_flagged
+
+CLOSED = {"rigid": {"abrasion": False}, "Forrestal (crater)": None}
+
+
+@pytest.fixture(scope="module")
+def result():
+    return vd.verdict((3,), models=CLOSED)
+
+
+def test_predict_matches_the_closed_forms():
+    c = case(3)
+    v = np.array([400.0, 800.0, 1200.0])
+    forr = vd.predict(None, c.projectile, c.target, v, c.forcing)
+    assert np.allclose(
+        forr["tip_depth_m"], rp.forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
+    )
+    assert forr["valid"].all()
+    rigid = vd.predict({"abrasion": False}, c.projectile, c.target, v, c.forcing)
+    assert np.allclose(rigid["tip_depth_m"], rp.rigid_depth(c.projectile, c.forcing, v), rtol=1e-3)
+
+
+def test_predict_uses_the_tip_depth_not_the_body_displacement():
+    c = case(3)
+    v = [1024.0]
+    worn = vd.predict({"scheme": "godunov"}, c.projectile, c.target, v, c.forcing)
+    runs = rp.sweep(c.projectile, c.target, v, forcing=c.forcing)
+    assert worn["tip_depth_m"].iloc[0] == runs["tip_depth_m"].iloc[0]
+    assert worn["tip_depth_m"].iloc[0] < runs["depth_m"].iloc[0]
+
+
+@pytest.mark.parametrize("model", [None, {"abrasion": False}])
+def test_fit_A_recovers_the_A_that_made_the_depths(model):
+    c = case(5)
+    v = np.array([450.0, 650.0, 820.0])
+    truth = rp.Forcing(A=610e6, C=c.forcing.C)
+    depths = vd.predict(model, c.projectile, c.target, v, truth)["tip_depth_m"].to_numpy()
+    fitted = vd.fit_A(model, c.projectile, c.target, v, depths, c.forcing)
+    assert fitted == pytest.approx(610e6, rel=2e-3)
+
+
+def test_fit_A_rejects_mismatched_data():
+    c = case(5)
+    with pytest.raises(ValueError, match="depths_m"):
+        vd.fit_A(None, c.projectile, c.target, [400.0, 500.0], [0.3], c.forcing)
+
+
+def test_summary_is_the_statistics_of_the_shot_errors(result):
+    shots, summary = result["shots"], result["summary"]
+    c = case(3).shots()
+    flagged = depth_flagged(c)
+    expected_n = {
+        "all shots": len(c),
+        "unflagged shots": int((~flagged).sum()),
+        f"Vs > {vd.FAST:.0f} m/s": int((c["striking_velocity_m_s"] > vd.FAST).sum()),
+    }
+    assert set(summary["model"]) == set(CLOSED) and set(summary["forcing"]) == set(vd.FORCINGS)
+    for _, row in summary.iterrows():
+        sel = shots[(shots["model"] == row["model"]) & (shots["forcing"] == row["forcing"])]
+        if row["subset"] == "unflagged shots":
+            sel = sel[~sel["flagged"]]
+        elif row["subset"].startswith("Vs >"):
+            sel = sel[sel["striking_velocity_m_s"] > vd.FAST]
+        err = 100 * (sel["tip_depth_m"] / sel["depth_m"] - 1)
+        assert row["n"] == expected_n[row["subset"]] and row["n_invalid"] == 0
+        assert row["mean_abs_err_pct"] == pytest.approx(err.abs().mean(), rel=1e-12)
+        assert row["bias_pct"] == pytest.approx(err.mean(), rel=1e-12)
+
+
+def test_refit_improves_the_fit_on_the_slow_shots(result):
+    shots = result["shots"]
+    slow = shots[shots["striking_velocity_m_s"] <= vd.FIT_MAX_VELOCITY]
+    for model in CLOSED:
+        sq = {
+            f: float(
+                (slow[(slow["model"] == model) & (slow["forcing"] == f)]["err_pct"] ** 2).sum()
+            )
+            for f in vd.FORCINGS
+        }
+        assert sq[vd.FORCINGS[1]] <= sq[vd.FORCINGS[0]]
+        a = shots[(shots["model"] == model)].groupby("forcing")["A_Pa"].unique()
+        assert a[vd.FORCINGS[0]][0] == case(3).forcing.A
+
+
+def test_invalid_runs_are_left_out(monkeypatch):
+    real = vd.predict
+
+    def one_invalid(model, *args, **kw):
+        out = real(model, *args, **kw).copy()
+        out.loc[out.index[-1], "valid"] = False
+        return out
+
+    monkeypatch.setattr(vd, "predict", one_invalid)
+    res = vd.verdict((3,), models={"rigid": {"abrasion": False}})
+    assert res["shots"].groupby("forcing")["err_pct"].apply(lambda e: e.isna().sum()).eq(1).all()
+    allrow = res["summary"][res["summary"]["subset"] == "all shots"]
+    assert (allrow["n"] == len(case(3).shots()) - 1).all() and (allrow["n_invalid"] == 1).all()
+    assert "1 invalid left out" in vd.table(res["summary"]).iloc[0, 0]
+
+
+def test_table_has_one_cell_per_case_subset_and_model(result):
+    t = vd.table(result["summary"])
+    assert list(t.columns) == list(CLOSED)
+    assert len(t) == len(vd.SUBSETS)
+    row = result["summary"].query(
+        "subset == 'all shots' and forcing == @vd.FORCINGS[0] and model == 'rigid'"
+    )
+    assert t.iloc[0, 0] == f"{row['mean_abs_err_pct'].iloc[0]:.1f} / {row['bias_pct'].iloc[0]:+.1f}"
+    assert isinstance(t, pd.DataFrame)
