@@ -53,8 +53,13 @@ def edit_csv(path: Path, line: int, column: str, value: str) -> None:
 
 
 def test_every_table_loads_and_validates():
-    assert data.validate() == {"shots": 96, "cases": 2, "paper_constants": 11,
-                               "second_transcription": 18, "mass_loss": 0}
+    assert data.validate() == {
+        "shots": 96,
+        "cases": 2,
+        "paper_constants": 11,
+        "second_transcription": 18,
+        "mass_loss": 0,
+    }
     for name in data.TABLES:
         assert isinstance(data.load(name), pd.DataFrame)
 
@@ -64,17 +69,46 @@ def test_mass_loss_has_no_rows():
     ml = data.load("mass_loss")
     assert len(ml) == 0
     assert (REAL / "mass_loss.csv").read_text(encoding="utf-8").count("\n") == 1
-    assert {"set", "paper_case", "striking_velocity_m_s", "mass_loss", "reference_key", "source",
-            "method", "digitized_from"} <= set(ml.columns)
+    assert {
+        "set",
+        "paper_case",
+        "striking_velocity_m_s",
+        "mass_loss",
+        "reference_key",
+        "source",
+        "method",
+        "digitized_from",
+    } <= set(ml.columns)
 
 
 def test_shots_columns_and_dtypes(shots):
-    expected = ["shot_id", "compilation_row", "set", "paper_case", "flags", "projectile_material",
-                "projectile_uts_Pa", "projectile_yield_strength_Pa", "projectile_mass_kg",
-                "projectile_diameter_m", "projectile_length_m", "crh", "projectile_density_kg_m3",
-                "target_label", "target_density_kg_m3", "target_strength_Pa", "target_thickness_m",
-                "target_face_area_m2", "striking_velocity_m_s", "depth_m", "cited_article",
-                "reference_key", "compilation_author_label", "original_shot", "original_table"]
+    expected = [
+        "shot_id",
+        "compilation_row",
+        "set",
+        "paper_case",
+        "flags",
+        "projectile_material",
+        "projectile_uts_Pa",
+        "projectile_yield_strength_Pa",
+        "projectile_mass_kg",
+        "projectile_diameter_m",
+        "projectile_length_m",
+        "crh",
+        "projectile_density_kg_m3",
+        "target_label",
+        "target_density_kg_m3",
+        "target_strength_Pa",
+        "target_thickness_m",
+        "target_face_area_m2",
+        "striking_velocity_m_s",
+        "depth_m",
+        "cited_article",
+        "reference_key",
+        "compilation_author_label",
+        "original_shot",
+        "original_table",
+    ]
     assert list(shots.columns) == expected
     assert str(shots["paper_case"].dtype) == "Int64"
     assert shots["shot_id"].is_unique and shots["compilation_row"].is_unique
@@ -94,10 +128,18 @@ def test_si_conversion_row_39(shots):
 
 def test_shots_csv_keeps_published_units():
     header = (REAL / "shots.csv").read_text(encoding="utf-8").splitlines()[0].split(",")
-    assert {"projectile_diameter_mm", "target_fc_MPa", "penetration_depth_mm", "cited_article",
-            "compilation_row"} <= set(header)
-    line39 = next(ln for ln in (REAL / "shots.csv").read_text(encoding="utf-8").splitlines()
-                  if ln.startswith("shot-039,"))
+    assert {
+        "projectile_diameter_mm",
+        "target_fc_MPa",
+        "penetration_depth_mm",
+        "cited_article",
+        "compilation_row",
+    } <= set(header)
+    line39 = next(
+        ln
+        for ln in (REAL / "shots.csv").read_text(encoding="utf-8").splitlines()
+        if ln.startswith("shot-039,")
+    )
     assert ",32.4,1.83,1.47411726,800,958," in line39
 
 
@@ -112,11 +154,16 @@ def test_case3_shots(shots):
     assert set(case3["reference_key"]) == {"forrestal1996"}
     assert all("18(5), 465-476" in c for c in case3["cited_article"])
     for row in CASE3_ROWS:
-        assert {"secondary_source", "generic_4340_strength", "concrete_labelled_grout"} <= flags(shots, row)
+        assert {"secondary_source", "generic_4340_strength", "concrete_labelled_grout"} <= flags(
+            shots, row
+        )
         assert shots.loc[row, "target_label"] == "Grout"
         assert shots.loc[row, "target_strength_Pa"] == pytest.approx(62.8e6)
     # the two fastest shots go less deep than 926 m/s: depth saturation (caveat 4)
-    assert shots.loc[246, "striking_velocity_m_s"] == 1024 and shots.loc[247, "striking_velocity_m_s"] == 987
+    assert (
+        shots.loc[246, "striking_velocity_m_s"] == 1024
+        and shots.loc[247, "striking_velocity_m_s"] == 987
+    )
     assert {row for row in CASE3_ROWS if "depth_saturation" in flags(shots, row)} == {246, 247}
     assert shots.loc[[246, 247], "depth_m"].max() < shots.loc[256, "depth_m"]
 
@@ -129,10 +176,16 @@ def test_case5_shots(shots):
     assert set(case5["projectile_material"]) == {"4340 Rc 45"}
     assert (case5["projectile_mass_kg"] == 0.478).all()
     assert case5["projectile_yield_strength_Pa"].eq(1481e6).all()
-    assert all(c.startswith("Frew, D.J., Forrestal, M.J., Cargile, J.D., 2006") for c in case5["cited_article"])
+    assert all(
+        c.startswith("Frew, D.J., Forrestal, M.J., Cargile, J.D., 2006")
+        for c in case5["cited_article"]
+    )
     for row in CASE5_ROWS:
-        assert flags(shots, row) == {"secondary_source", "credited_2006_probably_frew1998",
-                                     "strength_differs_from_paper"}
+        assert flags(shots, row) == {
+            "secondary_source",
+            "credited_2006_probably_frew1998",
+            "strength_differs_from_paper",
+        }
 
 
 def test_aermet_and_other_58_7_rows_are_kept_apart(shots):
@@ -141,16 +194,22 @@ def test_aermet_and_other_58_7_rows_are_kept_apart(shots):
     assert {r for r in ROWS_58_7 if "aermet_steel" in flags(shots, r)} == AERMET_ROWS
     assert set(shots.index[shots["flags"].str.contains("aermet_steel")]) == AERMET_ROWS
     assert sel.loc[sorted(AERMET_ROWS), "paper_case"].isna().all()
-    assert set(sel.loc[sorted(AERMET_ROWS), "set"]) == {"frew1998_58.7MPa_0.478kg_aermet",
-                                                       "frew1998_58.7MPa_1.62kg_aermet"}
-    assert set(sel.loc[sorted(ROWS_58_7 - CASE5_ROWS - AERMET_ROWS), "set"]) == {"frew1998_58.7MPa_1.62kg"}
+    assert set(sel.loc[sorted(AERMET_ROWS), "set"]) == {
+        "frew1998_58.7MPa_0.478kg_aermet",
+        "frew1998_58.7MPa_1.62kg_aermet",
+    }
+    assert set(sel.loc[sorted(ROWS_58_7 - CASE5_ROWS - AERMET_ROWS), "set"]) == {
+        "frew1998_58.7MPa_1.62kg"
+    }
     assert all("credited_2006_probably_frew1998" in flags(shots, r) for r in ROWS_58_7)
 
 
 def test_other_caveats_row_by_row(shots):
     assert set(shots.index[shots["flags"].str.contains("suspicious")]) == {261}
     assert set(shots.index[shots["flags"].str.contains("quoted_forrestal1994_shot14")]) == {52}
-    assert set(shots.index[shots["flags"].str.contains("provenance_unresolved")]) == set(range(39, 56))
+    assert set(shots.index[shots["flags"].str.contains("provenance_unresolved")]) == set(
+        range(39, 56)
+    )
     assert set(shots.loc[list(range(39, 56)), "reference_key"]) == {"forrestal2003"}
     assert shots["flags"].str.contains("secondary_source").all()
     assert set(shots.loc[list(range(56, 71)), "reference_key"]) == {"forrestal1994"}
@@ -170,8 +229,13 @@ def test_flags_come_from_the_vocabulary(shots):
 
 def test_sets_are_homogeneous(shots):
     for _, grp in shots.groupby("set"):
-        for col in ("projectile_material", "projectile_diameter_m", "crh", "target_density_kg_m3",
-                    "reference_key"):
+        for col in (
+            "projectile_material",
+            "projectile_diameter_m",
+            "crh",
+            "target_density_kg_m3",
+            "reference_key",
+        ):
             assert grp[col].nunique() == 1, (grp["set"].iloc[0], col)
     assert shots["set"].nunique() == 18
 
@@ -179,14 +243,33 @@ def test_sets_are_homogeneous(shots):
 def test_cases_table():
     cases = data.load("cases").set_index("case")
     assert list(data.load("cases").columns) == [
-        "case", "label", "aggregate", "projectile_mass_kg", "projectile_diameter_m", "projectile_length_m",
-        "crh", "projectile_density_kg_m3", "projectile_yield_strength_Pa", "target_density_kg_m3",
-        "target_strength_Pa", "mohs", "forcing_A_Pa", "forcing_B_Pa_s_m", "forcing_C_kg_m3", "c0_s2_m2",
-        "shots_set", "source"]
-    assert cases.loc[3, "target_strength_Pa"] == 63e6 and cases.loc[5, "target_strength_Pa"] == 58.4e6
+        "case",
+        "label",
+        "aggregate",
+        "projectile_mass_kg",
+        "projectile_diameter_m",
+        "projectile_length_m",
+        "crh",
+        "projectile_density_kg_m3",
+        "projectile_yield_strength_Pa",
+        "target_density_kg_m3",
+        "target_strength_Pa",
+        "mohs",
+        "forcing_A_Pa",
+        "forcing_B_Pa_s_m",
+        "forcing_C_kg_m3",
+        "c0_s2_m2",
+        "shots_set",
+        "source",
+    ]
+    assert (
+        cases.loc[3, "target_strength_Pa"] == 63e6 and cases.loc[5, "target_strength_Pa"] == 58.4e6
+    )
     assert cases.loc[3, "mohs"] == 7 and cases.loc[5, "mohs"] == 3
     assert cases.loc[3, "forcing_A_Pa"] == 540e6 and cases.loc[5, "forcing_A_Pa"] == 530e6
-    assert cases.loc[3, "c0_s2_m2"] == pytest.approx(0.13e-6) and cases.loc[5, "c0_s2_m2"] == pytest.approx(0.067e-6)
+    assert cases.loc[3, "c0_s2_m2"] == pytest.approx(0.13e-6) and cases.loc[
+        5, "c0_s2_m2"
+    ] == pytest.approx(0.067e-6)
     assert (cases["projectile_length_m"] / cases["projectile_diameter_m"]).round(9).eq(10).all()
     assert cases.loc[3, "shots_set"] == "forrestal1996_62.8MPa_0.478kg"
     assert cases.loc[5, "shots_set"] == "frew1998_58.7MPa_0.478kg"
@@ -195,7 +278,9 @@ def test_cases_table():
 def test_paper_constants():
     pc = data.load("paper_constants").set_index("name")
     assert pc.loc["p", "value"] == 0.0162 and pc.loc["q", "value"] == 0.805
-    assert pc.loc["c0_case3", "paper_value"] == 0.13 and pc.loc["c0_case3", "paper_unit"] == "s^2/km^2"
+    assert (
+        pc.loc["c0_case3", "paper_value"] == 0.13 and pc.loc["c0_case3", "paper_unit"] == "s^2/km^2"
+    )
     assert pc.loc["c0_case5", "value"] == pytest.approx(0.067e-6, rel=1e-12)
     assert pc.loc["A_case5", "value"] == 530e6 and pc.loc["C_case3", "value"] == 2300
     assert pc.loc["p", "case"] is pd.NA and pc.loc["A_case3", "case"] == 3
@@ -206,7 +291,10 @@ def test_descriptor_sources_and_units():
     assert desc["profile"] == "tabular-data-package"
     shots_sources = data.resource(desc, "shots")["sources"]
     assert shots_sources[0]["commit"] == "3463a15d33f619fd3677e362c449ff1576b4b937"
-    assert shots_sources[0]["sha256"] == "7a9bc4a8ae1b4ce3346ebbc05ca070e18a1bf0b84d7e89726cc001ad415acfac"
+    assert (
+        shots_sources[0]["sha256"]
+        == "7a9bc4a8ae1b4ce3346ebbc05ca070e18a1bf0b84d7e89726cc001ad415acfac"
+    )
     for res in desc["resources"]:
         assert res["profile"] == "tabular-data-resource" and res["sources"]
         for f in res["schema"]["fields"]:
@@ -217,12 +305,20 @@ def test_descriptor_sources_and_units():
 def test_describe_and_schema():
     d = data.describe()
     assert list(d["name"]) == list(data.TABLES)
-    assert dict(zip(d["name"], d["rows"])) == {"shots": 96, "cases": 2, "paper_constants": 11,
-                                               "second_transcription": 18, "mass_loss": 0}
+    assert dict(zip(d["name"], d["rows"])) == {
+        "shots": 96,
+        "cases": 2,
+        "paper_constants": 11,
+        "second_transcription": 18,
+        "mass_loss": 0,
+    }
     assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
     s = data.schema("shots").set_index("field")
     assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
-    assert s.loc["penetration_depth_mm", "unit"] == "mm" and s.loc["penetration_depth_mm", "loaded_unit"] == "m"
+    assert (
+        s.loc["penetration_depth_mm", "unit"] == "mm"
+        and s.loc["penetration_depth_mm", "loaded_unit"] == "m"
+    )
     assert s.loc["target_fc_MPa", "loaded_as"] == "target_strength_Pa"
     assert "minimum 0" in s.loc["striking_velocity_m_s", "constraints"]
 
@@ -254,35 +350,56 @@ def test_second_transcription_matches_the_compilation(shots):
     assert len(tr) == 18 and tr["shot"].is_unique
     for t in tr.itertuples(index=False):
         # the match is unique: exactly one shot of the series has this velocity and depth
-        cands = shots[(shots["striking_velocity_m_s"] == t.striking_velocity_m_s)
-                      & ((shots["depth_m"] - t.depth_m).abs() < 1e-9)]
+        cands = shots[
+            (shots["striking_velocity_m_s"] == t.striking_velocity_m_s)
+            & ((shots["depth_m"] - t.depth_m).abs() < 1e-9)
+        ]
         assert list(cands["compilation_row"]) == [t.compilation_row], t.shot
         assert cands["original_shot"].iloc[0] == t.shot
     frew = tr[tr["series"] == "FREW98"].set_index("compilation_row")
     assert set(frew.index) == CASE5_ROWS | (AERMET_ROWS & {73, 79, 93})
     assert (frew["target_strength_Pa"] == 58.4e6).all()  # the paper's 58.4 MPa, not 58.7
-    assert set(frew.loc[sorted(CASE5_ROWS), "original_table"]) == {"Frew et al. 1998, Table 1 (p. 490)"}
+    assert set(frew.loc[sorted(CASE5_ROWS), "original_table"]) == {
+        "Frew et al. 1998, Table 1 (p. 490)"
+    }
     assert set(shots.loc[sorted(CASE5_ROWS), "original_shot"]) == {
-        "1-0354", "1-0355", "1-0356", "1-0357", "1-0358"}
+        "1-0354",
+        "1-0355",
+        "1-0356",
+        "1-0357",
+        "1-0358",
+    }
     for1996 = tr[tr["series"] == "FOR96"]
-    assert set(for1996["compilation_row"]) == set(shots.index[shots["set"] == "forrestal1996_51.0MPa_1.6kg"])
+    assert set(for1996["compilation_row"]) == set(
+        shots.index[shots["set"] == "forrestal1996_51.0MPa_1.6kg"]
+    )
     # the 1.62 kg Frew shots are not in the transcription: their attribution stays open
-    assert (shots.loc[shots["set"].str.startswith("frew1998_58.7MPa_1.62kg"), "original_shot"] == "").all()
+    assert (
+        shots.loc[shots["set"].str.startswith("frew1998_58.7MPa_1.62kg"), "original_shot"] == ""
+    ).all()
 
 
 def test_transcription_mismatch_is_reported(copy):
     edit_csv(copy / "second_transcription.csv", 2, "penetration_depth_m", "0.288")
-    with pytest.raises(ValueError, match=r"^second_transcription.csv row 1 \(line 2\), column "
-                       r"compilation_row: shot 1-0354 \(442 m/s, 0.288 m\) does not match shots.csv "
-                       r"row 76 \(442 m/s, 0.287 m\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^second_transcription.csv row 1 \(line 2\), column "
+        r"compilation_row: shot 1-0354 \(442 m/s, 0.288 m\) does not match shots.csv "
+        r"row 76 \(442 m/s, 0.287 m\)$",
+    ):
         data.validate(copy)
 
 
 def test_original_shot_must_agree_with_transcription(copy):
-    line = next(k for k, ln in enumerate((copy / "shots.csv").read_text().splitlines(), 1)
-                if ln.startswith("shot-076,"))
+    line = next(
+        k
+        for k, ln in enumerate((copy / "shots.csv").read_text().splitlines(), 1)
+        if ln.startswith("shot-076,")
+    )
     edit_csv(copy / "shots.csv", line, "original_shot", "1-0359")
-    with pytest.raises(ValueError, match=r"shots.csv compilation_row 76, column original_shot: '1-0359'"):
+    with pytest.raises(
+        ValueError, match=r"shots.csv compilation_row 76, column original_shot: '1-0359'"
+    ):
         data.validate(copy)
 
 
@@ -294,8 +411,9 @@ def test_negative_velocity(copy):
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
     with pytest.raises(ValueError) as err:
         data.validate(copy)
-    assert str(err.value).startswith("shots.csv row 12 (line 13), column striking_velocity_m_s: "
-                                     "'-850': constraint error")
+    assert str(err.value).startswith(
+        "shots.csv row 12 (line 13), column striking_velocity_m_s: '-850': constraint error"
+    )
     assert 'constraint "minimum" is "0"' in str(err.value)
 
 
@@ -307,7 +425,9 @@ def test_every_schema_error_is_reported(copy):
         data.validate(copy)
     lines = str(err.value).splitlines()
     assert len(lines) == 4  # frictionless adds: the primary key of that row is then empty
-    assert lines[1].startswith("shots.csv row 19 (line 20), column paper_case: '4': constraint error")
+    assert lines[1].startswith(
+        "shots.csv row 19 (line 20), column paper_case: '4': constraint error"
+    )
     assert lines[2].startswith("cases.csv row 1 (line 2), column case: '3.0': type error")
 
 
@@ -315,9 +435,14 @@ def test_text_in_number_column_on_load(copy):
     edit_csv(copy / "shots.csv", 5, "penetration_depth_mm", "deep")
     with pytest.raises(ValueError) as err:
         data.load("shots", copy)
-    assert str(err.value) == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a finite number"
+    assert (
+        str(err.value)
+        == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a finite number"
+    )
     edit_csv(copy / "cases.csv", 2, "case", "3.0")
-    with pytest.raises(ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0' is not an integer$"):
+    with pytest.raises(
+        ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0' is not an integer$"
+    ):
         data.load("cases", copy)
 
 
@@ -327,7 +452,9 @@ def test_duplicated_shot(copy):
     path.write_text("".join(lines + [lines[5]]), encoding="utf-8")
     with pytest.raises(ValueError) as err:
         data.validate(copy)
-    assert str(err.value).startswith("shots.csv row 97 (line 98), column shot_id: 'shot-043': unique error")
+    assert str(err.value).startswith(
+        "shots.csv row 97 (line 98), column shot_id: 'shot-043': unique error"
+    )
 
 
 def test_identical_row_except_primary_key(copy):
@@ -336,22 +463,33 @@ def test_identical_row_except_primary_key(copy):
     path.write_text("".join(lines + [lines[3].replace("p,p,", "p_again,p,", 1)]), encoding="utf-8")
     with pytest.raises(ValueError) as err:
         data.validate(copy)
-    assert str(err.value) == ("paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
-                              "column but the primary key (a duplicated row)")
+    assert str(err.value) == (
+        "paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
+        "column but the primary key (a duplicated row)"
+    )
 
 
 def test_enum_and_flag_vocabulary(copy):
     edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;secondary_source")
-    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source' appears more than once$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source' appears more than once$",
+    ):
         data.validate(copy)
     edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;made_up")
-    with pytest.raises(ValueError, match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source;made_up': constraint error"):
+    with pytest.raises(
+        ValueError,
+        match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source;made_up': constraint error",
+    ):
         data.validate(copy)
 
 
 def test_required_cell_and_short_row(copy):
     edit_csv(copy / "shots.csv", 10, "cited_article", "")
-    with pytest.raises(ValueError, match=r"^shots.csv row 9 \(line 10\), column cited_article: constraint error \(constraint \"required\""):
+    with pytest.raises(
+        ValueError,
+        match=r"^shots.csv row 9 \(line 10\), column cited_article: constraint error \(constraint \"required\"",
+    ):
         data.validate(copy)
     path = copy / "cases.csv"
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
@@ -363,8 +501,13 @@ def test_required_cell_and_short_row(copy):
 
 def test_wrong_column_order(copy):
     path = copy / "cases.csv"
-    path.write_text(path.read_text(encoding="utf-8").replace("case,label,", "label,case,", 1), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'"):
+    path.write_text(
+        path.read_text(encoding="utf-8").replace("case,label,", "label,case,", 1), encoding="utf-8"
+    )
+    with pytest.raises(
+        ValueError,
+        match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'",
+    ):
         data.load("cases", copy)
 
 
@@ -377,7 +520,10 @@ def test_missing_source_in_descriptor(copy):
     desc = json.loads(path.read_text(encoding="utf-8"))
     del desc["resources"][2]["sources"]
     path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^datapackage.json resource paper_constants: 'sources' is missing or empty"):
+    with pytest.raises(
+        ValueError,
+        match=r"^datapackage.json resource paper_constants: 'sources' is missing or empty",
+    ):
         data.validate(copy)
 
 
@@ -391,34 +537,51 @@ def test_source_without_title_or_bad_commit(copy):
         data.validate(copy)
     assert str(err.value).splitlines() == [
         "datapackage.json resource shots, source 1: commit '3463a15' is not a 40-digit hash",
-        "datapackage.json resource shots, source 2: needs a non-empty 'title'"]
+        "datapackage.json resource shots, source 2: needs a non-empty 'title'",
+    ]
 
 
 def test_wrong_or_missing_unit_in_descriptor(copy):
     path = copy / "datapackage.json"
     desc = json.loads(path.read_text(encoding="utf-8"))
-    fld = next(f for f in desc["resources"][0]["schema"]["fields"] if f["name"] == "penetration_depth_mm")
+    fld = next(
+        f for f in desc["resources"][0]["schema"]["fields"] if f["name"] == "penetration_depth_mm"
+    )
     fld["unit"] = "m"
     path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^datapackage.json resource shots, field penetration_depth_mm: unit 'm' is not the expected 'mm'"):
+    with pytest.raises(
+        ValueError,
+        match=r"^datapackage.json resource shots, field penetration_depth_mm: unit 'm' is not the expected 'mm'",
+    ):
         data.load("shots", copy)
     fld["unit"] = "mm"
     del desc["resources"][1]["schema"]["fields"][3]["unit"]
     path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^datapackage.json resource cases, field projectile_mass_kg: numeric field without a 'unit'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^datapackage.json resource cases, field projectile_mass_kg: numeric field without a 'unit'$",
+    ):
         data.validate(copy)
 
 
 def test_invalid_json(copy):
-    (copy / "datapackage.json").write_text('{"profile": "tabular-data-package",\n  oops}', encoding="utf-8")
+    (copy / "datapackage.json").write_text(
+        '{"profile": "tabular-data-package",\n  oops}', encoding="utf-8"
+    )
     with pytest.raises(ValueError, match=r"^datapackage.json line 2, column 3: invalid JSON"):
         data.validate(copy)
 
 
-@pytest.mark.parametrize("value, message", [
-    ("0", r"column striking_velocity_m_s: 0 m/s; a shot needs a striking velocity > 0$"),
-    ("0.85", r"column striking_velocity_m_s: 0.85 m/s looks like km/s \(values are in m/s; did you mean 850\?\)$"),
-])
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        ("0", r"column striking_velocity_m_s: 0 m/s; a shot needs a striking velocity > 0$"),
+        (
+            "0.85",
+            r"column striking_velocity_m_s: 0.85 m/s looks like km/s \(values are in m/s; did you mean 850\?\)$",
+        ),
+    ],
+)
 def test_velocity_zero_or_in_km_s(copy, value, message):
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", value)
     with pytest.raises(ValueError, match=r"^shots.csv row 12 \(line 13\), " + message):
@@ -427,20 +590,29 @@ def test_velocity_zero_or_in_km_s(copy, value, message):
 
 def test_depth_in_m_in_a_mm_column(copy):
     edit_csv(copy / "shots.csv", 13, "penetration_depth_mm", "0.45")
-    with pytest.raises(ValueError, match=r"^shots.csv row 12 \(line 13\), column penetration_depth_mm: 0.45 mm looks like metres \(values are in mm; did you mean 450\?\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^shots.csv row 12 \(line 13\), column penetration_depth_mm: 0.45 mm looks like metres \(values are in mm; did you mean 450\?\)$",
+    ):
         data.validate(copy)
 
 
 def test_case_shorter_than_its_nose(copy):
     edit_csv(copy / "cases.csv", 2, "projectile_length_m", "0.03")
-    with pytest.raises(ValueError, match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: projectile length 0.03 m is not longer than its nose"):
+    with pytest.raises(
+        ValueError,
+        match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: projectile length 0.03 m is not longer than its nose",
+    ):
         data.validate(copy)
 
 
-@pytest.mark.parametrize("damage, message", [
-    (lambda b: b"\xef\xbb\xbf" + b, r"^cases.csv line 1: starts with a UTF-8 byte-order mark"),
-    (lambda b: b.replace(b"quartz", b"qu\x00rtz", 1), r"^cases.csv line 2: holds a NUL byte"),
-])
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda b: b"\xef\xbb\xbf" + b, r"^cases.csv line 1: starts with a UTF-8 byte-order mark"),
+        (lambda b: b.replace(b"quartz", b"qu\x00rtz", 1), r"^cases.csv line 2: holds a NUL byte"),
+    ],
+)
 def test_bom_and_nul_bytes_are_refused(copy, damage, message):
     path = copy / "cases.csv"
     path.write_bytes(damage(path.read_bytes()))
@@ -452,19 +624,27 @@ def test_bom_and_nul_bytes_are_refused(copy, damage, message):
 def test_cross_check_cases_against_constants(copy):
     edit_csv(copy / "cases.csv", 3, "forcing_A_Pa", "531e6")
     data.load("cases", copy)  # the table alone loads
-    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\), column forcing_A_Pa: 531000000 differs from A_case5"):
+    with pytest.raises(
+        ValueError,
+        match=r"^cases.csv row 2 \(line 3\), column forcing_A_Pa: 531000000 differs from A_case5",
+    ):
         data.validate(copy)
 
 
 def test_cross_check_paper_constants_units(copy):
     edit_csv(copy / "paper_constants.csv", 2, "value", "0.13")
-    with pytest.raises(ValueError, match=r"^paper_constants.csv row 1 \(line 2\), column value: 0.13 is not paper_value 0.13 s\^2/km\^2 in s\^2/m\^2"):
+    with pytest.raises(
+        ValueError,
+        match=r"^paper_constants.csv row 1 \(line 2\), column value: 0.13 is not paper_value 0.13 s\^2/km\^2 in s\^2/m\^2",
+    ):
         data.validate(copy)
 
 
 def test_cross_check_stray_paper_case(copy):
     edit_csv(copy / "shots.csv", 2, "paper_case", "3")
-    with pytest.raises(ValueError, match=r"column paper_case: set 'forrestal2003_32-40MPa_0.9kg' mixes values"):
+    with pytest.raises(
+        ValueError, match=r"column paper_case: set 'forrestal2003_32-40MPa_0.9kg' mixes values"
+    ):
         data.validate(copy)
 
 
@@ -473,14 +653,22 @@ def test_cross_check_stray_paper_case(copy):
 
 
 def run_cli(*argv, cwd=None):
-    return subprocess.run([sys.executable, "-m", "replicate", *argv], capture_output=True,
-                          text=True, cwd=cwd)
+    return subprocess.run(
+        [sys.executable, "-m", "replicate", *argv],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        check=False,
+    )
 
 
 def test_cli_lists_tables_and_checks(copy, tmp_path):
     proc = run_cli("data", cwd=tmp_path)
     assert proc.returncode == 0
-    assert "shots                    96 rows" in proc.stdout and "3463a15d33f619fd3677e362c449ff1576b4b937" in proc.stdout
+    assert (
+        "shots                    96 rows" in proc.stdout
+        and "3463a15d33f619fd3677e362c449ff1576b4b937" in proc.stdout
+    )
     proc = run_cli("data", "--check", "--data-dir", str(copy))
     assert proc.returncode == 0 and proc.stdout.startswith("data OK")
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")

@@ -28,13 +28,20 @@ def copy(tmp_path: Path) -> Path:
 
 def test_import_velocity_fraction(copy):
     before = (data.DATA_DIR / "mass_loss.csv").read_bytes()
-    rows = digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC test fixture",
-                               figure="synthetic figure", data_dir=copy)
+    rows = digitize.import_wpd(
+        FIX / "synthetic_wpd_velocity.csv",
+        SET3,
+        "SYNTHETIC test fixture",
+        figure="synthetic figure",
+        data_dir=copy,
+    )
     assert list(rows["striking_velocity_m_s"]) == [500.0, 800.0, 1000.0]
     assert list(rows["mass_loss"]) == [0.01, 0.02, 0.03]
     assert set(rows["paper_case"]) == {3}  # taken from the set
     assert set(rows["reference_key"]) == {"forrestal1996"}
-    assert set(rows["method"]) == {"digitized"} and set(rows["digitized_from"]) == {"synthetic figure"}
+    assert set(rows["method"]) == {"digitized"} and set(rows["digitized_from"]) == {
+        "synthetic figure"
+    }
     digest = hashlib.sha256((FIX / "synthetic_wpd_velocity.csv").read_bytes()).hexdigest()
     assert set(rows["input_sha256"]) == {digest}
     assert list(rows["input_line"]) == [1, 2, 3]
@@ -46,9 +53,16 @@ def test_import_velocity_fraction(copy):
 
 
 def test_import_header_velocity_squared_percent(copy):
-    rows = digitize.import_wpd(FIX / "synthetic_wpd_header.csv", "frew1998_58.7MPa_0.478kg", "SYNTHETIC",
-                               x="velocity_squared", x_unit="km^2/s^2", y_unit="percent", paper_case=5,
-                               data_dir=copy)
+    rows = digitize.import_wpd(
+        FIX / "synthetic_wpd_header.csv",
+        "frew1998_58.7MPa_0.478kg",
+        "SYNTHETIC",
+        x="velocity_squared",
+        x_unit="km^2/s^2",
+        y_unit="percent",
+        paper_case=5,
+        data_dir=copy,
+    )
     assert list(rows["striking_velocity_m_s"]) == pytest.approx([500.0, 800.0], rel=1e-12)
     assert list(rows["mass_loss"]) == pytest.approx([0.01, 0.02], rel=1e-12)
     assert list(rows["input_line"]) == [3, 4]
@@ -60,31 +74,41 @@ def test_import_header_velocity_squared_percent(copy):
 
 def test_dry_run_writes_nothing(copy):
     before = (copy / "mass_loss.csv").read_bytes()
-    rows = digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True)
+    rows = digitize.import_wpd(
+        FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True
+    )
     assert len(rows) == 3
     assert (copy / "mass_loss.csv").read_bytes() == before
 
 
 def test_same_file_twice_is_refused(copy):
     digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv: 3 of 3 points are already in "
-                       r"mass_loss.csv for set 'forrestal1996_62.8MPa_0.478kg'"):
+    with pytest.raises(
+        ValueError,
+        match=r"synthetic_wpd_velocity.csv: 3 of 3 points are already in "
+        r"mass_loss.csv for set 'forrestal1996_62.8MPa_0.478kg'",
+    ):
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
     assert len(data.load("mass_loss", copy)) == 3
 
 
-@pytest.mark.parametrize("text, y_unit", [
-    ("500,0.01\r\n800,0.02\r\n1000,0.03\r\n", "fraction"),  # CRLF line endings
-    ("X,Y\n500,0.01\n800,0.02\n1000,0.03\n", "fraction"),  # WebPlotDigitizer's header
-    ("500,1\n800,2\n1000,3\n", "percent"),  # the same points in percent
-    ("\ufeff500,0.010000001\n", "fraction"),  # BOM, one point within the tolerance
-])
+@pytest.mark.parametrize(
+    "text, y_unit",
+    [
+        ("500,0.01\r\n800,0.02\r\n1000,0.03\r\n", "fraction"),  # CRLF line endings
+        ("X,Y\n500,0.01\n800,0.02\n1000,0.03\n", "fraction"),  # WebPlotDigitizer's header
+        ("500,1\n800,2\n1000,3\n", "percent"),  # the same points in percent
+        ("\ufeff500,0.010000001\n", "fraction"),  # BOM, one point within the tolerance
+    ],
+)
 def test_same_points_in_another_file_are_refused(tmp_path, copy, text, y_unit):
     digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
     f = tmp_path / "synthetic_again.csv"
     f.write_bytes(text.encode("utf-8"))
     before = (copy / "mass_loss.csv").read_bytes()
-    with pytest.raises(ValueError, match=r"synthetic_again.csv: \d of \d points are already in mass_loss.csv"):
+    with pytest.raises(
+        ValueError, match=r"synthetic_again.csv: \d of \d points are already in mass_loss.csv"
+    ):
         digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy, y_unit=y_unit)
     assert (copy / "mass_loss.csv").read_bytes() == before
 
@@ -95,8 +119,11 @@ def test_failed_validation_writes_nothing_and_retry_works(copy):
     good = cases.read_bytes()
     cases.write_bytes(good.replace(b",530e6,", b",531e6,"))  # disagrees with paper_constants.csv
     before = (copy / "mass_loss.csv").read_bytes()
-    with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv: the data package with the new "
-                       r"rows is not valid, nothing written: cases.csv row 2 \(line 3\), column forcing_A_Pa"):
+    with pytest.raises(
+        ValueError,
+        match=r"synthetic_wpd_velocity.csv: the data package with the new "
+        r"rows is not valid, nothing written: cases.csv row 2 \(line 3\), column forcing_A_Pa",
+    ):
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
     assert (copy / "mass_loss.csv").read_bytes() == before
     cases.write_bytes(good)  # the retry is not refused as "already imported"
@@ -125,14 +152,32 @@ def test_nul_byte_in_input_is_refused(tmp_path, copy):
         digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
 
 
-@pytest.mark.parametrize("name, message", [
-    ("synthetic_bad_empty.csv", r"synthetic_bad_empty.csv line 1: the file is empty"),
-    ("synthetic_bad_columns.csv", r"synthetic_bad_columns.csv line 2: 3 columns, expected 2 \(x, y\)"),
-    ("synthetic_bad_text.csv", r"synthetic_bad_text.csv line 2, column 2 \(y\): 'abc' is not a number"),
-    ("synthetic_bad_negative.csv", r"synthetic_bad_negative.csv line 2, column 1 \(x\): -5 is negative"),
-    ("synthetic_bad_nonfinite.csv", r"synthetic_bad_nonfinite.csv line 2, column 1 \(x\): 'nan' is not a finite number"),
-    ("synthetic_bad_above_one.csv", r"synthetic_bad_above_one.csv line 2, column 2 \(y\): mass loss 1.5 fraction is above 1"),
-])
+@pytest.mark.parametrize(
+    "name, message",
+    [
+        ("synthetic_bad_empty.csv", r"synthetic_bad_empty.csv line 1: the file is empty"),
+        (
+            "synthetic_bad_columns.csv",
+            r"synthetic_bad_columns.csv line 2: 3 columns, expected 2 \(x, y\)",
+        ),
+        (
+            "synthetic_bad_text.csv",
+            r"synthetic_bad_text.csv line 2, column 2 \(y\): 'abc' is not a number",
+        ),
+        (
+            "synthetic_bad_negative.csv",
+            r"synthetic_bad_negative.csv line 2, column 1 \(x\): -5 is negative",
+        ),
+        (
+            "synthetic_bad_nonfinite.csv",
+            r"synthetic_bad_nonfinite.csv line 2, column 1 \(x\): 'nan' is not a finite number",
+        ),
+        (
+            "synthetic_bad_above_one.csv",
+            r"synthetic_bad_above_one.csv line 2, column 2 \(y\): mass loss 1.5 fraction is above 1",
+        ),
+    ],
+)
 def test_malformed_fixtures_are_refused(copy, name, message):
     before = (copy / "mass_loss.csv").read_bytes()
     with pytest.raises(ValueError, match=message) as err:
@@ -144,40 +189,82 @@ def test_malformed_fixtures_are_refused(copy, name, message):
 def test_header_only(tmp_path, copy):
     f = tmp_path / "synthetic_header_only.csv"
     f.write_text("X,Y\n", encoding="utf-8")
-    with pytest.raises(ValueError, match=r"synthetic_header_only.csv: no data line after the header"):
+    with pytest.raises(
+        ValueError, match=r"synthetic_header_only.csv: no data line after the header"
+    ):
         digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(set_name="no_such_set"), r"unknown set 'no_such_set' \(known sets: forrestal1994_23MPa_13kg_crh3"),
-    (dict(x_unit="ft/s"), r"unknown unit 'ft/s' for x = velocity \(allowed: m/s, km/s\)"),
-    (dict(x="velocity_squared"), r"unknown unit 'm/s' for x = velocity_squared \(allowed: m\^2/s\^2, km\^2/s\^2\)"),
-    (dict(x="speed"), r"unknown x quantity 'speed'"),
-    (dict(y_unit="permille"), r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
-    (dict(paper_case=5), r"case 5 contradicts set 'forrestal1996_62.8MPa_0.478kg', whose shots have paper_case 3"),
-    (dict(reference_key="nobody2020"), r"unknown reference key 'nobody2020'"),
-    (dict(source="  "), r"source must be one non-empty line"),
-    (dict(x_unit="km/s"), r"line 1, column 1 \(x\): 500 km/s gives a velocity of 500000 m/s, above the maximum 3000"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        (
+            {"set_name": "no_such_set"},
+            r"unknown set 'no_such_set' \(known sets: forrestal1994_23MPa_13kg_crh3",
+        ),
+        ({"x_unit": "ft/s"}, r"unknown unit 'ft/s' for x = velocity \(allowed: m/s, km/s\)"),
+        (
+            {"x": "velocity_squared"},
+            r"unknown unit 'm/s' for x = velocity_squared \(allowed: m\^2/s\^2, km\^2/s\^2\)",
+        ),
+        ({"x": "speed"}, r"unknown x quantity 'speed'"),
+        ({"y_unit": "permille"}, r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
+        (
+            {"paper_case": 5},
+            r"case 5 contradicts set 'forrestal1996_62.8MPa_0.478kg', whose shots have paper_case 3",
+        ),
+        ({"reference_key": "nobody2020"}, r"unknown reference key 'nobody2020'"),
+        ({"source": "  "}, r"source must be one non-empty line"),
+        (
+            {"x_unit": "km/s"},
+            r"line 1, column 1 \(x\): 500 km/s gives a velocity of 500000 m/s, above the maximum 3000",
+        ),
+    ],
+)
 def test_bad_arguments_are_refused(copy, kwargs, message):
-    args = dict(set_name=SET3, source="SYNTHETIC", data_dir=copy) | kwargs
+    args = {"set_name": SET3, "source": "SYNTHETIC", "data_dir": copy} | kwargs
     with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv(:| line)") as err:
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", **args)
     assert re.search(message, str(err.value)), str(err.value)
 
 
 def test_cli_digitize(copy, capsys):
-    argv = ["digitize", str(FIX / "synthetic_wpd_header.csv"), "--set", SET3, "--source", "SYNTHETIC",
-            "--x", "velocity_squared", "--x-unit", "km^2/s^2", "--y-unit", "percent", "--case", "3",
-            "--figure", "synthetic", "--data-dir", str(copy)]
+    argv = [
+        "digitize",
+        str(FIX / "synthetic_wpd_header.csv"),
+        "--set",
+        SET3,
+        "--source",
+        "SYNTHETIC",
+        "--x",
+        "velocity_squared",
+        "--x-unit",
+        "km^2/s^2",
+        "--y-unit",
+        "percent",
+        "--case",
+        "3",
+        "--figure",
+        "synthetic",
+        "--data-dir",
+        str(copy),
+    ]
     assert main(argv + ["--dry-run"]) == 0
     assert "dry run: 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 0
     assert main(argv) == 0
     assert "appended 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 2
-    bad = ["digitize", str(FIX / "synthetic_bad_text.csv"), "--set", SET3, "--source", "SYNTHETIC",
-           "--data-dir", str(copy)]
+    bad = [
+        "digitize",
+        str(FIX / "synthetic_bad_text.csv"),
+        "--set",
+        SET3,
+        "--source",
+        "SYNTHETIC",
+        "--data-dir",
+        str(copy),
+    ]
     assert main(bad) == 2
     err = capsys.readouterr().err
     assert err.startswith("replicate: error: ") and "synthetic_bad_text.csv line 2" in err
