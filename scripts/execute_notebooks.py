@@ -1,30 +1,83 @@
 """Re-execute the book's notebooks in place, in this environment, with stable metadata.
 
-Usage: python scripts/execute_notebooks.py [book/ | NOTEBOOK.ipynb ...]
+Usage:
+    python scripts/execute_notebooks.py [book/ | NOTEBOOK.ipynb ...]          (write)
+    python scripts/execute_notebooks.py --check [book/ | NOTEBOOK.ipynb ...]  (compare, write nothing)
 
 Each notebook runs top to bottom in a fresh "python3" kernel with book/ as the working directory
 (so book/matplotlibrc applies), execution counts come out as 1..N, and volatile metadata
 (timestamps, interpreter version) is removed so that an unchanged notebook re-executes to an
-unchanged file. Stops with the notebook's name and the error on the first failing cell.
+unchanged file. The notebook metadata kept are the kernelspec and the book's own "replicate" entry
+(the typed-numbers list of tests/test_prose_numbers.py).
+
+A code cell tagged "install-package" gets the source of INSTALL_CELL, with the repository URL and
+branch of _config.yml: the chapter's first (hidden) cell, which pip-installs the package when the
+chapter runs where it is missing (Binder, Colab) and does nothing, printing nothing, where it is
+installed (make book, nbval).
+
+--check executes into memory and compares with the committed file: it exits 1 at the first
+notebook that differs, naming the first differing cell and field, so CI can require that the
+committed outputs are the executor's own (`make notebooks` then leaves `git status` clean).
+
+Stops with the notebook's name and the error on the first failing cell.
 """
 
 from __future__ import annotations
 
+import argparse
+import difflib
+import json
 import os
 import sys
 import time
 from pathlib import Path
 
 import nbformat
+import yaml
 from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 
+ROOT = Path(__file__).resolve().parents[1]
 KERNELSPEC = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
+KEPT_METADATA = ("replicate",)
+INSTALL_TAG = "install-package"
+INSTALL_CELL = """\
+# Where the book's package is missing (a chapter opened on Binder or Colab), install it first.
+# Where it is installed (the book build, the tests) this cell does nothing and prints nothing.
+import subprocess
+import sys
+from pathlib import Path
+
+REPOSITORY = {url}  # _config.yml's repository: url: and branch:, set by `make notebooks`
+BRANCH = {branch}
+try:
+    import replicate.procedure  # noqa: F401 (the book's package, not a namesake on PyPI)
+except ImportError:
+    checkout = Path.cwd().parent  # Binder: the repository, with the chapters in book/
+    if (checkout / "pyproject.toml").is_file():
+        source = str(checkout)
+    elif REPOSITORY:  # Colab: only this notebook is here
+        source = f"git+{{REPOSITORY}}@{{BRANCH}}"
+    else:
+        raise RuntimeError(
+            "the book's package `replicate` is not installed and _config.yml names no repository "
+            "(repository: url:) to install it from: pip install the repository, then rerun"
+        )
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", source], check=True)"""
+
+
+def install_cell_source(config: Path = ROOT / "_config.yml") -> str:
+    """INSTALL_CELL with the repository URL and branch of `config` (_config.yml)."""
+    repo = (yaml.safe_load(config.read_text(encoding="utf-8")) or {}).get("repository") or {}
+    url = str(repo.get("url") or "").strip().removesuffix("/")
+    branch = str(repo.get("branch") or "main")
+    return INSTALL_CELL.format(url=json.dumps(url), branch=json.dumps(branch))
 
 
 def clean(nb: nbformat.NotebookNode) -> None:
     """Drop metadata that changes from run to run; merge stream outputs that arrived in pieces."""
-    nb.metadata = {"kernelspec": KERNELSPEC, "language_info": {"name": "python"}}
+    kept = {k: nb.metadata[k] for k in KEPT_METADATA if k in nb.metadata}
+    nb.metadata = {"kernelspec": KERNELSPEC, "language_info": {"name": "python"}, **kept}
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
         cell.metadata.pop("ExecuteTime", None)
@@ -36,36 +89,89 @@ def coalesce_streams(outputs: list) -> list:
     """Join consecutive stdout (or stderr) outputs: how a print is split depends on timing."""
     merged = []
     for out in outputs:
-        if (out.output_type == "stream" and merged and merged[-1].output_type == "stream"
-                and merged[-1].name == out.name):
+        if (
+            out.output_type == "stream"
+            and merged
+            and merged[-1].output_type == "stream"
+            and merged[-1].name == out.name
+        ):
             merged[-1].text += out.text
         else:
             merged.append(out)
     return merged
 
 
-def execute(path: Path) -> float:
+def executed(path: Path) -> tuple[nbformat.NotebookNode, float]:
+    """The notebook at `path` executed in memory and cleaned, and the seconds it took."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata["kernelspec"] = KERNELSPEC
+    install = install_cell_source()
+    for cell in nb.cells:
+        if cell.cell_type == "code" and INSTALL_TAG in cell.metadata.get("tags", []):
+            cell.source = install
     start = time.perf_counter()
-    NotebookClient(nb, timeout=600, kernel_name="python3",
-                   resources={"metadata": {"path": str(path.parent)}}).execute()
+    NotebookClient(
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+    ).execute()
     clean(nb)
-    nbformat.write(nb, path)
-    return time.perf_counter() - start
+    return nb, time.perf_counter() - start
+
+
+def first_difference(committed: str, fresh: str) -> str:
+    """Where two notebook JSON texts first differ: the cell and field, and the two lines."""
+    if committed == fresh:
+        return ""
+    old, new = nbformat.reads(committed, as_version=4), nbformat.reads(fresh, as_version=4)
+    where = "the notebook's metadata or format"
+    for i, (a, b) in enumerate(zip(old.cells, new.cells)):
+        for name in ("cell_type", "source", "metadata", "execution_count", "outputs"):
+            if a.get(name) != b.get(name):
+                where = f"cell {i} ({a.cell_type}), field {name!r}"
+                break
+        else:
+            continue
+        break
+    else:
+        if len(old.cells) != len(new.cells):
+            where = f"number of cells: {len(old.cells)} committed, {len(new.cells)} executed"
+    lines = difflib.unified_diff(
+        committed.splitlines(), fresh.splitlines(), "committed", "executed", n=0, lineterm=""
+    )
+    diff = [ln for ln in lines if not ln.startswith(("---", "+++", "@@"))][:6]
+    return where + "\n" + "\n".join(ln[:200] for ln in diff)
 
 
 def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("targets", nargs="*", type=Path, default=[Path("book")])
+    parser.add_argument(
+        "--check", action="store_true", help="compare with the committed files, write nothing"
+    )
+    args = parser.parse_args(argv)
     os.environ.pop("MPLBACKEND", None)  # figures must come out inline (image/png)
-    targets = [Path(a) for a in argv] or [Path("book")]
+    targets = args.targets or [Path("book")]
     paths = sorted(p for t in targets for p in (t.glob("*.ipynb") if t.is_dir() else [t]))
     for path in paths:
         try:
-            seconds = execute(path)
+            nb, seconds = executed(path)
         except CellExecutionError as exc:
             print(f"error: {path} failed:\n{exc}", file=sys.stderr)
             return 1
-        print(f"executed {path} in {seconds:.1f} s")
+        if args.check:
+            fresh = nbformat.writes(nb)
+            fresh += "" if fresh.endswith("\n") else "\n"  # as nbformat.write ends the file
+            diff = first_difference(path.read_text(encoding="utf-8"), fresh)
+            if diff:
+                print(
+                    f"error: {path} differs from its re-execution (run `make notebooks` and "
+                    f"commit): first difference in {diff}",
+                    file=sys.stderr,
+                )
+                return 1
+            print(f"checked {path} in {seconds:.1f} s: identical to its re-execution")
+        else:
+            nbformat.write(nb, path)
+            print(f"executed {path} in {seconds:.1f} s")
     return 0
 
 

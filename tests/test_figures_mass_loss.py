@@ -277,6 +277,31 @@ def test_fig4_summary_and_differences():
         )
 
 
+def test_fig4_marks_invalid_runs_and_leaves_them_out_of_the_summaries():
+    v = np.array([800.0, 1400.0])
+    c = case(3)
+    fig, d = fm.fig4(3, velocities=v, schemes=("paper",))
+    sweep_valid = rp.sweep(c.projectile, c.target, v, forcing=c.forcing, scheme="paper")["valid"]
+    runs = d[d["kind"] == "procedure"]
+    np.testing.assert_array_equal(runs["valid"], sweep_valid)
+    assert d.loc[d["kind"] == "law", "valid"].all()
+    labels = fig.axes[0].get_legend_handles_labels()[1]
+    assert any("invalid run" in t for t in labels) == (not sweep_valid.all())
+    # the summaries on a frame with one run marked invalid (whatever the kernel gives today)
+    d.loc[runs.index[1], "valid"] = False
+    d.loc[runs.index[0], "valid"] = True
+    diff = fm.fig4_differences(d).iloc[0]
+    assert diff["invalid_runs"] == 1 and diff["at_exact_m_s"] == 800.0
+    exact = rp.mass_loss_exact(800.0, c.projectile, c.target)
+    assert diff["max_rel_diff_exact"] == pytest.approx(
+        abs(runs["mass_loss"].iloc[0] / exact - 1), rel=1e-12
+    )
+    summary = fm.fig4_summary(d, at=(800.0, 1400.0)).set_index("striking_velocity_m_s")
+    assert np.isnan(summary.loc[1400.0, "numerical, scheme paper"])
+    assert summary.loc[800.0, "numerical, scheme paper"] == runs["mass_loss"].iloc[0]
+    plt.close(fig)
+
+
 # --------------------------------------------------------------------------------------------
 # Eq. (2) against the exact law (rederivation chapter)
 

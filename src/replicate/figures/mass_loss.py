@@ -16,6 +16,10 @@ Every figure function returns ``(fig, data)``: the Matplotlib figure and a long-
     SI values: Vs in m/s and dm/m0 as a fraction.
 ``mass_loss_percent``
     The plotted ordinate, dm/m0 in %.
+``valid``
+    False for a run of the procedure that ended in a breakdown of its scheme (the sweep's
+    ``valid`` column, :attr:`replicate.Result.valid`); True for every other row. Fig. 4 draws
+    such runs apart (grey, labelled "invalid run") and its summaries leave them out.
 
 plus the plotted abscissa where it is not Vs: ``velocity_squared_km2_s2`` (Fig. 1) or
 ``hardness_group_1`` (Fig. 2, the dimensionless Moh rho_t Vs^2/(2 Y_p)).
@@ -70,6 +74,7 @@ _COLUMNS = [
     "striking_velocity_m_s",
     "mass_loss",
     "mass_loss_percent",
+    "valid",
 ]
 
 
@@ -92,7 +97,7 @@ def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
     return table.reset_index(drop=True)
 
 
-def _rows(series, kind, case, v, loss, scheme="", set_name="", **extra) -> pd.DataFrame:
+def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **extra) -> pd.DataFrame:
     v = np.asarray(v, dtype=float)
     loss = np.asarray(loss, dtype=float)
     frame = pd.DataFrame(
@@ -105,6 +110,7 @@ def _rows(series, kind, case, v, loss, scheme="", set_name="", **extra) -> pd.Da
             "striking_velocity_m_s": v,
             "mass_loss": loss,
             "mass_loss_percent": 100.0 * loss,
+            "valid": np.broadcast_to(np.asarray(valid, dtype=bool), v.shape),
         }
     )
     for name, values in extra.items():
@@ -365,16 +371,22 @@ def fig4(
         )
         marker, colour, label = marks[scheme]
         loss = res["mass_loss"].to_numpy(float)
-        ax.plot(
-            v,
-            100 * loss,
-            marker,
-            color=colour,
-            ms=4,
-            mfc="none" if marker == "o" else None,
-            label=label,
-        )
-        frames.append(_rows(label, "procedure", c.number, v, loss, scheme=scheme))
+        valid = res["valid"].to_numpy(bool)
+        for ok, (col, name) in (
+            (True, (colour, label)),
+            (False, ("0.55", f"{label}, invalid run")),
+        ):
+            if (valid == ok).any():
+                ax.plot(
+                    v[valid == ok],
+                    100 * loss[valid == ok],
+                    marker,
+                    color=col,
+                    ms=4,
+                    mfc="none" if marker == "o" else None,
+                    label=name,
+                )
+        frames.append(_rows(label, "procedure", c.number, v, loss, scheme=scheme, valid=valid))
     table = _mass_loss_table(mass_loss, data_dir)
     mine = table[(table["paper_case"] == c.number).fillna(False)]
     for k, (set_name, rows) in enumerate(mine.groupby("set", sort=True)):
@@ -407,11 +419,16 @@ def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Columns ``case``, ``striking_velocity_m_s`` and one column per law or procedure series
-        (dm/m0 as a fraction), named after the series.
+        (dm/m0 as a fraction), named after the series; NaN where the run is invalid.
     """
-    lines = data[data["kind"] != "test"]
+    lines = data[data["kind"] != "test"].copy()
+    lines.loc[~lines["valid"].astype(bool), "mass_loss"] = np.nan  # invalid runs are left out
     wide = lines.pivot_table(
-        index=["case", "striking_velocity_m_s"], columns="series", values="mass_loss", sort=False
+        dropna=False,
+        index=["case", "striking_velocity_m_s"],
+        columns="series",
+        values="mass_loss",
+        sort=False,
     ).reset_index()
     wide.columns.name = None
     picked = []
@@ -438,8 +455,9 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     -------
     pandas.DataFrame
         One row per (case, scheme): ``case``, ``scheme``, ``max_rel_diff_eq2`` and
-        ``max_rel_diff_exact`` (largest |numerical/law - 1| over the plotted velocities) and the
-        velocities where they occur, ``at_eq2_m_s``, ``at_exact_m_s``.
+        ``max_rel_diff_exact`` (largest |numerical/law - 1| over the plotted velocities of the
+        valid runs) and the velocities where they occur, ``at_eq2_m_s``, ``at_exact_m_s``, and
+        ``invalid_runs``, the number of runs left out.
     """
     rows = []
     for n in pd.unique(data["case"].dropna()):
@@ -451,10 +469,9 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
             for s in ("Eq. (2)", "exact integral of Eq. (4)")
         }
         for scheme in pd.unique(d.loc[d["kind"] == "procedure", "scheme"]):
-            num = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)].set_index(
-                "striking_velocity_m_s"
-            )["mass_loss"]
-            out = {"case": int(n), "scheme": scheme}
+            runs = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
+            num = runs[runs["valid"].astype(bool)].set_index("striking_velocity_m_s")["mass_loss"]
+            out = {"case": int(n), "scheme": scheme, "invalid_runs": int((~runs["valid"]).sum())}
             for key, law in (
                 ("eq2", laws_["Eq. (2)"]),
                 ("exact", laws_["exact integral of Eq. (4)"]),
@@ -472,6 +489,7 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
             "at_eq2_m_s",
             "max_rel_diff_exact",
             "at_exact_m_s",
+            "invalid_runs",
         ],
     )
 
