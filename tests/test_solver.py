@@ -4,8 +4,6 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 from scipy import integrate
 
 import replicate as rp
@@ -134,7 +132,8 @@ def test_mass_oracle_holds_with_friction_and_a_linear_term():
 
 
 def test_paper_scheme_departs_from_the_oracle_at_high_velocity():
-    # The needle and self-intersecting contour of the literal scheme lose track of mass.
+    # The needle and the folding contour of the literal scheme lose track of mass; the run
+    # now ends where the contour folds (tests/test_kernel_validity.py).
     res = rp.simulate(C3.projectile, C3.target, 1500.0, forcing=C3.forcing, scheme="paper")
     exact = rp.mass_loss_exact(1500.0, C3.projectile, C3.target)
     assert abs(res.mass_loss / exact - 1) > 0.05
@@ -205,58 +204,10 @@ def test_default_scheme_blunts_the_tip_and_the_paper_scheme_keeps_it():
     assert godunov.nose.valid
 
 
-@settings(max_examples=25, deadline=None)
-@given(
-    velocity=st.floats(100, 1800),
-    crh=st.floats(1.0, 6.0),
-    mohs=st.floats(1, 10),
-    strength=st.floats(20e6, 120e6),
-    friction=st.sampled_from([0.0, 0.1]),
-    scheme=st.sampled_from(["godunov", "paper"]),
-)
-def test_histories_are_physical(velocity, crh, mohs, strength, friction, scheme):
-    proj = rp.Projectile(
-        mass=0.478, diameter=0.0203, crh=crh, length=0.203, density=7810, yield_strength=1481e6
-    )
-    targ = rp.Target(density=2300, strength=strength, mohs=mohs)
-    res = rp.simulate(
-        proj,
-        targ,
-        velocity,
-        friction=friction,
-        scheme=scheme,
-        numerics=rp.Numerics(dt=2e-6 if scheme == "paper" else None, nodes=32),
-    )
-    for x in (res.t, res.z, res.v, res.a, res.m, res.nose.r, res.nose.h):
-        assert np.all(np.isfinite(x))
-    assert np.all(np.diff(res.z) >= 0) and np.all(np.diff(res.v) <= 0) and 0 <= res.mass_loss < 1
-    if (
-        scheme == "paper"
-    ):  # it may collapse its contour onto the axis, and gain "mass" when it self-intersects
-        assert res.reason in ("stopped", "nose exhausted")
-    else:
-        assert res.reason == "stopped" and res.v[-1] == 0.0
-        assert np.all(np.diff(res.m) <= 1e-15)
-        assert res.nose.valid and np.all(res.nose.h >= res.nose_initial.h - 1e-15)
-
-
 def test_nose_exhausted_is_a_stated_reason_not_nan():
     res = rp.simulate(C3.projectile, C3.target, 1500.0, forcing=C3.forcing, p=5.0, q=0.805)
     assert res.reason == "nose exhausted"
     assert np.isfinite(res.depth) and np.isfinite(res.mass_loss)
-
-
-def test_paper_scheme_reports_a_collapsed_contour():
-    """At a coarse step the literal scheme can erode its whole contour onto the axis."""
-    proj = rp.Projectile(
-        mass=0.478, diameter=0.0203, crh=3.0, length=0.203, density=7810, yield_strength=1481e6
-    )
-    targ = rp.Target(density=2300, strength=20e6, mohs=10)
-    res = rp.simulate(proj, targ, 1175.0, scheme="paper", numerics=rp.Numerics(dt=2e-6, nodes=32))
-    assert res.reason == "nose exhausted" and res.nose.r.max() < 0.01 * proj.radius
-    assert (
-        rp.simulate(proj, targ, 1175.0).reason == "stopped"
-    )  # the default scheme does not collapse
 
 
 def test_time_limit_is_a_stated_reason():
@@ -354,7 +305,7 @@ def test_wrong_types_are_type_errors():
 
 
 def test_other_bad_inputs():
-    with pytest.raises(ValueError, match="A must be"):
+    with pytest.raises(ValueError, match="A 0 Pa is outside"):
         rp.Forcing(A=0.0)
     with pytest.raises(ValueError, match="C must be"):
         rp.Forcing(A=1e8, C=-1.0)

@@ -9,18 +9,41 @@ in :mod:`replicate.data` and one function per paper figure in :mod:`replicate.fi
 Everything is SI: m, kg, s, Pa.
 """
 
-from .closed_form import forrestal_depth, rigid_depth
+from .closed_form import forrestal_depth, rigid_depth, rigid_duration
 from .forcing import Forcing, forrestal_s
 from .geometry import Projectile
-from .laws import (P_PAPER, Q_PAPER, abrasion_coefficient, abrasion_velocity, mass_loss_eq1,
-                   mass_loss_eq2, mass_loss_exact)
-from .procedure import Numerics, Nose, Result, simulate, sweep
+from .laws import (
+    P_PAPER,
+    Q_PAPER,
+    abrasion_coefficient,
+    abrasion_velocity,
+    mass_loss_eq1,
+    mass_loss_eq2,
+    mass_loss_exact,
+)
+from .procedure import Nose, Numerics, Result, simulate, sweep
 from .target import Target
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Forcing", "Nose", "Numerics", "P_PAPER", "Projectile", "Q_PAPER", "Result", "Target",
-    "abrasion_coefficient", "abrasion_velocity", "forrestal_depth", "forrestal_s", "mass_loss_eq1",
-    "mass_loss_eq2", "mass_loss_exact", "rigid_depth", "simulate", "sweep",
+    "P_PAPER",
+    "Q_PAPER",
+    "Forcing",
+    "Nose",
+    "Numerics",
+    "Projectile",
+    "Result",
+    "Target",
+    "abrasion_coefficient",
+    "abrasion_velocity",
+    "forrestal_depth",
+    "forrestal_s",
+    "mass_loss_eq1",
+    "mass_loss_eq2",
+    "mass_loss_exact",
+    "rigid_depth",
+    "rigid_duration",
+    "simulate",
+    "sweep",
 ]

@@ -78,3 +78,31 @@ def instance(name: str, value, cls: type):
             f"{name} must be a replicate.{cls.__name__}, got {type(value).__name__} {value!r:.60}"
         )
     return value
+
+
+#: Largest striking or projectile velocity the package accepts, in m/s (the paper's range ends
+#: at 1.6 km/s; beyond a few km/s penetration becomes hydrodynamic and none of its laws hold).
+V_MAX = 5000.0
+
+
+def physical(name: str, value, lo: float, hi: float, unit: str) -> float:
+    """Return ``value`` as a float if it lies in [lo, hi] ``unit``, else raise ``ValueError``.
+
+    Values outside the range are taken for unit slips: the message names the parameter, the
+    value, the range, the unit the package works in and, where a power of 1000 would bring the
+    value into range, that value ("strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa;
+    did you mean 6.3e+07?").
+    """
+    x = finite(name, value, unit=unit)
+    if lo <= x <= hi:
+        return x
+    hint = next((x * f for f in (1e6, 1e3, 1e9, 1e-3, 1e-6, 1e-9) if lo <= x * f <= hi), None)
+    raise ValueError(
+        f"{name} {x:g} {unit} is outside {lo:g}-{hi:g} {unit}: values are in {unit}"
+        + (f"; did you mean {hint:g}?" if hint is not None else "")
+    )
+
+
+def friction(value) -> float:
+    """Return the friction coefficient mu as a float, 0 <= mu <= 1, or raise ``ValueError``."""
+    return finite("friction", value, ge=0, le=1)

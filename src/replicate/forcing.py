@@ -9,6 +9,13 @@ import numpy as np
 from . import _validate as check
 from .target import Target
 
+#: Accepted static terms A in Pa: Forrestal's recipe gives 83 MPa to 1.9 GPa over the accepted
+#: strengths of 1 MPa to 1 GPa; the range leaves room for fits and studies around it.
+A_RANGE = (1e5, 1e12)
+#: Largest normal stress in Pa that the forcing may reach at 5 km/s (about 100 times that of
+#: any concrete); larger constants are unit slips and overflow the kernels' products.
+STRESS_MAX = 1e14
+
 
 def forrestal_s(strength: float) -> float:
     """Forrestal's empirical constant S = 82.6 (f_c / 1 MPa)^-0.544 (dimensionless), ref. [5].
@@ -29,11 +36,12 @@ class Forcing:
     Parameters
     ----------
     A : float
-        Static term in Pa (> 0, so that the projectile stops).
+        Static term in Pa, within :data:`A_RANGE` (> 0, so that the projectile stops).
     B : float
         Linear term in Pa s/m (>= 0).
     C : float
-        Quadratic (inertial) term in kg/m^3 (>= 0).
+        Quadratic (inertial) term in kg/m^3 (>= 0). B and C must keep the stress at 5 km/s
+        below :data:`STRESS_MAX`.
     """
 
     A: float
@@ -41,17 +49,25 @@ class Forcing:
     C: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "A", check.finite("A", self.A, gt=0, unit="Pa"))
+        object.__setattr__(self, "A", check.physical("A", self.A, *A_RANGE, unit="Pa"))
         object.__setattr__(self, "B", check.finite("B", self.B, ge=0, unit="Pa s/m"))
         object.__setattr__(self, "C", check.finite("C", self.C, ge=0, unit="kg/m^3"))
+        top = self.A + self.B * check.V_MAX + self.C * check.V_MAX**2
+        if not top <= STRESS_MAX:
+            raise ValueError(
+                f"B {self.B:g} Pa s/m and C {self.C:g} kg/m^3 give a stress of {top:.3g} Pa at "
+                f"{check.V_MAX:g} m/s, above {STRESS_MAX:g} Pa: values are in SI units "
+                "(C is about the target density, 2300 kg/m^3 for concrete)"
+            )
 
     @classmethod
-    def forrestal(cls, target: Target) -> "Forcing":
+    def forrestal(cls, target: Target) -> Forcing:
         """Forrestal's semi-empirical recipe used by the paper: A = S f_c, B = 0, C = rho_t.
 
         The paper rounds the result to A = 540 MPa (f_c = 63 MPa) and 530 MPa (58.4 MPa); the
         recipe itself gives 546 MPa and 528 MPa.
         """
+        check.instance("target", target, Target)
         return cls(A=forrestal_s(target.strength) * target.strength, B=0.0, C=target.density)
 
     def stress(self, vn):

@@ -36,7 +36,7 @@ from numba import njit
 
 from .forcing import Forcing
 from .geometry import Projectile
-from .stepping import RUNNING, add_row, new_history, stop_reason, velocity_power
+from .stepping import RUNNING, add_row, new_history, step_limit, stop_reason, velocity_power
 
 
 class RadialGrid:
@@ -77,7 +77,7 @@ class RadialGrid:
 @njit(cache=True)
 def surface_load(s, v, A, B, C, mu):
     """g(s, V) = sigma_n(V sin theta) (1 + mu s) in Pa, with s = |f_r| = cot(theta), Eq. (17)."""
-    c2 = 1.0 / (1.0 + s * s)                      # sin^2(theta)
+    c2 = 1.0 / (1.0 + s * s)  # sin^2(theta)
     return (A + B * v * np.sqrt(c2) + C * v * v * c2) * (1.0 + mu * s)
 
 
@@ -85,9 +85,9 @@ def surface_load(s, v, A, B, C, mu):
 def _ghost(f, j):
     n = f.size - 1
     if j < 0:
-        return f[-j]                              # mirror symmetry about the axis
+        return f[-j]  # mirror symmetry about the axis
     if j > n:
-        return f[n]                               # beyond r = a: a face normal to the axis
+        return f[n]  # beyond r = a: a face normal to the axis
     return f[j]
 
 
@@ -129,8 +129,9 @@ def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
     return min(g_lo, g_hi, surface_load(min(max(s_min, s_lo), s_hi), v, A, B, C, mu))
 
 
-def load_extrema(v_max: float, forcing: Forcing, friction: float, samples: int = 129,
-                 resolution: int = 4096):
+def load_extrema(
+    v_max: float, forcing: Forcing, friction: float, samples: int = 129, resolution: int = 4096
+):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
     For 0 <= V <= v_max (m/s). Found on a grid of ``resolution`` angles arctan(s) in [0, pi/2)
@@ -148,7 +149,7 @@ def load_extrema(v_max: float, forcing: Forcing, friction: float, samples: int =
         falls = np.flatnonzero(rising[i, :-1] & ~rising[i, 1:])
         if falls.size:
             s_max[i] = s[falls[0] + 1]
-            rises = np.flatnonzero(~rising[i, falls[0]:-1] & rising[i, falls[0] + 1:])
+            rises = np.flatnonzero(~rising[i, falls[0] : -1] & rising[i, falls[0] + 1 :])
             s_min[i] = s[falls[0] + rises[0] + 1] if rises.size else np.inf
     return v, s_max, s_min
 
@@ -180,8 +181,30 @@ def _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, p
 
 
 @njit(cache=True)
-def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_min,
-        dt_max, cfl, t_max, max_steps, midpoint, record):
+def run(
+    f0,
+    w,
+    dr,
+    m0,
+    rho,
+    length,
+    v0,
+    k,
+    q,
+    A,
+    B,
+    C,
+    mu,
+    tab_v,
+    tab_max,
+    tab_min,
+    dt_max,
+    cfl,
+    t_max,
+    max_steps,
+    midpoint,
+    record,
+):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
 
     ``reason``: 0 stopped (Vz = 0), 1 nose exhausted, 2 time limit, 3 step limit. With ``record``
@@ -194,7 +217,7 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_m
     acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
     hist, rows = new_history(record, t, z, v, -acc, mass), 1
     while reason == RUNNING:
-        dt = dt_max
+        dt = step_limit(dt_max, t, t_max)
         if k > 0.0:
             speed = k * velocity_power(v, q) * load_slope_bound(v, A, B, C, mu)
             if speed * dt > cfl * dr:
@@ -207,8 +230,25 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_m
             c = 0.5 * dt * k * velocity_power(v, q)
             for j in range(n):
                 f_half[j] = f[j] + c * load[j]
-            acc_half, _ = _rates(v_half, f_half, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max,
-                                 tab_min, pm, pp, load_half)
+            acc_half, _ = _rates(
+                v_half,
+                f_half,
+                f0,
+                w,
+                dr,
+                m0,
+                rho,
+                A,
+                B,
+                C,
+                mu,
+                tab_v,
+                tab_max,
+                tab_min,
+                pm,
+                pp,
+                load_half,
+            )
             z += dt * v_half
             v_new = v + dt * acc_half
             c = dt * k * velocity_power(v_half, q)
@@ -221,9 +261,11 @@ def run(f0, w, dr, m0, rho, length, v0, k, q, A, B, C, mu, tab_v, tab_max, tab_m
             for j in range(n):
                 f[j] += c * load[j]
         v = 0.0 if (final or v_new < 0.0) else v_new
-        t += dt
+        t = min(t + dt, t_max)
         steps += 1
-        acc, mass = _rates(v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load)
+        acc, mass = _rates(
+            v, f, f0, w, dr, m0, rho, A, B, C, mu, tab_v, tab_max, tab_min, pm, pp, load
+        )
         hist, rows = add_row(hist, rows, record, t, z, v, -acc, mass)
         reason = stop_reason(v, f.max() >= length or mass <= 0.0, t, t_max, steps, max_steps)
     return hist[:rows], steps, reason, f

@@ -16,10 +16,16 @@ Choices the paper leaves open, made here and listed in the book:
   segment is the mirror image of the first (angle -theta_0), so the tip's angle is 0; at the
   junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
 * A node whose radius would become negative is put on the axis (r = 0).
-* The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i).
-* The run ends as "nose exhausted" if the contour collapses onto the axis (every node within
-  ``COLLAPSED`` = 1 % of the shank radius from it, so that almost no resisting force is left),
-  which the literal scheme can do at high velocity, most readily with friction or a coarse step.
+* The junction node keeps r = a: it slides along the shank by Eq. (15) alone, as the default
+  scheme's junction does, and the shank then starts at it (it loses pi a^2 rho_p per metre the
+  junction recedes). Moved inward like the other nodes, it would expose a shank face that
+  carries no load and holds no counted mass.
+* The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
+  no step ends past t_max.
+* After every step :func:`breakdown` ends the run where the scheme can no longer represent the
+  nose: a folded contour, thrust, mass gain, or a nose collapsed onto the axis while the
+  projectile still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
+  Otherwise the scheme is kept literal: the point is to report where it breaks.
 """
 
 from __future__ import annotations
@@ -27,10 +33,22 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .contour import folded
 from .geometry import Projectile
-from .stepping import RUNNING, add_row, new_history, stop_reason, velocity_power
+from .stepping import (
+    COLLAPSED_MOVING,
+    FOLDED,
+    MASS_GAIN,
+    RUNNING,
+    THRUST,
+    add_row,
+    new_history,
+    step_limit,
+    stop_reason,
+    velocity_power,
+)
 
-#: The contour counts as collapsed onto the axis when all its radii are below this fraction of a.
+#: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
 
 
@@ -75,14 +93,14 @@ def node_directions(r, h, cos_phi, sin_phi):
     is the shank (angle 0). The two loops are branch-free so that the compiler vectorises them.
     """
     n = r.size - 1
-    for j in range(n):                              # unit vectors of the segments, stored in place
+    for j in range(n):  # unit vectors of the segments, stored in place
         dr, dh = r[j + 1] - r[j], h[j + 1] - h[j]
         length = np.sqrt(dr * dr + dh * dh)
         inv = (-1.0 if dh < 0.0 else 1.0) / (length if length > 0.0 else 1.0)
         cos_phi[j + 1] = dh * inv if length > 0.0 else 1.0
         sin_phi[j + 1] = dr * inv
-    cos_phi[0], sin_phi[0] = cos_phi[1], -sin_phi[1]    # mirror image of the first segment
-    for j in range(n + 1):                          # bisect segment j-1 and segment j
+    cos_phi[0], sin_phi[0] = cos_phi[1], -sin_phi[1]  # mirror image of the first segment
+    for j in range(n + 1):  # bisect segment j-1 and segment j
         c1, s1 = cos_phi[j], sin_phi[j]
         c2, s2 = (cos_phi[j + 1], sin_phi[j + 1]) if j < n else (1.0, 0.0)
         x, y = c1 + c2, s1 + s2
@@ -125,38 +143,84 @@ def axial_force(sigma, r, h, mu):
 
 
 @njit(cache=True)
-def run(r0, h0, shank_mass, rho, length, v0, k, q, A, B, C, mu, dt_max, t_max, max_steps, record):
+def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
+    """The reason the paper scheme can no longer represent the penetration, or RUNNING.
+
+    After a step: the contour folded (:func:`replicate.contour.folded`), the resisting force not
+    positive while the projectile moves (thrust), the mass grown by more than ``mass_tolerance``
+    kg, or every node but the junction within ``COLLAPSED`` of the axis while the projectile
+    moves (the nose has collapsed into a flat face). ``radius`` is the shank radius a in m.
+    """
+    if folded(r, h, radius):
+        return FOLDED
+    if v > 0.0 and force <= 0.0:
+        return THRUST
+    if mass > mass_before + mass_tolerance:
+        return MASS_GAIN
+    if v > 0.0 and r[:-1].max() < COLLAPSED * radius:
+        return COLLAPSED_MOVING
+    return RUNNING
+
+
+@njit(cache=True)
+def run(
+    r0,
+    h0,
+    shank_mass,
+    rho,
+    length,
+    v0,
+    k,
+    q,
+    A,
+    B,
+    C,
+    mu,
+    dt_max,
+    t_max,
+    max_steps,
+    record,
+    mass_tolerance,
+):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
 
-    ``reason``: 0 stopped (Vz = 0), 1 nose exhausted, 2 time limit, 3 step limit.
+    ``reason`` is a code of :mod:`replicate.stepping` (named by ``replicate.procedure.REASONS``).
+    The junction node (the last) keeps r = a: it slides along the shank (Eq. (15) only).
     """
     n = r0.size
+    radius = r0[n - 1]
+    shank_area = np.pi * radius * radius
     r, h = r0.copy(), h0.copy()
     cos_phi, sin_phi, sigma = np.empty(n), np.empty(n), np.zeros(n)
-    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, RUNNING           # a_0 = 0
+    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, RUNNING  # a_0 = 0
     mass = shank_mass + rho * _volume_and_force(sigma, r, h, 0.0)[0]
     hist, rows = new_history(record, t, z, v, -a, mass), 1
     while reason == RUNNING:
-        dt = dt_max
-        final = v + a * dt <= 0.0                                       # Vz reaches 0 in this step
+        dt = step_limit(dt_max, t, t_max)
+        final = v + a * dt <= 0.0  # Vz reaches 0 in this step
         if final:
             dt = v / -a
-        z += v * dt + 0.5 * a * dt * dt                                 # Eqs. (8)-(9)
-        v = 0.0 if final else v + a * dt                                # Eq. (10)
-        t += dt                                                         # Eq. (22)
-        node_directions(r, h, cos_phi, sin_phi)                         # angles at time level i
+        z += v * dt + 0.5 * a * dt * dt  # Eqs. (8)-(9)
+        v = 0.0 if final else v + a * dt  # Eq. (10)
+        t = min(t + dt, t_max)  # Eq. (22)
+        node_directions(r, h, cos_phi, sin_phi)  # angles at time level i
         c = k * velocity_power(v, q) * dt
         for j in range(n):
-            vn = v * sin_phi[j]                                         # Eq. (11)
-            sigma[j] = A + B * vn + C * vn * vn                         # Eq. (17)
-            va = c * sigma[j] * (sin_phi[j] + mu * cos_phi[j])          # Eq. (13) as Eq. (7), times dt
-            r[j] = max(r[j] - va * cos_phi[j], 0.0)                     # Eq. (14), clipped at the axis
-            h[j] += va * sin_phi[j]                                     # Eq. (15)
-        volume, force = _volume_and_force(sigma, r, h, mu)              # Eqs. (18)-(20), (18) fixed
+            vn = v * sin_phi[j]  # Eq. (11)
+            sigma[j] = A + B * vn + C * vn * vn  # Eq. (17)
+            va = c * sigma[j] * (sin_phi[j] + mu * cos_phi[j])  # Eq. (13) as Eq. (7), times dt
+            r[j] = max(r[j] - va * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
+            h[j] += va * sin_phi[j]  # Eq. (15)
+        r[n - 1] = radius  # the junction stays on the shank
+        mass_before = mass
+        volume, force = _volume_and_force(sigma, r, h, mu)  # Eqs. (18)-(20), (18) fixed
+        volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
         mass = shank_mass + rho * volume
-        a = -force / mass                                               # Eq. (21)
+        a = -force / mass  # Eq. (21)
         steps += 1
         hist, rows = add_row(hist, rows, record, t, z, v, -a, mass)
-        collapsed = r.max() < COLLAPSED * r0[n - 1]                     # the contour is on the axis
-        reason = stop_reason(v, h.max() >= length or mass <= 0.0 or collapsed, t, t_max, steps, max_steps)
+        reason = breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance)
+        if reason == RUNNING:
+            exhausted = h.max() >= length or mass <= 0.0
+            reason = stop_reason(v, exhausted, t, t_max, steps, max_steps)
     return hist[:rows], steps, reason, r, h

@@ -11,17 +11,27 @@ from . import _validate as check
 from .geometry import Projectile
 from .target import Target
 
+V_MAX = check.V_MAX
+
 #: Eq. (2) constants fitted by the paper (section 2), dimensionless.
 P_PAPER = 0.0162
 Q_PAPER = 0.805
 
 
 def velocities(velocity, name: str = "velocity") -> np.ndarray:
-    """Return ``velocity`` (m/s, scalar or array) as a float array, every value finite and > 0."""
-    v = np.asarray(velocity, dtype=float) if not isinstance(velocity, str) else None
-    if v is None or v.size == 0 or not np.all(np.isfinite(v)) or not np.all(v > 0):
-        bad = velocity if v is None or v.size == 0 else v[~(np.isfinite(v) & (v > 0))].ravel()[0]
-        raise ValueError(f"{name} must be finite numbers > 0 m/s, got {bad!r}")
+    """Return ``velocity`` (m/s, scalar or array) as a float array, every value finite, > 0 and
+    at most :data:`V_MAX` (5 km/s), or raise ``ValueError`` naming ``name`` and the first bad value."""
+    if isinstance(velocity, str) or velocity is None:
+        raise check.InputTypeError(f"{name} must be numbers in m/s, got {velocity!r}")
+    v = np.asarray(velocity, dtype=float)
+    ok = np.isfinite(v) & (v > 0) & (v <= V_MAX)
+    if v.size == 0 or not np.all(ok):
+        bad = float(v[~ok].ravel()[0]) if v.size else None
+        hint = f"; did you mean {bad / 1e3:g}?" if bad and 1e4 <= bad <= 1e3 * V_MAX else ""
+        raise ValueError(
+            f"{name} must be finite numbers > 0 and <= {V_MAX:g} m/s (values are in m/s), "
+            f"got {'no values' if bad is None else f'{bad:g}'}{hint}"
+        )
     return v
 
 
@@ -32,6 +42,8 @@ def check_pq(p: float, q: float) -> tuple[float, float]:
 
 def hardness_group(projectile: Projectile, target: Target) -> float:
     """The coefficient Moh rho_t / (2 Y_p) of Eq. (2), in s^2/m^2."""
+    check.instance("projectile", projectile, Projectile)
+    check.instance("target", target, Target)
     return target.require_mohs() * target.density / (2.0 * projectile.yield_strength)
 
 
@@ -50,14 +62,21 @@ def mass_loss_eq1(velocity, c0: float):
     -------
     float or ndarray
         Mass loss as a fraction of the initial mass.
+
+    Notes
+    -----
+    Eq. (1) is a fit: it exceeds 1 (more than the whole mass) above Vs = sqrt(2 / c0), which is
+    3.92 km/s for c0 = 0.13e-6 s^2/m^2 and 5.46 km/s for 0.067e-6. Velocities above 5 km/s are
+    refused.
     """
     v = velocities(velocity)
     c0 = check.finite("c0", c0, gt=0, unit="s^2/m^2")
     return _scalar(0.5 * c0 * v**2)
 
 
-def mass_loss_eq2(velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER,
-                  q: float = Q_PAPER):
+def mass_loss_eq2(
+    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
+):
     """The paper's dimensionless mass-loss law, Eq. (2): dm/m0 = p (Moh rho_t Vs^2 / (2 Y_p))^q.
 
     Parameters
@@ -73,14 +92,22 @@ def mass_loss_eq2(velocity, projectile: Projectile, target: Target, *, p: float 
     -------
     float or ndarray
         Mass loss as a fraction of the initial mass.
+
+    Notes
+    -----
+    Eq. (2) is a fit: it exceeds 1 where Moh rho_t Vs^2 / (2 Y_p) > p^(-1/q), that is above
+    Vs = sqrt(p^(-1/q) 2 Y_p / (Moh rho_t)): 5.55 km/s for the paper's case 3 and 8.44 km/s
+    for case 5 with the paper's p and q. :func:`mass_loss_exact` never exceeds 1. Velocities
+    above 5 km/s are refused.
     """
     v = velocities(velocity)
     p, q = check_pq(p, q)
     return _scalar(p * (hardness_group(projectile, target) * v**2) ** q)
 
 
-def mass_loss_exact(velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER,
-                    q: float = Q_PAPER):
+def mass_loss_exact(
+    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
+):
     """Exact integral of Eq. (4) over the whole penetration: dm/m0 = 1 - exp(-p (Moh rho_t Vs^2/(2 Y_p))^q).
 
     Eq. (4) states dm/m = p (Moh rho_t/(2 Y_p))^q d(Vz^(2q)); integrating from Vs to 0 gives this
@@ -89,18 +116,29 @@ def mass_loss_exact(velocity, projectile: Projectile, target: Target, *, p: floa
     return _scalar(-np.expm1(-np.asarray(mass_loss_eq2(velocity, projectile, target, p=p, q=q))))
 
 
-def abrasion_coefficient(projectile: Projectile, target: Target, *, p: float = P_PAPER,
-                         q: float = Q_PAPER) -> float:
+def abrasion_coefficient(
+    projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
+) -> float:
     """The factor (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in m^3/kg (s/m)^(2q).
 
     Multiplied by Vz^(2q-1) sigma_n (sin theta + mu cos theta) it gives the abrasion velocity in m/s.
     """
     p, q = check_pq(p, q)
-    return 2.0 * p * q / projectile.density * hardness_group(projectile, target) ** q
+    group = hardness_group(projectile, target)  # checks the types first
+    return 2.0 * p * q / projectile.density * group**q
 
 
-def abrasion_velocity(vz, sigma_n, theta, projectile: Projectile, target: Target, *,
-                      p: float = P_PAPER, q: float = Q_PAPER, friction: float = 0.0):
+def abrasion_velocity(
+    vz,
+    sigma_n,
+    theta,
+    projectile: Projectile,
+    target: Target,
+    *,
+    p: float = P_PAPER,
+    q: float = Q_PAPER,
+    friction: float = 0.0,
+):
     """Abrasion velocity of the nose surface, Eq. (7), in m/s.
 
     v_a = (2pq/rho_p) (Moh rho_t/(2 Y_p))^q Vz^(2q-1) sigma_n (sin theta + mu cos theta).
@@ -114,16 +152,20 @@ def abrasion_velocity(vz, sigma_n, theta, projectile: Projectile, target: Target
     theta : float or array
         Angle between the surface tangent and the axis in rad.
     friction : float
-        Friction coefficient mu (>= 0).
+        Friction coefficient mu, 0 <= mu <= 1.
     """
-    mu = check.finite("friction", friction, ge=0)
+    mu = check.friction(friction)
     vz = np.asarray(vz, dtype=float)
-    if not np.all(np.isfinite(vz) & (vz >= 0)):
-        raise ValueError(f"vz must be finite numbers >= 0 m/s, got {vz!r}")
+    if not np.all(np.isfinite(vz) & (vz >= 0) & (vz <= V_MAX)):
+        raise ValueError(f"vz must be finite numbers >= 0 and <= {V_MAX:g} m/s, got {vz!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q)
     theta = np.asarray(theta, dtype=float)
-    return _scalar(k * vz ** (2 * q - 1) * np.asarray(sigma_n, dtype=float)
-                   * (np.sin(theta) + mu * np.cos(theta)))
+    return _scalar(
+        k
+        * vz ** (2 * q - 1)
+        * np.asarray(sigma_n, dtype=float)
+        * (np.sin(theta) + mu * np.cos(theta))
+    )
 
 
 def _scalar(x):

@@ -12,8 +12,9 @@ Two schemes share the model (Eqs. (7), (13), (17)) and differ in how they repres
     a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.lagrangian`).
 
 Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
-the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit. Every array
-is SI: m, kg, s, m/s, Pa.
+the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit; the paper
+scheme also stops where it breaks down (:data:`REASONS`). Only a run that stopped with a physical
+history is ``valid``. Every array is SI: m, kg, s, m/s, Pa.
 """
 
 from __future__ import annotations
@@ -26,6 +27,8 @@ import pandas as pd
 from . import _validate as check
 from . import hamilton_jacobi as hj
 from . import lagrangian as lg
+from .closed_form import rigid_duration
+from .contour import Nose
 from .forcing import Forcing
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
@@ -33,11 +36,29 @@ from .target import Target
 
 SCHEMES = ("godunov", "paper")
 INTEGRATORS = ("midpoint", "euler")
-REASONS = ("stopped", "nose exhausted", "time limit", "step limit")
+#: Why a run ended, indexed by the kernels' codes (:mod:`replicate.stepping`). Only "stopped" can
+#: be valid; the last four are breakdowns of the paper scheme, detected after every step:
+#: "folded contour" (h decreases along it, or a radius leaves [0, a]), "thrust" (the resisting
+#: force is not positive while the projectile moves), "mass gain" and "collapsed while moving"
+#: (every node but the junction on the axis, within 1 % of a, while the projectile moves).
+REASONS = (
+    "stopped",
+    "nose exhausted",
+    "time limit",
+    "step limit",
+    "folded contour",
+    "thrust",
+    "mass gain",
+    "collapsed while moving",
+)
 #: Mass may rise by this fraction of m0 within a run (floating-point rounding of the sums).
 MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
 DEFAULT_DT = {"godunov": 1e-5, "paper": 2.5e-7}
+#: Largest time step per scheme as a fraction of the rigid penetration time
+#: (:func:`replicate.closed_form.rigid_duration`). The paper scheme is first order and takes its
+#: first step without deceleration (a_0 = 0), so its error grows as dt over that time.
+DT_FRACTION = {"godunov": 0.1, "paper": 0.01}
 
 
 @dataclass(frozen=True)
@@ -47,9 +68,10 @@ class Numerics:
     Parameters
     ----------
     dt : float or None
-        Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`. The
-        default scheme also keeps the front's CFL number below ``cfl``; the paper scheme uses
-        ``dt`` throughout (Eq. (22)).
+        Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`,
+        capped at :data:`DT_FRACTION` of the rigid penetration time. A ``dt`` above that fraction
+        is refused. The default scheme also keeps the front's CFL number below ``cfl``; the
+        paper scheme uses ``dt`` throughout (Eq. (22)). No step ends past ``t_max``.
     nodes : int
         Number of cells on the nose (radial cells for ``godunov``, contour segments for ``paper``).
     integrator : {"midpoint", "euler"}
@@ -84,39 +106,6 @@ class Numerics:
         object.__setattr__(self, "cfl", check.finite("cfl", self.cfl, gt=0, le=1))
         object.__setattr__(self, "t_max", check.finite("t_max", self.t_max, gt=0, unit="s"))
         object.__setattr__(self, "max_steps", check.integer("max_steps", self.max_steps, ge=1))
-
-
-@dataclass(frozen=True)
-class Nose:
-    """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
-
-    ``h`` is measured from the original tip towards the tail.
-    """
-
-    r: np.ndarray
-    h: np.ndarray
-
-    @property
-    def front(self) -> float:
-        """Axial position in m of the foremost point of nose material, measured like ``h``.
-
-        That is the last point on the axis before the first point off it (the tip, h = f(0), for
-        the default scheme). Nodes of the paper scheme that sit on the axis in front of it form a
-        zero-radius needle that holds no material, so they do not count; a contour with no point
-        off the axis has its front at the junction.
-        """
-        off_axis = np.flatnonzero(self.r > 0)
-        return float(self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1])
-
-    @property
-    def length(self) -> float:
-        """Axial distance in m from :attr:`front` to the shank junction."""
-        return float(self.h[-1] - self.front)
-
-    @property
-    def valid(self) -> bool:
-        """True if r >= 0 everywhere and h does not decrease from tip to junction (no self-intersection)."""
-        return bool(np.all(self.r >= 0) and np.all(np.diff(self.h) >= 0))
 
 
 @dataclass(frozen=True)
@@ -198,7 +187,7 @@ def simulate(
     ----------
     projectile, target : Projectile, Target
     velocity : float
-        Striking velocity Vs in m/s (> 0).
+        Striking velocity Vs in m/s, 0 < Vs <= 5000.
     forcing : Forcing, optional
         Eq. (17) coefficients; default :meth:`Forcing.forrestal` of the target.
     abrasion : bool
@@ -206,7 +195,7 @@ def simulate(
     p, q : float
         Constants of Eq. (2), dimensionless.
     friction : float
-        Friction coefficient mu >= 0 (the paper uses 0).
+        Friction coefficient mu, 0 <= mu <= 1 (the paper uses 0).
     scheme : {"godunov", "paper"}
     numerics : Numerics, optional
 
@@ -214,7 +203,11 @@ def simulate(
     -------
     Result
     """
-    v = check.finite("velocity", velocity, gt=0, unit="m/s")
+    if np.ndim(velocity) != 0:
+        raise ValueError(
+            f"velocity must be one number in m/s (use sweep for many), got {velocity!r}"
+        )
+    v = float(velocities(velocity, "velocity"))
     return _run(
         projectile,
         target,
@@ -278,6 +271,20 @@ def sweep(
 # --------------------------------------------------------------------------------------------
 
 
+def _time_step(scheme, dt, projectile, forcing, velocity):
+    """The largest step in s for one run: ``dt`` checked, or the default capped (see Numerics)."""
+    limit = DT_FRACTION[scheme] * rigid_duration(projectile, forcing, velocity)
+    if dt is None:
+        return min(DEFAULT_DT[scheme], limit)
+    if dt > limit:
+        raise ValueError(
+            f"dt {dt:g} s is too large for scheme={scheme!r} at {velocity:g} m/s: it must be at "
+            f"most {DT_FRACTION[scheme]:g} of the rigid penetration time, {limit:.3g} s "
+            "(or pass dt=None for the scheme's default)"
+        )
+    return dt
+
+
 def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record):
     """Validate the inputs once, then run the chosen scheme's kernel for each striking velocity."""
     check.instance("projectile", projectile, Projectile)
@@ -285,13 +292,12 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     forcing = Forcing.forrestal(target) if forcing is None else forcing
     check.instance("forcing", forcing, Forcing)
     p, q = check_pq(p, q)
-    mu = check.finite("friction", friction, ge=0)
+    mu = check.friction(friction)
     check.choice("scheme", scheme, SCHEMES)
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     if not isinstance(abrasion, bool):
         raise check.InputTypeError(f"abrasion must be True or False, got {abrasion!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
-    dt = DEFAULT_DT[scheme] if numerics.dt is None else numerics.dt
     coeffs = (forcing.A, forcing.B, forcing.C, mu)
     inputs = {
         "projectile": projectile,
@@ -310,6 +316,7 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
         nose0 = Nose(contour.r.copy(), contour.h.copy())
     results = []
     for vs in v0:
+        dt = _time_step(scheme, numerics.dt, projectile, forcing, float(vs))
         if scheme == "godunov":
             hist, steps, reason, f = hj.run(
                 grid.f0,
@@ -346,6 +353,7 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
                 numerics.t_max,
                 numerics.max_steps,
                 record,
+                MASS_ROUNDING * projectile.mass,
             )
             nose = Nose(r, h)
         t, z, v, a, m = hist.T.copy()

@@ -7,14 +7,25 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-#: Reason codes returned by the kernels; :data:`replicate.procedure.REASONS` names them.
+#: Reason codes returned by the kernels; :data:`replicate.procedure.REASONS` names them. The
+#: last four are breakdowns of the paper scheme (:func:`replicate.lagrangian.breakdown`).
 RUNNING, STOPPED, EXHAUSTED, TIME_LIMIT, STEP_LIMIT = -1, 0, 1, 2, 3
+FOLDED, THRUST, MASS_GAIN, COLLAPSED_MOVING = 4, 5, 6, 7
 
 
 @njit(cache=True)
 def velocity_power(v, q):
     """Vz^(2q-1), taken as 0 at Vz = 0 (where the paper's V^(2q-2)(Vn + mu Vt) is 0 times infinity)."""
     return v ** (2.0 * q - 1.0) if v > 0.0 else 0.0
+
+
+@njit(cache=True)
+def step_limit(dt_max, t, t_max):
+    """The step in s: ``dt_max``, shortened so that the step ends at ``t_max`` rather than past it.
+
+    The kernels advance the time as ``min(t + dt, t_max)``, so rounding cannot overrun t_max.
+    """
+    return min(dt_max, t_max - t)
 
 
 @njit(cache=True)

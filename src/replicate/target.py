@@ -6,6 +6,12 @@ from dataclasses import dataclass
 
 from . import _validate as check
 
+#: Accepted densities in kg/m^3 (outside, a unit slip is likelier than a material) and
+#: unconfined compressive strengths in Pa (1 MPa to 1 GPa spans grouts to ultra-high-performance
+#: concretes).
+DENSITY_RANGE = (500.0, 30_000.0)
+STRENGTH_RANGE = (1e6, 1e9)
+
 
 @dataclass(frozen=True)
 class Target:
@@ -14,9 +20,10 @@ class Target:
     Parameters
     ----------
     density : float
-        Target density rho_t in kg/m^3.
+        Target density rho_t in kg/m^3, within :data:`DENSITY_RANGE`.
     strength : float
-        Unconfined compressive strength f_c (the paper's Y_t) in Pa.
+        Unconfined compressive strength f_c (the paper's Y_t) in Pa, within
+        :data:`STRENGTH_RANGE`.
     mohs : float or None
         Mohs hardness of the aggregate (1 to 10): 7 for quartz, 3 for limestone. Required by the
         abrasion law, Eq. (2); may be None for rigid-projectile runs.
@@ -27,13 +34,17 @@ class Target:
     mohs: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "density", check.finite("density", self.density, gt=0, unit="kg/m^3"))
-        object.__setattr__(self, "strength", check.finite("strength", self.strength, gt=0, unit="Pa"))
+        density = check.physical("density", self.density, *DENSITY_RANGE, unit="kg/m^3")
+        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, unit="Pa")
+        object.__setattr__(self, "density", density)
+        object.__setattr__(self, "strength", strength)
         if self.mohs is not None:
             object.__setattr__(self, "mohs", check.finite("mohs", self.mohs, ge=1, le=10))
 
     def require_mohs(self) -> float:
         """Return the Mohs hardness, or raise ``ValueError`` if the target has none."""
         if self.mohs is None:
-            raise ValueError("target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None")
+            raise ValueError(
+                "target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None"
+            )
         return self.mohs

@@ -1,0 +1,91 @@
+"""The nose contour and its diagnostics: where a contour stops representing a solid nose.
+
+A contour is a polyline of radii ``r`` and axial positions ``h`` (m, ``h`` from the original tip
+towards the tail) from the tip (index 0) to the shank junction (last index). It represents a
+solid of revolution only if it is *unfolded*: ``h`` never decreases along it and no point lies
+off the body (r < 0 or r above the junction radius, which is the shank radius a). A folded
+contour has segments of negative frustum volume (Eq. (18) then counts negative mass) and of
+negative axial force (Eq. (19): thrust). :func:`folded` is what the paper scheme's kernel checks
+after every step; :class:`Nose` gives the same diagnostics point by point for tables and figures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def folded(r, h, radius):
+    """True if the contour is folded: h decreases along it, or a radius is < 0 or > ``radius`` (m)."""
+    for j in range(r.size):
+        if r[j] < 0.0 or r[j] > radius:
+            return True
+        if j > 0 and h[j] < h[j - 1]:
+            return True
+    return False
+
+
+@dataclass(frozen=True)
+class Nose:
+    """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
+
+    ``h`` is measured from the original tip towards the tail; the last point is the junction with
+    the shank (r = a).
+    """
+
+    r: np.ndarray
+    h: np.ndarray
+
+    @property
+    def front(self) -> float:
+        """Axial position in m of the foremost point of nose material, measured like ``h``.
+
+        That is the last point on the axis before the first point off it (the tip, h = f(0), for
+        the default scheme). Nodes of the paper scheme that sit on the axis in front of it form a
+        zero-radius needle that holds no material, so they do not count; a contour with no point
+        off the axis has its front at the junction.
+        """
+        off_axis = np.flatnonzero(self.r > 0)
+        return float(self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1])
+
+    @property
+    def length(self) -> float:
+        """Axial distance in m from :attr:`front` to the shank junction."""
+        return float(self.h[-1] - self.front)
+
+    @property
+    def valid(self) -> bool:
+        """True if the contour is not :func:`folded` (h non-decreasing, 0 <= r <= junction radius)."""
+        return not folded(self.r, self.h, float(self.r[-1]))
+
+    @property
+    def on_axis(self) -> np.ndarray:
+        """Per point: True where r = 0 behind the first point (the paper scheme's needle)."""
+        return np.r_[False, self.r[1:] == 0.0]
+
+    @property
+    def backward(self) -> np.ndarray:
+        """Per point: True where r decreases into this point (the contour turns back to the axis)."""
+        return np.r_[False, np.diff(self.r) < 0.0]
+
+    @property
+    def folds(self) -> np.ndarray:
+        """Per point: True where h decreases into this point (the contour folds over itself)."""
+        return np.r_[False, np.diff(self.h) < 0.0]
+
+    @property
+    def needle_length(self) -> float:
+        """Length in m of the zero-radius needle in front of :attr:`front` (0 if there is none)."""
+        return float(self.front - self.h[0])
+
+    @property
+    def front_face_radius(self) -> float:
+        """Radius in m out to which the contour, from its tip, stays within 45 degrees of normal
+        to the axis (the blunt face that the default scheme forms)."""
+        dr, dh = np.diff(self.r), np.diff(self.h)
+        steep = (np.abs(dh) <= np.abs(dr)) & (dr > 0)
+        k = int(np.argmin(steep)) if not steep.all() else steep.size
+        return float(self.r[k])
