@@ -16,6 +16,7 @@ import pandas as pd
 from . import data
 from .forcing import Forcing
 from .geometry import Projectile
+from .studies.adapters import shot_projectile, shot_target
 from .target import Target
 
 
@@ -84,19 +85,9 @@ def case(number: int, data_dir: str | Path | None = None) -> Case:
         number=int(row["case"]),
         label=str(row["label"]),
         aggregate=str(row["aggregate"]),
-        projectile=Projectile(
-            mass=float(row["projectile_mass_kg"]),
-            diameter=float(row["projectile_diameter_m"]),
-            crh=float(row["crh"]),
-            length=float(row["projectile_length_m"]),
-            density=float(row["projectile_density_kg_m3"]),
-            yield_strength=float(row["projectile_yield_strength_Pa"]),
-        ),
-        target=Target(
-            density=float(row["target_density_kg_m3"]),
-            strength=float(row["target_strength_Pa"]),
-            mohs=float(row["mohs"]),
-        ),
+        # cases.csv names its columns like shots.csv: the same adapters build both
+        projectile=shot_projectile(row),
+        target=shot_target(row, mohs=float(row["mohs"])),
         forcing=Forcing(
             A=float(row["forcing_A_Pa"]),
             B=float(row["forcing_B_Pa_s_m"]),
