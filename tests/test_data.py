@@ -678,3 +678,20 @@ def test_cli_lists_tables_and_checks(copy, tmp_path):
     lines = proc.stderr.splitlines()
     assert len(lines) == 3 and "row 12 (line 13)" in lines[0] and "row 13 (line 14)" in lines[1]
     assert lines[2].endswith("2 problem(s) in " + str(copy))
+
+
+@pytest.mark.parametrize("value", ["1-0354junk", "x1-0354", "LROD-2x"])
+def test_original_shot_pattern_is_anchored(copy, value):
+    """frictionless anchors a pattern as ^...$: an ungrouped alternation would let junk through."""
+    line = next(
+        k
+        for k, ln in enumerate((copy / "shots.csv").read_text().splitlines(), 1)
+        if ln.startswith("shot-077,")
+    )
+    edit_csv(copy / "shots.csv", line, "original_shot", value)
+    with pytest.raises(
+        ValueError,
+        match=rf"column original_shot: '{value}': constraint error "
+        r"\(constraint \"pattern\"",
+    ):
+        data.validate(copy)
