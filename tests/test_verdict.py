@@ -122,3 +122,38 @@ def test_table_has_one_cell_per_case_subset_and_model(result):
     )
     assert t.iloc[0, 0] == f"{row['mean_abs_err_pct'].iloc[0]:.1f} / {row['bias_pct'].iloc[0]:+.1f}"
     assert isinstance(t, pd.DataFrame)
+
+
+def test_best_models_and_the_glance_table():
+    from replicate import summary as sm
+
+    res = vd.verdict()
+    best = sm.best_models(res["summary"], vd.FORCINGS[0])
+    s = res["summary"]
+    for n in best.index:
+        sel = s[(s["case"] == n) & (s["forcing"] == vd.FORCINGS[0]) & (s["subset"] == "all shots")]
+        assert sel.set_index("model")["mean_abs_err_pct"].idxmin() == best[n]
+    # a convergence map in which the paper scheme does not converge above 800 m/s for case 3
+    v = np.array([200.0, 500.0, 800.0, 1100.0])
+    cmap = pd.DataFrame(
+        [
+            {
+                "case": n,
+                "scheme": s,
+                "striking_velocity_m_s": x,
+                "converged": not (n == 3 and s == "paper" and x > 800),
+            }
+            for n in (3, 5)
+            for s in ("godunov", "paper")
+            for x in v
+        ]
+    )
+    glance = sm.at_a_glance(res["summary"], cmap)
+    assert list(glance["key"]) == list(sm.CLAIMS)
+    assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
+    row = glance.set_index("key")
+    assert "not converged above 800 m/s" in row.loc["mass_law", "replicated"]
+    assert row.loc["eq2_data", "verdict"] == "not testable"
+    fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
+    one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
+    assert row.loc["one_model", "verdict"] == one

@@ -1,4 +1,12 @@
-"""The book's "results at a glance": each claim of the paper next to the replicated number."""
+"""The book's "results at a glance": each claim of the paper, what the replication finds, a verdict.
+
+:func:`case_numbers` computes the headline numbers of one paper case, :func:`at_a_glance` the
+table (claim | paper | replicated | verdict) from them and from the depth verdict
+(:mod:`replicate.studies.verdict`). Runs that are not valid or whose default numerics do not
+converge (:func:`replicate.studies.artefact.convergence_map`) are never quoted: the table says
+over which velocities each scheme converges. The table carries a ``key`` per claim; the book
+maps keys to its pages (this module knows no page names).
+"""
 
 from __future__ import annotations
 
@@ -8,81 +16,239 @@ import pandas as pd
 from .cases import all_cases
 from .closed_form import rigid_depth
 from .laws import mass_loss_eq2, mass_loss_exact
-from .procedure import sweep
+from .procedure import SCHEMES, sweep
+from .studies import artefact
+from .studies import verdict as depth_verdict
 
-#: Striking velocities (m/s) of the model curves in the book.
-VELOCITIES = np.linspace(200.0, 1500.0, 27)
+__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers"]
 
-#: Book chapters (page stems) where each claim is worked out, with a short title.
-CHAPTERS = {"mass_loss_laws": "Eqs. (1)-(2), Figs. 1-2", "procedure": "Eqs. (8)-(22)",
-            "fig4_mass_loss": "Fig. 4", "fig5_depth": "Fig. 5", "fig6_7_nose_shapes": "Figs. 6-7"}
+#: Short names of the schemes in the table's cells.
+SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
+#: Keys of the claims of :func:`at_a_glance`, in the order of the table.
+CLAIMS = (
+    "mass_law",
+    "exact_law",
+    "eq2_data",
+    "depth",
+    "one_model",
+    "abrasion_effect",
+    "rigid",
+    "nose_shapes",
+)
+#: Criteria of the verdicts (chosen): "almost identical" mass loss within 10 %, "good
+#: agreement" of depth a mean absolute error within 10 % in both cases, "within a few percent"
+#: an abrasion effect on depth of at most 5 %, the rigid limit within 0.1 %.
+ALMOST_IDENTICAL, GOOD_AGREEMENT, FEW_PERCENT, RIGID_TOLERANCE = 0.10, 10.0, 0.05, 1e-3
 
 
-def case_numbers(case) -> dict:
-    """Headline numbers of one paper case (fractions, not percent).
+def case_numbers(case, convergence: pd.DataFrame) -> dict:
+    """Headline numbers of one paper case (fractions, not percent), from converged runs only.
+
+    Parameters
+    ----------
+    case : replicate.cases.Case
+    convergence : DataFrame
+        :func:`replicate.studies.artefact.convergence_map` (its velocities are used here).
 
     Returns
     -------
     dict
-        ``eq2_gap`` and ``exact_gap`` per scheme: the largest |numerical/law - 1| over
-        200-1500 m/s; ``rigid_gap``: the largest |rigid depth/closed form - 1|; ``depth_error``
-        per scheme: mean |predicted/measured - 1| over the case's test shots; ``abrasion_effect``
-        per scheme: 1 - depth with abrasion / without, at the highest test velocity; ``v_max``
-        (m/s), ``shots``.
+        ``converged_to`` per scheme (m/s: the top of the range from the lowest velocity over
+        which every velocity converges) and ``not_converged`` (velocities above it that do not);
+        ``eq2_gap`` and ``exact_gap`` per scheme: the largest |numerical/law - 1| over that range;
+        ``rigid_gap``: the largest |rigid depth/closed form - 1| over the map's velocities;
+        ``abrasion_effect`` per scheme: 1 - depth with abrasion / rigid depth at the highest
+        test velocity, depths being the body's displacement as in the paper (NaN if that run is
+        not valid or above the converged range);
+        ``v_max`` (m/s), ``shots``.
     """
     proj, targ, forcing = case.projectile, case.target, case.forcing
-    shots = case.shots()
-    v_shots = shots["striking_velocity_m_s"].to_numpy()
-    v_max = float(v_shots.max())
-    out = {"shots": len(shots), "v_max": v_max, "eq2_gap": {}, "exact_gap": {}, "depth_error": {},
-           "abrasion_effect": {}}
-    rigid = sweep(proj, targ, VELOCITIES, forcing=forcing, abrasion=False)
-    out["rigid_gap"] = float(np.max(np.abs(rigid["depth_m"] / rigid_depth(proj, forcing, VELOCITIES) - 1)))
-    for scheme in ("godunov", "paper"):
-        worn = sweep(proj, targ, VELOCITIES, forcing=forcing, scheme=scheme)["mass_loss"].to_numpy()
-        out["eq2_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_eq2(VELOCITIES, proj, targ) - 1)))
-        out["exact_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_exact(VELOCITIES, proj, targ) - 1)))
-        predicted = sweep(proj, targ, v_shots, forcing=forcing, scheme=scheme)["depth_m"].to_numpy()
-        out["depth_error"][scheme] = float(np.mean(np.abs(predicted / shots["depth_m"].to_numpy() - 1)))
-        pair = [sweep(proj, targ, [v_max], forcing=forcing, abrasion=a, scheme=scheme)["depth_m"].iloc[0]
-                for a in (True, False)]
-        out["abrasion_effect"][scheme] = float(1 - pair[0] / pair[1])
+    v_max = float(case.shots()["striking_velocity_m_s"].max())
+    cmap = convergence[convergence["case"] == case.number].sort_values("striking_velocity_m_s")
+    ranges = artefact.converged_range(cmap).set_index("scheme")
+    v = np.sort(cmap["striking_velocity_m_s"].unique())
+    out = {
+        "shots": len(case.shots()),
+        "v_max": v_max,
+        "converged_to": {},
+        "not_converged": {},
+        "eq2_gap": {},
+        "exact_gap": {},
+        "abrasion_effect": {},
+    }
+    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)
+    out["rigid_gap"] = float(np.max(np.abs(rigid["depth_m"] / rigid_depth(proj, forcing, v) - 1)))
+    rigid_top = sweep(proj, targ, [v_max], forcing=forcing, abrasion=False)["depth_m"].iloc[0]
+    for scheme in SCHEMES:
+        top = float(ranges.loc[scheme, "converged_to_m_s"])
+        ok = v <= top
+        out["converged_to"][scheme] = top
+        out["not_converged"][scheme] = v[~ok]
+        worn = sweep(proj, targ, v[ok], forcing=forcing, scheme=scheme)["mass_loss"].to_numpy()
+        out["eq2_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_eq2(v[ok], proj, targ) - 1)))
+        out["exact_gap"][scheme] = float(
+            np.max(np.abs(worn / mass_loss_exact(v[ok], proj, targ) - 1))
+        )
+        run = sweep(proj, targ, [v_max], forcing=forcing, scheme=scheme).iloc[0]
+        effect = 1 - run["depth_m"] / rigid_top
+        out["abrasion_effect"][scheme] = float(effect) if run["valid"] and v_max <= top else np.nan
     return out
 
 
-def at_a_glance() -> pd.DataFrame:
-    """One row per claim of the paper: the claim, the paper's statement, what this replication finds.
+def best_models(summary: pd.DataFrame, forcing: str, subset: str = "all shots") -> pd.Series:
+    """Per case, the model of the depth verdict with the smallest mean absolute error."""
+    sel = summary[
+        (summary["forcing"] == forcing) & (summary["subset"] == subset) & (summary["n"] > 0)
+    ]
+    return sel.loc[sel.groupby("case")["mean_abs_err_pct"].idxmin()].set_index("case")["model"]
 
-    Columns: ``claim``, ``paper``, ``replicated``, ``chapter`` (a page stem of the book, see
-    :data:`CHAPTERS`). Percentages are formatted to two significant digits; model ranges are
-    200-1500 m/s.
+
+#: Names of the verdict's models in the table's cells.
+_NAMES = {"Forrestal (crater)": "Forrestal"}
+
+
+def _pct(x: float) -> str:
+    return "not valid" if np.isnan(x) else f"{100 * x:.2g} %"
+
+
+def at_a_glance(
+    verdict_summary: pd.DataFrame | None = None,
+    convergence: pd.DataFrame | None = None,
+    numbers: dict | None = None,
+) -> pd.DataFrame:
+    """One row per claim of the paper: the claim, the paper's statement, the replication, a verdict.
+
+    Parameters
+    ----------
+    verdict_summary : DataFrame, optional
+        ``verdict()["summary"]`` of :mod:`replicate.studies.verdict` (computed if not given).
+    convergence : DataFrame, optional
+        :func:`replicate.studies.artefact.convergence_map` (computed if not given).
+    numbers : dict, optional
+        Case number -> :func:`case_numbers` of that case (computed from ``convergence`` if not
+        given).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``key`` (one of :data:`CLAIMS`), ``claim``, ``paper``, ``replicated``,
+        ``verdict`` ("holds", "does not hold" or "not testable", with a short qualifier where it
+        holds only in part). Percentages have two significant digits; the criteria of the
+        verdicts are :data:`ALMOST_IDENTICAL`, :data:`GOOD_AGREEMENT`, :data:`FEW_PERCENT` and
+        :data:`RIGID_TOLERANCE`.
     """
-    n = {c.number: case_numbers(c) for c in all_cases()}
+    vs = depth_verdict.verdict()["summary"] if verdict_summary is None else verdict_summary
+    cmap = artefact.convergence_map() if convergence is None else convergence
+    n = {c.number: case_numbers(c, cmap) for c in all_cases()} if numbers is None else numbers
 
     def both(fmt):
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
 
+    def converged(v, scheme):
+        top = v["converged_to"][scheme]
+        return f"200-{top:.0f} m/s" + (
+            "" if v["not_converged"][scheme].size == 0 else f" (not converged above {top:.0f} m/s)"
+        )
+
+    paper_a = depth_verdict.FORCINGS[0]
+    mae = vs[(vs["forcing"] == paper_a) & (vs["subset"] == "all shots")].set_index(
+        ["case", "model"]
+    )
+    best = best_models(vs, paper_a)
+    best_refit = best_models(vs, depth_verdict.FORCINGS[1], depth_verdict.SUBSETS[2])
+
+    def err(k, model):
+        return f"{mae.loc[(k, model), 'mean_abs_err_pct']:.2g} %"
+
+    worst_eq2 = max(v["eq2_gap"][s] for v in n.values() for s in SCHEMES)
+    paper_depth = max(mae.loc[(k, "paper scheme"), "mean_abs_err_pct"] for k in n)
+    effects = [v["abrasion_effect"][s] for v in n.values() for s in SCHEMES]
+    paper_small = all(abs(v["abrasion_effect"]["paper"]) <= FEW_PERCENT for v in n.values())
+    default_small = all(abs(v["abrasion_effect"]["godunov"]) <= FEW_PERCENT for v in n.values())
     rows = [
-        ("Numerical mass loss vs Eq. (2), 200-1500 m/s", "almost identical (Fig. 4)",
-         both(lambda v: f"within {100 * v['eq2_gap']['godunov']:.2g} % (default scheme), "
-                        f"{100 * v['eq2_gap']['paper']:.2g} % (paper's scheme)"), "fig4_mass_loss"),
-        ("Numerical mass loss vs the exact integral of Eq. (4), 200-1500 m/s", "not stated",
-         both(lambda v: f"{100 * v['exact_gap']['godunov']:.2g} % (default), "
-                        f"{100 * v['exact_gap']['paper']:.2g} % (paper's scheme)"), "procedure"),
-        ("Eq. (2) fits the measured mass loss better than Eq. (1); data collapse in Fig. 2",
-         "yes (Figs. 1, 2, 4)", "not testable: the per-shot mass-loss data are not available",
-         "mass_loss_laws"),
-        ("Depth of penetration vs the test shots", "good agreement (Fig. 5)",
-         both(lambda v: f"mean |error| {100 * v['depth_error']['godunov']:.2g} % (default), "
-                        f"{100 * v['depth_error']['paper']:.2g} % (paper's scheme), {v['shots']} shots"),
-         "fig5_depth"),
-        ("Abrasion effect on depth at the highest test velocity", "within a few percent",
-         both(lambda v: f"{100 * v['abrasion_effect']['godunov']:.2g} % (default), "
-                        f"{100 * v['abrasion_effect']['paper']:.2g} % (paper's scheme) at {v['v_max']:.0f} m/s"),
-         "fig5_depth"),
-        ("Rigid projectile vs closed form", "not stated",
-         both(lambda v: f"within {100 * v['rigid_gap']:.2g} % over 200-1500 m/s"), "procedure"),
-        ("Predicted vs observed nose shapes", "some differences (Figs. 6, 7)",
-         "computed for every test shot; the observed silhouettes are not available", "fig6_7_nose_shapes"),
+        (
+            "mass_law",
+            "Numerical mass loss follows Eq. (2)",
+            "almost identical (Fig. 4)",
+            both(
+                lambda v: "; ".join(
+                    f"{SHORT[s]} within {_pct(v['eq2_gap'][s])} over {converged(v, s)}"
+                    for s in SCHEMES
+                )
+            ),
+            "holds" if worst_eq2 <= ALMOST_IDENTICAL else "does not hold",
+        ),
+        (
+            "exact_law",
+            "Numerical mass loss vs the exact integral of Eq. (4)",
+            "not stated",
+            both(lambda v: ", ".join(f"{SHORT[s]} {_pct(v['exact_gap'][s])}" for s in SCHEMES)),
+            "verification",
+        ),
+        (
+            "eq2_data",
+            "Eq. (2) fits measured mass loss better than Eq. (1)",
+            "yes (Figs. 1, 2, 4)",
+            "per-shot mass-loss data not available",
+            "not testable",
+        ),
+        (
+            "depth",
+            "Depth agrees with the tests (paper scheme, tip depth)",
+            "good agreement (Fig. 5)",
+            "mean |error| "
+            + "; ".join(
+                f"case {k}: {err(k, 'paper scheme')} (rigid {err(k, 'rigid')}, "
+                f"Forrestal {err(k, 'Forrestal (crater)')})"
+                for k in n
+            ),
+            "holds" if paper_depth <= GOOD_AGREEMENT else "does not hold",
+        ),
+        (
+            "one_model",
+            "One abrasion model fits both series",
+            "implied (Fig. 5)",
+            "best fit "
+            + "; ".join(f"case {k}: {_NAMES.get(best[k], best[k])} ({err(k, best[k])})" for k in n)
+            + f"; {depth_verdict.SUBSETS[2]} with A refitted: "
+            + ", ".join(f"case {k} {_NAMES.get(best_refit[k], best_refit[k])}" for k in n),
+            "does not hold" if best.nunique() > 1 or best_refit.nunique() > 1 else "holds",
+        ),
+        (
+            "abrasion_effect",
+            "Abrasion changes depth by a few percent at the fastest test",
+            "within a few percent",
+            both(
+                lambda v: (
+                    ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
+                    + f" at {v['v_max']:.0f} m/s (body displacement)"
+                )
+            ),
+            "not testable"
+            if any(np.isnan(effects))
+            else (
+                "holds"
+                if paper_small and default_small
+                else "holds (paper scheme only)"
+                if paper_small
+                else "does not hold"
+            ),
+        ),
+        (
+            "rigid",
+            "Rigid projectile vs the closed form",
+            "not stated",
+            both(lambda v: f"within {_pct(v['rigid_gap'])}"),
+            "verification"
+            if max(v["rigid_gap"] for v in n.values()) <= RIGID_TOLERANCE
+            else "verification fails",
+        ),
+        (
+            "nose_shapes",
+            "Predicted vs observed nose shapes",
+            "some differences (Figs. 6, 7)",
+            "observed silhouettes not available",
+            "not testable",
+        ),
     ]
-    return pd.DataFrame(rows, columns=["claim", "paper", "replicated", "chapter"])
+    return pd.DataFrame(rows, columns=["key", "claim", "paper", "replicated", "verdict"])
