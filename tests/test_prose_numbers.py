@@ -1,6 +1,7 @@
 """Numbers in the chapters' prose come from the cells that compute them (myst-nb glue).
 
-Every markdown cell of every book/*.ipynb is scanned for a number followed by a unit or % ("21 %",
+Every markdown cell of every book/*.ipynb, and every figure caption in a code cell's metadata
+(mystnb.figure.caption), is scanned for a number followed by a unit or % ("21 %",
 "0.94 m", "1024 m/s", "58.4 MPa", "1.5 km/s", "0.13 s^2/km^2", "200-1500 m/s"). Numbers inside a
 glue role ({glue:text}`key:.1f`, {glue}`key`), inside math ($...$, $$...$$, ```{math}```,
 \\begin{...}...\\end{...}), inside code (`...`, fenced blocks) or inside any other role's target
@@ -155,15 +156,27 @@ def glue_keys_defined(nb) -> set[str]:
     return keys
 
 
+def prose_texts(nb) -> list[str]:
+    """The markdown cells, and the figure captions that code cells carry in their metadata."""
+    texts = []
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            texts.append(cell.source)
+        else:
+            caption = cell.metadata.get("mystnb", {}).get("figure", {}).get("caption")
+            if caption:
+                texts.append(str(caption))
+    return texts
+
+
 def problems(nb) -> list[str]:
     """Everything wrong with the numbers and glue keys of one notebook (empty: all good)."""
     listed = list(nb.metadata.get("replicate", {}).get("typed_numbers", []))
     found: list[str] = []
     used: set[str] = set()
-    for cell in nb.cells:
-        if cell.cell_type == "markdown":
-            found += typed_numbers(cell.source)
-            used |= glue_keys_used(cell.source)
+    for text in prose_texts(nb):
+        found += typed_numbers(text)
+        used |= glue_keys_used(text)
     out = []
     unlisted = sorted(set(found) - set(listed), key=found.index)
     if unlisted:
@@ -236,6 +249,12 @@ def test_selfcheck_unlisted_stale_and_missing_glue_are_reported():
     assert "['6.4 %']" in found[0] and "not in metadata" in found[0]
     assert "['7 %']" in found[1] and "not in the prose" in found[1]
     assert "['v_max']" in found[2]
+
+
+def test_selfcheck_figure_captions_are_prose():
+    nb = _nb([], [])
+    nb.cells[0].metadata["mystnb"] = {"figure": {"caption": "Paper Fig. 4: up to 1500 m/s."}}
+    assert "['1500 m/s']" in problems(nb)[0]
 
 
 def test_selfcheck_clean_notebook_passes():

@@ -218,7 +218,7 @@ def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
     ax.set_ylabel("dm/m0 (%)")
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
     return fig, _concat(frames, ["velocity_squared_km2_s2"])
 
 
@@ -292,7 +292,7 @@ def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
     ax.set_ylabel("dm/m0 (%)")
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
     return fig, _concat(frames, ["hardness_group_1"])
 
 
@@ -401,7 +401,7 @@ def fig4(
     ax.set_xlabel("striking velocity Vs (m/s)")
     ax.set_ylabel("dm/m0 (%)")
     ax.set_ylim(bottom=0)
-    ax.legend(loc="center left")
+    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
     return fig, _concat(frames)
 
 
