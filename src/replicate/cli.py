@@ -18,6 +18,7 @@ import os
 import sys
 import traceback
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -32,7 +33,7 @@ _PACKAGE_DIR = Path(__file__).resolve().parent
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, no usage dump
+    def error(self, message: str) -> NoReturn:  # one line, no usage dump
         raise SystemExit(_fail(message))
 
 
@@ -95,7 +96,7 @@ def _writable(path: Path) -> Path:
     return path
 
 
-def _model_args(parser):
+def _model_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--case", type=int, required=True, help="paper case: 3 or 5")
     parser.add_argument("--no-abrasion", action="store_true", help="rigid projectile")
     parser.add_argument("--scheme", choices=SCHEMES, default="godunov")
@@ -108,7 +109,7 @@ def _model_args(parser):
     parser.add_argument("--nodes", type=int, default=Numerics().nodes, help="cells on the nose")
 
 
-def _setup(args):
+def _setup(args: argparse.Namespace) -> tuple:
     c = case(args.case)
     kwargs = {
         "forcing": c.forcing,
@@ -120,7 +121,7 @@ def _setup(args):
     return c, kwargs
 
 
-def _simulate(args) -> int:
+def _simulate(args: argparse.Namespace) -> int:
     c, kwargs = _setup(args)
     res = simulate(c.projectile, c.target, args.velocity, **kwargs)
     out = {
@@ -152,7 +153,7 @@ def _simulate(args) -> int:
     return 0
 
 
-def _sweep(args) -> int:
+def _sweep(args: argparse.Namespace) -> int:
     velocities = parse_velocities(args.velocities)
     out = _writable(Path(args.out)) if args.out else None
     c, kwargs = _setup(args)
@@ -173,7 +174,7 @@ def _sweep(args) -> int:
     return 0
 
 
-def _data(args) -> int:
+def _data(args: argparse.Namespace) -> int:
     ddir = args.data_dir or data.DATA_DIR
     if args.check:
         try:
@@ -197,7 +198,7 @@ def _data(args) -> int:
     return 0
 
 
-def _digitize(args) -> int:
+def _digitize(args: argparse.Namespace) -> int:
     rows = digitize.import_wpd(
         args.file,
         args.set_name,
@@ -224,7 +225,7 @@ def _digitize(args) -> int:
     return 0
 
 
-def _add_data(sub) -> None:
+def _add_data(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "data",
         help="list the data tables (rows, sources) or check them",
@@ -245,7 +246,7 @@ def _add_data(sub) -> None:
     p.set_defaults(func=_data)
 
 
-def _add_digitize(sub) -> None:
+def _add_digitize(sub: argparse._SubParsersAction) -> None:
     units = sorted({u for d in digitize.X_UNITS.values() for u in d})
     p = sub.add_parser(
         "digitize",
