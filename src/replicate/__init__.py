@@ -1,12 +1,13 @@
 """replicate: an open replication of an abrasion model for ogive-nose projectiles in concrete.
 
-The paper's Eqs. (1)-(7) live in :mod:`replicate.laws`, the forcing function Eq. (17) in
-:mod:`replicate.forcing`, the projectile geometry in :mod:`replicate.geometry`, the numerical
-procedure Eqs. (8)-(22) in :mod:`replicate.procedure` (spatial parts in
-:mod:`replicate.hamilton_jacobi` and :mod:`replicate.lagrangian`), closed-form depths in
-:mod:`replicate.closed_form`, the paper's two cases in :mod:`replicate.cases`, the data tables
-in :mod:`replicate.data` and one function per paper figure in :mod:`replicate.figures`.
-Everything is SI: m, kg, s, Pa.
+The paper's Eqs. (1)-(6) live in :mod:`replicate.laws`, the abrasion velocity Eqs. (7)/(13) in
+:mod:`replicate.abrasion`, the forcing function Eq. (17) in :mod:`replicate.forcing`, the
+projectile geometry in :mod:`replicate.geometry`, the nose contour with its mass and force
+(Eqs. (18)-(20)) and its diagnostics in :mod:`replicate.contour`, the numerical procedure
+Eqs. (8)-(22) in :mod:`replicate.procedure` (one module per scheme in :mod:`replicate.schemes`),
+closed-form depths in :mod:`replicate.closed_form`, the paper's two cases in
+:mod:`replicate.cases`, the data tables in :mod:`replicate.data` and one function per paper
+figure in :mod:`replicate.figures`. Everything is SI: m, kg, s, Pa.
 """
 
 from .closed_form import forrestal_depth, rigid_depth, rigid_duration

@@ -28,6 +28,22 @@ def folded(r, h, radius):
     return False
 
 
+@njit(cache=True)
+def volume_and_force(sigma, r, h, mu):
+    """Eqs. (18)-(20) in one pass over the segments: volume of the frustums (m^3) and axial force (N).
+
+    Eq. (18) fixed: segment j holds (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j) of
+    volume (times rho_p, mass); Eq. (19): df_j = (pi/2)(sigma_{j+1} + sigma_j)(r_{j+1}^2 - r_j^2
+    + 2 mu r_j (h_{j+1} - h_j)), with the nodal normal stresses ``sigma`` in Pa and friction ``mu``.
+    """
+    volume, force = 0.0, 0.0
+    for j in range(r.size - 1):
+        r1, r2, dh = r[j], r[j + 1], h[j + 1] - h[j]
+        volume += np.pi / 3.0 * (r1 * r1 + r1 * r2 + r2 * r2) * dh
+        force += 0.5 * np.pi * (sigma[j + 1] + sigma[j]) * (r2 * r2 - r1 * r1 + 2.0 * mu * r1 * dh)
+    return volume, force
+
+
 @dataclass(frozen=True)
 class Nose:
     """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
@@ -55,6 +71,13 @@ class Nose:
     def length(self) -> float:
         """Axial distance in m from :attr:`front` to the shank junction."""
         return float(self.h[-1] - self.front)
+
+    @property
+    def volume(self) -> float:
+        """Volume in m^3 of the solid of revolution under the contour (Eq. (18), fixed, without
+        rho_p), from the tip to the junction."""
+        r, h = np.asarray(self.r, float), np.asarray(self.h, float)
+        return float(volume_and_force(np.zeros(r.size), r, h, 0.0)[0])
 
     @property
     def valid(self) -> bool:

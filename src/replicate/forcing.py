@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from . import _validate as check
 from .target import Target
@@ -15,6 +16,16 @@ A_RANGE = (1e5, 1e12)
 #: Largest normal stress in Pa that the forcing may reach at 5 km/s (about 100 times that of
 #: any concrete); larger constants are unit slips and overflow the kernels' products.
 STRESS_MAX = 1e14
+
+
+@njit(cache=True)
+def normal_stress(vn, A, B, C):
+    """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, at normal velocity Vn in m/s (float or array).
+
+    The one definition of the forcing function; both schemes' kernels and :meth:`Forcing.stress`
+    call it. A in Pa, B in Pa s/m, C in kg/m^3.
+    """
+    return A + B * vn + C * vn * vn
 
 
 def forrestal_s(strength: float) -> float:
@@ -71,6 +82,6 @@ class Forcing:
         return cls(A=forrestal_s(target.strength) * target.strength, B=0.0, C=target.density)
 
     def stress(self, vn):
-        """Normal stress sigma_n in Pa at normal velocity ``vn`` in m/s, Eq. (17)."""
+        """Normal stress sigma_n in Pa at normal velocity ``vn`` in m/s (:func:`normal_stress`)."""
         vn = np.asarray(vn, dtype=float)
-        return self.A + self.B * vn + self.C * vn**2
+        return normal_stress(vn, self.A, self.B, self.C)

@@ -1,226 +1,26 @@
-"""The paper's scheme (``scheme="paper"``): nodes on the nose contour moved along averaged normals.
+"""Former home of the paper scheme, kept so that existing imports work: see
+:mod:`replicate.schemes.paper`."""
 
-Eqs. (8)-(22) in the paper's order, with a_0 = 0 and the deceleration held constant over each
-step, and with the two fixes the paper needs (see the book's errata table):
-
-* Eq. (16): the angle of segment j is arctan((r_{j+1} - r_j)/(h_{j+1} - h_j)) with both
-  differences at the same time level (the paper mixes h^{i+1} and h^i in the denominator).
-* Eq. (18): the mass of segment j is the frustum (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1}-h_j) rho_p;
-  the paper's (pi/2)(r_{j+1} + r_j)(h_{j+1} - h_j) rho_p is an area times a density. The shank keeps
-  the rest of the initial mass.
-
-Choices the paper leaves open, made here and listed in the book:
-
-* Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
-* Eq. (11) averages the angles of the two segments that meet at a node. At the tip the other
-  segment is the mirror image of the first (angle -theta_0), so the tip's angle is 0; at the
-  junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
-* A node whose radius would become negative is put on the axis (r = 0).
-* The junction node keeps r = a: it slides along the shank by Eq. (15) alone, as the default
-  scheme's junction does, and the shank then starts at it (it loses pi a^2 rho_p per metre the
-  junction recedes). Moved inward like the other nodes, it would expose a shank face that
-  carries no load and holds no counted mass.
-* The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
-  no step ends past t_max.
-* After every step :func:`breakdown` ends the run where the scheme can no longer represent the
-  nose: a folded contour, thrust, mass gain, or a nose collapsed onto the axis while the
-  projectile still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
-  Otherwise the scheme is kept literal: the point is to report where it breaks.
-"""
-
-from __future__ import annotations
-
-import numpy as np
-from numba import njit
-
-from .contour import folded
-from .geometry import Projectile
-from .stepping import (
-    COLLAPSED_MOVING,
-    FOLDED,
-    MASS_GAIN,
-    RUNNING,
-    THRUST,
-    add_row,
-    new_history,
-    step_limit,
-    stop_reason,
-    velocity_power,
+from .schemes.paper import (
+    COLLAPSED,
+    Contour,
+    axial_force,
+    breakdown,
+    frustum_volume,
+    node_angles,
+    node_directions,
+    run,
+    segment_angle,
 )
 
-#: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
-COLLAPSED = 0.01
-
-
-class Contour:
-    """The initial node contour of the paper's scheme.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    nodes : int
-        Number of segments J; nodes j = 0 (tip) .. J (shank junction).
-
-    Attributes
-    ----------
-    r, h : ndarray, shape (J+1,)
-        Node radius and axial position in m.
-    shank_mass : float
-        m0 minus the frustum mass of the initial contour, in kg, so that Eq. (18) gives m0 at t = 0.
-    """
-
-    def __init__(self, projectile: Projectile, nodes: int):
-        self.h = np.linspace(0.0, projectile.nose_length, nodes + 1)
-        self.r = projectile.nose_radius(self.h)
-        self.r[-1] = projectile.radius
-        self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
-
-
-@njit(cache=True)
-def segment_angle(dr, dh):
-    """Eq. (16) (fixed): arctan(dr/dh) in rad, as printed (in (-pi/2, pi/2]); 0 for a zero-length segment."""
-    return np.arctan2(-dr if dh < 0.0 else dr, abs(dh))
-
-
-@njit(cache=True)
-def node_directions(r, h, cos_phi, sin_phi):
-    """Eqs. (11)-(12): fill cos and sin of each node's angle, the mean of its two segments' angles.
-
-    Each segment's angle is Eq. (16)'s arctan(dr/dh), in (-pi/2, pi/2]: the direction of its unit
-    vector turned to point towards the tail (a zero-length segment has angle 0). The mean of two
-    such angles is the direction of the sum of the two unit vectors, so no trigonometric function
-    is needed. At the tip the other segment is the mirror image of the first; at the junction it
-    is the shank (angle 0). The two loops are branch-free so that the compiler vectorises them.
-    """
-    n = r.size - 1
-    for j in range(n):  # unit vectors of the segments, stored in place
-        dr, dh = r[j + 1] - r[j], h[j + 1] - h[j]
-        length = np.sqrt(dr * dr + dh * dh)
-        inv = (-1.0 if dh < 0.0 else 1.0) / (length if length > 0.0 else 1.0)
-        cos_phi[j + 1] = dh * inv if length > 0.0 else 1.0
-        sin_phi[j + 1] = dr * inv
-    cos_phi[0], sin_phi[0] = cos_phi[1], -sin_phi[1]  # mirror image of the first segment
-    for j in range(n + 1):  # bisect segment j-1 and segment j
-        c1, s1 = cos_phi[j], sin_phi[j]
-        c2, s2 = (cos_phi[j + 1], sin_phi[j + 1]) if j < n else (1.0, 0.0)
-        x, y = c1 + c2, s1 + s2
-        length = np.sqrt(x * x + y * y)
-        inv = 1.0 / (length if length > 0.0 else 1.0)
-        cos_phi[j] = x * inv if length > 0.0 else 1.0
-        sin_phi[j] = y * inv
-
-
-def node_angles(r, h):
-    """The angle at each node (Eqs. (11)-(12)), in rad: the mean of its two segments' angles."""
-    c, s = np.empty(r.size), np.empty(r.size)
-    node_directions(np.asarray(r, float), np.asarray(h, float), c, s)
-    return np.arctan2(s, c)
-
-
-@njit(cache=True)
-def _volume_and_force(sigma, r, h, mu):
-    """Eqs. (18)-(20) in one pass over the segments: volume of the frustums (m^3) and axial force (N).
-
-    Eq. (18) fixed: segment j holds (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j); Eq. (19):
-    df_j = (pi/2)(sigma_{j+1} + sigma_j)(r_{j+1}^2 - r_j^2 + 2 mu r_j (h_{j+1} - h_j)), sigma in Pa.
-    """
-    volume, force = 0.0, 0.0
-    for j in range(r.size - 1):
-        r1, r2, dh = r[j], r[j + 1], h[j + 1] - h[j]
-        volume += np.pi / 3.0 * (r1 * r1 + r1 * r2 + r2 * r2) * dh
-        force += 0.5 * np.pi * (sigma[j + 1] + sigma[j]) * (r2 * r2 - r1 * r1 + 2.0 * mu * r1 * dh)
-    return volume, force
-
-
-def frustum_volume(r, h):
-    """Eq. (18) (fixed) without rho_p: the sum of frustum volumes between nodes, in m^3."""
-    return _volume_and_force(np.zeros(r.size), r, h, 0.0)[0]
-
-
-def axial_force(sigma, r, h, mu):
-    """Eqs. (19)-(20): the total axial force in N from the nodal normal stresses ``sigma`` (Pa)."""
-    return _volume_and_force(sigma, r, h, mu)[1]
-
-
-@njit(cache=True)
-def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
-    """The reason the paper scheme can no longer represent the penetration, or RUNNING.
-
-    After a step: the contour folded (:func:`replicate.contour.folded`), the resisting force not
-    positive while the projectile moves (thrust), the mass grown by more than ``mass_tolerance``
-    kg, or every node but the junction within ``COLLAPSED`` of the axis while the projectile
-    moves (the nose has collapsed into a flat face). ``radius`` is the shank radius a in m.
-    """
-    if folded(r, h, radius):
-        return FOLDED
-    if v > 0.0 and force <= 0.0:
-        return THRUST
-    if mass > mass_before + mass_tolerance:
-        return MASS_GAIN
-    if v > 0.0 and r[:-1].max() < COLLAPSED * radius:
-        return COLLAPSED_MOVING
-    return RUNNING
-
-
-@njit(cache=True)
-def run(
-    r0,
-    h0,
-    shank_mass,
-    rho,
-    length,
-    v0,
-    k,
-    q,
-    A,
-    B,
-    C,
-    mu,
-    dt_max,
-    t_max,
-    max_steps,
-    record,
-    mass_tolerance,
-):
-    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
-
-    ``reason`` is a code of :mod:`replicate.stepping` (named by ``replicate.procedure.REASONS``).
-    The junction node (the last) keeps r = a: it slides along the shank (Eq. (15) only).
-    """
-    n = r0.size
-    radius = r0[n - 1]
-    shank_area = np.pi * radius * radius
-    r, h = r0.copy(), h0.copy()
-    cos_phi, sin_phi, sigma = np.empty(n), np.empty(n), np.zeros(n)
-    z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, RUNNING  # a_0 = 0
-    mass = shank_mass + rho * _volume_and_force(sigma, r, h, 0.0)[0]
-    hist, rows = new_history(record, t, z, v, -a, mass), 1
-    while reason == RUNNING:
-        dt = step_limit(dt_max, t, t_max)
-        final = v + a * dt <= 0.0  # Vz reaches 0 in this step
-        if final:
-            dt = v / -a
-        z += v * dt + 0.5 * a * dt * dt  # Eqs. (8)-(9)
-        v = 0.0 if final else v + a * dt  # Eq. (10)
-        t = min(t + dt, t_max)  # Eq. (22)
-        node_directions(r, h, cos_phi, sin_phi)  # angles at time level i
-        c = k * velocity_power(v, q) * dt
-        for j in range(n):
-            vn = v * sin_phi[j]  # Eq. (11)
-            sigma[j] = A + B * vn + C * vn * vn  # Eq. (17)
-            va = c * sigma[j] * (sin_phi[j] + mu * cos_phi[j])  # Eq. (13) as Eq. (7), times dt
-            r[j] = max(r[j] - va * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
-            h[j] += va * sin_phi[j]  # Eq. (15)
-        r[n - 1] = radius  # the junction stays on the shank
-        mass_before = mass
-        volume, force = _volume_and_force(sigma, r, h, mu)  # Eqs. (18)-(20), (18) fixed
-        volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
-        mass = shank_mass + rho * volume
-        a = -force / mass  # Eq. (21)
-        steps += 1
-        hist, rows = add_row(hist, rows, record, t, z, v, -a, mass)
-        reason = breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance)
-        if reason == RUNNING:
-            exhausted = h.max() >= length or mass <= 0.0
-            reason = stop_reason(v, exhausted, t, t_max, steps, max_steps)
-    return hist[:rows], steps, reason, r, h
+__all__ = [
+    "COLLAPSED",
+    "Contour",
+    "axial_force",
+    "breakdown",
+    "frustum_volume",
+    "node_angles",
+    "node_directions",
+    "run",
+    "segment_angle",
+]

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as check
+from .abrasion import surface_speed
 from .geometry import Projectile
 from .target import Target
 
@@ -139,9 +140,8 @@ def abrasion_velocity(
     q: float = Q_PAPER,
     friction: float = 0.0,
 ):
-    """Abrasion velocity of the nose surface, Eq. (7), in m/s.
-
-    v_a = (2pq/rho_p) (Moh rho_t/(2 Y_p))^q Vz^(2q-1) sigma_n (sin theta + mu cos theta).
+    """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.surface_speed`
+    (Eqs. (7)/(13)) with the coefficient of :func:`abrasion_coefficient`.
 
     Parameters
     ----------
@@ -160,12 +160,12 @@ def abrasion_velocity(
         raise ValueError(f"vz must be finite numbers >= 0 and <= {V_MAX:g} m/s, got {vz!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q)
     theta = np.asarray(theta, dtype=float)
-    return _scalar(
-        k
-        * vz ** (2 * q - 1)
-        * np.asarray(sigma_n, dtype=float)
-        * (np.sin(theta) + mu * np.cos(theta))
-    )
+    with np.errstate(divide="ignore"):  # Vz^(2q-1) is taken as 0 at Vz = 0, as in the kernels
+        kv = k * np.where(vz > 0, vz ** (2 * q - 1), 0.0)
+    args = np.broadcast_arrays(kv, np.asarray(sigma_n, dtype=float), np.sin(theta), np.cos(theta))
+    if args[0].ndim == 0:
+        return float(surface_speed(*(float(x) for x in args), mu))
+    return surface_speed(*(np.ascontiguousarray(x) for x in args), mu)
 
 
 def _scalar(x):

@@ -4,12 +4,12 @@ Two schemes share the model (Eqs. (7), (13), (17)) and differ in how they repres
 
 ``scheme="godunov"`` (default)
     The nose profile h = f(r) on a radial grid, moved as a Hamilton-Jacobi front with Godunov's
-    flux (:mod:`replicate.hamilton_jacobi`); explicit midpoint time integration (second order) or
+    flux (:mod:`replicate.schemes.godunov`); explicit midpoint time integration (second order) or
     forward Euler. Converges to the viscosity solution, keeps the contour valid, and removes
     exactly the mass that Eq. (4) prescribes.
 ``scheme="paper"``
     Nodes on the contour moved along averaged normals, Eqs. (8)-(22) in the paper's order with
-    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.lagrangian`).
+    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.schemes.paper`).
 
 Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
 the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit; the paper
@@ -25,16 +25,16 @@ import numpy as np
 import pandas as pd
 
 from . import _validate as check
-from . import hamilton_jacobi as hj
-from . import lagrangian as lg
 from .closed_form import rigid_duration
 from .contour import Nose
 from .forcing import Forcing
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
+from .schemes import SCHEMES as SCHEME_CLASSES
+from .stepping import Control, Model
 from .target import Target
 
-SCHEMES = ("godunov", "paper")
+SCHEMES = tuple(SCHEME_CLASSES)
 INTEGRATORS = ("midpoint", "euler")
 #: Why a run ended, indexed by the kernels' codes (:mod:`replicate.stepping`). Only "stopped" can
 #: be valid; the last four are breakdowns of the paper scheme, detected after every step:
@@ -54,11 +54,11 @@ REASONS = (
 #: Mass may rise by this fraction of m0 within a run (floating-point rounding of the sums).
 MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
-DEFAULT_DT = {"godunov": 1e-5, "paper": 2.5e-7}
+DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()}
 #: Largest time step per scheme as a fraction of the rigid penetration time
 #: (:func:`replicate.closed_form.rigid_duration`). The paper scheme is first order and takes its
 #: first step without deceleration (a_0 = 0), so its error grows as dt over that time.
-DT_FRACTION = {"godunov": 0.1, "paper": 0.01}
+DT_FRACTION = {name: method.dt_fraction for name, method in SCHEME_CLASSES.items()}
 
 
 @dataclass(frozen=True)
@@ -271,15 +271,15 @@ def sweep(
 # --------------------------------------------------------------------------------------------
 
 
-def _time_step(scheme, dt, projectile, forcing, velocity):
+def _time_step(method, dt, projectile, forcing, velocity):
     """The largest step in s for one run: ``dt`` checked, or the default capped (see Numerics)."""
-    limit = DT_FRACTION[scheme] * rigid_duration(projectile, forcing, velocity)
+    limit = method.dt_fraction * rigid_duration(projectile, forcing, velocity)
     if dt is None:
-        return min(DEFAULT_DT[scheme], limit)
+        return min(method.default_dt, limit)
     if dt > limit:
         raise ValueError(
-            f"dt {dt:g} s is too large for scheme={scheme!r} at {velocity:g} m/s: it must be at "
-            f"most {DT_FRACTION[scheme]:g} of the rigid penetration time, {limit:.3g} s "
+            f"dt {dt:g} s is too large for scheme={method.name!r} at {velocity:g} m/s: it must be "
+            f"at most {method.dt_fraction:g} of the rigid penetration time, {limit:.3g} s "
             "(or pass dt=None for the scheme's default)"
         )
     return dt
@@ -298,7 +298,6 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     if not isinstance(abrasion, bool):
         raise check.InputTypeError(f"abrasion must be True or False, got {abrasion!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
-    coeffs = (forcing.A, forcing.B, forcing.C, mu)
     inputs = {
         "projectile": projectile,
         "target": target,
@@ -307,55 +306,22 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
         "q": q,
         "friction": mu,
     }
-    if scheme == "godunov":
-        grid = hj.RadialGrid(projectile, numerics.nodes)
-        table = hj.load_extrema(float(np.max(v0)), forcing, mu)
-        nose0 = Nose(grid.r.copy(), grid.f0.copy())
-    else:
-        contour = lg.Contour(projectile, numerics.nodes)
-        nose0 = Nose(contour.r.copy(), contour.h.copy())
+    model = Model(k, q, forcing.A, forcing.B, forcing.C, mu)
+    method = SCHEME_CLASSES[scheme](projectile, numerics.nodes, forcing, mu, float(np.max(v0)))
+    nose0 = method.nose_initial
     results = []
     for vs in v0:
-        dt = _time_step(scheme, numerics.dt, projectile, forcing, float(vs))
-        if scheme == "godunov":
-            hist, steps, reason, f = hj.run(
-                grid.f0,
-                grid.weights,
-                grid.dr,
-                projectile.mass,
-                projectile.density,
-                projectile.length,
-                float(vs),
-                k,
-                q,
-                *coeffs,
-                *table,
-                dt,
-                numerics.cfl,
-                numerics.t_max,
-                numerics.max_steps,
-                numerics.integrator == "midpoint",
-                record,
-            )
-            nose = Nose(grid.r.copy(), f)
-        else:
-            hist, steps, reason, r, h = lg.run(
-                contour.r,
-                contour.h,
-                contour.shank_mass,
-                projectile.density,
-                projectile.length,
-                float(vs),
-                k,
-                q,
-                *coeffs,
-                dt,
-                numerics.t_max,
-                numerics.max_steps,
-                record,
-                MASS_ROUNDING * projectile.mass,
-            )
-            nose = Nose(r, h)
+        dt = _time_step(method, numerics.dt, projectile, forcing, float(vs))
+        control = Control(
+            dt,
+            numerics.cfl,
+            numerics.t_max,
+            numerics.max_steps,
+            numerics.integrator == "midpoint",
+            record,
+            MASS_ROUNDING * projectile.mass,
+        )
+        hist, steps, reason, nose = method.run(model, control, float(vs))
         t, z, v, a, m = hist.T.copy()
         recession = nose.front - nose0.front
         valid = bool(

@@ -1,22 +1,73 @@
-"""Pieces shared by the two time loops (:func:`replicate.hamilton_jacobi.run` and
-:func:`replicate.lagrangian.run`): the velocity factor of Eq. (13), the history record and the
-stopping rules. Compiled with numba."""
+"""Pieces shared by the schemes' time loops (:mod:`replicate.schemes`): the records of the model
+and of the step control, the history record and the stopping rules. Compiled with numba."""
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from .abrasion import velocity_power
+
+# velocity_power is re-exported for code that imported it from here.
+__all__ = [
+    "COLLAPSED_MOVING",
+    "EXHAUSTED",
+    "FOLDED",
+    "MASS_GAIN",
+    "RUNNING",
+    "STEP_LIMIT",
+    "STOPPED",
+    "THRUST",
+    "TIME_LIMIT",
+    "Control",
+    "Model",
+    "add_row",
+    "new_history",
+    "step_limit",
+    "stop_reason",
+    "velocity_power",
+]
+
 #: Reason codes returned by the kernels; :data:`replicate.procedure.REASONS` names them. The
-#: last four are breakdowns of the paper scheme (:func:`replicate.lagrangian.breakdown`).
+#: last four are breakdowns of the paper scheme (:func:`replicate.schemes.paper.breakdown`).
 RUNNING, STOPPED, EXHAUSTED, TIME_LIMIT, STEP_LIMIT = -1, 0, 1, 2, 3
 FOLDED, THRUST, MASS_GAIN, COLLAPSED_MOVING = 4, 5, 6, 7
 
 
-@njit(cache=True)
-def velocity_power(v, q):
-    """Vz^(2q-1), taken as 0 at Vz = 0 (where the paper's V^(2q-2)(Vn + mu Vt) is 0 times infinity)."""
-    return v ** (2.0 * q - 1.0) if v > 0.0 else 0.0
+class Model(NamedTuple):
+    """The model constants a kernel needs.
+
+    ``k``: the coefficient of Eqs. (7)/(13) (:func:`replicate.laws.abrasion_coefficient`,
+    m^3/kg (s/m)^(2q); 0 for the rigid projectile); ``q``: the exponent of Eq. (2); ``A`` (Pa),
+    ``B`` (Pa s/m), ``C`` (kg/m^3): Eq. (17); ``mu``: the friction coefficient.
+    """
+
+    k: float
+    q: float
+    A: float
+    B: float
+    C: float
+    mu: float
+
+
+class Control(NamedTuple):
+    """How a kernel steps and when it stops.
+
+    ``dt``: largest step in s; ``cfl``: largest Courant number of the default scheme's front;
+    ``t_max`` (s) and ``max_steps``: limits; ``midpoint``: the default scheme's integrator
+    (False: forward Euler); ``record``: keep every history row (False: the first and the last);
+    ``mass_tolerance``: the mass gain in kg that rounding may give within a step.
+    """
+
+    dt: float
+    cfl: float
+    t_max: float
+    max_steps: int
+    midpoint: bool
+    record: bool
+    mass_tolerance: float
 
 
 @njit(cache=True)

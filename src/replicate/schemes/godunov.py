@@ -1,0 +1,304 @@
+"""The default scheme (``scheme="godunov"``): the eroding nose as a Hamilton-Jacobi front.
+
+Each point of the nose surface moves along its inward normal at the abrasion velocity v_a of
+Eq. (7). Written for the profile h = f(r, t) (axial position of the surface at radius r, measured
+from the original tip), that motion is the Hamilton-Jacobi equation
+
+    f_t = v_a sqrt(1 + f_r^2) = k Vz^(2q-1) g(|f_r|, Vz),
+    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
+
+since sin(theta) = 1/sqrt(1 + f_r^2) and cos(theta) = f_r/sqrt(1 + f_r^2), theta being the angle
+between the tangent and the axis as in the paper, and k the coefficient of Eq. (13). The axial
+force is the integral of the same g, F = int_0^a 2 pi r g(|f_r|) dr (Eqs. (19)-(20)), so the
+discrete mass loss obeys Eq. (4) exactly, including the material that the receding surface
+removes behind the nose-shank junction plane.
+
+The tip is a kink of the profile. Godunov's numerical Hamiltonian picks the viscosity solution
+there: the orientation that abrades fastest (a face normal to the axis) appears at the tip and
+blunts it, instead of the needle that the paper's node scheme grows.
+
+Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
+the axis. Beyond the shank junction r = a the ghost values continue the profile as a face normal to
+the axis (f = f(a)): the eroding nose meets the unloaded shank there in a corner, and Godunov's
+minimum over the slopes of that corner lets it recede along the shank no faster than such a face.
+Without friction this is the same as extrapolating the slope (g falls with the slope, and the
+information travels outwards, away from the axis); with friction, where the load grows with the
+slope, it is what keeps the junction from receding at a rate set by the last cell, so that the
+friction runs converge under refinement. Time: explicit midpoint (second
+order) or forward Euler, with the front's CFL number kept below ``cfl``; the last step ends
+where Vz = 0.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from ..abrasion import surface_speed, velocity_power
+from ..contour import Nose
+from ..forcing import Forcing, normal_stress
+from ..geometry import Projectile
+from ..stepping import (
+    RUNNING,
+    Control,
+    Model,
+    add_row,
+    new_history,
+    step_limit,
+    stop_reason,
+)
+
+
+class RadialGrid:
+    """Nodes, quadrature weights and the intact profile of the default scheme.
+
+    Parameters
+    ----------
+    projectile : Projectile
+    nodes : int
+        Number of cells N on the radius [0, a].
+
+    Attributes
+    ----------
+    r : ndarray, shape (N+1,)
+        Node radii in m.
+    dr : float
+        Cell width in m.
+    weights : ndarray, shape (N+1,)
+        Weights w_k in m^2 with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
+        piecewise-linear interpolant of phi; so sum_k w_k (f_k - f0_k) is the exact volume
+        between two polyline profiles.
+    f0 : ndarray, shape (N+1,)
+        The intact ogive h = f0(r) in m.
+    """
+
+    def __init__(self, projectile: Projectile, nodes: int):
+        a = projectile.radius
+        self.r = np.linspace(0.0, a, nodes + 1)
+        self.dr = a / nodes
+        rk, dr = self.r[:-1], self.dr
+        w = np.zeros(nodes + 1)
+        w[:-1] += 2 * np.pi * (rk * dr / 2 + dr**2 / 6)
+        w[1:] += 2 * np.pi * (rk * dr / 2 + dr**2 / 3)
+        self.weights = w
+        self.f0 = projectile.nose_height(self.r)
+
+
+@njit(cache=True)
+def surface_load(s, v, A, B, C, mu):
+    """g(s, V) = sigma_n(V sin theta) (1 + mu s) in Pa, with s = |f_r| = cot(theta).
+
+    The abrasion velocity (Eq. (7)) divided by k Vz^(2q-1) sin(theta): the axial rate of the
+    profile per unit of k Vz^(2q-1). Scalars or arrays.
+    """
+    sin_theta = np.sqrt(1.0 / (1.0 + s * s))
+    return surface_speed(1.0, normal_stress(v * sin_theta, A, B, C), 1.0, s, mu)
+
+
+@njit(cache=True)
+def _ghost(f, j):
+    n = f.size - 1
+    if j < 0:
+        return f[-j]  # mirror symmetry about the axis
+    if j > n:
+        return f[n]  # beyond r = a: a face normal to the axis
+    return f[j]
+
+
+@njit(cache=True)
+def _minmod(x, y):
+    if x * y <= 0.0:
+        return 0.0
+    return x if abs(x) < abs(y) else y
+
+
+@njit(cache=True)
+def eno2_slopes(f, dr, pm, pp):
+    """Fill ``pm``, ``pp`` with the left and right slopes of ``f`` at every node (second-order ENO)."""
+    for k in range(f.size):
+        fm2, fm1, fc = _ghost(f, k - 2), _ghost(f, k - 1), f[k]
+        fp1, fp2 = _ghost(f, k + 1), _ghost(f, k + 2)
+        d2m, d2c, d2p = fc - 2.0 * fm1 + fm2, fp1 - 2.0 * fc + fm1, fp2 - 2.0 * fp1 + fc
+        pm[k] = (fc - fm1 + 0.5 * _minmod(d2m, d2c)) / dr
+        pp[k] = (fp1 - fc - 0.5 * _minmod(d2c, d2p)) / dr
+
+
+@njit(cache=True)
+def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
+    """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
+
+    The maximum of g over [p-, p+] where p- <= p+, the minimum over [p+, p-] where p- > p+.
+    With mu = 0, g decreases in s = |p|. With mu > 0 it rises from s = 0 to a local maximum at
+    ``s_max``, falls to a local minimum at ``s_min`` and rises again (friction grows with s), so
+    the extremes over a range of |p| lie at its ends or at ``s_max`` / ``s_min`` clipped to it.
+    """
+    a, b = abs(pm), abs(pp)
+    s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
+    s_hi = max(a, b)
+    if mu == 0.0:
+        return surface_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0)
+    g_lo, g_hi = surface_load(s_lo, v, A, B, C, mu), surface_load(s_hi, v, A, B, C, mu)
+    if pm <= pp:
+        return max(g_lo, g_hi, surface_load(min(max(s_max, s_lo), s_hi), v, A, B, C, mu))
+    return min(g_lo, g_hi, surface_load(min(max(s_min, s_lo), s_hi), v, A, B, C, mu))
+
+
+def load_extrema(
+    v_max: float, forcing: Forcing, friction: float, samples: int = 129, resolution: int = 4096
+):
+    """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
+
+    For 0 <= V <= v_max (m/s). Found on a grid of ``resolution`` angles arctan(s) in [0, pi/2)
+    (g is flat at its extremes, so the grid error in g is second order). Where g has no interior
+    extremum both are 0; with no friction, g decreases and the table is (0, inf).
+    """
+    v = np.linspace(0.0, v_max, samples)
+    if friction == 0:
+        return v, np.zeros(samples), np.full(samples, np.inf)
+    s = np.tan(np.linspace(0.0, 0.5 * np.pi, resolution, endpoint=False))
+    g = surface_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction)
+    rising = np.diff(g, axis=1) > 0
+    s_max, s_min = np.zeros(samples), np.zeros(samples)
+    for i in range(samples):
+        falls = np.flatnonzero(rising[i, :-1] & ~rising[i, 1:])
+        if falls.size:
+            s_max[i] = s[falls[0] + 1]
+            rises = np.flatnonzero(~rising[i, falls[0] : -1] & rising[i, falls[0] + 1 :])
+            s_min[i] = s[falls[0] + rises[0] + 1] if rises.size else np.inf
+    return v, s_max, s_min
+
+
+@njit(cache=True)
+def load_slope_bound(v, A, B, C, mu):
+    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition.
+
+    From max |d sin(theta)/ds| = 0.385, max |d sin^2(theta)/ds| = 0.650,
+    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5.
+    """
+    bv, cv2 = B * v, C * v * v
+    return bv * 0.385 * (1.0 + mu) + cv2 * (0.650 + 0.5 * mu) + mu * (A + bv + cv2)
+
+
+class Grid(NamedTuple):
+    """The default scheme's body for its kernel: the radial grid and what the mass needs.
+
+    ``f0`` (m): the intact profile; ``weights`` (m^2) and ``dr`` (m): of :class:`RadialGrid`;
+    ``m0`` (kg): the initial mass; ``rho`` (kg/m^3): the projectile density; ``length`` (m): the
+    overall length L; ``tab_v`` (m/s), ``tab_max``, ``tab_min``: the table of
+    :func:`load_extrema`.
+    """
+
+    f0: np.ndarray
+    weights: np.ndarray
+    dr: float
+    m0: float
+    rho: float
+    length: float
+    tab_v: np.ndarray
+    tab_max: np.ndarray
+    tab_min: np.ndarray
+
+
+@njit(cache=True)
+def _rates(body, model, v, f, pm, pp, load):
+    """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa).
+
+    Eqs. (19)-(20) and (18) on the radial grid: F = sum_k w_k g_k and m = m0 - rho sum_k w_k
+    (f_k - f0_k), exact for the piecewise-linear interpolants (so the mass obeys Eq. (4)).
+    """
+    A, B, C, mu, w = model.A, model.B, model.C, model.mu, body.weights
+    eno2_slopes(f, body.dr, pm, pp)
+    s_max = np.interp(v, body.tab_v, body.tab_max) if mu > 0.0 else 0.0
+    s_min = np.interp(v, body.tab_v, body.tab_min) if mu > 0.0 else np.inf
+    force, volume = 0.0, 0.0
+    for j in range(f.size):
+        load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_max, s_min)
+        force += w[j] * load[j]
+        volume += w[j] * (f[j] - body.f0[j])
+    mass = body.m0 - body.rho * volume
+    return -force / mass, mass
+
+
+@njit(cache=True)
+def run(body, model, control, v0):
+    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
+
+    ``body`` is a :class:`Grid`, ``model`` and ``control`` the records of
+    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
+    :mod:`replicate.stepping`. With ``control.record`` False only the first and the last history
+    rows are kept.
+    """
+    k, q, dr = model.k, model.q, body.dr
+    n = body.f0.size
+    f, f_half = body.f0.copy(), body.f0.copy()
+    pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    z, v, t, steps, reason = 0.0, v0, 0.0, 0, RUNNING
+    acc, mass = _rates(body, model, v, f, pm, pp, load)
+    hist, rows = new_history(control.record, t, z, v, -acc, mass), 1
+    while reason == RUNNING:
+        dt = step_limit(control.dt, t, control.t_max)
+        if k > 0.0:
+            bound = load_slope_bound(v, model.A, model.B, model.C, model.mu)
+            speed = k * velocity_power(v, q) * bound
+            if speed * dt > control.cfl * dr:
+                dt = control.cfl * dr / speed
+        final = v + acc * dt <= 0.0
+        if final:
+            dt = v / -acc
+        if control.midpoint:
+            v_half = v + 0.5 * dt * acc
+            c = 0.5 * dt * k * velocity_power(v, q)
+            for j in range(n):
+                f_half[j] = f[j] + c * load[j]
+            acc_half, _ = _rates(body, model, v_half, f_half, pm, pp, load_half)
+            z += dt * v_half
+            v_new = v + dt * acc_half
+            c = dt * k * velocity_power(v_half, q)
+            for j in range(n):
+                f[j] += c * load_half[j]
+        else:
+            z += dt * v
+            v_new = v + dt * acc
+            c = dt * k * velocity_power(v, q)
+            for j in range(n):
+                f[j] += c * load[j]
+        v = 0.0 if (final or v_new < 0.0) else v_new
+        t = min(t + dt, control.t_max)
+        steps += 1
+        acc, mass = _rates(body, model, v, f, pm, pp, load)
+        hist, rows = add_row(hist, rows, control.record, t, z, v, -acc, mass)
+        exhausted = f.max() >= body.length or mass <= 0.0
+        reason = stop_reason(v, exhausted, t, control.t_max, steps, control.max_steps)
+    return hist[:rows], steps, reason, f
+
+
+class Scheme:
+    """Registry entry of ``scheme="godunov"`` (see :mod:`replicate.schemes`)."""
+
+    name = "godunov"
+    #: Default largest time step in s (the CFL condition usually takes over), and the largest
+    #: as a fraction of the rigid penetration time.
+    default_dt = 1e-5
+    dt_fraction = 0.1
+
+    def __init__(self, projectile: Projectile, nodes: int, forcing, friction: float, v_max: float):
+        grid = RadialGrid(projectile, nodes)
+        table = load_extrema(v_max, forcing, friction)
+        self.r = grid.r
+        self.body = Grid(
+            grid.f0,
+            grid.weights,
+            grid.dr,
+            projectile.mass,
+            projectile.density,
+            projectile.length,
+            *table,
+        )
+        self.nose_initial = Nose(grid.r.copy(), grid.f0.copy())
+
+    def run(self, model: Model, control: Control, v0: float):
+        """One penetration: (history rows, steps, reason code, final :class:`Nose`)."""
+        hist, steps, reason, f = run(self.body, model, control, v0)
+        return hist, steps, reason, Nose(self.r.copy(), f)
