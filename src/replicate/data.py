@@ -27,14 +27,17 @@ Jobs are split: this module loads (:func:`load`: SI DataFrames, column renames) 
 ``frictionless``, then what the standard cannot say: units the loader converts from, physical
 plausibility, agreement between tables). :func:`validate` runs all checks.
 
-:func:`load` is fast (``pandas``) and checks only what loading needs: readable UTF-8 without BOM
-or NUL bytes, the header equal to the schema's fields, numbers that parse, the unit of each
-numeric field the one the loader converts from. Constraints (ranges, enums, patterns, keys) are
-checked by :func:`validate` (``python -m replicate data --check``, and the tests). Every problem
-is a :class:`ValueError` whose message names the file, the data row (1-based, header not counted)
-and its line, the column, the bad value and what is allowed, e.g.::
+:func:`load` is fast (about 10 ms for ``shots``; ``frictionless`` alone takes 0.2 s to import and
+0.1 s per package check) and checks only what loading needs: readable UTF-8 without BOM or NUL
+bytes, every row as long as the header, the header equal to the schema's fields, numbers that
+parse, the unit of each numeric field the one the loader converts from. Constraints (ranges,
+enums, patterns, keys) are checked by :func:`validate` (``python -m replicate data --check``, the
+tests, and the book's data appendix). Every problem is a :class:`ValueError` whose message names
+the file, the data row (1-based, header not counted) and its line, the column, the bad value and
+what is allowed, e.g.::
 
-    shots.csv row 12 (line 13), column striking_velocity_m_s: -850 is below the minimum 0
+    shots.csv row 12 (line 13), column striking_velocity_m_s: '-850': constraint error
+    (constraint "minimum" is "0")
 """
 
 from __future__ import annotations
@@ -42,11 +45,12 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 from . import datacheck
@@ -134,6 +138,9 @@ NUMERIC: dict[str, dict[str, tuple[str, str, float]]] = {
         "input_line": ("input_line", "1", 1.0),
     },
 }
+
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_INTEGER = re.compile(r"[+-]?[0-9]+")
 
 # Non-numeric columns renamed on loading.
 _RENAME = {"shots": {"compilation_target_label": "target_label"}}
@@ -381,22 +388,26 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
 
 
 def _numbers(col: pd.Series, fld: dict, fname: str, factor: float) -> pd.Series:
-    """Parse a numeric column; the first cell that is not a number is named in the error."""
-    values = pd.to_numeric(col.replace("", None), errors="coerce")
-    bad = col.ne("") & ~np.isfinite(values.astype("float64"))
-    if fld["type"] == "integer":
-        bad |= col.ne("") & ~col.str.fullmatch(r"[+-]?[0-9]+")
-    if bad.any():
-        row = int(bad.idxmax()) + 1
-        kind = "an integer" if fld["type"] == "integer" else "a finite number"
-        raise ValueError(
-            f"{fname} row {row} (line {row + 1}), column {fld['name']}: "
-            f"{col.iloc[row - 1]!r} is not {kind}"
-        )
-    if fld["type"] == "integer":
+    """Parse a numeric column with Python's correctly rounded ``float``; name the first bad cell."""
+    integer = fld["type"] == "integer"
+    pattern = _INTEGER if integer else _NUMBER
+    values = []
+    for row, cell in enumerate(col, 1):
+        if cell == "":
+            values.append(None)
+            continue
+        value = float(cell) if pattern.fullmatch(cell) else math.nan
+        if not math.isfinite(value):
+            kind = "an integer" if integer else "a finite number"
+            raise ValueError(
+                f"{fname} row {row} (line {row + 1}), column {fld['name']}: {cell!r} is not {kind}"
+            )
+        values.append(int(cell) if integer else value * factor)
+    if integer:
         required = fld.get("constraints", {}).get("required", False)
-        return values.astype("int64" if required and not values.isna().any() else "Int64")
-    return values.astype("float64") * factor
+        dtype = "int64" if required and None not in values else "Int64"
+        return pd.Series([pd.NA if v is None else v for v in values], dtype=dtype)
+    return pd.Series([math.nan if v is None else v for v in values], dtype="float64")
 
 
 def validate(data_dir: str | Path | None = None) -> dict[str, int]:
@@ -407,7 +418,8 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
     error. Then :mod:`replicate.datacheck` checks what the standard cannot say: the units the
     loader converts from, the sources, the flag vocabulary, physical plausibility (velocity not 0
     nor in km/s, depths in mm not in m, a projectile longer than its nose, no repeated rows), and
-    the agreement between tables.
+    the agreement between tables. The project's checks run on a package that passes the schema
+    (their tables must load).
 
     Parameters
     ----------
