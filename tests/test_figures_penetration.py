@@ -4,13 +4,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-import replicate as rp  # noqa: E402
-from replicate.cases import case  # noqa: E402
-from replicate.figures import penetration as pen  # noqa: E402
+import replicate as rp
+from replicate.cases import case
+from replicate.figures import penetration as pen
 
 
 @pytest.fixture(autouse=True)
@@ -48,13 +48,15 @@ def test_fig3_geometry_is_the_projectile():
     assert np.allclose(nodes["r_m"], p.nose_radius(nodes["h_m"]), atol=1e-12)
     theta = np.arctan2(np.diff(nodes["r_m"]), np.diff(nodes["h_m"]))
     assert np.allclose(nodes["segment_angle_rad"].iloc[:-1], theta)
-    assert nodes["node_angle_rad"].iloc[0] == 0.0                      # the tip does not move with mu = 0
+    assert nodes["node_angle_rad"].iloc[0] == 0.0  # the tip does not move with mu = 0
     assert np.allclose(nodes["node_angle_rad"].iloc[1:-1], 0.5 * (theta[:-1] + theta[1:]))
     # the v_a arrow points along the inward normal of node j+1: into the body, normal to the mean tangent
     arrow = data["vectors"].set_index("name").loc["inward normal, v_a"]
     phi = nodes["node_angle_rad"].iloc[3]
     assert (arrow["dX_m"] < 0) and (arrow["dZ_m"] < 0)
-    assert np.isclose(arrow["dZ_m"] * np.cos(phi) * -1 + arrow["dX_m"] * np.sin(phi), 0.0, atol=1e-15)
+    assert np.isclose(
+        arrow["dZ_m"] * np.cos(phi) * -1 + arrow["dX_m"] * np.sin(phi), 0.0, atol=1e-15
+    )
 
 
 def test_fig3_rejects_a_bad_node():
@@ -69,14 +71,32 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
     row = data["curves"][data["curves"]["striking_velocity_m_s"] == 800.0]
     assert len(row) == 1
     row = row.iloc[0]
-    for column, kwargs in (("depth_rigid_m", {"abrasion": False}), ("depth_godunov_m", {}),
-                           ("depth_paper_m", {"scheme": "paper"})):
+    for column, kwargs in (
+        ("depth_rigid_m", {"abrasion": False}),
+        ("depth_godunov_m", {}),
+        ("depth_paper_m", {"scheme": "paper"}),
+    ):
         res = rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing, **kwargs)
         assert row[column] == pytest.approx(res.depth, rel=1e-12), column
+        tip = column.replace("depth_", "tip_depth_")
+        if tip in row.index:  # the drawn line: the tip depth, for a valid run
+            assert res.valid and row[tip] == pytest.approx(res.tip_depth, rel=1e-12), tip
     assert row["depth_forrestal_m"] == pytest.approx(
-        rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing), rel=1e-12)
+        rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing), rel=1e-12
+    )
     # the rigid curve is the exact rigid depth of the model
-    assert row["depth_rigid_m"] == pytest.approx(rp.rigid_depth(c.projectile, c.forcing, 800.0), rel=1e-3)
+    assert row["depth_rigid_m"] == pytest.approx(
+        rp.rigid_depth(c.projectile, c.forcing, 800.0), rel=1e-3
+    )
+
+
+def test_fig5_draws_given_curves_and_leaves_invalid_runs_out():
+    curves = pen.depth_curves(3, [600.0, 1000.0])
+    curves.loc[1, "tip_depth_paper_m"] = np.nan  # as an invalid run would be
+    fig, data = pen.fig5(3, curves=curves)
+    assert data["curves"] is curves
+    paper = [ln for ln in fig.axes[0].lines if ln.get_label().startswith("with abrasion, paper")]
+    assert len(paper) == 1 and np.isnan(paper[0].get_ydata()[1])
 
 
 def test_fig5_has_every_test_shot_of_the_case(fig5_data):
@@ -103,9 +123,12 @@ def test_depth_comparison_and_abrasion_effect_are_the_solver():
     table = pen.depth_comparison(5)
     assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
     last = table.iloc[-1]
-    res = rp.simulate(c.projectile, c.target, last["striking_velocity_m_s"], forcing=c.forcing, scheme="paper")
-    assert last["depth_paper_m"] == pytest.approx(res.depth, rel=1e-12)
-    assert last["error_paper_percent"] == pytest.approx(100 * (res.depth / last["depth_m"] - 1))
+    res = rp.simulate(
+        c.projectile, c.target, last["striking_velocity_m_s"], forcing=c.forcing, scheme="paper"
+    )
+    # measured depths are compared with the tip depth
+    assert res.valid and last["depth_paper_m"] == pytest.approx(res.tip_depth, rel=1e-12)
+    assert last["error_paper_percent"] == pytest.approx(100 * (res.tip_depth / last["depth_m"] - 1))
     effect = pen.abrasion_effect(5, [900.0])
     rigid = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, abrasion=False).depth
     godunov = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing).depth
@@ -146,14 +169,22 @@ def test_verification_against_the_exact_results():
     fig, data = pen.verification_figure(v, case_numbers=(3,))
     c = case(3)
     g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
-    assert np.allclose(g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, np.array(v)))
-    assert np.allclose(g["mass_loss_exact"], rp.mass_loss_exact(np.array(v), c.projectile, c.target))
+    assert np.allclose(
+        g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, np.array(v))
+    )
+    assert np.allclose(
+        g["mass_loss_exact"], rp.mass_loss_exact(np.array(v), c.projectile, c.target)
+    )
     # the default scheme meets both exact results within 0.1 %
-    assert (g["rigid_rel_error"].abs() < 1e-3).all() and (g["mass_loss_rel_error"].abs() < 1e-3).all()
+    assert (g["rigid_rel_error"].abs() < 1e-3).all() and (
+        g["mass_loss_rel_error"].abs() < 1e-3
+    ).all()
     res = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, scheme="paper")
     p = data[data["scheme"] == "paper"].set_index("striking_velocity_m_s")
     assert p.loc[900.0, "mass_loss"] == res.mass_loss
-    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(100 * (res.depth / g.loc[900.0, "depth_m"] - 1))
+    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(
+        100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
+    )
     diff = pen.scheme_differences(data).set_index("striking_velocity_m_s")
     assert diff.loc[900.0, "depth_paper_m"] == res.depth
 
@@ -164,7 +195,7 @@ def test_tip_figure_shows_needle_and_face():
     s = data["summary"].set_index("scheme")
     paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
     godunov = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing)
-    assert s.loc["paper", "tip_h_m"] == 0.0                              # the tip node never moves
+    assert s.loc["paper", "tip_h_m"] == 0.0  # the tip node never moves
     assert s.loc["paper", "nodes_on_axis"] == int(np.sum(paper.nose.r[1:] == 0.0)) > 0
     assert s.loc["godunov", "tip_h_m"] == pytest.approx(godunov.nose.h[0]) and godunov.nose.h[0] > 0
     assert s.loc["godunov", "front_face_radius_m"] > 0.0 == s.loc["paper", "front_face_radius_m"]
@@ -174,6 +205,7 @@ def test_tip_figure_shows_needle_and_face():
 
 def test_convergence_figure_errors_are_against_the_reference():
     from replicate import convergence as cv
+
     runs = cv.refinement_runs(3, [500.0], parameter="dt", levels=3)
     study = {"runs": runs, "summary": cv.summarize(runs)}
     fig, data = pen.convergence_figure(study)

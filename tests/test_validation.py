@@ -1,4 +1,4 @@
-"""Tests of replicate.validation and replicate.figures.beyond (the chapters beyond the paper).
+"""Tests of replicate.studies (validation, peer_laws, friction, sensitivity) and replicate.figures.beyond.
 
 Every expected value comes from an independent package function (simulate, sweep, rigid_depth,
 forrestal_depth, mass_loss_eq1/eq2) or from an analytic formula, never from a stored run.
@@ -12,15 +12,15 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-import replicate as rp  # noqa: E402
-from replicate import data, validation  # noqa: E402
-from replicate.cases import case  # noqa: E402
-from replicate.figures import beyond  # noqa: E402
+import replicate as rp
+from replicate import data
+from replicate.cases import case
+from replicate.figures import beyond
+from replicate.studies import friction, peer_laws, sensitivity, validation
 
 
 @pytest.fixture(scope="module")
@@ -34,11 +34,17 @@ def pred(shots):
 
 
 def _solver_inputs(row, mohs=None):
-    proj = rp.Projectile(mass=row["projectile_mass_kg"], diameter=row["projectile_diameter_m"],
-                         crh=row["crh"], length=row["projectile_length_m"],
-                         density=row["projectile_density_kg_m3"],
-                         yield_strength=row["projectile_yield_strength_Pa"])
-    targ = rp.Target(density=row["target_density_kg_m3"], strength=row["target_strength_Pa"], mohs=mohs)
+    proj = rp.Projectile(
+        mass=row["projectile_mass_kg"],
+        diameter=row["projectile_diameter_m"],
+        crh=row["crh"],
+        length=row["projectile_length_m"],
+        density=row["projectile_density_kg_m3"],
+        yield_strength=row["projectile_yield_strength_Pa"],
+    )
+    targ = rp.Target(
+        density=row["target_density_kg_m3"], strength=row["target_strength_Pa"], mohs=mohs
+    )
     return proj, targ, rp.Forcing.forrestal(targ)
 
 
@@ -85,7 +91,9 @@ def test_predictions_equal_the_solver(shots, pred, shot_id):
     for m in (3.0, 7.0):
         p2, t2, f2 = _solver_inputs(row, m)
         res = rp.simulate(p2, t2, v, forcing=f2)
-        assert got[f"depth_moh{m:.0f}_m"] == pytest.approx(res.depth, rel=1e-12)
+        # a measured depth is the nose tip's: predictions are tip depths
+        assert res.valid
+        assert got[f"depth_moh{m:.0f}_m"] == pytest.approx(res.tip_depth, rel=1e-12)
         assert got[f"mass_loss_moh{m:.0f}"] == pytest.approx(res.mass_loss, rel=1e-12)
     assert got["err_rigid_pct"] == pytest.approx(100 * (rigid / row["depth_m"] - 1), rel=1e-12)
     if not math.isnan(got["mohs"]):
@@ -113,13 +121,15 @@ def test_paper_scheme_and_subset(shots):
     assert len(res) == len(sub)
     row = sub.iloc[0]
     proj, targ, forcing = _solver_inputs(row, 7.0)
-    paper = rp.simulate(proj, targ, float(row["striking_velocity_m_s"]), forcing=forcing, scheme="paper")
-    assert res["depth_paper_scheme_m"].iloc[0] == pytest.approx(paper.depth, rel=1e-12)
+    paper = rp.simulate(
+        proj, targ, float(row["striking_velocity_m_s"]), forcing=forcing, scheme="paper"
+    )
+    assert res["depth_paper_scheme_m"].iloc[0] == pytest.approx(paper.tip_depth, rel=1e-12)
 
 
 def test_unbuildable_projectiles_are_kept_and_reported(shots):
     sub = shots.iloc[:3].copy()
-    sub.loc[sub.index[0], "projectile_mass_kg"] = 0.01      # below the solid nose (0.087 kg)
+    sub.loc[sub.index[0], "projectile_mass_kg"] = 0.01  # below the solid nose (0.087 kg)
     sub.loc[sub.index[1], "projectile_length_m"] = np.nan
     res = validation.predict_shots(sub, paper_scheme=False)
     assert len(res) == 3
@@ -154,9 +164,11 @@ def test_error_summary_matches_the_errors(pred):
 def test_needed_resistance_reproduces_the_measured_depth(shots, pred):
     row = shots.set_index("shot_id").loc["shot-085"]
     got = pred.set_index("shot_id").loc["shot-085"]
-    proj, targ, forcing = _solver_inputs(row)
+    proj, _targ, forcing = _solver_inputs(row)
     scaled = rp.Forcing(A=forcing.A * got["A_needed_over_recipe"], B=0.0, C=forcing.C)
-    assert rp.rigid_depth(proj, scaled, float(row["striking_velocity_m_s"])) == pytest.approx(row["depth_m"], rel=1e-9)
+    assert rp.rigid_depth(proj, scaled, float(row["striking_velocity_m_s"])) == pytest.approx(
+        row["depth_m"], rel=1e-9
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -166,13 +178,13 @@ def test_needed_resistance_reproduces_the_measured_depth(shots, pred):
 @pytest.mark.parametrize("number", [3, 5])
 def test_q1_mapping_reproduces_eq1(number):
     c = case(number)
-    p = validation.eq1_p(c.c0, c.projectile, c.target)
+    p = peer_laws.eq1_p(c.c0, c.projectile, c.target)
     v = np.array([300.0, 800.0, 1300.0])
     res = rp.sweep(c.projectile, c.target, v, forcing=c.forcing, p=p, q=1.0)
     eq1 = rp.mass_loss_eq1(v, c0=c.c0)
     assert np.allclose(res["mass_loss"], -np.expm1(-eq1), rtol=1e-4)
     assert np.allclose(rp.mass_loss_eq2(v, c.projectile, c.target, p=p, q=1.0), eq1, rtol=1e-12)
-    peer = validation.peer_mass_loss((number,), v)
+    peer = peer_laws.peer_mass_loss((number,), v)
     eq1_rows = peer[peer["q"] == 1.0]
     assert np.allclose(eq1_rows["mass_loss"], res["mass_loss"], rtol=1e-12)
     assert np.allclose(eq1_rows["mass_loss_first_order"], eq1, rtol=1e-12)
@@ -181,18 +193,20 @@ def test_q1_mapping_reproduces_eq1(number):
 @pytest.mark.parametrize("number", [3, 5])
 def test_crossing_and_equal_mass_loss_velocities(number):
     c = case(number)
-    vc = validation.law_crossing_velocity(number)
-    assert rp.mass_loss_eq1(vc, c0=c.c0) == pytest.approx(rp.mass_loss_eq2(vc, c.projectile, c.target), rel=1e-9)
+    vc = peer_laws.law_crossing_velocity(number)
+    assert rp.mass_loss_eq1(vc, c0=c.c0) == pytest.approx(
+        rp.mass_loss_eq2(vc, c.projectile, c.target), rel=1e-9
+    )
     target = 0.03
     g = c.target.mohs * c.target.density / (2 * c.projectile.yield_strength)
-    for p, q in ((rp.P_PAPER, rp.Q_PAPER), (validation.eq1_p(c.c0, c.projectile, c.target), 1.0)):
-        v = validation.equal_mass_loss_velocity(number, p, q, target)
+    for p, q in ((rp.P_PAPER, rp.Q_PAPER), (peer_laws.eq1_p(c.c0, c.projectile, c.target), 1.0)):
+        v = peer_laws.equal_mass_loss_velocity(number, p, q, target)
         analytic = math.sqrt((-math.log1p(-target) / p) ** (1 / q) / g)
         assert v == pytest.approx(analytic, rel=1e-4)
 
 
 def test_equal_mass_loss_noses():
-    out = validation.equal_mass_loss_noses((5,), (0.02,))
+    out = peer_laws.equal_mass_loss_noses((5,), (0.02,))
     s = out["summary"]
     assert len(s) == 2 and np.allclose(s["mass_loss"], 0.02, rtol=1e-6)
     prof = out["profiles"]
@@ -203,7 +217,7 @@ def test_equal_mass_loss_noses():
     row = s.iloc[0]
     res = rp.simulate(c.projectile, c.target, row["striking_velocity_m_s"], forcing=c.forcing)
     assert np.allclose(h[0], res.nose.h)
-    fig, fdata = beyond.fig_peer_laws(validation.peer_mass_loss((5,), [400.0, 800.0]), out)
+    fig, fdata = beyond.fig_peer_laws(peer_laws.peer_mass_loss((5,), [400.0, 800.0]), out)
     plt.close(fig)
     assert np.allclose(fdata["profiles"]["h_m"], prof["h_m"])
 
@@ -213,7 +227,7 @@ def test_equal_mass_loss_noses():
 
 
 def test_friction_study():
-    study = validation.friction_study((3,), (0.0, 0.1), (500.0, 1000.0), 1000.0)
+    study = friction.friction_study((3,), (0.0, 0.1), (500.0, 1000.0), 1000.0)
     s = study["summary"]
     c = case(3)
     god = s[s["scheme"] == "godunov"]
@@ -222,14 +236,30 @@ def test_friction_study():
     paper = s[(s["scheme"] == "paper") & (s["friction"] == 0.1)]
     assert (paper["depth_ratio"] < 1).all() and (paper["depth_rigid_ratio"] < 1).all()
     one = paper[paper["striking_velocity_m_s"] == 1000.0].iloc[0]
-    ref = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, friction=0.1, scheme="paper")
+    ref = rp.simulate(
+        c.projectile, c.target, 1000.0, forcing=c.forcing, friction=0.1, scheme="paper"
+    )
     assert one["depth_m"] == pytest.approx(ref.depth, rel=1e-12)
-    rigid = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, friction=0.1, scheme="paper",
-                        abrasion=False)
+    rigid = rp.simulate(
+        c.projectile,
+        c.target,
+        1000.0,
+        forcing=c.forcing,
+        friction=0.1,
+        scheme="paper",
+        abrasion=False,
+    )
     assert one["depth_rigid_m"] == pytest.approx(rigid.depth, rel=1e-12)
-    conv = validation.friction_convergence(3, 1000.0, (0.1,), (64,), ("paper",))
-    ref64 = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, friction=0.1, scheme="paper",
-                        numerics=rp.Numerics(nodes=64))
+    conv = friction.friction_convergence(3, 1000.0, (0.1,), (64,), ("paper",))
+    ref64 = rp.simulate(
+        c.projectile,
+        c.target,
+        1000.0,
+        forcing=c.forcing,
+        friction=0.1,
+        scheme="paper",
+        numerics=rp.Numerics(nodes=64),
+    )
     assert conv["depth_m"].iloc[0] == pytest.approx(ref64.depth, rel=1e-12)
     fig, fdata = beyond.fig_friction(study, conv)
     plt.close(fig)
@@ -242,22 +272,25 @@ def test_friction_study():
 
 def test_elasticities_against_analytic_values():
     v = 300.0
-    el = validation.elasticities((5,), v, steps=(0.01, 0.02), schemes=("godunov",))
+    el = sensitivity.elasticities((5,), v, steps=(0.01, 0.02), schemes=("godunov",))
     one = el[el["step"] == 0.01].set_index("input")
     c = case(5)
     u = rp.mass_loss_eq2(v, c.projectile, c.target)
-    e_p = u * math.exp(-u) / -math.expm1(-u)          # d ln(1 - exp(-p X^q)) / d ln p
-    assert 0.99 < e_p < 1.0                           # small mass loss: ~1
+    e_p = u * math.exp(-u) / -math.expm1(-u)  # d ln(1 - exp(-p X^q)) / d ln p
+    assert 0.99 < e_p < 1.0  # small mass loss: ~1
     assert one.loc["p", "elasticity_mass_loss"] == pytest.approx(e_p, abs=1e-3)
     assert one.loc["Moh", "elasticity_mass_loss"] == pytest.approx(rp.Q_PAPER * e_p, abs=1e-3)
     x = u / rp.P_PAPER
     assert one.loc["q", "elasticity_mass_loss"] == pytest.approx(
-        rp.Q_PAPER * math.log(x ** (1 / rp.Q_PAPER)) * e_p, abs=1e-3)
+        rp.Q_PAPER * math.log(x ** (1 / rp.Q_PAPER)) * e_p, abs=1e-3
+    )
     for name in ("A", "C", "CRH", "d", "m", "mu"):
         assert abs(one.loc[name, "elasticity_mass_loss"]) < 1e-3
     # at 300 m/s the abrasion barely touches the depth: the rigid closed form's elasticities hold
     y = c.projectile.nose_factor * c.forcing.C * v**2 / c.forcing.A
-    assert one.loc["A", "elasticity_depth"] == pytest.approx(-y / ((1 + y) * math.log1p(y)), abs=0.01)
+    assert one.loc["A", "elasticity_depth"] == pytest.approx(
+        -y / ((1 + y) * math.log1p(y)), abs=0.01
+    )
     assert one.loc["m", "elasticity_depth"] == pytest.approx(1.0, abs=0.01)
     two = el[el["step"] == 0.02].set_index("input")
     assert np.allclose(one["elasticity_depth"], two["elasticity_depth"], atol=5e-3)
@@ -271,15 +304,16 @@ def test_elasticities_against_analytic_values():
 def test_mass_loss_elasticity_exact_is_the_derivative():
     c = case(3)
     v, h = 1000.0, 1e-5
-    values = validation.base_inputs(3)
+    values = sensitivity.base_inputs(3)
 
     def ml(p):
         return rp.mass_loss_exact(v, c.projectile, c.target, p=p)
 
     numeric = (math.log(ml(values["p"] * (1 + h))) - math.log(ml(values["p"] * (1 - h)))) / (
-        math.log1p(h) - math.log1p(-h))
-    assert validation.mass_loss_elasticity_exact("p", 3, v) == pytest.approx(numeric, rel=1e-6)
-    assert validation.mass_loss_elasticity_exact("A", 3, v) == 0.0
+        math.log1p(h) - math.log1p(-h)
+    )
+    assert sensitivity.mass_loss_elasticity_exact("p", 3, v) == pytest.approx(numeric, rel=1e-6)
+    assert sensitivity.mass_loss_elasticity_exact("A", 3, v) == 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -294,9 +328,14 @@ def test_parity_figure_data(pred):
     assert np.allclose(a.loc[pred["shot_id"], "predicted_depth_m"], pred["depth_rigid_m"])
     b = fdata[fdata["panel"].str.startswith("(b)")].set_index("shot_id").loc[pred["shot_id"]]
     known = pred["mohs"].notna().to_numpy()
-    assert np.allclose(b["predicted_depth_m"].to_numpy()[known], pred["depth_known_m"].to_numpy()[known])
+    assert np.allclose(
+        b["predicted_depth_m"].to_numpy()[known], pred["depth_known_m"].to_numpy()[known]
+    )
     assert np.allclose(b["band_low_m"].to_numpy()[~known], pred["band_low_m"].to_numpy()[~known])
-    assert b["band_low_m"].to_numpy()[known].size == 0 or np.isnan(b["band_low_m"].to_numpy()[known]).all()
+    assert (
+        b["band_low_m"].to_numpy()[known].size == 0
+        or np.isnan(b["band_low_m"].to_numpy()[known]).all()
+    )
     assert int(fdata["marked"].sum()) == 3 * 3
 
 
@@ -310,7 +349,8 @@ def test_depth_curves_figure_data(pred):
     v = np.linspace(400.0, 1000.0, 3)
     ref = rp.sweep(proj, targ, v, forcing=forcing)
     got = curves[curves["model"] == "procedure, abrasion, Moh 7"]["depth_m"].to_numpy()
-    assert np.allclose(got, ref["depth_m"])
+    assert np.allclose(got, ref["tip_depth_m"])
     paper = curves[curves["model"].str.startswith("paper scheme")]
-    assert np.allclose(paper["depth_m"], rp.sweep(proj, targ, v, forcing=forcing, scheme="paper")["depth_m"])
+    ref = rp.sweep(proj, targ, v, forcing=forcing, scheme="paper")
+    assert np.allclose(paper["depth_m"], ref["tip_depth_m"].where(ref["valid"]), equal_nan=True)
     assert len(fdata["shots"]) == (pred["set"] == name).sum()

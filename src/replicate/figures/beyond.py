@@ -1,4 +1,4 @@
-"""Figures beyond the paper (:mod:`replicate.validation`): each returns ``(fig, data)``.
+"""Figures beyond the paper (:mod:`replicate.studies`): each returns ``(fig, data)``.
 
 ``data`` is a :class:`pandas.DataFrame` (or a dict of them) of exactly what is plotted, with
 unit-suffixed column names (SI); axes show m, mm, m/s and percent.
@@ -10,9 +10,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .. import validation as val
+from ..studies import validation as val
 
-__all__ = ["fig_parity", "fig_depth_curves", "fig_peer_laws", "fig_friction", "fig_sensitivity"]
+__all__ = ["fig_depth_curves", "fig_friction", "fig_parity", "fig_peer_laws", "fig_sensitivity"]
 
 _SERIES_STYLE = {
     "forrestal1994": ("tab:red", "s"),
@@ -57,9 +57,11 @@ def fig_parity(pred: pd.DataFrame):
     """
     fig, axes = plt.subplots(1, 3, figsize=(11.0, 4.6), sharey=True)
     lo, hi = 0.05, 4.0
-    panels = [("(a) procedure, no abrasion", "depth_rigid_m"),
-              ("(b) procedure with abrasion (Eq. (2))", "depth_known_m"),
-              ("(c) Forrestal's closed form", "depth_forrestal_m")]
+    panels = [
+        ("(a) procedure, no abrasion", "depth_rigid_m"),
+        ("(b) procedure with abrasion (Eq. (2))", "depth_known_m"),
+        ("(c) Forrestal's closed form", "depth_forrestal_m"),
+    ]
     rows = []
     for ax, (title, col) in zip(axes, panels):
         _parity_axes(ax, lo, hi)
@@ -72,39 +74,91 @@ def fig_parity(pred: pd.DataFrame):
             meas = sub["depth_m"].to_numpy()
             if col == "depth_known_m":
                 known = sub["mohs"].notna().to_numpy()
-                ax.scatter(meas[known], sub[col].to_numpy()[known], color=color, marker=marker,
-                           s=22, label=label, zorder=3)
+                ax.scatter(
+                    meas[known],
+                    sub[col].to_numpy()[known],
+                    color=color,
+                    marker=marker,
+                    s=22,
+                    label=label,
+                    zorder=3,
+                )
                 lo_b, hi_b = sub["band_low_m"].to_numpy(), sub["band_high_m"].to_numpy()
                 mid = np.sqrt(lo_b * hi_b)
-                ax.errorbar(meas[~known], mid[~known], yerr=[mid[~known] - lo_b[~known],
-                                                           hi_b[~known] - mid[~known]],
-                            fmt=marker, ms=4.5, mfc="none", mec=color, ecolor=color, elinewidth=1.2,
-                            capsize=1.5, zorder=3)
+                ax.errorbar(
+                    meas[~known],
+                    mid[~known],
+                    yerr=[mid[~known] - lo_b[~known], hi_b[~known] - mid[~known]],
+                    fmt=marker,
+                    ms=4.5,
+                    mfc="none",
+                    mec=color,
+                    ecolor=color,
+                    elinewidth=1.2,
+                    capsize=1.5,
+                    zorder=3,
+                )
                 for i, (_, r) in enumerate(sub.iterrows()):
-                    rows.append(dict(shot_id=r["shot_id"], reference_key=key, panel=title,
-                                     measured_depth_m=r["depth_m"],
-                                     predicted_depth_m=r[col] if known[i] else np.nan,
-                                     band_low_m=np.nan if known[i] else r["band_low_m"],
-                                     band_high_m=np.nan if known[i] else r["band_high_m"],
-                                     marked=r["mark"] == "*"))
+                    rows.append(
+                        {
+                            "shot_id": r["shot_id"],
+                            "reference_key": key,
+                            "panel": title,
+                            "measured_depth_m": r["depth_m"],
+                            "predicted_depth_m": r[col] if known[i] else np.nan,
+                            "band_low_m": np.nan if known[i] else r["band_low_m"],
+                            "band_high_m": np.nan if known[i] else r["band_high_m"],
+                            "marked": r["mark"] == "*",
+                        }
+                    )
             else:
                 ax.scatter(meas, sub[col], color=color, marker=marker, s=22, label=label, zorder=3)
                 for _, r in sub.iterrows():
-                    rows.append(dict(shot_id=r["shot_id"], reference_key=key, panel=title,
-                                     measured_depth_m=r["depth_m"], predicted_depth_m=r[col],
-                                     band_low_m=np.nan, band_high_m=np.nan, marked=r["mark"] == "*"))
+                    rows.append(
+                        {
+                            "shot_id": r["shot_id"],
+                            "reference_key": key,
+                            "panel": title,
+                            "measured_depth_m": r["depth_m"],
+                            "predicted_depth_m": r[col],
+                            "band_low_m": np.nan,
+                            "band_high_m": np.nan,
+                            "marked": r["mark"] == "*",
+                        }
+                    )
         flagged = pred[pred["mark"] == "*"]
-        y = (flagged[col] if col != "depth_known_m"
-             else flagged[col].fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"])))
-        ax.scatter(flagged["depth_m"], y, s=110, facecolors="none", edgecolors="black", lw=0.8,
-                   zorder=4, label="flagged depth (*)")
+        y = (
+            flagged[col]
+            if col != "depth_known_m"
+            else flagged[col].fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"]))
+        )
+        ax.scatter(
+            flagged["depth_m"],
+            y,
+            s=110,
+            facecolors="none",
+            edgecolors="black",
+            lw=0.8,
+            zorder=4,
+            label="flagged depth (*)",
+        )
         for k, ((_, r), yy) in enumerate(zip(flagged.iterrows(), y)):
-            ax.annotate(r["shot_id"].replace("shot-", ""), (r["depth_m"], yy),
-                        xytext=(6, -12) if k % 2 == 0 else (-22, 6), textcoords="offset points",
-                        fontsize=7)
+            ax.annotate(
+                r["shot_id"].replace("shot-", ""),
+                (r["depth_m"], yy),
+                xytext=(6, -12) if k % 2 == 0 else (-22, 6),
+                textcoords="offset points",
+                fontsize=7,
+            )
     axes[0].set_ylabel("predicted depth (m)")
-    axes[1].text(0.03, 0.97, "filled: known Moh (cases 3, 5)\nopen + bar: Moh 3-7 (aggregate unknown)",
-                 transform=axes[1].transAxes, va="top", fontsize=7.5)
+    axes[1].text(
+        0.03,
+        0.97,
+        "filled: known Moh (cases 3, 5)\nopen + bar: Moh 3-7 (aggregate unknown)",
+        transform=axes[1].transAxes,
+        va="top",
+        fontsize=7.5,
+    )
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=4)
     return fig, pd.DataFrame(rows)
@@ -142,39 +196,81 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
         sub = pred[pred["set"] == name]
         moh = sub["mohs"].iloc[0]
 
-        def line(model):
+        def line(model, c=c):
             return c[c["model"] == model]
 
         v = line(val.MODELS["rigid"])["striking_velocity_m_s"].to_numpy()
         d3 = line("procedure, abrasion, Moh 3")["depth_m"].to_numpy()
         d7 = line("procedure, abrasion, Moh 7")["depth_m"].to_numpy()
-        ax.fill_between(v, d7, d3, color="tab:blue", alpha=0.18, lw=0,
-                        label="procedure, abrasion, Moh 3-7")
+        ax.fill_between(
+            v, d7, d3, color="tab:blue", alpha=0.18, lw=0, label="procedure, abrasion, Moh 3-7"
+        )
         for m, d in ((3, d3), (7, d7)):
             bold = not np.isnan(moh) and m == moh
-            ax.plot(v, d, color="tab:blue", lw=2.0 if bold else 0.8,
-                    label=f"procedure, abrasion, Moh {m}" + (" (known)" if bold else ""))
-        ax.plot(v, line(val.MODELS["rigid"])["depth_m"], color="black", lw=1.2,
-                label=val.MODELS["rigid"])
-        ax.plot(v, line(val.MODELS["forrestal"])["depth_m"], color="tab:green", ls=":", lw=1.5,
-                label=val.MODELS["forrestal"])
+            ax.plot(
+                v,
+                d,
+                color="tab:blue",
+                lw=2.0 if bold else 0.8,
+                label=f"procedure, abrasion, Moh {m}" + (" (known)" if bold else ""),
+            )
+        ax.plot(
+            v,
+            line(val.MODELS["rigid"])["depth_m"],
+            color="black",
+            lw=1.2,
+            label=val.MODELS["rigid"],
+        )
+        ax.plot(
+            v,
+            line(val.MODELS["forrestal"])["depth_m"],
+            color="tab:green",
+            ls=":",
+            lw=1.5,
+            label=val.MODELS["forrestal"],
+        )
         paper = c[c["model"].str.startswith("paper scheme")]
         if not paper.empty:
-            ax.plot(v, paper["depth_m"], color="tab:red", ls="--", lw=1.2, label=paper["model"].iloc[0])
-        ax.scatter(sub["striking_velocity_m_s"], sub["depth_m"], color="black", s=20, zorder=4,
-                   label="measured")
+            ax.plot(
+                v, paper["depth_m"], color="tab:red", ls="--", lw=1.2, label=paper["model"].iloc[0]
+            )
+        ax.scatter(
+            sub["striking_velocity_m_s"],
+            sub["depth_m"],
+            color="black",
+            s=20,
+            zorder=4,
+            label="measured",
+        )
         flagged = sub[sub["mark"] == "*"]
-        ax.scatter(flagged["striking_velocity_m_s"], flagged["depth_m"], s=100, facecolors="none",
-                   edgecolors="black", zorder=4, label="flagged depth (*)" if len(flagged) else None)
+        ax.scatter(
+            flagged["striking_velocity_m_s"],
+            flagged["depth_m"],
+            s=100,
+            facecolors="none",
+            edgecolors="black",
+            zorder=4,
+            label="flagged depth (*)" if len(flagged) else None,
+        )
         ax.set_title(f"{name} (Moh {'unknown' if np.isnan(moh) else f'{moh:.0f} known'})")
         ax.set_xlabel("striking velocity (m/s)")
         ax.set_ylabel("depth (m)")
         ax.legend(loc="upper left", fontsize=7)
-        shots.append(pd.DataFrame({"set": name, "shot_id": sub["shot_id"],
-                                   "striking_velocity_m_s": sub["striking_velocity_m_s"],
-                                   "depth_m": sub["depth_m"], "marked": sub["mark"] == "*"}))
-    return fig, {"curves": pd.concat(curves, ignore_index=True),
-                 "shots": pd.concat(shots, ignore_index=True)}
+        shots.append(
+            pd.DataFrame(
+                {
+                    "set": name,
+                    "shot_id": sub["shot_id"],
+                    "striking_velocity_m_s": sub["striking_velocity_m_s"],
+                    "depth_m": sub["depth_m"],
+                    "marked": sub["mark"] == "*",
+                }
+            )
+        )
+    return fig, {
+        "curves": pd.concat(curves, ignore_index=True),
+        "shots": pd.concat(shots, ignore_index=True),
+    }
 
 
 def fig_peer_laws(peer: pd.DataFrame, noses: dict):
@@ -203,31 +299,52 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
     for (number, law), sub in peer.groupby(["case", "law"], sort=False):
         eq1 = law.startswith("Eq. (1)")
         v = sub["striking_velocity_m_s"].to_numpy()
-        ax.plot(v, 100 * sub["mass_loss_exact"], color=colors[number], ls="--" if eq1 else "-",
-                lw=1.0)
-        ax.scatter(v, 100 * sub["mass_loss"], color=colors[number], marker="s" if eq1 else "o",
-                   s=14, facecolors="none" if eq1 else colors[number],
-                   label=f"case {number}, {law}")
+        ax.plot(
+            v, 100 * sub["mass_loss_exact"], color=colors[number], ls="--" if eq1 else "-", lw=1.0
+        )
+        ax.scatter(
+            v,
+            100 * sub["mass_loss"],
+            color=colors[number],
+            marker="s" if eq1 else "o",
+            s=14,
+            facecolors="none" if eq1 else colors[number],
+            label=f"case {number}, {law}",
+        )
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
     ax.set_title("(a) mass loss; lines: 1 - exp(-p X^q)")
     ax.legend(fontsize=7, loc="upper left")
     prof = noses["profiles"]
-    ml_colors = dict(zip(sorted(prof["target_mass_loss"].unique()), ["tab:orange", "tab:purple", "tab:brown"]))
+    ml_colors = dict(
+        zip(sorted(prof["target_mass_loss"].unique()), ["tab:orange", "tab:purple", "tab:brown"])
+    )
     for ax, number, tag in ((axes[1], 3, "(b)"), (axes[2], 5, "(c)")):
         sub = prof[prof["case"] == number]
         intact = sub[sub["law"] == "intact"].drop_duplicates("r_m")
-        ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], color="grey", ls=":", lw=1.0, label="intact")
-        for (ml, law), s in sub[sub["law"] != "intact"].groupby(["target_mass_loss", "law"], sort=False):
+        ax.plot(
+            1e3 * intact["h_m"], 1e3 * intact["r_m"], color="grey", ls=":", lw=1.0, label="intact"
+        )
+        for (ml, law), s in sub[sub["law"] != "intact"].groupby(
+            ["target_mass_loss", "law"], sort=False
+        ):
             eq1 = law.startswith("Eq. (1)")
-            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], color=ml_colors[ml], ls="--" if eq1 else "-",
-                    lw=1.4 if eq1 else 1.0, label=f"{100 * ml:.0f} %: {law.split(':')[0]}")
+            ax.plot(
+                1e3 * s["h_m"],
+                1e3 * s["r_m"],
+                color=ml_colors[ml],
+                ls="--" if eq1 else "-",
+                lw=1.4 if eq1 else 1.0,
+                label=f"{100 * ml:.0f} %: {law.split(':')[0]}",
+            )
         ax.set_xlabel("axial position h from the original tip (mm)")
         ax.set_ylabel("radius r (mm)")
         ax.set_title(f"{tag} case {number}: noses at equal mass loss")
         ax.legend(fontsize=7, loc="lower right")
-    data = {"mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
-            "profiles": prof[["case", "target_mass_loss", "law", "r_m", "h_m"]]}
+    data = {
+        "mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
+        "profiles": prof[["case", "target_mass_loss", "law", "r_m", "h_m"]],
+    }
     return fig, data
 
 
@@ -258,11 +375,26 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax = axes[0, 0]
     for number, ls in ((3, "-"), (5, "--")):
         for mu in mus:
-            s = summ[(summ["scheme"] == "paper") & (summ["case"] == number) & (summ["friction"] == mu)]
-            ax.plot(s["striking_velocity_m_s"], s["depth_ratio"], color=cmap[mu], ls=ls, marker="o",
-                    ms=3, label=f"case {number}, mu = {mu:g}")
-            ax.plot(s["striking_velocity_m_s"], s["depth_rigid_ratio"], color=cmap[mu], ls=ls,
-                    lw=0.6, alpha=0.6)
+            s = summ[
+                (summ["scheme"] == "paper") & (summ["case"] == number) & (summ["friction"] == mu)
+            ]
+            ax.plot(
+                s["striking_velocity_m_s"],
+                s["depth_ratio"],
+                color=cmap[mu],
+                ls=ls,
+                marker="o",
+                ms=3,
+                label=f"case {number}, mu = {mu:g}",
+            )
+            ax.plot(
+                s["striking_velocity_m_s"],
+                s["depth_rigid_ratio"],
+                color=cmap[mu],
+                ls=ls,
+                lw=0.6,
+                alpha=0.6,
+            )
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("depth / depth at mu = 0")
     ax.set_title("(a) paper scheme; thin: rigid projectile")
@@ -270,10 +402,18 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax = axes[0, 1]
     for number, marker in ((3, "o"), (5, "s")):
         for mu in sorted(summ["friction"].unique()):
-            s = summ[(summ["scheme"] == "godunov") & (summ["case"] == number) & (summ["friction"] == mu)]
-            ax.scatter(s["striking_velocity_m_s"], 100 * s["mass_loss"], marker=marker,
-                       s=60 - 200 * mu, facecolors="none", edgecolors=cmap.get(mu, "black"),
-                       label=f"case {number}, mu = {mu:g}")
+            s = summ[
+                (summ["scheme"] == "godunov") & (summ["case"] == number) & (summ["friction"] == mu)
+            ]
+            ax.scatter(
+                s["striking_velocity_m_s"],
+                100 * s["mass_loss"],
+                marker=marker,
+                s=60 - 200 * mu,
+                facecolors="none",
+                edgecolors=cmap.get(mu, "black"),
+                label=f"case {number}, mu = {mu:g}",
+            )
         s = summ[(summ["scheme"] == "godunov") & (summ["case"] == number) & (summ["friction"] == 0)]
         ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss_exact"], color="grey", lw=0.8)
     ax.set_xlabel("striking velocity (m/s)")
@@ -287,8 +427,14 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     for scheme, ls in (("godunov", "-"), ("paper", "--")):
         for mu in sorted(summ["friction"].unique()):
             s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
-            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], color=cmap.get(mu, "black"), ls=ls, lw=1.0,
-                    label=f"{scheme}, mu = {mu:g}")
+            ax.plot(
+                1e3 * s["h_m"],
+                1e3 * s["r_m"],
+                color=cmap.get(mu, "black"),
+                ls=ls,
+                lw=1.0,
+                label=f"{scheme}, mu = {mu:g}",
+            )
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set_xlabel("axial position h from the original tip (mm)")
     ax.set_ylabel("radius r (mm)")
@@ -296,17 +442,25 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.legend(fontsize=6.5, ncol=2, loc="lower right")
     ax = axes[1, 1]
     for (scheme, mu), s in convergence.groupby(["scheme", "friction"], sort=False):
-        ax.plot(s["nodes"], s["depth_m"], color=cmap.get(mu, "black"),
-                ls="-" if scheme == "godunov" else "--", marker="o", ms=3,
-                label=f"{scheme}, mu = {mu:g}")
+        ax.plot(
+            s["nodes"],
+            s["depth_m"],
+            color=cmap.get(mu, "black"),
+            ls="-" if scheme == "godunov" else "--",
+            marker="o",
+            ms=3,
+            label=f"{scheme}, mu = {mu:g}",
+        )
     ax.set_xscale("log", base=2)
     ax.set_xlabel("nodes on the nose")
     ax.set_ylabel("depth (m)")
     lo, hi = convergence["depth_m"].min(), convergence["depth_m"].max()
     span = max(hi - lo, 0.05 * hi)
     ax.set_ylim(lo - 0.1 * span, hi + 0.45 * span)
-    ax.set_title(f"(d) grid check, case {convergence['case'].iloc[0]}, "
-                 f"{convergence['striking_velocity_m_s'].iloc[0]:.0f} m/s")
+    ax.set_title(
+        f"(d) grid check, case {convergence['case'].iloc[0]}, "
+        f"{convergence['striking_velocity_m_s'].iloc[0]:.0f} m/s"
+    )
     ax.legend(fontsize=6.5, ncol=3, loc="upper center")
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
@@ -336,20 +490,41 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
     colors = {3: "tab:red", 5: "tab:blue"}
     width = 0.8 / len(combos)
     rows = []
-    for ax, col, title in ((axes[0], "elasticity_depth", "(a) depth"),
-                           (axes[1], "elasticity_mass_loss", "(b) mass loss")):
+    for ax, col, title in (
+        (axes[0], "elasticity_depth", "(a) depth"),
+        (axes[1], "elasticity_mass_loss", "(b) mass loss"),
+    ):
         rank = sub.groupby("input")[col].apply(lambda x: x.abs().max()).sort_values(ascending=True)
         order = list(rank.index)
         for k, (scheme, number) in enumerate(combos):
-            s = sub[(sub["scheme"] == scheme) & (sub["case"] == number)].set_index("input").loc[order]
+            s = (
+                sub[(sub["scheme"] == scheme) & (sub["case"] == number)]
+                .set_index("input")
+                .loc[order]
+            )
             y = np.arange(len(order)) + (k - (len(combos) - 1) / 2) * width
-            ax.barh(y, s[col], height=width, color=colors[number],
-                    alpha=1.0 if scheme == "godunov" else 0.45,
-                    hatch=None if scheme == "godunov" else "///", edgecolor="black", lw=0.3,
-                    label=f"case {number}, {scheme}")
+            ax.barh(
+                y,
+                s[col],
+                height=width,
+                color=colors[number],
+                alpha=1.0 if scheme == "godunov" else 0.45,
+                hatch=None if scheme == "godunov" else "///",
+                edgecolor="black",
+                lw=0.3,
+                label=f"case {number}, {scheme}",
+            )
             for name, e in zip(order, s[col]):
-                rows.append(dict(panel=title, input=name, scheme=scheme, case=number, step=step,
-                                 elasticity=e))
+                rows.append(
+                    {
+                        "panel": title,
+                        "input": name,
+                        "scheme": scheme,
+                        "case": number,
+                        "step": step,
+                        "elasticity": e,
+                    }
+                )
         ax.set_yticks(np.arange(len(order)))
         ax.set_yticklabels(order)
         ax.axvline(0.0, color="black", lw=0.8)
