@@ -30,7 +30,7 @@ def fig5_data(request):
 def test_fig3_geometry_is_the_projectile():
     c = case(3)
     p = c.projectile
-    fig, data = pen.fig3()
+    _fig, data = pen.fig3()
     nose = data["contour"][data["contour"]["part"] == "nose"]
     upper = nose[nose["side"] == 1]
     assert upper["h_m"].min() == 0.0
@@ -166,7 +166,7 @@ def NO_SILHOUETTES_IN(fig):
 # --------------------------------------------------------------------- procedure-chapter helpers
 def test_verification_against_the_exact_results():
     v = [300.0, 900.0]
-    fig, data = pen.verification_figure(v, case_numbers=(3,))
+    _fig, data = pen.verification_figure(v, case_numbers=(3,))
     c = case(3)
     g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
     assert np.allclose(
@@ -190,7 +190,7 @@ def test_verification_against_the_exact_results():
 
 
 def test_tip_figure_shows_needle_and_face():
-    fig, data = pen.tip_figure(velocities=(1000.0,), case_numbers=(3,))
+    _fig, data = pen.tip_figure(velocities=(1000.0,), case_numbers=(3,))
     c = case(3)
     s = data["summary"].set_index("scheme")
     paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
@@ -208,7 +208,7 @@ def test_convergence_figure_errors_are_against_the_reference():
 
     runs = cv.refinement_runs(3, [500.0], parameter="dt", levels=3)
     study = {"runs": runs, "summary": cv.summarize(runs)}
-    fig, data = pen.convergence_figure(study)
+    _fig, data = pen.convergence_figure(study)
     d = data[data["quantity"] == "depth_m"].sort_values("level")
     ref = cv.extrapolate(runs.sort_values("level")["depth_m"].to_numpy()).value
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
