@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from scipy import integrate
 
 import replicate as rp
-from replicate import hamilton_jacobi as hj
-from replicate import lagrangian as lg
+from replicate.schemes import godunov as hj
+from replicate.schemes import paper as lg
 
 P = {
     "mass": 0.478,

@@ -1,11 +1,12 @@
 """Is a sharp nose tip admissible? The tip as a kink of the Hamilton-Jacobi front, and the nose factor.
 
 The default scheme moves the nose profile h = f(r, t) by the Hamilton-Jacobi equation
-(:mod:`replicate.hamilton_jacobi`)
+(:mod:`replicate.schemes.godunov`)
 
     f_t = H(f_r),    H(u) = k Vz^(2q-1) g(|u|, Vz)    (m/s),
 
-with g the load of Eqs. (7) and (17) (:func:`replicate.hamilton_jacobi.surface_load`) and k the
+with g the load of Eqs. (7) and (17) (:func:`replicate.schemes.godunov.surface_load`, built on
+:func:`replicate.forcing.normal_stress` and :func:`replicate.abrasion.surface_speed`) and k the
 coefficient of Eq. (13). Continued to r < 0 by mirror symmetry, f(r) = f(|r|), the slope u = f_r
 obeys the scalar conservation law
 
@@ -36,13 +37,13 @@ import numpy as np
 import pandas as pd
 
 from . import _validate as check
+from .abrasion import velocity_power
 from .forcing import Forcing
 from .geometry import Projectile
-from .hamilton_jacobi import RadialGrid, eno2_slopes, godunov_load, surface_load
-from .lagrangian import node_angles
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient
 from .procedure import Result
-from .stepping import velocity_power
+from .schemes.godunov import RadialGrid, eno2_slopes, godunov_load, surface_load
+from .schemes.paper import node_angles
 from .target import Target
 
 #: The local wear laws analysed here: Eq. (7) (the paper's) and the sliding-work law.
@@ -322,7 +323,7 @@ def scheme_nose_factor(result: Result) -> float:
     Eqs. (11), (17) and (19), sigma_n at each node from its mean angle phi_j,
     N = sum_j (sin^2 phi_j + sin^2 phi_{j+1})(r_{j+1}^2 - r_j^2) / (2 a^2); for the default
     scheme Godunov's load at each radial node with the quadrature weights of
-    :class:`replicate.hamilton_jacobi.RadialGrid`. On a smooth nose both equal
+    :class:`replicate.schemes.godunov.RadialGrid`. On a smooth nose both equal
     :func:`effective_nose_factor`; where they differ, the scheme's force does not see the shape.
     """
     check.instance("result", result, Result)

@@ -1,0 +1,109 @@
+"""The "is it an artefact?" study and its figures (issue 13 items 1-5)."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import pytest
+
+from replicate import procedure
+from replicate.cases import case
+from replicate.figures.artefact import html_table, noses_figure, rounded_tip_figure
+from replicate.studies import artefact as art
+
+
+@pytest.fixture(scope="module")
+def variants():
+    return art.variant_runs(case_numbers=(3,), nodes=(32, 64, 128))
+
+
+def test_variants_follow_what_the_solver_offers():
+    v = art.variants()
+    rules, laws = art.tip_rules(), art.wear_laws()
+    assert list(v["scheme"]) == ["godunov"] * len(laws) + ["paper"] * len(rules)
+    assert set(v.loc[v["scheme"] == "paper", "tip"]) == set(rules)
+    assert "mirror" in rules and "paper" in laws
+    # a rule or law the solver does not have is never listed
+    assert set(rules) <= set(getattr(procedure, "TIP_RULES", ("mirror",)))
+    assert set(laws) <= set(getattr(procedure, "LAWS", ("paper",)))
+    assert v["variant"].is_unique
+
+
+def test_variant_runs_are_the_solver_runs(variants):
+    runs = variants["runs"]
+    assert len(runs) == 3 * len(art.variants())
+    default = runs[(runs["variant"] == "default, Eq. (7)") & (runs["nodes"] == 64)].iloc[0]
+    c = case(3)
+    res = procedure.simulate(
+        c.projectile, c.target, 1024.0, forcing=c.forcing, numerics=procedure.Numerics(nodes=64)
+    )
+    assert default["depth_m"] == res.depth and default["mass_loss"] == res.mass_loss
+    assert default["abrasion_effect"] == pytest.approx(res.depth / default["rigid_depth_m"] - 1)
+    # the default scheme removes Eq. (4)'s mass exactly and blunts the tip
+    assert default["mass_loss"] == pytest.approx(default["mass_loss_exact"], rel=1e-3)
+    assert default["nose_factor"] > 0.3 and default["tip_recession_m"] > 0.01
+    noses = variants["noses"]
+    sel = noses[(noses["variant"] == "default, Eq. (7)") & (noses["nodes"] == 64)]
+    assert np.array_equal(sel["h_m"].to_numpy(), res.nose.h)
+
+
+def test_refinement_status():
+    assert art.refinement_status([1.0, 1.1, 1.15], [True] * 3) == "converged"
+    assert art.refinement_status([1.0, 1.1, 1.15], [True, False, True]) == "invalid"
+    assert art.refinement_status([1.0, 1.5, 0.7], [True] * 3) == "erratic"
+    # below the noise floor a trendless sequence has converged
+    assert art.refinement_status([1.0, 1.0 + 1e-6, 1.0 - 1e-6], [True] * 3) == "converged"
+    assert art.refinement_status([1.0, 1.0 + 1e-3, 1.0 - 1e-3], [True] * 3) == "erratic"
+
+
+def test_summary_and_verdict(variants):
+    s = art.summarize_refinement(variants["runs"], ["case", "variant"])
+    assert len(s) == len(art.variants()) and s["converged"].dtype == bool
+    text = art.verdict(s)
+    assert "Of the converged variants" in text and "case 3" in text
+    # the verdict counts only converged variants within FEW_PERCENT of the rigid depth
+    fake = s.assign(converged=True, abrasion_effect=-0.01)
+    assert f"{len(fake)} of {len(fake)} keep" in art.verdict(fake)
+    fake = s.assign(converged=False)
+    assert "0 of 0" in art.verdict(fake) and "Not converged" in art.verdict(fake)
+
+
+def test_rounded_tip_runs_small_rounding_changes_the_default_scheme_little():
+    runs = art.rounded_tip_runs(case_numbers=(3,), radii=(0.0, 1e-4), nodes=(64,))
+    god = runs[runs["scheme"] == "godunov"].set_index("tip_radius_m")
+    assert god["valid"].all()
+    assert abs(god.loc[1e-4, "depth_m"] / god.loc[0.0, "depth_m"] - 1) < 0.01
+    # the rounded projectile's rigid depth is slightly shorter (larger nose factor)
+    assert god.loc[1e-4, "rigid_depth_m"] < god.loc[0.0, "rigid_depth_m"]
+
+
+def test_convergence_map_and_range():
+    cmap = art.convergence_map(case_numbers=(5,), velocities_m_s=(300.0, 600.0), levels=3)
+    assert set(cmap["scheme"]) == set(procedure.SCHEMES) and cmap["converged"].all()
+    assert (cmap["depth_error"] <= art.TOLERANCE).all()
+    r = art.converged_range(cmap)
+    assert (r["converged_to_m_s"] == 600.0).all() and r["first_failure_m_s"].isna().all()
+    fake = cmap.assign(converged=[True, False] * (len(cmap) // 2))
+    r = art.converged_range(fake)
+    assert (r["converged_to_m_s"] == 300.0).all() and (r["first_failure_m_s"] == 600.0).all()
+    fake = cmap.assign(converged=False)
+    assert art.converged_range(fake)["converged_to_m_s"].isna().all()
+
+
+def test_figures_draw_what_they_return(variants):
+    fig, data = noses_figure(variants["runs"], variants["noses"], nodes=64)
+    assert (data["nodes"] == 64).all() and len(data) == len(art.variants())
+    assert len(fig.axes) == 1 and fig.get_figwidth() <= 7.0
+    plt.close(fig)
+    runs = art.rounded_tip_runs(case_numbers=(3,), radii=(0.0, 1e-3), nodes=(64,))
+    fig, data = rounded_tip_figure(runs)
+    assert data is runs and len(fig.axes) == 1
+    plt.close(fig)
+
+
+def test_html_table_formats_and_hides_the_index():
+    html = html_table(pd.DataFrame({"a": [1.23456], "b": ["x"]}), {"a": "{:.2f}"})
+    assert "<td>1.23</td>" in html and "<td>x</td>" in html and "<th></th>" not in html
