@@ -269,3 +269,32 @@ def test_cli_digitize(copy, capsys):
     err = capsys.readouterr().err
     assert err.startswith("replicate: error: ") and "synthetic_bad_text.csv line 2" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_missing_input_file_is_an_input_error(tmp_path, copy, capsys):
+    missing = tmp_path / "synthetic_missing.csv"
+    argv = [
+        "digitize",
+        str(missing),
+        "--set",
+        SET3,
+        "--source",
+        "SYNTHETIC",
+        "--data-dir",
+        str(copy),
+    ]
+    assert main(argv) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"replicate: error: {missing}: no such file (expected a WebPlotDigitizer CSV export)"
+    )
+
+
+def test_unwritable_data_folder_is_an_input_error(copy, monkeypatch):
+    """Checked before anything is written (an installed package's data may be read-only)."""
+    monkeypatch.setattr(digitize.os, "access", lambda *_args: False)  # the tests may run as root
+    with pytest.raises(ValueError, match=r"cannot write .*mass_loss.csv \(permission denied\)"):
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    rows = digitize.import_wpd(
+        FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True
+    )
+    assert len(rows) == 3

@@ -79,10 +79,12 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
     Raises
     ------
     ValueError
-        If the file is empty, not UTF-8, has a line without exactly two cells, a non-numeric,
-        non-finite or negative cell, or no data line.
+        If the file does not exist, is empty, not UTF-8, holds a NUL byte, has a line without
+        exactly two cells, a non-numeric, non-finite or negative cell, or no data line.
     """
     path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file (expected a WebPlotDigitizer CSV export)")
     raw = path.read_bytes()
     if b"\x00" in raw:
         raise ValueError(f"{path}: holds a NUL byte; expected a text export 'x,y' per line")
@@ -320,6 +322,11 @@ def import_wpd(
     _duplicates(path, new, data.load("mass_loss", ddir))
 
     target = ddir / res["path"]
+    if not dry_run and not (os.access(target, os.W_OK) and os.access(ddir, os.W_OK)):
+        raise ValueError(
+            f"{path}: cannot write {target} (permission denied); import into a writable copy "
+            "of the data folder with --data-dir"
+        )
     text = data.read_text(target)
     if text and not text.endswith("\n"):
         text += "\n"
