@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from .. import procedure
-from ..admissibility import scheme_nose_factor
+from ..admissibility import mean_nose_factor, scheme_nose_factor
 from ..cases import case
 from ..closed_form import rigid_depth
 from ..convergence import extrapolate, refined_numerics
@@ -114,6 +114,7 @@ def _row(res, rigid: float) -> dict:
         "mass_loss_exact": exact,
         "tip_recession_m": res.tip_recession,
         "nose_factor": scheme_nose_factor(res),
+        "mean_nose_factor": mean_nose_factor(res),
         "valid": res.valid,
         "reason": res.reason,
     }
@@ -130,7 +131,9 @@ def variant_runs(case_numbers=(3, 5), nodes=NODES) -> dict[str, pd.DataFrame]:
         ``tip_depth_m``, ``rigid_depth_m`` (exact, :func:`replicate.rigid_depth`),
         ``abrasion_effect`` (depth / rigid depth - 1), ``mass_loss``, ``mass_loss_exact``
         (Eq. (4)), ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
-        :func:`replicate.admissibility.scheme_nose_factor`), ``valid``, ``reason``.
+        :func:`replicate.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
+        mean N over the run, :func:`replicate.admissibility.mean_nose_factor`), ``valid``,
+        ``reason``.
         ``"noses"``: the final contours, one row per point: ``case``, ``variant``, ``nodes``,
         ``r_m``, ``h_m``.
     """
@@ -187,10 +190,9 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     """One row per group of ``keys``: the values at 128 nodes and the refinement status.
 
     Columns: ``keys``, then ``depth_m``, ``tip_depth_m``, ``abrasion_effect``, ``mass_loss``,
-    ``tip_recession_m``, ``nose_factor``, ``valid`` (at the default 128 nodes),
-    ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status` over the node counts),
-
-    ``depth_change`` (|depth(finest) / depth(128) - 1|) and ``converged`` (both statuses
+    ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid`` (at the default 128
+    nodes), ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status` over the node
+    counts), ``depth_change`` (|depth(finest) / depth(128) - 1|) and ``converged`` (both statuses
     "converged").
     """
     out = []
@@ -210,6 +212,7 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
                         "mass_loss",
                         "tip_recession_m",
                         "nose_factor",
+                        "mean_nose_factor",
                         "valid",
                     )
                 },
