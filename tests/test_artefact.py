@@ -63,12 +63,12 @@ def test_summary_and_verdict(variants):
     s = art.summarize_refinement(variants["runs"], ["case", "variant"])
     assert len(s) == len(art.variants()) and s["converged"].dtype == bool
     text = art.verdict(s)
-    assert "Of the converged variants" in text and "case 3" in text
+    assert "Converged variants whose depth stays within 5 %" in text and "case 3" in text
     # the verdict counts only converged variants within FEW_PERCENT of the rigid depth
     fake = s.assign(converged=True, abrasion_effect=-0.01)
-    assert f"{len(fake)} of {len(fake)} keep" in art.verdict(fake)
+    assert f"rigid depth: {len(fake)} of {len(fake)}" in art.verdict(fake)
     fake = s.assign(converged=False)
-    assert "0 of 0" in art.verdict(fake) and "Not converged" in art.verdict(fake)
+    assert "rigid depth: 0 of 0" in art.verdict(fake) and "Not converged" in art.verdict(fake)
 
 
 def test_rounded_tip_runs_small_rounding_changes_the_default_scheme_little():

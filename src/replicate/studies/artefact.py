@@ -369,8 +369,8 @@ def verdict(summary: pd.DataFrame) -> str:
         lines.append(f"case {n}: {parts}")
     not_ok = summary[~summary["converged"]]
     head = (
-        f"Of the converged variants, {len(small)} of {len(ok)} keep the depth within "
-        f"{100 * FEW_PERCENT:.0f} % of the rigid depth"
+        f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
+        f"depth: {len(small)} of {len(ok)}"
     )
     if len(small):
         head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
