@@ -19,13 +19,15 @@ STRESS_MAX = 1e14
 
 
 @njit(cache=True)
-def normal_stress(vn, A, B, C):
-    """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, at normal velocity Vn in m/s (float or array).
+def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
+    """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, with Vn = Vz sin(theta) (Eq. (11)).
 
     The one definition of the forcing function; both schemes' kernels and :meth:`Forcing.stress`
-    call it. A in Pa, B in Pa s/m, C in kg/m^3.
+    call it. ``vz`` in m/s, ``sin_theta`` and its square ``sin2_theta`` (passed apart, so that
+    the default scheme, which holds sin^2(theta) = 1/(1 + f_r^2), squares no root), A in Pa, B
+    in Pa s/m, C in kg/m^3. Floats or arrays.
     """
-    return A + B * vn + C * vn * vn
+    return A + B * vz * sin_theta + C * vz * vz * sin2_theta
 
 
 def forrestal_s(strength: float) -> float:
@@ -84,4 +86,4 @@ class Forcing:
     def stress(self, vn):
         """Normal stress sigma_n in Pa at normal velocity ``vn`` in m/s (:func:`normal_stress`)."""
         vn = np.asarray(vn, dtype=float)
-        return normal_stress(vn, self.A, self.B, self.C)
+        return normal_stress(vn, 1.0, 1.0, self.A, self.B, self.C)

@@ -93,8 +93,8 @@ def surface_load(s, v, A, B, C, mu):
     The abrasion velocity (Eq. (7)) divided by k Vz^(2q-1) sin(theta): the axial rate of the
     profile per unit of k Vz^(2q-1). Scalars or arrays.
     """
-    sin_theta = np.sqrt(1.0 / (1.0 + s * s))
-    return surface_speed(1.0, normal_stress(v * sin_theta, A, B, C), 1.0, s, mu)
+    sin2 = 1.0 / (1.0 + s * s)
+    return surface_speed(1.0, normal_stress(v, np.sqrt(sin2), sin2, A, B, C), 1.0, s, mu)
 
 
 @njit(cache=True)

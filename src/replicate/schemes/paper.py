@@ -197,8 +197,8 @@ def run(body, model, control, v0):
         node_directions(r, h, cos_phi, sin_phi)  # angles at time level i
         kv_dt = model.k * velocity_power(v, model.q) * dt
         for j in range(n):
-            vn = v * sin_phi[j]  # Eq. (11)
-            sigma[j] = normal_stress(vn, model.A, model.B, model.C)  # Eq. (17)
+            sin_j = sin_phi[j]  # Vn = Vz sin(phi), Eq. (11)
+            sigma[j] = normal_stress(v, sin_j, sin_j * sin_j, model.A, model.B, model.C)  # Eq. (17)
             va_dt = surface_speed(kv_dt, sigma[j], sin_phi[j], cos_phi[j], mu)  # Eq. (13), times dt
             r[j] = max(r[j] - va_dt * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
             h[j] += va_dt * sin_phi[j]  # Eq. (15)
