@@ -37,8 +37,8 @@ def test_extrapolate_uses_the_three_finest_levels():
 
 
 def test_non_monotone_and_flat_sequences_have_no_order():
-    assert math.isnan(cv.observed_order(1.0, 1.1, 1.05))          # differences change sign
-    assert math.isnan(cv.observed_order(1.0, 1.1, 1.3))           # differences grow
+    assert math.isnan(cv.observed_order(1.0, 1.1, 1.05))  # differences change sign
+    assert math.isnan(cv.observed_order(1.0, 1.1, 1.3))  # differences grow
     assert math.isnan(cv.observed_order(1.0, 1.0, 1.0))
     erratic = cv.extrapolate([1.0, 1.1, 1.05])
     assert erratic.status == "erratic" and erratic.value == 1.05 and math.isnan(erratic.order)
@@ -78,9 +78,17 @@ def test_summarize_on_synthetic_runs():
     rows = []
     for level in range(3):
         for v, exact in ((500.0, 0.3), (900.0, 0.8)):
-            rows.append({"case": 3, "scheme": "godunov", "parameter": "dt", "level": level,
-                         "striking_velocity_m_s": v, "depth_m": exact * (1 + 1e-3 * 4.0**-level),
-                         "mass_loss": 0.02})
+            rows.append(
+                {
+                    "case": 3,
+                    "scheme": "godunov",
+                    "parameter": "dt",
+                    "level": level,
+                    "striking_velocity_m_s": v,
+                    "depth_m": exact * (1 + 1e-3 * 4.0**-level),
+                    "mass_loss": 0.02,
+                }
+            )
     s = cv.summarize(pd.DataFrame(rows))
     depth = s[s["quantity"] == "depth_m"].set_index("striking_velocity_m_s")
     assert np.allclose(depth["observed_order"], 2.0)
@@ -93,6 +101,7 @@ def test_summarize_on_synthetic_runs():
 def test_refinement_runs_level0_is_the_default_run():
     import replicate as rp
     from replicate.cases import case
+
     runs = cv.refinement_runs(5, [400.0], parameter="dt", levels=3)
     c = case(5)
     res = rp.simulate(c.projectile, c.target, 400.0, forcing=c.forcing)
@@ -106,10 +115,20 @@ def test_refinement_runs_level0_is_the_default_run():
 
 
 def test_default_error_adds_both_parameters():
-    summary = pd.DataFrame([
-        {"case": 3, "scheme": "godunov", "parameter": p, "striking_velocity_m_s": 600.0,
-         "quantity": "depth_m", "default_rel_error": e, "status": st}
-        for p, e, st in (("dt", 1e-4, "asymptotic"), ("nodes", 3e-4, "converged"))])
+    summary = pd.DataFrame(
+        [
+            {
+                "case": 3,
+                "scheme": "godunov",
+                "parameter": p,
+                "striking_velocity_m_s": 600.0,
+                "quantity": "depth_m",
+                "default_rel_error": e,
+                "status": st,
+            }
+            for p, e, st in (("dt", 1e-4, "asymptotic"), ("nodes", 3e-4, "converged"))
+        ]
+    )
     out = cv.default_error(summary)
     assert out["rel_error_bound"].iloc[0] == pytest.approx(4e-4)
     assert bool(out["asymptotic"].iloc[0])

@@ -19,6 +19,7 @@ Everything is SI: s, m; mass loss is a fraction of the initial mass.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -100,7 +101,7 @@ def richardson(medium: float, fine: float, ratio: float, order: float) -> float:
     return float(fine) + (float(fine) - float(medium)) / (r**p - 1.0)
 
 
-def extrapolate(values, ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation:
+def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation:
     """Reference value and observed order from a refinement sequence, coarsest level first.
 
     If the last difference is above the noise floor (``rtol``), the three finest levels give the
@@ -131,7 +132,7 @@ def extrapolate(values, ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation
     if abs(f[-1] - f[-2]) <= floor:
         order = math.nan
         for k in range(f.size - 1, 1, -1):
-            f1, f2, f3 = f[k - 2:k + 1]
+            f1, f2, f3 = f[k - 2 : k + 1]
             if abs(f3 - f2) > floor:
                 order = observed_order(f1, f2, f3, ratio)
                 break
@@ -142,8 +143,14 @@ def extrapolate(values, ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation
     return Extrapolation(richardson(f[-2], f[-1], ratio, p), p, "asymptotic")
 
 
-def refined_numerics(parameter: str, level: int, *, scheme: str = "godunov", ratio: float = 2.0,
-                     base: Numerics | None = None) -> Numerics:
+def refined_numerics(
+    parameter: str,
+    level: int,
+    *,
+    scheme: str = "godunov",
+    ratio: float = 2.0,
+    base: Numerics | None = None,
+) -> Numerics:
     """The numerics of refinement ``level`` (0 = ``base``, the defaults if None).
 
     ``parameter="dt"`` divides the time step (and the CFL number) by ``ratio**level``;
@@ -156,15 +163,35 @@ def refined_numerics(parameter: str, level: int, *, scheme: str = "godunov", rat
     base = Numerics() if base is None else base
     factor = r**level
     if parameter == "nodes":
-        return Numerics(dt=base.dt, nodes=int(round(base.nodes * factor)), integrator=base.integrator,
-                        cfl=base.cfl, t_max=base.t_max, max_steps=base.max_steps)
+        return Numerics(
+            dt=base.dt,
+            nodes=round(base.nodes * factor),
+            integrator=base.integrator,
+            cfl=base.cfl,
+            t_max=base.t_max,
+            max_steps=base.max_steps,
+        )
     dt = DEFAULT_DT[scheme] if base.dt is None else base.dt
-    return Numerics(dt=dt / factor, nodes=base.nodes, integrator=base.integrator, cfl=base.cfl / factor,
-                    t_max=base.t_max, max_steps=max(base.max_steps, int(base.max_steps * factor)))
+    return Numerics(
+        dt=dt / factor,
+        nodes=base.nodes,
+        integrator=base.integrator,
+        cfl=base.cfl / factor,
+        t_max=base.t_max,
+        max_steps=max(base.max_steps, int(base.max_steps * factor)),
+    )
 
 
-def refinement_runs(case_number: int, velocities_m_s, *, parameter: str, levels: int = 3,
-                    scheme: str = "godunov", ratio: float = 2.0, base: Numerics | None = None) -> pd.DataFrame:
+def refinement_runs(
+    case_number: int,
+    velocities_m_s: Sequence[float],
+    *,
+    parameter: str,
+    levels: int = 3,
+    scheme: str = "godunov",
+    ratio: float = 2.0,
+    base: Numerics | None = None,
+) -> pd.DataFrame:
     """Run one of the paper's cases (with abrasion, its forcing) at successive refinement levels.
 
     Parameters
@@ -195,12 +222,27 @@ def refinement_runs(case_number: int, velocities_m_s, *, parameter: str, levels:
     frames = []
     for level in range(levels):
         num = refined_numerics(parameter, level, scheme=scheme, ratio=ratio, base=base)
-        res = sweep(c.projectile, c.target, velocities_m_s, forcing=c.forcing, scheme=scheme, numerics=num)
-        frames.append(pd.DataFrame({
-            "case": c.number, "scheme": scheme, "parameter": parameter, "level": level,
-            "dt_s": DEFAULT_DT[scheme] if num.dt is None else num.dt, "cfl": num.cfl, "nodes": num.nodes,
-            "striking_velocity_m_s": res["striking_velocity_m_s"], "depth_m": res["depth_m"],
-            "mass_loss": res["mass_loss"], "steps": res["steps"], "reason": res["reason"]}))
+        res = sweep(
+            c.projectile, c.target, velocities_m_s, forcing=c.forcing, scheme=scheme, numerics=num
+        )
+        frames.append(
+            pd.DataFrame(
+                {
+                    "case": c.number,
+                    "scheme": scheme,
+                    "parameter": parameter,
+                    "level": level,
+                    "dt_s": DEFAULT_DT[scheme] if num.dt is None else num.dt,
+                    "cfl": num.cfl,
+                    "nodes": num.nodes,
+                    "striking_velocity_m_s": res["striking_velocity_m_s"],
+                    "depth_m": res["depth_m"],
+                    "mass_loss": res["mass_loss"],
+                    "steps": res["steps"],
+                    "reason": res["reason"],
+                }
+            )
+        )
     return pd.concat(frames, ignore_index=True)
 
 
@@ -228,15 +270,28 @@ def summarize(runs: pd.DataFrame, ratio: float = 2.0) -> pd.DataFrame:
         for quantity in QUANTITIES:
             values = group[quantity].to_numpy()
             ex = extrapolate(values, ratio)
-            rows.append(dict(zip(keys, key), quantity=quantity, levels=len(values),
-                             default_value=float(values[0]), finest_value=float(values[-1]),
-                             reference_value=ex.value, observed_order=ex.order, status=ex.status,
-                             default_rel_error=abs(values[0] - ex.value) / abs(ex.value)))
+            rows.append(
+                dict(
+                    zip(keys, key),
+                    quantity=quantity,
+                    levels=len(values),
+                    default_value=float(values[0]),
+                    finest_value=float(values[-1]),
+                    reference_value=ex.value,
+                    observed_order=ex.order,
+                    status=ex.status,
+                    default_rel_error=abs(values[0] - ex.value) / abs(ex.value),
+                )
+            )
     return pd.DataFrame(rows)
 
 
-def study(case_numbers=(3, 5), velocities_m_s=(200.0, 600.0, 1000.0, 1500.0),
-          levels: dict | None = None, ratio: float = 2.0) -> dict[str, pd.DataFrame]:
+def study(
+    case_numbers: Sequence[int] = (3, 5),
+    velocities_m_s: Sequence[float] = (200.0, 600.0, 1000.0, 1500.0),
+    levels: dict | None = None,
+    ratio: float = 2.0,
+) -> dict[str, pd.DataFrame]:
     """The book's convergence study: both parameters, both schemes, the given cases and velocities.
 
     Parameters
@@ -255,11 +310,26 @@ def study(case_numbers=(3, 5), velocities_m_s=(200.0, 600.0, 1000.0, 1500.0),
     dict of pandas.DataFrame
         ``"runs"`` (:func:`refinement_runs`, stacked) and ``"summary"`` (:func:`summarize`).
     """
-    default_levels = {("godunov", "dt"): 5, ("godunov", "nodes"): 4, ("paper", "dt"): 3, ("paper", "nodes"): 4}
+    default_levels = {
+        ("godunov", "dt"): 5,
+        ("godunov", "nodes"): 4,
+        ("paper", "dt"): 3,
+        ("paper", "nodes"): 4,
+    }
     levels = default_levels if levels is None else {**default_levels, **levels}
-    frames = [refinement_runs(n, velocities_m_s, parameter=parameter, levels=levels[(scheme, parameter)],
-                              scheme=scheme, ratio=ratio)
-              for scheme in SCHEMES for parameter in PARAMETERS for n in case_numbers]
+    frames = [
+        refinement_runs(
+            n,
+            velocities_m_s,
+            parameter=parameter,
+            levels=levels[(scheme, parameter)],
+            scheme=scheme,
+            ratio=ratio,
+        )
+        for scheme in SCHEMES
+        for parameter in PARAMETERS
+        for n in case_numbers
+    ]
     runs = pd.concat(frames, ignore_index=True)
     return {"runs": runs, "summary": summarize(runs, ratio)}
 
@@ -280,9 +350,12 @@ def default_error(summary: pd.DataFrame) -> pd.DataFrame:
         sequences were "asymptotic" or "converged", i.e. the bound rests on a converging sequence).
     """
     keys = ["case", "scheme", "striking_velocity_m_s", "quantity"]
-    wide = summary.pivot_table(index=keys, columns="parameter", values="default_rel_error", sort=True)
+    wide = summary.pivot_table(
+        index=keys, columns="parameter", values="default_rel_error", sort=True
+    )
     ok = summary.assign(ok=summary["status"] != "erratic").pivot_table(
-        index=keys, columns="parameter", values="ok", aggfunc="all", sort=True)
+        index=keys, columns="parameter", values="ok", aggfunc="all", sort=True
+    )
     out = pd.DataFrame({"dt_rel_error": wide["dt"], "nodes_rel_error": wide["nodes"]})
     out["rel_error_bound"] = out["dt_rel_error"] + out["nodes_rel_error"]
     out["asymptotic"] = ok["dt"].astype(bool) & ok["nodes"].astype(bool)
