@@ -1,10 +1,13 @@
-"""Figures of the performance appendix, drawn from ``benchmarks/results.json`` (``make bench``).
+"""Figures and tables of the performance appendix, drawn from the benchmark results.
 
-Every function takes the parsed results (a dict, see :func:`load_results`) or a path to the JSON
-file and returns ``(fig, data)``: the Matplotlib figure and a :class:`pandas.DataFrame` (or a dict
-of them) of exactly what was plotted, with unit-suffixed column names. Times are CPU seconds of
-one single-threaded run (``cpu_s``); errors are relative (dimensionless). A point whose error is
-exactly zero (a reference level) cannot be drawn on a log axis: its plotted error is NaN.
+The results are the parsed ``benchmarks/results.json`` that ``make bench`` writes (a dict); the
+caller reads the file and passes the dict in, so nothing here depends on where the repository is.
+Every figure function returns ``(fig, data)``: the Matplotlib figure and a
+:class:`pandas.DataFrame` (or a dict of them) of exactly what was plotted, with unit-suffixed
+column names. Times are CPU seconds of one single-threaded run (``cpu_s``); errors are relative
+(dimensionless). A point whose error is exactly zero (a reference level) cannot be drawn on a log
+axis, and a run that is not valid (:attr:`replicate.Result.valid`) is not drawn: their plotted
+error is NaN. Table functions return DataFrames of display strings with short columns.
 
 The benchmarks time the numerical procedure of Eqs. (8)-(22): the paper's node scheme
 (``scheme="paper"``), the default Hamilton-Jacobi scheme (``scheme="godunov"``) and a plain-Python
@@ -13,26 +16,23 @@ transcription of Eqs. (8)-(22) (``benchmarks/baseline.py``).
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 __all__ = [
-    "RESULTS",
+    "compile_table",
     "fig_scaling",
     "fig_spatial_convergence",
     "fig_speed",
     "fig_work_precision",
-    "load_results",
+    "grid_summary",
     "machine_summary",
+    "order_table",
+    "provenance_summary",
+    "speed_table",
     "target_verdicts",
 ]
-
-#: Default location of the benchmark results: ``benchmarks/results.json`` in the repository.
-RESULTS = Path(__file__).resolve().parents[3] / "benchmarks" / "results.json"
 
 _METHOD_STYLE = {
     "paper": ("tab:red", "s"),
@@ -41,140 +41,271 @@ _METHOD_STYLE = {
     "baseline": ("tab:gray", "D"),
     "godunov": ("tab:blue", "o"),
 }
+_TARGET_LABELS = {
+    "converged_run": "one converged run (0.1 % in depth and mass loss)",
+    "sweep": "the default scheme's runs behind Figs. 4 and 5",
+    "speedup": "speed-up over the plain-Python baseline, identical numerics",
+}
 
 
-def load_results(results=None) -> dict:
-    """The benchmark results: ``results`` itself if a dict, else the JSON file at ``results``
-    (default :data:`RESULTS`)."""
-    if isinstance(results, dict):
-        return results
-    path = Path(RESULTS if results is None else results)
-    if not path.exists():
-        raise ValueError(f"no benchmark results at {path}: run `make bench` first")
-    return json.loads(path.read_text())
+def _check(results) -> dict:
+    if not isinstance(results, dict) or "machine" not in results:
+        raise TypeError(
+            "results must be the dict parsed from benchmarks/results.json (make bench), "
+            f"got {type(results).__name__}"
+        )
+    return results
 
 
-def machine_summary(results=None) -> str:
+def _ms(seconds: float) -> str:
+    return f"{1e3 * seconds:.3g} ms" if seconds < 1 else f"{seconds:.3g} s"
+
+
+def _order(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.2f}"
+
+
+def machine_summary(results: dict) -> str:
     """One line naming the machine and the versions the benchmarks ran with."""
-    m = load_results(results)["machine"]
+    m = _check(results)["machine"]
     v = m["versions"]
-    return (f"{m['cpu_model']}, {m['cores']} cores; Python {m['python']}, numpy {v['numpy']}, "
-            f"numba {v['numba']}, pandas {v['pandas']}")
+    return (
+        f"{m['cpu_model']}, {m['cores']} cores; Python {m['python']}, numpy {v['numpy']}, "
+        f"numba {v['numba']}, pandas {v['pandas']}"
+    )
 
 
-def target_verdicts(results=None) -> pd.DataFrame:
-    """The performance targets and whether they were met: columns ``target``, ``limit``, ``verdict``
-    (no measured values, which change from run to run)."""
-    labels = {"converged_run": "one converged run (0.1 % in depth and mass loss)",
-              "sweep": "Figs. 4-5 sweep (100 runs, default scheme)",
-              "speedup": "speed-up over the plain-Python baseline, identical numerics"}
+def provenance_summary(results: dict) -> str:
+    """One line naming the commit whose kernels were measured and whether the tree was clean."""
+    prov = _check(results)["provenance"]
+    state = "with uncommitted changes" if prov["dirty"] else "clean tree"
+    kernels = prov["dirty_kernel_sources"]
+    changed = f", {len(kernels)} kernel source files among them" if kernels else ""
+    return (
+        f"commit {prov['commit'][:12]} ({state}{changed}); kernel sources sha256 "
+        f"{prov['kernel_sha256'][:12]}"
+    )
+
+
+def target_verdicts(results: dict) -> pd.DataFrame:
+    """The performance targets: columns ``target``, ``limit``, ``measured``, ``verdict``."""
     rows = []
-    for t in load_results(results)["targets"]:
+    for t in _check(results)["targets"]:
         if t["unit"] == "x":
-            limit = f">= {t['limit']:g}x"
-        elif t["limit"] < 1:
-            limit = f"<= {1e3 * t['limit']:g} ms"
+            limit, measured = f">= {t['limit']:g}x", f"{t['value']:.0f}x"
         else:
-            limit = f"<= {t['limit']:g} s"
-        rows.append({"target": labels.get(t["name"], t["name"]), "limit": limit,
-                     "verdict": "met" if t["met"] else "missed"})
+            limit, measured = f"<= {_ms(t['limit'])}", _ms(t["value"])
+        rows.append(
+            {
+                "target": _TARGET_LABELS.get(t["name"], t["name"]),
+                "limit": limit,
+                "measured": measured,
+                "verdict": "met" if t["met"] else "missed",
+            }
+        )
     return pd.DataFrame(rows)
 
 
-def _positive(x):
+def speed_table(results: dict) -> pd.DataFrame:
+    """CPU time of one run of each implementation and the ratios: columns ``what``,
+    ``numerics``, ``CPU time per run``."""
+    s = _check(results)["single_run"]
+    pn, gn = s["paper_numerics"], s["godunov_numerics"]
+    paper_num = f"dt {pn['dt_s']:.3g} s, {pn['nodes']} nodes"
+    rows = [
+        ("baseline (plain Python)", paper_num, _ms(s["baseline_s"])),
+        ("package, scheme='paper'", paper_num, _ms(s["package_paper_s"])),
+        (
+            "package, scheme='godunov'",
+            f"dt <= {gn['dt_s']:.3g} s, {gn['nodes']} nodes, {gn['integrator']}",
+            _ms(s["godunov_s"]),
+        ),
+        ("baseline / paper", "identical", f"{s['ratio_baseline_to_paper']:.0f}x"),
+        ("baseline / godunov", "each its defaults", f"{s['ratio_baseline_to_godunov']:.0f}x"),
+    ]
+    return pd.DataFrame(rows, columns=["what", "numerics", "CPU time per run"])
+
+
+def compile_table(results: dict) -> pd.DataFrame:
+    """Wall time of the first calls (compile or cache load): columns ``what``, ``paper``,
+    ``godunov``."""
+    comp = _check(results)["compile"]
+    cold, first = comp["cold"], comp["first_call_s"]
+    rows = [
+        ("first call, numba cache on disk", _ms(first["paper"]), _ms(first["godunov"])),
+        (
+            "first call, fresh interpreter, empty cache",
+            _ms(cold["paper_first_call_s"]),
+            _ms(cold["godunov_first_call_s"]),
+        ),
+        (
+            "second call in that interpreter",
+            _ms(cold["paper_second_call_s"]),
+            _ms(cold["godunov_second_call_s"]),
+        ),
+    ]
+    return pd.DataFrame(rows, columns=["what", "paper", "godunov"])
+
+
+def order_table(results: dict) -> pd.DataFrame:
+    """Observed orders of convergence in dt (work-precision) and in nodes (spatial): columns
+    ``method``, ``refined``, ``depth``, ``mass loss`` (observed order, or "n/a" with the
+    reference's status)."""
+    res = _check(results)
+
+    def cell(ref):
+        order = ref["observed_order"]
+        return (
+            _order(order) if ref["status"] == "asymptotic" else f"{_order(order)} ({ref['status']})"
+        )
+
+    rows = [
+        (m["label"], "dt", cell(m["reference"]["depth_m"]), cell(m["reference"]["mass_loss"]))
+        for m in res["work_precision"]["methods"].values()
+    ]
+    ref = res["spatial"]["reference"]
+    rows.append(
+        ("godunov, midpoint (default)", "nodes", cell(ref["depth_m"]), cell(ref["mass_loss"]))
+    )
+    return pd.DataFrame(rows, columns=["method", "refined", "depth", "mass loss"])
+
+
+def grid_summary(results: dict) -> str:
+    """One sentence on the calibration grid's wall time with one worker and with a pool."""
+    grid = _check(results)["calibration_grid"]
+    same = "the same" if grid["same_loglik"] else "different"
+    return (
+        f"The calibration grid of the series {grid['series']!r} ({grid['grid'][0]} values of A x "
+        f"{grid['grid'][1]} of kappa, {grid['runs']} runs) took {grid['serial_s']:.2g} s with one "
+        f"worker and {grid['parallel_s']:.2g} s with a pool of {grid['workers']} processes "
+        f"(wall time, median of {grid['repeats']}; ratio {grid['ratio_serial_to_parallel']:.2f}), "
+        f"with {same} log-likelihoods; the load average of the machine was "
+        f"{grid['load_average'][0]:.1f} at the time."
+    )
+
+
+def _positive(x, valid=None):
+    """Errors to draw on a log axis: NaN where zero (a reference level) or the run is invalid."""
     x = np.asarray(x, dtype=float)
-    return np.where(x > 0, x, np.nan)
+    keep = x > 0 if valid is None else (x > 0) & np.asarray(valid, dtype=bool)
+    return np.where(keep, x, np.nan)
 
 
-def fig_speed(results=None):
-    """Seconds per run and per sweep: baseline against the package (bars, log scale).
+def fig_speed(results: dict):
+    """CPU time per run and of the sweeps behind Figs. 4 and 5 (bars, log scale).
 
-    Left: one run of case 3 at 1000 m/s, the baseline and ``scheme="paper"`` at identical numerics
-    and the default scheme at its defaults. Right: the 100 runs behind Figs. 4 and 5 with
-    ``rp.sweep``, both schemes at their defaults, with the 3 s target.
+    Top: one run of case 3 at 1000 m/s, the baseline and ``scheme="paper"`` at identical numerics
+    and the default scheme at its defaults, with the 50 ms target. Bottom: the ``rp.sweep`` calls
+    behind Figs. 4 and 5, per scheme at its defaults, with the 3 s target (for the default
+    scheme's share).
 
     Returns
     -------
     fig, data : Figure, DataFrame
-        Columns ``panel``, ``what``, ``numerics``, ``cpu_s``, ``wall_s``.
+        Columns ``panel``, ``what``, ``runs``, ``cpu_s``.
     """
-    res = load_results(results)
+    res = _check(results)
     s, sw = res["single_run"], res["sweep"]
-    pn, gn = s["paper_numerics"], s["godunov_numerics"]
-    paper_num = f"dt {pn['dt_s']:.3g} s, {pn['nodes']} nodes"
-    god_num = f"dt <= {gn['dt_s']:.3g} s, {gn['nodes']} nodes, {gn['integrator']}"
-    data = pd.DataFrame([
-        ("single run", "baseline (plain Python)", paper_num, s["baseline_s"], s["wall_s"]["baseline"]),
-        ("single run", "package, scheme='paper'", paper_num, s["package_paper_s"], s["wall_s"]["paper"]),
-        ("single run", "package, scheme='godunov'", god_num, s["godunov_s"], s["wall_s"]["godunov"]),
-        ("sweep", "rp.sweep, scheme='paper'", "defaults", sw["paper_s"], sw["paper_wall_s"]),
-        ("sweep", "rp.sweep, scheme='godunov'", "defaults", sw["godunov_s"], sw["godunov_wall_s"]),
-    ], columns=["panel", "what", "numerics", "cpu_s", "wall_s"])
-    fig, axes = plt.subplots(2, 1, figsize=(7.0, 4.3), height_ratios=(3, 2), sharex=True)
+    data = pd.DataFrame(
+        [
+            ("single run", "baseline (plain Python)", 1, s["baseline_s"]),
+            ("single run", "package, scheme='paper'", 1, s["package_paper_s"]),
+            ("single run", "package, scheme='godunov'", 1, s["godunov_s"]),
+            (
+                "sweep",
+                f"scheme='paper', {sw['runs']['paper']} runs",
+                sw["runs"]["paper"],
+                sw["paper_s"],
+            ),
+            (
+                "sweep",
+                f"scheme='godunov', {sw['runs']['godunov']} runs",
+                sw["runs"]["godunov"],
+                sw["godunov_s"],
+            ),
+        ],
+        columns=["panel", "what", "runs", "cpu_s"],
+    )
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 4.6), height_ratios=(3, 2), sharex=True)
     colours = {"single run": ["tab:gray", "tab:red", "tab:blue"], "sweep": ["tab:red", "tab:blue"]}
-    titles = {"single run": f"one run, case 3 at 1000 m/s (baseline / paper at identical numerics: "
-                            f"{s['ratio_baseline_to_paper']:.0f}x)",
-              "sweep": f"the Figs. 4-5 sweep, {sw['runs']} runs"}
-    targets = {"single run": (0.05, "target 50 ms"), "sweep": (3.0, "target 3 s")}
+    targets = {"single run": (0.05, "50 ms"), "sweep": (3.0, "3 s")}
+    titles = {
+        "single run": f"one run, case {s['case']} at {s['velocity_m_s']:.0f} m/s",
+        "sweep": "the sweeps behind Figs. 4 and 5",
+    }
     for ax, panel in zip(axes, ("single run", "sweep")):
         d = data[data["panel"] == panel].reset_index(drop=True)
         y = np.arange(len(d))
         ax.barh(y, d["cpu_s"], color=colours[panel], height=0.6)
         for yi, (t, what) in enumerate(zip(d["cpu_s"], d["what"])):
-            value = f"{1e3 * t:.3g} ms" if t < 1 else f"{t:.3g} s"
-            ax.text(t * 1.15, yi, f"{what}: {value}", va="center", fontsize=8.5)
+            ax.text(t * 1.15, yi, f"{what}: {_ms(t)}", va="center")
         ax.set_yticks([])
         ax.set_ylim(len(d) - 0.5, -0.5)
         ax.set_xscale("log")
-        ax.axvline(targets[panel][0], color="k", ls="--", lw=1, label=targets[panel][1])
-        ax.set_title(titles[panel])
-        ax.legend(loc="lower right")
-    axes[1].set_xlim(data["cpu_s"].min() / 3, data["cpu_s"].max() * 300)
+        ax.axvline(targets[panel][0], color="k", ls="--", lw=1)
+        ax.set_title(f"{titles[panel]} (dashed: target {targets[panel][1]})")
+    axes[1].set_xlim(data["cpu_s"].min() / 3, data["cpu_s"].max() * 1e3)
     axes[1].set_xlabel("CPU time (s)")
     return fig, data
 
 
-def fig_work_precision(results=None):
+def fig_work_precision(results: dict):
     """Work-precision diagram: relative error in depth and in mass loss against CPU time per run.
 
-    Case 3 at 1000 m/s, 128 nodes, over a range of dt; each method's error is measured against a
-    Richardson-extrapolated reference (in dt) of the same spatial discretisation. Open symbols
-    mark each method's default dt; the dashed line is 0.1 %.
+    Case 3 at 1000 m/s, 128 nodes, over a range of dt; each method's error is measured against its
+    own reference extrapolated in dt (:func:`replicate.convergence.extrapolate`), at the same
+    spatial discretisation. Open symbols mark each method's default dt; the dashed line is 0.1 %.
 
     Returns
     -------
     fig, data : Figure, DataFrame
-        Columns ``method``, ``dt_s``, ``steps``, ``cpu_s``, ``depth_m``, ``mass_loss``,
-        ``depth_error``, ``mass_loss_error`` (NaN where exactly 0), ``default_numerics``.
+        Columns ``method``, ``dt_s``, ``steps``, ``cpu_s``, ``depth_m``, ``mass_loss``, ``valid``,
+        ``depth_error``, ``mass_loss_error`` (NaN where exactly 0 or not valid),
+        ``default_numerics``.
     """
-    res = load_results(results)
-    wp = res["work_precision"]
+    wp = _check(results)["work_precision"]
     frames = []
     for key, meth in wp["methods"].items():
         rows = pd.DataFrame(meth["rows"])
-        frames.append(pd.DataFrame({
-            "method": meth["label"], "dt_s": rows["dt_s"], "steps": rows["steps"],
-            "cpu_s": rows["seconds"], "depth_m": rows["depth_m"], "mass_loss": rows["mass_loss"],
-            "depth_error": _positive(rows["depth_error"]),
-            "mass_loss_error": _positive(rows["mass_loss_error"]),
-            "default_numerics": np.isclose(rows["dt_s"], meth["default_dt_s"], rtol=1e-9, atol=0),
-            "_key": key}))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "method": meth["label"],
+                    "dt_s": rows["dt_s"],
+                    "steps": rows["steps"],
+                    "cpu_s": rows["seconds"],
+                    "depth_m": rows["depth_m"],
+                    "mass_loss": rows["mass_loss"],
+                    "valid": rows["valid"].astype(bool),
+                    "depth_error": _positive(rows["depth_error"], rows["valid"]),
+                    "mass_loss_error": _positive(rows["mass_loss_error"], rows["valid"]),
+                    "default_numerics": np.isclose(
+                        rows["dt_s"], meth["default_dt_s"], rtol=1e-9, atol=0
+                    ),
+                    "_key": key,
+                }
+            )
+        )
     data = pd.concat(frames, ignore_index=True)
-    fig, axes = plt.subplots(1, 2, figsize=(8.0, 4.2), sharex=True)
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 4.8), sharex=True, sharey=True)
     for ax, col, name in zip(axes, ("depth_error", "mass_loss_error"), ("depth", "mass loss")):
         for key, d in data.groupby("_key", sort=False):
             colour, marker = _METHOD_STYLE[key]
-            ref = wp["methods"][key]["reference"]
-            orders = [ref[q]["observed_order"] for q in ("depth_m", "mass_loss")]
-            label = d["method"].iloc[0] + ": observed order in dt " + ", ".join(
-                "n/a" if o is None else f"{o:.2f}" for o in orders) + " (depth, mass loss)"
-            ax.loglog(d["cpu_s"], d[col], marker=marker, color=colour, ms=4, lw=1, label=label)
+            ax.loglog(
+                d["cpu_s"],
+                d[col],
+                marker=marker,
+                color=colour,
+                ms=4,
+                lw=1,
+                label=d["method"].iloc[0],
+            )
             dd = d[d["default_numerics"]]
             ax.loglog(dd["cpu_s"], dd[col], marker=marker, ls="none", ms=10, mfc="none", mec=colour)
         ax.axhline(1e-3, color="k", ls="--", lw=1)
         ax.set_xlabel("CPU time per run (s)")
-        ax.set_ylabel(f"relative error in {name}")
-        ax.set_title(f"{name}, case {wp['case']}, {wp['velocity_m_s']:.0f} m/s, {wp['nodes']} nodes")
+        ax.set_title(f"error in {name}")
+    axes[0].set_ylabel("relative error")
     handles, labels = axes[0].get_legend_handles_labels()
     handles.append(plt.Line2D([], [], marker="o", ls="none", ms=10, mfc="none", mec="k"))
     labels.append("each method's default dt")
@@ -184,40 +315,58 @@ def fig_work_precision(results=None):
     return fig, data.drop(columns="_key")
 
 
-def fig_spatial_convergence(results=None):
+def fig_spatial_convergence(results: dict):
     """Spatial convergence of the default scheme: relative error against the node count.
 
     Case 3 at 1000 m/s, midpoint integration at a small dt; the reference is extrapolated in the
-    node count (Richardson, observed order). The mass loss of the default scheme obeys the exact
-    law of Eq. (4) at every node count; its error against the exact law is drawn too.
+    node count (:func:`replicate.convergence.extrapolate`). The mass loss of the default scheme
+    obeys the exact law of Eq. (4) at every node count; its error against the exact law is drawn
+    too.
 
     Returns
     -------
     fig, data : Figure, DataFrame
-        Columns ``nodes``, ``steps``, ``cpu_s``, ``depth_m``, ``mass_loss``, ``depth_error``,
-        ``mass_loss_error``, ``mass_loss_error_vs_exact`` (NaN where exactly 0).
+        Columns ``nodes``, ``steps``, ``cpu_s``, ``depth_m``, ``mass_loss``, ``valid``,
+        ``depth_error``, ``mass_loss_error``, ``mass_loss_error_vs_exact`` (NaN where exactly 0
+        or not valid).
     """
-    res = load_results(results)
-    sp = res["spatial"]
+    sp = _check(results)["spatial"]
     rows = pd.DataFrame(sp["rows"])
-    data = pd.DataFrame({"nodes": rows["nodes"], "steps": rows["steps"], "cpu_s": rows["seconds"],
-                         "depth_m": rows["depth_m"], "mass_loss": rows["mass_loss"],
-                         "depth_error": _positive(rows["depth_error"]),
-                         "mass_loss_error": _positive(rows["mass_loss_error"]),
-                         "mass_loss_error_vs_exact": _positive(rows["mass_loss_error_vs_exact"])})
-    order = sp["reference"]["depth_m"]["observed_order"]
+    valid = rows["valid"].astype(bool)
+    data = pd.DataFrame(
+        {
+            "nodes": rows["nodes"],
+            "steps": rows["steps"],
+            "cpu_s": rows["seconds"],
+            "depth_m": rows["depth_m"],
+            "mass_loss": rows["mass_loss"],
+            "valid": valid,
+            "depth_error": _positive(rows["depth_error"], valid),
+            "mass_loss_error": _positive(rows["mass_loss_error"], valid),
+            "mass_loss_error_vs_exact": _positive(rows["mass_loss_error_vs_exact"], valid),
+        }
+    )
     fig, ax = plt.subplots()
-    ax.loglog(data["nodes"], data["depth_error"], "o-", color="tab:blue",
-              label="depth" + ("" if order is None else f" (observed order {order:.2f})"))
-    ax.loglog(data["nodes"], data["mass_loss_error"], "s-", color="tab:green",
-              label="mass loss, against the extrapolated reference")
-    ax.loglog(data["nodes"], data["mass_loss_error_vs_exact"], "v:", color="tab:green",
-              label="mass loss, against the exact law of Eq. (4)")
+    ax.loglog(data["nodes"], data["depth_error"], "o-", color="tab:blue", label="depth")
+    ax.loglog(
+        data["nodes"],
+        data["mass_loss_error"],
+        "s-",
+        color="tab:green",
+        label="mass loss, against the extrapolation",
+    )
+    ax.loglog(
+        data["nodes"],
+        data["mass_loss_error_vs_exact"],
+        "v:",
+        color="tab:green",
+        label="mass loss, against Eq. (4) exactly",
+    )
     ax.axhline(1e-3, color="k", ls="--", lw=1, label="0.1 %")
     ax.set_xscale("log", base=2)
     ax.set_xlabel("radial cells (nodes)")
     ax.set_ylabel("relative error")
-    ax.set_title(f"default scheme, case {sp['case']}, {sp['velocity_m_s']:.0f} m/s, dt {sp['dt_s']:.3g} s")
+    ax.set_title(f"default scheme, case {sp['case']}, {sp['velocity_m_s']:.0f} m/s")
     ax.legend(loc="center right")
     return fig, data
 
@@ -229,7 +378,15 @@ def _power_law_panel(ax, table, x, y, fit_from, series, symbol, exponent):
     for key, d in table.groupby("_key", sort=False):
         colour, marker = _METHOD_STYLE[key]
         e, name = exponent(key), d[series].iloc[0]
-        ax.loglog(d[x], d[y], marker=marker, color=colour, ls="none", ms=5, label=f"{name}: {symbol}^{e:.2f}")
+        ax.loglog(
+            d[x],
+            d[y],
+            marker=marker,
+            color=colour,
+            ls="none",
+            ms=5,
+            label=f"{name}: {symbol}^{e:.2f}",
+        )
         big = d[d[x] >= fit_from]
         coef = np.polyfit(np.log(big[x]), np.log(big[y]), 1)
         ends = np.array([big[x].min(), big[x].max()], dtype=float)
@@ -238,12 +395,13 @@ def _power_law_panel(ax, table, x, y, fit_from, series, symbol, exponent):
     return fits
 
 
-def fig_scaling(results=None):
+def fig_scaling(results: dict):
     """Cost against the node count (per step) and against the number of steps (per run).
 
-    Left: CPU seconds per time step against nodes at a fixed dt, for both schemes and the
-    baseline, with least-squares power-law fits over >= 64 nodes. Right: CPU seconds per run against
-    the number of steps at 128 nodes (the work-precision runs), with fits over >= 500 steps.
+    Top: CPU seconds per time step against nodes at a fixed dt, for both schemes and the
+    baseline, with least-squares power-law fits over >= 64 nodes. Bottom: CPU seconds per run
+    against the number of steps at 128 nodes (the work-precision runs), with fits over >= 500
+    steps.
 
     Returns
     -------
@@ -252,31 +410,72 @@ def fig_scaling(results=None):
         ``"steps"``: ``method``, ``steps``, ``dt_s``, ``cpu_s``; ``"fits"``: ``panel``,
         ``series``, ``exponent``.
     """
-    res = load_results(results)
+    res = _check(results)
     sc, wp = res["scaling"], res["work_precision"]
-    names = {"godunov": "package, scheme='godunov'", "paper": "package, scheme='paper'",
-             "baseline": "baseline (plain Python)"}
-    nodes = pd.concat([pd.DataFrame({"implementation": names.get(k, k), "nodes": [r["nodes"] for r in rs],
-                                     "steps": [r["steps"] for r in rs], "cpu_s": [r["seconds"] for r in rs],
-                                     "cpu_s_per_step": [r["seconds_per_step"] for r in rs], "_key": k})
-                       for k, rs in sc["nodes"]["rows"].items()], ignore_index=True)
-    steps = pd.concat([pd.DataFrame({"method": m["label"], "steps": [r["steps"] for r in m["rows"]],
-                                     "dt_s": [r["dt_s"] for r in m["rows"]],
-                                     "cpu_s": [r["seconds"] for r in m["rows"]], "_key": k})
-                       for k, m in wp["methods"].items()], ignore_index=True)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8.0, 4.6))
-    fits = _power_law_panel(ax1, nodes, "nodes", "cpu_s_per_step", 64, "implementation", "N",
-                            lambda key: sc["nodes"]["exponent_seconds_per_step"][key]["nodes_ge_64"])
+    names = {"godunov": "scheme='godunov'", "paper": "scheme='paper'", "baseline": "baseline"}
+    nodes = pd.concat(
+        [
+            pd.DataFrame(
+                {
+                    "implementation": names.get(k, k),
+                    "nodes": [r["nodes"] for r in rs],
+                    "steps": [r["steps"] for r in rs],
+                    "cpu_s": [r["seconds"] for r in rs],
+                    "cpu_s_per_step": [r["seconds_per_step"] for r in rs],
+                    "_key": k,
+                }
+            )
+            for k, rs in sc["nodes"]["rows"].items()
+        ],
+        ignore_index=True,
+    )
+    steps = pd.concat(
+        [
+            pd.DataFrame(
+                {
+                    "method": m["label"],
+                    "steps": [r["steps"] for r in m["rows"]],
+                    "dt_s": [r["dt_s"] for r in m["rows"]],
+                    "cpu_s": [r["seconds"] for r in m["rows"]],
+                    "_key": k,
+                }
+            )
+            for k, m in wp["methods"].items()
+        ],
+        ignore_index=True,
+    )
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.0, 7.5))
+    fits = _power_law_panel(
+        ax1,
+        nodes,
+        "nodes",
+        "cpu_s_per_step",
+        64,
+        "implementation",
+        "N",
+        lambda key: sc["nodes"]["exponent_seconds_per_step"][key]["nodes_ge_64"],
+    )
     ax1.set_xscale("log", base=2)
-    ax1.set_xlabel("nodes")
+    ax1.set_xlabel("nodes N")
     ax1.set_ylabel("CPU time per step (s)")
     ax1.set_title(f"cost per step, dt {sc['nodes']['dt_s']:.3g} s")
-    ax1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18))
-    fits += _power_law_panel(ax2, steps, "steps", "cpu_s", 500, "method", "steps",
-                             lambda key: sc["steps"]["exponent_seconds_per_run"][key])
+    ax1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncols=2)
+    fits += _power_law_panel(
+        ax2,
+        steps,
+        "steps",
+        "cpu_s",
+        500,
+        "method",
+        "steps",
+        lambda key: sc["steps"]["exponent_seconds_per_run"][key],
+    )
     ax2.set_xlabel("time steps per run")
     ax2.set_ylabel("CPU time per run (s)")
     ax2.set_title(f"cost per run, {sc['steps']['nodes']} nodes")
-    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18))
-    return fig, {"nodes": nodes.drop(columns="_key"), "steps": steps.drop(columns="_key"),
-                 "fits": pd.DataFrame(fits)}
+    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22))
+    return fig, {
+        "nodes": nodes.drop(columns="_key"),
+        "steps": steps.drop(columns="_key"),
+        "fits": pd.DataFrame(fits),
+    }
