@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import replicate as rp
-from replicate.figures import performance as fp
 from replicate.cases import case
+from replicate.figures import performance as fp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -27,10 +27,29 @@ REL = 1e-9
 def both(n, v, abrasion=True, mu=0.0, dt=DT, nodes=NODES, **kw):
     c = case(n)
     numerics = {k: kw.pop(k) for k in ("t_max", "max_steps") if k in kw}
-    pkg = rp.simulate(c.projectile, c.target, v, forcing=c.forcing, abrasion=abrasion, friction=mu,
-                      scheme="paper", numerics=rp.Numerics(dt=dt, nodes=nodes, **numerics), **kw)
-    base = baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, abrasion=abrasion,
-                             friction=mu, dt=dt, nodes=nodes, **numerics, **kw)
+    pkg = rp.simulate(
+        c.projectile,
+        c.target,
+        v,
+        forcing=c.forcing,
+        abrasion=abrasion,
+        friction=mu,
+        scheme="paper",
+        numerics=rp.Numerics(dt=dt, nodes=nodes, **numerics),
+        **kw,
+    )
+    base = baseline.simulate(
+        c.projectile,
+        c.target,
+        v,
+        forcing=c.forcing,
+        abrasion=abrasion,
+        friction=mu,
+        dt=dt,
+        nodes=nodes,
+        **numerics,
+        **kw,
+    )
     return pkg, base
 
 
@@ -48,7 +67,7 @@ def test_baseline_equals_paper_scheme(n, v, abrasion, mu):
     assert close(base.depth, pkg.depth)
     assert close(base.mass_loss, pkg.mass_loss, floor=1e-13)
     if abrasion:
-        assert pkg.mass_loss > 1e-3          # the comparison is not of two zeros
+        assert pkg.mass_loss > 1e-3  # the comparison is not of two zeros
     # histories and the final contour, not only the end values
     assert np.allclose(base.z, pkg.z, rtol=REL, atol=1e-15)
     assert np.allclose(base.v, pkg.v, rtol=REL, atol=1e-9)
@@ -66,11 +85,12 @@ def test_baseline_equals_paper_scheme_other_constants():
     pkg, base = both(3, 800.0, p=0.03, q=0.7)
     assert close(base.depth, pkg.depth) and close(base.mass_loss, pkg.mass_loss)
     ref, _ = both(3, 800.0)
-    assert not close(base.mass_loss, ref.mass_loss, rel=1e-3)   # p, q reached the baseline
+    assert not close(base.mass_loss, ref.mass_loss, rel=1e-3)  # p, q reached the baseline
 
 
-@pytest.mark.parametrize("limit,reason", [({"t_max": 2e-4}, "time limit"),
-                                          ({"max_steps": 40}, "step limit")])
+@pytest.mark.parametrize(
+    "limit,reason", [({"t_max": 2e-4}, "time limit"), ({"max_steps": 40}, "step limit")]
+)
 def test_baseline_stop_rules(limit, reason):
     pkg, base = both(5, 1000.0, **limit)
     assert base.reason == pkg.reason == reason
@@ -81,13 +101,38 @@ def test_baseline_stop_rules(limit, reason):
 def test_baseline_nose_exhausted():
     c = case(3)
     p = c.projectile
-    short = rp.Projectile(mass=p.mass, diameter=p.diameter, crh=p.crh,
-                          length=p.nose_length * (1 + 1e-3), density=p.density,
-                          yield_strength=p.yield_strength)
-    pkg = rp.simulate(short, c.target, 1200.0, forcing=c.forcing, scheme="paper",
-                      numerics=rp.Numerics(dt=DT, nodes=NODES))
+    short = rp.Projectile(
+        mass=p.mass,
+        diameter=p.diameter,
+        crh=p.crh,
+        length=p.nose_length * (1 + 1e-3),
+        density=p.density,
+        yield_strength=p.yield_strength,
+    )
+    pkg = rp.simulate(
+        short,
+        c.target,
+        1200.0,
+        forcing=c.forcing,
+        scheme="paper",
+        numerics=rp.Numerics(dt=DT, nodes=NODES),
+    )
     base = baseline.simulate(short, c.target, 1200.0, forcing=c.forcing, dt=DT, nodes=NODES)
     assert base.reason == pkg.reason == "nose exhausted"
+    assert base.steps == pkg.steps
+    assert close(base.depth, pkg.depth) and close(base.mass_loss, pkg.mass_loss)
+
+
+def test_baseline_reports_the_same_breakdown():
+    """Issue 11's R-B: the contour folds; both stop at the same step with the same reason."""
+    proj = rp.Projectile(0.478, 0.0203, 1.0, 0.203, 7810.0, 1481e6)
+    targ = rp.Target(2300.0, 20e6, 7.0)
+    forcing = rp.Forcing.forrestal(targ)
+    pkg = rp.simulate(
+        proj, targ, 1599.0, friction=0.1, scheme="paper", numerics=rp.Numerics(dt=DT, nodes=NODES)
+    )
+    base = baseline.simulate(proj, targ, 1599.0, forcing=forcing, friction=0.1, dt=DT, nodes=NODES)
+    assert base.reason == pkg.reason == "folded contour"
     assert base.steps == pkg.steps
     assert close(base.depth, pkg.depth) and close(base.mass_loss, pkg.mass_loss)
 
@@ -103,27 +148,30 @@ def test_baseline_independent_checks():
     """Against laws that do not use the node scheme: m0 at t = 0, and the exact rigid-body depth."""
     c = case(3)
     for v in (400.0, 1200.0):
-        rigid = baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, abrasion=False,
-                                  dt=DT, nodes=64)
+        rigid = baseline.simulate(
+            c.projectile, c.target, v, forcing=c.forcing, abrasion=False, dt=DT, nodes=64
+        )
         assert math.isclose(rigid.m[0], c.projectile.mass, rel_tol=1e-13)
         assert abs(rigid.mass_loss) < 1e-13
         # a 64-segment polygon nose and first-order steps: within 1 % of the exact depth
         assert math.isclose(rigid.depth, rp.rigid_depth(c.projectile, c.forcing, v), rel_tol=1e-2)
     worn = baseline.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, dt=DT, nodes=64)
     exact = rp.mass_loss_exact(1000.0, c.projectile, c.target)
-    assert math.isclose(worn.mass_loss, exact, rel_tol=0.05)   # Eq. (4), up to the scheme's error
-    assert worn.r[0] == 0.0 or worn.r[0] < 1e-12                # the tip stays on the axis
+    assert math.isclose(worn.mass_loss, exact, rel_tol=0.05)  # Eq. (4), up to the scheme's error
+    assert worn.r[0] == 0.0 or worn.r[0] < 1e-12  # the tip stays on the axis
 
 
 # ------------------------------------------------------------------ benchmark helpers and figures
 
+
 def test_richardson_recovers_a_known_limit():
     import run
+
     for order in (1.0, 2.0):
         values = [1.0 + 3.0 * h**order for h in (0.4, 0.2, 0.1)]
         ref, p, _ = run.richardson(values)
         assert math.isclose(ref, 1.0, rel_tol=1e-12) and math.isclose(p, order, rel_tol=1e-9)
-    ref, p, _ = run.richardson([1.0, 1.0 + 1e-17, 1.0])        # no asymptotic order
+    ref, p, _ = run.richardson([1.0, 1.0 + 1e-17, 1.0])  # no asymptotic order
     assert p is None and ref == 1.0
 
 
@@ -144,9 +192,9 @@ def test_work_precision_figure_data(results):
         plotted = d["depth_error"].to_numpy()
         assert np.allclose(plotted[np.isfinite(plotted)], err[np.isfinite(plotted)], rtol=1e-12)
         assert d["default_numerics"].sum() <= 1
-        assert (np.diff(d["steps"]) >= 0).all()            # finer dt, more steps
+        assert (np.diff(d["steps"]) >= 0).all()  # finer dt, more steps
     mid = wp["methods"]["godunov_midpoint"]["reference"]["mass_loss"]["value"]
-    assert math.isclose(mid, wp["mass_loss_exact"], rel_tol=1e-6)   # Eq. (4) holds
+    assert math.isclose(mid, wp["mass_loss_exact"], rel_tol=1e-6)  # Eq. (4) holds
 
 
 def test_spatial_and_scaling_figure_data(results):
@@ -168,9 +216,14 @@ def test_speed_figure_and_verdicts(results):
     fig, data = fp.fig_speed(results)
     plt.close(fig)
     single = data[data["panel"] == "single run"].set_index("what")
-    ratio = single.loc["baseline (plain Python)", "cpu_s"] / single.loc["package, scheme='paper'", "cpu_s"]
+    ratio = (
+        single.loc["baseline (plain Python)", "cpu_s"]
+        / single.loc["package, scheme='paper'", "cpu_s"]
+    )
     assert math.isclose(ratio, results["single_run"]["ratio_baseline_to_paper"], rel_tol=1e-12)
     verdicts = fp.target_verdicts(results)
-    assert list(verdicts["verdict"]) == ["met" if t["met"] else "missed" for t in results["targets"]]
+    assert list(verdicts["verdict"]) == [
+        "met" if t["met"] else "missed" for t in results["targets"]
+    ]
     speed = next(t for t in results["targets"] if t["name"] == "speedup")
     assert speed["met"] == (results["single_run"]["ratio_baseline_to_paper"] >= 100)
