@@ -270,7 +270,7 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
     as converged if every run is valid, every sequence of the depth and the mass loss converges
     (:func:`sequence_converges`) and the defaults are within :data:`TOLERANCE` of both
     references (:func:`replicate.convergence.extrapolate`). Default velocities: 200-1000 m/s by
-    100 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown begins.
+    200 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown begins.
 
     Returns
     -------
@@ -281,24 +281,25 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
         Eq. (4), relative, signed; the two refinements' largest magnitude), ``converged``.
     """
     if velocities_m_s is None:
-        velocities_m_s = np.r_[np.arange(200.0, 1000.0, 100.0), np.arange(1000.0, 1501.0, 50.0)]
+        velocities_m_s = np.r_[np.arange(200.0, 1000.0, 200.0), np.arange(1000.0, 1501.0, 50.0)]
     v = np.asarray(velocities_m_s, dtype=float)
     rows = []
     for n in case_numbers:
         c = case(n)
         exact = mass_loss_exact(v, c.projectile, c.target)
         for scheme in procedure.SCHEMES:
+
+            def run(numerics, scheme=scheme, c=c):
+                return sweep(
+                    c.projectile, c.target, v, forcing=c.forcing, scheme=scheme, numerics=numerics
+                )
+
+            base = run(refined_numerics("nodes", 0, scheme=scheme))  # level 0 of both
             runs = {
-                parameter: [
-                    sweep(
-                        c.projectile,
-                        c.target,
-                        v,
-                        forcing=c.forcing,
-                        scheme=scheme,
-                        numerics=refined_numerics(parameter, level, scheme=scheme),
-                    )
-                    for level in range(levels)
+                parameter: [base]
+                + [
+                    run(refined_numerics(parameter, level, scheme=scheme))
+                    for level in range(1, levels)
                 ]
                 for parameter in ("nodes", "dt")
             }
