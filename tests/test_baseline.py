@@ -1,20 +1,16 @@
-"""The plain-Python transcription of Eqs. (8)-(22) (benchmarks/baseline.py) against scheme="paper",
-and the data behind the performance appendix's figures (src/replicate/figures/performance.py)."""
+"""The plain-Python transcription of Eqs. (8)-(22) (benchmarks/baseline.py) against scheme="paper".
+
+The benchmark harness and the performance figures are tested in tests/test_benchmarks.py."""
 
 import math
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
 import replicate as rp
 from replicate.cases import case
-from replicate.figures import performance as fp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -159,71 +155,3 @@ def test_baseline_independent_checks():
     exact = rp.mass_loss_exact(1000.0, c.projectile, c.target)
     assert math.isclose(worn.mass_loss, exact, rel_tol=0.05)  # Eq. (4), up to the scheme's error
     assert worn.r[0] == 0.0 or worn.r[0] < 1e-12  # the tip stays on the axis
-
-
-# ------------------------------------------------------------------ benchmark helpers and figures
-
-
-def test_richardson_recovers_a_known_limit():
-    import run
-
-    for order in (1.0, 2.0):
-        values = [1.0 + 3.0 * h**order for h in (0.4, 0.2, 0.1)]
-        ref, p, _ = run.richardson(values)
-        assert math.isclose(ref, 1.0, rel_tol=1e-12) and math.isclose(p, order, rel_tol=1e-9)
-    ref, p, _ = run.richardson([1.0, 1.0 + 1e-17, 1.0])  # no asymptotic order
-    assert p is None and ref == 1.0
-
-
-@pytest.fixture(scope="module")
-def results():
-    return fp.load_results()
-
-
-def test_work_precision_figure_data(results):
-    fig, data = fp.fig_work_precision(results)
-    plt.close(fig)
-    wp = results["work_precision"]
-    assert set(data["method"]) == {m["label"] for m in wp["methods"].values()}
-    for meth in wp["methods"].values():
-        d = data[data["method"] == meth["label"]]
-        ref = meth["reference"]["depth_m"]["value"]
-        err = np.abs(d["depth_m"] - ref) / abs(ref)
-        plotted = d["depth_error"].to_numpy()
-        assert np.allclose(plotted[np.isfinite(plotted)], err[np.isfinite(plotted)], rtol=1e-12)
-        assert d["default_numerics"].sum() <= 1
-        assert (np.diff(d["steps"]) >= 0).all()  # finer dt, more steps
-    mid = wp["methods"]["godunov_midpoint"]["reference"]["mass_loss"]["value"]
-    assert math.isclose(mid, wp["mass_loss_exact"], rel_tol=1e-6)  # Eq. (4) holds
-
-
-def test_spatial_and_scaling_figure_data(results):
-    fig, data = fp.fig_spatial_convergence(results)
-    plt.close(fig)
-    assert list(data["nodes"]) == [r["nodes"] for r in results["spatial"]["rows"]]
-    fig, data = fp.fig_scaling(results)
-    plt.close(fig)
-    nodes = data["nodes"]
-    for key, e in results["scaling"]["nodes"]["exponent_seconds_per_step"].items():
-        d = nodes[nodes["implementation"].str.contains(key, regex=False)]
-        big = d[d["nodes"] >= 64]
-        slope = np.polyfit(np.log(big["nodes"]), np.log(big["cpu_s_per_step"]), 1)[0]
-        assert math.isclose(slope, e["nodes_ge_64"], rel_tol=1e-9)
-    assert np.allclose(nodes["cpu_s_per_step"], nodes["cpu_s"] / nodes["steps"], rtol=1e-12)
-
-
-def test_speed_figure_and_verdicts(results):
-    fig, data = fp.fig_speed(results)
-    plt.close(fig)
-    single = data[data["panel"] == "single run"].set_index("what")
-    ratio = (
-        single.loc["baseline (plain Python)", "cpu_s"]
-        / single.loc["package, scheme='paper'", "cpu_s"]
-    )
-    assert math.isclose(ratio, results["single_run"]["ratio_baseline_to_paper"], rel_tol=1e-12)
-    verdicts = fp.target_verdicts(results)
-    assert list(verdicts["verdict"]) == [
-        "met" if t["met"] else "missed" for t in results["targets"]
-    ]
-    speed = next(t for t in results["targets"] if t["name"] == "speedup")
-    assert speed["met"] == (results["single_run"]["ratio_baseline_to_paper"] >= 100)
