@@ -61,12 +61,14 @@ sphinx:
   # on, so `numfig: false` has no effect) and numbers the book's own equations (B.n) so that only the
   # paper's equations (their \tag{1}-\tag{22}) and figures ("Paper Fig. N:" captions) carry plain
   # numbers; launch_buttons keeps the launch buttons off until `repository: url:` is set;
-  # bib_style gives the bibliography author-year labels matching the author-year citations.
+  # bib_style gives the bibliography author-year labels matching the author-year citations;
+  # layout adds book/_ext/static/book.css (display math and tables that fit a phone's column).
   local_extensions:
     book_fixes: book/_ext
     numbering: book/_ext
     launch_buttons: book/_ext
     bib_style: book/_ext
+    layout: book/_ext
   config:
     bibtex_reference_style: author_year
     bibtex_default_style: authoryear

@@ -16,7 +16,9 @@ chapter runs where it is missing (Binder, Colab) and does nothing, printing noth
 installed (make book, nbval).
 
 --check executes into memory and compares with the committed file: it exits 1 at the first
-notebook that differs, naming the first differing cell and field, so CI can require that the
+notebook that differs, naming the first differing cell and field, or whose execution rewrites a
+file of book/figures/ (the CSV downloads). It runs in a scratch copy of book/ and writes
+nothing to the working tree. So CI can require that the
 committed outputs are the executor's own (`make notebooks` then leaves `git status` clean).
 
 Stops with the notebook's name and the error on the first failing cell.
@@ -28,7 +30,9 @@ import argparse
 import difflib
 import json
 import os
+import shutil
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -101,8 +105,9 @@ def coalesce_streams(outputs: list) -> list:
     return merged
 
 
-def executed(path: Path) -> tuple[nbformat.NotebookNode, float]:
-    """The notebook at `path` executed in memory and cleaned, and the seconds it took."""
+def executed(path: Path, workdir: Path | None = None) -> tuple[nbformat.NotebookNode, float]:
+    """The notebook at `path` executed in memory (in `workdir`, default its folder) and cleaned,
+    and the seconds it took."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata["kernelspec"] = KERNELSPEC
     install = install_cell_source()
@@ -111,7 +116,10 @@ def executed(path: Path) -> tuple[nbformat.NotebookNode, float]:
             cell.source = install
     start = time.perf_counter()
     NotebookClient(
-        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+        nb,
+        timeout=600,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(workdir or path.parent)}},
     ).execute()
     clean(nb)
     return nb, time.perf_counter() - start
@@ -141,6 +149,22 @@ def first_difference(committed: str, fresh: str) -> str:
     return where + "\n" + "\n".join(ln[:200] for ln in diff)
 
 
+def snapshot(folder: Path) -> dict[str, bytes]:
+    """The bytes of every file a notebook may write next to it (book/figures/), by name."""
+    return {f.name: f.read_bytes() for f in sorted(folder.glob("*")) if f.is_file()}
+
+
+def scratch_copy(book: Path, tmp: Path) -> Path:
+    """A copy of `book` (the chapters' folder) in `tmp`, beside links to the rest of the
+    repository, so that --check runs a notebook exactly as in place without touching the tree."""
+    root = book.resolve().parent
+    for entry in root.iterdir():
+        if entry.name != book.name:
+            (tmp / entry.name).symlink_to(entry)
+    shutil.copytree(book, tmp / book.name, ignore=shutil.ignore_patterns("*.ipynb", "_build"))
+    return tmp / book.name
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("targets", nargs="*", type=Path, default=[Path("book")])
@@ -153,11 +177,28 @@ def main(argv: list[str]) -> int:
     paths = sorted(p for t in targets for p in (t.glob("*.ipynb") if t.is_dir() else [t]))
     for path in paths:
         try:
-            nb, seconds = executed(path)
+            if args.check:
+                with tempfile.TemporaryDirectory() as tmp:
+                    workdir = scratch_copy(path.parent, Path(tmp))
+                    before = snapshot(workdir / "figures")
+                    nb, seconds = executed(path, workdir)
+                    after = snapshot(workdir / "figures")
+            else:
+                nb, seconds = executed(path)
         except CellExecutionError as exc:
             print(f"error: {path} failed:\n{exc}", file=sys.stderr)
             return 1
         if args.check:
+            changed = sorted(
+                f for f in before.keys() | after.keys() if before.get(f) != after.get(f)
+            )
+            if changed:
+                print(
+                    f"error: re-executing {path} rewrites {', '.join(changed)} in book/figures/ "
+                    "(run `make notebooks` and commit)",
+                    file=sys.stderr,
+                )
+                return 1
             fresh = nbformat.writes(nb)
             fresh += "" if fresh.endswith("\n") else "\n"  # as nbformat.write ends the file
             diff = first_difference(path.read_text(encoding="utf-8"), fresh)

@@ -443,6 +443,191 @@ def check_page(
 
 
 # --------------------------------------------------------------------------------------------
+# Layout at a given viewport: overflow, raw Markdown, legible figures
+# --------------------------------------------------------------------------------------------
+
+# Font sizes of book/matplotlibrc that text in a figure can have (relative sizes resolved).
+RC_FONT_KEYS = (
+    "font.size",
+    "axes.titlesize",
+    "axes.labelsize",
+    "xtick.labelsize",
+    "ytick.labelsize",
+    "legend.fontsize",
+    "legend.title_fontsize",
+    "figure.titlesize",
+)
+# Legibility criteria (the figure code must not set fonts below the rc sizes, see book/matplotlibrc):
+# at 1280 px the smallest figure text must be no smaller than the page's body text; at 390 px (a
+# phone) no smaller than PHONE_MIN_FONT_PX, with at least MIN_PIXELS_PER_CSS_PX image pixels per CSS
+# pixel so that the figure stays sharp when the reader zooms in; and every PNG at MIN_DPI or more.
+PHONE_MIN_FONT_PX = 8.0
+MIN_PIXELS_PER_CSS_PX = 2.0
+MIN_DPI = 200
+
+
+def smallest_rc_font_pt(rc_file: Path) -> float:
+    """The smallest font size (pt) that book/matplotlibrc gives any text of a figure."""
+    import matplotlib
+    from matplotlib.font_manager import font_scalings
+
+    rc = matplotlib.rc_params_from_file(str(rc_file), use_default_template=True)
+    base = float(rc["font.size"])
+    sizes = []
+    for key in RC_FONT_KEYS:
+        v = rc[key]
+        sizes.append(base * font_scalings[v] if isinstance(v, str) else float(v))
+    return min(sizes)
+
+
+def png_dpi(path: Path) -> float | None:
+    """The resolution a PNG records (pHYs chunk; Matplotlib writes its dpi), or None."""
+    from PIL import Image
+
+    with Image.open(path) as im:
+        dpi = im.info.get("dpi")
+    return float(dpi[0]) if dpi else None
+
+
+_LAYOUT_JS = r"""
+() => {
+  const article = document.querySelector('article') || document.querySelector('main') || document.body;
+  const box = article.getBoundingClientRect();
+  const out = {overflow: [], raw_markdown: [], images: [], body_px: null, article_px: box.width};
+  const p = article.querySelector('p');
+  if (p) out.body_px = parseFloat(getComputedStyle(p).fontSize);
+  const describe = (el) => (el.textContent || '').trim().replace(/\s+/g, ' ').slice(0, 60);
+  // Display math: the typeset formula must fit the width its container gives it (else it is cut
+  // off or needs a sideways scroll).
+  for (const c of article.querySelectorAll('mjx-container[display="true"]')) {
+    const math = c.querySelector('mjx-math') || c;
+    const need = math.getBoundingClientRect().width;
+    const have = Math.min(c.clientWidth || c.getBoundingClientRect().width, box.width);
+    if (need > have + 1) out.overflow.push(`display math ${Math.round(need)} px wide in ${Math.round(have)} px: ${describe(c)}`);
+  }
+  // Tables: as wide as the article at most.
+  for (const t of article.querySelectorAll('table')) {
+    const w = t.getBoundingClientRect().width;
+    if (w > box.width + 1) {
+      const head = Array.from(t.querySelectorAll('th'), th => th.textContent.trim()).slice(0, 4).join(' | ');
+      out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(box.width)} px column: ${head}`);
+    }
+  }
+  // Markdown that was not rendered (e.g. a Markdown table printed as text).
+  for (const line of (article.innerText || '').split('\n')) {
+    if (/\|\s*:?-{3,}:?\s*\|/.test(line)) out.raw_markdown.push(line.trim().slice(0, 80));
+  }
+  for (const img of article.querySelectorAll('img')) {
+    if (!img.naturalWidth) continue;
+    out.images.push({src: img.getAttribute('src'), natural: img.naturalWidth,
+                     rendered: img.getBoundingClientRect().width});
+  }
+  return out;
+}
+"""
+
+
+def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: bool) -> list[str]:
+    """Problems of one page at the context's viewport: overflowing display math and tables, raw
+    Markdown, and figures (PNG) whose smallest text renders too small or that are below MIN_DPI."""
+    page_file = html_root / rel
+    page = context.new_page()
+    page.route(
+        "**/*",
+        lambda route, request: (
+            route.continue_() if scheme(request.url) in LOCAL_SCHEMES else route.abort()
+        ),
+    )
+    try:
+        page.goto(page_file.resolve().as_uri(), wait_until="load", timeout=30000)
+        if static_math_count(page_file):
+            try:
+                page.wait_for_function(
+                    "() => window.MathJax && MathJax.startup && MathJax.startup.promise",
+                    timeout=15000,
+                )
+                page.evaluate("() => MathJax.startup.promise.then(() => true)")
+            except PlaywrightError:
+                pass  # reported by the math check of check_page
+        page.evaluate(_IMAGES_JS)
+        data = page.evaluate(_LAYOUT_JS)
+        width = page.viewport_size["width"] if page.viewport_size else "?"
+    finally:
+        page.close()
+    problems = [f"overflow at {width} px: {o}" for o in data["overflow"]]
+    problems += [f"raw Markdown in the page: {line!r}" for line in data["raw_markdown"]]
+    body = data["body_px"] or 16.0
+    for img in data["images"]:
+        src = img["src"] or ""
+        if not src.lower().endswith(".png") or scheme(src):
+            continue
+        f = (page_file.parent / unquote(src)).resolve()
+        dpi = png_dpi(f) if f.is_file() else None
+        if dpi is None:
+            continue  # not a Matplotlib figure (no resolution recorded)
+        name = Path(src).name
+        if dpi < MIN_DPI - 0.5:
+            problems.append(f"figure {name}: {dpi:.0f} dpi, below {MIN_DPI}")
+        scale = img["rendered"] / img["natural"]
+        font_px = min_font_pt / 72.0 * dpi * scale
+        if phone:
+            if font_px < PHONE_MIN_FONT_PX:
+                problems.append(
+                    f"figure {name} at the phone width: smallest text {font_px:.1f} px "
+                    f"(< {PHONE_MIN_FONT_PX:g} px; {img['natural']} px image shown at "
+                    f"{img['rendered']:.0f} px)"
+                )
+            if 1 / scale < MIN_PIXELS_PER_CSS_PX:
+                problems.append(
+                    f"figure {name} at the phone width: {1 / scale:.1f} image pixels per CSS px "
+                    f"(< {MIN_PIXELS_PER_CSS_PX:g}: blurs when zoomed)"
+                )
+        elif font_px < body - 0.5:
+            problems.append(
+                f"figure {name}: smallest text {font_px:.1f} px at the column width, smaller than "
+                f"the body text ({body:.0f} px; {img['natural']} px image shown at "
+                f"{img['rendered']:.0f} px: wider than 7 in, or below {MIN_DPI} dpi?)"
+            )
+    return problems
+
+
+# --------------------------------------------------------------------------------------------
+# Numbers that could be mistaken for the paper's (static HTML)
+# --------------------------------------------------------------------------------------------
+
+_BARE_FIGURE = re.compile(r"^\s*(?:Fig(?:ure|s?\.)?)\s*\d+\b", re.IGNORECASE)
+
+
+def numbering_problems(html_file: Path) -> list[str]:
+    """Figure and equation numbers in a page that could be read as the paper's.
+
+    The paper's figures are redrawn with captions "Paper Fig. N: ..."; the book's own figures have
+    no number of Sphinx's (numbering is switched off in book/_ext/numbering.py) and no bare
+    "Figure N." of their own; the book's own numbered equations print "(B.n)", the paper's carry
+    their \\tag (rendered by MathJax, not a Sphinx number).
+    """
+    soup = BeautifulSoup(html_file.read_text(encoding="utf-8", errors="replace"), "html.parser")
+    article = soup.find("article") or soup.find("main") or soup
+    problems = []
+    for num in article.select(".caption-number"):
+        problems.append(f"automatic caption number {num.get_text(strip=True)!r}")
+    for cap in article.select("figcaption, .caption"):
+        texts = cap.select(".caption-text")  # the number, if any, is reported above
+        text = " ".join(t.get_text(" ", strip=True) for t in texts) or cap.get_text(" ", strip=True)
+        if _BARE_FIGURE.match(text):
+            problems.append(f"caption with a bare figure number: {text[:60]!r}")
+    for strong in article.find_all(["strong", "b"]):
+        text = strong.get_text(" ", strip=True)
+        if _BARE_FIGURE.match(text):
+            problems.append(f"bold caption label with a bare figure number: {text[:60]!r}")
+    for eqno in article.select(".eqno"):
+        text = eqno.get_text("", strip=True).rstrip("#").strip()
+        if re.fullmatch(r"\(\d+\)", text):
+            problems.append(f"equation number {text} of Sphinx's, readable as the paper's")
+    return problems
+
+
+# --------------------------------------------------------------------------------------------
 # Figures of the paper
 # --------------------------------------------------------------------------------------------
 

@@ -6,6 +6,12 @@ aborted); every image has loaded; every element with class "math" is rendered by
 MathJax error; every internal link points to an existing file and, with an anchor, to an
 existing id.
 A full-page screenshot of each page is saved under _build/screenshots/ for review.
+Layout, at 1280 px and at 390 px (a phone): no display equation or table wider than its column, no
+raw Markdown (a "|---|" table printed as text), and every figure legible (its smallest text, from
+book/matplotlibrc's font sizes and the PNG's dpi, scaled as the page shows the image: no smaller
+than the body text at 1280 px, at least e2e_helpers.PHONE_MIN_FONT_PX at 390 px, at 200 dpi or
+more). Numbering: no automatic "Fig. N" caption number, no bare "Figure N" caption and no Sphinx
+equation number "(n)" that could be read as one of the paper's.
 
 Book-level: every built page is one of the pages checked, and each figure of the paper has its
 regenerated counterpart with a caption on the page given in PAPER_FIGURE_PAGES.
@@ -13,8 +19,10 @@ regenerated counterpart with a caption on the page given in PAPER_FIGURE_PAGES.
 The self-check tests (test_selfcheck_*) break a temporary copy of the built book on purpose (never
 the book's sources or _build/html) and assert that the same checking functions report the problem.
 
-The built book is _build/html if it is newer than every input of the book (book/, _config.yml,
-_toc.yml, references.bib, src/replicate); otherwise the book is built into a temporary folder.
+The built book is $E2E_BOOK_HTML if set (the _build/html folder of a build made elsewhere, e.g.
+`jupyter-book build . --path-output DIR`), else _build/html if it is newer than every input of the
+book (book/, _config.yml, _toc.yml, references.bib, src/replicate); otherwise the book is built into
+a temporary folder.
 Chromium: Debian's `chromium` on PATH. Without it the tests are skipped, unless REQUIRE_BROWSER=1,
 in which case they fail.
 """
@@ -52,6 +60,8 @@ PAPER_FIGURE_PAGES: dict[int, str | None] = {
 }
 
 TOC_PAGES = h.toc_pages(REPO / "_toc.yml")
+MIN_FONT_PT = h.smallest_rc_font_pt(REPO / "book" / "matplotlibrc")
+PHONE = {"width": 390, "height": 844}
 
 
 # --------------------------------------------------------------------------------------------
@@ -61,6 +71,11 @@ TOC_PAGES = h.toc_pages(REPO / "_toc.yml")
 
 @pytest.fixture(scope="session")
 def built_html(tmp_path_factory) -> Path:
+    given = os.environ.get("E2E_BOOK_HTML")  # a book built elsewhere (its _build/html folder)
+    if given:
+        if not (Path(given) / "index.html").is_file():
+            pytest.fail(f"E2E_BOOK_HTML={given} holds no built book (index.html)", pytrace=False)
+        return Path(given)
     html = h.fresh_build(REPO)
     if html is not None:
         return html
@@ -95,6 +110,16 @@ def browser_context():
         context.close()
         browser.close()
         pw.stop()
+
+
+@pytest.fixture(scope="session")
+def phone_context(browser_context):
+    """A second context of the same browser with a phone's viewport."""
+    context = browser_context.browser.new_context(viewport=PHONE, service_workers="block")
+    try:
+        yield context
+    finally:
+        context.close()
 
 
 _REPORTS: dict[str, h.PageReport] = {}
@@ -141,6 +166,26 @@ def test_page_math_rendered_by_mathjax(report):
 def test_page_internal_links_resolve(report):
     assert not report.links, f"{report.page} ({report.n_links} links):\n  {_fmt(report.links)}"
     assert report.screenshot is not None and report.screenshot.is_file()
+
+
+@pytest.mark.parametrize("rel", TOC_PAGES, ids=lambda p: p[:-5])
+def test_page_layout_desktop(browser_context, built_html, rel):
+    problems = h.check_layout(browser_context, built_html, rel, MIN_FONT_PT, phone=False)
+    assert not problems, f"{rel} at 1280 px:\n  {_fmt(problems)}"
+
+
+@pytest.mark.parametrize("rel", TOC_PAGES, ids=lambda p: p[:-5])
+def test_page_layout_phone(phone_context, built_html, rel):
+    problems = h.check_layout(phone_context, built_html, rel, MIN_FONT_PT, phone=True)
+    assert not problems, f"{rel} at 390 px:\n  {_fmt(problems)}"
+
+
+@pytest.mark.parametrize("rel", TOC_PAGES, ids=lambda p: p[:-5])
+def test_page_numbers_cannot_be_mistaken_for_the_papers(built_html, rel):
+    if not (built_html / rel).is_file():
+        pytest.fail(f"{rel} was not built")
+    problems = h.numbering_problems(built_html / rel)
+    assert not problems, f"{rel}:\n  {_fmt(problems)}"
 
 
 # --------------------------------------------------------------------------------------------
@@ -357,3 +402,69 @@ def test_selfcheck_paper_figure_check(broken):
     add_figure("fig-d", "Fig. 8", "The paper's Figure 3.", src="gone.png")
     assert any("missing" in p for p in h.paper_figure_problems(broken, 3, stem))
     assert h.paper_figure_problems(broken, 3, "no_such_page") == ["page 'no_such_page' not built"]
+
+
+def _png(path: Path, width: int, dpi: int) -> None:
+    from PIL import Image
+
+    Image.new("RGB", (width, width // 4), "white").save(path, dpi=(dpi, dpi))
+
+
+def test_selfcheck_layout_problems_are_reported(browser_context, phone_context, broken):
+    """A wide table, a wide equation, raw Markdown and a 100-dpi figure are reported; a
+    200-dpi figure of 3.5 in is not."""
+    rel = _math_page(broken)
+    depth = "../" * (len(Path(rel).parts) - 1)
+    (broken / "_images").mkdir(exist_ok=True)
+    _png(broken / "_images" / "selfcheck_100dpi.png", 1400, 100)
+    _png(broken / "_images" / "selfcheck_200dpi.png", 700, 200)
+    h.insert_into_article(
+        broken / rel,
+        (
+            '<table style="width: 3000px"><tr><th>wide</th></tr><tr><td>x</td></tr></table>'
+            '<div class="math notranslate nohighlight">\\['
+            + " + ".join(["x_{1}"] * 150)
+            + "\\]</div>"
+            "<p>| method | time |<br>|---|---|</p>"
+            f'<img src="{depth}_images/selfcheck_100dpi.png" alt="low">'
+            f'<img src="{depth}_images/selfcheck_200dpi.png" alt="ok">'
+        ),
+    )
+    desk = h.check_layout(browser_context, broken, rel, MIN_FONT_PT, phone=False)
+    assert any("table 3000 px wide" in p for p in desk), desk
+    assert any("display math" in p and "x" in p for p in desk), desk
+    assert any("raw Markdown" in p and "|---|" in p for p in desk), desk
+    assert any("selfcheck_100dpi.png: 100 dpi" in p for p in desk), desk
+    assert any("selfcheck_100dpi.png: smallest text" in p for p in desk), desk
+    assert not any("selfcheck_200dpi" in p for p in desk), desk
+    phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
+    assert any("at 390 px" in p and "table" in p for p in phone), phone
+    assert any("selfcheck_100dpi.png at the phone width" in p for p in phone), phone
+
+
+def test_selfcheck_numbering_problems_are_reported(broken):
+    page = broken / "book" / "selfcheck_numbers.html"
+    page.parent.mkdir(exist_ok=True)
+    page.write_text("<html><body><article><p>Text.</p></article></body></html>", encoding="utf-8")
+    assert h.numbering_problems(page) == []  # control: a page without numbers
+    h.insert_into_article(
+        page,
+        (
+            '<figure><img src="x.png" alt="a"><figcaption><p><span class="caption-number">'
+            'Fig. 8 </span><span class="caption-text">The paper\'s Figure 4.</span></p>'
+            "</figcaption></figure>"
+            '<figure><img src="x.png" alt="b"><figcaption><p>Figure 5. Depth.</p></figcaption>'
+            "</figure>"
+            "<p><strong>Figure 3.</strong> A caption paragraph.</p>"
+            '<div class="math"><span class="eqno">(2)<a class="headerlink" href="#e">#</a></span></div>'
+            "<figure><figcaption><p>Paper Fig. 5: depth.</p></figcaption></figure>"
+            "<p><strong>Figure B1.</strong> A chapter-prefixed number.</p>"
+            '<div class="math"><span class="eqno">(B.1)<a class="headerlink" href="#f">#</a></span></div>'
+        ),
+    )
+    found = h.numbering_problems(page)
+    assert any("automatic caption number 'Fig. 8'" in p for p in found), found
+    assert any("bare figure number: 'Figure 5. Depth.'" in p for p in found), found
+    assert any("bold caption label" in p and "Figure 3." in p for p in found), found
+    assert any("equation number (2)" in p for p in found), found
+    assert len(found) == 4, found

@@ -1,13 +1,17 @@
 """Notebook hygiene: what nbval and the book build rely on."""
 
 import json
+import sys
 from pathlib import Path
 
+import nbformat
 import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
+sys.path.insert(0, str(ROOT / "scripts"))
+import execute_notebooks as executor
 
 
 def toc_files():
@@ -37,11 +41,58 @@ def test_notebook_is_clean_and_listed(path):
     for cell in nb["cells"]:
         for out in cell.get("outputs", []):
             assert out["output_type"] != "error", f"error output in {path.name}"
-            text = "".join(out.get("text", "")) + "".join(out.get("data", {}).get("text/plain", ""))
+            # text/plain, and glued values (myst-nb stores them as .../text/plain)
+            plain = [v for k, v in out.get("data", {}).items() if k.endswith("text/plain")]
+            text = "".join(out.get("text", "")) + "".join("".join(v) for v in plain)
             for bare in ("np.float64(", "dtype: ", "array(["):
                 assert bare not in text, f"bare repr {bare!r} in an output of {path.name}"
     assert f"book/{path.stem}" in toc_files(), f"{path.name} is not in _toc.yml"
     for cell in nb["cells"]:
         if cell["cell_type"] == "code" and "plt.show()" in "".join(cell["source"]):
             kinds = {k for out in cell.get("outputs", []) for k in out.get("data", {})}
-            assert "image/png" in kinds, f"a plotting cell of {path.name} has no image (non-inline backend?)"
+            assert "image/png" in kinds, (
+                f"a plotting cell of {path.name} has no image (non-inline backend?)"
+            )
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_install_cell_is_the_executors(path):
+    """A cell tagged install-package holds what `make notebooks` writes (_config.yml's repository)."""
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if executor.INSTALL_TAG in cell.metadata.get("tags", []):
+            assert cell.source == executor.install_cell_source(), "re-run `make notebooks`"
+            assert not cell.get("outputs"), "the install cell must print nothing where installed"
+
+
+def test_executor_reports_the_first_difference():
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell("a"), nbformat.v4.new_code_cell("print(1)")]
+    nb.cells[1].outputs = [nbformat.v4.new_output("stream", name="stdout", text="1\n")]
+    committed = nbformat.writes(nb)
+    assert executor.first_difference(committed, committed) == ""
+    nb.cells[1].outputs[0].text = "2\n"
+    where = executor.first_difference(committed, nbformat.writes(nb))
+    assert where.startswith("cell 1 (code), field 'outputs'") and '"1\\n"' in where, where
+    nb.cells.append(nbformat.v4.new_markdown_cell("b"))
+    nb.cells[1].outputs[0].text = "1\n"
+    assert "number of cells: 2 committed, 3 executed" in executor.first_difference(
+        committed, nbformat.writes(nb)
+    )
+
+
+def test_executor_merges_split_streams_and_keeps_the_books_metadata():
+    nb = nbformat.v4.new_notebook()
+    nb.metadata.update({"replicate": {"typed_numbers": ["1 %"]}, "widgets": {}, "title": "x"})
+    cell = nbformat.v4.new_code_cell("")
+    cell.outputs = [
+        nbformat.v4.new_output("stream", name="stdout", text="a"),
+        nbformat.v4.new_output("stream", name="stdout", text="b\n"),
+        nbformat.v4.new_output("stream", name="stderr", text="w\n"),
+    ]
+    cell.metadata["execution"] = {"iopub.status.busy": "2026-01-01"}
+    nb.cells = [cell]
+    executor.clean(nb)
+    assert [o.text for o in cell.outputs] == ["ab\n", "w\n"]
+    assert "execution" not in cell.metadata
+    assert set(nb.metadata) == {"kernelspec", "language_info", "replicate"}
