@@ -55,7 +55,9 @@ def fig_parity(pred: pd.DataFrame):
         ``measured_depth_m``, ``predicted_depth_m`` (NaN for a band), ``band_low_m``,
         ``band_high_m`` (NaN unless a band), ``marked``.
     """
-    fig, axes = plt.subplots(1, 3, figsize=(11.0, 4.6), sharey=True)
+    # three panels and the legend on a 2 x 2 grid: at most two panels side by side
+    fig, grid = plt.subplots(2, 2, figsize=(7.0, 7.6))
+    axes = grid.ravel()[:3]
     lo, hi = 0.05, 4.0
     panels = [
         ("(a) procedure, no abrasion", "depth_rigid_m"),
@@ -148,19 +150,21 @@ def fig_parity(pred: pd.DataFrame):
                 (r["depth_m"], yy),
                 xytext=(6, -12) if k % 2 == 0 else (-22, 6),
                 textcoords="offset points",
-                fontsize=7,
+                fontsize=9,
             )
-    axes[0].set_ylabel("predicted depth (m)")
+    for ax in axes:
+        ax.set_ylabel("predicted depth (m)")
     axes[1].text(
         0.03,
         0.97,
         "filled: known Moh (cases 3, 5)\nopen + bar: Moh 3-7 (aggregate unknown)",
         transform=axes[1].transAxes,
         va="top",
-        fontsize=7.5,
+        fontsize=9,
     )
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=4)
+    grid[1, 1].set_axis_off()
+    grid[1, 1].legend(handles, labels, loc="center")
     return fig, pd.DataFrame(rows)
 
 
@@ -188,7 +192,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
         ``marked``).
     """
     sets = CURVE_SETS if sets is None else sets
-    fig, axes = plt.subplots(2, 2, figsize=(9.5, 7.0))
+    fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
     curves, shots = [], []
     for ax, (name, (v0, v1)) in zip(axes.ravel(), sets.items()):
         c = val.velocity_curves(name, np.linspace(v0, v1, points))
@@ -255,7 +259,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
         ax.set_title(f"{name} (Moh {'unknown' if np.isnan(moh) else f'{moh:.0f} known'})")
         ax.set_xlabel("striking velocity (m/s)")
         ax.set_ylabel("depth (m)")
-        ax.legend(loc="upper left", fontsize=7)
+        ax.legend(loc="upper left", fontsize=9)
         shots.append(
             pd.DataFrame(
                 {
@@ -293,7 +297,9 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ``mass_loss_exact``) and ``"profiles"`` (``case``, ``target_mass_loss``, ``law``,
         ``r_m``, ``h_m``).
     """
-    fig, axes = plt.subplots(1, 3, figsize=(11.0, 4.0))
+    # the mass-loss panel across the top, the two nose panels below it
+    fig, mosaic = plt.subplot_mosaic([["a", "a"], ["b", "c"]], figsize=(7.0, 7.0))
+    axes = [mosaic["a"], mosaic["b"], mosaic["c"]]
     ax = axes[0]
     colors = {3: "tab:red", 5: "tab:blue"}
     for (number, law), sub in peer.groupby(["case", "law"], sort=False):
@@ -314,7 +320,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
     ax.set_title("(a) mass loss; lines: 1 - exp(-p X^q)")
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=9, loc="upper left")
     prof = noses["profiles"]
     ml_colors = dict(
         zip(sorted(prof["target_mass_loss"].unique()), ["tab:orange", "tab:purple", "tab:brown"])
@@ -337,10 +343,10 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
                 lw=1.4 if eq1 else 1.0,
                 label=f"{100 * ml:.0f} %: {law.split(':')[0]}",
             )
-        ax.set_xlabel("axial position h from the original tip (mm)")
+        ax.set_xlabel("h from the original tip (mm)")
         ax.set_ylabel("radius r (mm)")
         ax.set_title(f"{tag} case {number}: noses at equal mass loss")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=9, loc="lower right")
     data = {
         "mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
         "profiles": prof[["case", "target_mass_loss", "law", "r_m", "h_m"]],
@@ -368,7 +374,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     fig, data
         dict with ``"summary"``, ``"profiles"`` (case 3) and ``"convergence"`` as plotted.
     """
-    fig, axes = plt.subplots(2, 2, figsize=(9.5, 7.0))
+    fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
     summ, prof = study["summary"], study["profiles"]
     mus = [m for m in sorted(summ["friction"].unique()) if m > 0]
     cmap = dict(zip(mus, ["tab:green", "tab:orange", "tab:red", "tab:purple"]))
@@ -398,7 +404,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("depth / depth at mu = 0")
     ax.set_title("(a) paper scheme; thin: rigid projectile")
-    ax.legend(fontsize=6.5, ncol=2, loc="lower right")
+    ax.legend(fontsize=9, ncol=2, loc="lower right")
     ax = axes[0, 1]
     for number, marker in ((3, "o"), (5, "s")):
         for mu in sorted(summ["friction"].unique()):
@@ -419,7 +425,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
     ax.set_title("(b) default scheme; line: 1 - exp(-p X^q)")
-    ax.legend(fontsize=6.5, ncol=2, loc="upper left")
+    ax.legend(fontsize=9, ncol=2, loc="upper left")
     ax = axes[1, 0]
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
@@ -436,10 +442,10 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
                 label=f"{scheme}, mu = {mu:g}",
             )
     v_nose = p3["striking_velocity_m_s"].iloc[0]
-    ax.set_xlabel("axial position h from the original tip (mm)")
+    ax.set_xlabel("h from the original tip (mm)")
     ax.set_ylabel("radius r (mm)")
     ax.set_title(f"(c) case 3 noses at {v_nose:.0f} m/s")
-    ax.legend(fontsize=6.5, ncol=2, loc="lower right")
+    ax.legend(fontsize=9, ncol=2, loc="lower right")
     ax = axes[1, 1]
     for (scheme, mu), s in convergence.groupby(["scheme", "friction"], sort=False):
         ax.plot(
@@ -461,7 +467,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
         f"(d) grid check, case {convergence['case'].iloc[0]}, "
         f"{convergence['striking_velocity_m_s'].iloc[0]:.0f} m/s"
     )
-    ax.legend(fontsize=6.5, ncol=3, loc="upper center")
+    ax.legend(fontsize=9, ncol=3, loc="upper center")
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
 
@@ -485,7 +491,7 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
         (rank order within a panel).
     """
     sub = el[np.isclose(el["step"], step)]
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 5.2))
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 6.0))
     combos = [(s, c) for s in sub["scheme"].unique() for c in sorted(sub["case"].unique())]
     colors = {3: "tab:red", 5: "tab:blue"}
     width = 0.8 / len(combos)
@@ -530,5 +536,5 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_xlabel("elasticity d ln y / d ln x")
         ax.set_title(f"{title}, ranked by the largest |elasticity|")
-        ax.legend(fontsize=7, loc="lower right" if col == "elasticity_depth" else "center right")
+        ax.legend(fontsize=9, loc="lower right" if col == "elasticity_depth" else "center right")
     return fig, pd.DataFrame(rows)
