@@ -12,7 +12,9 @@ parts:
       - file: book/fig6_7_nose_shapes
   - caption: Beyond the paper
     chapters:
+      - file: book/artefact
       - file: book/beyond_validation
+      - file: book/calibration
       - file: book/beyond_sensitivity
   - caption: Appendices
     chapters:
