@@ -11,7 +11,12 @@ import pytest
 
 from replicate import procedure
 from replicate.cases import case
-from replicate.figures.artefact import html_table, noses_figure, rounded_tip_figure
+from replicate.figures.artefact import (
+    hamiltonian_figure,
+    html_table,
+    noses_figure,
+    rounded_tip_figure,
+)
 from replicate.studies import artefact as art
 
 
@@ -107,3 +112,12 @@ def test_figures_draw_what_they_return(variants):
 def test_html_table_formats_and_hides_the_index():
     html = html_table(pd.DataFrame({"a": [1.23456], "b": ["x"]}), {"a": "{:.2f}"})
     assert "<td>1.23</td>" in html and "<td>x</td>" in html and "<th></th>" not in html
+
+
+def test_hamiltonian_figure_shows_which_law_blunts():
+    fig, data = hamiltonian_figure(3, velocities=(1000.0,))
+    assert len(fig.axes) == 2
+    plt.close(fig)
+    face = data[np.isclose(data["theta_rad"], np.pi / 2)].set_index("law")["ratio"]
+    assert face["paper"] > 1.0  # Eq. (7): the face outruns the flank
+    assert face["sliding"] == 0.0  # sliding work: a face normal to the axis does not wear

@@ -5,6 +5,9 @@
     noses side by side, each with its depth and abrasion effect.
 :func:`rounded_tip_figure`
     Depth against the tip radius of the initial nose, both schemes, three node counts.
+:func:`hamiltonian_figure`
+    The recession speed H of a surface element against its angle to the axis, for each local wear
+    law: whether a face normal to the axis outruns the flank at the tip (blunting).
 :func:`html_table`
     A compact HTML table (no index, fixed formats) for the chapters.
 
@@ -20,9 +23,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
 
+from ..admissibility import LOCAL_LAWS, hamiltonian, tip_slope
 from ..cases import case
 
-__all__ = ["html_table", "noses_figure", "rounded_tip_figure"]
+__all__ = ["hamiltonian_figure", "html_table", "noses_figure", "rounded_tip_figure"]
 
 _MM = 1e3
 _SCHEME_COLOR = {"godunov": "tab:red", "paper": "tab:blue"}
@@ -163,3 +167,48 @@ def rounded_tip_figure(runs: pd.DataFrame):
     handles.append(Line2D([], [], color="0.3", marker="x", ls="none", label="invalid run"))
     fig.legend(handles=handles, loc="outside lower center", ncol=3)
     return fig, runs
+
+
+_LAW_TITLE = {"paper": "Eq. (7)", "sliding": "sliding work"}
+
+
+def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
+    """H(theta) / H(theta_0) for each local wear law (one panel each), frictionless.
+
+    H is the axial recession speed of a surface element whose tangent makes the angle theta with
+    the axis (:func:`replicate.admissibility.hamiltonian`, slope s = cot theta); theta_0 is the
+    ogive's angle at the tip (dotted line) and 90 degrees a face normal to the axis. A curve above
+    1 between theta_0 and 90 degrees means the face outruns the flank: the tip blunts.
+
+    Returns
+    -------
+    fig, data
+        ``data``: ``law``, ``striking_velocity_m_s``, ``theta_rad``, ``ratio`` (H / H(theta_0)).
+    """
+    c = case(case_number)
+    p = c.projectile
+    theta0 = float(p.tip_angle)
+    theta = np.linspace(np.radians(5.0), 0.5 * np.pi, 300)
+    slope = 1.0 / np.tan(theta)
+    slope[-1] = 0.0
+    rows = []
+    fig, axes = plt.subplots(1, len(LOCAL_LAWS), figsize=(7.0, 3.8), sharey=True, squeeze=False)
+    for ax, law in zip(axes[0], LOCAL_LAWS):
+        for v in velocities:
+            h = hamiltonian(slope, v, p, c.target, c.forcing, law=law)
+            h0 = float(hamiltonian(tip_slope(p), v, p, c.target, c.forcing, law=law))
+            ratio = h / h0
+            ax.plot(np.degrees(theta), ratio, label=f"{v:.0f} m/s")
+            rows.append(
+                pd.DataFrame(
+                    {"law": law, "striking_velocity_m_s": v, "theta_rad": theta, "ratio": ratio}
+                )
+            )
+        ax.axvline(np.degrees(theta0), color="0.3", ls=":", lw=1)
+        ax.axhline(1.0, color="0.3", lw=0.8)
+        ax.set_title(_LAW_TITLE.get(law, law), loc="left")
+        ax.set_xlabel("angle to the axis (deg)")
+    axes[0, 0].set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
+    axes[0, 0].set_ylabel("H / H at the tip's flank")
+    axes[0, 0].legend(loc="upper left")
+    return fig, pd.concat(rows, ignore_index=True)
