@@ -14,6 +14,8 @@ duplicates the tag ("(13)" and a stray "(1)") and produces numbers that read lik
 So: a display holding ``\\tag`` gets no Sphinx number; every other numbered display on a page gets
 ``book_equation_format`` (default "B.{n}", n counting the page's untagged numbered displays), in the
 display and in ``{eq}`` references alike; an ``{eq}`` reference to a tagged display prints its tag.
+A tagged display broken over lines (``\\begin{aligned}...\\end{aligned}\\tag{2}`` inside ``$$``) is
+passed to MathJax without Sphinx's split wrapper, in which MathJax refuses a tag.
 """
 
 from __future__ import annotations
@@ -43,10 +45,12 @@ def _renumber_equations(app, doctree):
     domain = app.env.get_domain("math")
     fmt = app.config.book_equation_format
     count = 0
-    for node in doctree.findall(nodes.math_block):
+    for node in list(doctree.findall(nodes.math_block)):
+        tag = re.search(r"\\tag\{([^}]*)\}", node.astext())
+        if tag:
+            _unsplit(node)
         if not node.get("number"):
             continue
-        tag = re.search(r"\\tag\{([^}]*)\}", node.astext())
         if tag:
             node["number"] = None  # MathJax prints the tag; a second number would contradict it
             number = tag.group(1)
@@ -57,6 +61,20 @@ def _renumber_equations(app, doctree):
         if label in domain.equations:
             docname, _ = domain.equations[label]
             domain.equations[label] = (docname, number)  # what {eq}`label` prints
+
+
+def _unsplit(node):
+    """A tagged display broken over lines (an aligned block, then the tag) as MathJax accepts it.
+
+    Sphinx wraps every display that contains a line break (a double backslash) in a split
+    environment, where MathJax refuses the tag ("tag not allowed in split environment"). Written
+    out unwrapped (nowrap), with the display delimiters, it renders as typed.
+    """
+    text = node.astext()
+    if node.get("nowrap") or "\\\\" not in text or "\n\n" in text.strip():
+        return
+    node["nowrap"] = True
+    node.children = [nodes.Text(f"\\[{text}\\]")]
 
 
 def setup(app):
