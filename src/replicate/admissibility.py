@@ -323,7 +323,10 @@ def scheme_nose_factor(result: Result) -> float:
     Eqs. (11), (17) and (19), sigma_n at each node from its mean angle phi_j,
     N = sum_j (sin^2 phi_j + sin^2 phi_{j+1})(r_{j+1}^2 - r_j^2) / (2 a^2); for the default
     scheme Godunov's load at each radial node with the quadrature weights of
-    :class:`replicate.schemes.godunov.RadialGrid`. On a smooth nose both equal
+    :class:`replicate.schemes.godunov.RadialGrid`. The paper scheme's node angles are those of
+    the mirror-segment rule (angle 0 at the tip node), whatever tip rule moved the nodes; the
+    default scheme's load is that of Eq. (17) whatever wear law moved the profile. On a smooth
+    nose both equal
     :func:`effective_nose_factor`; where they differ, the scheme's force does not see the shape.
     """
     check.instance("result", result, Result)
