@@ -83,4 +83,4 @@ def setup(app):
     # After Sphinx's own TocTreeCollector (default priority 500) has assigned the numbers.
     app.connect("env-get-updated", _drop_fignumbers, priority=900)
     app.connect("doctree-read", _renumber_equations, priority=900)
-    return {"parallel_read_safe": True, "parallel_write_safe": True, "env_version": 1}
+    return {"parallel_read_safe": True, "parallel_write_safe": True, "env_version": 2}
