@@ -1,6 +1,7 @@
 """Notebook hygiene: what nbval and the book build rely on."""
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -10,7 +11,8 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
-sys.path.insert(0, str(ROOT / "scripts"))
+sys.path[:0] = [str(ROOT / "scripts"), str(ROOT / "tests")]
+import e2e_helpers
 import execute_notebooks as executor
 
 
@@ -96,3 +98,44 @@ def test_executor_merges_split_streams_and_keeps_the_books_metadata():
     assert [o.text for o in cell.outputs] == ["ab\n", "w\n"]
     assert "execution" not in cell.metadata
     assert set(nb.metadata) == {"kernelspec", "language_info", "replicate"}
+
+
+# Figure code: no text smaller than book/matplotlibrc's sizes, no figure wider than 7 in. The
+# browser test (test_e2e_book.py) measures legibility from the rc sizes and the PNG, so a size set
+# in the code below them would escape it; this check reads the code instead.
+MIN_FONT_PT = e2e_helpers.smallest_rc_font_pt(ROOT / "book" / "matplotlibrc")
+MAX_FIGURE_WIDTH_IN = 7.0
+FIGURE_CODE = sorted((ROOT / "src" / "replicate" / "figures").glob("*.py")) + NOTEBOOKS
+_FONT = re.compile(
+    r"""(?<![\w])(?:fontsize|labelsize|size|["']size["'])\s*[=:]\s*([0-9]+(?:\.[0-9]*)?)\b"""
+)
+_FIGSIZE = re.compile(r"figsize\s*=\s*\(\s*([0-9]+(?:\.[0-9]*)?)")
+
+
+def _code(path: Path) -> str:
+    if path.suffix == ".py":
+        return path.read_text(encoding="utf-8")
+    nb = nbformat.read(path, as_version=4)
+    return "\n".join(c.source for c in nb.cells if c.cell_type == "code")
+
+
+@pytest.mark.parametrize("path", FIGURE_CODE, ids=[p.name for p in FIGURE_CODE])
+def test_figure_code_keeps_text_legible(path):
+    code = _code(path)
+    small = [m.group(0) for m in _FONT.finditer(code) if float(m.group(1)) < MIN_FONT_PT]
+    wide = [m.group(0) for m in _FIGSIZE.finditer(code) if float(m.group(1)) > MAX_FIGURE_WIDTH_IN]
+    assert not small, (
+        f"{path.name}: font sizes below the {MIN_FONT_PT:g} pt of book/matplotlibrc "
+        f"(text smaller than the body text at the column width): {sorted(set(small))}"
+    )
+    assert not wide, (
+        f"{path.name}: figures wider than {MAX_FIGURE_WIDTH_IN:g} in: {sorted(set(wide))}"
+    )
+
+
+def test_selfcheck_figure_code_patterns():
+    code = (
+        'ax.legend(fontsize=9); ax.errorbar(x, y, capsize=1.5); prop={"size": 8}; figsize=(8.0, 3)'
+    )
+    assert [m.group(1) for m in _FONT.finditer(code)] == ["9", "8"]
+    assert [m.group(1) for m in _FIGSIZE.finditer(code)] == ["8.0"]
