@@ -559,8 +559,8 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
     body = data["body_px"] or 16.0
     for img in data["images"]:
         src = img["src"] or ""
-        if not src.lower().endswith(".png") or scheme(src):
-            continue
+        if not src.lower().endswith(".png") or scheme(src) or img["rendered"] <= 0:
+            continue  # not a local PNG, or not shown (inside a collapsed toggle)
         f = (page_file.parent / unquote(src)).resolve()
         dpi = png_dpi(f) if f.is_file() else None
         if dpi is None:
@@ -582,7 +582,7 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
                     f"figure {name} at the phone width: {1 / scale:.1f} image pixels per CSS px "
                     f"(< {MIN_PIXELS_PER_CSS_PX:g}: blurs when zoomed)"
                 )
-        elif font_px < body - 0.5:
+        elif font_px < body - 0.5:  # half a pixel for rounding of the rendered width
             problems.append(
                 f"figure {name}: smallest text {font_px:.1f} px at the column width, smaller than "
                 f"the body text ({body:.0f} px; {img['natural']} px image shown at "
