@@ -17,7 +17,8 @@ installed (make book, nbval).
 
 --check executes into memory and compares with the committed file: it exits 1 at the first
 notebook that differs, naming the first differing cell and field, or whose execution rewrites a
-file of book/figures/ (the CSV downloads). It runs in a scratch copy of book/ and writes
+file of book/figures/ (the CSV downloads); outputs of cells tagged nbval-ignore-output (machine
+facts) are not compared, as under nbval. It runs in a scratch copy of book/ and writes
 nothing to the working tree. So CI can require that the
 committed outputs are the executor's own (`make notebooks` then leaves `git status` clean).
 
@@ -45,6 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 KERNELSPEC = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
 KEPT_METADATA = ("replicate",)
 INSTALL_TAG = "install-package"
+IGNORE_OUTPUT_TAG = "nbval-ignore-output"
 INSTALL_CELL = """\
 # Where the book's package is missing (a chapter opened on Binder or Colab), install it first.
 # Where it is installed (the book build, the tests) this cell does nothing and prints nothing.
@@ -126,10 +128,16 @@ def executed(path: Path, workdir: Path | None = None) -> tuple[nbformat.Notebook
 
 
 def first_difference(committed: str, fresh: str) -> str:
-    """Where two notebook JSON texts first differ: the cell and field, and the two lines."""
+    """Where two notebook JSON texts first differ: the cell and field, and the two lines ("" if
+    they differ only in the outputs of cells tagged nbval-ignore-output)."""
     if committed == fresh:
         return ""
     old, new = nbformat.reads(committed, as_version=4), nbformat.reads(fresh, as_version=4)
+    for a, b in zip(old.cells, new.cells):
+        if IGNORE_OUTPUT_TAG in a.metadata.get("tags", []) and a.cell_type == b.cell_type == "code":
+            a.outputs = b.outputs  # differs between machines by design, as nbval is told
+    if nbformat.writes(old) == nbformat.writes(new):
+        return ""
     where = "the notebook's metadata or format"
     for i, (a, b) in enumerate(zip(old.cells, new.cells)):
         for name in ("cell_type", "source", "metadata", "execution_count", "outputs"):

@@ -81,6 +81,11 @@ def test_executor_reports_the_first_difference():
     assert "number of cells: 2 committed, 3 executed" in executor.first_difference(
         committed, nbformat.writes(nb)
     )
+    nb.cells.pop()
+    nb.cells[1].metadata["tags"] = [executor.IGNORE_OUTPUT_TAG]
+    tagged = nbformat.writes(nb)
+    nb.cells[1].outputs[0].text = "machine-dependent\n"
+    assert executor.first_difference(tagged, nbformat.writes(nb)) == ""
 
 
 def test_executor_merges_split_streams_and_keeps_the_books_metadata():
