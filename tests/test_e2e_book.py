@@ -48,12 +48,13 @@ SCREENSHOTS = REPO / "_build" / "screenshots"
 # A stem is a page name without .html ("mass_loss_laws" or "book/mass_loss_laws"), optionally with
 # the figure's id ("mass_loss_laws#fig-mass-loss-v2"). Without an id, a figure on that page must
 # have a caption that names the paper's figure ("... the paper's Figure 1 ..."); the book's own
-# numbering ("Fig. 3" from numfig) does not count. None: not assigned yet (the test xfails).
+# number ("Fig. 3", which book/_ext/numbering.py removes) does not count. None: not assigned yet (the
+# test xfails).
 PAPER_FIGURE_PAGES: dict[int, str | None] = {
-    1: "mass_loss_laws",
-    2: "mass_loss_laws",
+    1: "mass_loss_laws#fig-paper-1",
+    2: "mass_loss_laws#fig-paper-2",
     3: "procedure",
-    4: "fig4_mass_loss",
+    4: "fig4_mass_loss#fig-paper-4",
     5: "fig5_depth",
     6: "fig6_7_nose_shapes",
     7: "fig6_7_nose_shapes",
