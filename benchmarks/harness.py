@@ -339,24 +339,28 @@ def bench_sweep() -> dict:
     calls = figure_sweeps()
     cases = {n: case(n) for n in {c["case"] for c in calls}}
 
+    def one(call):
+        c = cases[call["case"]]
+        return rp.sweep(
+            c.projectile,
+            c.target,
+            call["v"],
+            forcing=c.forcing,
+            abrasion=call["abrasion"],
+            scheme=call["scheme"],
+        )
+
     def run(scheme):
         def go():
             for call in calls:
                 if call["scheme"] == scheme:
-                    c = cases[call["case"]]
-                    rp.sweep(
-                        c.projectile,
-                        c.target,
-                        call["v"],
-                        forcing=c.forcing,
-                        abrasion=call["abrasion"],
-                        scheme=scheme,
-                    )
+                    one(call)
 
         return go
 
     timed = measure_alternating({s: run(s) for s in ("godunov", "paper")}, number=1)
-    runs = {s: sum(len(c["v"]) for c in calls if c["scheme"] == s) for s in ("godunov", "paper")}
+    # the figures draw what the runs give, valid or not (they mark the invalid ones): count them
+    invalid = [int((~one(call)["valid"]).sum()) for call in calls]
     return {
         "calls": [
             {
@@ -365,10 +369,17 @@ def bench_sweep() -> dict:
                 "scheme": c["scheme"],
                 "abrasion": c["abrasion"],
                 "velocities_m_s": [float(c["v"][0]), float(c["v"][-1]), len(c["v"])],
+                "invalid_runs": n_invalid,
             }
-            for c in calls
+            for c, n_invalid in zip(calls, invalid)
         ],
-        "runs": runs,
+        **{
+            key: {
+                s: sum(n for c, n in zip(calls, count) if c["scheme"] == s)
+                for s in ("godunov", "paper")
+            }
+            for key, count in (("runs", [len(c["v"]) for c in calls]), ("invalid_runs", invalid))
+        },
         "runs_per_figure": {
             str(f): sum(len(c["v"]) for c in calls if c["figure"] == f) for f in (4, 5)
         },

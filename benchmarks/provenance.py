@@ -15,13 +15,18 @@ from pathlib import Path
 #: The repository root (this file is ``benchmarks/provenance.py``).
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Sub-packages of ``src/replicate`` that draw or analyse results and are not on the solver's path.
-EXCLUDED_PACKAGES = ("figures", "studies")
-#: Top-level modules of ``src/replicate`` that nothing timed by the benchmarks imports: the command
-#: line, data digitising, the book's summary table, the sympy rederivation, the validation studies.
+#: Sub-packages of ``src/replicate`` that nothing timed runs: the figures. (``studies/`` counts:
+#: its adapters build the cases' models, and the calibration grid is timed.)
+EXCLUDED_PACKAGES = ("figures",)
+#: Top-level modules of ``src/replicate`` that nothing timed by the benchmarks runs: the command
+#: line, the data layer (loading and checking the tables, digitising), the book's summary table,
+#: the sympy rederivation and the analyses (validation studies, tip admissibility).
 EXCLUDED_MODULES = (
     "__main__.py",
+    "admissibility.py",
     "cli.py",
+    "data.py",
+    "datacheck.py",
     "derivation.py",
     "digitize.py",
     "summary.py",

@@ -6,6 +6,7 @@
 
 import json
 import math
+import subprocess
 import sys
 from pathlib import Path
 
@@ -56,32 +57,51 @@ def test_kernel_hash_follows_the_kernel_sources_only(tmp_path):
         {
             "lagrangian.py": "x = 1\n",
             "schemes/new_scheme.py": "y = 2\n",
-            "figures/performance.py": "z = 3\n",
             "studies/calibration.py": "w = 4\n",
+            "figures/performance.py": "z = 3\n",
             "cli.py": "v = 5\n",
+            "data.py": "u = 6\n",
         },
     )
-    names = [
-        p.relative_to(root / "src" / "replicate").as_posix()
-        for p in provenance.kernel_sources(root)
-    ]
-    assert names == ["lagrangian.py", "schemes/new_scheme.py"]
+    package = root / "src" / "replicate"
+    names = [p.relative_to(package).as_posix() for p in provenance.kernel_sources(root)]
+    assert names == ["lagrangian.py", "schemes/new_scheme.py", "studies/calibration.py"]
     before = provenance.kernel_sha256(root)
     assert before == provenance.kernel_sha256(root)  # deterministic
-    for rel in ("figures/performance.py", "studies/calibration.py", "cli.py"):
-        (root / "src" / "replicate" / rel).write_text("changed = True\n")
-    assert provenance.kernel_sha256(root) == before  # presentation code does not count
-    (root / "src" / "replicate" / "lagrangian.py").write_text("x = 2\n")
-    edited = provenance.kernel_sha256(root)
-    assert edited != before
-    (root / "src" / "replicate" / "lagrangian.py").rename(root / "src" / "replicate" / "paper.py")
-    assert provenance.kernel_sha256(root) != edited  # a rename changes it too
+    for rel in ("figures/performance.py", "cli.py", "data.py"):
+        (package / rel).write_text("changed = True\n")
+    assert provenance.kernel_sha256(root) == before  # presentation and data code do not count
+    for rel in ("lagrangian.py", "studies/calibration.py"):
+        (package / rel).write_text("changed = True\n")
+        assert provenance.kernel_sha256(root) != before
+        before = provenance.kernel_sha256(root)
+    (package / "lagrangian.py").rename(package / "paper.py")
+    assert provenance.kernel_sha256(root) != before  # a rename changes it too
 
 
-def test_kernel_sources_of_this_repository():
-    names = {p.name for p in provenance.kernel_sources()}
-    assert {"procedure.py", "lagrangian.py", "hamilton_jacobi.py", "convergence.py"} <= names
-    assert not names & set(provenance.EXCLUDED_MODULES)
+RUN = """
+import sys
+import replicate as rp
+from replicate.cases import case
+c = case(3)
+for scheme in ("paper", "godunov"):
+    rp.simulate(c.projectile, c.target, 400.0, forcing=c.forcing, scheme=scheme)
+for name, module in sorted(sys.modules.items()):
+    if name.startswith("replicate") and getattr(module, "__file__", None):
+        print(module.__file__)
+"""
+
+
+def test_kernel_sources_cover_every_module_a_run_loads():
+    """What the hash leaves out must be what nothing timed runs, or the data layer."""
+    done = subprocess.run([sys.executable, "-c", RUN], check=False, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    loaded = {Path(line).resolve() for line in done.stdout.split()}
+    hashed = {p.resolve() for p in provenance.kernel_sources()}
+    package = ROOT / "src" / "replicate"
+    assert loaded and all(p.is_relative_to(package.resolve()) for p in loaded), loaded
+    unhashed = {p.relative_to(package.resolve()).as_posix() for p in loaded - hashed}
+    assert unhashed <= {"data.py", "datacheck.py"}, unhashed
     with pytest.raises(ValueError, match="root must be the repository root"):
         provenance.kernel_sources(ROOT / "book")
 
@@ -157,6 +177,9 @@ def test_figure_sweeps_count_the_figures_runs():
     assert runs["godunov"] == 2 * (len(FIG4_VELOCITIES) + 2 * len(FIG5_VELOCITIES))
     assert runs["paper"] == 2 * (len(FIG4_VELOCITIES) + len(FIG5_VELOCITIES))
     assert RESULTS["sweep"]["runs"] == runs
+    for scheme, n in runs.items():
+        per_call = [c["invalid_runs"] for c in RESULTS["sweep"]["calls"] if c["scheme"] == scheme]
+        assert RESULTS["sweep"]["invalid_runs"][scheme] == sum(per_call) <= n
 
 
 def test_work_precision_rows_carry_validity_and_the_books_reference():

@@ -197,34 +197,34 @@ def fig_speed(results: dict):
     Top: one run of case 3 at 1000 m/s, the baseline and ``scheme="paper"`` at identical numerics
     and the default scheme at its defaults, with the 50 ms target. Bottom: the ``rp.sweep`` calls
     behind Figs. 4 and 5, per scheme at its defaults, with the 3 s target (for the default
-    scheme's share).
+    scheme's share). The labels count the runs that are not valid (:attr:`replicate.Result.valid`):
+    they are timed as the figures make them.
 
     Returns
     -------
     fig, data : Figure, DataFrame
-        Columns ``panel``, ``what``, ``runs``, ``cpu_s``.
+        Columns ``panel``, ``what``, ``runs``, ``invalid_runs``, ``cpu_s``.
     """
     res = _check(results)
     s, sw = res["single_run"], res["sweep"]
+
+    def swept(scheme):
+        runs, invalid = sw["runs"][scheme], sw["invalid_runs"][scheme]
+        what = f"{scheme}, {runs} runs" + (f" ({invalid} invalid)" if invalid else "")
+        return ("sweep", what, runs, invalid, sw[f"{scheme}_s"])
+
+    single_runs = [
+        ("baseline (plain Python)", "baseline", s["baseline_s"]),
+        ("package, scheme='paper'", "paper", s["package_paper_s"]),
+        ("package, scheme='godunov'", "godunov", s["godunov_s"]),
+    ]
     data = pd.DataFrame(
         [
-            ("single run", "baseline (plain Python)", 1, s["baseline_s"]),
-            ("single run", "package, scheme='paper'", 1, s["package_paper_s"]),
-            ("single run", "package, scheme='godunov'", 1, s["godunov_s"]),
-            (
-                "sweep",
-                f"scheme='paper', {sw['runs']['paper']} runs",
-                sw["runs"]["paper"],
-                sw["paper_s"],
-            ),
-            (
-                "sweep",
-                f"scheme='godunov', {sw['runs']['godunov']} runs",
-                sw["runs"]["godunov"],
-                sw["godunov_s"],
-            ),
-        ],
-        columns=["panel", "what", "runs", "cpu_s"],
+            ("single run", what, 1, int(not s["valid"].get(key, True)), cpu)
+            for what, key, cpu in single_runs
+        ]
+        + [swept("paper"), swept("godunov")],
+        columns=["panel", "what", "runs", "invalid_runs", "cpu_s"],
     )
     fig, axes = plt.subplots(2, 1, figsize=(7.0, 4.6), height_ratios=(3, 2), sharex=True)
     colours = {"single run": ["tab:gray", "tab:red", "tab:blue"], "sweep": ["tab:red", "tab:blue"]}
@@ -244,7 +244,7 @@ def fig_speed(results: dict):
         ax.set_xscale("log")
         ax.axvline(targets[panel][0], color="k", ls="--", lw=1)
         ax.set_title(f"{titles[panel]} (dashed: target {targets[panel][1]})")
-    axes[1].set_xlim(data["cpu_s"].min() / 3, data["cpu_s"].max() * 1e3)
+    axes[1].set_xlim(data["cpu_s"].min() / 3, data["cpu_s"].max() * 1e4)  # room for the labels
     axes[1].set_xlabel("CPU time (s)")
     return fig, data
 
