@@ -10,6 +10,7 @@ closed-form depths in :mod:`replicate.closed_form`, the paper's two cases in
 figure in :mod:`replicate.figures`. Everything is SI: m, kg, s, Pa.
 """
 
+from .cases import case
 from .closed_form import forrestal_depth, rigid_depth, rigid_duration
 from .forcing import Forcing, forrestal_s
 from .geometry import Projectile
@@ -38,6 +39,7 @@ __all__ = [
     "Target",
     "abrasion_coefficient",
     "abrasion_velocity",
+    "case",
     "forrestal_depth",
     "forrestal_s",
     "mass_loss_eq1",

@@ -8,7 +8,12 @@ import numpy as np
 from numba import njit
 
 from . import _validate as check
+from .geometry import Projectile
 from .target import Target
+
+#: Gauss-Legendre points per piece of the intact nose (ogive, cap) in :func:`intact_integrals`:
+#: the integrands are smooth in the surface angle, so 64 points reach rounding error.
+QUADRATURE_POINTS = 64
 
 #: Accepted static terms A in Pa: Forrestal's recipe gives 83 MPa to 1.9 GPa over the accepted
 #: strengths of 1 MPa to 1 GPa; the range leaves room for fits and studies around it.
@@ -28,6 +33,60 @@ def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
     in Pa s/m, C in kg/m^3. Floats or arrays.
     """
     return A + B * vz * sin_theta + C * vz * vz * sin2_theta
+
+
+def intact_integrals(projectile: Projectile, friction: float = 0.0) -> tuple[float, ...]:
+    """Load integrals over the intact nose surface, in m^2: (J0, J1, J2, K0, K1, K2).
+
+    J_n = int sin^n(theta) (sin theta + mu cos theta) dS and K_n = int sin^n(theta) cos theta dS,
+    theta the angle between the surface tangent and the axis, dS = 2 pi r ds. With Eq. (17)
+    the axial force of Eqs. (19)-(20) on the intact nose at velocity V is
+    A J0 + B V J1 + C V^2 J2 (with mu = 0, J0 = pi a^2 and J2 = pi a^2 N*), and
+    int sigma_n cos theta dS = A K0 + B V K1 + C V^2 K2.
+
+    Parameters
+    ----------
+    projectile : Projectile
+        Sharp or rounded ogive (:attr:`Projectile.tip_radius`).
+    friction : float
+        Friction coefficient mu, 0 <= mu <= 1.
+
+    Notes
+    -----
+    On the ogive (radius s, centre at r = -(s - a)) a point at angle beta from the centre's
+    normal to the axis has r = s cos(beta) - (s - a), theta = beta and ds = s d(beta); on the
+    cap (radius b) a point at angle alpha from the axis has r = b sin(alpha),
+    theta = pi/2 - alpha and ds = b d(alpha). Each piece is integrated by Gauss-Legendre
+    quadrature (:data:`QUADRATURE_POINTS` points).
+    """
+    check.instance("projectile", projectile, Projectile)
+    mu = check.friction(friction)
+    a, s, b = projectile.radius, projectile.ogive_radius, projectile.tip_radius
+    r_t = projectile.cap[1]
+    beta_t = np.arccos((r_t + s - a) / s)  # the ogive's angle at its front end
+    x, w = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
+    beta = 0.5 * beta_t * (x + 1.0)
+    pieces = [(beta, 2 * np.pi * (s * np.cos(beta) - (s - a)) * s * 0.5 * beta_t * w)]
+    if b > 0.0:
+        alpha_t = 0.5 * np.pi - beta_t
+        alpha = 0.5 * alpha_t * (x + 1.0)
+        pieces.append((0.5 * np.pi - alpha, 2 * np.pi * b * np.sin(alpha) * b * 0.5 * alpha_t * w))
+    out = np.zeros(6)
+    for theta, ds in pieces:
+        sin, cos = np.sin(theta), np.cos(theta)
+        for n in range(3):
+            out[n] += np.sum(sin**n * (sin + mu * cos) * ds)
+            out[3 + n] += np.sum(sin**n * cos * ds)
+    return tuple(float(x) for x in out)
+
+
+def intact_force(forcing: Forcing, integrals: tuple[float, ...], velocity: float) -> float:
+    """Axial force in N of Eq. (17) on the intact nose at ``velocity`` (m/s): A J0 + B V J1 + C V^2 J2.
+
+    ``integrals`` from :func:`intact_integrals`.
+    """
+    j0, j1, j2 = integrals[:3]
+    return forcing.A * j0 + forcing.B * velocity * j1 + forcing.C * velocity**2 * j2
 
 
 def forrestal_s(strength: float) -> float:

@@ -27,7 +27,7 @@ import pandas as pd
 from . import _validate as check
 from .closed_form import rigid_duration
 from .contour import Nose
-from .forcing import Forcing
+from .forcing import Forcing, intact_force, intact_integrals
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
@@ -36,6 +36,20 @@ from .target import Target
 
 SCHEMES = tuple(SCHEME_CLASSES)
 INTEGRATORS = ("midpoint", "euler")
+#: Tip rules of the paper scheme, indexed by the kernels' codes (:mod:`replicate.stepping`):
+#: "mirror" (the first segment bisected with its mirror image: angle 0 at the tip, which never
+#: moves without friction), "one-sided" (the tip node takes the first segment's angle),
+#: "remesh" (one-sided angle; the tip node moves back along the axis with the first segment's
+#: recession, and the nodes are redistributed by arc length every
+#: :data:`replicate.schemes.paper.REMESH_EVERY` steps). The default scheme takes only "mirror":
+#: it has no tip node, and its slopes are mirror-symmetric about the axis.
+TIP_RULES = ("mirror", "one-sided", "remesh")
+#: Wear laws, indexed by :data:`replicate.abrasion.PAPER` and ``SLIDING``: "paper" is Eq. (7);
+#: "sliding" makes the recession speed proportional to the sliding work sigma_n Vz cos(theta),
+#: scaled so that the intact nose loses mass at Eq. (4)'s rate (:mod:`replicate.abrasion`).
+LAWS = ("paper", "sliding")
+#: Depth of Forrestal's crater in shank radii a (``crater=True``).
+CRATER_RADII = 4.0
 #: Why a run ended, indexed by the kernels' codes (:mod:`replicate.stepping`). Only "stopped" can
 #: be valid; the last four are breakdowns of the paper scheme, detected after every step:
 #: "folded contour" (h decreases along it, or a radius leaves [0, a]), "thrust" (the resisting
@@ -180,6 +194,9 @@ def simulate(
     friction: float = 0.0,
     scheme: str = "godunov",
     numerics: Numerics | None = None,
+    tip: str = "mirror",
+    law: str = "paper",
+    crater: bool = False,
 ) -> Result:
     """Run the procedure of Eqs. (8)-(22) for one striking velocity.
 
@@ -198,6 +215,17 @@ def simulate(
         Friction coefficient mu, 0 <= mu <= 1 (the paper uses 0).
     scheme : {"godunov", "paper"}
     numerics : Numerics, optional
+    tip : {"mirror", "one-sided", "remesh"}
+        The paper scheme's tip rule (:data:`TIP_RULES`); the default scheme accepts only
+        "mirror".
+    law : {"paper", "sliding"}
+        The local wear law (:data:`LAWS`): Eq. (7), or recession proportional to the sliding
+        work sigma_n Vt, with the intact nose losing mass at Eq. (4)'s rate.
+    crater : bool
+        Forrestal's entry phase: while the displacement is below 4a the resisting force is
+        c z, c chosen so that it meets the intact rigid nose's tunnel force at z = 4a with the
+        velocity V1 there (:func:`crater_slope`); the nose load, and so the abrasion, is scaled
+        by the same factor. Its rigid limit is :func:`replicate.forrestal_depth`.
 
     Returns
     -------
@@ -220,6 +248,7 @@ def simulate(
         scheme,
         numerics,
         record=True,
+        options=(tip, law, crater),
     )[0]
 
 
@@ -235,6 +264,9 @@ def sweep(
     friction: float = 0.0,
     scheme: str = "godunov",
     numerics: Numerics | None = None,
+    tip: str = "mirror",
+    law: str = "paper",
+    crater: bool = False,
 ) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
@@ -249,7 +281,18 @@ def sweep(
     """
     v = velocities(velocities_m_s, "velocities").ravel()
     results = _run(
-        projectile, target, v, forcing, abrasion, p, q, friction, scheme, numerics, record=False
+        projectile,
+        target,
+        v,
+        forcing,
+        abrasion,
+        p,
+        q,
+        friction,
+        scheme,
+        numerics,
+        record=False,
+        options=(tip, law, crater),
     )
     return pd.DataFrame(
         {
@@ -285,7 +328,46 @@ def _time_step(method, dt, projectile, forcing, velocity):
     return dt
 
 
-def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record):
+def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, friction: float = 0.0):
+    """Forrestal's crater: the slope c in N/m of its force F = c z and the velocity V1 in m/s at 4a.
+
+    Forrestal et al. (refs. [5], [6]) take the force to grow linearly over a crater of depth 4a
+    and to meet the tunnel force there: c 4a = F0(V1), F0(V) = A J0 + B V J1 + C V^2 J2 the
+    force of Eq. (17) on the intact rigid nose (:func:`replicate.forcing.intact_force`), and the
+    crater takes the kinetic energy m (Vs^2 - V1^2) / 2 = c (4a)^2 / 2 = 2a F0(V1). That is a
+    quadratic in V1; where it has no positive root the projectile stops in the crater, V1 = 0
+    and c = F0(0) / (4a). With B = 0 and mu = 0 this is Forrestal's
+    V1^2 = (m Vs^2 - 4 pi a^3 A) / (m + 4 pi a^3 N* C).
+
+    Parameters
+    ----------
+    projectile : Projectile
+    forcing : Forcing
+    velocity : float
+        Striking velocity Vs in m/s.
+    friction : float
+        Friction coefficient mu, 0 <= mu <= 1.
+
+    Returns
+    -------
+    tuple of float
+        (c in N/m, V1 in m/s).
+    """
+    check.instance("projectile", projectile, Projectile)
+    check.instance("forcing", forcing, Forcing)
+    vs = float(velocities(velocity, "velocity"))
+    j0, j1, j2 = intact_integrals(projectile, friction)[:3]
+    m, depth = projectile.mass, CRATER_RADII * projectile.radius
+    quad = m + 2.0 * depth * forcing.C * j2  # m (Vs^2 - V1^2) = 2 * depth * F0(V1)
+    lin = 2.0 * depth * forcing.B * j1
+    const = 2.0 * depth * forcing.A * j0 - m * vs * vs
+    v1 = 0.0 if const >= 0 else (-lin + np.sqrt(lin * lin - 4.0 * quad * const)) / (2.0 * quad)
+    return intact_force(forcing, (j0, j1, j2), v1) / depth, float(v1)
+
+
+def _run(
+    projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record, options
+):
     """Validate the inputs once, then run the chosen scheme's kernel for each striking velocity."""
     check.instance("projectile", projectile, Projectile)
     check.instance("target", target, Target)
@@ -297,6 +379,16 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     if not isinstance(abrasion, bool):
         raise check.InputTypeError(f"abrasion must be True or False, got {abrasion!r}")
+    tip, law, crater = options
+    check.choice("tip", tip, TIP_RULES)
+    check.choice("law", law, LAWS)
+    if scheme != "paper" and tip != "mirror":
+        raise ValueError(
+            f"tip={tip!r} is a tip rule of scheme='paper'; scheme={scheme!r} has no tip node "
+            "(its slopes are mirror-symmetric about the axis) and takes only tip='mirror'"
+        )
+    if not isinstance(crater, bool):
+        raise check.InputTypeError(f"crater must be True or False, got {crater!r}")
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
     inputs = {
         "projectile": projectile,
@@ -306,11 +398,31 @@ def _run(projectile, target, v0, forcing, abrasion, p, q, friction, scheme, nume
         "q": q,
         "friction": mu,
     }
-    model = Model(k, q, forcing.A, forcing.B, forcing.C, mu)
-    method = SCHEME_CLASSES[scheme](projectile, numerics.nodes, forcing, mu, float(np.max(v0)))
+    inputs.update(tip=tip, law=law, crater=crater)
+    model = Model(
+        k,
+        q,
+        forcing.A,
+        forcing.B,
+        forcing.C,
+        mu,
+        tip=TIP_RULES.index(tip),
+        law=LAWS.index(law),
+        intact=intact_integrals(projectile, mu)
+        if law != "paper"
+        else Model._field_defaults["intact"],
+    )
+    method = SCHEME_CLASSES[scheme](
+        projectile, numerics.nodes, forcing, mu, float(np.max(v0)), law=LAWS.index(law)
+    )
     nose0 = method.nose_initial
     results = []
     for vs in v0:
+        if crater:
+            slope = crater_slope(projectile, forcing, float(vs), mu)[0]
+            model = model._replace(
+                crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
+            )
         dt = _time_step(method, numerics.dt, projectile, forcing, float(vs))
         control = Control(
             dt,

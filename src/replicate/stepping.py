@@ -24,6 +24,7 @@ __all__ = [
     "Control",
     "Model",
     "add_row",
+    "crater_factor",
     "new_history",
     "step_limit",
     "stop_reason",
@@ -34,6 +35,8 @@ __all__ = [
 #: last four are breakdowns of the paper scheme (:func:`replicate.schemes.paper.breakdown`).
 RUNNING, STOPPED, EXHAUSTED, TIME_LIMIT, STEP_LIMIT = -1, 0, 1, 2, 3
 FOLDED, THRUST, MASS_GAIN, COLLAPSED_MOVING = 4, 5, 6, 7
+#: Codes of the tip rules of the paper scheme (``replicate.procedure.TIP_RULES`` names them).
+MIRROR, ONE_SIDED, REMESH = 0, 1, 2
 
 
 class Model(NamedTuple):
@@ -42,6 +45,15 @@ class Model(NamedTuple):
     ``k``: the coefficient of Eqs. (7)/(13) (:func:`replicate.laws.abrasion_coefficient`,
     m^3/kg (s/m)^(2q); 0 for the rigid projectile); ``q``: the exponent of Eq. (2); ``A`` (Pa),
     ``B`` (Pa s/m), ``C`` (kg/m^3): Eq. (17); ``mu``: the friction coefficient.
+
+    Options (the defaults are the paper's model): ``tip``: the paper scheme's tip rule
+    (:data:`MIRROR`, :data:`ONE_SIDED` or :data:`REMESH`); ``law``: the wear law
+    (:data:`replicate.abrasion.PAPER` for Eq. (7), :data:`replicate.abrasion.SLIDING`);
+    ``intact``: the six load integrals of the intact nose in m^2
+    (:func:`replicate.forcing.intact_integrals`, flattened), which the sliding law needs;
+    ``crater_depth`` (m, 0: no crater) and ``crater_slope`` (N/m): Forrestal's entry phase, a
+    resisting force ``crater_slope * z`` while the displacement z is below ``crater_depth``
+    (:func:`crater_factor`).
     """
 
     k: float
@@ -50,6 +62,11 @@ class Model(NamedTuple):
     B: float
     C: float
     mu: float
+    tip: int = MIRROR
+    law: int = 0
+    intact: tuple = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
+    crater_depth: float = 0.0
+    crater_slope: float = 0.0
 
 
 class Control(NamedTuple):
@@ -113,3 +130,18 @@ def stop_reason(v, exhausted, t, t_max, steps, max_steps):
     if steps >= max_steps:
         return STEP_LIMIT
     return RUNNING
+
+
+@njit(cache=True)
+def crater_factor(z, force, crater_depth, crater_slope):
+    """The factor that turns the tunnel load into the crater's: ``crater_slope * z / force``.
+
+    Forrestal's entry phase: while the displacement ``z`` (m) is below ``crater_depth`` (m) the
+    resisting force is ``crater_slope * z`` (N) instead of the tunnel force ``force`` (N) that
+    Eqs. (17), (19)-(20) give; the load on every point of the nose is scaled by the same factor,
+    so the abrasion (Eq. (7)) and Eq. (4) follow the crater's force. 1 outside the crater or
+    without one (``crater_depth`` 0).
+    """
+    if z >= crater_depth or force <= 0.0:
+        return 1.0
+    return crater_slope * z / force

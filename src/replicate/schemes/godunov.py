@@ -36,7 +36,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..abrasion import surface_speed, velocity_power
+from ..abrasion import PAPER, SLIDING, sliding_ratio, velocity_power, wear_speed
 from ..contour import Nose
 from ..forcing import Forcing, normal_stress
 from ..geometry import Projectile
@@ -45,6 +45,7 @@ from ..stepping import (
     Control,
     Model,
     add_row,
+    crater_factor,
     new_history,
     step_limit,
     stop_reason,
@@ -87,14 +88,22 @@ class RadialGrid:
 
 
 @njit(cache=True)
-def surface_load(s, v, A, B, C, mu):
-    """g(s, V) = sigma_n(V sin theta) (1 + mu s) in Pa, with s = |f_r| = cot(theta).
+def wear_load(s, v, A, B, C, mu, law, ratio):
+    """g(s, V) under wear law ``law`` in Pa, with s = |f_r| = cot(theta).
 
-    The abrasion velocity (Eq. (7)) divided by k Vz^(2q-1) sin(theta): the axial rate of the
-    profile per unit of k Vz^(2q-1). Scalars or arrays.
+    The recession speed (:func:`replicate.abrasion.wear_speed`) divided by k Vz^(2q-1)
+    sin(theta): the axial rate of the profile per unit of k Vz^(2q-1). Eq. (7):
+    sigma_n(V sin theta) (1 + mu s); sliding: ``ratio`` sigma_n(V sin theta) s, with ``ratio``
+    the factor c(V) of :func:`replicate.abrasion.sliding_ratio`. Scalars or arrays.
     """
     sin2 = 1.0 / (1.0 + s * s)
-    return surface_speed(1.0, normal_stress(v, np.sqrt(sin2), sin2, A, B, C), 1.0, s, mu)
+    return wear_speed(1.0, normal_stress(v, np.sqrt(sin2), sin2, A, B, C), 1.0, s, mu, law, ratio)
+
+
+@njit(cache=True)
+def surface_load(s, v, A, B, C, mu):
+    """g(s, V) = sigma_n(V sin theta) (1 + mu s) in Pa of Eq. (7) (:func:`wear_load`)."""
+    return wear_load(s, v, A, B, C, mu, PAPER, 1.0)
 
 
 @njit(cache=True)
@@ -126,39 +135,58 @@ def eno2_slopes(f, dr, pm, pp):
 
 
 @njit(cache=True)
-def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
+def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min):
     """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
 
-    The maximum of g over [p-, p+] where p- <= p+, the minimum over [p+, p-] where p- > p+.
-    With mu = 0, g decreases in s = |p|. With mu > 0 it rises from s = 0 to a local maximum at
-    ``s_max``, falls to a local minimum at ``s_min`` and rises again (friction grows with s), so
-    the extremes over a range of |p| lie at its ends or at ``s_max`` / ``s_min`` clipped to it.
+    The maximum of g (:func:`wear_load`) over [p-, p+] where p- <= p+, the minimum over
+    [p+, p-] where p- > p+. Under Eq. (7) with mu = 0, g decreases in s = |p|. Otherwise g may
+    rise from s = 0 to a local maximum at ``s_max``, fall to a local minimum at ``s_min`` and
+    rise again (Eq. (7) with friction, which grows with s; the sliding law above
+    V = sqrt(8 A / C), below which it only rises), so the extremes over a range of |p| lie at
+    its ends or at ``s_max`` / ``s_min`` clipped to it (:func:`load_extrema` gives both, 0 where
+    g has no interior extremum).
     """
     a, b = abs(pm), abs(pp)
     s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
     s_hi = max(a, b)
-    if mu == 0.0:
-        return surface_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0)
-    g_lo, g_hi = surface_load(s_lo, v, A, B, C, mu), surface_load(s_hi, v, A, B, C, mu)
+    if mu == 0.0 and law == PAPER:
+        return wear_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0, PAPER, 1.0)
+    g_lo = wear_load(s_lo, v, A, B, C, mu, law, ratio)
+    g_hi = wear_load(s_hi, v, A, B, C, mu, law, ratio)
     if pm <= pp:
-        return max(g_lo, g_hi, surface_load(min(max(s_max, s_lo), s_hi), v, A, B, C, mu))
-    return min(g_lo, g_hi, surface_load(min(max(s_min, s_lo), s_hi), v, A, B, C, mu))
+        s_in = min(max(s_max, s_lo), s_hi)
+        return max(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio))
+    s_in = min(max(s_min, s_lo), s_hi)
+    return min(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio))
+
+
+@njit(cache=True)
+def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
+    """:func:`godunov_flux` under Eq. (7) (the paper's law), in Pa."""
+    return godunov_flux(pm, pp, v, A, B, C, mu, PAPER, 1.0, s_max, s_min)
 
 
 def load_extrema(
-    v_max: float, forcing: Forcing, friction: float, samples: int = 129, resolution: int = 4096
+    v_max: float,
+    forcing: Forcing,
+    friction: float,
+    samples: int = 129,
+    resolution: int = 4096,
+    law: int = PAPER,
 ):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
-    For 0 <= V <= v_max (m/s). Found on a grid of ``resolution`` angles arctan(s) in [0, pi/2)
-    (g is flat at its extremes, so the grid error in g is second order). Where g has no interior
-    extremum both are 0; with no friction, g decreases and the table is (0, inf).
+    For 0 <= V <= v_max (m/s) and g of wear law ``law`` (:func:`wear_load`; the sliding law's
+    factor c(V) does not move its extremes). Found on a grid of ``resolution`` angles arctan(s)
+    in [0, pi/2) (g is flat at its extremes, so the grid error in g is second order). Where g
+    has no interior extremum both are 0; under Eq. (7) with no friction, g decreases and the
+    table is (0, inf).
     """
     v = np.linspace(0.0, v_max, samples)
-    if friction == 0:
+    if friction == 0 and law == PAPER:
         return v, np.zeros(samples), np.full(samples, np.inf)
     s = np.tan(np.linspace(0.0, 0.5 * np.pi, resolution, endpoint=False))
-    g = surface_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction)
+    g = wear_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction, law, 1.0)
     rising = np.diff(g, axis=1) > 0
     s_max, s_min = np.zeros(samples), np.zeros(samples)
     for i in range(samples):
@@ -171,13 +199,16 @@ def load_extrema(
 
 
 @njit(cache=True)
-def load_slope_bound(v, A, B, C, mu):
+def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
     """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition.
 
     From max |d sin(theta)/ds| = 0.385, max |d sin^2(theta)/ds| = 0.650,
-    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5.
+    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5. For the sliding law,
+    g = ratio s sigma_n and |dg/ds| <= ratio (|sigma_n| + s |d sigma_n/ds|).
     """
     bv, cv2 = B * v, C * v * v
+    if law == SLIDING:
+        return ratio * (A + 1.385 * bv + 1.5 * cv2)
     return bv * 0.385 * (1.0 + mu) + cv2 * (0.650 + 0.5 * mu) + mu * (A + bv + cv2)
 
 
@@ -202,21 +233,52 @@ class Grid(NamedTuple):
 
 
 @njit(cache=True)
-def _rates(body, model, v, f, pm, pp, load):
+def polyline_force(f, dr, v, A, B, C, mu):
+    """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N.
+
+    Each cell k has the constant slope s = |f_{k+1} - f_k| / dr, so its axial force is
+    pi (r_{k+1}^2 - r_k^2) sigma_n(V sin theta) (1 + mu s) exactly (``v`` in m/s, A in Pa, B in
+    Pa s/m, C in kg/m^3). The sliding law uses it: there the nodal load is not the force density.
+    """
+    force = 0.0
+    for j in range(f.size - 1):
+        s = abs(f[j + 1] - f[j]) / dr
+        force += np.pi * dr * dr * (2 * j + 1) * wear_load(s, v, A, B, C, mu, PAPER, 1.0)
+    return force
+
+
+@njit(cache=True)
+def _rates(body, model, v, z, f, pm, pp, load):
     """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa).
 
     Eqs. (19)-(20) and (18) on the radial grid: F = sum_k w_k g_k and m = m0 - rho sum_k w_k
     (f_k - f0_k), exact for the piecewise-linear interpolants (so the mass obeys Eq. (4)).
+    Under the sliding law ``load`` holds its g, which is not the axial force density, and F is
+    :func:`polyline_force`. In Forrestal's crater (displacement ``z`` in
+    m below ``model.crater_depth``) F and the load are scaled by :func:`crater_factor`.
     """
     A, B, C, mu, w = model.A, model.B, model.C, model.mu, body.weights
     eno2_slopes(f, body.dr, pm, pp)
-    s_max = np.interp(v, body.tab_v, body.tab_max) if mu > 0.0 else 0.0
-    s_min = np.interp(v, body.tab_v, body.tab_min) if mu > 0.0 else np.inf
+    tabulated = mu > 0.0 or model.law != PAPER
+    s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
+    s_min = np.interp(v, body.tab_v, body.tab_min) if tabulated else np.inf
     force, volume = 0.0, 0.0
-    for j in range(f.size):
-        load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_max, s_min)
-        force += w[j] * load[j]
-        volume += w[j] * (f[j] - body.f0[j])
+    if model.law == PAPER:
+        for j in range(f.size):
+            load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_max, s_min)
+            force += w[j] * load[j]
+            volume += w[j] * (f[j] - body.f0[j])
+    else:
+        ratio = sliding_ratio(v, A, B, C, model.intact)
+        for j in range(f.size):
+            load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min)
+            volume += w[j] * (f[j] - body.f0[j])
+        force = polyline_force(f, body.dr, v, A, B, C, mu)
+    if model.crater_depth > 0.0:
+        factor = crater_factor(z, force, model.crater_depth, model.crater_slope)
+        force *= factor
+        for j in range(f.size):
+            load[j] *= factor
     mass = body.m0 - body.rho * volume
     return -force / mass, mass
 
@@ -235,12 +297,13 @@ def run(body, model, control, v0):
     f, f_half = body.f0.copy(), body.f0.copy()
     pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     z, v, t, steps, reason = 0.0, v0, 0.0, 0, RUNNING
-    acc, mass = _rates(body, model, v, f, pm, pp, load)
+    acc, mass = _rates(body, model, v, z, f, pm, pp, load)
     hist, rows = new_history(control.record, t, z, v, -acc, mass), 1
     while reason == RUNNING:
         dt = step_limit(control.dt, t, control.t_max)
         if k > 0.0:
-            bound = load_slope_bound(v, model.A, model.B, model.C, model.mu)
+            ratio = sliding_ratio(v, model.A, model.B, model.C, model.intact)
+            bound = load_slope_bound(v, model.A, model.B, model.C, model.mu, model.law, ratio)
             speed = k * velocity_power(v, q) * bound
             if speed * dt > control.cfl * dr:
                 dt = control.cfl * dr / speed
@@ -252,7 +315,8 @@ def run(body, model, control, v0):
             c = 0.5 * dt * k * velocity_power(v, q)
             for j in range(n):
                 f_half[j] = f[j] + c * load[j]
-            acc_half, _ = _rates(body, model, v_half, f_half, pm, pp, load_half)
+            z_half = z + 0.5 * dt * v
+            acc_half, _ = _rates(body, model, v_half, z_half, f_half, pm, pp, load_half)
             z += dt * v_half
             v_new = v + dt * acc_half
             c = dt * k * velocity_power(v_half, q)
@@ -267,7 +331,7 @@ def run(body, model, control, v0):
         v = 0.0 if (final or v_new < 0.0) else v_new
         t = min(t + dt, control.t_max)
         steps += 1
-        acc, mass = _rates(body, model, v, f, pm, pp, load)
+        acc, mass = _rates(body, model, v, z, f, pm, pp, load)
         hist, rows = add_row(hist, rows, control.record, t, z, v, -acc, mass)
         exhausted = f.max() >= body.length or mass <= 0.0
         reason = stop_reason(v, exhausted, t, control.t_max, steps, control.max_steps)
@@ -283,9 +347,17 @@ class Scheme:
     default_dt = 1e-5
     dt_fraction = 0.1
 
-    def __init__(self, projectile: Projectile, nodes: int, forcing, friction: float, v_max: float):
+    def __init__(
+        self,
+        projectile: Projectile,
+        nodes: int,
+        forcing: Forcing,
+        friction: float,
+        v_max: float,
+        law: int = PAPER,
+    ):
         grid = RadialGrid(projectile, nodes)
-        table = load_extrema(v_max, forcing, friction)
+        table = load_extrema(v_max, forcing, friction, law=law)
         self.r = grid.r
         self.body = Grid(
             grid.f0,

@@ -12,9 +12,14 @@ step, and with the two fixes the paper needs (see the book's errata table):
 Choices the paper leaves open, made here and listed in the book:
 
 * Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
-* Eq. (11) averages the angles of the two segments that meet at a node. At the tip the other
-  segment is the mirror image of the first (angle -theta_0), so the tip's angle is 0; at the
-  junction it is the shank (angle 0). With mu = 0 the tip therefore never moves.
+* Eq. (11) averages the angles of the two segments that meet at a node. At the junction the
+  other segment is the shank (angle 0). At the tip the paper gives no rule; ``tip`` picks one
+  (``replicate.procedure.TIP_RULES``): "mirror" (default) takes the mirror image of the first
+  segment (angle -theta_0), so the tip's angle is 0 and with mu = 0 the tip never moves;
+  "one-sided" gives the tip node the first segment's angle; "remesh" does too, moves the tip
+  node back along the axis to where the first segment, moved along its normal, meets it
+  (:func:`tip_recession`), lets the junction go back with a node that passes it, and
+  redistributes the nodes by arc length (:func:`remesh`) every :data:`REMESH_EVERY` steps.
 * A node whose radius would become negative is put on the axis (r = 0).
 * The junction node keeps r = a: it slides along the shank by Eq. (15) alone, as the default
   scheme's junction does, and the shank then starts at it (it loses pi a^2 rho_p per metre the
@@ -35,7 +40,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..abrasion import surface_speed, velocity_power
+from ..abrasion import PAPER, sliding_ratio, velocity_power, wear_speed
 from ..contour import Nose, folded, volume_and_force
 from ..forcing import normal_stress
 from ..geometry import Projectile
@@ -43,11 +48,14 @@ from ..stepping import (
     COLLAPSED_MOVING,
     FOLDED,
     MASS_GAIN,
+    MIRROR,
+    REMESH,
     RUNNING,
     THRUST,
     Control,
     Model,
     add_row,
+    crater_factor,
     new_history,
     step_limit,
     stop_reason,
@@ -55,6 +63,10 @@ from ..stepping import (
 
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
+#: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
+#: at the paper's test shots: every step and every 10 steps agree within 0.03 % in depth and mass
+#: loss (10 costs half as much); every 100 steps lets nodes crowd and gain mass (breakdown).
+REMESH_EVERY = 10
 
 
 class Contour:
@@ -88,14 +100,16 @@ def segment_angle(dr, dh):
 
 
 @njit(cache=True)
-def node_directions(r, h, cos_phi, sin_phi):
+def node_directions(r, h, cos_phi, sin_phi, tip=MIRROR):
     """Eqs. (11)-(12): fill cos and sin of each node's angle, the mean of its two segments' angles.
 
     Each segment's angle is Eq. (16)'s arctan(dr/dh), in (-pi/2, pi/2]: the direction of its unit
     vector turned to point towards the tail (a zero-length segment has angle 0). The mean of two
     such angles is the direction of the sum of the two unit vectors, so no trigonometric function
-    is needed. At the tip the other segment is the mirror image of the first; at the junction it
-    is the shank (angle 0). The two loops are branch-free so that the compiler vectorises them.
+    is needed. At the junction the other segment is the shank (angle 0); at the tip it is the
+    mirror image of the first (``tip`` = MIRROR: angle 0) or the first segment itself (ONE_SIDED
+    and REMESH: the first segment's angle). The two loops are branch-free so that the compiler
+    vectorises them.
     """
     n = r.size - 1
     for j in range(n):  # unit vectors of the segments, stored in place
@@ -104,7 +118,8 @@ def node_directions(r, h, cos_phi, sin_phi):
         inv = (-1.0 if dh < 0.0 else 1.0) / (length if length > 0.0 else 1.0)
         cos_phi[j + 1] = dh * inv if length > 0.0 else 1.0
         sin_phi[j + 1] = dr * inv
-    cos_phi[0], sin_phi[0] = cos_phi[1], -sin_phi[1]  # mirror image of the first segment
+    mirror = -1.0 if tip == MIRROR else 1.0  # the mirror image of the first segment, or itself
+    cos_phi[0], sin_phi[0] = cos_phi[1], mirror * sin_phi[1]
     for j in range(n + 1):  # bisect segment j-1 and segment j
         c1, s1 = cos_phi[j], sin_phi[j]
         c2, s2 = (cos_phi[j + 1], sin_phi[j + 1]) if j < n else (1.0, 0.0)
@@ -115,11 +130,46 @@ def node_directions(r, h, cos_phi, sin_phi):
         sin_phi[j] = y * inv
 
 
-def node_angles(r, h):
+def node_angles(r, h, tip: int = MIRROR):
     """The angle at each node (Eqs. (11)-(12)), in rad: the mean of its two segments' angles."""
-    c, s = np.empty(r.size), np.empty(r.size)
-    node_directions(np.asarray(r, float), np.asarray(h, float), c, s)
+    c, s = np.empty(np.size(r)), np.empty(np.size(r))
+    node_directions(np.asarray(r, float), np.asarray(h, float), c, s, tip)
     return np.arctan2(s, c)
+
+
+@njit(cache=True)
+def tip_recession(kv_dt, sigma, sin_theta, cos_theta, mu, law, ratio):
+    """How far in m the tip node on the axis moves back in one step under the "remesh" rule.
+
+    The first segment, moved along its normal by v_a dt (:func:`replicate.abrasion.wear_speed`
+    at the tip's one-sided angle theta, load ``sigma`` in Pa, ``kv_dt`` = k Vz^(2q-1) dt), meets
+    the axis v_a dt / sin(theta) further back; that is the homogeneity of ``wear_speed`` with
+    (1, cot theta). A first segment along the axis (sin theta = 0) gives infinity, which the
+    kernel clips at the next node.
+    """
+    if sin_theta <= 0.0:
+        return np.inf
+    return wear_speed(kv_dt, sigma, 1.0, cos_theta / sin_theta, mu, law, ratio)
+
+
+@njit(cache=True)
+def remesh(r, h, arc, target):
+    """Redistribute the nodes of the contour (``r``, ``h`` in m) evenly by arc length, in place.
+
+    The tip (first) and junction (last) nodes stay; every other node is put on the old polyline
+    at its share of the arc length, so the new contour is inscribed in the old one. ``arc`` and
+    ``target`` are work arrays of the same size.
+    """
+    n = r.size
+    arc[0] = 0.0
+    for j in range(1, n):
+        dr, dh = r[j] - r[j - 1], h[j] - h[j - 1]
+        arc[j] = arc[j - 1] + np.sqrt(dr * dr + dh * dh)
+    for j in range(n):
+        target[j] = arc[n - 1] * j / (n - 1)
+    new_r, new_h = np.interp(target, arc, r), np.interp(target, arc, h)
+    for j in range(1, n - 1):
+        r[j], h[j] = new_r[j], new_h[j]
 
 
 def frustum_volume(r, h) -> float:
@@ -175,14 +225,19 @@ def run(body, model, control, v0):
     ``body`` is a :class:`Nodes`, ``model`` and ``control`` the records of
     :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
     :mod:`replicate.stepping` (named by ``replicate.procedure.REASONS``). The junction node (the
-    last) keeps r = a: it slides along the shank (Eq. (15) only).
+    last) keeps r = a: it slides along the shank (Eq. (15) only). ``model.tip`` picks the tip
+    rule (:func:`node_directions`; REMESH also moves the tip node along the axis by
+    :func:`tip_recession` and calls :func:`remesh` every :data:`REMESH_EVERY` steps),
+    ``model.law`` the wear law (:func:`replicate.abrasion.wear_speed`); in Forrestal's crater
+    the load is scaled by :func:`replicate.stepping.crater_factor`.
     """
-    r0, h0, rho, mu = body.r0, body.h0, body.rho, model.mu
+    r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, model.tip
     n = r0.size
     radius = r0[n - 1]
     shank_area = np.pi * radius * radius
     r, h = r0.copy(), h0.copy()
     cos_phi, sin_phi, sigma = np.empty(n), np.empty(n), np.zeros(n)
+    arc, target = np.empty(n), np.empty(n)
     z, v, t, a, steps, reason = 0.0, v0, 0.0, 0.0, 0, RUNNING  # a_0 = 0
     mass = body.shank_mass + rho * volume_and_force(sigma, r, h, 0.0)[0]
     hist, rows = new_history(control.record, t, z, v, -a, mass), 1
@@ -194,15 +249,29 @@ def run(body, model, control, v0):
         z += v * dt + 0.5 * a * dt * dt  # Eqs. (8)-(9)
         v = 0.0 if final else v + a * dt  # Eq. (10)
         t = min(t + dt, control.t_max)  # Eq. (22)
-        node_directions(r, h, cos_phi, sin_phi)  # angles at time level i
+        node_directions(r, h, cos_phi, sin_phi, tip)  # angles at time level i
         kv_dt = model.k * velocity_power(v, model.q) * dt
+        ratio = 1.0 if law == PAPER else sliding_ratio(v, model.A, model.B, model.C, model.intact)
         for j in range(n):
             sin_j = sin_phi[j]  # Vn = Vz sin(phi), Eq. (11)
             sigma[j] = normal_stress(v, sin_j, sin_j * sin_j, model.A, model.B, model.C)  # Eq. (17)
-            va_dt = surface_speed(kv_dt, sigma[j], sin_phi[j], cos_phi[j], mu)  # Eq. (13), times dt
+        factor = 1.0
+        if model.crater_depth > 0.0 and z < model.crater_depth:
+            tunnel = volume_and_force(sigma, r, h, mu)[1]
+            factor = crater_factor(z, tunnel, model.crater_depth, model.crater_slope)
+        h_tip = h[0]
+        for j in range(n):
+            sigma[j] *= factor
+            va_dt = wear_speed(kv_dt, sigma[j], sin_phi[j], cos_phi[j], mu, law, ratio)  # Eq. (13)
             r[j] = max(r[j] - va_dt * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
             h[j] += va_dt * sin_phi[j]  # Eq. (15)
         r[n - 1] = radius  # the junction stays on the shank
+        if tip == REMESH:
+            recession = tip_recession(kv_dt, sigma[0], sin_phi[0], cos_phi[0], mu, law, ratio)
+            h[0] = min(h_tip + recession, h[1])  # not past the next node: no fold
+            h[n - 1] = max(h[n - 1], h[n - 2])  # the junction goes back with a node behind it
+            if kv_dt > 0.0 and (steps + 1) % REMESH_EVERY == 0:  # only after the nodes moved
+                remesh(r, h, arc, target)
         mass_before = mass
         volume, force = volume_and_force(sigma, r, h, mu)  # Eqs. (18)-(20), (18) fixed
         volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
@@ -226,7 +295,15 @@ class Scheme:
     default_dt = 2.5e-7
     dt_fraction = 0.01
 
-    def __init__(self, projectile: Projectile, nodes: int, forcing, friction: float, v_max: float):
+    def __init__(
+        self,
+        projectile: Projectile,
+        nodes: int,
+        forcing,
+        friction: float,
+        v_max: float,
+        law: int = PAPER,
+    ):
         contour = Contour(projectile, nodes)
         self.body = Nodes(
             contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length
