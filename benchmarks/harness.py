@@ -42,6 +42,7 @@ import tempfile
 import time
 import timeit
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
 from importlib import metadata
 from pathlib import Path
 
@@ -602,28 +603,35 @@ def bench_scaling(c3, wp) -> dict:
 def bench_calibration_grid() -> dict:
     """The calibration grid of one series, one worker against :data:`GRID_WORKERS` (wall time).
 
-    :func:`replicate.studies.calibration.likelihood_grid` for :data:`GRID_SERIES` on the
+    :func:`replicate.studies.calibration.likelihood_grid` for :data:`GRID_SERIES` at the
     calibration chapter's numerics, its ``KAPPAS`` and every :data:`GRID_A_STRIDE`-th of its
-    ``A_FACTORS``, with ``workers=1`` (in this process) and with a pool of :data:`GRID_WORKERS`
-    processes started by the call. Wall time, since CPU time would not count the workers; it therefore
-    depends on what else the machine runs.
+    ``A_FACTORS``: with ``workers=1`` (in this process); with ``workers=GRID_WORKERS`` (a pool
+    started by the call, whose workers make their first kernel calls in it); and on a pool that
+    has already run one grid (``executor=``, as ``calibrate`` shares one pool between series).
+    Wall time, since CPU time would not count the workers; it therefore depends on what else the
+    machine runs.
     """
     s = calibration.series(GRID_SERIES)
     A = calibration.A_FACTORS[::GRID_A_STRIDE] * s.forcing.A
     kappas = calibration.KAPPAS
 
-    def grid(workers):
+    def grid(**how):
         return lambda: calibration.likelihood_grid(
-            s, A, kappas, numerics=calibration.NUMERICS, workers=workers
+            s, A, kappas, numerics=calibration.NUMERICS, **how
         )
 
-    serial, pooled = grid(1)(), grid(GRID_WORKERS)()
-    timed = measure_alternating(
-        {"serial": grid(1), "parallel": grid(GRID_WORKERS)},
-        repeats=SERIES_REPEATS,
-        number=1,
-        clock=time.perf_counter,
-    )
+    with ProcessPoolExecutor(GRID_WORKERS) as pool:
+        serial, pooled = grid(workers=1)(), grid(executor=pool)()
+        timed = measure_alternating(
+            {
+                "serial": grid(workers=1),
+                "new_pool": grid(workers=GRID_WORKERS),
+                "warm_pool": grid(executor=pool),
+            },
+            repeats=SERIES_REPEATS,
+            number=1,
+            clock=time.perf_counter,
+        )
     return {
         "series": GRID_SERIES,
         "grid": [int(A.size), int(kappas.size)],
@@ -632,10 +640,10 @@ def bench_calibration_grid() -> dict:
         "runs": int(A.size * kappas.size * s.depths.size),
         "workers": GRID_WORKERS,
         "repeats": SERIES_REPEATS,
-        "serial_s": timed["serial"]["s"],
-        "parallel_s": timed["parallel"]["s"],
+        **{f"{k}_s": t["s"] for k, t in timed.items()},
         "samples_s": {k: t["samples_s"] for k, t in timed.items()},
-        "ratio_serial_to_parallel": ratio(timed["serial"], timed["parallel"])["of_medians"],
+        "ratio_serial_to_new_pool": ratio(timed["serial"], timed["new_pool"])["of_medians"],
+        "ratio_serial_to_warm_pool": ratio(timed["serial"], timed["warm_pool"])["of_medians"],
         "same_loglik": bool(np.array_equal(serial.log_likelihood, pooled.log_likelihood)),
         "load_average": list(os.getloadavg()),
     }

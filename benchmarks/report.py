@@ -255,11 +255,19 @@ def _grid(res: dict) -> list[str]:
             f"Calibration grid, series {grid['series']!r}: {grid['grid'][0]} x {grid['grid'][1]} "
             f"(A, kappa) points, {grid['runs']} runs; wall time, median of {grid['repeats']}"
         ),
-        *_head("workers", "wall s"),
-        _row(1, f"{grid['serial_s']:.3g}"),
-        _row(grid["workers"], f"{grid['parallel_s']:.3g}"),
-        _row("ratio 1 worker / pool", f"{grid['ratio_serial_to_parallel']:.2f}x"),
-        _row("same log-likelihood", grid["same_loglik"]),
+        *_head("how", "wall s", "ratio to 1 worker"),
+        _row("1 worker", f"{grid['serial_s']:.3g}", ""),
+        _row(
+            f"new pool of {grid['workers']}",
+            f"{grid['new_pool_s']:.3g}",
+            f"{grid['ratio_serial_to_new_pool']:.2f}x",
+        ),
+        _row(
+            f"warm pool of {grid['workers']}",
+            f"{grid['warm_pool_s']:.3g}",
+            f"{grid['ratio_serial_to_warm_pool']:.2f}x",
+        ),
+        f"Same log-likelihood with and without the pool: {grid['same_loglik']}",
     ]
 
 

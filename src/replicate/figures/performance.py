@@ -177,10 +177,11 @@ def grid_summary(results: dict) -> str:
     return (
         f"The calibration grid of the series {grid['series']!r} ({grid['grid'][0]} values of A x "
         f"{grid['grid'][1]} of kappa, {grid['runs']} runs) took {grid['serial_s']:.2g} s with one "
-        f"worker and {grid['parallel_s']:.2g} s with a pool of {grid['workers']} processes "
-        f"(wall time, median of {grid['repeats']}; ratio {grid['ratio_serial_to_parallel']:.2f}), "
-        f"with {same} log-likelihoods; the load average of the machine was "
-        f"{grid['load_average'][0]:.1f} at the time."
+        f"worker, {grid['new_pool_s']:.2g} s on a new pool of {grid['workers']} processes and "
+        f"{grid['warm_pool_s']:.2g} s on a pool that had run it once (wall time, median of "
+        f"{grid['repeats']}: speed-ups {grid['ratio_serial_to_new_pool']:.2f} and "
+        f"{grid['ratio_serial_to_warm_pool']:.2f}), with {same} log-likelihoods; the load average "
+        f"of the machine was {grid['load_average'][0]:.1f} at the time."
     )
 
 
