@@ -20,7 +20,7 @@ from .procedure import SCHEMES, sweep
 from .studies import artefact
 from .studies import verdict as depth_verdict
 
-__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers"]
+__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "stable"]
 
 #: Short names of the schemes in the table's cells.
 SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
@@ -39,6 +39,17 @@ CLAIMS = (
 #: agreement" of depth a mean absolute error within 10 % in both cases, "within a few percent"
 #: an abrasion effect on depth of at most 5 %, the rigid limit within 0.1 %.
 ALMOST_IDENTICAL, GOOD_AGREEMENT, FEW_PERCENT, RIGID_TOLERANCE = 0.10, 10.0, 0.05, 1e-3
+
+
+def stable(value, digits: int = 6):
+    """``value`` rounded to ``digits`` significant digits (integers and non-numbers unchanged).
+
+    For numbers the book stores (myst-nb glue): the last bits of a float move with harmless
+    changes of the arithmetic, and the stored outputs must not.
+    """
+    if isinstance(value, bool) or not isinstance(value, float | np.floating):
+        return value
+    return float(f"{float(value):.{digits}g}")
 
 
 def case_numbers(case, convergence: pd.DataFrame) -> dict:

@@ -150,7 +150,6 @@ def fig_parity(pred: pd.DataFrame):
                 (r["depth_m"], yy),
                 xytext=(6, -12) if k % 2 == 0 else (-22, 6),
                 textcoords="offset points",
-                fontsize=9,
             )
     for ax in axes:
         ax.set_ylabel("predicted depth (m)")
@@ -160,7 +159,6 @@ def fig_parity(pred: pd.DataFrame):
         "filled: known Moh (cases 3, 5)\nopen + bar: Moh 3-7 (aggregate unknown)",
         transform=axes[1].transAxes,
         va="top",
-        fontsize=9,
     )
     handles, labels = axes[0].get_legend_handles_labels()
     grid[1, 1].set_axis_off()
@@ -259,7 +257,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
         ax.set_title(f"{name} (Moh {'unknown' if np.isnan(moh) else f'{moh:.0f} known'})")
         ax.set_xlabel("striking velocity (m/s)")
         ax.set_ylabel("depth (m)")
-        ax.legend(loc="upper left", fontsize=9)
+        ax.legend(loc="upper left")
         shots.append(
             pd.DataFrame(
                 {
@@ -320,7 +318,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
     ax.set_title("(a) mass loss; lines: 1 - exp(-p X^q)")
-    ax.legend(fontsize=9, loc="upper left")
+    ax.legend(loc="upper left")
     prof = noses["profiles"]
     ml_colors = dict(
         zip(sorted(prof["target_mass_loss"].unique()), ["tab:orange", "tab:purple", "tab:brown"])
@@ -346,7 +344,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ax.set_xlabel("h from the original tip (mm)")
         ax.set_ylabel("radius r (mm)")
         ax.set_title(f"{tag} case {number}: noses at equal mass loss")
-        ax.legend(fontsize=9, loc="lower right")
+        ax.legend(loc="lower right")
     data = {
         "mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
         "profiles": prof[["case", "target_mass_loss", "law", "r_m", "h_m"]],
@@ -404,7 +402,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("depth / depth at mu = 0")
     ax.set_title("(a) paper scheme; thin: rigid projectile")
-    ax.legend(fontsize=9, ncol=2, loc="lower right")
+    ax.legend(ncol=2, loc="lower right")
     ax = axes[0, 1]
     for number, marker in ((3, "o"), (5, "s")):
         for mu in sorted(summ["friction"].unique()):
@@ -425,7 +423,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
     ax.set_title("(b) default scheme; line: 1 - exp(-p X^q)")
-    ax.legend(fontsize=9, ncol=2, loc="upper left")
+    ax.legend(ncol=2, loc="upper left")
     ax = axes[1, 0]
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
@@ -445,7 +443,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set_xlabel("h from the original tip (mm)")
     ax.set_ylabel("radius r (mm)")
     ax.set_title(f"(c) case 3 noses at {v_nose:.0f} m/s")
-    ax.legend(fontsize=9, ncol=2, loc="lower right")
+    ax.legend(ncol=2, loc="lower right")
     ax = axes[1, 1]
     for (scheme, mu), s in convergence.groupby(["scheme", "friction"], sort=False):
         ax.plot(
@@ -467,7 +465,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
         f"(d) grid check, case {convergence['case'].iloc[0]}, "
         f"{convergence['striking_velocity_m_s'].iloc[0]:.0f} m/s"
     )
-    ax.legend(fontsize=9, ncol=3, loc="upper center")
+    ax.legend(ncol=3, loc="upper center")
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
 
@@ -536,5 +534,5 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_xlabel("elasticity d ln y / d ln x")
         ax.set_title(f"{title}, ranked by the largest |elasticity|")
-        ax.legend(fontsize=9, loc="lower right" if col == "elasticity_depth" else "center right")
+        ax.legend(loc="lower right" if col == "elasticity_depth" else "center right")
     return fig, pd.DataFrame(rows)

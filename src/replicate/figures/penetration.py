@@ -279,7 +279,6 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
         color="tab:red",
         ha="right",
         va="center",
-        fontsize=9,
     )
     ax.text((z_tip - 0.5 * l) * mm - 0.5, -0.6, "h", color="tab:green", ha="right", va="top")
     ax.text(z_tip * mm + 0.7, 1.3 * a * mm, "r", color="tab:green", ha="left", va="center")
@@ -300,7 +299,6 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
         -a * mm + 0.6,
         "junction",
         color="0.4",
-        fontsize=9,
         ha="left",
         va="bottom",
     )
@@ -311,9 +309,8 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     ax.set_ylabel("X (mm)")
     ax.set_title(
         f"CRH-{proj.crh:g} ogive, d = {proj.diameter * mm:.1f} mm, nose length l = {l * mm:.1f} mm",
-        fontsize=9,
     )
-    ax.legend(loc="lower left", fontsize=9)
+    ax.legend(loc="lower left")
     vec = pd.DataFrame(vectors, columns=["name", "Z_m", "X_m", "dZ_m", "dX_m"])
     return fig, {"contour": contour, "nodes": node_table, "vectors": vec}
 
@@ -419,7 +416,7 @@ def fig5(
     )
     table["marked"] = table["marked_flags"] != ""
 
-    fig, ax = _axes(ax)
+    fig, ax = _axes(ax, figsize=(7.0, 6.6))
     ax.plot(
         v,
         curves["depth_rigid_m"],
@@ -476,7 +473,8 @@ def fig5(
     ax.set_ylabel("depth of penetration (m)")
     ax.set_xlim(0, v.max())
     ax.set_ylim(bottom=0)
-    ax.legend(loc="upper left", fontsize=9)
+    # below the axes, so that it hides no curve or shot
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))
     return fig, {"curves": curves, "shots": table}
 
 
@@ -686,7 +684,6 @@ def nose_shapes(
         ax.set_title(
             f"{sid}: Vs = {row['striking_velocity_m_s']:.0f} m/s, "
             f"measured depth {row['depth_measured_m']:.2f} m",
-            fontsize=9,
         )
         ax.set_aspect("equal")
         ax.set_xlim(-2.0, shank_to_m * _MM)
@@ -702,9 +699,7 @@ def nose_shapes(
         Line2D([], [], **styles["godunov"], label="predicted, default scheme"),
     ]
     fig.legend(handles=handles, loc="outside lower center", ncols=2)
-    fig.suptitle(
-        f"Fig. {number}: case {c.number} ({c.aggregate}); {NO_SILHOUETTES_NOTE}", fontsize=9
-    )
+    fig.suptitle(f"Fig. {number}: case {c.number} ({c.aggregate}); {NO_SILHOUETTES_NOTE}")
     return fig, {"contours": contours, "summary": summary}
 
 
@@ -793,21 +788,17 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
                 d["striking_velocity_m_s"], d["depth_vs_default_percent"], label=label, **st
             )
     axes[0].set_ylabel("|depth / exact - 1| (%)")
-    axes[0].set_title("(a) no abrasion: procedure against the exact rigid depth", fontsize=9)
+    axes[0].set_title("(a) no abrasion: procedure against the exact rigid depth")
     axes[1].set_ylabel("|dm/m0 / exact - 1| (%)")
-    axes[1].set_title(
-        "(b) with abrasion: mass loss against the exact integral of Eq. (4)", fontsize=9
-    )
+    axes[1].set_title("(b) with abrasion: mass loss against the exact integral of Eq. (4)")
     for ax, loc in zip(axes[:2], ("upper right", "lower left")):
         ax.set_yscale("log")
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
-        ax.legend(fontsize=9, ncols=2, loc=loc)
+        ax.legend(ncols=2, loc=loc)
     axes[2].axhline(0.0, color="0.4", lw=0.8)
     axes[2].set_ylabel("paper / default - 1 (%)")
-    axes[2].set_title(
-        "(c) with abrasion: depth of the paper scheme against the default scheme", fontsize=9
-    )
-    axes[2].legend(fontsize=9, loc="upper left")
+    axes[2].set_title("(c) with abrasion: depth of the paper scheme against the default scheme")
+    axes[2].legend(loc="upper left")
     axes[2].set_xlabel("striking velocity Vs (m/s)")
     return fig, data
 
@@ -850,7 +841,7 @@ def convergence_figure(study: dict):
         One row per run and quantity: ``case``, ``scheme``, ``parameter``, ``level``, ``dt_s``,
         ``cfl``, ``nodes``, ``striking_velocity_m_s``, ``quantity``, ``value``,
         ``reference_value``, ``rel_error`` (|value/reference - 1|; zero errors are not drawn on
-        the log scale). Rows (depth, mass loss) by columns (scheme and refined parameter).
+        the log scale). Columns (depth, mass loss) by rows (scheme and refined parameter).
     """
     runs, summary = study["runs"], study["summary"]
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
@@ -866,14 +857,15 @@ def convergence_figure(study: dict):
 
     columns = [(s, p) for s in SCHEMES for p in ("dt", "nodes")]
     quantities = [("depth_m", "depth"), ("mass_loss", "mass loss")]
-    fig, axes = plt.subplots(2, 4, figsize=(7.6, 4.8), sharey="row")
+    # one row per scheme and refined parameter, one column per quantity: two panels side by side
+    fig, axes = plt.subplots(4, 2, figsize=(7.0, 10.0), sharey="col")
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
     cmap = plt.get_cmap("viridis")
     colour = {v: cmap(0.85 * k / max(len(speeds) - 1, 1)) for k, v in enumerate(speeds)}
     markers = {3: "o", 5: "s"}
     for i, (quantity, qname) in enumerate(quantities):
         for j, (scheme, parameter) in enumerate(columns):
-            ax = axes[i, j]
+            ax = axes[j, i]
             sel = data[
                 (data["scheme"] == scheme)
                 & (data["parameter"] == parameter)
@@ -898,20 +890,16 @@ def convergence_figure(study: dict):
             ax.set_xticks(
                 ticks,
                 [f"{x:g}" for x in ticks],
-                fontsize=9,
                 rotation=45 if parameter == "dt" else 0,
             )
             ax.xaxis.set_minor_locator(plt.NullLocator())
+            ax.set_title(
+                f"{qname}: {'default' if scheme == 'godunov' else 'paper'} scheme, "
+                f"{'time step' if parameter == 'dt' else 'cells'} refined"
+            )
+            ax.set_xlabel("largest Δt (µs)" if parameter == "dt" else "cells on the nose")
             if i == 0:
-                ax.set_title(
-                    f"{'default' if scheme == 'godunov' else 'paper'} scheme,\n"
-                    f"{'time step' if parameter == 'dt' else 'cells'} refined",
-                    fontsize=9,
-                )
-            if i == 1:
-                ax.set_xlabel("largest Δt (µs)" if parameter == "dt" else "cells on the nose")
-            if j == 0:
-                ax.set_ylabel(f"{qname}: |f / f* - 1| (%)")
+                ax.set_ylabel("|f / f* - 1| (%)")
     handles = [Line2D([], [], color=colour[v], lw=1.5, label=f"{v:.0f} m/s") for v in speeds]
     handles += [
         Line2D(
@@ -925,7 +913,7 @@ def convergence_figure(study: dict):
         for n in sorted(pd.unique(data["case"]))
     ]
     handles.append(Line2D([], [], color="0.4", ls=":", label="0.1 %"))
-    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=9)
+    fig.legend(handles=handles, loc="outside lower center", ncols=4)
     return fig, data
 
 
@@ -1089,7 +1077,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
                     **{k: x for k, x in style.items() if k != "label"},
                 )
             ax.axhline(a * _MM, color="0.6", lw=0.6, ls=":")
-            ax.set_title(f"case {n}, Vs = {vs:.0f} m/s", fontsize=9)
+            ax.set_title(f"case {n}, Vs = {vs:.0f} m/s")
             ax.set_ylim(-0.6, 1.15 * a * _MM)
             if j == 0:
                 ax.set_ylabel("r (mm)")
@@ -1102,5 +1090,5 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
         Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius a"),
     ]
     handles += [Line2D([], [], **style) for style in marks.values()]
-    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=9)
+    fig.legend(handles=handles, loc="outside lower center", ncols=3)
     return fig, {"contours": contours, "summary": summary}
