@@ -230,3 +230,55 @@ def test_invalid_runs_are_not_drawn():
         and math.isnan(first["depth_error"])
         and math.isnan(first["mass_loss_error"])
     )
+
+
+def test_work_precision_figure_plots_the_errors_against_the_reference():
+    fig, data = fp.fig_work_precision(RESULTS)
+    plt.close(fig)
+    wp = RESULTS["work_precision"]
+    assert set(data["method"]) == {m["label"] for m in wp["methods"].values()}
+    for meth in wp["methods"].values():
+        d = data[data["method"] == meth["label"]]
+        ref = meth["reference"]["depth_m"]["value"]
+        err = np.abs(d["depth_m"] - ref) / abs(ref)
+        plotted = d["depth_error"].to_numpy()
+        drawn = np.isfinite(plotted)
+        assert drawn.any()
+        assert np.allclose(plotted[drawn], err[drawn], rtol=1e-12)
+        assert d["default_numerics"].sum() <= 1
+        assert (np.diff(d["steps"]) >= 0).all()  # finer dt, more steps
+    mid = wp["methods"]["godunov_midpoint"]["reference"]["mass_loss"]["value"]
+    assert math.isclose(mid, wp["mass_loss_exact"], rel_tol=1e-6)  # Eq. (4) holds
+
+
+def test_spatial_and_scaling_figures_plot_the_stored_fits():
+    fig, data = fp.fig_spatial_convergence(RESULTS)
+    plt.close(fig)
+    assert list(data["nodes"]) == [r["nodes"] for r in RESULTS["spatial"]["rows"]]
+    fig, data = fp.fig_scaling(RESULTS)
+    plt.close(fig)
+    nodes = data["nodes"]
+    for key, e in RESULTS["scaling"]["nodes"]["exponent_seconds_per_step"].items():
+        d = nodes[nodes["implementation"].str.contains(key, regex=False)]
+        big = d[d["nodes"] >= 64]
+        slope = np.polyfit(np.log(big["nodes"]), np.log(big["cpu_s_per_step"]), 1)[0]
+        assert math.isclose(slope, e["nodes_ge_64"], rel_tol=1e-9)
+    assert np.allclose(nodes["cpu_s_per_step"], nodes["cpu_s"] / nodes["steps"], rtol=1e-12)
+
+
+def test_speed_figure_gives_the_stored_ratio_and_counts():
+    fig, data = fp.fig_speed(RESULTS)
+    plt.close(fig)
+    single = data[data["panel"] == "single run"].set_index("what")
+    ratio = (
+        single.loc["baseline (plain Python)", "cpu_s"]
+        / single.loc["package, scheme='paper'", "cpu_s"]
+    )
+    assert math.isclose(ratio, RESULTS["single_run"]["ratio_baseline_to_paper"], rel_tol=1e-12)
+    sweep = data[data["panel"] == "sweep"]
+    assert sweep["runs"].sum() == sum(RESULTS["sweep"]["runs"].values())
+    assert sweep["invalid_runs"].sum() == sum(RESULTS["sweep"]["invalid_runs"].values())
+    speed = next(t for t in RESULTS["targets"] if t["name"] == "speedup")
+    assert speed["met"] == (
+        RESULTS["single_run"]["ratio_baseline_to_paper"] >= harness.TARGET_RATIO
+    )
