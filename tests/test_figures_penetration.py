@@ -212,3 +212,10 @@ def test_convergence_figure_errors_are_against_the_reference():
     d = data[data["quantity"] == "depth_m"].sort_values("level")
     ref = cv.extrapolate(runs.sort_values("level")["depth_m"].to_numpy()).value
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
+
+
+def test_nose_shapes_draw_given_data():
+    data = pen.nose_data(5)
+    fig, out = pen.fig7(data=data)
+    assert out is data
+    assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())

@@ -573,46 +573,22 @@ def _contour_rows(nose, **labels) -> pd.DataFrame:
     )
 
 
-def nose_shapes(
-    case_number: int,
-    figure_number: int | None = None,
-    numerics: Numerics | None = None,
-    shank_to_m: float = 0.05,
-):
-    """Original and predicted nose shapes at the striking velocities of the case's test shots.
-
-    One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
-    the paper's scheme (red solid, the paper's convention for its prediction) and of the
-    default scheme (blue dash-dot), each mirrored about the axis
-    and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
-    not available; the figure says so.
+def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: float = 0.05) -> dict:
+    """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the case.
 
     Parameters
     ----------
     case_number : int
-        3 (the paper's Fig. 6) or 5 (Fig. 7).
-    figure_number : int, optional
-        Number shown in the title (default 6 for case 3, 7 for case 5).
     numerics : replicate.Numerics, optional
     shank_to_m : float
-        Axial position in m up to which the shank is drawn.
+        Axial position in m up to which the shank is given (and drawn).
 
     Returns
     -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"contours"``: ``shot_id``, ``striking_velocity_m_s``, ``curve`` ("original", "godunov",
-        "paper"), ``part`` ("nose": the contour tip -> junction, :attr:`replicate.Result.nose`;
-        "shank": the two points of the drawn shank), ``point``, ``h_m``, ``r_m`` (the upper half;
-        the lower half drawn is its mirror image). ``"summary"``: per shot ``shot_id``,
-        ``striking_velocity_m_s``, ``depth_measured_m``, ``nose_length_original_m``,
-        ``nose_length_godunov_m``, ``nose_length_paper_m`` (:attr:`replicate.Nose.length`: from the
-        front of the body to the junction; the paper scheme's zero-radius needle is not counted),
-        ``body_front_godunov_m``, ``body_front_paper_m`` (axial position of that front, from the
-        original tip), ``mass_loss_godunov``, ``mass_loss_paper`` (fractions), ``depth_godunov_m``,
-        ``depth_paper_m``.
+    dict of pandas.DataFrame
+        ``"contours"`` and ``"summary"`` as described in :func:`nose_shapes`.
     """
     c = _case(case_number)
-    number = figure_number if figure_number is not None else {3: 6, 5: 7}.get(c.number)
     shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
     a = c.projectile.radius
     frames, summary = [], []
@@ -655,7 +631,57 @@ def nose_shapes(
             }
         )
     contours = pd.concat(frames, ignore_index=True)
-    summary = pd.DataFrame(summary)
+    return {"contours": contours, "summary": pd.DataFrame(summary)}
+
+
+def nose_shapes(
+    case_number: int,
+    figure_number: int | None = None,
+    numerics: Numerics | None = None,
+    shank_to_m: float = 0.05,
+    data: dict | None = None,
+):
+    """Original and predicted nose shapes at the striking velocities of the case's test shots.
+
+    One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
+    the paper's scheme (red solid, the paper's convention for its prediction) and of the
+    default scheme (blue dash-dot), each mirrored about the axis
+    and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
+    not available; the figure says so.
+
+    Parameters
+    ----------
+    case_number : int
+        3 (the paper's Fig. 6) or 5 (Fig. 7).
+    figure_number : int, optional
+        Number shown in the title (default 6 for case 3, 7 for case 5).
+    numerics : replicate.Numerics, optional
+    shank_to_m : float
+        Axial position in m up to which the shank is drawn.
+    data : dict, optional
+        :func:`nose_data` of this case (computed here with ``numerics`` and ``shank_to_m`` if
+        not given).
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, dict of pandas.DataFrame)
+        ``"contours"``: ``shot_id``, ``striking_velocity_m_s``, ``curve`` ("original", "godunov",
+        "paper"), ``part`` ("nose": the contour tip -> junction, :attr:`replicate.Result.nose`;
+        "shank": the two points of the drawn shank), ``point``, ``h_m``, ``r_m`` (the upper half;
+        the lower half drawn is its mirror image). ``"summary"``: per shot ``shot_id``,
+        ``striking_velocity_m_s``, ``depth_measured_m``, ``nose_length_original_m``,
+        ``nose_length_godunov_m``, ``nose_length_paper_m`` (:attr:`replicate.Nose.length`: from the
+        front of the body to the junction; the paper scheme's zero-radius needle is not counted),
+        ``body_front_godunov_m``, ``body_front_paper_m`` (axial position of that front, from the
+        original tip), ``mass_loss_godunov``, ``mass_loss_paper`` (fractions), ``depth_godunov_m``,
+        ``depth_paper_m``.
+    """
+    c = _case(case_number)
+    number = figure_number if figure_number is not None else {3: 6, 5: 7}.get(c.number)
+    data = nose_data(case_number, numerics, shank_to_m) if data is None else data
+    contours, summary = data["contours"], data["summary"]
+    shots = summary[["shot_id"]]
+    a = c.projectile.radius
 
     n = len(shots)
     ncols = 2
@@ -700,17 +726,17 @@ def nose_shapes(
     ]
     fig.legend(handles=handles, loc="outside lower center", ncols=2)
     fig.suptitle(f"Fig. {number}: case {c.number} ({c.aggregate}); {NO_SILHOUETTES_NOTE}")
-    return fig, {"contours": contours, "summary": summary}
+    return fig, data
 
 
-def fig6(numerics: Numerics | None = None):
+def fig6(numerics: Numerics | None = None, data: dict | None = None):
     """The paper's Fig. 6 (called Fig. 7 in its section 3.3): nose shapes of case 3, see :func:`nose_shapes`."""
-    return nose_shapes(3, 6, numerics)
+    return nose_shapes(3, 6, numerics, data=data)
 
 
-def fig7(numerics: Numerics | None = None):
+def fig7(numerics: Numerics | None = None, data: dict | None = None):
     """The paper's Fig. 7 (called Fig. 8 in its section 3.3): nose shapes of case 5, see :func:`nose_shapes`."""
-    return nose_shapes(5, 7, numerics)
+    return nose_shapes(5, 7, numerics, data=data)
 
 
 # ----------------------------------------------------------------- procedure chapter helpers
@@ -1091,4 +1117,4 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     ]
     handles += [Line2D([], [], **style) for style in marks.values()]
     fig.legend(handles=handles, loc="outside lower center", ncols=3)
-    return fig, {"contours": contours, "summary": summary}
+    return fig, data
