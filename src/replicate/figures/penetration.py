@@ -1117,4 +1117,4 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     ]
     handles += [Line2D([], [], **style) for style in marks.values()]
     fig.legend(handles=handles, loc="outside lower center", ncols=3)
-    return fig, data
+    return fig, {"contours": contours, "summary": summary}
