@@ -12,7 +12,14 @@ import pandas as pd
 
 from ..studies import validation as val
 
-__all__ = ["fig_depth_curves", "fig_friction", "fig_parity", "fig_peer_laws", "fig_sensitivity"]
+__all__ = [
+    "depth_curve_data",
+    "fig_depth_curves",
+    "fig_friction",
+    "fig_parity",
+    "fig_peer_laws",
+    "fig_sensitivity",
+]
 
 _SERIES_STYLE = {
     "forrestal1994": ("tab:red", "s"),
@@ -175,12 +182,23 @@ CURVE_SETS = {
 }
 
 
-def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
+def depth_curve_data(sets=None, points: int = 16) -> pd.DataFrame:
+    """:func:`replicate.studies.validation.velocity_curves` of each set of ``sets`` (default
+    :data:`CURVE_SETS`: set -> velocity range in m/s), ``points`` velocities each."""
+    sets = CURVE_SETS if sets is None else sets
+    return pd.concat(
+        [val.velocity_curves(name, np.linspace(v0, v1, points)) for name, (v0, v1) in sets.items()],
+        ignore_index=True,
+    )
+
+
+def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=None):
     """Depth against striking velocity for a few sets: the models and the measured shots.
 
     Per set (:data:`CURVE_SETS`): rigid procedure, the procedure with abrasion at Moh 3 and 7
     (band shaded; the known Moh drawn bold), the paper's scheme at the known Moh, Forrestal's
-    closed form, and the set's measured depths (flagged ones circled).
+    closed form, and the set's measured depths (flagged ones circled). Draws ``curves``
+    (:func:`depth_curve_data`, computed from ``sets`` and ``points`` if not given).
 
     Returns
     -------
@@ -190,11 +208,11 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
         ``marked``).
     """
     sets = CURVE_SETS if sets is None else sets
+    curves = depth_curve_data(sets, points) if curves is None else curves
     fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
-    curves, shots = [], []
-    for ax, (name, (v0, v1)) in zip(axes.ravel(), sets.items()):
-        c = val.velocity_curves(name, np.linspace(v0, v1, points))
-        curves.append(c)
+    shots = []
+    for ax, name in zip(axes.ravel(), sets):
+        c = curves[curves["set"] == name]
         sub = pred[pred["set"] == name]
         moh = sub["mohs"].iloc[0]
 
@@ -270,7 +288,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16):
             )
         )
     return fig, {
-        "curves": pd.concat(curves, ignore_index=True),
+        "curves": curves,
         "shots": pd.concat(shots, ignore_index=True),
     }
 
