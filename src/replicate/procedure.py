@@ -358,9 +358,9 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     vs = float(velocities(velocity, "velocity"))
     j0, j1, j2 = intact_integrals(projectile, friction)[:3]
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
-    quad = m + 2.0 * depth * forcing.C * j2  # m (Vs^2 - V1^2) = 2 * depth * F0(V1)
-    lin = 2.0 * depth * forcing.B * j1
-    const = 2.0 * depth * forcing.A * j0 - m * vs * vs
+    quad = m + depth * forcing.C * j2  # m (Vs^2 - V1^2) = depth * F0(V1)
+    lin = depth * forcing.B * j1
+    const = depth * forcing.A * j0 - m * vs * vs
     v1 = 0.0 if const >= 0 else (-lin + np.sqrt(lin * lin - 4.0 * quad * const)) / (2.0 * quad)
     return intact_force(forcing, (j0, j1, j2), v1) / depth, float(v1)
 

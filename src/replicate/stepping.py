@@ -25,6 +25,7 @@ __all__ = [
     "Model",
     "add_row",
     "crater_factor",
+    "crater_step",
     "new_history",
     "step_limit",
     "stop_reason",
@@ -145,3 +146,28 @@ def crater_factor(z, force, crater_depth, crater_slope):
     if z >= crater_depth or force <= 0.0:
         return 1.0
     return crater_slope * z / force
+
+
+#: A step is shortened to end at the crater's depth only if more than this fraction of the depth
+#: is left: a run that rounding leaves a hair short of it then takes no vanishing steps.
+CRATER_GAP = 1e-9
+
+
+@njit(cache=True)
+def crater_step(dt, z, v, acc, crater_depth):
+    """The step in s, shortened so that it ends where the displacement reaches ``crater_depth``.
+
+    The crater's force has a kink at its depth (linear growth, then the tunnel force); a step
+    that ends there keeps the integrators' order. The displacement over the step is
+    v dt + acc dt^2 / 2 (``v`` in m/s, ``acc`` in m/s^2, negative), as in the paper scheme's
+    Eqs. (8)-(9) and the midpoint rule's dt (v + acc dt / 2); pass ``acc`` = 0 for forward
+    Euler. ``dt`` is returned unchanged outside the crater, when the step ends before its depth
+    or when the projectile stops before reaching it.
+    """
+    gap = crater_depth - z
+    if gap <= CRATER_GAP * crater_depth or v * dt + 0.5 * acc * dt * dt <= gap:
+        return dt
+    disc = v * v + 2.0 * acc * gap
+    if disc < 0.0:
+        return dt
+    return 2.0 * gap / (v + np.sqrt(disc))

@@ -46,6 +46,7 @@ from ..stepping import (
     Model,
     add_row,
     crater_factor,
+    crater_step,
     new_history,
     step_limit,
     stop_reason,
@@ -307,6 +308,8 @@ def run(body, model, control, v0):
             speed = k * velocity_power(v, q) * bound
             if speed * dt > control.cfl * dr:
                 dt = control.cfl * dr / speed
+        if model.crater_depth > 0.0:
+            dt = crater_step(dt, z, v, acc if control.midpoint else 0.0, model.crater_depth)
         final = v + acc * dt <= 0.0
         if final:
             dt = v / -acc

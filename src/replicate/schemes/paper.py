@@ -56,6 +56,7 @@ from ..stepping import (
     Model,
     add_row,
     crater_factor,
+    crater_step,
     new_history,
     step_limit,
     stop_reason,
@@ -243,6 +244,8 @@ def run(body, model, control, v0):
     hist, rows = new_history(control.record, t, z, v, -a, mass), 1
     while reason == RUNNING:
         dt = step_limit(control.dt, t, control.t_max)
+        if model.crater_depth > 0.0:
+            dt = crater_step(dt, z, v, a, model.crater_depth)
         final = v + a * dt <= 0.0  # Vz reaches 0 in this step
         if final:
             dt = v / -a
