@@ -158,3 +158,36 @@ def test_sliding_runs_are_valid_and_keep_the_tip_sharp(c, v, scheme):
     if scheme == "godunov":  # Eq. (7) blunts the tip under the viscosity solution
         assert paper.nose.front_face_radius > 3e-3
         assert sliding.tip_depth > paper.tip_depth
+    else:  # refined, the paper scheme's contour folds near the junction: flagged, not converged
+        fine = rp.simulate(
+            c.projectile,
+            c.target,
+            v,
+            forcing=c.forcing,
+            law="sliding",
+            scheme=scheme,
+            numerics=rp.Numerics(nodes=256, dt=1.25e-7),
+        )
+        assert not fine.valid and fine.reason == "folded contour"
+
+
+@pytest.mark.parametrize("c,v", TEST_SHOTS)
+def test_sliding_law_under_refinement_of_the_default_scheme(c, v):
+    """The depth converges slowly (observed order about 0.6: the sliding load is singular where
+    the ogive meets the shank) and from above; the mass loss changes by less than 2 %."""
+    runs = [
+        rp.simulate(
+            c.projectile,
+            c.target,
+            v,
+            forcing=c.forcing,
+            law="sliding",
+            numerics=rp.Numerics(nodes=n),
+        )
+        for n in (128, 256, 512)
+    ]
+    d = [r.depth for r in runs]
+    assert all(r.valid for r in runs)
+    assert d[0] > d[1] > d[2]
+    assert 0.5 < (d[1] - d[2]) / (d[0] - d[1]) < 0.8  # order between 0.3 and 1
+    assert runs[2].mass_loss == pytest.approx(runs[0].mass_loss, rel=0.02)

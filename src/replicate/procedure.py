@@ -11,6 +11,10 @@ Two schemes share the model (Eqs. (7), (13), (17)) and differ in how they repres
     Nodes on the contour moved along averaged normals, Eqs. (8)-(22) in the paper's order with
     a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.schemes.paper`).
 
+Options shared by both schemes: ``law`` (:data:`LAWS`: Eq. (7), or wear by sliding work) and
+``crater`` (Forrestal's entry phase over the first 4a); the paper scheme also takes a tip rule,
+``tip`` (:data:`TIP_RULES`). The defaults are the paper's model.
+
 Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
 the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit; the paper
 scheme also stops where it breaks down (:data:`REASONS`). Only a run that stopped with a physical
@@ -135,8 +139,9 @@ class Result:
     mass_loss : float
         (m0 - m_final) / m0, a fraction.
     reason : str
-        Why the run ended, one of :data:`REASONS`: "stopped", "nose exhausted", "time limit" or
-        "step limit".
+        Why the run ended, one of :data:`REASONS`: "stopped", "nose exhausted", "time limit",
+        "step limit", or a breakdown of the paper scheme ("folded contour", "thrust", "mass
+        gain", "collapsed while moving").
     valid : bool
         True only if the run ended with ``reason == "stopped"`` and its history is physical:
         velocity and mass never increase (mass up to a rounding tolerance of

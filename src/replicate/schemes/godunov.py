@@ -17,6 +17,12 @@ The tip is a kink of the profile. Godunov's numerical Hamiltonian picks the visc
 there: the orientation that abrades fastest (a face normal to the axis) appears at the tip and
 blunts it, instead of the needle that the paper's node scheme grows.
 
+Under the sliding law (``law="sliding"``, :mod:`replicate.abrasion`) only g changes:
+g = c(Vz) sigma_n(Vz / sqrt(1 + s^2)) s, which rises with s below Vz = sqrt(8 A / C) (B = 0), so the
+same flux keeps the tip sharp (the maximum over the tip's slopes is at its own slope), and has
+an interior maximum above, which the flux takes from the :func:`load_extrema` table as with
+friction. The axial force is then not the sum of g; it is :func:`polyline_force`.
+
 Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
 the axis. Beyond the shank junction r = a the ghost values continue the profile as a face normal to
 the axis (f = f(a)): the eroding nose meets the unloaded shank there in a corner, and Godunov's
