@@ -55,6 +55,13 @@ def test_variant_runs_are_the_solver_runs(variants):
     assert np.array_equal(sel["h_m"].to_numpy(), res.nose.h)
 
 
+def test_settled_accepts_small_last_changes_only():
+    assert art.settled([1.0, 1.5, 1.004], "erratic") is False
+    assert art.settled([1.0, 1.5, 1.5 * (1 + 0.5 * art.TOLERANCE)], "erratic") is True
+    assert art.settled([1.0, 1.1, 1.15], "converged") is True
+    assert art.settled([1.0, 1.0, 1.0], "invalid") is False
+
+
 def test_refinement_status():
     assert art.refinement_status([1.0, 1.1, 1.15], [True] * 3) == "converged"
     assert art.refinement_status([1.0, 1.1, 1.15], [True, False, True]) == "invalid"
@@ -67,10 +74,17 @@ def test_refinement_status():
 def test_summary_and_verdict(variants):
     s = art.summarize_refinement(variants["runs"], ["case", "variant"])
     assert len(s) == len(art.variants()) and s["converged"].dtype == bool
+    # the reference is the extrapolation of the depths over the node counts
+    g = variants["runs"][variants["runs"]["variant"] == "default, Eq. (7)"].sort_values("nodes")
+    row = s[s["variant"] == "default, Eq. (7)"].iloc[0]
+    assert row["depth_reference_m"] == pytest.approx(art.extrapolate(g["depth_m"].to_numpy()).value)
+    assert row["effect_reference"] == pytest.approx(
+        row["depth_reference_m"] / row["rigid_depth_m"] - 1
+    )
     text = art.verdict(s)
     assert "Converged variants whose depth stays within 5 %" in text and "case 3" in text
     # the verdict counts only converged variants within FEW_PERCENT of the rigid depth
-    fake = s.assign(converged=True, abrasion_effect=-0.01)
+    fake = s.assign(converged=True, effect_reference=-0.01)
     assert f"rigid depth: {len(fake)} of {len(fake)}" in art.verdict(fake)
     fake = s.assign(converged=False)
     assert "rigid depth: 0 of 0" in art.verdict(fake) and "Not converged" in art.verdict(fake)

@@ -71,13 +71,19 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     sel = runs[runs["nodes"] == nodes].reset_index(drop=True)
     cases = sorted(sel["case"].unique())
     width = 1 + sel.groupby("case").size().max()
-    fig, axes = plt.subplots(len(cases), 1, figsize=(7.0, 3.6 * len(cases)), squeeze=False)
+    p0 = case(cases[0]).projectile
+    # equal aspect: the row height follows from the drawn extent (mm) at 7 in wide
+    extent = (p0.nose_length * _MM + _SHANK_MM + 38.0) / (width * 2.7 * p0.diameter * _MM)
+    fig, axes = plt.subplots(
+        len(cases), 1, figsize=(7.0, len(cases) * (7.0 * extent + 0.4)), squeeze=False
+    )
     for ax, n in zip(axes[:, 0], cases):
         c = case(n)
         p = c.projectile
         g = sel[sel["case"] == n]
         spacing = 2.7 * p.diameter * _MM
         h0 = np.linspace(0.0, p.nose_length, 200)
+        v = g["striking_velocity_m_s"].iloc[0]
         _silhouette(
             ax,
             0.0,
@@ -86,8 +92,8 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
             p.nose_length,
             "0.85",
             None,
-            "intact",
-            f"rigid\n{g['rigid_depth_m'].iloc[0]:.3f} m",
+            f"case {n}\n{v:.0f} m/s",
+            f"intact, rigid\n{g['rigid_depth_m'].iloc[0]:.3f} m",
         )
         for i, row in enumerate(g.itertuples(), start=1):
             nose = noses[
@@ -109,7 +115,6 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
                 top,
                 bottom,
             )
-        ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s", loc="left")
         ax.set_aspect("equal")
         ax.set_xlim(-0.6 * spacing, (width - 0.4) * spacing)
         ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 22.0, 16.0)
@@ -150,7 +155,6 @@ def rounded_tip_figure(runs: pd.DataFrame):
             ax.plot(
                 bad["tip_radius_m"] * _MM, bad["depth_m"], "x", ms=7, color=_SCHEME_COLOR[scheme]
             )
-        ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s", loc="left")
         ax.set_xlabel("tip radius (mm)")
     axes[0, 0].set_ylabel("depth (m)")
     handles = [

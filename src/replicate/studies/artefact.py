@@ -40,8 +40,11 @@ from ..procedure import Numerics, simulate, sweep
 
 #: The paper's test shot of each case (striking velocity in m/s) at which the book quotes the effect.
 SHOTS = {3: 1024.0, 5: 1162.0}
-#: Node counts of the refinement studies (the default, 128, in the middle).
+#: Node counts of the refinement studies (the default, 128, second).
 NODES = (64, 128, 256)
+#: Node counts of :func:`variant_runs`: one more level, so that the reference is extrapolated
+#: from 128, 256 and 512.
+VARIANT_NODES = (64, 128, 256, 512)
 #: Tip radii of the rounded-tip study, in m.
 TIP_RADII = (0.0, 1e-4, 5e-4, 1e-3, 2e-3)
 #: Largest relative error of the default numerics (against the refined reference) for a
@@ -120,7 +123,7 @@ def _row(res, rigid: float) -> dict:
     }
 
 
-def variant_runs(case_numbers=(3, 5), nodes=NODES) -> dict[str, pd.DataFrame]:
+def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataFrame]:
     """Every variant (:func:`variants`) on each case's test shot (:data:`SHOTS`) at each node count.
 
     Returns
@@ -186,40 +189,57 @@ def refinement_status(values, valid) -> str:
     return "converged" if sequence_converges(values) else "erratic"
 
 
+def settled(values, status: str) -> bool:
+    """True if a sequence (coarsest first) counts as converged for the verdict: its status
+    (:func:`refinement_status`) is "converged", or it is "erratic" but its last change is within
+    :data:`TOLERANCE` (relative)."""
+    if status == "converged":
+        return True
+    values = np.asarray(values, dtype=float)
+    return bool(status == "erratic" and abs(values[-1] / values[-2] - 1.0) <= TOLERANCE)
+
+
 def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
-    """One row per group of ``keys``: the values at 128 nodes and the refinement status.
+    """One row per group of ``keys``: the values at 128 nodes, the refined reference and the status.
 
     Columns: ``keys``, then ``depth_m``, ``tip_depth_m``, ``abrasion_effect``, ``mass_loss``,
-    ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid`` (at the default 128
-    nodes), ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status` over the node
-    counts), ``depth_change`` (|depth(finest) / depth(128) - 1|) and ``converged`` (both statuses
-    "converged").
+    ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid``, ``rigid_depth_m`` (at
+    the default 128 nodes); ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status`
+    over the node counts); ``depth_reference_m`` (the depth extrapolated over the node counts,
+    :func:`replicate.convergence.extrapolate`, NaN if a run is invalid), ``effect_reference``
+    (it over the rigid depth, minus 1), ``depth_error`` (|depth(128) / reference - 1|),
+    ``last_change`` (|depth(finest) / depth(next coarser) - 1|) and ``converged`` (both
+    sequences :func:`settled`).
     """
     out = []
-    for key, g in runs.sort_values("nodes").groupby(list(keys), sort=False):
+    for key, g in runs.sort_values("nodes", kind="stable").groupby(list(keys), sort=False):
         base = g[g["nodes"] == Numerics().nodes].iloc[0]
         depth = refinement_status(g["depth_m"], g["valid"])
         loss = refinement_status(g["mass_loss"], g["valid"])
+        values = g["depth_m"].to_numpy()
+        reference = extrapolate(values).value if depth != "invalid" else np.nan
+        columns = (
+            "depth_m",
+            "tip_depth_m",
+            "abrasion_effect",
+            "mass_loss",
+            "tip_recession_m",
+            "nose_factor",
+            "mean_nose_factor",
+            "valid",
+            "rigid_depth_m",
+        )
         out.append(
             {
                 **dict(zip(keys, key if isinstance(key, tuple) else (key,))),
-                **{
-                    c: base[c]
-                    for c in (
-                        "depth_m",
-                        "tip_depth_m",
-                        "abrasion_effect",
-                        "mass_loss",
-                        "tip_recession_m",
-                        "nose_factor",
-                        "mean_nose_factor",
-                        "valid",
-                    )
-                },
+                **{c: base[c] for c in columns},
                 "depth_status": depth,
                 "mass_loss_status": loss,
-                "depth_change": abs(g["depth_m"].iloc[-1] / base["depth_m"] - 1.0),
-                "converged": depth == "converged" and loss == "converged",
+                "depth_reference_m": reference,
+                "effect_reference": reference / base["rigid_depth_m"] - 1.0,
+                "depth_error": abs(base["depth_m"] / reference - 1.0),
+                "last_change": abs(values[-1] / values[-2] - 1.0),
+                "converged": settled(values, depth) and settled(g["mass_loss"], loss),
             }
         )
     return pd.DataFrame(out)
@@ -359,14 +379,15 @@ def verdict(summary: pd.DataFrame) -> str:
     """The sentence the variant table supports about the paper's "within a few percent".
 
     ``summary`` is :func:`summarize_refinement` of :func:`variant_runs` by case and variant.
-    "A few percent" is read as an abrasion effect (depth / rigid depth - 1) of at most
-    :data:`FEW_PERCENT` in magnitude; only converged variants count.
+    "A few percent" is read as an abrasion effect (refined depth / rigid depth - 1,
+    ``effect_reference``) of at most :data:`FEW_PERCENT` in magnitude; only converged variants
+    count.
     """
     ok = summary[summary["converged"]]
-    small = ok[ok["abrasion_effect"].abs() <= FEW_PERCENT]
+    small = ok[ok["effect_reference"].abs() <= FEW_PERCENT]
     lines = []
     for n, g in ok.groupby("case", sort=True):
-        parts = ", ".join(f"{r.variant} {100 * r.abrasion_effect:+.1f} %" for r in g.itertuples())
+        parts = ", ".join(f"{r.variant} {100 * r.effect_reference:+.1f} %" for r in g.itertuples())
         lines.append(f"case {n}: {parts}")
     not_ok = summary[~summary["converged"]]
     head = (
@@ -375,7 +396,7 @@ def verdict(summary: pd.DataFrame) -> str:
     )
     if len(small):
         head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
-    head += ". Converged abrasion effects: " + "; ".join(lines) + "."
+    head += ". Converged abrasion effects (refined): " + "; ".join(lines) + "."
     if len(not_ok):
         head += (
             " Not converged under refinement (not counted): "
