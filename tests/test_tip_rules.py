@@ -4,11 +4,15 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from test_kernel_validity import assert_physical, plausible_inputs
+from test_kernel_validity import run as run_plausible
 
 import replicate as rp
 from replicate.abrasion import PAPER, wear_speed
 from replicate.cases import case
-from replicate.procedure import REASONS, TIP_RULES
+from replicate.procedure import LAWS, REASONS, TIP_RULES
 from replicate.schemes import paper
 from replicate.stepping import MIRROR, ONE_SIDED, REMESH
 
@@ -159,3 +163,35 @@ def test_no_converged_tip_rule_of_the_paper_scheme_removes_a_tenth_of_the_depth(
         assert 0.9 * rigid < run(c, v, tip).tip_depth < rigid
     default = rp.simulate(c.projectile, c.target, v, forcing=c.forcing)
     assert default.tip_depth < 0.85 * rigid
+
+
+# ---------------------------------------------------------------- the property, with every option
+@settings(suppress_health_check=[HealthCheck.too_slow])
+@given(
+    inputs=plausible_inputs(),
+    options=st.one_of(
+        st.fixed_dictionaries(
+            {
+                "scheme": st.just("paper"),
+                "tip": st.sampled_from(TIP_RULES),
+                "law": st.sampled_from(LAWS),
+                "crater": st.booleans(),
+            }
+        ),
+        st.fixed_dictionaries(
+            {"scheme": st.just("godunov"), "law": st.sampled_from(LAWS), "crater": st.booleans()}
+        ),
+    ),
+)
+def test_valid_implies_physical_with_every_option(inputs, options):
+    """The validity property of tests/test_kernel_validity.py for the tip rules, wear laws and
+    the crater: a valid run is physical, an invalid one names its reason, nothing is NaN, and
+    the default scheme represents every plausible run."""
+    scheme = options.pop("scheme")
+    res = run_plausible(inputs, scheme, **options)
+    assert np.isfinite(res.depth) and np.isfinite(res.mass_loss) and np.isfinite(res.tip_depth)
+    assert res.valid or res.reason != "stopped" or not res.nose.valid
+    if scheme == "godunov":
+        assert res.valid, res.reason
+    if res.valid:
+        assert_physical(res)
