@@ -272,6 +272,9 @@ def test_bad_target(kwargs, words):
         ({"q": -1.0}, "q must be"),
         ({"friction": -0.1}, "friction"),
         ({"scheme": "magic"}, "scheme"),
+        ({"scheme": "paper", "tip": "pointed"}, "tip must be one of"),
+        ({"tip": "remesh"}, "tip='remesh' is a tip rule of scheme='paper'"),
+        ({"law": "archard"}, "law must be one of"),
     ],
 )
 def test_bad_simulate_arguments(kwargs, words):
