@@ -37,8 +37,8 @@ import numpy as np
 import pandas as pd
 
 from . import _validate as check
-from .abrasion import velocity_power
-from .forcing import Forcing
+from .abrasion import sliding_ratio, velocity_power
+from .forcing import Forcing, intact_integrals
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient
 from .procedure import Result
@@ -109,22 +109,18 @@ def sliding_coefficient(
     *,
     p: float = P_PAPER,
     q: float = Q_PAPER,
-    nodes: int = 4096,
 ) -> float:
-    """c(Vz) in 1/Pa of the sliding-work law, frictionless, so that the intact nose obeys Eq. (4).
+    """c(Vz) in 1/Pa of the sliding-work law (frictionless), so that the intact nose obeys Eq. (4).
 
-    The mass rate is -rho_p int_0^a 2 pi r H dr for either law; equating the sliding law's with
-    Eq. (7)'s on the intact nose gives c = k Vz^(2q-1) int r g dr / (Vz int r s sigma_n dr),
-    integrated by the trapezoidal rule on ``nodes`` radial intervals.
+    The solver's own definition: c Vz = k Vz^(2q-1) times
+    :func:`replicate.abrasion.sliding_ratio` of the intact nose's load integrals
+    (:func:`replicate.forcing.intact_integrals`), the ratio of Eq. (7)'s rate of mass loss on the
+    intact nose to the sliding law's, int sigma_n sin(theta) dS / int sigma_n cos(theta) dS.
     """
     v = check.finite("velocity", velocity, gt=0, unit="m/s")
-    r = np.linspace(0.0, projectile.radius, nodes + 1)
-    s = np.abs(np.gradient(projectile.nose_height(r), r))
-    g = _load(s, v, forcing, 0.0)
     k = abrasion_coefficient(projectile, target, p=p, q=q)
-    return float(
-        k * velocity_power(v, q) * np.trapezoid(r * g, r) / (v * np.trapezoid(r * s * g, r))
-    )
+    ratio = sliding_ratio(v, forcing.A, forcing.B, forcing.C, intact_integrals(projectile))
+    return float(k * velocity_power(v, q) * ratio / v)
 
 
 def oleinik_margin(h_of_s, s0: float, samples: int = SAMPLES) -> float:
