@@ -110,18 +110,32 @@ def test_invalid_runs_are_left_out(monkeypatch):
     assert res["shots"].groupby("forcing")["err_pct"].apply(lambda e: e.isna().sum()).eq(1).all()
     allrow = res["summary"][res["summary"]["subset"] == "all shots"]
     assert (allrow["n"] == len(case(3).shots()) - 1).all() and (allrow["n_invalid"] == 1).all()
-    assert "1 invalid left out" in vd.table(res["summary"]).iloc[0, 0]
-
-
-def test_table_has_one_cell_per_case_subset_and_model(result):
-    t = vd.table(result["summary"])
-    assert list(t.columns) == list(CLOSED)
-    assert len(t) == len(vd.SUBSETS)
-    row = result["summary"].query(
-        "subset == 'all shots' and forcing == @vd.FORCINGS[0] and model == 'rigid'"
+    assert (
+        vd.table(res["summary"])
+        .iloc[0, 0]
+        .endswith(f"({len(case(3).shots()) - 1} of {len(case(3).shots())})")
     )
+
+
+def test_table_has_one_row_per_model_and_one_column_per_case_and_subset(result):
+    t = vd.table(result["summary"])
+    assert list(t.index) == list(CLOSED)
+    assert len(t.columns) == len(vd.SUBSETS)  # case 3 has flagged shots: no subset is dropped
+    s = result["summary"]
+    row = s[
+        (s["subset"] == "all shots") & (s["forcing"] == vd.FORCINGS[0]) & (s["model"] == "rigid")
+    ]
     assert t.iloc[0, 0] == f"{row['mean_abs_err_pct'].iloc[0]:.1f} / {row['bias_pct'].iloc[0]:+.1f}"
-    assert isinstance(t, pd.DataFrame)
+    five = vd.table(vd.verdict((5,), models={"rigid": {"abrasion": False}})["summary"])
+    assert len(five.columns) == len(vd.SUBSETS) - 1  # case 5 has no flagged shot
+
+
+def test_variants_are_solver_options():
+    import inspect
+
+    accepted = set(inspect.signature(rp.sweep).parameters)
+    for options in vd.VARIANTS.values():
+        assert set(options) <= accepted
 
 
 def test_best_models_and_the_glance_table():

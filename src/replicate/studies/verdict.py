@@ -34,6 +34,7 @@ __all__ = [
     "FORCINGS",
     "MODELS",
     "SUBSETS",
+    "VARIANTS",
     "fit_A",
     "predict",
     "table",
@@ -47,6 +48,18 @@ MODELS: dict[str, dict | None] = {
     "Forrestal (crater)": None,
     "paper scheme": {"scheme": "paper"},
     "default scheme": {"scheme": "godunov"},
+}
+#: Model-form variants (tip rules, wear laws and Forrestal's crater phase of the solver,
+#: :data:`replicate.procedure.TIP_RULES`, :data:`replicate.procedure.LAWS`, ``crater=True``),
+#: compared like :data:`MODELS`.
+VARIANTS: dict[str, dict] = {
+    "paper scheme, one-sided tip": {"scheme": "paper", "tip": "one-sided"},
+    "paper scheme, remeshed tip": {"scheme": "paper", "tip": "remesh"},
+    "paper scheme, sliding law": {"scheme": "paper", "law": "sliding"},
+    "default scheme, sliding law": {"scheme": "godunov", "law": "sliding"},
+    "rigid, crater": {"abrasion": False, "crater": True},
+    "paper scheme, crater": {"scheme": "paper", "crater": True},
+    "default scheme, crater": {"scheme": "godunov", "crater": True},
 }
 #: Striking velocity in m/s above which a shot counts as fast (a chosen criterion).
 FAST = 900.0
@@ -140,7 +153,7 @@ def verdict(
     case_numbers : sequence of int
         Paper cases (:func:`replicate.cases.case`), with their projectile, target and forcing.
     models : dict, optional
-        Label -> :func:`predict` model; default :data:`MODELS`.
+        Label -> :func:`predict` model; default :data:`MODELS` and :data:`VARIANTS`.
     numerics : Numerics, optional
         Passed to the solver (default: each scheme's defaults).
 
@@ -154,7 +167,7 @@ def verdict(
         ``"summary"``: ``case``, ``forcing``, ``model``, ``A_Pa``, ``subset``
         (:data:`SUBSETS`), ``n`` (valid runs), ``n_invalid``, ``mean_abs_err_pct``, ``bias_pct``.
     """
-    models = MODELS if models is None else models
+    models = {**MODELS, **VARIANTS} if models is None else models
     rows, summary = [], []
     for number in case_numbers:
         c = case(number)
@@ -200,21 +213,28 @@ def verdict(
 
 
 def table(summary: pd.DataFrame, forcing: str = FORCINGS[0]) -> pd.DataFrame:
-    """The verdict as a compact table of strings: one row per case and subset, one column per model.
+    """The verdict as a compact table of strings: one row per model, one column per case and subset.
 
-    Each cell reads "mean |error| / bias" in percent, two significant digits after the point at
-    most ("11.3 / +6.9"); a model with invalid runs in the subset adds "(k invalid left out)".
+    Each cell reads "mean |error| / bias" in percent ("11.3 / +6.9"); where runs were left out
+    as invalid it adds how many of the subset's shots remain ("(2 of 3)"). A subset with the
+    same shots as all of the case's shots (case 5 has no flagged shot) gets no column of its own.
+    Columns are named "case N: <subset> (shots)".
     """
     sel = summary[summary["forcing"] == forcing]
-    out = {}
+    columns = {}
     for (number, subset), g in sel.groupby(["case", "subset"], sort=False):
-        row = {}
+        shots = int((g["n"] + g["n_invalid"]).max())
+        every = sel[(sel["case"] == number) & (sel["subset"] == SUBSETS[0])]
+        if subset != SUBSETS[0] and shots == int((every["n"] + every["n_invalid"]).max()):
+            continue
+        cells = {}
         for _, r in g.iterrows():
             cell = (
                 f"{r['mean_abs_err_pct']:.1f} / {r['bias_pct']:+.1f}" if r["n"] else "no valid run"
             )
             if r["n_invalid"]:
-                cell += f" ({r['n_invalid']} invalid left out)"
-            row[r["model"]] = cell
-        out[f"case {number}, {subset} ({int(g['n'].max() + g['n_invalid'].max())})"] = row
-    return pd.DataFrame.from_dict(out, orient="index")
+                cell += f" ({r['n']} of {shots})"
+            cells[r["model"]] = cell
+        label = subset.replace(" shots", "").replace("Vs > ", "> ")
+        columns[f"case {number}: {label} ({shots})"] = cells
+    return pd.DataFrame(columns)
