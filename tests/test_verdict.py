@@ -171,3 +171,12 @@ def test_best_models_and_the_glance_table():
     fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
     one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
     assert row.loc["one_model", "verdict"] == one
+
+
+def test_stable_rounds_floats_only():
+    from replicate.summary import stable
+
+    assert stable(8.078999336875443) == stable(8.078999336875441) == 8.079
+    assert stable(np.float64(1.23456789e-7)) == 1.23457e-7
+    assert stable(7) == 7 and isinstance(stable(7), int)
+    assert stable("x") == "x" and stable(True) is True
