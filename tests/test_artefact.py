@@ -15,6 +15,7 @@ from replicate.figures.artefact import (
     hamiltonian_figure,
     html_table,
     noses_figure,
+    rounded_noses_figure,
     rounded_tip_figure,
 )
 from replicate.studies import artefact as art
@@ -135,3 +136,17 @@ def test_hamiltonian_figure_shows_which_law_blunts():
     face = data[np.isclose(data["theta_rad"], np.pi / 2)].set_index("law")["ratio"]
     assert face["paper"] > 1.0  # Eq. (7): the face outruns the flank
     assert face["sliding"] == 0.0  # sliding work: a face normal to the axis does not wear
+
+
+def test_rounded_tip_noses_are_the_final_contours():
+    noses = art.rounded_tip_noses(3, radii=(0.0, 1e-3), nodes=32)
+    assert set(noses["scheme"]) == set(procedure.SCHEMES)
+    c = case(3)
+    res = procedure.simulate(
+        c.projectile, c.target, 1024.0, forcing=c.forcing, numerics=procedure.Numerics(nodes=32)
+    )
+    sharp = noses[(noses["scheme"] == "godunov") & (noses["tip_radius_m"] == 0.0)]
+    assert np.array_equal(sharp["h_m"].to_numpy(), res.nose.h)
+    fig, data = rounded_noses_figure(noses)
+    assert data is noses and len(fig.axes) == 2
+    plt.close(fig)

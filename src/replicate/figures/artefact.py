@@ -5,6 +5,8 @@
     noses side by side, each with its depth and abrasion effect.
 :func:`rounded_tip_figure`
     Depth against the tip radius of the initial nose, both schemes, three node counts.
+:func:`rounded_noses_figure`
+    The final noses of both schemes started from rounded tips.
 :func:`hamiltonian_figure`
     The recession speed H of a surface element against its angle to the axis, for each local wear
     law: whether a face normal to the axis outruns the flank at the tip (blunting).
@@ -26,7 +28,13 @@ from matplotlib.lines import Line2D
 from ..admissibility import LOCAL_LAWS, hamiltonian, tip_slope
 from ..cases import case
 
-__all__ = ["hamiltonian_figure", "html_table", "noses_figure", "rounded_tip_figure"]
+__all__ = [
+    "hamiltonian_figure",
+    "html_table",
+    "noses_figure",
+    "rounded_noses_figure",
+    "rounded_tip_figure",
+]
 
 _MM = 1e3
 _SCHEME_COLOR = {"godunov": "tab:red", "paper": "tab:blue"}
@@ -216,3 +224,33 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     axes[0, 0].set_ylabel("H / H at the tip's flank")
     axes[0, 0].legend(loc="upper left")
     return fig, pd.concat(rows, ignore_index=True)
+
+
+_SCHEME_TITLE = {"godunov": "default scheme", "paper": "paper scheme"}
+
+
+def rounded_noses_figure(noses: pd.DataFrame):
+    """Final nose contours of :func:`replicate.studies.artefact.rounded_tip_noses`.
+
+    One panel per scheme (default left, paper right), one line per initial tip radius; r (mm)
+    against h (mm, from the tip of the initial nose); dashed: invalid runs.
+
+    Returns
+    -------
+    fig, data
+        ``data``: ``noses`` as drawn.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.8), sharey=True, squeeze=False)
+    radii = sorted(noses["tip_radius_m"].unique())
+    colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(radii)))
+    for ax, scheme in zip(axes[0], ("godunov", "paper")):
+        for b, color in zip(radii, colors):
+            d = noses[(noses["scheme"] == scheme) & (noses["tip_radius_m"] == b)]
+            ls = "-" if d["valid"].all() else "--"
+            label = f"{b * _MM:g} mm" + ("" if d["valid"].all() else " (invalid)")
+            ax.plot(d["h_m"] * _MM, d["r_m"] * _MM, ls=ls, color=color, lw=1.5, label=label)
+        ax.set_title(_SCHEME_TITLE[scheme], loc="left")
+        ax.set_xlabel("h (mm)")
+        ax.legend(title="tip radius", loc="lower right" if scheme == "godunov" else "upper left")
+    axes[0, 0].set_ylabel("r (mm)")
+    return fig, noses

@@ -282,6 +282,38 @@ def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.Da
     return pd.DataFrame(rows)
 
 
+def rounded_tip_noses(
+    case_number: int = 3, radii=(0.0, 5e-4, 2e-3), nodes: int = 128
+) -> pd.DataFrame:
+    """Final noses of both schemes (today's tip rule, Eq. (7)) started from rounded tips.
+
+    One row per contour point: ``case``, ``scheme``, ``tip_radius_m``, ``valid``, ``r_m``,
+    ``h_m`` (``h`` from the tip of the rounded nose), for case ``case_number``'s test shot.
+    """
+    c = case(case_number)
+    v = SHOTS[case_number]
+    frames = []
+    for b in radii:
+        p = replace(c.projectile, tip_radius=b)
+        for scheme in procedure.SCHEMES:
+            res = simulate(
+                p, c.target, v, forcing=c.forcing, scheme=scheme, numerics=Numerics(nodes=nodes)
+            )
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "case": case_number,
+                        "scheme": scheme,
+                        "tip_radius_m": b,
+                        "valid": res.valid,
+                        "r_m": res.nose.r,
+                        "h_m": res.nose.h,
+                    }
+                )
+            )
+    return pd.concat(frames, ignore_index=True)
+
+
 def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -> pd.DataFrame:
     """For each scheme, case and striking velocity: does the default-numerics result converge?
 
