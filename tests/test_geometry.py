@@ -37,13 +37,14 @@ def test_rounded_tip_is_tangent_to_the_ogive(crh, fraction):
     assert math.hypot(r_t, h_t - h_c) == pytest.approx(b, rel=1e-9)
     assert math.hypot(r_t + s - a, h_t - p.sharp_nose_length) == pytest.approx(s, rel=1e-9)
     assert math.hypot(s - a, p.sharp_nose_length - h_c) == pytest.approx(s - b, rel=1e-9)
-    # so the profile and its slope are continuous there
+    # so the profile and its slope are continuous there: one-sided slopes of r(h) agree
     x = h_t - p.tip_offset
-    eps = 1e-9 * p.nose_length
-    r_lo, r_hi = p.nose_radius(x - eps), p.nose_radius(x + eps)
-    assert r_hi - r_lo == pytest.approx(
-        2 * eps * (p.nose_radius(x + 2 * eps) - r_hi) / eps, abs=eps
-    )
+    eps = 1e-5 * b  # well below the radius of curvature of the cap
+    r_x = float(p.nose_radius(x))
+    left = (r_x - float(p.nose_radius(x - eps))) / eps
+    right = (float(p.nose_radius(x + eps)) - r_x) / eps
+    assert right == pytest.approx(left, rel=1e-3)
+    assert r_x == pytest.approx(r_t, rel=1e-9)
     # tip at h = 0 on the axis, junction at (a, nose length); nose_height inverts nose_radius
     assert p.nose_radius(0.0) == 0.0 and p.nose_height(0.0) == pytest.approx(0.0, abs=1e-15)
     assert p.nose_radius(p.nose_length) == pytest.approx(a)
