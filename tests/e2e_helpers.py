@@ -492,7 +492,10 @@ def png_dpi(path: Path) -> float | None:
 _LAYOUT_JS = r"""
 () => {
   const article = document.querySelector('article') || document.querySelector('main') || document.body;
-  const box = article.getBoundingClientRect();
+  const outer = article.getBoundingClientRect();
+  const pad = getComputedStyle(article);
+  // The text column: the article without its padding (688 px at 1280, 358 px at 390).
+  const box = {width: outer.width - parseFloat(pad.paddingLeft) - parseFloat(pad.paddingRight)};
   const out = {overflow: [], raw_markdown: [], images: [], body_px: null, article_px: box.width};
   const p = article.querySelector('p');
   if (p) out.body_px = parseFloat(getComputedStyle(p).fontSize);
@@ -505,12 +508,14 @@ _LAYOUT_JS = r"""
     const have = Math.min(c.clientWidth || c.getBoundingClientRect().width, box.width);
     if (need > have + 1) out.overflow.push(`display math ${Math.round(need)} px wide in ${Math.round(have)} px: ${describe(c)}`);
   }
-  // Tables: as wide as the article at most.
+  // Tables: no wider than the article, nor than the theme's scrolling box around them.
   for (const t of article.querySelectorAll('table')) {
     const w = t.getBoundingClientRect().width;
-    if (w > box.width + 1) {
+    const holder = t.closest('.pst-scrollable-table-container');
+    const have = holder ? Math.min(holder.clientWidth, box.width) : box.width;
+    if (w > have + 1) {
       const head = Array.from(t.querySelectorAll('th'), th => th.textContent.trim()).slice(0, 4).join(' | ');
-      out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(box.width)} px column: ${head}`);
+      out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(have)} px column: ${head}`);
     }
   }
   // Markdown that was not rendered (e.g. a Markdown table printed as text).
