@@ -13,7 +13,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # A non-inline matplotlib backend would leave every figure out of the notebooks and the book.
 unexport MPLBACKEND
 
-.PHONY: book test notebooks bench clean env
+.PHONY: book test lint notebooks bench clean env
 
 env: $(STAMP)
 
@@ -37,7 +37,12 @@ book: $(STAMP)
 	  $(VENV)/bin/jupyter-book build . -W -n --keep-going || exit 1; \
 	  echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/_build/html/index.html"
 
-test: $(STAMP)
+# One style: ruff (pinned) checks and formats src, tests, benchmarks and scripts.
+lint: $(STAMP)
+	$(VENV)/bin/ruff check src tests benchmarks scripts
+	$(VENV)/bin/ruff format --check src tests benchmarks scripts
+
+test: lint
 	$(PY) -m pytest
 
 notebooks: $(STAMP)
