@@ -13,7 +13,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # A non-inline matplotlib backend would leave every figure out of the notebooks and the book.
 unexport MPLBACKEND
 
-.PHONY: book test lint notebooks bench clean env
+.PHONY: book test lint notebooks check-notebooks bench clean env
 
 env: $(STAMP)
 
@@ -44,6 +44,12 @@ lint: $(STAMP)
 
 test: lint
 	$(PY) -m pytest
+	$(MAKE) --no-print-directory check-notebooks
+
+# The committed notebooks must be the executor's own output: re-executing them (in a scratch copy)
+# must reproduce every committed cell, so that `make notebooks` leaves `git status` clean.
+check-notebooks: $(STAMP)
+	$(PY) scripts/execute_notebooks.py --check book
 
 notebooks: $(STAMP)
 	$(PY) scripts/execute_notebooks.py book
