@@ -225,6 +225,16 @@ def _digitize(args: argparse.Namespace) -> int:
     return 0
 
 
+def _data_dir_arg(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--data-dir",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="data folder (default: the package's data)",
+    )
+
+
 def _add_data(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "data",
@@ -236,13 +246,7 @@ def _add_data(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--check", action="store_true", help="validate everything; exit status 1 on any problem"
     )
-    p.add_argument(
-        "--data-dir",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="data folder (default: the package's data)",
-    )
+    _data_dir_arg(p)
     p.set_defaults(func=_data)
 
 
@@ -285,13 +289,7 @@ def _add_digitize(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--figure", default=None, help="figure digitized, e.g. 'paper Fig. 4(a)'")
     p.add_argument("--dry-run", action="store_true", help="check only, write nothing")
-    p.add_argument(
-        "--data-dir",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="data folder (default: the package's data)",
-    )
+    _data_dir_arg(p)
     p.set_defaults(func=_digitize)
 
 
