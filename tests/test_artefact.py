@@ -4,10 +4,14 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import io
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from PIL import Image
 
 from replicate import procedure
 from replicate.cases import case
@@ -19,6 +23,19 @@ from replicate.figures.artefact import (
     rounded_tip_figure,
 )
 from replicate.studies import artefact as art
+
+BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
+
+
+def _book_png_width(draw) -> int:
+    """Width (px) of the PNG of draw()'s figure as the book shows it: drawn with
+    book/matplotlibrc and saved as the inline backend saves it (200 dpi, bbox_inches="tight")."""
+    with plt.rc_context(fname=str(BOOK_RC)):
+        fig, _ = draw()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=200, bbox_inches="tight")
+    plt.close(fig)
+    return Image.open(buf).size[0]
 
 
 @pytest.fixture(scope="module")
@@ -122,6 +139,20 @@ def test_figures_draw_what_they_return(variants):
     fig, data = rounded_tip_figure(runs)
     assert data is runs and len(fig.axes) == 1
     plt.close(fig)
+
+
+def test_figures_fit_seven_inches(variants):
+    # wider than 7 in at 200 dpi, the page shrinks the PNG and its text below the body text
+    runs = art.rounded_tip_runs(case_numbers=(3, 5), radii=(0.0, 2e-3), nodes=(64,))
+    noses = art.rounded_tip_noses(3, radii=(0.0, 2e-3), nodes=32)
+    draws = {
+        "noses": lambda: noses_figure(variants["runs"], variants["noses"], nodes=64),
+        "rounded tip": lambda: rounded_tip_figure(runs),
+        "rounded noses": lambda: rounded_noses_figure(noses),
+        "hamiltonian": lambda: hamiltonian_figure(3, velocities=(200.0, 600.0, 1000.0)),
+    }
+    widths = {name: _book_png_width(draw) for name, draw in draws.items()}
+    assert all(w <= 1400 for w in widths.values()), widths
 
 
 def test_html_table_formats_and_hides_the_index():

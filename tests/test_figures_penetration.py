@@ -4,13 +4,19 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import io
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from PIL import Image
 
 import replicate as rp
 from replicate.cases import case
 from replicate.figures import penetration as pen
+
+BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
 
 
 @pytest.fixture(autouse=True)
@@ -212,6 +218,37 @@ def test_convergence_figure_errors_are_against_the_reference():
     d = data[data["quantity"] == "depth_m"].sort_values("level")
     ref = cv.extrapolate(runs.sort_values("level")["depth_m"].to_numpy()).value
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
+
+
+def _book_png_width(draw) -> int:
+    """Width (px) of the PNG of draw()'s figure as the book shows it: drawn with
+    book/matplotlibrc and saved as the inline backend saves it (200 dpi, bbox_inches="tight")."""
+    with plt.rc_context(fname=str(BOOK_RC)):
+        fig, _ = draw()
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=200, bbox_inches="tight")
+    return Image.open(buf).size[0]
+
+
+@pytest.mark.parametrize(
+    "draw",
+    [
+        lambda: pen.verification_figure([300.0, 900.0]),
+        lambda: pen.tip_figure(velocities=(1000.0, 1400.0, 1500.0), case_numbers=(3, 5)),
+        lambda: pen.fig3(3, nodes=6, node=2),
+    ],
+    ids=["verification", "tip", "fig3"],
+)
+def test_procedure_figures_fit_seven_inches(draw):
+    # wider than 7 in at 200 dpi, the page shrinks the PNG and its text below the body text
+    assert _book_png_width(draw) <= 1400
+
+
+def test_convergence_figure_fits_seven_inches():
+    from replicate import convergence as cv
+
+    study = cv.study(case_numbers=(3,), velocities_m_s=(500.0,))  # every panel, cheaply
+    assert _book_png_width(lambda: pen.convergence_figure(study)) <= 1400
 
 
 def test_nose_shapes_draw_given_data():

@@ -65,7 +65,7 @@ _STYLE = {
     "godunov": {"color": "tab:red", "ls": "-", "label": "with abrasion, default scheme (godunov)"},
     "paper": {"color": "tab:blue", "ls": "-.", "label": "with abrasion, paper scheme"},
 }
-_SHORT = {"godunov": "default scheme (godunov)", "paper": "paper scheme"}
+_SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
 _CASE_LS = {3: "-", 5: "--"}
 #: Column tags of :func:`depth_comparison` -> models of :data:`replicate.studies.verdict.MODELS`.
 _VERDICT_MODELS = {
@@ -416,7 +416,7 @@ def fig5(
     )
     table["marked"] = table["marked_flags"] != ""
 
-    fig, ax = _axes(ax, figsize=(7.0, 6.6))
+    fig, ax = _axes(ax, figsize=(6.8, 6.6))
     ax.plot(
         v,
         curves["depth_rigid_m"],
@@ -687,7 +687,7 @@ def nose_shapes(
     ncols = 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(7.0, 1.75 * nrows + 0.9), sharex=True, sharey=True, squeeze=False
+        nrows, ncols, figsize=(6.8, 2.35 * nrows + 1.3), sharex=True, sharey=True, squeeze=False
     )
     # the paper's convention: broken line the original nose, red solid its (paper scheme's) prediction
     styles = {
@@ -707,8 +707,9 @@ def nose_shapes(
                 for side in (1, -1):
                     ax.plot(e["h_m"] * _MM, side * e["r_m"] * _MM, **style)
         row = summary.iloc[k]
+        # two lines: one line at the rc font size is wider than a panel of a 7-in figure
         ax.set_title(
-            f"{sid}: Vs = {row['striking_velocity_m_s']:.0f} m/s, "
+            f"{sid}, Vs = {row['striking_velocity_m_s']:.0f} m/s\n"
             f"measured depth {row['depth_measured_m']:.2f} m",
         )
         ax.set_aspect("equal")
@@ -725,7 +726,7 @@ def nose_shapes(
         Line2D([], [], **styles["godunov"], label="predicted, default scheme"),
     ]
     fig.legend(handles=handles, loc="outside lower center", ncols=2)
-    fig.suptitle(f"Fig. {number}: case {c.number} ({c.aggregate}); {NO_SILHOUETTES_NOTE}")
+    fig.suptitle(f"Paper Fig. {number}: case {c.number} ({c.aggregate})\n{NO_SILHOUETTES_NOTE}")
     return fig, data
 
 
@@ -740,6 +741,11 @@ def fig7(numerics: Numerics | None = None, data: dict | None = None):
 
 
 # ----------------------------------------------------------------- procedure chapter helpers
+
+
+# Width of the procedure-chapter figures: the inline backend saves with bbox_inches="tight" and
+# 0.1 in of padding on each side, so 6.8 in at 200 dpi stays within 1400 px (7 in).
+_FIG_WIDTH_IN = 6.8
 
 
 def verification_figure(velocities=None, case_numbers=(3, 5)):
@@ -799,33 +805,29 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
     ).to_numpy()
     data["depth_vs_default_percent"] = 100.0 * (data["depth_m"].to_numpy() / ref - 1.0)
 
-    fig, axes = plt.subplots(3, 1, figsize=(7.0, 7.2), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(_FIG_WIDTH_IN, 8.0), sharex=True)
     for (n, scheme), d in data.groupby(["case", "scheme"], sort=True):
         st = {"color": _STYLE[scheme]["color"], "ls": _CASE_LS.get(n, "-"), "lw": 1.4}
         label = f"case {n}, {_SHORT[scheme]}"
         axes[0].plot(
             d["striking_velocity_m_s"], 100 * d["rigid_rel_error"].abs(), label=label, **st
         )
-        axes[1].plot(
-            d["striking_velocity_m_s"], 100 * d["mass_loss_rel_error"].abs(), label=label, **st
-        )
+        axes[1].plot(d["striking_velocity_m_s"], 100 * d["mass_loss_rel_error"].abs(), **st)
         if scheme != "godunov":
-            axes[2].plot(
-                d["striking_velocity_m_s"], d["depth_vs_default_percent"], label=label, **st
-            )
-    axes[0].set_ylabel("|depth / exact - 1| (%)")
-    axes[0].set_title("(a) no abrasion: procedure against the exact rigid depth")
-    axes[1].set_ylabel("|dm/m0 / exact - 1| (%)")
-    axes[1].set_title("(b) with abrasion: mass loss against the exact integral of Eq. (4)")
-    for ax, loc in zip(axes[:2], ("upper right", "lower left")):
+            axes[2].plot(d["striking_velocity_m_s"], d["depth_vs_default_percent"], **st)
+    axes[0].set_ylabel("|depth/exact - 1| (%)")
+    axes[0].set_title("(a) no abrasion: depth against the exact rigid depth")
+    axes[1].set_ylabel("|dm/m0/exact - 1| (%)")
+    axes[1].set_title("(b) with abrasion: mass loss against Eq. (4)")
+    for ax in axes[:2]:
         ax.set_yscale("log")
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
-        ax.legend(ncols=2, loc=loc)
     axes[2].axhline(0.0, color="0.4", lw=0.8)
-    axes[2].set_ylabel("paper / default - 1 (%)")
-    axes[2].set_title("(c) with abrasion: depth of the paper scheme against the default scheme")
-    axes[2].legend(loc="upper left")
+    axes[2].set_ylabel("paper/default - 1 (%)")
+    axes[2].set_title("(c) with abrasion: depth, paper against default scheme")
     axes[2].set_xlabel("striking velocity Vs (m/s)")
+    # one legend below the panels: inside them it hid curves, beside them it widened the figure
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     return fig, data
 
 
@@ -884,7 +886,7 @@ def convergence_figure(study: dict):
     columns = [(s, p) for s in SCHEMES for p in ("dt", "nodes")]
     quantities = [("depth_m", "depth"), ("mass_loss", "mass loss")]
     # one row per scheme and refined parameter, one column per quantity: two panels side by side
-    fig, axes = plt.subplots(4, 2, figsize=(7.0, 10.0), sharey="col")
+    fig, axes = plt.subplots(4, 2, figsize=(_FIG_WIDTH_IN, 10.0), sharey="col")
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
     cmap = plt.get_cmap("viridis")
     colour = {v: cmap(0.85 * k / max(len(speeds) - 1, 1)) for k, v in enumerate(speeds)}
@@ -919,9 +921,10 @@ def convergence_figure(study: dict):
                 rotation=45 if parameter == "dt" else 0,
             )
             ax.xaxis.set_minor_locator(plt.NullLocator())
+            # short titles: two panels side by side leave about 2.7 in for each
             ax.set_title(
-                f"{qname}: {'default' if scheme == 'godunov' else 'paper'} scheme, "
-                f"{'time step' if parameter == 'dt' else 'cells'} refined"
+                f"{qname}: {'default' if scheme == 'godunov' else 'paper'}, "
+                f"{'Δt' if parameter == 'dt' else 'cells'} refined"
             )
             ax.set_xlabel("largest Δt (µs)" if parameter == "dt" else "cells on the nose")
             if i == 0:
@@ -965,9 +968,9 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     Parameters
     ----------
     velocities : sequence of float
-        Striking velocities in m/s (one column of panels each).
+        Striking velocities in m/s (one row of panels each).
     case_numbers : sequence of int
-        Paper cases (one row of panels each).
+        Paper cases (one column of panels each; two fit side by side).
     numerics : replicate.Numerics, optional
 
     Returns
@@ -1046,9 +1049,9 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     summary = pd.DataFrame(summary)
 
     fig, axes = plt.subplots(
-        len(case_numbers),
         v.size,
-        figsize=(7.0, 1.8 * len(case_numbers) + 1.0),
+        len(case_numbers),
+        figsize=(_FIG_WIDTH_IN, 2.0 * v.size + 1.8),
         sharex=True,
         sharey=True,
         squeeze=False,
@@ -1074,7 +1077,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
             "ms": 6,
             "mew": 1.2,
             "ls": "none",
-            "label": "paper contour turns backwards",
+            "label": "paper contour turns back",
         },
         "folded": {
             "marker": "o",
@@ -1083,12 +1086,12 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
             "ms": 8,
             "mew": 1.5,
             "ls": "none",
-            "label": "paper contour folds (self-intersection)",
+            "label": "paper contour folds",
         },
     }
     a = _case(case_numbers[0]).projectile.radius
-    for i, n in enumerate(case_numbers):
-        for j, vs in enumerate(v):
+    for j, n in enumerate(case_numbers):
+        for i, vs in enumerate(v):
             ax = axes[i, j]
             d = contours[(contours["case"] == n) & (contours["striking_velocity_m_s"] == vs)]
             for name, style in styles.items():
@@ -1107,14 +1110,14 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
             ax.set_ylim(-0.6, 1.15 * a * _MM)
             if j == 0:
                 ax.set_ylabel("r (mm)")
-            if i == len(case_numbers) - 1:
+            if i == v.size - 1:
                 ax.set_xlabel("h from the original tip (mm)")
     handles = [
         Line2D([], [], **styles["original"], label="original"),
-        Line2D([], [], **styles["godunov"], label="default scheme (godunov)"),
+        Line2D([], [], **styles["godunov"], label="default scheme"),
         Line2D([], [], **styles["paper"], label="paper scheme (nodes)"),
         Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius a"),
     ]
     handles += [Line2D([], [], **style) for style in marks.values()]
-    fig.legend(handles=handles, loc="outside lower center", ncols=3)
+    fig.legend(handles=handles, loc="outside lower center", ncols=2)
     return fig, {"contours": contours, "summary": summary}
