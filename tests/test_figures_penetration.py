@@ -256,3 +256,10 @@ def test_nose_shapes_draw_given_data():
     fig, out = pen.fig7(data=data)
     assert out is data
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
+    # the book's Fig. 7 (and Fig. 6, drawn by the same code) within 7 in
+    assert _book_png_width(lambda: pen.fig7(data=data)) <= 1400
+
+
+def test_fig5_fits_seven_inches(fig5_data):
+    n, data = fig5_data
+    assert _book_png_width(lambda: pen.fig5(n, curves=data["curves"])) <= 1400

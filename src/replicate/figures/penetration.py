@@ -687,7 +687,7 @@ def nose_shapes(
     ncols = 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(6.8, 2.35 * nrows + 1.3), sharex=True, sharey=True, squeeze=False
+        nrows, ncols, figsize=(6.8, 2.05 * nrows + 1.3), sharex=True, sharey=True, squeeze=False
     )
     # the paper's convention: broken line the original nose, red solid its (paper scheme's) prediction
     styles = {
