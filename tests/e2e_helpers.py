@@ -490,7 +490,7 @@ def png_dpi(path: Path) -> float | None:
 
 
 _LAYOUT_JS = r"""
-() => {
+(phone) => {
   const article = document.querySelector('article') || document.querySelector('main') || document.body;
   const outer = article.getBoundingClientRect();
   const pad = getComputedStyle(article);
@@ -508,16 +508,35 @@ _LAYOUT_JS = r"""
     const have = Math.min(c.clientWidth || c.getBoundingClientRect().width, box.width);
     if (need > have + 1) out.overflow.push(`display math ${Math.round(need)} px wide in ${Math.round(have)} px: ${describe(c)}`);
   }
-  // Tables: no wider than the article, nor than the theme's scrolling box around them.
+  // Tables (see check_layout for the criterion).
   for (const t of article.querySelectorAll('table')) {
     const w = t.getBoundingClientRect().width;
-    const holder = t.closest('.pst-scrollable-table-container');
-    const have = holder ? Math.min(holder.clientWidth, box.width) : box.width;
-    if (w > have + 1) {
-      const head = Array.from(t.querySelectorAll('th'), th => th.textContent.trim()).slice(0, 4).join(' | ');
-      out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(have)} px column: ${head}`);
+    const head = Array.from(t.querySelectorAll('th'), th => th.textContent.trim()).slice(0, 4).join(' | ');
+    if (phone) {
+      if (w <= box.width + 1) continue;
+      // The nearest box between the table and the article that does not let it overflow freely.
+      let scroller = null;
+      for (let e = t.parentElement; e && e !== article; e = e.parentElement) {
+        if (getComputedStyle(e).overflowX !== 'visible') { scroller = e; break; }
+      }
+      const how = scroller ? getComputedStyle(scroller).overflowX : '';
+      const sw = scroller ? scroller.getBoundingClientRect().width : 0;
+      if (!scroller || !(how === 'auto' || how === 'scroll')) {
+        out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(box.width)} px column, not in a box that scrolls sideways${scroller ? ' (cut off: overflow-x ' + how + ')' : ''}: ${head}`);
+      } else if (sw > box.width + 1) {
+        out.overflow.push(`table ${Math.round(w)} px wide in a scrolling box ${Math.round(sw)} px wide, wider than the ${Math.round(box.width)} px column: ${head}`);
+      }
+    } else {
+      // No wider than the column, nor than the theme's scrolling box around it.
+      const holder = t.closest('.pst-scrollable-table-container');
+      const have = holder ? Math.min(holder.clientWidth, box.width) : box.width;
+      if (w > have + 1) out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(have)} px column: ${head}`);
     }
   }
+  // The page itself must not scroll sideways (something wider than the window, or cut off).
+  const doc = document.documentElement;
+  const sw = Math.max(doc.scrollWidth, document.body ? document.body.scrollWidth : 0);
+  if (sw > doc.clientWidth + 1) out.overflow.push(`the page scrolls sideways: ${sw} px of content in a ${doc.clientWidth} px window`);
   // Markdown that was not rendered (e.g. a Markdown table printed as text).
   for (const line of (article.innerText || '').split('\n')) {
     if (/\|\s*:?-{3,}:?\s*\|/.test(line)) out.raw_markdown.push(line.trim().slice(0, 80));
@@ -533,8 +552,24 @@ _LAYOUT_JS = r"""
 
 
 def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: bool) -> list[str]:
-    """Problems of one page at the context's viewport: overflowing display math and tables, raw
-    Markdown, and figures (PNG) whose smallest text renders too small or that are below MIN_DPI."""
+    """Problems of one page at the context's viewport: overflowing display math and tables, a page
+    that scrolls sideways, raw Markdown, and figures (PNG) whose smallest text renders too small or
+    that are below MIN_DPI.
+
+    The column is the article without its padding (688 px at 1280, 358 px at 390). Criteria:
+
+    - display math: the typeset formula fits the column (and its container) at both widths;
+    - tables, at the desktop width (``phone=False``): the table fits the column and the theme's
+      scrolling table box (.pst-scrollable-table-container) around it;
+    - tables, at the phone width (``phone=True``): a table wider than the column passes only if the
+      nearest box between it and the article that does not let it overflow (computed overflow-x
+      other than visible: the theme's .pst-scrollable-table-container or myst-nb's output box)
+      scrolls sideways (overflow-x auto or scroll) and is itself no wider than the column, so the
+      reader can scroll the table and nothing is cut off; a table in no such box, or in one that
+      clips it (hidden, clip) or is wider than the column, fails;
+    - the page (document) does not scroll sideways: its scrollWidth is at most its clientWidth
+      (+1 px for rounding), at both widths.
+    """
     page_file = html_root / rel
     page = context.new_page()
     page.route(
@@ -555,7 +590,7 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
             except PlaywrightError:
                 pass  # reported by the math check of check_page
         page.evaluate(_IMAGES_JS)
-        data = page.evaluate(_LAYOUT_JS)
+        data = page.evaluate(_LAYOUT_JS, phone)
         width = page.viewport_size["width"] if page.viewport_size else "?"
     finally:
         page.close()

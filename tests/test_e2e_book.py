@@ -6,7 +6,9 @@ aborted); every image has loaded; every element with class "math" is rendered by
 MathJax error; every internal link points to an existing file and, with an anchor, to an
 existing id.
 A full-page screenshot of each page is saved under _build/screenshots/ for review.
-Layout, at 1280 px and at 390 px (a phone): no display equation or table wider than its column, no
+Layout, at 1280 px and at 390 px (a phone): no display equation wider than its column; no table
+wider than its column at 1280 px, while at 390 px a wider table passes if it sits in a box that
+scrolls sideways and fits the column (e2e_helpers.check_layout); no page that scrolls sideways; no
 raw Markdown (a "|---|" table printed as text), and every figure legible (its smallest text, from
 book/matplotlibrc's font sizes and the PNG's dpi, scaled as the page shows the image: no smaller
 than the body text at 1280 px, at least e2e_helpers.PHONE_MIN_FONT_PX at 390 px, at 200 dpi or
@@ -441,6 +443,57 @@ def test_selfcheck_layout_problems_are_reported(browser_context, phone_context, 
     phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
     assert any("at 390 px" in p and "table" in p for p in phone), phone
     assert any("selfcheck_100dpi.png at the phone width" in p for p in phone), phone
+
+
+def test_selfcheck_phone_tables_may_scroll_in_their_box(browser_context, phone_context, broken):
+    """At 390 px a wide table passes inside a sideways-scrolling box that fits the column (the
+    theme's or any overflow-x: auto box); it fails outside one, in a box that clips it or that is
+    itself too wide; at 1280 px the one in the theme's box still fails."""
+    rel = _first_page(broken)
+
+    def table(name: str) -> str:
+        return f'<table style="width: 3000px"><tr><th>{name}</th></tr><tr><td>x</td></tr></table>'
+
+    h.insert_into_article(
+        broken / rel,
+        '<div class="pst-scrollable-table-container" style="overflow-x: auto">'
+        + table("in-theme-box")
+        + "</div>"
+        + '<div style="overflow-x: scroll">'
+        + table("in-scroll-box")
+        + "</div>"
+        + table("in-no-box")
+        + '<div style="overflow-x: hidden">'
+        + table("in-clipping-box")
+        + "</div>"
+        + '<div style="overflow-x: auto; width: 2000px">'
+        + table("in-wide-box")
+        + "</div>",
+    )
+    phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
+    assert not any("in-theme-box" in p or "in-scroll-box" in p for p in phone), phone
+    assert any("not in a box that scrolls sideways: in-no-box" in p for p in phone), phone
+    assert any("cut off: overflow-x hidden" in p and "in-clipping-box" in p for p in phone), phone
+    assert any("scrolling box 2000 px wide" in p and "in-wide-box" in p for p in phone), phone
+    desk = h.check_layout(browser_context, broken, rel, MIN_FONT_PT, phone=False)
+    assert any("table 3000 px wide" in p and "in-theme-box" in p for p in desk), desk
+
+
+def test_selfcheck_page_that_scrolls_sideways_is_reported(browser_context, phone_context, broken):
+    """A page with an element wider than the window scrolls sideways: reported at both widths; the
+    same page without it is not."""
+    page = broken / "book" / "selfcheck_scroll.html"
+    page.parent.mkdir(exist_ok=True)
+    page.write_text("<html><body><article><p>Text.</p></article></body></html>", encoding="utf-8")
+    rel = page.relative_to(broken).as_posix()
+    for context, phone in ((phone_context, True), (browser_context, False)):
+        assert h.check_layout(context, broken, rel, MIN_FONT_PT, phone=phone) == []  # control
+    h.replace_in_page(
+        page, "</body>", '<div style="position: absolute; width: 3000px">x</div></body>'
+    )
+    for context, phone in ((phone_context, True), (browser_context, False)):
+        found = h.check_layout(context, broken, rel, MIN_FONT_PT, phone=phone)
+        assert any("the page scrolls sideways" in p for p in found), found
 
 
 def test_selfcheck_numbering_problems_are_reported(broken):
