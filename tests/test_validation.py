@@ -14,13 +14,19 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 import pytest
+from test_figures_penetration import _book_png_width
 
 import replicate as rp
 from replicate import data
 from replicate.cases import case
 from replicate.figures import beyond
 from replicate.studies import friction, peer_laws, sensitivity, validation
+
+# the figures of the book are at most 7 in wide as the page shows them (1400 px at 200 dpi),
+# else the page shrinks them and their text below the body text
+MAX_PNG_PX = 1400
 
 
 @pytest.fixture(scope="module")
@@ -217,9 +223,11 @@ def test_equal_mass_loss_noses():
     row = s.iloc[0]
     res = rp.simulate(c.projectile, c.target, row["striking_velocity_m_s"], forcing=c.forcing)
     assert np.allclose(h[0], res.nose.h)
-    fig, fdata = beyond.fig_peer_laws(peer_laws.peer_mass_loss((5,), [400.0, 800.0]), out)
+    peer = peer_laws.peer_mass_loss((5,), [400.0, 800.0])
+    fig, fdata = beyond.fig_peer_laws(peer, out)
     plt.close(fig)
     assert np.allclose(fdata["profiles"]["h_m"], prof["h_m"])
+    assert _book_png_width(lambda: beyond.fig_peer_laws(peer, out)) <= MAX_PNG_PX
 
 
 # ---------------------------------------------------------------------------------------------
@@ -264,6 +272,7 @@ def test_friction_study():
     fig, fdata = beyond.fig_friction(study, conv)
     plt.close(fig)
     assert fdata["summary"].equals(s)
+    assert _book_png_width(lambda: beyond.fig_friction(study, conv)) <= MAX_PNG_PX
 
 
 # ---------------------------------------------------------------------------------------------
@@ -299,6 +308,7 @@ def test_elasticities_against_analytic_values():
     plt.close(fig)
     plotted = fdata[fdata["panel"].str.contains("mass loss")].set_index("input")["elasticity"]
     assert np.allclose(plotted.loc[one.index], one["elasticity_mass_loss"])
+    assert _book_png_width(lambda: beyond.fig_sensitivity(el)) <= MAX_PNG_PX
 
 
 def test_mass_loss_elasticity_exact_is_the_derivative():
@@ -337,6 +347,7 @@ def test_parity_figure_data(pred):
         or np.isnan(b["band_low_m"].to_numpy()[known]).all()
     )
     assert int(fdata["marked"].sum()) == 3 * 3
+    assert _book_png_width(lambda: beyond.fig_parity(pred)) <= MAX_PNG_PX
 
 
 def test_depth_curves_figure_data(pred):
@@ -354,3 +365,9 @@ def test_depth_curves_figure_data(pred):
     ref = rp.sweep(proj, targ, v, forcing=forcing, scheme="paper")
     assert np.allclose(paper["depth_m"], ref["tip_depth_m"].where(ref["valid"]), equal_nan=True)
     assert len(fdata["shots"]) == (pred["set"] == name).sum()
+    # the book's four sets, drawn from these curves (only the layout is checked here)
+    sets = dict.fromkeys(beyond.CURVE_SETS, (400.0, 1000.0))
+    more = pd.concat([curves.assign(set=s) for s in sets], ignore_index=True)
+    assert (
+        _book_png_width(lambda: beyond.fig_depth_curves(pred, sets=sets, curves=more)) <= MAX_PNG_PX
+    )

@@ -9,8 +9,11 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from ..studies import validation as val
+from .penetration import _FIG_WIDTH_IN
 
 __all__ = [
     "depth_curve_data",
@@ -63,13 +66,13 @@ def fig_parity(pred: pd.DataFrame):
         ``band_high_m`` (NaN unless a band), ``marked``.
     """
     # three panels and the legend on a 2 x 2 grid: at most two panels side by side
-    fig, grid = plt.subplots(2, 2, figsize=(7.0, 7.6))
+    fig, grid = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 7.6))
     axes = grid.ravel()[:3]
     lo, hi = 0.05, 4.0
     panels = [
-        ("(a) procedure, no abrasion", "depth_rigid_m"),
-        ("(b) procedure with abrasion (Eq. (2))", "depth_known_m"),
-        ("(c) Forrestal's closed form", "depth_forrestal_m"),
+        ("(a) no abrasion", "depth_rigid_m"),
+        ("(b) abrasion, Eq. (2)", "depth_known_m"),
+        ("(c) Forrestal closed form", "depth_forrestal_m"),
     ]
     rows = []
     for ax, (title, col) in zip(axes, panels):
@@ -160,16 +163,15 @@ def fig_parity(pred: pd.DataFrame):
             )
     for ax in axes:
         ax.set_ylabel("predicted depth (m)")
-    axes[1].text(
-        0.03,
-        0.97,
-        "filled: known Moh (cases 3, 5)\nopen + bar: Moh 3-7 (aggregate unknown)",
-        transform=axes[1].transAxes,
-        va="top",
-    )
-    handles, labels = axes[0].get_legend_handles_labels()
+    # what filled and open markers mean in (b), in the legend panel (as text in (b) it hid points)
+    handles = axes[0].get_legend_handles_labels()[0] + [
+        Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
+        Line2D(
+            [], [], color="0.4", ls="none", marker="o", mfc="none", label="(b) open: Moh 3-7 bar"
+        ),
+    ]
     grid[1, 1].set_axis_off()
-    grid[1, 1].legend(handles, labels, loc="center")
+    grid[1, 1].legend(handles=handles, loc="center")
     return fig, pd.DataFrame(rows)
 
 
@@ -179,6 +181,26 @@ CURVE_SETS = {
     "frew1998_58.7MPa_0.478kg": (300.0, 1250.0),
     "forrestal1996_51.0MPa_1.6kg": (300.0, 1250.0),
     "frew2006_23MPa_13kg": (100.0, 400.0),
+}
+
+
+#: Styles (and legend labels) of :func:`fig_depth_curves`.
+_CURVE_STYLE = {
+    "band": {"color": "tab:blue", "alpha": 0.18, "lw": 0, "label": "abrasion, Moh 3-7"},
+    "known": {"color": "tab:blue", "lw": 2.0, "label": "abrasion, known Moh"},
+    "bound": {"color": "tab:blue", "lw": 0.8, "label": "abrasion, Moh 3 or 7"},
+    "rigid": {"color": "black", "lw": 1.2, "label": "rigid (no abrasion)"},
+    "forrestal": {"color": "tab:green", "ls": ":", "lw": 1.5, "label": "Forrestal closed form"},
+    "paper": {"color": "tab:red", "ls": "--", "lw": 1.2, "label": "paper scheme, known Moh"},
+    "measured": {"color": "black", "ls": "none", "marker": "o", "ms": 5, "label": "measured"},
+    "flagged": {
+        "color": "black",
+        "ls": "none",
+        "marker": "o",
+        "ms": 11,
+        "mfc": "none",
+        "label": "flagged depth (*)",
+    },
 }
 
 
@@ -209,7 +231,8 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
     """
     sets = CURVE_SETS if sets is None else sets
     curves = depth_curve_data(sets, points) if curves is None else curves
-    fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
+    # one legend below the panels: one inside each hid the curves
+    fig, axes = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 8.4))
     shots = []
     for ax, name in zip(axes.ravel(), sets):
         c = curves[curves["set"] == name]
@@ -222,60 +245,25 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         v = line(val.MODELS["rigid"])["striking_velocity_m_s"].to_numpy()
         d3 = line("procedure, abrasion, Moh 3")["depth_m"].to_numpy()
         d7 = line("procedure, abrasion, Moh 7")["depth_m"].to_numpy()
-        ax.fill_between(
-            v, d7, d3, color="tab:blue", alpha=0.18, lw=0, label="procedure, abrasion, Moh 3-7"
-        )
+        ax.fill_between(v, d7, d3, **_CURVE_STYLE["band"])
         for m, d in ((3, d3), (7, d7)):
-            bold = not np.isnan(moh) and m == moh
-            ax.plot(
-                v,
-                d,
-                color="tab:blue",
-                lw=2.0 if bold else 0.8,
-                label=f"procedure, abrasion, Moh {m}" + (" (known)" if bold else ""),
-            )
-        ax.plot(
-            v,
-            line(val.MODELS["rigid"])["depth_m"],
-            color="black",
-            lw=1.2,
-            label=val.MODELS["rigid"],
-        )
-        ax.plot(
-            v,
-            line(val.MODELS["forrestal"])["depth_m"],
-            color="tab:green",
-            ls=":",
-            lw=1.5,
-            label=val.MODELS["forrestal"],
-        )
+            ax.plot(v, d, **_CURVE_STYLE["known" if m == moh else "bound"])
+        ax.plot(v, line(val.MODELS["rigid"])["depth_m"], **_CURVE_STYLE["rigid"])
+        ax.plot(v, line(val.MODELS["forrestal"])["depth_m"], **_CURVE_STYLE["forrestal"])
         paper = c[c["model"].str.startswith("paper scheme")]
         if not paper.empty:
-            ax.plot(
-                v, paper["depth_m"], color="tab:red", ls="--", lw=1.2, label=paper["model"].iloc[0]
-            )
-        ax.scatter(
-            sub["striking_velocity_m_s"],
-            sub["depth_m"],
-            color="black",
-            s=20,
-            zorder=4,
-            label="measured",
-        )
+            ax.plot(v, paper["depth_m"], **_CURVE_STYLE["paper"])
+        ax.plot(sub["striking_velocity_m_s"], sub["depth_m"], zorder=4, **_CURVE_STYLE["measured"])
         flagged = sub[sub["mark"] == "*"]
-        ax.scatter(
+        ax.plot(
             flagged["striking_velocity_m_s"],
             flagged["depth_m"],
-            s=100,
-            facecolors="none",
-            edgecolors="black",
             zorder=4,
-            label="flagged depth (*)" if len(flagged) else None,
+            **_CURVE_STYLE["flagged"],
         )
-        ax.set_title(f"{name} (Moh {'unknown' if np.isnan(moh) else f'{moh:.0f} known'})")
+        ax.set_title(f"{name}\n(Moh {'unknown' if np.isnan(moh) else f'{moh:.0f} known'})")
         ax.set_xlabel("striking velocity (m/s)")
         ax.set_ylabel("depth (m)")
-        ax.legend(loc="upper left")
         shots.append(
             pd.DataFrame(
                 {
@@ -287,6 +275,11 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
                 }
             )
         )
+    handles = [
+        Patch(**_CURVE_STYLE["band"]) if key == "band" else Line2D([], [], **style)
+        for key, style in _CURVE_STYLE.items()
+    ]
+    fig.legend(handles=handles, loc="outside lower center", ncols=2)
     return fig, {
         "curves": curves,
         "shots": pd.concat(shots, ignore_index=True),
@@ -314,7 +307,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ``r_m``, ``h_m``).
     """
     # the mass-loss panel across the top, the two nose panels below it
-    fig, mosaic = plt.subplot_mosaic([["a", "a"], ["b", "c"]], figsize=(7.0, 7.0))
+    fig, mosaic = plt.subplot_mosaic([["a", "a"], ["b", "c"]], figsize=(_FIG_WIDTH_IN, 7.0))
     axes = [mosaic["a"], mosaic["b"], mosaic["c"]]
     ax = axes[0]
     colors = {3: "tab:red", 5: "tab:blue"}
@@ -361,7 +354,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
             )
         ax.set_xlabel("h from the original tip (mm)")
         ax.set_ylabel("radius r (mm)")
-        ax.set_title(f"{tag} case {number}: noses at equal mass loss")
+        ax.set_title(f"{tag} case {number}, equal mass loss")
         ax.legend(loc="lower right")
     data = {
         "mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
@@ -390,10 +383,13 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     fig, data
         dict with ``"summary"``, ``"profiles"`` (case 3) and ``"convergence"`` as plotted.
     """
-    fig, axes = plt.subplots(2, 2, figsize=(7.0, 7.6))
+    # the colours (mu) in one legend below the panels, each
+    # panel's own legend names only its line styles or markers, so that none hides the curves
+    fig, axes = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 8.0))
     summ, prof = study["summary"], study["profiles"]
     mus = [m for m in sorted(summ["friction"].unique()) if m > 0]
     cmap = dict(zip(mus, ["tab:green", "tab:orange", "tab:red", "tab:purple"]))
+    schemes = {"godunov": ("-", "default scheme"), "paper": ("--", "paper scheme")}
     ax = axes[0, 0]
     for number, ls in ((3, "-"), (5, "--")):
         for mu in mus:
@@ -407,7 +403,6 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
                 ls=ls,
                 marker="o",
                 ms=3,
-                label=f"case {number}, mu = {mu:g}",
             )
             ax.plot(
                 s["striking_velocity_m_s"],
@@ -419,8 +414,15 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
             )
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("depth / depth at mu = 0")
-    ax.set_title("(a) paper scheme; thin: rigid projectile")
-    ax.legend(ncol=2, loc="lower right")
+    ax.set_title("(a) paper scheme")
+    ax.legend(
+        handles=[
+            Line2D([], [], color="0.3", ls="-", marker="o", ms=3, label="case 3"),
+            Line2D([], [], color="0.3", ls="--", marker="o", ms=3, label="case 5"),
+            Line2D([], [], color="0.3", lw=0.6, label="rigid projectile"),
+        ],
+        loc="best",
+    )
     ax = axes[0, 1]
     for number, marker in ((3, "o"), (5, "s")):
         for mu in sorted(summ["friction"].unique()):
@@ -434,44 +436,46 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
                 s=60 - 200 * mu,
                 facecolors="none",
                 edgecolors=cmap.get(mu, "black"),
-                label=f"case {number}, mu = {mu:g}",
             )
         s = summ[(summ["scheme"] == "godunov") & (summ["case"] == number) & (summ["friction"] == 0)]
         ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss_exact"], color="grey", lw=0.8)
     ax.set_xlabel("striking velocity (m/s)")
     ax.set_ylabel("mass loss (%)")
-    ax.set_title("(b) default scheme; line: 1 - exp(-p X^q)")
-    ax.legend(ncol=2, loc="upper left")
+    ax.set_title("(b) default scheme")
+    ax.legend(
+        handles=[
+            Line2D([], [], color="0.3", ls="none", marker="o", mfc="none", label="case 3"),
+            Line2D([], [], color="0.3", ls="none", marker="s", mfc="none", label="case 5"),
+            Line2D([], [], color="grey", lw=0.8, label="1 - exp(-p X^q)"),
+        ],
+        loc="best",
+    )
     ax = axes[1, 0]
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
     ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], color="grey", ls=":", label="intact")
-    for scheme, ls in (("godunov", "-"), ("paper", "--")):
+    for scheme, (ls, _) in schemes.items():
         for mu in sorted(summ["friction"].unique()):
             s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
-            ax.plot(
-                1e3 * s["h_m"],
-                1e3 * s["r_m"],
-                color=cmap.get(mu, "black"),
-                ls=ls,
-                lw=1.0,
-                label=f"{scheme}, mu = {mu:g}",
-            )
+            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], color=cmap.get(mu, "black"), ls=ls, lw=1.0)
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set_xlabel("h from the original tip (mm)")
     ax.set_ylabel("radius r (mm)")
-    ax.set_title(f"(c) case 3 noses at {v_nose:.0f} m/s")
-    ax.legend(ncol=2, loc="lower right")
+    ax.set_title(f"(c) case 3 noses, {v_nose:.0f} m/s")
+    style_handles = [
+        Line2D([], [], color="0.3", ls=ls, label=name) for ls, name in schemes.values()
+    ]
+    # upper left: the noses start on the axis and reach the shank radius further back
+    ax.legend(handles=[*ax.get_legend_handles_labels()[0], *style_handles], loc="upper left")
     ax = axes[1, 1]
     for (scheme, mu), s in convergence.groupby(["scheme", "friction"], sort=False):
         ax.plot(
             s["nodes"],
             s["depth_m"],
             color=cmap.get(mu, "black"),
-            ls="-" if scheme == "godunov" else "--",
+            ls=schemes[scheme][0],
             marker="o",
             ms=3,
-            label=f"{scheme}, mu = {mu:g}",
         )
     ax.set_xscale("log", base=2)
     ax.set_xlabel("nodes on the nose")
@@ -480,10 +484,15 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     span = max(hi - lo, 0.05 * hi)
     ax.set_ylim(lo - 0.1 * span, hi + 0.45 * span)
     ax.set_title(
-        f"(d) grid check, case {convergence['case'].iloc[0]}, "
+        f"(d) grid, case {convergence['case'].iloc[0]}, "
         f"{convergence['striking_velocity_m_s'].iloc[0]:.0f} m/s"
     )
-    ax.legend(ncol=3, loc="upper center")
+    ax.legend(handles=style_handles, loc="upper center")
+    colours = [
+        Line2D([], [], color=cmap.get(mu, "black"), label=f"mu = {mu:g}")
+        for mu in sorted(summ["friction"].unique())
+    ]
+    fig.legend(handles=colours, loc="outside lower center", ncols=len(colours))
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
 
@@ -507,7 +516,8 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
         (rank order within a panel).
     """
     sub = el[np.isclose(el["step"], step)]
-    fig, axes = plt.subplots(1, 2, figsize=(7.0, 6.0))
+    # one legend below both panels
+    fig, axes = plt.subplots(1, 2, figsize=(_FIG_WIDTH_IN, 6.4))
     combos = [(s, c) for s in sub["scheme"].unique() for c in sorted(sub["case"].unique())]
     colors = {3: "tab:red", 5: "tab:blue"}
     width = 0.8 / len(combos)
@@ -551,6 +561,6 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
         ax.set_yticklabels(order)
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_xlabel("elasticity d ln y / d ln x")
-        ax.set_title(f"{title}, ranked by the largest |elasticity|")
-        ax.legend(loc="lower right" if col == "elasticity_depth" else "center right")
+        ax.set_title(title)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     return fig, pd.DataFrame(rows)

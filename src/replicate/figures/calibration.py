@@ -9,6 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from .penetration import _FIG_WIDTH_IN
+
 __all__ = ["LEVELS", "fig_kappa", "fig_likelihood"]
 
 #: Contours of the relative likelihood L / L_max drawn: Delta ln L = 0.5, 2 and 4.5 (the 1, 2
@@ -53,7 +55,7 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(7.0, 3.0 * nrows + 0.6), squeeze=False, sharex=True
+        nrows, ncols, figsize=(_FIG_WIDTH_IN, 3.0 * nrows + 0.6), squeeze=False, sharex=True
     )
     colours = ["#c6dbef", "#6baed6", "#08519c"]
     for ax, g in zip(axes.flat, grids):
@@ -89,7 +91,7 @@ def fig_kappa(grids):
         ``data``: ``series``, ``kappa``, ``posterior_density`` (per unit kappa).
     """
     frames = []
-    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    fig, ax = plt.subplots(figsize=(_FIG_WIDTH_IN, 3.6))
     for g in grids:
         step = np.gradient(g.kappa)
         density = g.marginal_kappa() / step

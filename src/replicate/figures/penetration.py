@@ -416,7 +416,7 @@ def fig5(
     )
     table["marked"] = table["marked_flags"] != ""
 
-    fig, ax = _axes(ax, figsize=(6.8, 6.6))
+    fig, ax = _axes(ax, figsize=(_FIG_WIDTH_IN, 6.6))
     ax.plot(
         v,
         curves["depth_rigid_m"],
@@ -687,7 +687,12 @@ def nose_shapes(
     ncols = 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(6.8, 2.05 * nrows + 1.3), sharex=True, sharey=True, squeeze=False
+        nrows,
+        ncols,
+        figsize=(_FIG_WIDTH_IN, 2.05 * nrows + 1.3),
+        sharex=True,
+        sharey=True,
+        squeeze=False,
     )
     # the paper's convention: broken line the original nose, red solid its (paper scheme's) prediction
     styles = {
@@ -743,7 +748,7 @@ def fig7(numerics: Numerics | None = None, data: dict | None = None):
 # ----------------------------------------------------------------- procedure chapter helpers
 
 
-# Width of the procedure-chapter figures: the inline backend saves with bbox_inches="tight" and
+# Width of the book's figures: the inline backend saves with bbox_inches="tight" and
 # 0.1 in of padding on each side, so 6.8 in at 200 dpi stays within 1400 px (7 in).
 _FIG_WIDTH_IN = 6.8
 
