@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 import replicate as rp
-from replicate.cases import case
+from replicate.cases import all_cases, case
 from replicate.studies import verdict as vd
 from replicate.studies.adapters import depth_flagged
 
@@ -162,7 +162,8 @@ def test_best_models_and_the_glance_table():
             for x in v
         ]
     )
-    glance = sm.at_a_glance(res["summary"], cmap)
+    numbers = {c.number: sm.case_numbers(c, cmap) for c in all_cases()}
+    glance = sm.at_a_glance(res["summary"], cmap, numbers)
     assert list(glance["key"]) == list(sm.CLAIMS)
     assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
     row = glance.set_index("key")
@@ -171,6 +172,17 @@ def test_best_models_and_the_glance_table():
     fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
     one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
     assert row.loc["one_model", "verdict"] == one
+    # "a few percent": the verdict follows the criterion, scheme by scheme
+    for paper, default, expected in (
+        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper scheme only"),
+        (0.5 * sm.FEW_PERCENT, 0.5 * sm.FEW_PERCENT, "holds"),
+        (1.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "does not hold"),
+        (np.nan, 0.5 * sm.FEW_PERCENT, "not testable"),
+    ):
+        for v in numbers.values():
+            v["abrasion_effect"] = {"paper": paper, "godunov": default}
+        row = sm.at_a_glance(res["summary"], cmap, numbers).set_index("key")
+        assert row.loc["abrasion_effect", "verdict"] == expected, (paper, default)
 
 
 def test_stable_rounds_floats_only():

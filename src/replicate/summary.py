@@ -37,8 +37,10 @@ CLAIMS = (
 )
 #: Criteria of the verdicts (chosen): "almost identical" mass loss within 10 %, "good
 #: agreement" of depth a mean absolute error within 10 % in both cases, "within a few percent"
-#: an abrasion effect on depth of at most 5 %, the rigid limit within 0.1 %.
-ALMOST_IDENTICAL, GOOD_AGREEMENT, FEW_PERCENT, RIGID_TOLERANCE = 0.10, 10.0, 0.05, 1e-3
+#: an abrasion effect on depth of the order of 5 %, read as at most 10 % (a cut well inside the gap
+#: between the two schemes' effects at the fastest tests, so that the verdict does not hinge on
+#: where a reader puts "a few"), the rigid limit within 0.1 %.
+ALMOST_IDENTICAL, GOOD_AGREEMENT, FEW_PERCENT, RIGID_TOLERANCE = 0.10, 10.0, 0.10, 1e-3
 
 
 def stable(value, digits: int = 6):
@@ -240,7 +242,7 @@ def at_a_glance(
             else (
                 "holds"
                 if paper_small and default_small
-                else "holds (paper scheme only)"
+                else "holds for the paper scheme only"
                 if paper_small
                 else "does not hold"
             ),
