@@ -100,7 +100,8 @@ def test_summary_and_verdict(variants):
         row["depth_reference_m"] / row["rigid_depth_m"] - 1
     )
     text = art.verdict(s)
-    assert "Converged variants whose depth stays within 5 %" in text and "case 3" in text
+    few = f"{100 * art.FEW_PERCENT:.0f} %"
+    assert f"Converged variants whose depth stays within {few}" in text and "case 3" in text
     # the verdict counts only converged variants within FEW_PERCENT of the rigid depth
     fake = s.assign(converged=True, effect_reference=-0.01)
     assert f"rigid depth: {len(fake)} of {len(fake)}" in art.verdict(fake)

@@ -36,11 +36,10 @@ CLAIMS = (
     "nose_shapes",
 )
 #: Criteria of the verdicts (chosen): "almost identical" mass loss within 10 %, "good
-#: agreement" of depth a mean absolute error within 10 % in both cases, "within a few percent"
-#: an abrasion effect on depth of the order of 5 %, read as at most 10 % (a cut well inside the gap
-#: between the two schemes' effects at the fastest tests, so that the verdict does not hinge on
-#: where a reader puts "a few"), the rigid limit within 0.1 %.
-ALMOST_IDENTICAL, GOOD_AGREEMENT, FEW_PERCENT, RIGID_TOLERANCE = 0.10, 10.0, 0.10, 1e-3
+#: agreement" of depth a mean absolute error within 10 % in both cases, the rigid limit within
+#: 0.1 %; "within a few percent" is :data:`replicate.studies.artefact.FEW_PERCENT`.
+ALMOST_IDENTICAL, GOOD_AGREEMENT, RIGID_TOLERANCE = 0.10, 10.0, 1e-3
+FEW_PERCENT = artefact.FEW_PERCENT
 
 
 def stable(value, digits: int = 6):

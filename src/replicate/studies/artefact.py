@@ -54,8 +54,11 @@ TOLERANCE = 0.01
 #: converged even if its tiny changes have no trend (extrapolate calls it "erratic"); a chosen
 #: noise floor, well below :data:`TOLERANCE`.
 NOISE = 1e-4
-#: A depth within this fraction of the rigid depth is "within a few percent" (a chosen reading).
-FEW_PERCENT = 0.05
+#: The paper's "within a few percent" (a chosen reading): an abrasion effect on depth of the order
+#: of 5 %, read as at most 10 % of the rigid depth, a cut well inside the gap between the two
+#: schemes' effects at the fastest test shots, so that the verdict does not hinge on where a reader
+#: puts "a few". The landing page's verdict (:mod:`replicate.summary`) uses the same value.
+FEW_PERCENT = 0.10
 
 
 def _keywords() -> set[str]:
