@@ -42,9 +42,9 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests benchmarks scripts
 	$(VENV)/bin/ruff format --check src tests benchmarks scripts
 
-test: lint
+# pytest runs last, so that its summary line closes the output.
+test: lint check-notebooks
 	$(PY) -m pytest
-	$(MAKE) --no-print-directory check-notebooks
 
 # The committed notebooks must be the executor's own output: re-executing them (in a scratch copy)
 # must reproduce every committed cell, so that `make notebooks` leaves `git status` clean.
