@@ -51,8 +51,8 @@ import numpy as np
 import replicate as rp
 from replicate import convergence
 from replicate.cases import case
+from replicate.figures.depth import FIG5_VELOCITIES
 from replicate.figures.mass_loss import FIG4_VELOCITIES
-from replicate.figures.penetration import FIG5_VELOCITIES
 from replicate.procedure import DEFAULT_DT
 from replicate.studies import calibration
 
@@ -316,9 +316,9 @@ def figure_sweeps() -> list[dict]:
 
     Fig. 4 (:func:`replicate.figures.mass_loss.fig4`): the mass loss with abrasion under both
     schemes at :data:`~replicate.figures.mass_loss.FIG4_VELOCITIES`; Fig. 5
-    (:func:`replicate.figures.penetration.fig5`): the depth of the rigid projectile (default
+    (:func:`replicate.figures.depth.fig5`): the depth of the rigid projectile (default
     scheme) and of the abrading one under both schemes at
-    :data:`~replicate.figures.penetration.FIG5_VELOCITIES`; every sweep at its default numerics.
+    :data:`~replicate.figures.depth.FIG5_VELOCITIES`; every sweep at its default numerics.
     """
     calls = []
     for n in (3, 5):

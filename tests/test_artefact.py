@@ -4,14 +4,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import io
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
-from PIL import Image
+from figure_helpers import book_png_width
 
 from replicate import procedure
 from replicate.cases import case
@@ -23,19 +21,6 @@ from replicate.figures.artefact import (
     rounded_tip_figure,
 )
 from replicate.studies import artefact as art
-
-BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
-
-
-def _book_png_width(draw) -> int:
-    """Width (px) of the PNG of draw()'s figure as the book shows it: drawn with
-    book/matplotlibrc and saved as the inline backend saves it (200 dpi, bbox_inches="tight")."""
-    with plt.rc_context(fname=str(BOOK_RC)):
-        fig, _ = draw()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=200, bbox_inches="tight")
-    plt.close(fig)
-    return Image.open(buf).size[0]
 
 
 @pytest.fixture(scope="module")
@@ -152,7 +137,7 @@ def test_figures_fit_seven_inches(variants):
         "rounded noses": lambda: rounded_noses_figure(noses),
         "hamiltonian": lambda: hamiltonian_figure(3, velocities=(200.0, 600.0, 1000.0)),
     }
-    widths = {name: _book_png_width(draw) for name, draw in draws.items()}
+    widths = {name: book_png_width(draw) for name, draw in draws.items()}
     assert all(w <= 1400 for w in widths.values()), widths
 
 

@@ -168,8 +168,8 @@ def test_reference_is_the_books_extrapolation():
 
 
 def test_figure_sweeps_count_the_figures_runs():
+    from replicate.figures.depth import FIG5_VELOCITIES
     from replicate.figures.mass_loss import FIG4_VELOCITIES
-    from replicate.figures.penetration import FIG5_VELOCITIES
 
     calls = harness.figure_sweeps()
     runs = {s: sum(len(c["v"]) for c in calls if c["scheme"] == s) for s in ("godunov", "paper")}

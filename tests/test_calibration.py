@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from test_figures_penetration import _book_png_width
+from figure_helpers import book_png_width
 
 import replicate as rp
 from replicate.figures import calibration as figs
@@ -139,4 +139,4 @@ def test_figures_draw_the_grid(grid):
     plt.close("all")
     # as the book shows them: at most 7 in (1400 px at 200 dpi)
     for draw in (lambda: figs.fig_likelihood([grid, grid]), lambda: figs.fig_kappa([grid])):
-        assert _book_png_width(draw) <= 1400
+        assert book_png_width(draw) <= 1400

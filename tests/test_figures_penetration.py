@@ -4,19 +4,17 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import io
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from PIL import Image
+from figure_helpers import book_png_width
 
 import replicate as rp
 from replicate.cases import case
-from replicate.figures import penetration as pen
-
-BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
+from replicate.figures import depth as figdepth
+from replicate.figures import noses as fignoses
+from replicate.figures import procedure as figproc
 
 
 @pytest.fixture(autouse=True)
@@ -27,7 +25,7 @@ def _close():
 
 @pytest.fixture(scope="module", params=[3, 5])
 def fig5_data(request):
-    fig, data = pen.fig5(request.param)
+    fig, data = figdepth.fig5(request.param)
     plt.close(fig)
     return request.param, data
 
@@ -36,7 +34,7 @@ def fig5_data(request):
 def test_fig3_geometry_is_the_projectile():
     c = case(3)
     p = c.projectile
-    _fig, data = pen.fig3()
+    _fig, data = figproc.fig3()
     nose = data["contour"][data["contour"]["part"] == "nose"]
     upper = nose[nose["side"] == 1]
     assert upper["h_m"].min() == 0.0
@@ -67,7 +65,7 @@ def test_fig3_geometry_is_the_projectile():
 
 def test_fig3_rejects_a_bad_node():
     with pytest.raises(ValueError, match="node must be"):
-        pen.fig3(nodes=6, node=5)
+        figproc.fig3(nodes=6, node=5)
 
 
 # ------------------------------------------------------------------------------------ Fig. 5
@@ -97,9 +95,9 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
 
 
 def test_fig5_draws_given_curves_and_leaves_invalid_runs_out():
-    curves = pen.depth_curves(3, [600.0, 1000.0])
+    curves = figdepth.depth_curves(3, [600.0, 1000.0])
     curves.loc[1, "tip_depth_paper_m"] = np.nan  # as an invalid run would be
-    fig, data = pen.fig5(3, curves=curves)
+    fig, data = figdepth.fig5(3, curves=curves)
     assert data["curves"] is curves
     paper = [ln for ln in fig.axes[0].lines if ln.get_label().startswith("with abrasion, paper")]
     assert len(paper) == 1 and np.isnan(paper[0].get_ydata()[1])
@@ -117,16 +115,16 @@ def test_fig5_has_every_test_shot_of_the_case(fig5_data):
 
 def test_fig5_marks_the_saturation_shots_of_case_3():
     shots = case(3).shots()
-    marked = pen.marked_flags(shots)
+    marked = figdepth.marked_flags(shots)
     saturated = shots.loc[shots["flags"].str.contains("depth_saturation"), "shot_id"]
     assert set(shots.loc[marked != "", "shot_id"]) == set(saturated)
     assert set(saturated) and (marked[marked != ""] == "depth_saturation").all()
-    assert (pen.marked_flags(case(5).shots()) == "").all()
+    assert (figdepth.marked_flags(case(5).shots()) == "").all()
 
 
 def test_depth_comparison_and_abrasion_effect_are_the_solver():
     c = case(5)
-    table = pen.depth_comparison(5)
+    table = figdepth.depth_comparison(5)
     assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
     last = table.iloc[-1]
     res = rp.simulate(
@@ -135,14 +133,14 @@ def test_depth_comparison_and_abrasion_effect_are_the_solver():
     # measured depths are compared with the tip depth
     assert res.valid and last["depth_paper_m"] == pytest.approx(res.tip_depth, rel=1e-12)
     assert last["error_paper_percent"] == pytest.approx(100 * (res.tip_depth / last["depth_m"] - 1))
-    effect = pen.abrasion_effect(5, [900.0])
+    effect = figdepth.abrasion_effect(5, [900.0])
     rigid = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, abrasion=False).depth
     godunov = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing).depth
     assert effect["effect_godunov_percent"].iloc[0] == pytest.approx(100 * (godunov / rigid - 1))
 
 
 # ------------------------------------------------------------------------------ Figs. 6 and 7
-@pytest.mark.parametrize("number, func", [(3, pen.fig6), (5, pen.fig7)])
+@pytest.mark.parametrize("number, func", [(3, fignoses.fig6), (5, fignoses.fig7)])
 def test_nose_contours_are_the_solver_noses(number, func):
     c = case(number)
     fig, data = func()
@@ -166,13 +164,13 @@ def test_nose_contours_are_the_solver_noses(number, func):
 
 
 def NO_SILHOUETTES_IN(fig):
-    return pen.NO_SILHOUETTES_NOTE in fig.get_suptitle()
+    return fignoses.NO_SILHOUETTES_NOTE in fig.get_suptitle()
 
 
 # --------------------------------------------------------------------- procedure-chapter helpers
 def test_verification_against_the_exact_results():
     v = [300.0, 900.0]
-    _fig, data = pen.verification_figure(v, case_numbers=(3,))
+    _fig, data = figproc.verification_figure(v, case_numbers=(3,))
     c = case(3)
     g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
     assert np.allclose(
@@ -191,12 +189,12 @@ def test_verification_against_the_exact_results():
     assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(
         100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
     )
-    diff = pen.scheme_differences(data).set_index("striking_velocity_m_s")
+    diff = figproc.scheme_differences(data).set_index("striking_velocity_m_s")
     assert diff.loc[900.0, "depth_paper_m"] == res.depth
 
 
 def test_tip_figure_shows_needle_and_face():
-    _fig, data = pen.tip_figure(velocities=(1000.0,), case_numbers=(3,))
+    _fig, data = figproc.tip_figure(velocities=(1000.0,), case_numbers=(3,))
     c = case(3)
     s = data["summary"].set_index("scheme")
     paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
@@ -214,52 +212,42 @@ def test_convergence_figure_errors_are_against_the_reference():
 
     runs = cv.refinement_runs(3, [500.0], parameter="dt", levels=3)
     study = {"runs": runs, "summary": cv.summarize(runs)}
-    _fig, data = pen.convergence_figure(study)
+    _fig, data = figproc.convergence_figure(study)
     d = data[data["quantity"] == "depth_m"].sort_values("level")
     ref = cv.extrapolate(runs.sort_values("level")["depth_m"].to_numpy()).value
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
 
 
-def _book_png_width(draw) -> int:
-    """Width (px) of the PNG of draw()'s figure as the book shows it: drawn with
-    book/matplotlibrc and saved as the inline backend saves it (200 dpi, bbox_inches="tight")."""
-    with plt.rc_context(fname=str(BOOK_RC)):
-        fig, _ = draw()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=200, bbox_inches="tight")
-    return Image.open(buf).size[0]
-
-
 @pytest.mark.parametrize(
     "draw",
     [
-        lambda: pen.verification_figure([300.0, 900.0]),
-        lambda: pen.tip_figure(velocities=(1000.0, 1400.0, 1500.0), case_numbers=(3, 5)),
-        lambda: pen.fig3(3, nodes=6, node=2),
+        lambda: figproc.verification_figure([300.0, 900.0]),
+        lambda: figproc.tip_figure(velocities=(1000.0, 1400.0, 1500.0), case_numbers=(3, 5)),
+        lambda: figproc.fig3(3, nodes=6, node=2),
     ],
     ids=["verification", "tip", "fig3"],
 )
 def test_procedure_figures_fit_seven_inches(draw):
     # wider than 7 in at 200 dpi, the page shrinks the PNG and its text below the body text
-    assert _book_png_width(draw) <= 1400
+    assert book_png_width(draw) <= 1400
 
 
 def test_convergence_figure_fits_seven_inches():
     from replicate import convergence as cv
 
     study = cv.study(case_numbers=(3,), velocities_m_s=(500.0,))  # every panel, cheaply
-    assert _book_png_width(lambda: pen.convergence_figure(study)) <= 1400
+    assert book_png_width(lambda: figproc.convergence_figure(study)) <= 1400
 
 
 def test_nose_shapes_draw_given_data():
-    data = pen.nose_data(5)
-    fig, out = pen.fig7(data=data)
+    data = fignoses.nose_data(5)
+    fig, out = fignoses.fig7(data=data)
     assert out is data
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
     # the book's Fig. 7 (and Fig. 6, drawn by the same code) within 7 in
-    assert _book_png_width(lambda: pen.fig7(data=data)) <= 1400
+    assert book_png_width(lambda: fignoses.fig7(data=data)) <= 1400
 
 
 def test_fig5_fits_seven_inches(fig5_data):
     n, data = fig5_data
-    assert _book_png_width(lambda: pen.fig5(n, curves=data["curves"])) <= 1400
+    assert book_png_width(lambda: figdepth.fig5(n, curves=data["curves"])) <= 1400

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
-from test_figures_penetration import _book_png_width
+from figure_helpers import book_png_width
 
 import replicate as rp
 from replicate import data
@@ -227,7 +227,7 @@ def test_equal_mass_loss_noses():
     fig, fdata = beyond.fig_peer_laws(peer, out)
     plt.close(fig)
     assert np.allclose(fdata["profiles"]["h_m"], prof["h_m"])
-    assert _book_png_width(lambda: beyond.fig_peer_laws(peer, out)) <= MAX_PNG_PX
+    assert book_png_width(lambda: beyond.fig_peer_laws(peer, out)) <= MAX_PNG_PX
 
 
 # ---------------------------------------------------------------------------------------------
@@ -272,7 +272,7 @@ def test_friction_study():
     fig, fdata = beyond.fig_friction(study, conv)
     plt.close(fig)
     assert fdata["summary"].equals(s)
-    assert _book_png_width(lambda: beyond.fig_friction(study, conv)) <= MAX_PNG_PX
+    assert book_png_width(lambda: beyond.fig_friction(study, conv)) <= MAX_PNG_PX
 
 
 # ---------------------------------------------------------------------------------------------
@@ -308,7 +308,7 @@ def test_elasticities_against_analytic_values():
     plt.close(fig)
     plotted = fdata[fdata["panel"].str.contains("mass loss")].set_index("input")["elasticity"]
     assert np.allclose(plotted.loc[one.index], one["elasticity_mass_loss"])
-    assert _book_png_width(lambda: beyond.fig_sensitivity(el)) <= MAX_PNG_PX
+    assert book_png_width(lambda: beyond.fig_sensitivity(el)) <= MAX_PNG_PX
 
 
 def test_mass_loss_elasticity_exact_is_the_derivative():
@@ -347,7 +347,7 @@ def test_parity_figure_data(pred):
         or np.isnan(b["band_low_m"].to_numpy()[known]).all()
     )
     assert int(fdata["marked"].sum()) == 3 * 3
-    assert _book_png_width(lambda: beyond.fig_parity(pred)) <= MAX_PNG_PX
+    assert book_png_width(lambda: beyond.fig_parity(pred)) <= MAX_PNG_PX
 
 
 def test_depth_curves_figure_data(pred):
@@ -369,5 +369,5 @@ def test_depth_curves_figure_data(pred):
     sets = dict.fromkeys(beyond.CURVE_SETS, (400.0, 1000.0))
     more = pd.concat([curves.assign(set=s) for s in sets], ignore_index=True)
     assert (
-        _book_png_width(lambda: beyond.fig_depth_curves(pred, sets=sets, curves=more)) <= MAX_PNG_PX
+        book_png_width(lambda: beyond.fig_depth_curves(pred, sets=sets, curves=more)) <= MAX_PNG_PX
     )

@@ -27,6 +27,7 @@ from matplotlib.lines import Line2D
 
 from ..admissibility import LOCAL_LAWS, hamiltonian, tip_slope
 from ..cases import case
+from ._common import FIG_WIDTH_IN
 
 __all__ = [
     "hamiltonian_figure",
@@ -40,9 +41,6 @@ _MM = 1e3
 _SCHEME_COLOR = {"godunov": "tab:red", "paper": "tab:blue"}
 _NODE_MARKERS = {64: "o", 128: "s", 256: "^"}
 _SHANK_MM = 8.0  # shank drawn behind each nose, mm
-# Figure width: the inline backend saves with bbox_inches="tight" and 0.1 in of padding on each
-# side, so 6.8 in at 200 dpi stays within 1400 px (7 in), where the text shows at the body size.
-_WIDTH_IN = 6.8
 
 
 def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
@@ -86,7 +84,10 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     # equal aspect: the row height follows from the drawn extent (mm) at the figure's width
     extent = (p0.nose_length * _MM + _SHANK_MM + 38.0) / (width * 2.7 * p0.diameter * _MM)
     fig, axes = plt.subplots(
-        len(cases), 1, figsize=(_WIDTH_IN, len(cases) * (_WIDTH_IN * extent + 0.4)), squeeze=False
+        len(cases),
+        1,
+        figsize=(FIG_WIDTH_IN, len(cases) * (FIG_WIDTH_IN * extent + 0.4)),
+        squeeze=False,
     )
     for ax, n in zip(axes[:, 0], cases):
         c = case(n)
@@ -145,7 +146,9 @@ def rounded_tip_figure(runs: pd.DataFrame):
         ``data``: ``runs`` as drawn.
     """
     cases = sorted(runs["case"].unique())
-    fig, axes = plt.subplots(1, len(cases), figsize=(_WIDTH_IN, 4.0), squeeze=False, sharey=False)
+    fig, axes = plt.subplots(
+        1, len(cases), figsize=(FIG_WIDTH_IN, 4.0), squeeze=False, sharey=False
+    )
     for ax, n in zip(axes[0], cases):
         g = runs[runs["case"] == n]
         for (scheme, count), d in g.groupby(["scheme", "nodes"], sort=True):
@@ -208,7 +211,7 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     slope[-1] = 0.0
     rows = []
     fig, axes = plt.subplots(
-        1, len(LOCAL_LAWS), figsize=(_WIDTH_IN, 3.8), sharey=True, squeeze=False
+        1, len(LOCAL_LAWS), figsize=(FIG_WIDTH_IN, 3.8), sharey=True, squeeze=False
     )
     for ax, law in zip(axes[0], LOCAL_LAWS):
         for v in velocities:
@@ -245,7 +248,7 @@ def rounded_noses_figure(noses: pd.DataFrame):
     fig, data
         ``data``: ``noses`` as drawn.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(_WIDTH_IN, 3.8), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 3.8), sharey=True, squeeze=False)
     radii = sorted(noses["tip_radius_m"].unique())
     colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(radii)))
     for ax, scheme in zip(axes[0], ("godunov", "paper")):

@@ -13,7 +13,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from ..studies import validation as val
-from .penetration import _FIG_WIDTH_IN
+from ._common import FIG_WIDTH_IN
 
 __all__ = [
     "depth_curve_data",
@@ -66,7 +66,7 @@ def fig_parity(pred: pd.DataFrame):
         ``band_high_m`` (NaN unless a band), ``marked``.
     """
     # three panels and the legend on a 2 x 2 grid: at most two panels side by side
-    fig, grid = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 7.6))
+    fig, grid = plt.subplots(2, 2, figsize=(FIG_WIDTH_IN, 7.6))
     axes = grid.ravel()[:3]
     lo, hi = 0.05, 4.0
     panels = [
@@ -232,7 +232,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
     sets = CURVE_SETS if sets is None else sets
     curves = depth_curve_data(sets, points) if curves is None else curves
     # one legend below the panels: one inside each hid the curves
-    fig, axes = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 8.4))
+    fig, axes = plt.subplots(2, 2, figsize=(FIG_WIDTH_IN, 8.4))
     shots = []
     for ax, name in zip(axes.ravel(), sets):
         c = curves[curves["set"] == name]
@@ -307,7 +307,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ``r_m``, ``h_m``).
     """
     # the mass-loss panel across the top, the two nose panels below it
-    fig, mosaic = plt.subplot_mosaic([["a", "a"], ["b", "c"]], figsize=(_FIG_WIDTH_IN, 7.0))
+    fig, mosaic = plt.subplot_mosaic([["a", "a"], ["b", "c"]], figsize=(FIG_WIDTH_IN, 7.0))
     axes = [mosaic["a"], mosaic["b"], mosaic["c"]]
     ax = axes[0]
     colors = {3: "tab:red", 5: "tab:blue"}
@@ -385,7 +385,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     """
     # the colours (mu) in one legend below the panels, each
     # panel's own legend names only its line styles or markers, so that none hides the curves
-    fig, axes = plt.subplots(2, 2, figsize=(_FIG_WIDTH_IN, 8.0))
+    fig, axes = plt.subplots(2, 2, figsize=(FIG_WIDTH_IN, 8.0))
     summ, prof = study["summary"], study["profiles"]
     mus = [m for m in sorted(summ["friction"].unique()) if m > 0]
     cmap = dict(zip(mus, ["tab:green", "tab:orange", "tab:red", "tab:purple"]))
@@ -517,7 +517,7 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
     """
     sub = el[np.isclose(el["step"], step)]
     # one legend below both panels
-    fig, axes = plt.subplots(1, 2, figsize=(_FIG_WIDTH_IN, 6.4))
+    fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 6.4))
     combos = [(s, c) for s in sub["scheme"].unique() for c in sorted(sub["case"].unique())]
     colors = {3: "tab:red", 5: "tab:blue"}
     width = 0.8 / len(combos)

@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .penetration import _FIG_WIDTH_IN
+from ._common import FIG_WIDTH_IN
 
 __all__ = ["LEVELS", "fig_kappa", "fig_likelihood"]
 
@@ -55,7 +55,7 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
     fig, axes = plt.subplots(
-        nrows, ncols, figsize=(_FIG_WIDTH_IN, 3.0 * nrows + 0.6), squeeze=False, sharex=True
+        nrows, ncols, figsize=(FIG_WIDTH_IN, 3.0 * nrows + 0.6), squeeze=False, sharex=True
     )
     colours = ["#c6dbef", "#6baed6", "#08519c"]
     for ax, g in zip(axes.flat, grids):
@@ -91,7 +91,7 @@ def fig_kappa(grids):
         ``data``: ``series``, ``kappa``, ``posterior_density`` (per unit kappa).
     """
     frames = []
-    fig, ax = plt.subplots(figsize=(_FIG_WIDTH_IN, 3.6))
+    fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 3.6))
     for g in grids:
         step = np.gradient(g.kappa)
         density = g.marginal_kappa() / step

@@ -1,22 +1,10 @@
-"""Figures of the procedure, depth and nose-shape chapters: the paper's Figs. 3, 5, 6 and 7, and helpers.
+"""Figures of the procedure chapter: the paper's Fig. 3 and the book's checks of the procedure.
 
-Paper figures
-    :func:`fig3` (the coordinates and nodes of the procedure, Eqs. (8)-(22)), :func:`fig5` (depth
-    of penetration against striking velocity, panel (a) case 3, (b) case 5), :func:`fig6` and
-    :func:`fig7` (original and predicted nose shapes of cases 3 and 5; the paper's section 3.3
-    calls them Figs. 7 and 8).
-Helper figures of the procedure chapter
-    :func:`verification_figure` (rigid limit and exact mass law), :func:`convergence_figure`
-    (errors of refined runs, :mod:`replicate.convergence`) and :func:`tip_figure` (the tip under
-    the two schemes).
-Tables
-    :func:`depth_comparison` (measured against predicted depth per shot), :func:`abrasion_effect`,
-    :func:`scheme_differences`.
-
-Every figure function returns ``(fig, data)``, data being a DataFrame (or a dict of DataFrames) of
-exactly what was plotted, SI units in unit-suffixed columns (``_m``, ``_m_s``, ``_s``, ``_rad``;
-mass loss as a fraction). The figures show millimetres where the nose is drawn. The paper's
-experimental nose silhouettes (photographs) are not available; Figs. 6 and 7 say so on their face.
+:func:`fig3` (the coordinates and nodes of the procedure, Eqs. (8)-(22)); :func:`verification_figure`
+(rigid limit and exact mass law) with :func:`scheme_differences`; :func:`convergence_figure`
+(errors of refined runs, :mod:`replicate.convergence`); :func:`tip_figure` (the tip under the two
+schemes). Every figure function returns ``(fig, data)``, data being a DataFrame (or a dict of
+DataFrames) of exactly what was plotted, SI units in unit-suffixed columns.
 """
 
 from __future__ import annotations
@@ -29,86 +17,31 @@ from matplotlib.patches import Arc
 
 from .. import lagrangian as _lg
 from ..cases import case as _case
-from ..closed_form import forrestal_depth, rigid_depth
+from ..closed_form import rigid_depth
 from ..laws import mass_loss_exact
-from ..laws import velocities as _check_velocities
-from ..procedure import SCHEMES, Numerics, simulate, sweep
-from ..studies import verdict as depth_verdict
+from ..procedure import SCHEMES, Numerics, simulate
+from ._common import (
+    _CASE_LS,
+    _MM,
+    _SHORT,
+    _STYLE,
+    FIG_WIDTH_IN,
+    _axes,
+    _sweep,
+    _velocity_array,
+)
 
 __all__ = [
     "CHECK_VELOCITIES",
-    "FIG5_VELOCITIES",
-    "NO_SILHOUETTES_NOTE",
-    "abrasion_effect",
     "convergence_figure",
-    "depth_comparison",
-    "depth_curves",
     "fig3",
-    "fig5",
-    "fig6",
-    "fig7",
-    "marked_flags",
-    "nose_shapes",
     "scheme_differences",
     "tip_figure",
     "verification_figure",
 ]
 
-#: Striking velocities of Fig. 5's lines in m/s: 100-1500 m/s by 25.
-FIG5_VELOCITIES = np.linspace(100.0, 1500.0, 57)
 #: Striking velocities of the verification in m/s: 200-1500 m/s by 100.
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
-#: Written on Figs. 6 and 7.
-NO_SILHOUETTES_NOTE = "experimental nose silhouettes (the paper's photographs) not available"
-
-_STYLE = {
-    "godunov": {"color": "tab:red", "ls": "-", "label": "with abrasion, default scheme (godunov)"},
-    "paper": {"color": "tab:blue", "ls": "-.", "label": "with abrasion, paper scheme"},
-}
-_SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
-_CASE_LS = {3: "-", 5: "--"}
-#: Column tags of :func:`depth_comparison` -> models of :data:`replicate.studies.verdict.MODELS`.
-_VERDICT_MODELS = {
-    "rigid": "rigid",
-    "godunov": "default scheme",
-    "paper": "paper scheme",
-    "forrestal": "Forrestal (crater)",
-}
-_MM = 1e3
-
-
-def _velocity_array(velocities, default) -> np.ndarray:
-    v = default if velocities is None else velocities
-    return np.atleast_1d(_check_velocities(v, "velocities")).astype(float)
-
-
-def _sweep(case_number, velocities, scheme, abrasion, numerics=None) -> pd.DataFrame:
-    """:func:`replicate.sweep` of a paper case with its forcing."""
-    c = _case(case_number)
-    return sweep(
-        c.projectile,
-        c.target,
-        np.atleast_1d(velocities),
-        forcing=c.forcing,
-        abrasion=abrasion,
-        scheme=scheme,
-        numerics=numerics,
-    )
-
-
-def _tip(runs: pd.DataFrame) -> np.ndarray:
-    """Tip depths of a sweep in m, NaN where the run is not valid (never drawn or quoted)."""
-    return runs["tip_depth_m"].where(runs["valid"]).to_numpy()
-
-
-def _axes(ax, figsize=None):
-    if ax is None:
-        _fig, ax = plt.subplots(figsize=figsize)
-    return ax.figure, ax
-
-
-def _panel(case_number: int) -> str:
-    return {3: "(a)", 5: "(b)"}.get(case_number, "")
 
 
 # ---------------------------------------------------------------------------------- Fig. 3
@@ -315,442 +248,7 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     return fig, {"contour": contour, "nodes": node_table, "vectors": vec}
 
 
-# ---------------------------------------------------------------------------------- Fig. 5
-
-
-def marked_flags(shots: pd.DataFrame) -> pd.Series:
-    """The flags of each shot that not every shot of the table carries, ';'-joined ('' if none).
-
-    Caveats of a whole set (secondary source, labelled grout, ...) are shared by all its shots;
-    what remains singles a shot out (for example ``depth_saturation``).
-    """
-    flags = shots["flags"].fillna("").map(lambda s: [f for f in s.split(";") if f])
-    common = set.intersection(*(set(f) for f in flags)) if len(flags) else set()
-    return flags.map(lambda fs: ";".join(f for f in fs if f not in common))
-
-
-def depth_curves(
-    case_number: int, velocities=None, numerics: Numerics | None = None
-) -> pd.DataFrame:
-    """The model curves of Fig. 5: depth against striking velocity for one paper case.
-
-    Without abrasion (rigid nose), with abrasion under each scheme (:func:`replicate.sweep` with
-    the case's forcing) and Forrestal's closed form (:func:`replicate.forrestal_depth` with the
-    case's A and C).
-
-    Parameters
-    ----------
-    case_number : int
-    velocities : array, optional
-        Striking velocities in m/s (default :data:`FIG5_VELOCITIES`).
-    numerics : replicate.Numerics, optional
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``striking_velocity_m_s``, ``depth_rigid_m``; per scheme ``depth_<scheme>_m`` (the
-        body's displacement), ``tip_depth_<scheme>_m`` (the nose tip's final depth, NaN for an
-        invalid run), ``valid_<scheme>``, ``reason_<scheme>``; ``depth_forrestal_m``.
-    """
-    c = _case(case_number)
-    v = _velocity_array(velocities, FIG5_VELOCITIES)
-    curves = pd.DataFrame(
-        {
-            "striking_velocity_m_s": v,
-            "depth_rigid_m": _sweep(c.number, v, "godunov", False, numerics)["depth_m"].to_numpy(),
-        }
-    )
-    for scheme in SCHEMES:
-        runs = _sweep(c.number, v, scheme, True, numerics)
-        curves[f"depth_{scheme}_m"] = runs["depth_m"].to_numpy()
-        curves[f"tip_depth_{scheme}_m"] = _tip(runs)
-        curves[f"valid_{scheme}"] = runs["valid"].to_numpy()
-        curves[f"reason_{scheme}"] = runs["reason"].to_numpy()
-    curves["depth_forrestal_m"] = np.atleast_1d(
-        forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
-    )
-    return curves
-
-
-def fig5(
-    case_number: int,
-    ax=None,
-    velocities=None,
-    numerics: Numerics | None = None,
-    curves: pd.DataFrame | None = None,
-):
-    """One panel of the paper's Fig. 5: depth of penetration against striking velocity.
-
-    Draws :func:`depth_curves` (computed here unless ``curves`` is given): the rigid depth,
-    each scheme's tip depth (invalid runs left out of the line) and Forrestal's closed form.
-    Markers: the case's test shots (:meth:`replicate.cases.Case.shots`); shots with a flag of
-    their own (:func:`marked_flags`, e.g. ``depth_saturation``) are drawn open and labelled.
-
-    Parameters
-    ----------
-    case_number : int
-        3 (panel a) or 5 (panel b).
-    ax : matplotlib.axes.Axes, optional
-    velocities, numerics
-        Passed to :func:`depth_curves` when ``curves`` is not given.
-    curves : DataFrame, optional
-        :func:`depth_curves` of this case.
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"curves"``: :func:`depth_curves`; ``"shots"``: ``shot_id``, ``striking_velocity_m_s``,
-        ``depth_m``, ``marked_flags``, ``marked``.
-    """
-    c = _case(case_number)
-    curves = depth_curves(case_number, velocities, numerics) if curves is None else curves
-    v = curves["striking_velocity_m_s"].to_numpy()
-    shots = c.shots()
-    table = pd.DataFrame(
-        {
-            "shot_id": shots["shot_id"],
-            "striking_velocity_m_s": shots["striking_velocity_m_s"],
-            "depth_m": shots["depth_m"],
-            "marked_flags": marked_flags(shots),
-        }
-    )
-    table["marked"] = table["marked_flags"] != ""
-
-    fig, ax = _axes(ax, figsize=(_FIG_WIDTH_IN, 6.6))
-    ax.plot(
-        v,
-        curves["depth_rigid_m"],
-        color="k",
-        ls="--",
-        lw=1.3,
-        label="without abrasion (rigid nose)",
-    )
-    for scheme in SCHEMES:
-        st = _STYLE[scheme]
-        ax.plot(
-            v,
-            curves[f"tip_depth_{scheme}_m"],
-            color=st["color"],
-            ls=st["ls"],
-            lw=1.6,
-            label=st["label"] + ", tip depth",
-        )
-    ax.plot(
-        v,
-        curves["depth_forrestal_m"],
-        color="0.45",
-        ls=":",
-        lw=1.6,
-        label=f"Forrestal's closed form (A = {c.forcing.A / 1e6:.0f} MPa, C = {c.forcing.C:.0f} kg/m³)",
-    )
-    ref = ", ".join(pd.unique(shots["reference_key"]))
-    fc = ", ".join(f"{x / 1e6:.1f}" for x in pd.unique(shots["target_strength_Pa"]))
-    plain = table[~table["marked"]]
-    ax.plot(
-        plain["striking_velocity_m_s"],
-        plain["depth_m"],
-        "o",
-        color="k",
-        ms=6,
-        label=f"test shots, {ref} ({fc} MPa), n = {len(plain)}",
-    )
-    for k, (flag, d) in enumerate(table[table["marked"]].groupby("marked_flags", sort=True)):
-        ax.plot(
-            d["striking_velocity_m_s"],
-            d["depth_m"],
-            "sD^v"[k % 4],
-            color="tab:orange",
-            mfc="none",
-            mew=1.8,
-            ms=8,
-            label=f"test shots flagged {flag.replace(';', ', ')}, n = {len(d)}",
-        )
-    ax.set_title(
-        f"{_panel(c.number)} case {c.number}: {c.aggregate} aggregate, "
-        f"{c.target.strength / 1e6:.1f} MPa, {c.target.density:.0f} kg/m³".strip()
-    )
-    ax.set_xlabel("striking velocity Vs (m/s)")
-    ax.set_ylabel("depth of penetration (m)")
-    ax.set_xlim(0, v.max())
-    ax.set_ylim(bottom=0)
-    # below the axes, so that it hides no curve or shot
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))
-    return fig, {"curves": curves, "shots": table}
-
-
-def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.DataFrame:
-    """Measured against predicted depth for each test shot of the case, with the errors in percent.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``shot_id``, ``striking_velocity_m_s``, ``depth_m`` (measured), ``marked_flags``, the
-        predicted tip depths ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``,
-        ``depth_forrestal_m`` (:func:`replicate.studies.verdict.predict`; NaN for an invalid
-        run) and for each ``error_<model>_percent`` = 100 (predicted/measured - 1).
-    """
-    c = _case(case_number)
-    shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
-    v = shots["striking_velocity_m_s"].to_numpy(float)
-    out = pd.DataFrame(
-        {
-            "shot_id": shots["shot_id"],
-            "striking_velocity_m_s": v,
-            "depth_m": shots["depth_m"],
-            "marked_flags": marked_flags(shots),
-        }
-    )
-    for key, label in _VERDICT_MODELS.items():
-        pred = depth_verdict.predict(
-            depth_verdict.MODELS[label], c.projectile, c.target, v, c.forcing, numerics
-        )
-        out[f"depth_{key}_m"] = pred["tip_depth_m"].where(pred["valid"]).to_numpy()
-    for model in ("rigid", "godunov", "paper", "forrestal"):
-        out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
-    return out
-
-
-def abrasion_effect(
-    case_number: int, velocities=None, numerics: Numerics | None = None
-) -> pd.DataFrame:
-    """How much abrasion reduces the depth, under each scheme, at the given striking velocities.
-
-    Parameters
-    ----------
-    case_number : int
-    velocities : array, optional
-        Striking velocities in m/s; default the highest test shot of the case and 1500 m/s.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``striking_velocity_m_s``, ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``
-        (the body's displacement, the paper's quantity), ``effect_godunov_percent`` and
-        ``effect_paper_percent`` (100 (depth/rigid - 1)), ``tip_effect_godunov_percent`` and
-        ``tip_effect_paper_percent`` (the same for the tip depth), ``mass_loss_godunov``,
-        ``mass_loss_paper`` (fractions). Invalid runs give NaN.
-    """
-    c = _case(case_number)
-    if velocities is None:
-        velocities = [float(c.shots()["striking_velocity_m_s"].max()), 1500.0]
-    v = _velocity_array(velocities, None)
-    rigid = _sweep(c.number, v, "godunov", False, numerics)
-    out = pd.DataFrame({"striking_velocity_m_s": v, "depth_rigid_m": rigid["depth_m"].to_numpy()})
-    for scheme in SCHEMES:
-        res = _sweep(c.number, v, scheme, True, numerics)
-        out[f"depth_{scheme}_m"] = res["depth_m"].where(res["valid"]).to_numpy()
-        out[f"tip_depth_{scheme}_m"] = _tip(res)
-        out[f"mass_loss_{scheme}"] = res["mass_loss"].where(res["valid"]).to_numpy()
-    for scheme in SCHEMES:
-        out[f"effect_{scheme}_percent"] = 100.0 * (
-            out[f"depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
-        )
-        out[f"tip_effect_{scheme}_percent"] = 100.0 * (
-            out[f"tip_depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
-        )
-    return out[
-        [
-            "striking_velocity_m_s",
-            "depth_rigid_m",
-            "depth_godunov_m",
-            "depth_paper_m",
-            "effect_godunov_percent",
-            "effect_paper_percent",
-            "tip_effect_godunov_percent",
-            "tip_effect_paper_percent",
-            "mass_loss_godunov",
-            "mass_loss_paper",
-        ]
-    ]
-
-
-# --------------------------------------------------------------------------- Figs. 6 and 7
-
-
-def _contour_rows(nose, **labels) -> pd.DataFrame:
-    return pd.DataFrame(
-        {**labels, "part": "nose", "point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
-    )
-
-
-def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: float = 0.05) -> dict:
-    """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the case.
-
-    Parameters
-    ----------
-    case_number : int
-    numerics : replicate.Numerics, optional
-    shank_to_m : float
-        Axial position in m up to which the shank is given (and drawn).
-
-    Returns
-    -------
-    dict of pandas.DataFrame
-        ``"contours"`` and ``"summary"`` as described in :func:`nose_shapes`.
-    """
-    c = _case(case_number)
-    shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
-    a = c.projectile.radius
-    frames, summary = [], []
-    for _, shot in shots.iterrows():
-        vs = float(shot["striking_velocity_m_s"])
-        labels = {"shot_id": shot["shot_id"], "striking_velocity_m_s": vs}
-        res = {
-            s: simulate(c.projectile, c.target, vs, forcing=c.forcing, scheme=s, numerics=numerics)
-            for s in SCHEMES
-        }
-        curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
-        for name, nose in curves.items():
-            frames.append(_contour_rows(nose, **labels, curve=name))
-            frames.append(
-                pd.DataFrame(
-                    {
-                        **labels,
-                        "curve": name,
-                        "part": "shank",
-                        "point": [0, 1],
-                        "h_m": [float(nose.h[-1]), max(shank_to_m, float(nose.h[-1]))],
-                        "r_m": [a, a],
-                    }
-                )
-            )
-        summary.append(
-            {
-                **labels,
-                "depth_measured_m": float(shot["depth_m"]),
-                "nose_length_original_m": curves["original"].length,
-                "nose_length_godunov_m": res["godunov"].nose.length,
-                "nose_length_paper_m": res["paper"].nose.length,
-                "body_front_godunov_m": float(res["godunov"].nose.h[-1])
-                - res["godunov"].nose.length,
-                "body_front_paper_m": float(res["paper"].nose.h[-1]) - res["paper"].nose.length,
-                "mass_loss_godunov": res["godunov"].mass_loss,
-                "mass_loss_paper": res["paper"].mass_loss,
-                "depth_godunov_m": res["godunov"].depth,
-                "depth_paper_m": res["paper"].depth,
-            }
-        )
-    contours = pd.concat(frames, ignore_index=True)
-    return {"contours": contours, "summary": pd.DataFrame(summary)}
-
-
-def nose_shapes(
-    case_number: int,
-    figure_number: int | None = None,
-    numerics: Numerics | None = None,
-    shank_to_m: float = 0.05,
-    data: dict | None = None,
-):
-    """Original and predicted nose shapes at the striking velocities of the case's test shots.
-
-    One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
-    the paper's scheme (red solid, the paper's convention for its prediction) and of the
-    default scheme (blue dash-dot), each mirrored about the axis
-    and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
-    not available; the figure says so.
-
-    Parameters
-    ----------
-    case_number : int
-        3 (the paper's Fig. 6) or 5 (Fig. 7).
-    figure_number : int, optional
-        Number shown in the title (default 6 for case 3, 7 for case 5).
-    numerics : replicate.Numerics, optional
-    shank_to_m : float
-        Axial position in m up to which the shank is drawn.
-    data : dict, optional
-        :func:`nose_data` of this case (computed here with ``numerics`` and ``shank_to_m`` if
-        not given).
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"contours"``: ``shot_id``, ``striking_velocity_m_s``, ``curve`` ("original", "godunov",
-        "paper"), ``part`` ("nose": the contour tip -> junction, :attr:`replicate.Result.nose`;
-        "shank": the two points of the drawn shank), ``point``, ``h_m``, ``r_m`` (the upper half;
-        the lower half drawn is its mirror image). ``"summary"``: per shot ``shot_id``,
-        ``striking_velocity_m_s``, ``depth_measured_m``, ``nose_length_original_m``,
-        ``nose_length_godunov_m``, ``nose_length_paper_m`` (:attr:`replicate.Nose.length`: from the
-        front of the body to the junction; the paper scheme's zero-radius needle is not counted),
-        ``body_front_godunov_m``, ``body_front_paper_m`` (axial position of that front, from the
-        original tip), ``mass_loss_godunov``, ``mass_loss_paper`` (fractions), ``depth_godunov_m``,
-        ``depth_paper_m``.
-    """
-    c = _case(case_number)
-    number = figure_number if figure_number is not None else {3: 6, 5: 7}.get(c.number)
-    data = nose_data(case_number, numerics, shank_to_m) if data is None else data
-    contours, summary = data["contours"], data["summary"]
-    shots = summary[["shot_id"]]
-    a = c.projectile.radius
-
-    n = len(shots)
-    ncols = 2
-    nrows = int(np.ceil(n / ncols))
-    fig, axes = plt.subplots(
-        nrows,
-        ncols,
-        figsize=(_FIG_WIDTH_IN, 2.05 * nrows + 1.3),
-        sharex=True,
-        sharey=True,
-        squeeze=False,
-    )
-    # the paper's convention: broken line the original nose, red solid its (paper scheme's) prediction
-    styles = {
-        "original": {"color": "k", "ls": "--", "lw": 1.1},
-        "paper": {"color": "tab:red", "ls": "-", "lw": 1.6},
-        "godunov": {"color": "tab:blue", "ls": "-.", "lw": 1.3},
-    }
-    for k, ax in enumerate(axes.flat):
-        if k >= n:
-            ax.set_axis_off()
-            continue
-        sid = shots.loc[k, "shot_id"]
-        d = contours[contours["shot_id"] == sid]
-        for name, style in styles.items():
-            for part in ("nose", "shank"):
-                e = d[(d["curve"] == name) & (d["part"] == part)]
-                for side in (1, -1):
-                    ax.plot(e["h_m"] * _MM, side * e["r_m"] * _MM, **style)
-        row = summary.iloc[k]
-        # two lines: one line at the rc font size is wider than a panel of a 7-in figure
-        ax.set_title(
-            f"{sid}, Vs = {row['striking_velocity_m_s']:.0f} m/s\n"
-            f"measured depth {row['depth_measured_m']:.2f} m",
-        )
-        ax.set_aspect("equal")
-        ax.set_xlim(-2.0, shank_to_m * _MM)
-        ax.set_ylim(-1.25 * a * _MM, 1.25 * a * _MM)
-        if k % ncols == 0:
-            ax.set_ylabel("r (mm)")
-        if k >= n - ncols:
-            ax.set_xlabel("h from the original tip (mm)")
-            ax.xaxis.set_tick_params(labelbottom=True)
-    handles = [
-        Line2D([], [], **styles["original"], label="original nose"),
-        Line2D([], [], **styles["paper"], label="predicted, paper scheme"),
-        Line2D([], [], **styles["godunov"], label="predicted, default scheme"),
-    ]
-    fig.legend(handles=handles, loc="outside lower center", ncols=2)
-    fig.suptitle(f"Paper Fig. {number}: case {c.number} ({c.aggregate})\n{NO_SILHOUETTES_NOTE}")
-    return fig, data
-
-
-def fig6(numerics: Numerics | None = None, data: dict | None = None):
-    """The paper's Fig. 6 (called Fig. 7 in its section 3.3): nose shapes of case 3, see :func:`nose_shapes`."""
-    return nose_shapes(3, 6, numerics, data=data)
-
-
-def fig7(numerics: Numerics | None = None, data: dict | None = None):
-    """The paper's Fig. 7 (called Fig. 8 in its section 3.3): nose shapes of case 5, see :func:`nose_shapes`."""
-    return nose_shapes(5, 7, numerics, data=data)
-
-
 # ----------------------------------------------------------------- procedure chapter helpers
-
-
-# Width of the book's figures: the inline backend saves with bbox_inches="tight" and
-# 0.1 in of padding on each side, so 6.8 in at 200 dpi stays within 1400 px (7 in).
-_FIG_WIDTH_IN = 6.8
 
 
 def verification_figure(velocities=None, case_numbers=(3, 5)):
@@ -810,7 +308,7 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
     ).to_numpy()
     data["depth_vs_default_percent"] = 100.0 * (data["depth_m"].to_numpy() / ref - 1.0)
 
-    fig, axes = plt.subplots(3, 1, figsize=(_FIG_WIDTH_IN, 8.0), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(FIG_WIDTH_IN, 8.0), sharex=True)
     for (n, scheme), d in data.groupby(["case", "scheme"], sort=True):
         st = {"color": _STYLE[scheme]["color"], "ls": _CASE_LS.get(n, "-"), "lw": 1.4}
         label = f"case {n}, {_SHORT[scheme]}"
@@ -891,7 +389,7 @@ def convergence_figure(study: dict):
     columns = [(s, p) for s in SCHEMES for p in ("dt", "nodes")]
     quantities = [("depth_m", "depth"), ("mass_loss", "mass loss")]
     # one row per scheme and refined parameter, one column per quantity: two panels side by side
-    fig, axes = plt.subplots(4, 2, figsize=(_FIG_WIDTH_IN, 10.0), sharey="col")
+    fig, axes = plt.subplots(4, 2, figsize=(FIG_WIDTH_IN, 10.0), sharey="col")
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
     cmap = plt.get_cmap("viridis")
     colour = {v: cmap(0.85 * k / max(len(speeds) - 1, 1)) for k, v in enumerate(speeds)}
@@ -1056,7 +554,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     fig, axes = plt.subplots(
         v.size,
         len(case_numbers),
-        figsize=(_FIG_WIDTH_IN, 2.0 * v.size + 1.8),
+        figsize=(FIG_WIDTH_IN, 2.0 * v.size + 1.8),
         sharex=True,
         sharey=True,
         squeeze=False,

@@ -1,0 +1,294 @@
+"""Figures and tables of the depth chapter: the paper's Fig. 5 (depth of penetration against
+striking velocity, panel (a) case 3, (b) case 5) and the measured-against-predicted tables.
+
+:func:`depth_curves` computes, :func:`fig5` draws what it is given; :func:`depth_comparison` and
+:func:`abrasion_effect` tabulate; :func:`marked_flags` names the shots the figure marks. Every
+comparison with a measured depth uses the tip depth (:attr:`replicate.Result.tip_depth`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..cases import case as _case
+from ..closed_form import forrestal_depth
+from ..procedure import SCHEMES, Numerics
+from ..studies import verdict as depth_verdict
+from ._common import (
+    _STYLE,
+    FIG_WIDTH_IN,
+    _axes,
+    _panel,
+    _sweep,
+    _tip,
+    _velocity_array,
+)
+
+__all__ = [
+    "FIG5_VELOCITIES",
+    "abrasion_effect",
+    "depth_comparison",
+    "depth_curves",
+    "fig5",
+    "marked_flags",
+]
+
+#: Striking velocities of Fig. 5's lines in m/s: 100-1500 m/s by 25.
+FIG5_VELOCITIES = np.linspace(100.0, 1500.0, 57)
+#: Column tags of :func:`depth_comparison` -> models of :data:`replicate.studies.verdict.MODELS`.
+_VERDICT_MODELS = {
+    "rigid": "rigid",
+    "godunov": "default scheme",
+    "paper": "paper scheme",
+    "forrestal": "Forrestal (crater)",
+}
+
+
+# ---------------------------------------------------------------------------------- Fig. 5
+
+
+def marked_flags(shots: pd.DataFrame) -> pd.Series:
+    """The flags of each shot that not every shot of the table carries, ';'-joined ('' if none).
+
+    Caveats of a whole set (secondary source, labelled grout, ...) are shared by all its shots;
+    what remains singles a shot out (for example ``depth_saturation``).
+    """
+    flags = shots["flags"].fillna("").map(lambda s: [f for f in s.split(";") if f])
+    common = set.intersection(*(set(f) for f in flags)) if len(flags) else set()
+    return flags.map(lambda fs: ";".join(f for f in fs if f not in common))
+
+
+def depth_curves(
+    case_number: int, velocities=None, numerics: Numerics | None = None
+) -> pd.DataFrame:
+    """The model curves of Fig. 5: depth against striking velocity for one paper case.
+
+    Without abrasion (rigid nose), with abrasion under each scheme (:func:`replicate.sweep` with
+    the case's forcing) and Forrestal's closed form (:func:`replicate.forrestal_depth` with the
+    case's A and C).
+
+    Parameters
+    ----------
+    case_number : int
+    velocities : array, optional
+        Striking velocities in m/s (default :data:`FIG5_VELOCITIES`).
+    numerics : replicate.Numerics, optional
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``striking_velocity_m_s``, ``depth_rigid_m``; per scheme ``depth_<scheme>_m`` (the
+        body's displacement), ``tip_depth_<scheme>_m`` (the nose tip's final depth, NaN for an
+        invalid run), ``valid_<scheme>``, ``reason_<scheme>``; ``depth_forrestal_m``.
+    """
+    c = _case(case_number)
+    v = _velocity_array(velocities, FIG5_VELOCITIES)
+    curves = pd.DataFrame(
+        {
+            "striking_velocity_m_s": v,
+            "depth_rigid_m": _sweep(c.number, v, "godunov", False, numerics)["depth_m"].to_numpy(),
+        }
+    )
+    for scheme in SCHEMES:
+        runs = _sweep(c.number, v, scheme, True, numerics)
+        curves[f"depth_{scheme}_m"] = runs["depth_m"].to_numpy()
+        curves[f"tip_depth_{scheme}_m"] = _tip(runs)
+        curves[f"valid_{scheme}"] = runs["valid"].to_numpy()
+        curves[f"reason_{scheme}"] = runs["reason"].to_numpy()
+    curves["depth_forrestal_m"] = np.atleast_1d(
+        forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
+    )
+    return curves
+
+
+def fig5(
+    case_number: int,
+    ax=None,
+    velocities=None,
+    numerics: Numerics | None = None,
+    curves: pd.DataFrame | None = None,
+):
+    """One panel of the paper's Fig. 5: depth of penetration against striking velocity.
+
+    Draws :func:`depth_curves` (computed here unless ``curves`` is given): the rigid depth,
+    each scheme's tip depth (invalid runs left out of the line) and Forrestal's closed form.
+    Markers: the case's test shots (:meth:`replicate.cases.Case.shots`); shots with a flag of
+    their own (:func:`marked_flags`, e.g. ``depth_saturation``) are drawn open and labelled.
+
+    Parameters
+    ----------
+    case_number : int
+        3 (panel a) or 5 (panel b).
+    ax : matplotlib.axes.Axes, optional
+    velocities, numerics
+        Passed to :func:`depth_curves` when ``curves`` is not given.
+    curves : DataFrame, optional
+        :func:`depth_curves` of this case.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, dict of pandas.DataFrame)
+        ``"curves"``: :func:`depth_curves`; ``"shots"``: ``shot_id``, ``striking_velocity_m_s``,
+        ``depth_m``, ``marked_flags``, ``marked``.
+    """
+    c = _case(case_number)
+    curves = depth_curves(case_number, velocities, numerics) if curves is None else curves
+    v = curves["striking_velocity_m_s"].to_numpy()
+    shots = c.shots()
+    table = pd.DataFrame(
+        {
+            "shot_id": shots["shot_id"],
+            "striking_velocity_m_s": shots["striking_velocity_m_s"],
+            "depth_m": shots["depth_m"],
+            "marked_flags": marked_flags(shots),
+        }
+    )
+    table["marked"] = table["marked_flags"] != ""
+
+    fig, ax = _axes(ax, figsize=(FIG_WIDTH_IN, 6.6))
+    ax.plot(
+        v,
+        curves["depth_rigid_m"],
+        color="k",
+        ls="--",
+        lw=1.3,
+        label="without abrasion (rigid nose)",
+    )
+    for scheme in SCHEMES:
+        st = _STYLE[scheme]
+        ax.plot(
+            v,
+            curves[f"tip_depth_{scheme}_m"],
+            color=st["color"],
+            ls=st["ls"],
+            lw=1.6,
+            label=st["label"] + ", tip depth",
+        )
+    ax.plot(
+        v,
+        curves["depth_forrestal_m"],
+        color="0.45",
+        ls=":",
+        lw=1.6,
+        label=f"Forrestal's closed form (A = {c.forcing.A / 1e6:.0f} MPa, C = {c.forcing.C:.0f} kg/m³)",
+    )
+    ref = ", ".join(pd.unique(shots["reference_key"]))
+    fc = ", ".join(f"{x / 1e6:.1f}" for x in pd.unique(shots["target_strength_Pa"]))
+    plain = table[~table["marked"]]
+    ax.plot(
+        plain["striking_velocity_m_s"],
+        plain["depth_m"],
+        "o",
+        color="k",
+        ms=6,
+        label=f"test shots, {ref} ({fc} MPa), n = {len(plain)}",
+    )
+    for k, (flag, d) in enumerate(table[table["marked"]].groupby("marked_flags", sort=True)):
+        ax.plot(
+            d["striking_velocity_m_s"],
+            d["depth_m"],
+            "sD^v"[k % 4],
+            color="tab:orange",
+            mfc="none",
+            mew=1.8,
+            ms=8,
+            label=f"test shots flagged {flag.replace(';', ', ')}, n = {len(d)}",
+        )
+    ax.set_title(
+        f"{_panel(c.number)} case {c.number}: {c.aggregate} aggregate, "
+        f"{c.target.strength / 1e6:.1f} MPa, {c.target.density:.0f} kg/m³".strip()
+    )
+    ax.set_xlabel("striking velocity Vs (m/s)")
+    ax.set_ylabel("depth of penetration (m)")
+    ax.set_xlim(0, v.max())
+    ax.set_ylim(bottom=0)
+    # below the axes, so that it hides no curve or shot
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))
+    return fig, {"curves": curves, "shots": table}
+
+
+def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.DataFrame:
+    """Measured against predicted depth for each test shot of the case, with the errors in percent.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``shot_id``, ``striking_velocity_m_s``, ``depth_m`` (measured), ``marked_flags``, the
+        predicted tip depths ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``,
+        ``depth_forrestal_m`` (:func:`replicate.studies.verdict.predict`; NaN for an invalid
+        run) and for each ``error_<model>_percent`` = 100 (predicted/measured - 1).
+    """
+    c = _case(case_number)
+    shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
+    v = shots["striking_velocity_m_s"].to_numpy(float)
+    out = pd.DataFrame(
+        {
+            "shot_id": shots["shot_id"],
+            "striking_velocity_m_s": v,
+            "depth_m": shots["depth_m"],
+            "marked_flags": marked_flags(shots),
+        }
+    )
+    for key, label in _VERDICT_MODELS.items():
+        pred = depth_verdict.predict(
+            depth_verdict.MODELS[label], c.projectile, c.target, v, c.forcing, numerics
+        )
+        out[f"depth_{key}_m"] = pred["tip_depth_m"].where(pred["valid"]).to_numpy()
+    for model in ("rigid", "godunov", "paper", "forrestal"):
+        out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
+    return out
+
+
+def abrasion_effect(
+    case_number: int, velocities=None, numerics: Numerics | None = None
+) -> pd.DataFrame:
+    """How much abrasion reduces the depth, under each scheme, at the given striking velocities.
+
+    Parameters
+    ----------
+    case_number : int
+    velocities : array, optional
+        Striking velocities in m/s; default the highest test shot of the case and 1500 m/s.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``striking_velocity_m_s``, ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``
+        (the body's displacement, the paper's quantity), ``effect_godunov_percent`` and
+        ``effect_paper_percent`` (100 (depth/rigid - 1)), ``tip_effect_godunov_percent`` and
+        ``tip_effect_paper_percent`` (the same for the tip depth), ``mass_loss_godunov``,
+        ``mass_loss_paper`` (fractions). Invalid runs give NaN.
+    """
+    c = _case(case_number)
+    if velocities is None:
+        velocities = [float(c.shots()["striking_velocity_m_s"].max()), 1500.0]
+    v = _velocity_array(velocities, None)
+    rigid = _sweep(c.number, v, "godunov", False, numerics)
+    out = pd.DataFrame({"striking_velocity_m_s": v, "depth_rigid_m": rigid["depth_m"].to_numpy()})
+    for scheme in SCHEMES:
+        res = _sweep(c.number, v, scheme, True, numerics)
+        out[f"depth_{scheme}_m"] = res["depth_m"].where(res["valid"]).to_numpy()
+        out[f"tip_depth_{scheme}_m"] = _tip(res)
+        out[f"mass_loss_{scheme}"] = res["mass_loss"].where(res["valid"]).to_numpy()
+    for scheme in SCHEMES:
+        out[f"effect_{scheme}_percent"] = 100.0 * (
+            out[f"depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
+        )
+        out[f"tip_effect_{scheme}_percent"] = 100.0 * (
+            out[f"tip_depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
+        )
+    return out[
+        [
+            "striking_velocity_m_s",
+            "depth_rigid_m",
+            "depth_godunov_m",
+            "depth_paper_m",
+            "effect_godunov_percent",
+            "effect_paper_percent",
+            "tip_effect_godunov_percent",
+            "tip_effect_paper_percent",
+            "mass_loss_godunov",
+            "mass_loss_paper",
+        ]
+    ]
