@@ -16,7 +16,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 #: Sub-packages of ``src/replicate`` that nothing timed runs: the figures. (``studies/`` counts:
-#: its adapters build the cases' models, and the calibration grid is timed.)
+#: the calibration grid is timed.)
 EXCLUDED_PACKAGES = ("figures",)
 #: Top-level modules of ``src/replicate`` that nothing timed by the benchmarks runs: the command
 #: line, the data layer (loading and checking the tables, digitising), the book's summary table,

@@ -11,9 +11,9 @@ import pandas as pd
 import pytest
 
 import replicate as rp
+from replicate.adapters import depth_flagged
 from replicate.cases import all_cases, case
 from replicate.studies import verdict as vd
-from replicate.studies.adapters import depth_flagged
 
 CLOSED = {"rigid": {"abrasion": False}, "Forrestal (crater)": None}
 

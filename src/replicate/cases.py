@@ -14,9 +14,9 @@ from pathlib import Path
 import pandas as pd
 
 from . import data
+from .adapters import shot_projectile, shot_target
 from .forcing import Forcing
 from .geometry import Projectile
-from .studies.adapters import shot_projectile, shot_target
 from .target import Target
 
 

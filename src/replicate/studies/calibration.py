@@ -30,12 +30,12 @@ import numpy as np
 import pandas as pd
 
 from .. import data
+from ..adapters import PROJECTILE_KEYS, depth_flagged, shot_projectile
 from ..cases import case
 from ..forcing import Forcing
 from ..laws import P_PAPER
 from ..procedure import Numerics, sweep
 from ..target import Target
-from .adapters import PROJECTILE_KEYS, depth_flagged, shot_projectile
 
 __all__ = [
     "A_FACTORS",
@@ -54,7 +54,7 @@ __all__ = [
 
 #: Series of the calibration: label -> (paper case whose target and forcing are the reference,
 #: ``set`` values of ``data/shots.csv`` or None for the case's own shots, whether shots with a
-#: flagged measured depth (:func:`~replicate.studies.adapters.depth_flagged`) are left out).
+#: flagged measured depth (:func:`~replicate.adapters.depth_flagged`) are left out).
 SERIES = {
     "case 3": (3, None, False),
     "case 3, unflagged shots": (3, None, True),

@@ -20,12 +20,12 @@ import numpy as np
 import pandas as pd
 
 from .. import data
+from ..adapters import DEPTH_FLAGS, PROJECTILE_KEYS, TARGET_KEYS, shot_projectile, shot_target
 from ..cases import case
 from ..closed_form import forrestal_depth
 from ..forcing import Forcing
 from ..geometry import Projectile
 from ..procedure import Numerics, sweep
-from .adapters import DEPTH_FLAGS, PROJECTILE_KEYS, TARGET_KEYS, shot_projectile, shot_target
 
 __all__ = [
     "DEPTH_FLAGS",

@@ -3,7 +3,7 @@
 For each case and each model of :data:`MODELS` (rigid, Forrestal's closed form with its crater,
 the paper scheme and the default scheme), :func:`verdict` gives the mean absolute error and the
 bias of the predicted depth against the measured one, over all shots, over the shots whose
-measured depth is not flagged (:data:`replicate.studies.adapters.DEPTH_FLAGS`) and above
+measured depth is not flagged (:data:`replicate.adapters.DEPTH_FLAGS`) and above
 :data:`FAST` m/s; once with the paper's forcing constant A (Eq. (17)) and once with A refitted,
 per model, on the shots at or below :data:`FIT_MAX_VELOCITY` (so that the high-velocity
 comparison isolates abrasion from the forcing function).
@@ -20,13 +20,13 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import minimize_scalar
 
+from ..adapters import depth_flagged
 from ..cases import case
 from ..closed_form import forrestal_depth
 from ..forcing import Forcing
 from ..geometry import Projectile
 from ..procedure import Numerics, sweep
 from ..target import Target
-from .adapters import depth_flagged
 
 __all__ = [
     "FAST",

@@ -1,5 +1,6 @@
-"""Shot rows of ``data/shots.csv`` as model inputs: one :class:`~replicate.Projectile` and one
-:class:`~replicate.Target` per row, shared by every study."""
+"""Shot rows of ``data/shots.csv`` (and case rows of ``data/cases.csv``, which name their columns
+alike) as model inputs: one :class:`~replicate.Projectile` and one :class:`~replicate.Target` per
+row, shared by :mod:`replicate.cases` and every study."""
 
 from __future__ import annotations
 
@@ -7,8 +8,8 @@ import math
 
 import pandas as pd
 
-from ..geometry import Projectile
-from ..target import Target
+from .geometry import Projectile
+from .target import Target
 
 __all__ = [
     "DEPTH_FLAGS",
