@@ -37,10 +37,10 @@ book: $(STAMP)
 	  $(VENV)/bin/jupyter-book build . -W -n --keep-going || exit 1; \
 	  echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/_build/html/index.html"
 
-# One style: ruff (pinned) checks and formats src, tests, benchmarks and scripts.
+# One style: ruff (pinned) checks and formats src, book/analysis, tests, benchmarks and scripts.
 lint: $(STAMP)
-	$(VENV)/bin/ruff check src tests benchmarks scripts
-	$(VENV)/bin/ruff format --check src tests benchmarks scripts
+	$(VENV)/bin/ruff check src book/analysis tests benchmarks scripts
+	$(VENV)/bin/ruff format --check src book/analysis tests benchmarks scripts
 
 # pytest runs last, so that its summary line closes the output.
 test: lint check-notebooks

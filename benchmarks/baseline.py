@@ -4,7 +4,7 @@ This is the speed baseline and an independent cross-check of ``replicate``'s ``s
 one loop over time steps, inner loops over the contour nodes, scalars from the :mod:`math`
 module and Python lists, the way the paper's MATLAB procedure reads. No numpy, no numba.
 
-The numerics are exactly those of ``scheme="paper"`` (``replicate.lagrangian``):
+The numerics are exactly those of ``scheme="paper"`` (``replicate.schemes.paper``):
 
 * the nose contour has J segments, nodes j = 0 (tip) .. J (shank junction), equally spaced in h
   from h = 0 to h = l, with r_j on the intact tangent ogive and r_J = a;

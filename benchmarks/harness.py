@@ -25,7 +25,7 @@ Sections (the paper's case 3 at 1000 m/s with abrasion unless said otherwise):
    extrapolated in the node count (:func:`replicate.convergence.refinement_runs`), two rigid runs
    against the exact rigid-body depth.
 6. scaling: cost per step against the node count, cost per run against the number of steps.
-7. calibration grid: ``replicate.studies.calibration.likelihood_grid`` serial against two workers.
+7. calibration grid: ``analysis.studies.calibration.likelihood_grid`` serial against two workers.
 8. targets: converged run <= 50 ms, the Figs. 4-5 sweeps of the default scheme <= 3 s, the paper
    scheme >= 100x faster than the baseline at identical numerics.
 """
@@ -47,14 +47,14 @@ from importlib import metadata
 from pathlib import Path
 
 import numpy as np
+from analysis.figures.depth import FIG5_VELOCITIES
+from analysis.figures.mass_loss import FIG4_VELOCITIES
+from analysis.studies import calibration
 
 import replicate as rp
 from replicate import convergence
 from replicate.cases import case
-from replicate.figures.depth import FIG5_VELOCITIES
-from replicate.figures.mass_loss import FIG4_VELOCITIES
 from replicate.procedure import DEFAULT_DT
-from replicate.studies import calibration
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import baseline  # benchmarks/ is not a package: imported from sys.path
@@ -314,11 +314,11 @@ def bench_single(c3) -> dict:
 def figure_sweeps() -> list[dict]:
     """The ``rp.sweep`` calls the book's Figs. 4 and 5 make for cases 3 and 5.
 
-    Fig. 4 (:func:`replicate.figures.mass_loss.fig4`): the mass loss with abrasion under both
-    schemes at :data:`~replicate.figures.mass_loss.FIG4_VELOCITIES`; Fig. 5
-    (:func:`replicate.figures.depth.fig5`): the depth of the rigid projectile (default
+    Fig. 4 (:func:`analysis.figures.mass_loss.fig4`): the mass loss with abrasion under both
+    schemes at :data:`~analysis.figures.mass_loss.FIG4_VELOCITIES`; Fig. 5
+    (:func:`analysis.figures.depth.fig5`): the depth of the rigid projectile (default
     scheme) and of the abrading one under both schemes at
-    :data:`~replicate.figures.depth.FIG5_VELOCITIES`; every sweep at its default numerics.
+    :data:`~analysis.figures.depth.FIG5_VELOCITIES`; every sweep at its default numerics.
     """
     calls = []
     for n in (3, 5):
@@ -603,7 +603,7 @@ def bench_scaling(c3, wp) -> dict:
 def bench_calibration_grid() -> dict:
     """The calibration grid of one series, one worker against :data:`GRID_WORKERS` (wall time).
 
-    :func:`replicate.studies.calibration.likelihood_grid` for :data:`GRID_SERIES` at the
+    :func:`analysis.studies.calibration.likelihood_grid` for :data:`GRID_SERIES` at the
     calibration chapter's numerics, its ``KAPPAS`` and every :data:`GRID_A_STRIDE`-th of its
     ``A_FACTORS``: with ``workers=1`` (in this process); with ``workers=GRID_WORKERS`` (a pool
     started by the call, whose workers make their first kernel calls in it); and on a pool that

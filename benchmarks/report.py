@@ -1,7 +1,7 @@
 """The summary ``make bench`` prints: Markdown tables of ``benchmarks/results.json``.
 
 The performance appendix of the book draws and tabulates the same file itself
-(:mod:`replicate.figures.performance`); this text is for the terminal.
+(:mod:`analysis.figures.performance`); this text is for the terminal.
 """
 
 from __future__ import annotations

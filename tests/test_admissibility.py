@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from analysis import admissibility as ad
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import replicate as rp
-from replicate import admissibility as ad
 from replicate.cases import case
 
 C3, C5 = case(3), case(5)

@@ -9,18 +9,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
-from figure_helpers import book_png_width
-
-from replicate import procedure
-from replicate.cases import case
-from replicate.figures.artefact import (
+from analysis.figures.artefact import (
     hamiltonian_figure,
     html_table,
     noses_figure,
     rounded_noses_figure,
     rounded_tip_figure,
 )
-from replicate.studies import artefact as art
+from analysis.studies import artefact as art
+from figure_helpers import book_png_width
+
+from replicate import procedure
+from replicate.cases import case
 
 
 @pytest.fixture(scope="module")

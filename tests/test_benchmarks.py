@@ -16,9 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from analysis.figures import performance as fp
 
 from replicate import convergence
-from replicate.figures import performance as fp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -168,8 +168,8 @@ def test_reference_is_the_books_extrapolation():
 
 
 def test_figure_sweeps_count_the_figures_runs():
-    from replicate.figures.depth import FIG5_VELOCITIES
-    from replicate.figures.mass_loss import FIG4_VELOCITIES
+    from analysis.figures.depth import FIG5_VELOCITIES
+    from analysis.figures.mass_loss import FIG4_VELOCITIES
 
     calls = harness.figure_sweeps()
     runs = {s: sum(len(c["v"]) for c in calls if c["scheme"] == s) for s in ("godunov", "paper")}

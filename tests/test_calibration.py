@@ -1,4 +1,4 @@
-"""Tests of replicate.studies.calibration and replicate.figures.calibration.
+"""Tests of analysis.studies.calibration and analysis.figures.calibration.
 
 The likelihood is checked against its definition on a series whose depths the model itself
 produced (so the maximum must sit at the generating grid point), the pool against a serial run,
@@ -16,11 +16,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from analysis.figures import calibration as figs
+from analysis.studies import calibration as cal
 from figure_helpers import book_png_width
 
 import replicate as rp
-from replicate.figures import calibration as figs
-from replicate.studies import calibration as cal
 
 A_GRID = np.array([0.9, 1.0, 1.1])
 K_GRID = np.array([0.0, 1.0, 2.0])

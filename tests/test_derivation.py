@@ -1,4 +1,4 @@
-"""The symbolic rederivation (replicate.derivation): every step reduces to 0, the derived
+"""The symbolic rederivation (analysis.derivation): every step reduces to 0, the derived
 expressions agree numerically with the package's laws, and a wrong step is caught."""
 
 from __future__ import annotations
@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
+from analysis import derivation as dv
 
 import replicate as rp
-from replicate import derivation as dv
 from replicate.cases import case
 
 S = dv.S

@@ -10,11 +10,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from analysis.figures import mass_loss as fm
 
 import replicate as rp
 from replicate import data, digitize
 from replicate.cases import case
-from replicate.figures import mass_loss as fm
 
 # Synthetic points (never real data): (set, case, [(Vs m/s, dm/m0 %)])
 SYNTHETIC = [

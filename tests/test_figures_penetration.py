@@ -8,13 +8,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from analysis.figures import depth as figdepth
+from analysis.figures import noses as fignoses
+from analysis.figures import procedure as figproc
 from figure_helpers import book_png_width
 
 import replicate as rp
 from replicate.cases import case
-from replicate.figures import depth as figdepth
-from replicate.figures import noses as fignoses
-from replicate.figures import procedure as figproc
 
 
 @pytest.fixture(autouse=True)

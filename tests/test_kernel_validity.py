@@ -7,10 +7,10 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import replicate as rp
-from replicate import lagrangian as lg
 from replicate import stepping
 from replicate.cases import case
 from replicate.procedure import MASS_ROUNDING, REASONS
+from replicate.schemes import paper as lg
 
 BREAKDOWNS = ("folded contour", "thrust", "mass gain", "collapsed while moving")
 # The reproducers of issue 11 (exact inputs); the before/after behaviour is in the docstrings.

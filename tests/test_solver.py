@@ -7,10 +7,10 @@ import pytest
 from scipy import integrate
 
 import replicate as rp
-from replicate import hamilton_jacobi as hj
-from replicate import lagrangian as lg
 from replicate.cases import case
 from replicate.procedure import DEFAULT_DT
+from replicate.schemes import godunov as hj
+from replicate.schemes import paper as lg
 
 C3, C5 = case(3), case(5)
 CASES = [C3, C5]

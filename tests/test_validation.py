@@ -1,4 +1,4 @@
-"""Tests of replicate.studies (validation, peer_laws, friction, sensitivity) and replicate.figures.beyond.
+"""Tests of analysis.studies (validation, peer_laws, friction, sensitivity) and analysis.figures.beyond.
 
 Every expected value comes from an independent package function (simulate, sweep, rigid_depth,
 forrestal_depth, mass_loss_eq1/eq2) or from an analytic formula, never from a stored run.
@@ -16,13 +16,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from analysis.figures import beyond
+from analysis.studies import friction, peer_laws, sensitivity, validation
 from figure_helpers import book_png_width
 
 import replicate as rp
 from replicate import data
 from replicate.cases import case
-from replicate.figures import beyond
-from replicate.studies import friction, peer_laws, sensitivity, validation
 
 # the figures of the book are at most 7 in wide as the page shows them (1400 px at 200 dpi),
 # else the page shrinks them and their text below the body text

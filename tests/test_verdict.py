@@ -1,4 +1,4 @@
-"""Tests of replicate.studies.verdict: the depth verdict of the paper's cases.
+"""Tests of analysis.studies.verdict: the depth verdict of the paper's cases.
 
 Expected values come from independent package functions (rigid_depth, forrestal_depth, sweep) or
 from the definitions of the statistics, never from a stored run.
@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+from analysis.studies import verdict as vd
 
 import replicate as rp
 from replicate.adapters import depth_flagged
 from replicate.cases import all_cases, case
-from replicate.studies import verdict as vd
 
 CLOSED = {"rigid": {"abrasion": False}, "Forrestal (crater)": None}
 
@@ -139,7 +139,7 @@ def test_variants_are_solver_options():
 
 
 def test_best_models_and_the_glance_table():
-    from replicate import summary as sm
+    from analysis import summary as sm
 
     res = vd.verdict()
     best = sm.best_models(res["summary"], vd.FORCINGS[0])
@@ -186,7 +186,7 @@ def test_best_models_and_the_glance_table():
 
 
 def test_stable_rounds_floats_only():
-    from replicate.summary import stable
+    from analysis.summary import stable
 
     assert stable(8.078999336875443) == stable(8.078999336875441) == 8.079
     assert stable(np.float64(1.23456789e-7)) == 1.23457e-7

@@ -6,8 +6,9 @@ projectile geometry in :mod:`replicate.geometry`, the nose contour with its mass
 (Eqs. (18)-(20)) and its diagnostics in :mod:`replicate.contour`, the numerical procedure
 Eqs. (8)-(22) in :mod:`replicate.procedure` (one module per scheme in :mod:`replicate.schemes`),
 closed-form depths in :mod:`replicate.closed_form`, the paper's two cases in
-:mod:`replicate.cases`, the data tables in :mod:`replicate.data` and one function per paper
-figure in :mod:`replicate.figures`. Everything is SI: m, kg, s, Pa.
+:mod:`replicate.cases` and the data tables in :mod:`replicate.data`. Everything is SI: m, kg, s,
+Pa. The book's own analyses and figures are not part of the package: they live beside the
+chapters, in ``book/analysis``.
 """
 
 from .cases import case

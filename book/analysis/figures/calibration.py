@@ -1,6 +1,6 @@
-"""Figures of the calibration chapter (:mod:`replicate.studies.calibration`): each returns ``(fig, data)``.
+"""Figures of the calibration chapter (:mod:`analysis.studies.calibration`): each returns ``(fig, data)``.
 
-They only draw the grids they are given (:class:`~replicate.studies.calibration.LikelihoodGrid`).
+They only draw the grids they are given (:class:`~analysis.studies.calibration.LikelihoodGrid`).
 """
 
 from __future__ import annotations

@@ -19,13 +19,19 @@ import math
 import numpy as np
 import pandas as pd
 
-from .. import data
-from ..adapters import DEPTH_FLAGS, PROJECTILE_KEYS, TARGET_KEYS, shot_projectile, shot_target
-from ..cases import case
-from ..closed_form import forrestal_depth
-from ..forcing import Forcing
-from ..geometry import Projectile
-from ..procedure import Numerics, sweep
+from replicate import data
+from replicate.adapters import (
+    DEPTH_FLAGS,
+    PROJECTILE_KEYS,
+    TARGET_KEYS,
+    shot_projectile,
+    shot_target,
+)
+from replicate.cases import case
+from replicate.closed_form import forrestal_depth
+from replicate.forcing import Forcing
+from replicate.geometry import Projectile
+from replicate.procedure import Numerics, sweep
 
 __all__ = [
     "DEPTH_FLAGS",

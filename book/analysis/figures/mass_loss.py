@@ -37,10 +37,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .. import data as _data
-from .. import laws
-from ..cases import case as _case
-from ..procedure import Numerics, sweep
+from replicate import data as _data
+from replicate import laws
+from replicate.cases import case as _case
+from replicate.procedure import Numerics, sweep
 
 __all__ = [
     "FIG4_VELOCITIES",

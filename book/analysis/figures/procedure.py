@@ -15,11 +15,12 @@ import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc
 
-from .. import lagrangian as _lg
-from ..cases import case as _case
-from ..closed_form import rigid_depth
-from ..laws import mass_loss_exact
-from ..procedure import SCHEMES, Numerics, simulate
+from replicate.cases import case as _case
+from replicate.closed_form import rigid_depth
+from replicate.laws import mass_loss_exact
+from replicate.procedure import SCHEMES, Numerics, simulate
+from replicate.schemes import paper as _lg
+
 from ._common import (
     _CASE_LS,
     _MM,
@@ -52,7 +53,7 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
 
     Draws the projectile of the case (nose and the front of the shank) at the moment its tip has
     reached a depth of 1.1 nose lengths, the target face Z = 0, the initial node contour of the
-    paper's scheme (:class:`replicate.lagrangian.Contour` with ``nodes`` segments), the segment
+    paper's scheme (:class:`replicate.schemes.paper.Contour` with ``nodes`` segments), the segment
     j = ``node`` from node j to node j+1 with its angle theta_j to the axis (Eq. (16)), the inward
     normal at node j+1 (the averaged angle of Eqs. (11)-(12)) along which the node moves at the
     abrasion velocity v_a (Eqs. (13)-(15)), and the projectile velocity Vz.

@@ -20,13 +20,13 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import minimize_scalar
 
-from ..adapters import depth_flagged
-from ..cases import case
-from ..closed_form import forrestal_depth
-from ..forcing import Forcing
-from ..geometry import Projectile
-from ..procedure import Numerics, sweep
-from ..target import Target
+from replicate.adapters import depth_flagged
+from replicate.cases import case
+from replicate.closed_form import forrestal_depth
+from replicate.forcing import Forcing
+from replicate.geometry import Projectile
+from replicate.procedure import Numerics, sweep
+from replicate.target import Target
 
 __all__ = [
     "FAST",

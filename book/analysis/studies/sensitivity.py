@@ -9,12 +9,12 @@ import math
 
 import pandas as pd
 
-from ..cases import case
-from ..forcing import Forcing
-from ..geometry import Projectile
-from ..laws import P_PAPER, Q_PAPER
-from ..procedure import Numerics, sweep
-from ..target import Target
+from replicate.cases import case
+from replicate.forcing import Forcing
+from replicate.geometry import Projectile
+from replicate.laws import P_PAPER, Q_PAPER
+from replicate.procedure import Numerics, sweep
+from replicate.target import Target
 
 __all__ = ["SENSITIVITY_INPUTS", "base_inputs", "elasticities", "mass_loss_elasticity_exact"]
 

@@ -29,14 +29,14 @@ from dataclasses import replace
 
 import numpy as np
 import pandas as pd
+from analysis.admissibility import mean_nose_factor, scheme_nose_factor
 
-from .. import procedure
-from ..admissibility import mean_nose_factor, scheme_nose_factor
-from ..cases import case
-from ..closed_form import rigid_depth
-from ..convergence import extrapolate, refined_numerics
-from ..laws import mass_loss_exact
-from ..procedure import Numerics, simulate, sweep
+from replicate import procedure
+from replicate.cases import case
+from replicate.closed_form import rigid_depth
+from replicate.convergence import extrapolate, refined_numerics
+from replicate.laws import mass_loss_exact
+from replicate.procedure import Numerics, simulate, sweep
 
 #: The paper's test shot of each case (striking velocity in m/s) at which the book quotes the effect.
 SHOTS = {3: 1024.0, 5: 1162.0}
@@ -57,7 +57,7 @@ NOISE = 1e-4
 #: The paper's "within a few percent" (a chosen reading): an abrasion effect on depth of the order
 #: of 5 %, read as at most 10 % of the rigid depth, a cut well inside the gap between the two
 #: schemes' effects at the fastest test shots, so that the verdict does not hinge on where a reader
-#: puts "a few". The landing page's verdict (:mod:`replicate.summary`) uses the same value.
+#: puts "a few". The landing page's verdict (:mod:`analysis.summary`) uses the same value.
 FEW_PERCENT = 0.10
 
 
@@ -137,8 +137,8 @@ def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataF
         ``tip_depth_m``, ``rigid_depth_m`` (exact, :func:`replicate.rigid_depth`),
         ``abrasion_effect`` (depth / rigid depth - 1), ``mass_loss``, ``mass_loss_exact``
         (Eq. (4)), ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
-        :func:`replicate.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
-        mean N over the run, :func:`replicate.admissibility.mean_nose_factor`), ``valid``,
+        :func:`analysis.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
+        mean N over the run, :func:`analysis.admissibility.mean_nose_factor`), ``valid``,
         ``reason``.
         ``"noses"``: the final contours, one row per point: ``case``, ``variant``, ``nodes``,
         ``r_m``, ``h_m``.

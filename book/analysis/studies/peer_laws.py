@@ -11,11 +11,11 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..cases import case
-from ..geometry import Projectile
-from ..laws import P_PAPER, Q_PAPER, hardness_group
-from ..procedure import Numerics, simulate, sweep
-from ..target import Target
+from replicate.cases import case
+from replicate.geometry import Projectile
+from replicate.laws import P_PAPER, Q_PAPER, hardness_group
+from replicate.procedure import Numerics, simulate, sweep
+from replicate.target import Target
 
 __all__ = [
     "eq1_p",

@@ -13,8 +13,9 @@ import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
 
-from ..cases import case as _case
-from ..procedure import SCHEMES, Numerics, simulate
+from replicate.cases import case as _case
+from replicate.procedure import SCHEMES, Numerics, simulate
+
 from ._common import (
     _MM,
     FIG_WIDTH_IN,

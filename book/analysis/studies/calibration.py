@@ -29,13 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .. import data
-from ..adapters import PROJECTILE_KEYS, depth_flagged, shot_projectile
-from ..cases import case
-from ..forcing import Forcing
-from ..laws import P_PAPER
-from ..procedure import Numerics, sweep
-from ..target import Target
+from replicate import data
+from replicate.adapters import PROJECTILE_KEYS, depth_flagged, shot_projectile
+from replicate.cases import case
+from replicate.forcing import Forcing
+from replicate.laws import P_PAPER
+from replicate.procedure import Numerics, sweep
+from replicate.target import Target
 
 __all__ = [
     "A_FACTORS",

@@ -1,4 +1,4 @@
-"""Figures beyond the paper (:mod:`replicate.studies`): each returns ``(fig, data)``.
+"""Figures beyond the paper (:mod:`analysis.studies`): each returns ``(fig, data)``.
 
 ``data`` is a :class:`pandas.DataFrame` (or a dict of them) of exactly what is plotted, with
 unit-suffixed column names (SI); axes show m, mm, m/s and percent.
@@ -9,10 +9,10 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from analysis.studies import validation as val
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ..studies import validation as val
 from ._common import FIG_WIDTH_IN
 
 __all__ = [
@@ -205,7 +205,7 @@ _CURVE_STYLE = {
 
 
 def depth_curve_data(sets=None, points: int = 16) -> pd.DataFrame:
-    """:func:`replicate.studies.validation.velocity_curves` of each set of ``sets`` (default
+    """:func:`analysis.studies.validation.velocity_curves` of each set of ``sets`` (default
     :data:`CURVE_SETS`: set -> velocity range in m/s), ``points`` velocities each."""
     sets = CURVE_SETS if sets is None else sets
     return pd.concat(

@@ -7,9 +7,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ..cases import case as _case
-from ..laws import velocities as _check_velocities
-from ..procedure import sweep
+from replicate.cases import case as _case
+from replicate.laws import velocities as _check_velocities
+from replicate.procedure import sweep
 
 _STYLE = {
     "godunov": {"color": "tab:red", "ls": "-", "label": "with abrasion, default scheme (godunov)"},

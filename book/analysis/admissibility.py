@@ -36,15 +36,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import _validate as check
-from .abrasion import sliding_ratio, velocity_power
-from .forcing import Forcing, intact_integrals
-from .geometry import Projectile
-from .laws import P_PAPER, Q_PAPER, abrasion_coefficient
-from .procedure import Result
-from .schemes.godunov import RadialGrid, eno2_slopes, godunov_load, surface_load
-from .schemes.paper import node_angles
-from .target import Target
+from replicate import _validate as check
+from replicate.abrasion import sliding_ratio, velocity_power
+from replicate.forcing import Forcing, intact_integrals
+from replicate.geometry import Projectile
+from replicate.laws import P_PAPER, Q_PAPER, abrasion_coefficient
+from replicate.procedure import Result
+from replicate.schemes.godunov import RadialGrid, eno2_slopes, godunov_load, surface_load
+from replicate.schemes.paper import node_angles
+from replicate.target import Target
 
 #: The local wear laws analysed here: Eq. (7) (the paper's) and the sliding-work law.
 LOCAL_LAWS = ("paper", "sliding")

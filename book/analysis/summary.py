@@ -2,8 +2,8 @@
 
 :func:`case_numbers` computes the headline numbers of one paper case, :func:`at_a_glance` the
 table (claim | paper | replicated | verdict) from them and from the depth verdict
-(:mod:`replicate.studies.verdict`). Runs that are not valid or whose default numerics do not
-converge (:func:`replicate.studies.artefact.convergence_map`) are never quoted: the table says
+(:mod:`analysis.studies.verdict`). Runs that are not valid or whose default numerics do not
+converge (:func:`analysis.studies.artefact.convergence_map`) are never quoted: the table says
 over which velocities each scheme converges. The table carries a ``key`` per claim; the book
 maps keys to its pages (this module knows no page names).
 """
@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from analysis.studies import artefact
+from analysis.studies import verdict as depth_verdict
 
-from .cases import all_cases
-from .closed_form import rigid_depth
-from .laws import mass_loss_eq2, mass_loss_exact
-from .procedure import SCHEMES, sweep
-from .studies import artefact
-from .studies import verdict as depth_verdict
+from replicate.cases import all_cases
+from replicate.closed_form import rigid_depth
+from replicate.laws import mass_loss_eq2, mass_loss_exact
+from replicate.procedure import SCHEMES, sweep
 
 __all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "stable"]
 
@@ -37,7 +37,7 @@ CLAIMS = (
 )
 #: Criteria of the verdicts (chosen): "almost identical" mass loss within 10 %, "good
 #: agreement" of depth a mean absolute error within 10 % in both cases, the rigid limit within
-#: 0.1 %; "within a few percent" is :data:`replicate.studies.artefact.FEW_PERCENT`.
+#: 0.1 %; "within a few percent" is :data:`analysis.studies.artefact.FEW_PERCENT`.
 ALMOST_IDENTICAL, GOOD_AGREEMENT, RIGID_TOLERANCE = 0.10, 10.0, 1e-3
 FEW_PERCENT = artefact.FEW_PERCENT
 
@@ -60,7 +60,7 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
     ----------
     case : replicate.cases.Case
     convergence : DataFrame
-        :func:`replicate.studies.artefact.convergence_map` (its velocities are used here).
+        :func:`analysis.studies.artefact.convergence_map` (its velocities are used here).
 
     Returns
     -------
@@ -133,9 +133,9 @@ def at_a_glance(
     Parameters
     ----------
     verdict_summary : DataFrame, optional
-        ``verdict()["summary"]`` of :mod:`replicate.studies.verdict` (computed if not given).
+        ``verdict()["summary"]`` of :mod:`analysis.studies.verdict` (computed if not given).
     convergence : DataFrame, optional
-        :func:`replicate.studies.artefact.convergence_map` (computed if not given).
+        :func:`analysis.studies.artefact.convergence_map` (computed if not given).
     numbers : dict, optional
         Case number -> :func:`case_numbers` of that case (computed from ``convergence`` if not
         given).

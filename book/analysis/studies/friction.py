@@ -8,9 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..cases import case
-from ..laws import mass_loss_exact
-from ..procedure import Numerics, simulate, sweep
+from replicate.cases import case
+from replicate.laws import mass_loss_exact
+from replicate.procedure import Numerics, simulate, sweep
+
 from .peer_laws import nose_metrics
 
 __all__ = ["friction_convergence", "friction_study"]

@@ -1,4 +1,4 @@
-"""Figures of the "is it an artefact?" study (:mod:`replicate.studies.artefact`).
+"""Figures of the "is it an artefact?" study (:mod:`analysis.studies.artefact`).
 
 :func:`noses_figure`
     The same projectile after the same shot under each scheme, tip rule and wear law: the final
@@ -23,10 +23,11 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from analysis.admissibility import LOCAL_LAWS, hamiltonian, tip_slope
 from matplotlib.lines import Line2D
 
-from ..admissibility import LOCAL_LAWS, hamiltonian, tip_slope
-from ..cases import case
+from replicate.cases import case
+
 from ._common import FIG_WIDTH_IN
 
 __all__ = [
@@ -66,7 +67,7 @@ def _silhouette(ax, x0, r, h, length, color, hatch, label_top, label_bottom):
 
 
 def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
-    """Final noses of :func:`replicate.studies.artefact.variant_runs` at ``nodes``, one row per case.
+    """Final noses of :func:`analysis.studies.artefact.variant_runs` at ``nodes``, one row per case.
 
     The intact ogive comes first with the rigid depth; each variant is labelled with its depth
     (m) and its abrasion effect (depth / rigid depth - 1). Invalid runs are hatched in grey.
@@ -135,7 +136,7 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
 
 
 def rounded_tip_figure(runs: pd.DataFrame):
-    """Depth against tip radius (:func:`replicate.studies.artefact.rounded_tip_runs`).
+    """Depth against tip radius (:func:`analysis.studies.artefact.rounded_tip_runs`).
 
     One panel per case; red: default scheme, blue: paper scheme; markers: node counts; crosses
     without a line: invalid runs.
@@ -194,7 +195,7 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     """H(theta) / H(theta_0) for each local wear law (one panel each), frictionless.
 
     H is the axial recession speed of a surface element whose tangent makes the angle theta with
-    the axis (:func:`replicate.admissibility.hamiltonian`, slope s = cot theta); theta_0 is the
+    the axis (:func:`analysis.admissibility.hamiltonian`, slope s = cot theta); theta_0 is the
     ogive's angle at the tip (dotted line) and 90 degrees a face normal to the axis. A curve above
     1 between theta_0 and 90 degrees means the face outruns the flank: the tip blunts.
 
@@ -238,7 +239,7 @@ _SCHEME_TITLE = {"godunov": "default scheme", "paper": "paper scheme"}
 
 
 def rounded_noses_figure(noses: pd.DataFrame):
-    """Final nose contours of :func:`replicate.studies.artefact.rounded_tip_noses`.
+    """Final nose contours of :func:`analysis.studies.artefact.rounded_tip_noses`.
 
     One panel per scheme (default left, paper right), one line per initial tip radius; r (mm)
     against h (mm, from the tip of the initial nose); dashed: invalid runs.

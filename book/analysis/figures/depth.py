@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from analysis.studies import verdict as depth_verdict
 
-from ..cases import case as _case
-from ..closed_form import forrestal_depth
-from ..procedure import SCHEMES, Numerics
-from ..studies import verdict as depth_verdict
+from replicate.cases import case as _case
+from replicate.closed_form import forrestal_depth
+from replicate.procedure import SCHEMES, Numerics
+
 from ._common import (
     _STYLE,
     FIG_WIDTH_IN,
@@ -36,7 +37,7 @@ __all__ = [
 
 #: Striking velocities of Fig. 5's lines in m/s: 100-1500 m/s by 25.
 FIG5_VELOCITIES = np.linspace(100.0, 1500.0, 57)
-#: Column tags of :func:`depth_comparison` -> models of :data:`replicate.studies.verdict.MODELS`.
+#: Column tags of :func:`depth_comparison` -> models of :data:`analysis.studies.verdict.MODELS`.
 _VERDICT_MODELS = {
     "rigid": "rigid",
     "godunov": "default scheme",
@@ -216,7 +217,7 @@ def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.D
     pandas.DataFrame
         ``shot_id``, ``striking_velocity_m_s``, ``depth_m`` (measured), ``marked_flags``, the
         predicted tip depths ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``,
-        ``depth_forrestal_m`` (:func:`replicate.studies.verdict.predict`; NaN for an invalid
+        ``depth_forrestal_m`` (:func:`analysis.studies.verdict.predict`; NaN for an invalid
         run) and for each ``error_<model>_percent`` = 100 (predicted/measured - 1).
     """
     c = _case(case_number)
