@@ -1,14 +1,24 @@
-"""Closed-form depths of penetration for a rigid projectile, for comparison with the procedure."""
+"""Closed-form depths of penetration for a rigid projectile, for comparison with the procedure.
+
+:func:`rigid_depth` (tunnel only), :func:`forrestal_depth` (Forrestal's crater, then the tunnel)
+and :func:`li_chen_depth` (Li and Chen's dimensionless formula); :func:`crater_exit_velocity` is
+the one definition of the velocity V1 at the end of Forrestal's crater.
+"""
 
 from __future__ import annotations
+
+from types import SimpleNamespace
 
 import numpy as np
 
 from . import _validate as check
-from .forcing import Forcing, forrestal_s
-from .geometry import Projectile
+from .forcing import Forcing
+from .geometry import DIAMETER_MAX, Projectile
 from .laws import _scalar, velocities
 from .target import Target
+
+#: Depth of Forrestal's crater in shank radii a (2 calibers, refs. [5], [6]).
+CRATER_RADII = 4.0
 
 
 def rigid_depth(projectile: Projectile, forcing: Forcing, velocity):
@@ -63,39 +73,155 @@ def rigid_duration(projectile: Projectile, forcing: Forcing, velocity):
     return _scalar(m / (area * np.sqrt(forcing.A * nc)) * np.arctan(v * np.sqrt(nc / forcing.A)))
 
 
-def forrestal_depth(
-    projectile: Projectile, target: Target, velocity, forcing: Forcing | None = None
-):
-    """Forrestal's closed-form depth (ref. [5]): a crater of depth 4a, then a tunnel, in m.
+def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):
+    """Velocity V1 in m/s at the end of Forrestal's crater (refs. [5], [6]).
 
-    P = m / (2 pi a^2 rho_t N) ln(1 + N rho_t V1^2 / (S f_c)) + 4a, with
-    V1^2 = (m Vs^2 - 4 pi a^3 S f_c) / (m + 4 pi a^3 N rho_t) the velocity at the end of the crater.
+    Over the crater of depth D the force grows linearly, F = c z, and meets the tunnel force
+    F0(V1) = f0 + f1 V1 + f2 V1^2 there (c D = F0(V1)); the crater takes the kinetic energy
+    m (Vs^2 - V1^2) / 2 = c D^2 / 2, so (m + D f2) V1^2 + D f1 V1 + D f0 - m Vs^2 = 0. V1 is its
+    positive root, 0 where it has none (the projectile stops in the crater). With the rigid
+    sharp nose, f0 = pi a^2 S f_c, f1 = 0, f2 = pi a^2 N* rho_t and D = 4a, this is Forrestal's
+    V1^2 = (m Vs^2 - 4 pi a^3 S f_c) / (m + 4 pi a^3 N* rho_t).
 
     Parameters
     ----------
-    projectile, target : Projectile, Target
+    mass : float
+        Projectile mass m in kg.
+    crater_depth : float
+        D in m.
+    f0, f1, f2 : float
+        Coefficients of the tunnel force in N, N s/m and N s^2/m^2.
+    velocity : float or array
+        Striking velocity Vs in m/s.
+    """
+    v = np.asarray(velocity, dtype=float)
+    quad, lin, const = mass + crater_depth * f2, crater_depth * f1, crater_depth * f0 - mass * v * v
+    root = (-lin + np.sqrt(np.maximum(lin * lin - 4.0 * quad * const, 0.0))) / (2.0 * quad)
+    return _scalar(np.where(const < 0.0, root, 0.0))
+
+
+def _rigid_inputs(projectile, target, forcing, mass, diameter, crh, strength, density):
+    """(m in kg, d in m, N*, nose length in m, A = S f_c in Pa, rho_t in kg/m^3) of a closed form.
+
+    The projectile is a :class:`Projectile` or ``mass``, ``diameter`` and ``crh`` (a sharp ogive,
+    whose N* and nose length are :class:`Projectile`'s own formulas: they use nothing else); A
+    and rho_t come from ``forcing`` (A and C, B must be 0), else from Forrestal's recipe
+    (:meth:`Forcing.forrestal`) of ``target`` or of ``strength`` (Pa) and ``density`` (kg/m^3).
+    """
+    if projectile is None:
+        m = check.finite("mass", mass, gt=0, unit="kg")
+        d = check.finite("diameter", diameter, gt=0, le=DIAMETER_MAX, unit="m")
+        shape = SimpleNamespace(crh=check.finite("crh", crh, ge=0.5), radius=d / 2, tip_radius=0.0)
+        n, length = Projectile.nose_factor.fget(shape), Projectile.sharp_nose_length.fget(shape)
+    else:
+        if not (mass is None and diameter is None and crh is None):
+            raise ValueError("give the projectile either as a Projectile or as mass, diameter, crh")
+        check.instance("projectile", projectile, Projectile)
+        m, d, n, length = (
+            projectile.mass,
+            projectile.diameter,
+            projectile.nose_factor,
+            projectile.nose_length,
+        )
+    if forcing is None:
+        if target is None:
+            target = Target(density=density, strength=strength)
+        forcing = Forcing.forrestal(check.instance("target", target, Target))
+    check.instance("forcing", forcing, Forcing)
+    if forcing.B != 0:
+        raise ValueError(f"forcing.B must be 0 for the closed form, got {forcing.B:g}")
+    return m, d, n, length, forcing.A, forcing.C
+
+
+def forrestal_depth(
+    projectile: Projectile | None = None,
+    target: Target | None = None,
+    velocity=None,
+    forcing: Forcing | None = None,
+    *,
+    mass=None,
+    diameter=None,
+    crh=None,
+    strength=None,
+    density=None,
+):
+    """Forrestal's closed-form depth (refs. [5], [6]): a crater of depth 4a, then a tunnel, in m.
+
+    P = m / (2 pi a^2 rho_t N*) ln(1 + N* rho_t V1^2 / (S f_c)) + 4a, with V1 the velocity at the
+    end of the crater (:func:`crater_exit_velocity`). It uses only m, a, N*, S f_c and rho_t:
+    give a :class:`Projectile` or its ``mass`` (kg), ``diameter`` (m) and ``crh``; a ``forcing``,
+    a :class:`Target` or its ``strength`` f_c (Pa) and ``density`` rho_t (kg/m^3).
+
+    Parameters
+    ----------
+    projectile, target : Projectile, Target, optional
     velocity : float or array
         Striking velocity in m/s.
     forcing : Forcing, optional
         Use its A for S f_c and its C for rho_t (for example the paper's rounded A = 540 MPa);
-        by default Forrestal's recipe S = 82.6 (f_c/1 MPa)^-0.544, rho_t of the target.
+        by default Forrestal's recipe (:meth:`Forcing.forrestal`: S = 82.6 (f_c/1 MPa)^-0.544).
+    mass, diameter, crh, strength, density : float, optional
+        In place of ``projectile`` and ``target``, in kg, m, -, Pa and kg/m^3.
 
     Notes
     -----
     Below the velocity at which V1 = 0 the projectile stops in the crater, where the force grows
     linearly with depth (F = c z, c = pi a S f_c / 4): there P = Vs sqrt(m / c) <= 4a.
+
+    Examples
+    --------
+    >>> round(forrestal_depth(velocity=800.0, mass=0.478, diameter=0.0203, crh=3.0,
+    ...                       strength=63e6, density=2300.0), 3)
+    0.781
     """
-    check.instance("projectile", projectile, Projectile)
-    check.instance("target", target, Target)
-    if forcing is not None:
-        check.instance("forcing", forcing, Forcing)
-    v = velocities(velocity)
-    s_fc = forrestal_s(target.strength) * target.strength if forcing is None else forcing.A
-    rho = target.density if forcing is None else forcing.C
-    m, a, n = projectile.mass, projectile.radius, projectile.nose_factor
-    v1sq = (m * v**2 - 4 * np.pi * a**3 * s_fc) / (m + 4 * np.pi * a**3 * n * rho)
-    tunnel = (
-        m / (2 * np.pi * a**2 * rho * n) * np.log1p(n * rho * np.maximum(v1sq, 0.0) / s_fc) + 4 * a
+    m, d, n, _, s_fc, rho = _rigid_inputs(
+        projectile, target, forcing, mass, diameter, crh, strength, density
     )
+    v = velocities(velocity)
+    a = d / 2
+    area = np.pi * a * a
+    v1 = crater_exit_velocity(m, CRATER_RADII * a, area * s_fc, 0.0, area * n * rho, v)
+    tunnel = m / (2 * area * rho * n) * np.log1p(n * rho * v1**2 / s_fc) + CRATER_RADII * a
     crater = v * np.sqrt(4 * m / (np.pi * a * s_fc))
-    return _scalar(np.where(v1sq > 0, tunnel, crater))
+    return _scalar(np.where(v1 > 0, tunnel, crater))
+
+
+def li_chen_depth(
+    projectile: Projectile | None = None,
+    target: Target | None = None,
+    velocity=None,
+    forcing: Forcing | None = None,
+    *,
+    mass=None,
+    diameter=None,
+    crh=None,
+    strength=None,
+    density=None,
+):
+    """Li and Chen's dimensionless depth of penetration of a rigid projectile into concrete, in m.
+
+    Li, Q.M. and Chen, X.W. (2003), "Dimensionless formulae for penetration depth of concrete
+    target impacted by a non-deformable projectile", Int. J. Impact Eng. 28, 93-116. With the
+    impact function I = M Vs^2 / (S f_c d^3) (their I*/S), the geometry function
+    N = M / (N* rho_t d^3) and the crater depth k d, k = 0.707 + h/d for an ogive of nose
+    length h:
+
+    x/d = sqrt((1 + k pi / (4N)) / (1 + I/N) * 4 k I / pi)        for x/d <= k (crater only),
+    x/d = (2 N / pi) ln((1 + I/N) / (1 + k pi / (4N))) + k         for x/d > k.
+
+    The branches meet at I = k pi / 4, where x/d = k. N* is the nose factor,
+    (8 psi - 1) / (24 psi^2) for an ogive of CRH psi (:attr:`Projectile.nose_factor`). S f_c is
+    taken from Forrestal's S = 82.6 (f_c/1 MPa)^-0.544 (:func:`replicate.forrestal_s`, the A of
+    :meth:`Forcing.forrestal`) or from ``forcing.A``, not from their paper's own fit of S, so
+    that this formula and :func:`forrestal_depth` differ only by the crater. Inputs as for
+    :func:`forrestal_depth`; with a rounded-tip :class:`Projectile`, h is its actual nose length.
+    """
+    m, d, n_star, h, s_fc, rho = _rigid_inputs(
+        projectile, target, forcing, mass, diameter, crh, strength, density
+    )
+    v = velocities(velocity)
+    impact, geometry, k = m * v**2 / (s_fc * d**3), m / (n_star * rho * d**3), 0.707 + h / d
+    entry = 1 + k * np.pi / (4 * geometry)
+    crater = np.sqrt(entry / (1 + impact / geometry) * 4 * k * impact / np.pi)
+    tunnel = 2 * geometry / np.pi * np.log((1 + impact / geometry) / entry) + k
+    return _scalar(d * np.where(impact <= k * np.pi / 4, crater, tunnel))

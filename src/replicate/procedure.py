@@ -186,6 +186,75 @@ class Result:
         """Time from impact to the end of the run in s."""
         return float(self.t[-1])
 
+    def to_dict(self, history: bool = False) -> dict:
+        """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
+
+        Keys: the final values (``depth_m``, ``tip_depth_m``, ``tip_recession_m``, ``mass_loss``
+        as a fraction, ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
+        ``reason``, ``valid``, ``scheme``, ``abrasion``, ``striking_velocity_m_s``), ``inputs``
+        (projectile, target and forcing as dicts of their fields, and every other option of the
+        run) and ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2,
+        m_kg) and the contours ``nose`` and ``nose_initial`` (r_m, h_m).
+        """
+        import dataclasses  # only this method needs it (the rest of the module is the solver's)
+
+        units = {  # field -> key with its SI unit
+            "mass": "mass_kg",
+            "diameter": "diameter_m",
+            "length": "length_m",
+            "tip_radius": "tip_radius_m",
+            "yield_strength": "yield_strength_Pa",
+            "strength": "strength_Pa",
+            "A": "A_Pa",
+            "B": "B_Pa_s_m",
+            "C": "C_kg_m3",
+            "dt": "dt_s",
+            "t_max": "t_max_s",
+        }
+
+        def plain(value):
+            if dataclasses.is_dataclass(value):
+                fields = dataclasses.asdict(value)
+                if isinstance(value, (Projectile, Target)):
+                    fields["density_kg_m3"] = fields.pop("density")
+                return {units.get(k, k): plain(v) for k, v in fields.items()}
+            if isinstance(value, np.ndarray):
+                return value.tolist()
+            return value.item() if isinstance(value, np.generic) else value
+
+        out = {
+            "striking_velocity_m_s": self.velocity,
+            "depth_m": self.depth,
+            "tip_depth_m": self.tip_depth,
+            "tip_recession_m": self.tip_recession,
+            "mass_loss": self.mass_loss,
+            "final_mass_kg": float(self.m[-1]),
+            "nose_length_m": self.nose.length,
+            "duration_s": self.duration,
+            "steps": self.steps,
+            "reason": self.reason,
+            "valid": self.valid,
+            "scheme": self.scheme,
+            "abrasion": self.abrasion,
+            "inputs": {k: plain(v) for k, v in self.inputs.items()},
+            "numerics": plain(self.numerics),
+        }
+        if history:
+            out["history"] = {
+                key: plain(getattr(self, name))
+                for key, name in (
+                    ("t_s", "t"),
+                    ("z_m", "z"),
+                    ("v_m_s", "v"),
+                    ("a_m_s2", "a"),
+                    ("m_kg", "m"),
+                )
+            }
+            for name in ("nose", "nose_initial"):
+                nose = getattr(self, name)
+                out[name] = {"r_m": nose.r.tolist(), "h_m": nose.h.tolist()}
+        return out
+
 
 def simulate(
     projectile: Projectile,
