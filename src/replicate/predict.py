@@ -1,0 +1,269 @@
+"""Depths of penetration for a table of the user's own shots, in the user's units: :func:`predict`.
+
+The table's columns carry their units in their names (:data:`REQUIRED`, :data:`OPTIONAL`); values
+are converted to SI here, once, and every model runs in SI. Columns the table has beyond these
+are carried through unchanged.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pandas as pd
+
+from ._validate import V_MAX
+from .closed_form import forrestal_depth, li_chen_depth, rigid_depth
+from .forcing import Forcing
+from .geometry import Projectile
+from .procedure import Numerics, simulate
+from .target import Target
+
+#: Required columns and the factor that turns each into SI.
+REQUIRED = {
+    "mass_kg": 1.0,
+    "diameter_mm": 1e-3,
+    "length_mm": 1e-3,
+    "crh": 1.0,
+    "fc_MPa": 1e6,
+    "target_density_kg_m3": 1.0,
+    "velocity_m_s": 1.0,
+}
+#: Optional numeric columns, their factor to SI and the value taken where one is missing (in the
+#: column's unit; None: see :data:`MOH_BAND`). Yield: the paper's 4340 Rc 45 steel (section 3),
+#: the one projectile steel whose Eq. (2) constants the paper fitted; density: steel.
+OPTIONAL = {
+    "depth_mm": (1e-3, None),
+    "moh": (1.0, None),
+    "yield_MPa": (1e6, 1481.0),
+    "projectile_density_kg_m3": (1.0, 7850.0),
+}
+#: Warning codes of the columns with a default.
+_DEFAULTED = {"yield_MPa": "yield", "projectile_density_kg_m3": "density"}
+#: Mohs hardness band where ``moh`` is missing: limestone (3, the paper's case 5) to quartz (7,
+#: case 3); abrasion models then run at both ends (``<model>_depth_low_mm``/``_high_mm``).
+MOH_BAND = (3.0, 7.0)
+#: Compressive strengths in MPa of the targets S = 82.6 f_c^-0.544 is a curve through (the grouts
+#: and concretes of Forrestal et al. 1996, ref. [6], in data/shots.csv); outside, S extrapolates.
+S_FIT_FC_MPA = (13.5, 62.8)
+#: Highest striking velocity in m/s of the tests the book compares with (data/shots.csv).
+V_TESTED_MAX = 1408.0
+
+#: Models: name -> (description, abrasion model?). Closed forms use Forcing.forrestal's A = S f_c.
+MODELS = {
+    "tunnel": ("rigid projectile, closed form without crater (rigid_depth)", False),
+    "forrestal": ("Forrestal's closed form with crater (forrestal_depth)", False),
+    "li_chen": ("Li and Chen (2003) dimensionless formula (li_chen_depth)", False),
+    "abrasion": ("default scheme with abrasion, the paper's model (simulate), tip depth", True),
+    "abrasion_crater": ("default scheme with abrasion and Forrestal's crater, tip depth", True),
+}
+#: Named recommendations: the deepest valid depth of these models (an abrasion model's deeper
+#: end where Moh is unknown) is ``recommended_depth_mm``. See :func:`predict`.
+PRESETS = {"design": ("tunnel", "forrestal", "abrasion")}
+
+
+class RangeWarning(UserWarning):
+    """An input outside the range where a formula was fitted or the models were tested."""
+
+
+def _numbers(df: pd.DataFrame, column: str, required: bool) -> np.ndarray:
+    """The column as floats (NaN where blank); ValueError naming column and row for a bad value."""
+    raw = df[column]
+    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+    blank = raw.isna().to_numpy() | raw.astype(str).str.strip().eq("").to_numpy()
+    bad = ~blank & ~(np.isfinite(values) & (values > 0)) | (blank & required)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        what = "is missing" if blank[i] else f"{str(raw.iloc[i])!r} is not a finite number > 0"
+        raise ValueError(f"column {column}, row {i + 1}: {what}")
+    return values
+
+
+def predict(
+    shots: pd.DataFrame,
+    models=("tunnel", "forrestal", "li_chen", "abrasion"),
+    *,
+    preset: str | None = "design",
+    numerics: Numerics | None = None,
+) -> pd.DataFrame:
+    """Predict the depth of every shot of ``shots`` with each of ``models``; one row per shot.
+
+    Parameters
+    ----------
+    shots : pandas.DataFrame
+        One shot per row. Required columns (:data:`REQUIRED`): ``mass_kg``, ``diameter_mm``,
+        ``length_mm``, ``crh``, ``fc_MPa``, ``target_density_kg_m3``, ``velocity_m_s``.
+        Optional (:data:`OPTIONAL`): ``id``, ``depth_mm`` (measured, for :func:`error_summary`),
+        ``moh`` (missing: the band :data:`MOH_BAND`), ``yield_MPa`` (missing: 1481 MPa, the
+        paper's 4340 Rc 45), ``projectile_density_kg_m3`` (missing: 7850, steel). Blank cells of an
+        optional column take its default. Other columns are carried through.
+    models : sequence of str
+        Names of :data:`MODELS`; the preset's models are always run.
+    preset : str or None
+        A name of :data:`PRESETS`, or None for no ``recommended_depth_mm``.
+    numerics : Numerics, optional
+        Passed to :func:`replicate.simulate`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The input columns, then ``<model>_depth_mm`` for each model; for the abrasion models also
+        ``<model>_depth_low_mm``/``_high_mm`` (the Moh band's ends, both equal to the depth where
+        Moh is known; ``<model>_depth_mm`` is NaN where it is not), ``<model>_valid`` and
+        ``<model>_reason`` (a run that is not valid gives NaN, never a depth); then
+        ``recommended_depth_mm``, ``recommended_model`` and ``warnings`` (codes ``fc`` (f_c
+        outside :data:`S_FIT_FC_MPA`), ``moh`` (unknown), ``velocity`` (above
+        :data:`V_TESTED_MAX`), ``yield`` and ``density`` (defaults taken), ';'-separated).
+        Each kind of warning is also issued once as a :class:`RangeWarning`.
+
+    Raises
+    ------
+    ValueError
+        For a missing required column, an unknown model or preset, or a bad value: the message
+        names the column (or parameter) and the row (1 = the first row of data).
+
+    Notes
+    -----
+    The ``"design"`` preset is a choice, made from the book's verdict: the measured depths of the
+    paper's two test series do not pick one model (case 3 fits the blunting default scheme best,
+    case 5 the rigid projectile and Forrestal's formula with crater), so for a design depth it
+    takes the deepest of those credible models (``tunnel``, ``forrestal`` and ``abrasion`` at the
+    softer end of the Moh band): an under-predicted depth is the unsafe error. Li and Chen's
+    formula is reported but not part of it, as the book does not test it. The replication's own
+    defaults (:func:`replicate.simulate`) stay the paper's.
+    """
+    if not isinstance(shots, pd.DataFrame):
+        raise TypeError(f"shots must be a pandas DataFrame, got {type(shots).__name__}")
+    if isinstance(models, str):
+        models = [models]
+    if preset is not None and preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(PRESETS)} or None, got {preset!r}")
+    wanted = list(dict.fromkeys([*models, *(PRESETS[preset] if preset else ())]))
+    unknown = [m for m in wanted if m not in MODELS]
+    if unknown:
+        raise ValueError(f"models must be among {', '.join(MODELS)}, got {unknown[0]!r}")
+    missing = [c for c in REQUIRED if c not in shots.columns]
+    if missing:
+        raise ValueError(
+            f"missing required column(s) {', '.join(missing)} (required: {', '.join(REQUIRED)})"
+        )
+    si = {c: _numbers(shots, c, True) * f for c, f in REQUIRED.items()}
+    flags = [[] for _ in range(len(shots))]
+    for c, (factor, default) in OPTIONAL.items():
+        values = _numbers(shots, c, False) if c in shots.columns else np.full(len(shots), np.nan)
+        if default is not None and np.isnan(values).any():
+            for i in np.flatnonzero(np.isnan(values)):
+                flags[i].append(_DEFAULTED[c])
+            values = np.where(np.isnan(values), default, values)
+        si[c] = values * factor
+    rows = []
+    for i in range(len(shots)):
+        try:
+            projectile = Projectile(
+                mass=si["mass_kg"][i],
+                diameter=si["diameter_mm"][i],
+                crh=si["crh"][i],
+                length=si["length_mm"][i],
+                density=si["projectile_density_kg_m3"][i],
+                yield_strength=si["yield_MPa"][i],
+            )
+            mohs = None if np.isnan(si["moh"][i]) else si["moh"][i]
+            target = Target(si["target_density_kg_m3"][i], si["fc_MPa"][i], mohs)
+            if si["velocity_m_s"][i] > V_MAX:
+                raise ValueError(f"velocity_m_s {si['velocity_m_s'][i]:g} is above {V_MAX:g}")
+        except ValueError as exc:
+            raise ValueError(f"row {i + 1}: {exc}") from None
+        outside = {
+            "fc": not S_FIT_FC_MPA[0] <= target.strength / 1e6 <= S_FIT_FC_MPA[1],
+            "moh": mohs is None and any(MODELS[m][1] for m in wanted),
+            "velocity": si["velocity_m_s"][i] > V_TESTED_MAX,
+        }
+        flags[i] += [code for code, out in outside.items() if out]
+        rows.append((projectile, target))
+    out = shots.copy()
+    for name in wanted:
+        depths = [_model(name, p, t, v, numerics) for (p, t), v in zip(rows, si["velocity_m_s"])]
+        if not MODELS[name][1]:
+            out[f"{name}_depth_mm"] = [1e3 * d[0] for d in depths]
+            continue
+        low, high, valid, reason = zip(*depths)
+        known = ~np.isnan(si["moh"])
+        out[f"{name}_depth_mm"] = np.where(known, 1e3 * np.array(low), np.nan)
+        out[f"{name}_depth_low_mm"], out[f"{name}_depth_high_mm"] = np.array([low, high]) * 1e3
+        out[f"{name}_valid"], out[f"{name}_reason"] = list(valid), list(reason)
+    if preset:
+        cols = [f"{m}_depth_high_mm" if MODELS[m][1] else f"{m}_depth_mm" for m in PRESETS[preset]]
+        table = np.nan_to_num(out[cols].to_numpy(dtype=float), nan=-np.inf)
+        deepest, found = table.max(axis=1), np.isfinite(table.max(axis=1))
+        out["recommended_depth_mm"] = np.where(found, deepest, np.nan)
+        names = np.array(PRESETS[preset])[table.argmax(axis=1)]
+        out["recommended_model"] = np.where(found, names, "")
+    out["warnings"] = [";".join(f) for f in flags]
+    _warn(flags)
+    return out
+
+
+def _model(name, projectile, target, velocity, numerics):
+    """Depth of one shot in m by one model: (depth,) for a closed form, or (low, high, valid,
+    reason) for an abrasion model run at the known Moh or at both ends of :data:`MOH_BAND`."""
+    if name == "tunnel":
+        return (rigid_depth(projectile, Forcing.forrestal(target), velocity),)
+    if name == "forrestal":
+        return (forrestal_depth(projectile, target, velocity),)
+    if name == "li_chen":
+        return (li_chen_depth(projectile, target, velocity),)
+    runs = [
+        simulate(
+            projectile,
+            Target(target.density, target.strength, moh),
+            float(velocity),
+            numerics=numerics,
+            crater=name == "abrasion_crater",
+        )
+        for moh in ((target.mohs,) if target.mohs is not None else MOH_BAND)
+    ]
+    depths = [r.tip_depth if r.valid else np.nan for r in runs]
+    reasons = "; ".join(dict.fromkeys(r.reason for r in runs))
+    return min(depths), max(depths), all(r.valid for r in runs), reasons
+
+
+_MESSAGES = {
+    "fc": f"f_c outside {S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa, where Forrestal's "
+    "S = 82.6 f_c^-0.544 was fitted: A = S f_c is extrapolated",
+    "moh": f"Mohs hardness unknown: abrasion models give the band Moh {MOH_BAND[0]:g}-"
+    f"{MOH_BAND[1]:g} (<model>_depth_low_mm/_high_mm)",
+    "velocity": f"striking velocity above {V_TESTED_MAX:g} m/s, the fastest test shot the book "
+    "compares with",
+    "yield": f"yield_MPa missing: {OPTIONAL['yield_MPa'][1]:g} MPa assumed (the paper's 4340 Rc 45)",
+    "density": "projectile_density_kg_m3 missing: "
+    f"{OPTIONAL['projectile_density_kg_m3'][1]:g} kg/m^3 assumed (steel)",
+}
+
+
+def _warn(flags) -> None:
+    for code, message in _MESSAGES.items():
+        rows = [str(i + 1) for i, f in enumerate(flags) if code in f]
+        if rows:
+            shown = ", ".join(rows[:5]) + (", ..." if len(rows) > 5 else "")
+            warnings.warn(f"{message} (rows {shown})", RangeWarning, stacklevel=3)
+
+
+def error_summary(predictions: pd.DataFrame) -> pd.DataFrame:
+    """Errors of every depth column of :func:`predict`'s output against the measured ``depth_mm``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per depth column with a prediction and a measured depth: ``column``, ``n`` (shots
+        compared), ``mean_abs_error_pct`` and ``bias_pct`` (mean of 100 (predicted - measured) /
+        measured). Empty if there is no ``depth_mm`` column.
+    """
+    rows = []
+    if "depth_mm" in predictions.columns:
+        measured = pd.to_numeric(predictions["depth_mm"], errors="coerce")
+        ours = {*MODELS, "recommended"}
+        for col in [c for c in predictions.columns if c.split("_depth")[0] in ours]:
+            err = (100 * (predictions[col] / measured - 1)).dropna()
+            if len(err):
+                rows.append((col, len(err), float(err.abs().mean()), float(err.mean())))
+    return pd.DataFrame(rows, columns=["column", "n", "mean_abs_error_pct", "bias_pct"])
