@@ -53,7 +53,7 @@ def installed(tmp_path_factory) -> dict:
         check=True,
         capture_output=True,
     )
-    wheel = next((tmp / "dist").glob("replicate-*.whl"))
+    wheel = next((tmp / "dist").glob("abrasion_replication-*.whl"))
     site = tmp / "site"
     subprocess.run(
         pip + ["install", "--no-deps", "--no-index", "--target", str(site), str(wheel)],
