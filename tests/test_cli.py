@@ -4,16 +4,19 @@ import json
 import re
 import subprocess
 import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 import replicate as rp
 from replicate.cases import case
 from replicate.cli import main
+from replicate.predict import RangeWarning
 
 
 def test_simulate_json_matches_the_package(capsys):
-    assert main(["simulate", "--case", "3", "--velocity", "800", "--json"]) == 0
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     c = case(3)
     assert out["depth_m"] == pytest.approx(
@@ -29,7 +32,7 @@ def test_sweep_writes_csv(tmp_path, capsys):
                 "sweep",
                 "--case",
                 "5",
-                "--velocities",
+                "--velocities-m-s",
                 "400:1200:200",
                 "--out",
                 str(out),
@@ -44,12 +47,12 @@ def test_sweep_writes_csv(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv",
     [
-        ["simulate", "--case", "4", "--velocity", "800"],
-        ["simulate", "--case", "3", "--velocity", "-800"],
+        ["simulate", "--case", "4", "--velocity-m-s", "800"],
+        ["simulate", "--case", "3", "--velocity-m-s", "-800"],
         ["simulate", "--case", "3"],
-        ["sweep", "--case", "3", "--velocities", "1200:400:50"],
-        ["sweep", "--case", "3", "--velocities", "fast"],
-        ["simulate", "--case", "3", "--velocity", "800", "--dt", "0"],
+        ["sweep", "--case", "3", "--velocities-m-s", "1200:400:50"],
+        ["sweep", "--case", "3", "--velocities-m-s", "fast"],
+        ["simulate", "--case", "3", "--velocity-m-s", "800", "--dt-s", "0"],
         ["nonsense"],
         [],
     ],
@@ -75,17 +78,17 @@ def run(*argv, cwd=None):
 
 
 def test_simulate_shows_valid_and_reason(capsys):
-    assert main(["simulate", "--case", "3", "--velocity", "800", "--json"]) == 0
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["valid"] is True and out["reason"] == "stopped"
     assert out["tip_depth_m"] <= out["depth_m"]
-    assert main(["simulate", "--case", "3", "--velocity", "800"]) == 0
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 0
     assert capsys.readouterr().out.rstrip().endswith("stopped after 1.876 ms (232 steps), valid")
 
 
 def test_sweep_carries_valid_and_reason(tmp_path):
     out = tmp_path / "sweep.csv"
-    assert main(["sweep", "--case", "3", "--velocities", "400,800", "--out", str(out)]) == 0
+    assert main(["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", str(out)]) == 0
     header = out.read_text().splitlines()[0].split(",")
     assert {"valid", "reason", "tip_depth_m"} <= set(header)
 
@@ -106,7 +109,7 @@ def test_sweep_carries_valid_and_reason(tmp_path):
     ],
 )
 def test_sweep_refuses_bad_ranges_before_running(velocities, message):
-    proc = run("sweep", "--case", "3", "--velocities", velocities)
+    proc = run("sweep", "--case", "3", "--velocities-m-s", velocities)
     assert proc.returncode == 2 and proc.stdout == ""
     assert len(proc.stderr.strip().splitlines()) == 1
     assert re.search(message, proc.stderr), proc.stderr
@@ -120,7 +123,7 @@ def test_sweep_refuses_bad_ranges_before_running(velocities, message):
     ],
 )
 def test_sweep_refuses_unwritable_out(tmp_path, make, message):
-    proc = run("sweep", "--case", "3", "--velocities", "400,800", "--out", str(make(tmp_path)))
+    proc = run("sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", str(make(tmp_path)))
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.startswith(f"replicate: error: --out '{make(tmp_path)}'"), proc.stderr
     assert re.search(message, proc.stderr), proc.stderr
@@ -133,13 +136,13 @@ def test_internal_errors_are_one_line_with_a_debug_hint(monkeypatch, capsys):
         return {}["no such key"]  # a bug, not an input error
 
     monkeypatch.setattr(cli, "simulate", broken)
-    assert main(["simulate", "--case", "3", "--velocity", "800"]) == 1
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert err[0].startswith("replicate: internal error: KeyError at test_cli.py:")
     assert err[0].endswith("(rerun with --debug for the traceback)")
     with pytest.raises(KeyError):
-        main(["simulate", "--case", "3", "--velocity", "800", "--debug"])
+        main(["simulate", "--case", "3", "--velocity-m-s", "800", "--debug"])
 
 
 def test_value_error_not_from_the_package_is_internal(monkeypatch, capsys):
@@ -149,5 +152,171 @@ def test_value_error_not_from_the_package_is_internal(monkeypatch, capsys):
     from replicate import cli
 
     monkeypatch.setattr(cli, "simulate", lambda *a, **k: np.array([1.0, 2.0]).reshape(3))
-    assert main(["simulate", "--case", "3", "--velocity", "800"]) == 1
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 1
     assert "internal error: ValueError" in capsys.readouterr().err
+
+
+# --- any projectile and target, input files, passthrough, --json, --version ---------------------
+
+OWN = ["--mass-kg", "0.9", "--diameter-mm", "26.9", "--length-mm", "242", "--crh", "2"]
+OWN += ["--fc-mpa", "40", "--target-density-kg-m3", "2370", "--moh", "5"]
+
+
+def own_projectile_and_target():
+    projectile = rp.Projectile(0.9, 0.0269, 2.0, 0.242, 7850.0, 1481e6)  # the stated defaults
+    return projectile, rp.Target(2370.0, 40e6, 5.0)
+
+
+def test_simulate_any_projectile_with_options_equals_python(capsys):
+    argv = ["simulate", *OWN, "--crater", "--law", "sliding", "--nodes", "64"]
+    assert main([*argv, "--friction", "0.1", "--velocity-m-s", "700", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    p, t = own_projectile_and_target()
+    res = rp.simulate(
+        p, t, 700.0, crater=True, law="sliding", friction=0.1, numerics=rp.Numerics(nodes=64)
+    )
+    assert out == json.loads(json.dumps(res.to_dict()))
+    assert out["inputs"]["crater"] is True and out["numerics"]["nodes"] == 64
+
+
+@pytest.mark.parametrize("suffix", [".toml", ".json"])
+def test_input_file_equals_the_command_line(tmp_path, capsys, suffix):
+    keys = dict(zip([a[2:].replace("-", "_") for a in OWN[::2]], map(float, OWN[1::2])))
+    keys |= {"scheme": "paper", "velocity_m_s": 600.0}
+    path = tmp_path / f"shot{suffix}"
+    if suffix == ".json":
+        path.write_text(json.dumps(keys))
+    else:
+        path.write_text("".join(f"{k} = {json.dumps(v)}\n" for k, v in keys.items()))
+    assert main(["simulate", "--input", str(path), "--json"]) == 0
+    from_file = json.loads(capsys.readouterr().out)
+    assert main(["simulate", *OWN, "--scheme", "paper", "--velocity-m-s", "600", "--json"]) == 0
+    assert from_file == json.loads(capsys.readouterr().out)
+    assert main(["simulate", "--input", str(path), "--crh", "3", "--json"]) == 0  # line wins
+    assert json.loads(capsys.readouterr().out)["inputs"]["projectile"]["crh"] == 3.0
+
+
+def test_unknown_options_go_to_simulate_if_it_takes_them(monkeypatch, capsys):
+    import inspect
+
+    from replicate import cli
+
+    seen = {}
+
+    def with_junction(*args, junction=None, **kwargs):
+        seen["junction"] = junction
+        return rp.simulate(*args, **kwargs)
+
+    options = dict(cli._OPTIONS)
+    options["junction"] = inspect.Parameter("junction", inspect.Parameter.KEYWORD_ONLY, default=0)
+    monkeypatch.setattr(cli, "simulate", with_junction)
+    monkeypatch.setattr(cli, "_OPTIONS", options)
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--junction", "0.5"]) == 0
+    assert seen["junction"] == 0.5
+    capsys.readouterr()
+    monkeypatch.undo()
+    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--junction", "0.5"]) == 2
+    assert "unknown option --junction" in capsys.readouterr().err
+
+
+def test_sweep_json_round_trip(capsys):
+    argv = ["sweep", *OWN, "--no-abrasion", "--velocities-m-s", "400,800", "--json"]
+    assert main(argv) == 0
+    out = json.loads(capsys.readouterr().out)
+    p, t = own_projectile_and_target()
+    table = rp.sweep(p, t, [400.0, 800.0], abrasion=False)
+    assert [r["depth_m"] for r in out["runs"]] == pytest.approx(list(table["depth_m"]), rel=1e-9)
+    assert out["inputs"]["mass_kg"] == 0.9 and out["inputs"]["abrasion"] is False
+
+
+def test_version_without_installed_metadata():
+    proc = run("--version")
+    assert proc.returncode == 0 and proc.stdout.strip() == f"replicate {rp.__version__}"
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"], "memory"),
+        (["sweep", "--case", "3", "--velocities-m-s", "100:1e308:1e-300"], "infinitely many"),
+        (["simulate", *OWN[2:], "--velocity-m-s", "800"], "--mass-kg is required"),
+        (["simulate", "--case", "3"], "--velocity-m-s is required"),
+        (["simulate", "--case", "3", "--velocity-m-s", "800", "--bogus", "1"], "--bogus"),
+        (["data", "--bogus"], "unrecognized arguments: --bogus"),
+        (
+            ["simulate", "--case", "3", "--velocity-m-s", "8", "--input", "/nonexistent.toml"],
+            "--input",
+        ),
+        (["predict", "/nonexistent.csv"], "no such file"),
+    ],
+)
+def test_every_bad_input_exits_2_with_one_line(argv, message):
+    proc = run(*argv)
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("replicate: error: ") and message in lines[0]
+
+
+@pytest.mark.skipif(not Path("/sys").is_dir(), reason="needs a read-only /sys")
+def test_out_is_checked_by_opening_it_before_any_run(monkeypatch, capsys):
+    from replicate import cli
+
+    monkeypatch.setattr(cli, "sweep", lambda *a, **k: pytest.fail("ran before checking --out"))
+    argv = ["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", "/sys/x.csv"]
+    assert main(argv) == 2
+    assert "--out '/sys/x.csv' cannot be written" in capsys.readouterr().err
+
+
+def test_compiling_is_announced_only_without_cached_kernels(tmp_path, monkeypatch, capsys):
+    from replicate import cli
+
+    monkeypatch.setenv("HOME", str(tmp_path))
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(cli, "_PACKAGE_DIR", tmp_path)
+    cli._announce_compile("godunov")
+    assert capsys.readouterr().err.startswith("replicate: compiling the numerical kernels")
+    cache = tmp_path / "schemes" / "__pycache__"
+    cache.mkdir(parents=True)
+    (cache / "godunov._rates-257.py311.nbi").write_bytes(b"")
+    cli._announce_compile("godunov")
+    assert capsys.readouterr().err == ""
+
+
+# --- predict ------------------------------------------------------------------------------------
+
+SHOTS = Path(__file__).parent / "fixtures" / "own_shots.csv"
+
+
+def test_predict_cli_equals_python_and_prints_errors_and_warnings(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "pred.csv"
+    proc = run("predict", str(SHOTS), "--out", str(out), "--models", "forrestal,li_chen")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith(f"wrote 3 rows to {out}\nerrors against depth_mm")
+    assert re.search(r"li_chen_depth_mm +n = 2 +mean \|error\| +\d+\.\d %", proc.stdout)
+    warned = [line for line in proc.stderr.splitlines() if line.startswith("replicate: warning:")]
+    assert len(warned) == 5 and sum("f_c outside" in w for w in warned) == 1
+    shots = pd.read_csv(SHOTS, dtype=str, keep_default_na=False)
+    with pytest.warns(RangeWarning):
+        python = rp.predict(shots, ["forrestal", "li_chen"])
+    written = pd.read_csv(out)
+    for col in ("forrestal_depth_mm", "li_chen_depth_mm", "recommended_depth_mm"):
+        np.testing.assert_array_equal(written[col], python[col])
+    assert list(written["note"]) == list(pd.read_csv(SHOTS)["note"])
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda text: text.replace("crh,", "nose,"), "missing required column(s) crh"),
+        (lambda text: text.replace("A2,1.2,", "A2,heavy,"), "column mass_kg, row 2: 'heavy'"),
+    ],
+)
+def test_predict_cli_bad_table_exits_2(tmp_path, edit, message):
+    bad = tmp_path / "bad.csv"
+    bad.write_text(edit(SHOTS.read_text()))
+    proc = run("predict", str(bad))
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr

@@ -1,30 +1,42 @@
-"""Command line: ``python -m replicate simulate | sweep | data | digitize``.
+"""Command line: ``python -m replicate simulate | sweep | predict | data | digitize``.
 
 Every subcommand lives here; the modules they call (:mod:`replicate.procedure`,
-:mod:`replicate.data`, :mod:`replicate.digitize`) hold no command-line code.
+:mod:`replicate.predict`, :mod:`replicate.data`, :mod:`replicate.digitize`) hold no command-line
+code.
 
 Exit status: 0 on success; 2 with one line ``replicate: error: ...`` on bad input (bad arguments,
-and every ``ValueError``/``TypeError`` raised by the package's own input checks); 1 with one
-line ``replicate: internal error: ...`` and a hint to rerun with ``--debug`` on any other
-exception; ``--debug`` shows the full traceback instead. ``data --check`` prints every problem of
-the data package, one per line, and exits with 1 if there is any.
+every ``ValueError``/``TypeError`` raised by the package's own input checks, and sizes that do
+not fit in memory); 1 with one line ``replicate: internal error: ...`` and a hint to rerun with
+``--debug`` on any other exception; ``--debug`` shows the full traceback instead. ``data --check``
+prints every problem of the data package, one per line, and exits with 1 if there is any.
+Warnings (:class:`replicate.predict.RangeWarning`) are printed once each on stderr.
 """
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import sys
+import tempfile
+import tomllib
 import traceback
+import warnings
 from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
+import pandas as pd
 
-from . import data, digitize
+from . import __version__, data, digitize
+from . import _validate as check
 from .cases import case
-from .procedure import SCHEMES, Numerics, simulate, sweep
+from .forcing import Forcing
+from .geometry import Projectile
+from .predict import MODELS, OPTIONAL, PRESETS, RangeWarning, error_summary, predict
+from .procedure import INTEGRATORS, LAWS, SCHEMES, TIP_RULES, Numerics, simulate, sweep
+from .target import Target
 
 #: Most runs one ``sweep`` may ask for.
 MAX_RUNS = 10_000
@@ -65,85 +77,214 @@ def parse_velocities(text: str) -> np.ndarray:
     try:
         parts = [float(x) for x in text.split(":" if ":" in text else ",")]
     except ValueError:
-        raise ValueError(f"--velocities must be {form}, got {text!r}") from None
+        raise ValueError(f"--velocities-m-s must be {form}, got {text!r}") from None
     if ":" in text:
         if len(parts) != 3 or not all(np.isfinite(parts)):
-            raise ValueError(f"--velocities must be {form}, got {text!r}")
+            raise ValueError(f"--velocities-m-s must be {form}, got {text!r}")
         start, stop, step = parts
         if not step > 0 or stop < start:
-            raise ValueError(f"--velocities must be {form}, got {text!r}")
-        count = int((stop - start) / step + 0.5) + 1
-        if count > MAX_RUNS:
+            raise ValueError(f"--velocities-m-s must be {form}, got {text!r}")
+        count = (stop - start) / step + 1.5  # inf for 1e308/1e-300: compare before int()
+        if not count <= MAX_RUNS + 1:
+            many = f"{int(count):,}" if np.isfinite(count) else "infinitely many"
             raise ValueError(
-                f"--velocities {text!r} asks for {count:,} runs, more than the {MAX_RUNS:,} "
+                f"--velocities-m-s {text!r} asks for {many} runs, more than the {MAX_RUNS:,} "
                 "allowed; use a larger STEP"
             )
-        return np.arange(count) * step + start
+        return np.arange(int(count)) * step + start
     if len(parts) > MAX_RUNS:
-        raise ValueError(f"--velocities lists {len(parts):,} values, more than {MAX_RUNS:,}")
+        raise ValueError(f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}")
     return np.array(parts)
 
 
 def _writable(path: Path) -> Path:
-    """Refuse an output path that cannot be written, before any run (names the path)."""
+    """Refuse an output path that cannot be written, before any run, by opening it (an existing
+    file for appending, else a temporary file beside it): ``os.access`` says yes to root."""
     parent = path.parent if str(path.parent) else Path(".")
     if path.is_dir():
         raise ValueError(f"--out {str(path)!r} is a directory; give a file name")
     if not parent.is_dir():
         raise ValueError(f"--out {str(path)!r}: the folder {str(parent)!r} does not exist")
-    if not os.access(path if path.exists() else parent, os.W_OK):
-        raise ValueError(f"--out {str(path)!r} cannot be written (permission denied)")
+    try:
+        if path.exists():
+            path.open("ab").close()
+        else:
+            tempfile.TemporaryFile(dir=parent).close()
+    except OSError as exc:
+        raise ValueError(f"--out {str(path)!r} cannot be written ({exc.strerror})") from None
     return path
 
 
+#: Model inputs given as options or input-file keys: key -> (object, field, factor to SI, help).
+INPUTS = {
+    "mass_kg": ("projectile", "mass", 1.0, "projectile mass in kg"),
+    "diameter_mm": ("projectile", "diameter", 1e-3, "shank diameter in mm"),
+    "length_mm": ("projectile", "length", 1e-3, "overall length in mm"),
+    "crh": ("projectile", "crh", 1.0, "caliber radius head of the ogive (>= 0.5)"),
+    "projectile_density_kg_m3": ("projectile", "density", 1.0, "steel density in kg/m^3"),
+    "yield_mpa": ("projectile", "yield_strength", 1e6, "projectile yield strength in MPa"),
+    "tip_radius_mm": ("projectile", "tip_radius", 1e-3, "rounded-tip radius in mm (default 0)"),
+    "fc_mpa": ("target", "strength", 1e6, "unconfined compressive strength f_c in MPa"),
+    "target_density_kg_m3": ("target", "density", 1.0, "target density in kg/m^3"),
+    "moh": ("target", "mohs", 1.0, "Mohs hardness of the aggregate, 1-10 (3 limestone, 7 quartz)"),
+    "forcing_a_mpa": ("forcing", "A", 1e6, "Eq. (17) A in MPa (default: S f_c, Forrestal)"),
+    "forcing_b_pa_s_m": ("forcing", "B", 1.0, "Eq. (17) B in Pa s/m (default 0)"),
+    "forcing_c_kg_m3": ("forcing", "C", 1.0, "Eq. (17) C in kg/m^3 (default: target density)"),
+    "dt_s": ("numerics", "dt", 1.0, "largest time step in s (default: the scheme's)"),
+    "t_max_s": ("numerics", "t_max", 1.0, f"time limit in s (default {Numerics().t_max:g})"),
+}
+#: Values taken where a projectile input is not given (predict's defaults, in the options' units).
+DEFAULTS = {
+    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
+    "yield_mpa": OPTIONAL["yield_MPa"][1],
+    "tip_radius_mm": 0.0,
+}
+#: Keyword options of replicate.simulate (its own defaults apply where one is not given).
+_OPTIONS = {
+    n: p for n, p in inspect.signature(simulate).parameters.items() if p.kind == p.KEYWORD_ONLY
+}
+_EXAMPLES = """examples:
+  python -m replicate {cmd} --case 3 {v}
+  python -m replicate {cmd} --mass-kg 0.9 --diameter-mm 26.9 --length-mm 242 --crh 2 \\
+      --fc-mpa 40 --target-density-kg-m3 2370 --moh 5 --crater {v}
+  python -m replicate {cmd} --input shot.toml {v}
+    (shot.toml: mass_kg = 0.9, diameter_mm = 26.9, ... : keys are the options' names)
+
+Options not listed here are passed to replicate.simulate as keyword arguments (for example
+--junction VALUE if the scheme has that option). Defaults: --projectile-density-kg-m3 7850
+(steel), --yield-mpa 1481 (the paper's 4340 Rc 45), forcing from Forrestal's recipe A = S f_c,
+B = 0, C = target density; the other options take replicate.simulate's defaults.
+"""
+
+
 def _model_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--case", type=int, required=True, help="paper case: 3 or 5")
-    parser.add_argument("--no-abrasion", action="store_true", help="rigid projectile")
-    parser.add_argument("--scheme", choices=SCHEMES, default="godunov")
+    parser.add_argument("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
+    parser.add_argument("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
+    for key, (_, _, _, text) in INPUTS.items():
+        parser.add_argument("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
     parser.add_argument(
-        "--friction", type=float, default=0.0, help="friction coefficient mu (default 0)"
+        "--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose"
     )
-    parser.add_argument(
-        "--dt", type=float, default=None, help="largest time step in s (default: the scheme's)"
-    )
-    parser.add_argument("--nodes", type=int, default=Numerics().nodes, help="cells on the nose")
+    parser.add_argument("--crater", action="store_const", const=True, help="Forrestal's crater")
+    default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
+    choices = {"scheme": SCHEMES, "tip": TIP_RULES, "law": LAWS, "integrator": INTEGRATORS}
+    for name, allowed in choices.items():
+        parser.add_argument(f"--{name}", choices=allowed, help=f"(default {default[name]})")
+    for name, text in (("p", "Eq. (2) p"), ("q", "Eq. (2) q"), ("friction", "mu"), ("cfl", "")):
+        parser.add_argument(
+            f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})"
+        )
+    for name in ("nodes", "max_steps"):
+        flag = "--" + name.replace("_", "-")
+        parser.add_argument(flag, type=int, metavar="N", help=f"(default {default[name]})")
+    parser.add_argument("--json", action="store_true", help="print JSON")
 
 
-def _setup(args: argparse.Namespace) -> tuple:
-    c = case(args.case)
-    kwargs = {
-        "forcing": c.forcing,
-        "abrasion": not args.no_abrasion,
-        "friction": args.friction,
-        "scheme": args.scheme,
-        "numerics": Numerics(dt=args.dt, nodes=args.nodes),
-    }
-    return c, kwargs
+def _read_input(path: Path) -> dict:
+    """The flat table of an input file (.toml or .json), keys normalised like option names."""
+    try:
+        text = path.read_text(encoding="utf-8")
+        table = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"--input {str(path)!r}: {exc}") from None
+    if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
+        raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
+    return {k.lower().replace("-", "_"): v for k, v in table.items()}
 
 
-def _simulate(args: argparse.Namespace) -> int:
-    c, kwargs = _setup(args)
-    res = simulate(c.projectile, c.target, args.velocity, **kwargs)
-    out = {
-        "case": c.number,
-        "striking_velocity_m_s": res.velocity,
-        "scheme": res.scheme,
-        "abrasion": res.abrasion,
-        "depth_m": res.depth,
-        "tip_depth_m": res.tip_depth,
-        "mass_loss": res.mass_loss,
-        "final_mass_kg": float(res.m[-1]),
-        "nose_length_m": res.nose.length,
-        "duration_s": res.duration,
-        "steps": res.steps,
-        "reason": res.reason,
-        "valid": res.valid,
-    }
+def _extra_options(tokens: list[str]) -> dict:
+    """``--name VALUE`` (or ``--name=VALUE``, or a bare flag: True) pairs for simulate."""
+    out, i = {}, 0
+    while i < len(tokens):
+        name, eq, value = tokens[i].partition("=")
+        if not name.startswith("--"):
+            raise ValueError(f"unrecognized argument {tokens[i]!r}")
+        if not eq:
+            has_value = i + 1 < len(tokens) and not tokens[i + 1].startswith("--")
+            value, i = (tokens[i + 1], i + 1) if has_value else ("true", i)
+        try:
+            value = json.loads(value)
+        except json.JSONDecodeError:
+            pass  # a plain string, such as a scheme option's name
+        out[name[2:].replace("-", "_")] = value
+        i += 1
+    return out
+
+
+def _setup(args: argparse.Namespace, extra: list[str]) -> tuple:
+    """(label, projectile, target, keyword arguments of simulate, inputs in the options' units).
+
+    Values come from the command line, else the input file, else the case, else the defaults.
+    """
+    given = _read_input(args.input) if args.input else {}
+    for other in {"velocity_m_s", "velocities_m_s"} - set(vars(args)):
+        given.pop(other, None)  # one input file serves simulate and sweep alike
+    unknown = {**_extra_options(extra), **{k: v for k, v in given.items() if k not in vars(args)}}
+    for key, value in given.items():
+        if key in vars(args) and getattr(args, key) is None:
+            setattr(args, key, value)
+    for key in unknown:
+        if key not in _OPTIONS or key in ("forcing", "numerics"):
+            raise ValueError(f"unknown option --{key.replace('_', '-')} (see --help)")
+    values = dict(DEFAULTS)
+    label = ""
+    if args.case is not None:
+        c = case(args.case)
+        label = f"case {c.number}, "
+        for key, (obj, field, factor, _) in INPUTS.items():
+            source = getattr(c, obj, None)
+            if source is not None and getattr(source, field) is not None:
+                values[key] = getattr(source, field) / factor
+    values.update({k: getattr(args, k) for k in INPUTS if getattr(args, k) is not None})
+    parts = {"projectile": {}, "target": {}, "forcing": {}, "numerics": {}}
+    for key, value in values.items():
+        obj, field, factor, _ = INPUTS[key]
+        parts[obj][field] = check.finite(key, value) * factor
+    for obj, keys in (
+        ("projectile", ("mass", "diameter", "length", "crh")),
+        ("target", ("strength", "density")),
+    ):
+        for key in keys:
+            if key not in parts[obj]:
+                option = next(k for k, v in INPUTS.items() if v[:2] == (obj, key))
+                raise ValueError(f"--{option.replace('_', '-')} is required (or --case, --input)")
+    projectile, target = Projectile(**parts["projectile"]), Target(**parts["target"])
+    kwargs = {k: getattr(args, k) for k in _OPTIONS if getattr(args, k, None) is not None}
+    if parts["forcing"]:
+        if "A" not in parts["forcing"]:
+            raise ValueError("--forcing-a-mpa is required when --forcing-b/c are given")
+        kwargs["forcing"] = Forcing(**{"C": target.density, **parts["forcing"]})
+    numerics = {k: getattr(args, k) for k in ("nodes", "integrator", "cfl", "max_steps")}
+    numerics = {k: v for k, v in {**numerics, **parts["numerics"]}.items() if v is not None}
+    kwargs["numerics"] = Numerics(**numerics)
+    inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
+    return label, projectile, target, {**kwargs, **unknown}, {**inputs, **unknown}
+
+
+def _announce_compile(scheme: str) -> None:
+    """Say once on stderr that numba is compiling, when no cached kernel of ``scheme`` exists."""
+    pattern = f"{scheme}.*.nbi"
+    roots = [_PACKAGE_DIR / "schemes" / "__pycache__", Path.home() / ".cache" / "numba"]
+    roots += [Path(os.environ["NUMBA_CACHE_DIR"])] if os.environ.get("NUMBA_CACHE_DIR") else []
+    if not any(next(root.rglob(pattern), None) for root in roots if root.is_dir()):
+        print(
+            "replicate: compiling the numerical kernels (first run only, a few seconds) ...",
+            file=sys.stderr,
+        )
+
+
+def _simulate(args: argparse.Namespace, extra: list[str]) -> int:
+    label, projectile, target, kwargs, _ = _setup(args, extra)
+    if args.velocity_m_s is None:
+        raise ValueError("--velocity-m-s is required (striking velocity in m/s)")
+    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    res = simulate(projectile, target, args.velocity_m_s, **kwargs)
     if args.json:
-        print(json.dumps(out))
+        out = {"case": args.case} if args.case is not None else {}
+        print(json.dumps(out | res.to_dict(history=args.history)))
     else:
         print(
-            f"case {c.number}, Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
+            f"{label}Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
             f"abrasion {'on' if res.abrasion else 'off'}: depth {res.depth:.4f} m "
             f"(tip {res.tip_depth:.4f} m), mass loss {100 * res.mass_loss:.3f} %, "
             f"nose length {1e3 * res.nose.length:.2f} mm, {res.reason} after "
@@ -153,17 +294,27 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _sweep(args: argparse.Namespace) -> int:
-    velocities = parse_velocities(args.velocities)
+def _sweep(args: argparse.Namespace, extra: list[str]) -> int:
+    _, projectile, target, kwargs, inputs = _setup(args, extra)
+    if args.velocities_m_s is None:
+        raise ValueError("--velocities-m-s is required (START:STOP:STEP or a list, in m/s)")
+    text = args.velocities_m_s
+    velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else text)
     out = _writable(Path(args.out)) if args.out else None
-    c, kwargs = _setup(args)
-    table = sweep(c.projectile, c.target, velocities, **kwargs)
-    table.insert(0, "case", c.number)
+    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    table = sweep(projectile, target, velocities, **kwargs)
+    if args.case is not None:
+        table.insert(0, "case", args.case)
     invalid = int((~table["valid"]).sum())
-    if out is None:
-        print(table.to_csv(index=False), end="")
+    if args.json:
+        runs = json.loads(table.to_json(orient="records"))
+        text = json.dumps({"inputs": inputs, "runs": runs})
     else:
-        table.to_csv(out, index=False)
+        text = table.to_csv(index=False)
+    if out is None:
+        print(text, end="" if not args.json else "\n")
+    else:
+        out.write_text(text)
         print(f"wrote {len(table)} rows to {out}")
     if invalid:
         print(
@@ -171,6 +322,38 @@ def _sweep(args: argparse.Namespace) -> int:
             "reason)",
             file=sys.stderr,
         )
+    return 0
+
+
+def _predict(args: argparse.Namespace, extra: list[str]) -> int:
+    path = args.shots
+    if not path.is_file():
+        raise ValueError(f"{str(path)!r}: {'is a directory' if path.is_dir() else 'no such file'}")
+    out = _writable(Path(args.out)) if args.out else None
+    try:
+        shots = pd.read_csv(path, dtype=str, keep_default_na=False)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{str(path)!r} is not a readable CSV: {exc}") from None
+    default = inspect.signature(predict).parameters["models"].default
+    models = [m.strip() for m in args.models.split(",")] if args.models else list(default)
+    if any(MODELS[m][1] for m in models if m in MODELS):
+        _announce_compile("godunov")
+    table = predict(shots, models, preset=None if args.preset == "none" else args.preset)
+    if out is None:
+        print(table.to_csv(index=False), end="")
+    else:
+        table.to_csv(out, index=False)
+        print(f"wrote {len(table)} rows to {out}")
+    summary = error_summary(table)
+    if len(summary):
+        stream = sys.stdout if out is not None else sys.stderr
+        print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
+        for r in summary.itertuples(index=False):
+            print(
+                f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
+                f"bias {r.bias_pct:+6.1f} %",
+                file=stream,
+            )
     return 0
 
 
@@ -294,26 +477,72 @@ def _add_digitize(sub: argparse._SubParsersAction) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m replicate`` with its four subcommands."""
+    """The argument parser of ``python -m replicate`` with its five subcommands."""
     parser = _Parser(
         prog="python -m replicate",
-        description="Abrasion of ogive-nose projectiles in concrete: the paper's procedure.",
+        description="Abrasion of ogive-nose projectiles in concrete: the paper's procedure, for "
+        "its cases or any projectile and target, and depth predictions for a table of shots.",
+        allow_abbrev=False,
     )
+    parser.add_argument("--version", action="version", version=f"replicate {__version__}")
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    p = sub.add_parser("simulate", help="one penetration of a paper case")
+    raw = {"formatter_class": argparse.RawDescriptionHelpFormatter, "allow_abbrev": False}
+    p = sub.add_parser(
+        "simulate",
+        help="one penetration of any projectile and target (or a paper case)",
+        epilog=_EXAMPLES.format(cmd="simulate", v="--velocity-m-s 800"),
+        **raw,
+    )
     _model_args(p)
-    p.add_argument("--velocity", type=float, required=True, help="striking velocity in m/s")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--velocity-m-s", type=float, metavar="V", help="striking velocity in m/s")
+    p.add_argument("--history", action="store_true", help="with --json: histories and contours")
     p.set_defaults(func=_simulate)
-    p = sub.add_parser("sweep", help="penetrations over a range of striking velocities")
+    p = sub.add_parser(
+        "sweep",
+        help="penetrations over a range of striking velocities",
+        epilog=_EXAMPLES.format(cmd="sweep", v="--velocities-m-s 400:1200:50"),
+        **raw,
+    )
     _model_args(p)
-    p.add_argument("--velocities", required=True, help="START:STOP:STEP or a list, in m/s")
-    p.add_argument("--out", help="CSV file to write (default: standard output)")
+    p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list, in m/s")
+    p.add_argument("--out", help="file to write (default: standard output)")
     p.set_defaults(func=_sweep)
+    _add_predict(sub, raw)
     _add_data(sub)
     _add_digitize(sub)
     return parser
+
+
+def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
+    models = inspect.signature(predict).parameters["models"].default
+    p = sub.add_parser(
+        "predict",
+        help="depth predictions for a CSV of your own shots",
+        description="Predict the depth of every shot of a CSV file with several models "
+        "(replicate.predict: the same numbers from Python). Columns, units in their names: "
+        "required mass_kg, diameter_mm, length_mm, crh, fc_MPa, target_density_kg_m3, "
+        "velocity_m_s; optional id, depth_mm (measured: prints the errors), moh (missing: the "
+        "band 3-7, both ends reported), yield_MPa (missing: 1481, the paper's 4340 Rc 45), "
+        "projectile_density_kg_m3 (missing: 7850, steel). Other columns are carried through. "
+        "Warnings where f_c is outside 13.5-62.8 MPa (Forrestal's S fit), Moh is unknown or "
+        "the velocity is above 1408 m/s (the fastest test the book compares with).",
+        epilog="models: "
+        + "; ".join(f"{k}: {d}" for k, (d, _) in MODELS.items())
+        + "\n\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
+        "--models forrestal,li_chen",
+        **raw,
+    )
+    p.add_argument("shots", type=Path, help="CSV file of shots")
+    p.add_argument("--out", help="CSV file to write (default: standard output)")
+    p.add_argument("--models", help=f"comma-separated (default {','.join(models)})")
+    p.add_argument(
+        "--preset",
+        choices=[*PRESETS, "none"],
+        default="design",
+        help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
+    )
+    p.set_defaults(func=_predict)
 
 
 def _raised_by_package(exc: BaseException) -> bool:
@@ -343,8 +572,23 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in argv  # accepted anywhere on the line, not only before the subcommand
     argv = [a for a in argv if a != "--debug"]
     try:
-        args = build_parser().parse_args(argv)
-        return args.func(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RangeWarning)
+            args, extra = build_parser().parse_known_args(argv)
+            if extra and args.command not in ("simulate", "sweep"):
+                raise SystemExit(_fail(f"unrecognized arguments: {' '.join(extra)}"))
+            status = (
+                args.func(args, extra)
+                if args.command in ("simulate", "sweep", "predict")
+                else args.func(args)
+            )
+        for w in caught:
+            print(f"replicate: warning: {w.message}", file=sys.stderr)
+        return status
+    except MemoryError as exc:  # a size asked for (nodes, runs) that this machine cannot hold
+        return _fail(
+            f"not enough memory for the sizes asked for ({exc}); reduce --nodes or the runs"
+        )
     except SystemExit as exc:
         return exc.code if isinstance(exc.code, int) else _fail(str(exc.code))
     except (ValueError, TypeError) as exc:
