@@ -113,8 +113,17 @@ def test_installed_cli_simulates_and_checks_the_data(installed):
     assert proc.stdout.startswith("data OK: datapackage.json and 5 tables in ")
     assert str(installed["site"].resolve()) in proc.stdout
     proc = run(
-        installed, "-m", "replicate", "simulate", "--case", "3", "--velocity", "800", "--json"
+        installed, "-m", "replicate", "simulate", "--case", "3", "--velocity-m-s", "800", "--json"
     )
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["case"] == 3 and out["valid"] is True and 0.5 < out["depth_m"] < 1.0
+
+
+def test_installed_distribution_name_and_version(installed):
+    """The wheel is the abrasion-replication distribution; --version needs no metadata."""
+    dist = next(installed["site"].glob("abrasion_replication-*.dist-info"))
+    proc = run(installed, "-m", "replicate", "--version")
+    assert proc.returncode == 0, proc.stderr
+    version = proc.stdout.split()[-1]
+    assert dist.name == f"abrasion_replication-{version}.dist-info"
