@@ -20,6 +20,7 @@ import json
 import os
 import sys
 import tempfile
+import textwrap
 import tomllib
 import traceback
 import warnings
@@ -34,7 +35,18 @@ from . import _validate as check
 from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
-from .predict import MODELS, OPTIONAL, PRESETS, RangeWarning, error_summary, predict
+from .predict import (
+    MODELS,
+    MOH_BAND,
+    OPTIONAL,
+    PRESETS,
+    REQUIRED,
+    S_FIT_FC_MPA,
+    V_TESTED_MAX,
+    RangeWarning,
+    error_summary,
+    predict,
+)
 from .procedure import INTEGRATORS, LAWS, SCHEMES, TIP_RULES, Numerics, simulate, sweep
 from .target import Target
 
@@ -151,8 +163,8 @@ _EXAMPLES = """examples:
     (shot.toml: mass_kg = 0.9, diameter_mm = 26.9, ... : keys are the options' names)
 
 Options not listed here are passed to replicate.simulate as keyword arguments (for example
---junction VALUE if the scheme has that option). Defaults: --projectile-density-kg-m3 7850
-(steel), --yield-mpa 1481 (the paper's 4340 Rc 45), forcing from Forrestal's recipe A = S f_c,
+--junction VALUE if the scheme has that option). Defaults: --projectile-density-kg-m3 {rho:g}
+(steel), --yield-mpa {y:g} (the paper's 4340 Rc 45), forcing from Forrestal's recipe A = S f_c,
 B = 0, C = target density; the other options take replicate.simulate's defaults.
 """
 
@@ -491,7 +503,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "simulate",
         help="one penetration of any projectile and target (or a paper case)",
-        epilog=_EXAMPLES.format(cmd="simulate", v="--velocity-m-s 800"),
+        epilog=_EXAMPLES.format(
+            cmd="simulate",
+            v="--velocity-m-s 800",
+            rho=DEFAULTS["projectile_density_kg_m3"],
+            y=DEFAULTS["yield_mpa"],
+        ),
         **raw,
     )
     _model_args(p)
@@ -501,7 +518,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "sweep",
         help="penetrations over a range of striking velocities",
-        epilog=_EXAMPLES.format(cmd="sweep", v="--velocities-m-s 400:1200:50"),
+        epilog=_EXAMPLES.format(
+            cmd="sweep",
+            v="--velocities-m-s 400:1200:50",
+            rho=DEFAULTS["projectile_density_kg_m3"],
+            y=DEFAULTS["yield_mpa"],
+        ),
         **raw,
     )
     _model_args(p)
@@ -519,17 +541,22 @@ def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
-        description="Predict the depth of every shot of a CSV file with several models "
-        "(replicate.predict: the same numbers from Python). Columns, units in their names: "
-        "required mass_kg, diameter_mm, length_mm, crh, fc_MPa, target_density_kg_m3, "
-        "velocity_m_s; optional id, depth_mm (measured: prints the errors), moh (missing: the "
-        "band 3-7, both ends reported), yield_MPa (missing: 1481, the paper's 4340 Rc 45), "
-        "projectile_density_kg_m3 (missing: 7850, steel). Other columns are carried through. "
-        "Warnings where f_c is outside 13.5-62.8 MPa (Forrestal's S fit), Moh is unknown or "
-        "the velocity is above 1408 m/s (the fastest test the book compares with).",
-        epilog="models: "
-        + "; ".join(f"{k}: {d}" for k, (d, _) in MODELS.items())
-        + "\n\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
+        description=textwrap.fill(
+            "Predict the depth of every shot of a CSV file with several models "
+            "(replicate.predict: the same numbers from Python). Columns, units in their names: "
+            f"required {', '.join(REQUIRED)}; optional id, depth_mm (measured: prints the "
+            f"errors), moh (missing: the band {MOH_BAND[0]:g}-{MOH_BAND[1]:g}, both ends "
+            f"reported), yield_MPa (missing: {OPTIONAL['yield_MPa'][1]:g}, the paper's 4340 Rc "
+            f"45), projectile_density_kg_m3 (missing: {OPTIONAL['projectile_density_kg_m3'][1]:g}"
+            ", steel). Other columns are carried through. Warnings where f_c is outside "
+            f"{S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa (where Forrestal's S was fitted), Moh "
+            f"is unknown or the velocity is above {V_TESTED_MAX:g} m/s (the fastest test the "
+            "book compares with).",
+            width=79,
+        ),
+        epilog="models:\n"
+        + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
+        + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
         "--models forrestal,li_chen",
         **raw,
     )
