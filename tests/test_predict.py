@@ -193,6 +193,13 @@ def test_bad_tables_name_column_and_row(change, message):
         predict(change(read_shots()), models=["tunnel"], preset=None)
 
 
+def test_a_run_that_cannot_start_names_row_and_model():
+    with pytest.raises(ValueError, match=r"row 1, model abrasion: dt 0.01 s is too large"):
+        predict(read_shots(), models=["abrasion"], numerics=rp.Numerics(dt=0.01))
+    with pytest.raises(ValueError, match=r"shots has no rows"):
+        predict(read_shots().iloc[:0])
+
+
 def test_bad_models_and_presets():
     with pytest.raises(ValueError, match=r"models must be among .* got 'magic'"):
         predict(read_shots(), models=["magic"])

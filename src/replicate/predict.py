@@ -142,6 +142,8 @@ def predict(
     unknown = [m for m in wanted if m not in MODELS]
     if unknown:
         raise ValueError(f"models must be among {', '.join(MODELS)}, got {unknown[0]!r}")
+    if shots.empty:
+        raise ValueError("shots has no rows")
     missing = [c for c in REQUIRED if c not in shots.columns]
     if missing:
         raise ValueError(
@@ -182,7 +184,12 @@ def predict(
         rows.append((projectile, target))
     out = shots.copy()
     for name in wanted:
-        depths = [_model(name, p, t, v, numerics) for (p, t), v in zip(rows, si["velocity_m_s"])]
+        depths = []
+        for i, ((p, t), v) in enumerate(zip(rows, si["velocity_m_s"])):
+            try:
+                depths.append(_model(name, p, t, v, numerics))
+            except ValueError as exc:  # e.g. a Numerics dt too large for this shot
+                raise ValueError(f"row {i + 1}, model {name}: {exc}") from None
         if not MODELS[name][1]:
             out[f"{name}_depth_mm"] = [1e3 * d[0] for d in depths]
             continue
