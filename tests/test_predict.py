@@ -16,6 +16,7 @@ import replicate as rp
 from replicate import data
 from replicate.closed_form import crater_exit_velocity, forrestal_depth, li_chen_depth
 from replicate.predict import (
+    MASS_TESTED_MAX,
     MODELS,
     PRESETS,
     S_FIT_FC_MPA,
@@ -161,9 +162,18 @@ def test_range_warnings_once_each_and_per_row_codes():
     )
 
 
+def test_heavy_projectiles_are_warned_about():
+    heavy = read_shots().iloc[:1].assign(mass_kg=13.0, diameter_mm=76.2, length_mm=530)
+    out, caught = run_predict(heavy, models=["forrestal"], preset=None)
+    assert out["warnings"].iloc[0] == "density;mass"
+    assert any(m.startswith("projectile mass above 5 kg") for m in caught)
+
+
 def test_fitted_and_tested_ranges_are_those_of_the_data():
     shots = data.load("shots")
     assert V_TESTED_MAX == shots["striking_velocity_m_s"].max()
+    masses = shots["projectile_mass_kg"]
+    assert masses[masses < MASS_TESTED_MAX].max() < MASS_TESTED_MAX < masses.max()
     fc = shots.loc[shots["reference_key"] == "forrestal1996", "target_strength_Pa"] / 1e6
     assert S_FIT_FC_MPA == pytest.approx((fc.min(), fc.max()), rel=1e-12)
 

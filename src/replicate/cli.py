@@ -36,6 +36,7 @@ from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
 from .predict import (
+    MASS_TESTED_MAX,
     MODELS,
     MOH_BAND,
     OPTIONAL,
@@ -550,8 +551,9 @@ def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
             f"45), projectile_density_kg_m3 (missing: {OPTIONAL['projectile_density_kg_m3'][1]:g}"
             ", steel). Other columns are carried through. Warnings where f_c is outside "
             f"{S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa (where Forrestal's S was fitted), Moh "
-            f"is unknown or the velocity is above {V_TESTED_MAX:g} m/s (the fastest test the "
-            "book compares with).",
+            f"is unknown, the velocity is above {V_TESTED_MAX:g} m/s (the fastest test the "
+            f"book compares with) or the mass above {MASS_TESTED_MAX:g} kg (where the book "
+            "finds every model too shallow).",
             width=79,
         ),
         epilog="models:\n"

@@ -48,6 +48,9 @@ MOH_BAND = (3.0, 7.0)
 S_FIT_FC_MPA = (13.5, 62.8)
 #: Highest striking velocity in m/s of the tests the book compares with (data/shots.csv).
 V_TESTED_MAX = 1408.0
+#: Projectile mass in kg above which the book's validation finds the recipe fails: it predicts the
+#: series up to 1.62 kg and stops far short of the 13 kg series (its split, 5 kg, is a criterion).
+MASS_TESTED_MAX = 5.0
 
 #: Models: name -> (description, abrasion model?). Closed forms use Forcing.forrestal's A = S f_c.
 MODELS = {
@@ -113,7 +116,8 @@ def predict(
         ``<model>_reason`` (a run that is not valid gives NaN, never a depth); then
         ``recommended_depth_mm``, ``recommended_model`` and ``warnings`` (codes ``fc`` (f_c
         outside :data:`S_FIT_FC_MPA`), ``moh`` (unknown), ``velocity`` (above
-        :data:`V_TESTED_MAX`), ``yield`` and ``density`` (defaults taken), ';'-separated).
+        :data:`V_TESTED_MAX`), ``mass`` (above :data:`MASS_TESTED_MAX`), ``yield`` and
+        ``density`` (defaults taken), ';'-separated).
         Each kind of warning is also issued once as a :class:`RangeWarning`.
 
     Raises
@@ -179,6 +183,7 @@ def predict(
             "fc": not S_FIT_FC_MPA[0] <= target.strength / 1e6 <= S_FIT_FC_MPA[1],
             "moh": mohs is None and any(MODELS[m][1] for m in wanted),
             "velocity": si["velocity_m_s"][i] > V_TESTED_MAX,
+            "mass": projectile.mass > MASS_TESTED_MAX,
         }
         flags[i] += [code for code, out in outside.items() if out]
         rows.append((projectile, target))
@@ -241,6 +246,8 @@ _MESSAGES = {
     f"{MOH_BAND[1]:g} (<model>_depth_low_mm/_high_mm)",
     "velocity": f"striking velocity above {V_TESTED_MAX:g} m/s, the fastest test shot the book "
     "compares with",
+    "mass": f"projectile mass above {MASS_TESTED_MAX:g} kg: the book finds every model stops far "
+    "short of its 13 kg test series (an under-predicted depth is the unsafe error)",
     "yield": f"yield_MPa missing: {OPTIONAL['yield_MPa'][1]:g} MPa assumed (the paper's 4340 Rc 45)",
     "density": "projectile_density_kg_m3 missing: "
     f"{OPTIONAL['projectile_density_kg_m3'][1]:g} kg/m^3 assumed (steel)",
