@@ -240,18 +240,9 @@ class Result:
             "numerics": plain(self.numerics),
         }
         if history:
-            out["history"] = {
-                key: plain(getattr(self, name))
-                for key, name in (
-                    ("t_s", "t"),
-                    ("z_m", "z"),
-                    ("v_m_s", "v"),
-                    ("a_m_s2", "a"),
-                    ("m_kg", "m"),
-                )
-            }
-            for name in ("nose", "nose_initial"):
-                nose = getattr(self, name)
+            hist = {"t_s": self.t, "z_m": self.z, "v_m_s": self.v, "a_m_s2": self.a, "m_kg": self.m}
+            out["history"] = {key: values.tolist() for key, values in hist.items()}
+            for name, nose in (("nose", self.nose), ("nose_initial", self.nose_initial)):
                 out[name] = {"r_m": nose.r.tolist(), "h_m": nose.h.tolist()}
         return out
 
