@@ -606,11 +606,8 @@ def main(argv: list[str] | None = None) -> int:
             args, extra = build_parser().parse_known_args(argv)
             if extra and args.command not in ("simulate", "sweep"):
                 raise SystemExit(_fail(f"unrecognized arguments: {' '.join(extra)}"))
-            status = (
-                args.func(args, extra)
-                if args.command in ("simulate", "sweep", "predict")
-                else args.func(args)
-            )
+            runs = args.command in ("simulate", "sweep")  # these pass options on to simulate
+            status = args.func(args, extra) if runs else args.func(args)
         for w in caught:
             print(f"replicate: warning: {w.message}", file=sys.stderr)
         return status
