@@ -338,7 +338,7 @@ def _sweep(args: argparse.Namespace, extra: list[str]) -> int:
     return 0
 
 
-def _predict(args: argparse.Namespace, extra: list[str]) -> int:
+def _predict(args: argparse.Namespace) -> int:
     path = args.shots
     if not path.is_file():
         raise ValueError(f"{str(path)!r}: {'is a directory' if path.is_dir() else 'no such file'}")
