@@ -160,6 +160,8 @@ def test_value_error_not_from_the_package_is_internal(monkeypatch, capsys):
 
 OWN = ["--mass-kg", "0.9", "--diameter-mm", "26.9", "--length-mm", "242", "--crh", "2"]
 OWN += ["--fc-mpa", "40", "--target-density-kg-m3", "2370", "--moh", "5"]
+#: The same as input-file keys.
+OWN_FILE = dict(zip([a[2:].replace("-", "_") for a in OWN[::2]], map(float, OWN[1::2])))
 
 
 def own_projectile_and_target():
@@ -181,8 +183,7 @@ def test_simulate_any_projectile_with_options_equals_python(capsys):
 
 @pytest.mark.parametrize("suffix", [".toml", ".json"])
 def test_input_file_equals_the_command_line(tmp_path, capsys, suffix):
-    keys = dict(zip([a[2:].replace("-", "_") for a in OWN[::2]], map(float, OWN[1::2])))
-    keys |= {"scheme": "paper", "velocity_m_s": 600.0}
+    keys = OWN_FILE | {"scheme": "paper", "velocity_m_s": 600.0}
     path = tmp_path / f"shot{suffix}"
     if suffix == ".json":
         path.write_text(json.dumps(keys))
@@ -317,6 +318,26 @@ def test_predict_cli_bad_table_exits_2(tmp_path, edit, message):
     bad = tmp_path / "bad.csv"
     bad.write_text(edit(SHOTS.read_text()))
     proc = run("predict", str(bad))
+    assert proc.returncode == 2 and proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], proc.stderr
+
+
+@pytest.mark.parametrize(
+    "table, message",
+    [
+        ({"case": 3, "mass_kg": "abc"}, "mass_kg must be a finite number, got 'abc'"),
+        ({"case": 3, "nodes": 1.5}, "nodes must be an integer >= 4, got 1.5"),
+        ({"case": 3, "crater": "yes"}, "crater must be True or False"),
+        ({"case": 3, "bogus_key": 1}, "unknown option --bogus-key"),
+        ({**OWN_FILE, "forcing_b_pa_s_m": 3}, "--forcing-a-mpa is required"),
+        ([3], "must be a .toml or .json table"),
+    ],
+)
+def test_bad_input_files_exit_2(tmp_path, table, message):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(table))
+    proc = run("simulate", "--input", str(path), "--velocity-m-s", "800")
     assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], proc.stderr

@@ -276,6 +276,8 @@ def _setup(args: argparse.Namespace, extra: list[str]) -> tuple:
 
 def _announce_compile(scheme: str) -> None:
     """Say once on stderr that numba is compiling, when no cached kernel of ``scheme`` exists."""
+    if scheme not in SCHEMES:
+        return  # simulate refuses it, before any compiling
     pattern = f"{scheme}.*.nbi"
     roots = [_PACKAGE_DIR / "schemes" / "__pycache__", Path.home() / ".cache" / "numba"]
     roots += [Path(os.environ["NUMBA_CACHE_DIR"])] if os.environ.get("NUMBA_CACHE_DIR") else []
@@ -312,7 +314,7 @@ def _sweep(args: argparse.Namespace, extra: list[str]) -> int:
     if args.velocities_m_s is None:
         raise ValueError("--velocities-m-s is required (START:STOP:STEP or a list, in m/s)")
     text = args.velocities_m_s
-    velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else text)
+    velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else str(text))
     out = _writable(Path(args.out)) if args.out else None
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
     table = sweep(projectile, target, velocities, **kwargs)
