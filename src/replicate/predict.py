@@ -30,8 +30,9 @@ REQUIRED = {
     "velocity_m_s": 1.0,
 }
 #: Optional numeric columns, their factor to SI and the value taken where one is missing (in the
-#: column's unit; None: see :data:`MOH_BAND`). Yield: the paper's 4340 Rc 45 steel (section 3),
-#: the one projectile steel whose Eq. (2) constants the paper fitted; density: steel.
+#: column's unit; None: see :data:`MOH_BAND`). Yield: the paper's 4340 Rc 45 steel (section 3;
+#: Y_p enters only Eq. (2), mass loss ~ Y_p^-q, so the rigid models do not depend on it); density:
+#: steel.
 OPTIONAL = {
     "depth_mm": (1e-3, None),
     "moh": (1.0, None),
