@@ -201,7 +201,8 @@ def li_chen_depth(
     """Li and Chen's dimensionless depth of penetration of a rigid projectile into concrete, in m.
 
     Li, Q.M. and Chen, X.W. (2003), "Dimensionless formulae for penetration depth of concrete
-    target impacted by a non-deformable projectile", Int. J. Impact Eng. 28, 93-116. With the
+    target impacted by a non-deformable projectile", Int. J. Impact Eng. 28, 93-116 (``li2003``
+    in references.bib). With the
     impact function I = M Vs^2 / (S f_c d^3) (their I*/S), the geometry function
     N = M / (N* rho_t d^3) and the crater depth k d, k = 0.707 + h/d for an ogive of nose
     length h:
