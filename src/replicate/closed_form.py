@@ -202,10 +202,9 @@ def li_chen_depth(
 
     Li, Q.M. and Chen, X.W. (2003), "Dimensionless formulae for penetration depth of concrete
     target impacted by a non-deformable projectile", Int. J. Impact Eng. 28, 93-116 (``li2003``
-    in references.bib). With the
-    impact function I = M Vs^2 / (S f_c d^3) (their I*/S), the geometry function
-    N = M / (N* rho_t d^3) and the crater depth k d, k = 0.707 + h/d for an ogive of nose
-    length h:
+    in references.bib). With the impact function I = M Vs^2 / (S f_c d^3) (their I*/S), the
+    geometry function N = M / (N* rho_t d^3) and the crater depth k d, k = 0.707 + h/d for an
+    ogive of nose length h:
 
     x/d = sqrt((1 + k pi / (4N)) / (1 + I/N) * 4 k I / pi)        for x/d <= k (crater only),
     x/d = (2 N / pi) ln((1 + I/N) / (1 + k pi / (4N))) + k         for x/d > k.
