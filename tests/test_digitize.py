@@ -6,8 +6,11 @@ Every import writes into a copy of data/ under tmp_path; the real data/ is never
 from __future__ import annotations
 
 import hashlib
+import multiprocessing
+import os
 import re
 import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -17,6 +20,8 @@ from replicate.cli import main
 
 FIX = Path(__file__).parent / "fixtures"
 SET3 = "forrestal1996_62.8MPa_0.478kg"
+#: Trials of the concurrent-import test (10 of 10 pass in a manual run with TRIALS = 10).
+TRIALS = int(os.environ.get("REPLICATE_LOCK_TRIALS", "3"))
 
 
 @pytest.fixture
@@ -142,7 +147,8 @@ def test_write_is_atomic(copy, monkeypatch):
     with pytest.raises(OSError, match="disk full"):
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
     assert (copy / "mass_loss.csv").read_bytes() == before
-    assert sorted(p.name for p in copy.iterdir() if p.name.startswith(".")) == []
+    left = sorted(p.name for p in copy.iterdir() if p.name.startswith("."))
+    assert left in ([], [digitize.LOCK_NAME])  # the lock file stays: removing it would race
 
 
 def test_nul_byte_in_input_is_refused(tmp_path, copy):
@@ -298,3 +304,93 @@ def test_unwritable_data_folder_is_an_input_error(copy, monkeypatch):
         FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True
     )
     assert len(rows) == 3
+
+
+# --------------------------------------------------------------------------------------------
+# issue 21: nothing lost
+
+
+def _import_in_child(name, copy, barrier, queue):
+    barrier.wait()  # both children start the import at the same moment
+    try:
+        rows = digitize.import_wpd(name, SET3, "SYNTHETIC", data_dir=copy)
+        queue.put(("ok", len(rows)))
+    except ValueError as exc:
+        queue.put(("refused", str(exc)))
+
+
+@pytest.mark.parametrize("same_file", [False, True])
+def test_concurrent_imports_lose_nothing(tmp_path, same_file):
+    """Two imports at once into one folder: both kept, or the second waits and refuses the
+    first one's points as duplicates (issue 21: without the lock one run's rows were lost)."""
+    mp = multiprocessing.get_context("fork")
+    other = tmp_path / "synthetic_other.csv"
+    other.write_text("600,0.015\n900,0.025\n1100,0.035\n", encoding="utf-8")
+    files = (
+        [FIX / "synthetic_wpd_velocity.csv"] * 2
+        if same_file
+        else [FIX / "synthetic_wpd_velocity.csv", other]
+    )
+    for trial in range(TRIALS):
+        copy = tmp_path / f"data{trial}"
+        shutil.copytree(data.DATA_DIR, copy)
+        barrier, queue = mp.Barrier(2), mp.Queue()
+        procs = [mp.Process(target=_import_in_child, args=(f, copy, barrier, queue)) for f in files]
+        for p in procs:
+            p.start()
+        for p in procs:
+            p.join(60)
+        outcomes = sorted(queue.get(timeout=5)[0] for _ in procs)
+        table = data.load("mass_loss", copy)
+        if same_file:
+            assert outcomes == ["ok", "refused"] and len(table) == 3, trial
+        else:
+            assert outcomes == ["ok", "ok"] and len(table) == 6, trial
+
+
+def test_duplicates_inside_one_file_are_refused(tmp_path, copy):
+    f = tmp_path / "synthetic_twice.csv"
+    f.write_text("500,0.01\n800,0.02\n500.0001,0.01\n", encoding="utf-8")
+    with pytest.raises(
+        ValueError,
+        match=r"synthetic_twice.csv: 1 points repeat an earlier point of the file"
+        r" .*: line 3 = line 1$",
+    ):
+        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
+    assert len(data.load("mass_loss", copy)) == 0
+
+
+def test_no_temporary_folder_is_left_and_stale_ones_are_removed(tmp_path, copy, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    # a folder a SIGKILLed import left (a process id that cannot be running) and a live one
+    stale = tmp_path / f"replicate-digitize-{2**22 + 1}-abc"
+    live = tmp_path / f"replicate-digitize-{os.getpid()}-xyz"
+    stale.mkdir(), live.mkdir()
+    (copy / ".mass_loss.csv.abc.tmp").write_text("half-written", encoding="utf-8")
+    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    with pytest.raises(ValueError, match="already in mass_loss.csv"):
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+    assert sorted(p.name for p in tmp_path.glob("replicate-digitize-*")) == [live.name]
+    assert not (copy / ".mass_loss.csv.abc.tmp").exists()
+
+
+def test_directory_and_huge_input_are_refused_up_front(tmp_path, copy):
+    with pytest.raises(ValueError, match=r": is a directory \(expected a WebPlotDigitizer"):
+        digitize.import_wpd(tmp_path, SET3, "SYNTHETIC", data_dir=copy)
+    huge = tmp_path / "synthetic_huge.csv"
+    with huge.open("wb") as fh:
+        fh.truncate(200 * 2**20)  # 200 MB, sparse: refused from its size, never read
+    with pytest.raises(ValueError, match=r"209,715,200 bytes, more than the 1,000,000"):
+        digitize.import_wpd(huge, SET3, "SYNTHETIC", data_dir=copy, dry_run=True)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [({"figure": 123}, "figure"), ({"source": b"x"}, "source"), ({"data_dir": 123}, "data_dir")],
+)
+def test_wrong_argument_types_are_type_errors(copy, kwargs, name):
+    args = {"source": "SYNTHETIC", "data_dir": copy} | kwargs
+    with pytest.raises(TypeError, match=f"^{name} must be"):
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, **args)
+    with pytest.raises(TypeError, match="^path must be a file path"):
+        digitize.import_wpd(123, SET3, "SYNTHETIC", data_dir=copy)

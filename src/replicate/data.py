@@ -46,6 +46,7 @@ import csv
 import io
 import json
 import math
+import os
 import re
 from importlib import resources
 from pathlib import Path
@@ -53,6 +54,7 @@ from typing import Any
 
 import pandas as pd
 
+from . import _validate as check
 from . import datacheck
 
 __all__ = [
@@ -139,6 +141,7 @@ NUMERIC: dict[str, dict[str, tuple[str, str, float]]] = {
     },
 }
 
+_PROFILES = ("tabular-data-package", "tabular-data-resource")
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _INTEGER = re.compile(r"[+-]?[0-9]+")
 
@@ -175,8 +178,21 @@ _SHOTS_ORDER = [
 ]
 
 
-def _dir(data_dir: str | Path | None) -> Path:
-    return DATA_DIR if data_dir is None else Path(data_dir)
+def folder(data_dir: str | Path | None) -> Path:
+    """The data folder ``data_dir`` as a Path (:data:`DATA_DIR` if None).
+
+    Raises :class:`TypeError` if it is not a str or path, ``ValueError`` if it is no folder.
+    """
+    if data_dir is None:
+        return DATA_DIR
+    if not isinstance(data_dir, (str, os.PathLike)):
+        raise check.InputTypeError(
+            f"data_dir must be a folder path (str or Path), got {data_dir!r:.60}"
+        )
+    path = Path(data_dir)
+    if not path.is_dir():
+        raise ValueError(f"data_dir {str(path)!r} is not a folder")
+    return path
 
 
 def read_text(path: Path) -> str:
@@ -235,23 +251,54 @@ def read_descriptor(data_dir: str | Path | None = None) -> dict:
         If the descriptor is missing, not valid JSON, lacks one of :data:`TABLES`, or gives a
         numeric field a unit other than the one the loader converts from.
     """
-    text = read_text(_dir(data_dir) / DESCRIPTOR)
+    text = read_text(folder(data_dir) / DESCRIPTOR)
     try:
         desc = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(
             f"{DESCRIPTOR} line {exc.lineno}, column {exc.colno}: invalid JSON: {exc.msg}"
         ) from None
+    _check_structure(desc)
+    for res in desc["resources"]:
+        for fld in res["schema"]["fields"]:
+            _check_unit(res["name"], fld)
+    return desc
+
+
+def _check_structure(desc) -> None:
+    """What the loader and frictionless rely on: the five resources, each a file of the folder
+    with an inline schema. Nothing may point elsewhere: a path outside the folder, a URL or a
+    profile, dialect or schema given by reference (frictionless would fetch or open it)."""
+    # a malformed file, not a wrong argument: ValueError like every other data problem
     if not isinstance(desc, dict) or not isinstance(desc.get("resources"), list):
-        # a malformed file, not a wrong argument: ValueError like every other data problem
         raise ValueError(f"{DESCRIPTOR}: needs a JSON object with a list of 'resources'")  # noqa: TRY004
+    if desc.get("profile", _PROFILES[0]) != _PROFILES[0]:
+        raise ValueError(
+            f"{DESCRIPTOR}: profile must be {_PROFILES[0]!r}, got {desc['profile']!r:.80}"
+        )
     names = [r.get("name") if isinstance(r, dict) else None for r in desc["resources"]]
     if sorted(map(str, names)) != sorted(TABLES):
         raise ValueError(f"{DESCRIPTOR}: resources are {names}, expected exactly {list(TABLES)}")
     for res in desc["resources"]:
-        for fld in res.get("schema", {}).get("fields", []):
-            _check_unit(res["name"], fld)
-    return desc
+        where = f"{DESCRIPTOR} resource {res['name']}"
+        path, sch = res.get("path"), res.get("schema")
+        if not isinstance(path, str) or Path(path).name != path or path.startswith("."):
+            raise ValueError(
+                f"{where}: path must be the name of a file in the data folder, got {path!r:.80}"
+            )
+        if res.get("profile", _PROFILES[1]) != _PROFILES[1]:
+            raise ValueError(
+                f"{where}: profile must be {_PROFILES[1]!r}, got {res['profile']!r:.80}"
+            )
+        if not isinstance(res.get("dialect", {}), dict):
+            raise ValueError(f"{where}: dialect must be an object, got {res['dialect']!r:.80}")  # noqa: TRY004
+        fields = sch.get("fields") if isinstance(sch, dict) else None
+        if not isinstance(fields, list) or not all(
+            isinstance(f, dict) and isinstance(f.get("name"), str) for f in fields
+        ):
+            raise ValueError(
+                f"{where}: schema must be an object with a list of named 'fields', got {sch!r:.80}"
+            )
 
 
 def _check_unit(table: str, fld: dict) -> None:
@@ -327,6 +374,11 @@ def _read_csv(path: Path, res: dict) -> pd.DataFrame:
                 f"{path.name} line 1 (header), column {col}: the column is missing "
                 f"(expected columns, in order: {','.join(names)})"
             )
+    if len(header) > len(names):
+        raise ValueError(
+            f"{path.name} line 1 (header), column {header[len(names)]}: column "
+            f"{len(names) + 1} is not in the schema (expected columns, in order: {','.join(names)})"
+        )
     if header != names:
         k = next(i for i, (a, b) in enumerate(zip(header, names)) if a != b)
         raise ValueError(
@@ -372,7 +424,7 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
     >>> shots = load("shots")
     >>> case3 = shots[shots.paper_case == 3]
     """
-    ddir = _dir(data_dir)
+    ddir = folder(data_dir)
     res = resource(read_descriptor(ddir), name)
     raw = _read_csv(ddir / res["path"], res)
     out: dict[str, pd.Series] = {}
@@ -437,11 +489,11 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
         Listing every problem found, one line each, naming file, row, line and column; the first
         line is the first problem.
     """
-    ddir = _dir(data_dir)
+    ddir = folder(data_dir)
     desc = read_descriptor(ddir)
     for name in TABLES:
         read_text(ddir / resource(desc, name)["path"])
-    problems = datacheck.schema_problems(ddir / DESCRIPTOR)
+    problems = datacheck.schema_problems(desc, ddir)
     if not problems:
         tables = {n: load(n, ddir) for n in TABLES}
         problems = datacheck.project_problems(desc, tables)
@@ -474,7 +526,7 @@ def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
         ``columns`` (number of columns in the CSV), ``description`` and ``sources`` (titles
         joined by ``" | "``, with commit and sha256 where the descriptor gives them).
     """
-    ddir = _dir(data_dir)
+    ddir = folder(data_dir)
     counts = validate(ddir)
     desc = read_descriptor(ddir)
     rows = []

@@ -28,6 +28,7 @@ line, and the column.
 
 from __future__ import annotations
 
+import copy
 import math
 import re
 from pathlib import Path
@@ -55,17 +56,22 @@ PAPER_UNITS = {
     "1": ("1", 1.0),
 }
 
+DESCRIPTOR = "datapackage.json"
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
 
-def schema_problems(descriptor: str | Path) -> list[str]:
+def schema_problems(desc: dict, data_dir: Path) -> list[str]:
     """Validate a data package against its Table Schemas with ``frictionless``.
 
     Parameters
     ----------
-    descriptor : str or Path
-        Path of ``datapackage.json``.
+    desc : dict
+        The descriptor, as ``replicate.data.read_descriptor`` checked it: its resources are
+        files of ``data_dir``, nothing is fetched.
+    data_dir : Path
+        The data folder. frictionless gets it as ``basepath`` and the descriptor as a dict, so
+        that no character of the folder's path (``? # * [``) is read as a URL or a glob.
 
     Returns
     -------
@@ -75,9 +81,8 @@ def schema_problems(descriptor: str | Path) -> list[str]:
     """
     import frictionless  # imported here: 0.25 s, needed only when validating
 
-    path = Path(descriptor)
-    report = frictionless.validate(str(path))
-    problems = [f"{path.name}: {e.message}" for e in report.errors]
+    report = frictionless.Package(copy.deepcopy(desc), basepath=str(data_dir)).validate()
+    problems = [f"{DESCRIPTOR}: {e.message}" for e in report.errors]
     for task in report.tasks:
         problems += [_message(Path(task.place).name, e) for e in task.errors]
     return problems

@@ -7,18 +7,22 @@ velocity Vs (or Vs^2) with WebPlotDigitizer, export the points as CSV and import
 records for every point where it came from (``source``, ``digitized_from``, the file name, its
 sha256, the line, the raw x and y as written and their units).
 
-Accepted input: comma-separated text, UTF-8 (a byte-order mark is skipped: this is a foreign
-export, unlike the data package's own files, which must have none), LF or CRLF line endings, two
-columns ``x,y`` per line, either without a header or with WebPlotDigitizer's header (a line
-``X,Y``, optionally preceded by a line with the data set's name). Blank lines are ignored.
-Anything else is refused with a one-line ``ValueError`` naming the file, the line and the problem.
+Accepted input: at most :data:`MAX_INPUT_BYTES` of comma-separated UTF-8 text (a byte-order mark
+is skipped: this is a foreign export, unlike the data package's own files), LF or CRLF line
+endings, two columns ``x,y`` per line, without a header or with WebPlotDigitizer's (a line
+``X,Y``, optionally after a line with the data set's name). Blank lines are ignored. Anything
+else is refused with a one-line ``ValueError`` naming the file, the line and the problem.
 
-An import checks everything before it writes: the new rows are appended to a copy of the data
-package in a temporary folder and the whole copy is validated (:func:`replicate.data.validate`);
-only then is ``mass_loss.csv`` replaced, atomically (a temporary file renamed over it). A failed
-import leaves the table as it was. Points already in the table are refused by content, not by
-file: a point is a duplicate if the set holds a point within :data:`TOLERANCE` of it in both
-striking velocity and mass loss, whatever the file's line endings, header or units.
+An import cannot lose rows. It holds an exclusive lock (``fcntl.flock`` on :data:`LOCK_NAME` in
+the data folder) from reading the package to replacing ``mass_loss.csv``, so a second import
+into the same folder waits and then sees the first one's rows. Under the lock the new rows are
+appended to a copy of the package in a temporary folder and the whole copy is validated
+(:func:`replicate.data.validate`); only then is ``mass_loss.csv`` replaced, atomically (a
+temporary file renamed over it). A failed import leaves the table as it was. The temporary
+folder is removed on every exit; one left by a killed run (its name holds the process id) is
+removed by the next import. Points are compared by content, not by file: a point is a duplicate
+if its set (or the same file) holds a point within :data:`TOLERANCE` of it in both striking
+velocity and mass loss, whatever the file's line endings, header or units.
 
 Example (command line)::
 
@@ -29,7 +33,9 @@ Example (command line)::
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import fcntl
 import hashlib
 import io
 import math
@@ -41,14 +47,29 @@ from pathlib import Path
 
 import pandas as pd
 
+from . import _validate as check
 from . import data
 
-__all__ = ["TOLERANCE", "X_UNITS", "Y_UNITS", "import_wpd", "read_wpd"]
+__all__ = [
+    "LOCK_NAME",
+    "MAX_INPUT_BYTES",
+    "TOLERANCE",
+    "X_UNITS",
+    "Y_UNITS",
+    "import_wpd",
+    "read_wpd",
+]
 
 #: Two points of a set are the same point if velocity and mass loss agree within this relative
 #: tolerance (mass losses near 0 within a tenth of it, absolute): far below what a digitizer
 #: resolves on a plot, far above the rounding of a unit conversion (percent, Vs^2, km/s).
 TOLERANCE = 1e-3
+#: Largest input accepted, in bytes: a digitized plot has at most a few thousand points
+#: (about 20 bytes a line); 1 MB holds 50,000 and is read in milliseconds.
+MAX_INPUT_BYTES = 1_000_000
+#: Lock file in the data folder, held for the whole read-validate-write of an import.
+LOCK_NAME = ".replicate-digitize.lock"
+_TMP_PREFIX = "replicate-digitize-"
 
 #: Digitized x quantity -> {unit: function giving the striking velocity in m/s}.
 X_UNITS = {
@@ -59,7 +80,13 @@ X_UNITS = {
 Y_UNITS = {"fraction": 1.0, "percent": 0.01}
 
 _NUMBER_RE = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-_NONFINITE = {"nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "+infinity", "-infinity"}
+_NONFINITE = {"nan", "inf", "infinity"}
+
+
+def _path(name: str, value) -> Path:
+    if not isinstance(value, (str, os.PathLike)):
+        raise check.InputTypeError(f"{name} must be a file path (str or Path), got {value!r:.60}")
+    return Path(value)
 
 
 def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
@@ -68,7 +95,7 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
     Parameters
     ----------
     path : str or Path
-        The exported file.
+        The exported file, at most :data:`MAX_INPUT_BYTES`.
 
     Returns
     -------
@@ -79,12 +106,20 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
     Raises
     ------
     ValueError
-        If the file does not exist, is empty, not UTF-8, holds a NUL byte, has a line without
-        exactly two cells, a non-numeric, non-finite or negative cell, or no data line.
+        If the file does not exist, is a directory, is larger than :data:`MAX_INPUT_BYTES`, is
+        empty, not UTF-8, holds a NUL byte, has a line without exactly two cells, a
+        non-numeric, non-finite or negative cell, or no data line.
     """
-    path = Path(path)
+    path = _path("path", path)
+    if path.is_dir():
+        raise ValueError(f"{path}: is a directory (expected a WebPlotDigitizer CSV export)")
     if not path.is_file():
         raise ValueError(f"{path}: no such file (expected a WebPlotDigitizer CSV export)")
+    if path.stat().st_size > MAX_INPUT_BYTES:
+        raise ValueError(
+            f"{path}: {path.stat().st_size:,} bytes, more than the {MAX_INPUT_BYTES:,} a "
+            "WebPlotDigitizer export of one plot needs (not an export?)"
+        )
     raw = path.read_bytes()
     if b"\x00" in raw:
         raise ValueError(f"{path}: holds a NUL byte; expected a text export 'x,y' per line")
@@ -93,7 +128,7 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     lines = [
-        (k, cells)
+        (k, [c.strip() for c in cells])
         for k, cells in enumerate(csv.reader(text.splitlines()), 1)
         if any(c.strip() for c in cells)
     ]
@@ -102,96 +137,114 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
             f"{path} line 1: the file is empty (expected lines 'x,y' from WebPlotDigitizer)"
         )
 
-    def is_xy(cells: list[str]) -> bool:
-        return [c.strip().lower() for c in cells] == ["x", "y"]
+    def is_xy(k: int) -> bool:
+        return len(lines) > k and [c.lower() for c in lines[k][1]] == ["x", "y"]
 
-    def numeric(cell: str) -> bool:
-        return bool(_NUMBER_RE.fullmatch(cell.strip())) or cell.strip().lower() in _NONFINITE
-
-    # WebPlotDigitizer's header: "X,Y", or a data-set name line followed by "X,Y".
+    # WebPlotDigitizer's header: "X,Y", or a data-set name line (not numbers) followed by "X,Y".
     first = lines[0][1]
-    if is_xy(first):
+    if is_xy(0):
         lines = lines[1:]
-    elif (
-        not all(numeric(c) for c in first)
-        and len(lines) > 1
-        and is_xy(lines[1][1])
-        and len(first) <= 2
-    ):
+    elif len(first) <= 2 and not all(_NUMBER_RE.fullmatch(c) for c in first) and is_xy(1):
         lines = lines[2:]
     if not lines:
         raise ValueError(f"{path}: no data line after the header (expected lines 'x,y')")
-
     points = []
     for line, cells in lines:
         if len(cells) != 2:
             raise ValueError(f"{path} line {line}: {len(cells)} columns, expected 2 (x, y)")
         values = []
         for col, cell in zip(("1 (x)", "2 (y)"), cells):
-            raw = cell.strip()
-            if raw.lower() in _NONFINITE:
-                raise ValueError(
-                    f"{path} line {line}, column {col}: {raw!r} is not a finite number"
-                )
-            if not _NUMBER_RE.fullmatch(raw):
-                raise ValueError(f"{path} line {line}, column {col}: {raw!r} is not a number")
-            v = float(raw)
-            if not math.isfinite(v):
-                raise ValueError(
-                    f"{path} line {line}, column {col}: {raw!r} is not a finite number"
-                )
+            where = f"{path} line {line}, column {col}"
+            finite = bool(_NUMBER_RE.fullmatch(cell)) and math.isfinite(float(cell))
+            if not finite and (
+                cell.lower().lstrip("+-") in _NONFINITE or _NUMBER_RE.fullmatch(cell)
+            ):
+                raise ValueError(f"{where}: {cell!r} is not a finite number")
+            if not finite:
+                raise ValueError(f"{where}: {cell!r} is not a number")
+            v = float(cell)
             if v < 0:
                 raise ValueError(
-                    f"{path} line {line}, column {col}: {raw} is negative; velocities and "
-                    "mass losses cannot be (re-digitize the point)"
+                    f"{where}: {cell} is negative; velocities and mass losses cannot be "
+                    "(re-digitize the point)"
                 )
             values.append(v)
-        points.append((line, cells[0].strip(), cells[1].strip(), values[0], values[1]))
+        points.append((line, cells[0], cells[1], values[0], values[1]))
     return points
 
 
-def _check_arguments(
-    path: Path, x: str, x_unit: str, y_unit: str, source: str, figure: str
-) -> None:
-    if x not in X_UNITS:
-        raise ValueError(f"{path}: unknown x quantity {x!r} (allowed: {', '.join(X_UNITS)})")
-    if x_unit not in X_UNITS[x]:
+def _text(path: Path, name: str, value, required: bool) -> str:
+    if value is None and not required:
+        return ""
+    if not isinstance(value, str):
+        raise check.InputTypeError(f"{name} must be one line of text, got {value!r:.60}")
+    if "\n" in value or "\r" in value or (required and not value.strip()):
         raise ValueError(
-            f"{path}: unknown unit {x_unit!r} for x = {x} (allowed: {', '.join(X_UNITS[x])})"
+            f"{path}: {name} must be one {'non-empty ' * required}line of text"
+            + (" saying where the numbers were digitized from" if name == "source" else "")
         )
-    if y_unit not in Y_UNITS:
-        raise ValueError(f"{path}: unknown y unit {y_unit!r} (allowed: {', '.join(Y_UNITS)})")
-    if not isinstance(source, str) or not source.strip() or "\n" in source or "\r" in source:
-        raise ValueError(
-            f"{path}: source must be one non-empty line of text saying where the numbers "
-            "were digitized from"
-        )
-    if "\n" in figure or "\r" in figure:
-        raise ValueError(f"{path}: figure must be one line of text")
+    return value.strip()
 
 
-def _duplicates(path: Path, new: list[list[str]], existing: pd.DataFrame) -> None:
-    """Refuse points that the set already holds (same velocity and mass loss within TOLERANCE)."""
-    found = []
-    for row in new:
-        v, loss, line = float(row[3]), float(row[4]), row[11]
-        same = [
-            k + 1
-            for k, (s, ve, le) in enumerate(
-                zip(existing["set"], existing["striking_velocity_m_s"], existing["mass_loss"])
-            )
-            if s == row[1]
-            and math.isclose(v, ve, rel_tol=TOLERANCE)
-            and math.isclose(loss, le, rel_tol=TOLERANCE, abs_tol=TOLERANCE * 1e-1)
-        ]
-        if same:
-            found.append(f"line {line} = mass_loss.csv row {same[0]}")
+def _same(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    return math.isclose(a[0], b[0], rel_tol=TOLERANCE) and math.isclose(
+        a[1], b[1], rel_tol=TOLERANCE, abs_tol=TOLERANCE * 1e-1
+    )
+
+
+def _duplicates(path: Path, set_name: str, new: list[tuple], existing: pd.DataFrame) -> None:
+    """Refuse points that the set already holds, or that the file gives twice (:data:`TOLERANCE`)."""
+    old = existing[existing["set"] == set_name]
+    old = list(zip(old.index + 1, zip(old["striking_velocity_m_s"], old["mass_loss"])))
+    found, inside = [], []
+    for k, (line, point) in enumerate(new):
+        row = next((i for i, p in old if _same(point, p)), None)
+        if row is not None:
+            found.append(f"line {line} = mass_loss.csv row {row}")
+        twin = next((ln for ln, p in new[:k] if _same(point, p)), None)
+        if twin is not None:
+            inside.append(f"line {line} = line {twin}")
+    if inside:
+        raise ValueError(
+            f"{path}: {len(inside)} points repeat an earlier point of the file (same velocity "
+            f"and mass loss within {TOLERANCE:.0e}): " + ", ".join(inside)
+        )
     if found:
         raise ValueError(
             f"{path}: {len(found)} of {len(new)} points are already in mass_loss.csv for set "
-            f"{new[0][1]!r} (same velocity and mass loss within {TOLERANCE:.0e}): "
+            f"{set_name!r} (same velocity and mass loss within {TOLERANCE:.0e}): "
             + ", ".join(found)
         )
+
+
+@contextlib.contextmanager
+def _locked(ddir: Path):
+    """Hold an exclusive lock on the data folder: ``flock`` on :data:`LOCK_NAME` inside it."""
+    try:
+        fh = open(ddir / LOCK_NAME, "a")  # noqa: SIM115 (closed below, after the yield)
+    except OSError as exc:
+        raise ValueError(
+            f"cannot lock {ddir / LOCK_NAME} ({exc.strerror}); import into a writable copy of "
+            "the data folder with --data-dir"
+        ) from None
+    with fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)  # released when the file is closed, or the process dies
+        yield
+
+
+def _remove_stale(ddir: Path, table: str) -> None:
+    """Remove what a killed import left: its temporary table (only a lock holder writes one) and
+    its trial folders (named with the process id, removed once that process is gone)."""
+    for tmp in ddir.glob(f".{table}.*.tmp"):
+        tmp.unlink(missing_ok=True)
+    for folder in Path(tempfile.gettempdir()).glob(f"{_TMP_PREFIX}*-*"):
+        pid = folder.name[len(_TMP_PREFIX) :].split("-", 1)[0]
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            shutil.rmtree(folder, ignore_errors=True)
+        except (ValueError, OSError):  # not ours, or another user's process (alive)
+            continue
 
 
 def _write_atomically(target: Path, text: str) -> None:
@@ -228,7 +281,7 @@ def import_wpd(
     set_name : str
         The set of ``shots.csv`` the points belong to (e.g. ``"forrestal1996_62.8MPa_0.478kg"``).
     source : str
-        Free text: where the numbers were digitized from (figure, article, who, which tool).
+        One line of text: where the numbers were digitized from (figure, article, who, which tool).
     x : {"velocity", "velocity_squared"}
         What the plot's x axis is: striking velocity Vs or Vs^2.
     x_unit : str
@@ -243,7 +296,7 @@ def import_wpd(
     data_dir : str or Path, optional
         Data folder to append to; defaults to the package's data (:data:`replicate.data.DATA_DIR`).
     dry_run : bool
-        Check and return the rows without writing anything.
+        Check and return the rows without writing anything (and without taking the lock).
     figure : str, optional
         Figure the points were digitized from (column ``digitized_from``), e.g. ``"paper Fig. 4(a)"``.
 
@@ -255,37 +308,81 @@ def import_wpd(
 
     Raises
     ------
+    TypeError
+        If ``path``, ``data_dir``, ``source`` or ``figure`` is not of the type given above.
     ValueError
         On malformed input (see :func:`read_wpd`), an unknown set, quantity or unit, a mass loss
         above 1, a velocity beyond the schema's range, a case or key that contradicts the set,
-        points the set already holds (see :data:`TOLERANCE`), or any problem that
-        :func:`replicate.data.validate` finds in the data package with the new rows. Nothing
-        is written then.
+        points the set already holds or the file repeats (see :data:`TOLERANCE`), or any problem
+        that :func:`replicate.data.validate` finds in the data package with the new rows.
+        Nothing is written then.
     """
-    path = Path(path)
-    ddir = Path(data_dir) if data_dir is not None else data.DATA_DIR
-    figure = (figure or "").strip()
-    _check_arguments(path, x, x_unit, y_unit, source, figure)
-    source = source.strip()
-    desc = data.read_descriptor(ddir)
-    res = data.resource(desc, "mass_loss")
+    path = _path("path", path)
+    ddir = data.folder(data_dir)
+    source, figure = _text(path, "source", source, True), _text(path, "figure", figure, False)
+    if x not in X_UNITS:
+        raise ValueError(f"{path}: unknown x quantity {x!r} (allowed: {', '.join(X_UNITS)})")
+    if x_unit not in X_UNITS[x]:
+        raise ValueError(
+            f"{path}: unknown unit {x_unit!r} for x = {x} (allowed: {', '.join(X_UNITS[x])})"
+        )
+    if y_unit not in Y_UNITS:
+        raise ValueError(f"{path}: unknown y unit {y_unit!r} (allowed: {', '.join(Y_UNITS)})")
+    points = read_wpd(path)
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    with contextlib.nullcontext() if dry_run else _locked(ddir):
+        desc = data.read_descriptor(ddir)
+        res = data.resource(desc, "mass_loss")
+        target = ddir / res["path"]
+        if not dry_run and not (os.access(target, os.W_OK) and os.access(ddir, os.W_OK)):
+            raise ValueError(
+                f"{path}: cannot write {target} (permission denied); import into a writable "
+                "copy of the data folder with --data-dir"
+            )
+        if not dry_run:
+            _remove_stale(ddir, target.name)
+        rows = _rows(path, ddir, res, points, digest, set_name, source, figure, x, x_unit,
+                     y_unit, paper_case, reference_key)  # fmt: skip
+        text = data.read_text(target)
+        buffer = io.StringIO()
+        csv.writer(buffer, lineterminator="\n").writerows(rows)
+        text += ("\n" if text and not text.endswith("\n") else "") + buffer.getvalue()
+        with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
+            trial = Path(tmp)
+            for name in data.TABLES:
+                shutil.copy2(ddir / data.resource(desc, name)["path"], trial)
+            shutil.copy2(ddir / data.DESCRIPTOR, trial)
+            (trial / target.name).write_text(text, encoding="utf-8", newline="")
+            try:
+                data.validate(trial)
+            except ValueError as exc:
+                raise ValueError(
+                    f"{path}: the data package with the new rows is not valid, nothing written: "
+                    f"{str(exc).splitlines()[0]}"
+                ) from None
+            frame = data.load("mass_loss", trial).tail(len(rows)).reset_index(drop=True)
+        if not dry_run:
+            _write_atomically(target, text)
+    return frame
+
+
+def _rows(path, ddir, res, points, digest, set_name, source, figure, x, x_unit, y_unit, paper_case,
+          reference_key) -> list[list[str]]:  # fmt: skip
+    """The new rows of ``mass_loss.csv``, checked against the set and the table (under the lock)."""
     known_sets = data.field(res, "set")["constraints"]["enum"]
     if set_name not in known_sets:
         raise ValueError(f"{path}: unknown set {set_name!r} (known sets: {', '.join(known_sets)})")
-
     shots = data.load("shots", ddir)
     of_set = shots[shots["set"] == set_name]
     if of_set.empty:
         raise ValueError(f"{path}: set {set_name!r} has no shots in shots.csv")
-    set_case = of_set["paper_case"].iloc[0]
-    set_case = None if pd.isna(set_case) else int(set_case)
+    set_case = None if pd.isna(of_set["paper_case"].iloc[0]) else int(of_set["paper_case"].iloc[0])
     if paper_case is None:
         paper_case = set_case
     elif paper_case != set_case:
-        shown = "empty" if set_case is None else set_case
         raise ValueError(
             f"{path}: case {paper_case} contradicts set {set_name!r}, whose shots have "
-            f"paper_case {shown}"
+            f"paper_case {'empty' if set_case is None else set_case}"
         )
     keys = data.field(res, "reference_key")["constraints"]["enum"]
     if reference_key is None:
@@ -294,14 +391,10 @@ def import_wpd(
         raise ValueError(
             f"{path}: unknown reference key {reference_key!r} (allowed: {', '.join(keys)})"
         )
-
-    points = read_wpd(path)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
     vmax = data.field(res, "striking_velocity_m_s")["constraints"].get("maximum", math.inf)
-    new = []
+    rows, new = [], []
     for line, raw_x, raw_y, xv, yv in points:
-        velocity = X_UNITS[x][x_unit](xv)
-        loss = yv * Y_UNITS[y_unit]
+        velocity, loss = X_UNITS[x][x_unit](xv), yv * Y_UNITS[y_unit]
         if loss > 1:
             hint = " (wrong --y-unit? use percent)" if y_unit == "fraction" else ""
             raise ValueError(
@@ -313,40 +406,11 @@ def import_wpd(
                 f"{path} line {line}, column 1 (x): {raw_x} {x_unit} gives a velocity of "
                 f"{velocity:.6g} m/s, above the maximum {vmax:g} m/s (wrong --x or --x-unit?)"
             )
-        case_text = "" if paper_case is None else str(paper_case)
-        new.append(
-            [f"{set_name}/{digest[:12]}/{line}", set_name, case_text, repr(velocity), repr(loss),
-             reference_key, source, "digitized", figure, path.name, digest, str(line), raw_x, x,
-             x_unit, raw_y, y_unit]
+        new.append((line, (velocity, loss)))
+        rows.append(
+            [f"{set_name}/{digest[:12]}/{line}", set_name, "" if paper_case is None else str(paper_case),
+             repr(velocity), repr(loss), reference_key, source, "digitized", figure, path.name,
+             digest, str(line), raw_x, x, x_unit, raw_y, y_unit]
         )  # fmt: skip
-    _duplicates(path, new, data.load("mass_loss", ddir))
-
-    target = ddir / res["path"]
-    if not dry_run and not (os.access(target, os.W_OK) and os.access(ddir, os.W_OK)):
-        raise ValueError(
-            f"{path}: cannot write {target} (permission denied); import into a writable copy "
-            "of the data folder with --data-dir"
-        )
-    text = data.read_text(target)
-    if text and not text.endswith("\n"):
-        text += "\n"
-    buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="\n").writerows(new)
-    text += buffer.getvalue()
-    with tempfile.TemporaryDirectory(prefix="replicate-digitize-") as tmp:
-        trial = Path(tmp)
-        for name in data.TABLES:
-            shutil.copy2(ddir / data.resource(desc, name)["path"], trial)
-        shutil.copy2(ddir / data.DESCRIPTOR, trial)
-        (trial / res["path"]).write_text(text, encoding="utf-8", newline="")
-        try:
-            data.validate(trial)
-        except ValueError as exc:
-            raise ValueError(
-                f"{path}: the data package with the new rows is not valid, nothing written: "
-                f"{str(exc).splitlines()[0]}"
-            ) from None
-        frame = data.load("mass_loss", trial).tail(len(new)).reset_index(drop=True)
-    if not dry_run:
-        _write_atomically(target, text)
-    return frame
+    _duplicates(path, set_name, new, data.load("mass_loss", ddir))
+    return rows
