@@ -601,7 +601,8 @@ def test_case_shorter_than_its_nose(copy):
     edit_csv(copy / "cases.csv", 2, "projectile_length_m", "0.03")
     with pytest.raises(
         ValueError,
-        match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: projectile length 0.03 m is not longer than its nose",
+        match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: length must be at least "
+        r"the nose length 0.0336\d* m \(crh 3, diameter 0.0203 m\), got 0.03 \(the row in SI",
     ):
         data.validate(copy)
 
@@ -695,3 +696,90 @@ def test_original_shot_pattern_is_anchored(copy, value):
         r"\(constraint \"pattern\"",
     ):
         data.validate(copy)
+
+
+# --------------------------------------------------------------------------------------------
+# issue 21: refused with file, row and column, never a traceback; nothing fetched; any folder
+
+
+def test_trailing_extra_column_is_named(copy):
+    path = copy / "cases.csv"
+    lines = path.read_text(encoding="utf-8").splitlines()
+    path.write_text("\n".join([lines[0] + ",extra"] + [ln + ",1" for ln in lines[1:]]) + "\n")
+    with pytest.raises(
+        ValueError,
+        match=r"^cases.csv line 1 \(header\), column extra: column 19 is not in the schema",
+    ):
+        data.load("cases", copy)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda d: d["resources"][1].update(path=["cases.csv"]), r"resource cases: path must be"),
+        (
+            lambda d: d["resources"][1].update(path="../../etc/passwd"),
+            r"resource cases: path must be the name of a file in the data folder, got "
+            r"'../../etc/passwd'",
+        ),
+        (lambda d: d["resources"][1].update(schema="schema.json"), r"resource cases: schema must"),
+        (
+            lambda d: d.update(profile="http://127.0.0.1:9/profile.json"),
+            r"^datapackage.json: profile must be 'tabular-data-package', got 'http://127",
+        ),
+        (
+            lambda d: d["resources"][0].update(profile="http://127.0.0.1:9/p.json"),
+            r"resource shots: profile must be 'tabular-data-resource'",
+        ),
+        (
+            lambda d: d["resources"][0].update(dialect="http://127.0.0.1:9/dialect.json"),
+            r"resource shots: dialect must be an object",
+        ),
+    ],
+)
+def test_descriptor_that_points_elsewhere_is_refused(copy, edit, message):
+    """Nothing outside the folder is opened and nothing is fetched: refused before frictionless."""
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    edit(desc)
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    for call in (lambda: data.load("cases", copy), lambda: data.validate(copy)):
+        with pytest.raises(ValueError, match=message):
+            call()
+
+
+@pytest.mark.parametrize("data_dir", [123, b"data", ["data"]])
+def test_data_dir_of_the_wrong_type(data_dir):
+    with pytest.raises(TypeError, match=r"^data_dir must be a folder path \(str or Path\)"):
+        data.load("shots", data_dir)
+
+
+def test_data_dir_that_is_no_folder(tmp_path):
+    with pytest.raises(ValueError, match=r"^data_dir '.*nowhere' is not a folder"):
+        data.validate(tmp_path / "nowhere")
+
+
+@pytest.mark.parametrize("name", ["what?", "hash#tag", "star*", "list[1]", "with spaces"])
+def test_any_folder_name_validates(tmp_path, name):
+    """frictionless read some of these as URLs or globs ('path ... is not safe', "'resources'
+    is a required property"): it gets the descriptor as a dict and the folder as basepath."""
+    dst = tmp_path / name / "data"
+    shutil.copytree(REAL, dst)
+    assert data.validate(dst)["shots"] == 96
+
+
+def test_cli_check_in_a_folder_with_glob_characters(tmp_path):
+    dst = tmp_path / "a?b#c*[1] d"
+    shutil.copytree(REAL, dst)
+    proc = run_cli("data", "--check", "--data-dir", str(dst))
+    assert proc.returncode == 0 and proc.stdout.startswith("data OK"), proc.stderr
+
+
+def test_mass_in_grams_in_a_shot_row_is_named(copy):
+    edit_csv(copy / "shots.csv", 13, "projectile_mass_kg", "904")
+    with pytest.raises(ValueError) as err:
+        data.validate(copy)
+    assert str(err.value).startswith(
+        "shots.csv row 12 (line 13), column projectile_mass_kg: mass 904 kg: values are in kg"
+    )
+    assert "did you mean 904e-3 (g)?" in str(err.value)

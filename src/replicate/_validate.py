@@ -1,4 +1,5 @@
-"""Input checks shared by every public function: one clear ``ValueError`` per bad value.
+"""Input checks shared by every public function: a ``TypeError`` for a wrong type (booleans,
+bytes and strings are no numbers), a ``ValueError`` for a wrong value.
 
 Every message names the parameter, the value it got and what is allowed, for example
 ``velocity must be a finite number > 0 m/s, got -5``.
@@ -8,6 +9,8 @@ from __future__ import annotations
 
 import math
 from numbers import Integral, Real
+
+import numpy as np
 
 
 class InputTypeError(TypeError, ValueError):
@@ -57,15 +60,42 @@ def finite(
     return x
 
 
-def integer(name: str, value, *, ge: int) -> int:
-    """Return ``value`` as an int >= ``ge`` or raise ``ValueError`` naming the parameter."""
-    if isinstance(value, bool) or not isinstance(value, Integral) or int(value) < ge:
-        raise ValueError(f"{name} must be an integer >= {ge}, got {value!r}")
+def array(name: str, value, unit: str = "") -> np.ndarray:
+    """Return ``value`` (a real number or an array of them) as a float array, or raise
+    :class:`InputTypeError` naming the parameter (for booleans, bytes, strings, complex numbers,
+    ``None``, mappings, sets and ragged lists). The values are not checked."""
+    allowed = f"{name} must be real numbers{f' in {unit}' if unit else ''}"
+    if isinstance(value, (str, bytes, dict, set, frozenset)) or value is None:
+        raise InputTypeError(f"{allowed}, got {value!r:.60}")
+    try:
+        v = np.asarray(value)
+    except ValueError:  # numpy refuses a ragged list
+        raise InputTypeError(
+            f"{allowed} (a scalar or a regular array), got {value!r:.60}"
+        ) from None
+    if v.dtype.kind not in "iuf":
+        raise InputTypeError(f"{allowed}, got {value!r:.60} ({v.dtype} values)")
+    return v.astype(float)
+
+
+def integer(name: str, value, *, ge: int, le: int | None = None) -> int:
+    """Return ``value`` as an int in [ge, le]: :class:`InputTypeError` if it is no integer (a bool
+    or a float such as 64.0 included), ``ValueError`` naming the parameter if out of range."""
+    allowed = f"an integer >= {ge}" + (f" and <= {le:,}" if le is not None else "")
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise InputTypeError(f"{name} must be {allowed}, got {value!r:.60}")
+    if int(value) < ge or (le is not None and int(value) > le):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
     return int(value)
 
 
 def choice(name: str, value, allowed: tuple[str, ...]) -> str:
-    """Return ``value`` if it is one of ``allowed``, else raise ``ValueError`` listing them."""
+    """Return ``value`` if it is one of ``allowed``: :class:`InputTypeError` if it is no string,
+    ``ValueError`` listing them if it is another one."""
+    if not isinstance(value, str):
+        raise InputTypeError(
+            f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r:.60}"
+        )
     if value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
     return value

@@ -9,10 +9,12 @@ rho_p 7810 kg/m^3).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from numbers import Integral
 from pathlib import Path
 
 import pandas as pd
 
+from . import _validate as check
 from . import data
 from .adapters import shot_projectile, shot_target
 from .forcing import Forcing
@@ -72,12 +74,17 @@ def case(number: int, data_dir: str | Path | None = None) -> Case:
 
     Raises
     ------
+    TypeError
+        If ``number`` is not an integer (``"3"``, ``[3]``, ``True``).
     ValueError
         If ``number`` is not a case of ``cases.csv``.
     """
     table = data.load("cases", data_dir)
+    if isinstance(number, bool) or not isinstance(number, Integral):
+        allowed = ", ".join(str(n) for n in table["case"])
+        raise check.InputTypeError(f"case must be an integer, one of {allowed}, got {number!r:.60}")
     rows = table[table["case"] == number]
-    if isinstance(number, bool) or rows.empty:
+    if rows.empty:
         allowed = ", ".join(str(n) for n in table["case"])
         raise ValueError(f"case must be one of {allowed}, got {number!r}")
     row = rows.iloc[0]

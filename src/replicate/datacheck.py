@@ -12,8 +12,9 @@ patterns, unique fields, primary keys, the header, blank and ragged rows. It rep
 * no row repeats another in every column but the primary key (a row pasted twice);
 * plausibility, for unit slips a range cannot catch: a striking velocity of 0, or one below
   :data:`KM_S_BELOW` m/s (km/s written in a m/s column); a depth below :data:`M_IN_MM_BELOW` mm
-  in a mm column (metres written in a mm column); a projectile no longer than its tangent-ogive
-  nose, l = a sqrt(4 psi - 1) (a CRH or a length in the wrong unit);
+  in a mm column (metres written in a mm column); every complete projectile row of ``shots``
+  and ``cases`` is a :class:`replicate.Projectile` (its checks and unit-slip hints: a mass in g
+  given as kg, a length shorter than the nose, ...);
 * ``paper_constants``: ``value`` is ``paper_value`` converted from ``paper_unit``;
 * agreement between tables: one ``paper_case`` and one ``reference_key`` per set; the sets
   enumerated in the schemas are the sets of ``shots.csv``; each case's ``shots_set`` holds the
@@ -34,6 +35,8 @@ import re
 from pathlib import Path
 
 import pandas as pd
+
+from .adapters import PROJECTILE_KEYS, shot_projectile
 
 __all__ = [
     "KM_S_BELOW",
@@ -57,6 +60,19 @@ PAPER_UNITS = {
 }
 
 DESCRIPTOR = "datapackage.json"
+# Projectile parameter -> its column in the CSV of each table that describes projectiles.
+_PROJECTILE_COLUMNS = {
+    "shots": dict(zip(
+        ("mass", "diameter", "length", "crh", "density", "yield_strength"),
+        ("projectile_mass_kg", "projectile_diameter_mm", "projectile_length_mm", "crh",
+         "projectile_density_kg_m3", "projectile_yield_MPa"),
+    )),
+    "cases": dict(zip(
+        ("mass", "diameter", "length", "crh", "density", "yield_strength"),
+        ("projectile_mass_kg", "projectile_diameter_m", "projectile_length_m", "crh",
+         "projectile_density_kg_m3", "projectile_yield_strength_Pa"),
+    )),
+}  # fmt: skip
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
@@ -217,19 +233,15 @@ def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
                 f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
-    for name, lcol, fname in (
-        ("shots", "projectile_length_mm", "shots.csv"),
-        ("cases", "projectile_length_m", "cases.csv"),
-    ):
-        t = tables[name]
-        nose = 0.5 * t["projectile_diameter_m"] * (4.0 * t["crh"] - 1.0).clip(lower=0.0) ** 0.5
-        for i in t.index[t["projectile_length_m"] <= nose]:
-            out.append(
-                f"{_where(fname, int(i), lcol)}: projectile length "
-                f"{_fmt(t.at[i, 'projectile_length_m'])} m is not longer than its nose "
-                f"({_fmt(nose[i])} m for diameter {_fmt(t.at[i, 'projectile_diameter_m'])} m, "
-                f"CRH {_fmt(t.at[i, 'crh'])}): a length or CRH in the wrong unit?"
-            )
+    for name, columns in _PROJECTILE_COLUMNS.items():
+        for i, row in tables[name].iterrows():
+            if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):
+                continue  # an incomplete projectile: the schema says which cells may be empty
+            try:
+                shot_projectile(row)
+            except ValueError as exc:
+                column = columns[str(exc).split(" ", 1)[0]]
+                out.append(f"{_where(f'{name}.csv', int(i), column)}: {exc} (the row in SI units)")
     return out
 
 

@@ -9,7 +9,7 @@ from numba import njit
 
 from . import _validate as check
 from .geometry import Projectile
-from .target import Target
+from .target import STRENGTH_RANGE, Target
 
 #: Gauss-Legendre points per piece of the intact nose (ogive, cap) in :func:`intact_integrals`:
 #: the integrands are smooth in the surface angle, so 64 points reach rounding error.
@@ -95,9 +95,10 @@ def forrestal_s(strength: float) -> float:
     Parameters
     ----------
     strength : float
-        Unconfined compressive strength f_c in Pa.
+        Unconfined compressive strength f_c in Pa, within
+        :data:`replicate.target.STRENGTH_RANGE` (63 is refused: did you mean 6.3e+07?).
     """
-    fc = check.finite("strength", strength, gt=0, unit="Pa")
+    fc = check.physical("strength", strength, *STRENGTH_RANGE, unit="Pa")
     return 82.6 * (fc / 1e6) ** -0.544
 
 

@@ -22,13 +22,23 @@ DENSITY_RANGE = (500.0, 30_000.0)  # kg/m^3: from balsa-like fillers to beyond t
 YIELD_RANGE = (50e6, 20e9)  # Pa: from soft aluminium to beyond maraging steel
 #: Largest diameter in m: a 2 m penetrator is a unit slip (mm given as m), not a projectile.
 DIAMETER_MAX = 2.0
+#: Largest length in calibers L/d: long-rod penetrators reach about 30-40; a length in mm given
+#: as m is 1000 times the true L/d (203 m for a 20.3 mm projectile).
+CALIBERS_MAX = 200.0
+#: Largest mass as a multiple of the solid body's (shape filled with ``density``). The 96 shots
+#: of the data package lie at 0.76-1.01; no material is 100 times denser than steel, while a
+#: mass in g given as kg is 1000 times the true one.
+SOLID_MASS_MAX = 100.0
+#: Largest CRH: the nose volume's closed form loses digits to cancellation as CRH grows (1e-11
+#: relative at CRH 100, 1e-9 at 1000, 17 % at 1e7); real ogives have CRH below 20.
+CRH_MAX = 100.0
 
 
-def _in_range(name: str, value: float, lo: float, hi: float, unit: str, scales) -> float:
+def _in_range(name: str, value: float, lo: float, hi: float, unit: str, scales, why="") -> float:
     """Refuse ``value`` outside [lo, hi], suggesting the scale (of ``scales``) that brings it in."""
     if lo <= value <= hi:
         return value
-    message = f"{name} {value:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}"
+    message = f"{name} {value:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}{why}"
     for factor, label in scales:
         if lo <= value * factor <= hi:
             message += f"; did you mean {value:g}e{round(np.log10(factor))} ({label})?"
@@ -43,20 +53,23 @@ class Projectile:
     Parameters
     ----------
     mass : float
-        Initial total mass m0 in kg.
+        Initial total mass m0 in kg: more than the solid nose's, at most :data:`SOLID_MASS_MAX`
+        times the solid body's.
     diameter : float
         Shank diameter d = 2a in m, at most :data:`DIAMETER_MAX`.
     crh : float
-        Caliber radius head psi: ogive radius s = psi d. At least 0.5 (a hemisphere).
+        Caliber radius head psi: ogive radius s = psi d. From 0.5 (a hemisphere) to
+        :data:`CRH_MAX`.
     length : float
-        Overall length L in m (tip to tail); must exceed the nose length.
+        Overall length L in m (tip to tail); must exceed the nose length and be at most
+        :data:`CALIBERS_MAX` diameters.
     density : float
         Density of the projectile steel rho_p in kg/m^3, within :data:`DENSITY_RANGE`.
     yield_strength : float
         Yield strength Y_p in Pa (enters Eq. (2)), within :data:`YIELD_RANGE`.
     tip_radius : float
         Radius b in m of the spherical cap that rounds the tip, 0 <= b < a; 0 (the default) is the
-        sharp ogive of the paper.
+        sharp ogive of the paper. Must be 0 for CRH 0.5 (the hemisphere is round already).
 
     Raises
     ------
@@ -89,7 +102,7 @@ class Projectile:
             ("yield_strength", "Pa"),
         ):
             object.__setattr__(self, name, check.finite(name, getattr(self, name), gt=0, unit=unit))
-        object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5))
+        object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5, le=CRH_MAX))
         tip = check.finite("tip_radius", self.tip_radius, ge=0, unit="m")
         object.__setattr__(self, "tip_radius", tip)
         _in_range("diameter", self.diameter, 0.0, DIAMETER_MAX, "m", ((1e-3, "mm"),))
@@ -102,12 +115,23 @@ class Projectile:
                 f"tip_radius must be >= 0 m and below the shank radius {self.radius:g} m, "
                 f"got {tip:g}"
             )
+        if tip > 0 and self.crh == 0.5:
+            raise ValueError(
+                f"tip_radius must be 0 for crh 0.5 (a hemispherical nose is round already), "
+                f"got {tip:g}"
+            )
+        why = f" ({CALIBERS_MAX:g} diameters)"
+        _in_range("length", self.length, 0, CALIBERS_MAX * self.diameter, "m", ((1e-3, "mm"),), why)
         if self.nose_length > self.length:
             raise ValueError(
                 f"length must be at least the nose length {self.nose_length:.6g} m "
                 f"(crh {self.crh:g}, diameter {self.diameter:g} m), got {self.length:g}"
             )
-        if self.nose_mass >= self.mass:
+        shank = np.pi * self.radius**2 * (self.length - self.nose_length)
+        solid = SOLID_MASS_MAX * self.density * (self.nose_volume + shank)
+        why = f" ({SOLID_MASS_MAX:g} times the solid body of this shape and density)"
+        _in_range("mass", self.mass, 0.0, solid, "kg", ((1e-3, "g"),), why)
+        if not self.nose_mass < self.mass:
             raise ValueError(
                 f"mass must exceed the mass of the solid nose, {self.nose_mass:.6g} kg, "
                 f"got {self.mass:g}"
@@ -180,13 +204,14 @@ class Projectile:
         a, s, l = self.radius, self.ogive_radius, self.sharp_nose_length
         h_c, _, h_t = self.cap
         u = l - h_t  # the ogive runs from h_t to l, u = l - h in [0, l - h_t]
-        # sqrt(s^2 - l^2) is s - a exactly: keep the sharp nose's volume bit-identical
-        root = (s - a) if self.tip_radius == 0.0 else np.sqrt(s**2 - u**2)
+        # sqrt(s^2 - l^2) is s - a exactly: keep the sharp nose's volume bit-identical; u/s
+        # just above 1 by rounding (CRH near 0.5) would make arcsin NaN
+        root = (s - a) if self.tip_radius == 0.0 else np.sqrt(max(s**2 - u**2, 0.0))
         ogive = np.pi * (
             s**2 * u
             - u**3 / 3.0
             + (s - a) ** 2 * u
-            - (s - a) * (u * root + s**2 * np.arcsin(u / s))
+            - (s - a) * (u * root + s**2 * np.arcsin(min(u / s, 1.0)))
         )
         height = h_t - (h_c - self.tip_radius)
         return float(ogive + np.pi * height**2 * (3.0 * self.tip_radius - height) / 3.0)

@@ -9,6 +9,7 @@ import numpy as np
 
 from . import _validate as check
 from .abrasion import surface_speed
+from .forcing import STRESS_MAX
 from .geometry import Projectile
 from .target import Target
 
@@ -21,10 +22,9 @@ Q_PAPER = 0.805
 
 def velocities(velocity, name: str = "velocity") -> np.ndarray:
     """Return ``velocity`` (m/s, scalar or array) as a float array, every value finite, > 0 and
-    at most :data:`V_MAX` (5 km/s), or raise ``ValueError`` naming ``name`` and the first bad value."""
-    if isinstance(velocity, str) or velocity is None:
-        raise check.InputTypeError(f"{name} must be numbers in m/s, got {velocity!r}")
-    v = np.asarray(velocity, dtype=float)
+    at most :data:`V_MAX` (5 km/s): ``TypeError`` naming ``name`` for what is no real number
+    (``True``, ``b"800"``, ``["800"]``), ``ValueError`` naming the first bad value."""
+    v = check.array(name, velocity, "m/s")
     ok = np.isfinite(v) & (v > 0) & (v <= V_MAX)
     if v.size == 0 or not np.all(ok):
         bad = float(v[~ok].ravel()[0]) if v.size else None
@@ -36,9 +36,16 @@ def velocities(velocity, name: str = "velocity") -> np.ndarray:
     return v
 
 
+#: Largest p and q of Eq. (2) accepted (the paper: 0.0162 and 0.805), so that every product of
+#: the kernels stays finite in float64 at every accepted input: p = 1e308 or q = 100 overflowed
+#: them to NaN. p = 100 (6000 times the paper's) already exhausts the nose in a few steps; q = 2
+#: makes the wear rate grow as Vz^3.
+P_MAX, Q_MAX = 100.0, 2.0
+
+
 def check_pq(p: float, q: float) -> tuple[float, float]:
-    """Validate the Eq. (2) constants: both finite and > 0."""
-    return check.finite("p", p, gt=0), check.finite("q", q, gt=0)
+    """Validate the Eq. (2) constants: 0 < p <= :data:`P_MAX`, 0 < q <= :data:`Q_MAX`."""
+    return check.finite("p", p, gt=0, le=P_MAX), check.finite("q", q, gt=0, le=Q_MAX)
 
 
 def hardness_group(projectile: Projectile, target: Target) -> float:
@@ -148,21 +155,31 @@ def abrasion_velocity(
     vz : float or array
         Projectile velocity Vz in m/s (>= 0).
     sigma_n : float or array
-        Normal stress on the surface in Pa.
+        Normal stress on the surface in Pa, 0 to :data:`replicate.forcing.STRESS_MAX` (Eq. (17)
+        gives no tension).
     theta : float or array
-        Angle between the surface tangent and the axis in rad.
+        Angle between the surface tangent and the axis in rad, 0 to pi/2.
     friction : float
         Friction coefficient mu, 0 <= mu <= 1.
     """
     mu = check.friction(friction)
-    vz = np.asarray(vz, dtype=float)
-    if not np.all(np.isfinite(vz) & (vz >= 0) & (vz <= V_MAX)):
-        raise ValueError(f"vz must be finite numbers >= 0 and <= {V_MAX:g} m/s, got {vz!r}")
+    vz, sigma_n, theta = (
+        check.array(n, x) for n, x in (("vz", vz), ("sigma_n", sigma_n), ("theta", theta))
+    )
+    for name, x, hi, unit in (
+        ("vz", vz, V_MAX, "m/s"),
+        ("sigma_n", sigma_n, STRESS_MAX, "Pa"),
+        ("theta", theta, 0.5 * np.pi, "rad"),
+    ):
+        if not np.all(np.isfinite(x) & (x >= 0) & (x <= hi)):
+            bad = x[~(np.isfinite(x) & (x >= 0) & (x <= hi))].ravel()[0]
+            raise ValueError(
+                f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad:g}"
+            )
     k = abrasion_coefficient(projectile, target, p=p, q=q)
-    theta = np.asarray(theta, dtype=float)
     with np.errstate(divide="ignore"):  # Vz^(2q-1) is taken as 0 at Vz = 0, as in the kernels
         kv = k * np.where(vz > 0, vz ** (2 * q - 1), 0.0)
-    args = np.broadcast_arrays(kv, np.asarray(sigma_n, dtype=float), np.sin(theta), np.cos(theta))
+    args = np.broadcast_arrays(kv, sigma_n, np.sin(theta), np.cos(theta))
     if args[0].ndim == 0:
         return float(surface_speed(*(float(x) for x in args), mu))
     return surface_speed(*(np.ascontiguousarray(x) for x in args), mu)
