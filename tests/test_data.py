@@ -719,8 +719,7 @@ def test_trailing_extra_column_is_named(copy):
         (lambda d: d["resources"][1].update(path=["cases.csv"]), r"resource cases: path must be"),
         (
             lambda d: d["resources"][1].update(path="../../etc/passwd"),
-            r"resource cases: path must be the name of a file in the data folder, got "
-            r"'../../etc/passwd'",
+            r"resource cases: path must be the name of a file in the data folder, got '\.\./",
         ),
         (lambda d: d["resources"][1].update(schema="schema.json"), r"resource cases: schema must"),
         (

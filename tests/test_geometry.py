@@ -127,3 +127,48 @@ def test_bad_projectile_names_parameter_value_range_and_unit(field, value, words
 def test_wrong_types_are_type_errors(field, value):
     with pytest.raises(TypeError, match=field):
         rp.Projectile(**{**P, field: value})
+
+
+# ---------------------------------------------------------------- issue 21: no silent wrong value
+def test_crh_half_with_a_tip_radius_is_refused():
+    """A hemisphere is round already: the tip radius was ignored and the nose mass was NaN
+    (arcsin of an argument just above 1), so a 1 mg projectile passed as valid."""
+    kw = {"diameter": 0.0484, "length": 0.1, "density": 7800, "yield_strength": 1e9}
+    with pytest.raises(ValueError, match=r"^tip_radius must be 0 for crh 0.5"):
+        rp.Projectile(mass=1e-6, crh=0.5, tip_radius=0.0121, **kw)
+    # just above 0.5 the rounding is real but tiny: the nose mass is finite and checked
+    with pytest.raises(ValueError, match=r"^mass must exceed the mass of the solid nose, 0.23"):
+        rp.Projectile(mass=1e-6, crh=0.5000001, tip_radius=0.0121, **kw)
+    near = rp.Projectile(mass=1.0, crh=0.5000001, tip_radius=0.0121, **kw)
+    hemisphere = rp.Projectile(mass=1.0, crh=0.5, **kw)
+    assert near.nose_volume == pytest.approx(hemisphere.nose_volume, rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "words"),
+    [
+        ("mass", 478.0, r"^mass 478 kg: values are in kg, .*; did you mean 478e-3 \(g\)\?$"),
+        ("length", 203.0, r"^length 203 m: values are in m, .*; did you mean 203e-3 \(mm\)\?$"),
+        ("crh", 1e7, r"^crh must be a finite number >= 0.5 and <= 100, got 1e\+07$"),
+        ("crh", 101.0, r"^crh must be a finite number >= 0.5 and <= 100"),
+    ],
+)
+def test_unit_slips_and_unbounded_crh_are_refused(field, value, words):
+    with pytest.raises(ValueError, match=words):
+        rp.Projectile(**{**P, field: value})
+
+
+def test_bounds_leave_room_for_real_projectiles():
+    """The largest accepted CRH keeps the nose volume's closed form accurate (its cancellation
+    cost 17 % at CRH 1e7); a hollow or a dense projectile is far from the mass bound."""
+    p = rp.Projectile(**{**P, "crh": rp.geometry.CRH_MAX, "length": 2.0})
+    volume, _ = integrate.quad(lambda h: math.pi * float(p.nose_radius(h)) ** 2, 0, p.nose_length)
+    assert p.nose_volume == pytest.approx(volume, rel=1e-9)
+    assert rp.Projectile(**{**P, "mass": 0.478 * 3}).mass == 0.478 * 3  # a tungsten-like fill
+    assert rp.Projectile(**{**P, "length": 0.0203 * 40}).length == pytest.approx(0.812)
+
+
+@pytest.mark.parametrize("value", [b"0.478", np.bool_(True)])
+def test_bytes_and_numpy_booleans_are_type_errors(value):
+    with pytest.raises(TypeError, match="^mass must be"):
+        rp.Projectile(**{**P, "mass": value})

@@ -135,3 +135,84 @@ def test_eq1_and_eq2_exceed_1_where_their_docstrings_say():
         v = math.sqrt(x / (c.target.mohs * c.target.density))
         assert math.floor(v / 10) / 100 == km_s
         assert rp.mass_loss_eq2(5000.0, c.projectile, c.target) < 1  # refused beyond 5 km/s
+
+
+# ---------------------------------------------------------------- issue 21: the last silent inputs
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: rp.simulate(P, T, True), "velocity"),
+        (lambda: rp.simulate(P, T, b"800"), "velocity"),
+        (lambda: rp.simulate(P, T, 800j), "velocity"),
+        (lambda: rp.sweep(P, T, ["800"]), "velocities"),
+        (lambda: rp.sweep(P, T, [True, 800.0]), "velocities"),
+        (lambda: rp.sweep(P, T, {800.0}), "velocities"),
+        (lambda: rp.sweep(P, T, {"v": 800.0}), "velocities"),
+        (lambda: rp.sweep(P, T, [[800.0], [800.0, 900.0]]), "velocities"),
+        (lambda: rp.mass_loss_eq1(b"800", 0.13e-6), "velocity"),
+        (lambda: rp.rigid_depth(P, F, True), "velocity"),
+        (lambda: rp.abrasion_velocity(800.0, "5e8", 0.3, P, T), "sigma_n"),
+        (lambda: rp.abrasion_velocity(800.0, 5e8, None, P, T), "theta"),
+        (lambda: rp.Numerics(nodes=64.0), "nodes"),
+        (lambda: rp.simulate(P, T, 800.0, scheme=None), "scheme"),
+        (lambda: rp.simulate(P, T, 800.0, scheme="paper", tip=None), "tip"),
+        (lambda: rp.simulate(P, T, 800.0, law=None), "law"),
+        (lambda: case("3"), "case"),
+        (lambda: case([3]), "case"),
+        (lambda: case(True), "case"),
+    ],
+)
+def test_booleans_bytes_and_strings_are_no_numbers(call, name):
+    with pytest.raises(TypeError, match=f"^{name} must be"):
+        call()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"p": 1e308}, r"^p must be a finite number > 0 and <= 100, got 1e\+308$"),
+        ({"q": 100.0}, r"^q must be a finite number > 0 and <= 2, got 100$"),
+    ],
+)
+def test_p_and_q_out_of_their_range_are_refused(kwargs, message):
+    """They filled the run with NaN, reported as 'time limit'."""
+    for call in (
+        lambda: rp.simulate(P, T, 800.0, forcing=F, **kwargs),
+        lambda: rp.mass_loss_eq2(800.0, P, T, **kwargs),
+        lambda: rp.abrasion_coefficient(P, T, **kwargs),
+    ):
+        with pytest.raises(ValueError, match=message):
+            call()
+
+
+def test_p_and_q_at_their_bounds_give_finite_runs():
+    for kw in ({"p": 100.0}, {"q": 2.0}):
+        for scheme in ("paper", "godunov"):
+            res = rp.simulate(P, T, 5000.0, forcing=F, scheme=scheme, **kw)
+            assert math.isfinite(res.depth) and math.isfinite(res.mass_loss), (kw, scheme)
+
+
+@pytest.mark.parametrize(
+    ("sigma_n", "theta", "message"),
+    [
+        (math.nan, 0.3, r"^sigma_n must be finite numbers >= 0 and <= 1e\+14 Pa, got nan$"),
+        (-5e8, 0.3, r"^sigma_n must be finite numbers >= 0 .*, got -5e\+08$"),
+        (5e8, math.nan, r"^theta must be finite numbers >= 0 and <= 1.5708 rad, got nan$"),
+        (5e8, [0.3, 2.0], r"^theta must be .*, got 2$"),
+    ],
+)
+def test_abrasion_velocity_refuses_nan_and_tension(sigma_n, theta, message):
+    with pytest.raises(ValueError, match=message):
+        rp.abrasion_velocity(800.0, sigma_n, theta, P, T)
+
+
+def test_forrestal_s_names_a_strength_in_mpa():
+    with pytest.raises(ValueError, match=r"^strength 63 Pa is outside .* did you mean 6.3e\+07\?$"):
+        rp.forrestal_s(63)
+    assert rp.forrestal_s(63e6) == pytest.approx(82.6 * 63**-0.544)
+
+
+@pytest.mark.parametrize("data_dir", [123, 3.5])
+def test_case_data_dir_of_the_wrong_type(data_dir):
+    with pytest.raises(TypeError, match="^data_dir must be a folder path"):
+        case(3, data_dir)

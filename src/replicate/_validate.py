@@ -73,7 +73,11 @@ def array(name: str, value, unit: str = "") -> np.ndarray:
         raise InputTypeError(
             f"{allowed} (a scalar or a regular array), got {value!r:.60}"
         ) from None
-    if v.dtype.kind not in "iuf":
+    # numpy turns [True, 800.0] into [1.0, 800.0]: look at the elements of a list
+    mixed = v.ndim and not isinstance(value, np.ndarray)
+    if v.dtype.kind not in "iuf" or (
+        mixed and any(isinstance(x, (bool, np.bool_)) for x in np.asarray(value, object).flat)
+    ):
         raise InputTypeError(f"{allowed}, got {value!r:.60} ({v.dtype} values)")
     return v.astype(float)
 
