@@ -435,15 +435,28 @@ def test_text_in_number_column_on_load(copy):
     edit_csv(copy / "shots.csv", 5, "penetration_depth_mm", "deep")
     with pytest.raises(ValueError) as err:
         data.load("shots", copy)
-    assert (
-        str(err.value)
-        == "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep' is not a finite number"
+    assert str(err.value) == (
+        "shots.csv row 4 (line 5), column penetration_depth_mm: 'deep': type error "
+        '(type is "number/default")'
     )
     edit_csv(copy / "cases.csv", 2, "case", "3.0")
     with pytest.raises(
-        ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0' is not an integer$"
+        ValueError, match=r"^cases.csv row 1 \(line 2\), column case: '3.0': type error"
     ):
         data.load("cases", copy)
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-Infinity", "1e999"])
+def test_non_finite_number_on_load(copy, value):
+    """frictionless reads these as numbers (a range constraint would catch them; value has none):
+    the loader refuses them, no measurement is one."""
+    edit_csv(copy / "paper_constants.csv", 2, "value", value)
+    with pytest.raises(
+        ValueError,
+        match=rf"^paper_constants.csv row 1 \(line 2\), column value: '{value}' is not a "
+        "finite number$",
+    ):
+        data.load("paper_constants", copy)
 
 
 def test_duplicated_shot(copy):
@@ -495,7 +508,9 @@ def test_required_cell_and_short_row(copy):
     lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
     lines[2] = lines[2].rsplit(",", 1)[0] + "\n"
     path.write_text("".join(lines), encoding="utf-8")
-    with pytest.raises(ValueError, match=r"^cases.csv row 2 \(line 3\): 17 cells, the header 18"):
+    with pytest.raises(
+        ValueError, match=r"^cases.csv row 2 \(line 3\), column source: missing cell"
+    ):
         data.load("cases", copy)
 
 
@@ -506,7 +521,7 @@ def test_wrong_column_order(copy):
     )
     with pytest.raises(
         ValueError,
-        match=r"^cases.csv line 1 \(header\), column label: column 1 is 'label', expected 'case'",
+        match=r"^cases.csv line 1 \(header\), column case: header 'label': incorrect label",
     ):
         data.load("cases", copy)
 
@@ -708,7 +723,7 @@ def test_trailing_extra_column_is_named(copy):
     path.write_text("\n".join([lines[0] + ",extra"] + [ln + ",1" for ln in lines[1:]]) + "\n")
     with pytest.raises(
         ValueError,
-        match=r"^cases.csv line 1 \(header\), column extra: column 19 is not in the schema",
+        match=r"^cases.csv line 1 \(header\), column extra: header 'extra': extra label",
     ):
         data.load("cases", copy)
 

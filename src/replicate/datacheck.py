@@ -1,10 +1,7 @@
-"""Checks of the data package: the Table Schema by ``frictionless``, then the project's own rules.
+"""The data package's checks that a Table Schema cannot make (``frictionless`` makes the others,
+see :func:`replicate.data.validate`).
 
-:func:`schema_problems` runs Frictionless Data's validator (``frictionless``, pinned in
-``requirements.txt``) on ``datapackage.json``: field types, required cells, ranges, enums,
-patterns, unique fields, primary keys, the header, blank and ragged rows. It reports every error.
-
-:func:`project_problems` checks, on the loaded SI tables, what a Table Schema cannot say:
+:func:`project_problems` checks, on the loaded SI tables:
 
 * descriptor: every resource has a primary key and sources with a title; a ``commit`` is a
   40-digit git hash and a ``sha256`` 64 hex digits;
@@ -29,10 +26,8 @@ line, and the column.
 
 from __future__ import annotations
 
-import copy
 import math
 import re
-from pathlib import Path
 
 import pandas as pd
 
@@ -44,7 +39,6 @@ __all__ = [
     "PAPER_UNITS",
     "compare_transcription",
     "project_problems",
-    "schema_problems",
 ]
 
 #: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
@@ -59,7 +53,6 @@ PAPER_UNITS = {
     "1": ("1", 1.0),
 }
 
-DESCRIPTOR = "datapackage.json"
 # Projectile parameter -> its column in the CSV of each table that describes projectiles.
 _PROJECTILE_COLUMNS = {
     "shots": dict(zip(
@@ -75,50 +68,6 @@ _PROJECTILE_COLUMNS = {
 }  # fmt: skip
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
-
-
-def schema_problems(desc: dict, data_dir: Path) -> list[str]:
-    """Validate a data package against its Table Schemas with ``frictionless``.
-
-    Parameters
-    ----------
-    desc : dict
-        The descriptor, as ``replicate.data.read_descriptor`` checked it: its resources are
-        files of ``data_dir``, nothing is fetched.
-    data_dir : Path
-        The data folder. frictionless gets it as ``basepath`` and the descriptor as a dict, so
-        that no character of the folder's path (``? # * [``) is read as a URL or a glob.
-
-    Returns
-    -------
-    list of str
-        Every error, one line each (``"shots.csv row 12 (line 13), column crh: ..."``); empty if
-        the package is valid.
-    """
-    import frictionless  # imported here: 0.25 s, needed only when validating
-
-    report = frictionless.Package(copy.deepcopy(desc), basepath=str(data_dir)).validate()
-    problems = [f"{DESCRIPTOR}: {e.message}" for e in report.errors]
-    for task in report.tasks:
-        problems += [_message(Path(task.place).name, e) for e in task.errors]
-    return problems
-
-
-def _message(fname: str, error) -> str:
-    row = getattr(error, "row_number", None)
-    col = getattr(error, "field_name", None)
-    if row is not None:
-        where = f"{fname} row {row - 1} (line {row})"
-    elif col is not None:
-        where = f"{fname} line 1 (header)"
-    else:
-        where = fname
-    if col:
-        where += f", column {col}"
-    cell = getattr(error, "cell", None)
-    label = getattr(error, "label", None)
-    shown = f"{cell!r}: " if cell else (f"header {label!r}: " if label and row is None else "")
-    return f"{where}: {shown}{error.title.lower()}" + (f" ({error.note})" if error.note else "")
 
 
 def _where(fname: str, index: int, column: str) -> str:
