@@ -25,8 +25,32 @@ class Target:
         Unconfined compressive strength f_c (the paper's Y_t) in Pa, within
         :data:`STRENGTH_RANGE`.
     mohs : float or None
-        Mohs hardness of the aggregate (1 to 10): 7 for quartz, 3 for limestone. Required by the
-        abrasion law, Eq. (2); may be None for rigid-projectile runs.
+        Mohs hardness of the aggregate (1 to 10). Required by the abrasion law, Eq. (2); may be
+        None for rigid-projectile runs.
+
+    Notes
+    -----
+    Mohs hardness is a property of minerals, and an aggregate rock takes that of the mineral that
+    makes most of it. The scale's own reference minerals and the hardness of common rock-forming
+    minerals (C. Klein and B. Dutrow, *Manual of Mineral Science*, 23rd ed., Wiley, 2007) give:
+
+    ====================================  =========  ==========================================
+    aggregate                             Mohs       dominant minerals
+    ====================================  =========  ==========================================
+    quartzite, quartz sand and gravel     7          quartz (reference mineral 7); the paper's
+                                                     case 3
+    granite, granitic gravel              6-7        quartz 7, feldspar 6 (orthoclase is
+                                                     reference mineral 6)
+    basalt, diabase                       about 6    plagioclase 6, pyroxene 5-6
+    dolomite                              3.5-4      dolomite 3.5-4
+    limestone, marble                     3          calcite (reference mineral 3); the paper's
+                                                     case 5
+    ====================================  =========  ==========================================
+
+    Test reports rarely state the aggregate's mineralogy. When it is unknown, do not pick one
+    value: run the model at Moh 3 and Moh 7 (limestone to quartz, the softest and the hardest of
+    the common aggregates) and report the band between the two depths, as the book's
+    beyond-validation chapter does; the band widens with the striking velocity.
     """
 
     density: float
