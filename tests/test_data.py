@@ -530,6 +530,19 @@ def test_wrong_column_order(copy):
 # broken copies: what the standard cannot say
 
 
+def test_flag_vocabulary_and_pattern_must_agree(copy):
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    data.field(desc["resources"][0], "flags")["vocabulary"].append(
+        {"value": "new_tag", "description": "added to the vocabulary, not to the pattern"}
+    )
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    with pytest.raises(
+        ValueError, match=r"^datapackage.json resource shots, field flags: the pattern is not"
+    ):
+        data.validate(copy)
+
+
 def test_missing_source_in_descriptor(copy):
     path = copy / "datapackage.json"
     desc = json.loads(path.read_text(encoding="utf-8"))

@@ -1,36 +1,22 @@
 """The project's data tables, loaded in SI units from the data package shipped with the package.
 
-The data package is a Frictionless Data Package, ``datapackage.json`` and five tidy CSV tables
-(one ``tabular-data-resource`` with a Table Schema each):
-
-``shots``
-    96 depth-of-penetration shots, copied verbatim from a secondary compilation in the units it
-    publishes (mm, MPa, ...), with the project's columns ``shot_id``, ``set``, ``paper_case``,
-    ``reference_key``, ``flags``, ``original_shot`` and ``original_table``.
-``cases``
-    The paper's cases 3 and 5 (projectile, target, forcing function, ``c0``), SI units.
-``paper_constants``
-    Constants stated in the paper (``c0``, ``p``, ``q``, ``A``, ``B``, ``C``, ``mu``), in SI and as printed.
-``second_transcription``
-    An independent transcription of 18 of the shots from the original articles' tables, verbatim,
-    with the ``shots.csv`` row each matches.
-``mass_loss``
-    Per-shot relative mass loss against striking velocity. Empty: no source of these numbers could
-    be reached. Rows are added only by :func:`replicate.digitize.import_wpd`.
-
-Where the files live: inside the package, at ``replicate/datapackage`` (found with
-:mod:`importlib.resources`, so an installed wheel carries them). In the repository that folder is
-a symbolic link to the top-level ``data/``, the one copy that is edited and committed.
+The data package is a Frictionless Data Package: ``datapackage.json`` and five tidy CSV tables,
+each a ``tabular-data-resource`` with a Table Schema (provenance in ``data/README.md``):
+``shots`` (96 depth-of-penetration shots, verbatim from a secondary compilation in its units, with
+the project's columns), ``cases`` (the paper's cases 3 and 5, SI), ``paper_constants`` (in SI and
+as printed), ``second_transcription`` (18 shots from the original articles' tables) and
+``mass_loss`` (empty: no source could be reached; rows come only from
+:func:`replicate.digitize.import_wpd`). The folder is ``replicate/datapackage`` (found with
+:mod:`importlib.resources`, so a wheel carries it); in the repository a link to ``data/``.
 
 ``frictionless`` reads the tables: the Table Schema's types, required cells, ranges, enums and
 patterns, the header and the cell counts. This module adds what the standard cannot say, before
 frictionless sees anything: files are UTF-8 without BOM or NUL bytes, the descriptor names five
 files of its own folder with inline schemas (nothing is fetched or opened elsewhere), and every
 numeric field's unit is the one its name ends in (``_mm``: ``mm``), the unit :func:`load`
-converts from. :func:`validate` also checks the whole package (unique and primary keys) and runs
-:mod:`replicate.datacheck`. Every problem is a :class:`ValueError` whose message names the file,
-the data row (1-based, header not counted) and its line, the column, the bad value and what is
-allowed, e.g.::
+converts from. :func:`validate` also checks keys and runs :mod:`replicate.datacheck`. Every
+problem is a :class:`ValueError` naming the file, the data row (1-based, header not counted) and
+its line, the column, the bad value and what is allowed, e.g.::
 
     shots.csv row 12 (line 13), column striking_velocity_m_s: '-850': constraint error
     (constraint "minimum" is "0")
@@ -72,18 +58,8 @@ DESCRIPTOR = "datapackage.json"
 TABLES = ("shots", "cases", "paper_constants", "second_transcription", "mass_loss")
 #: Unit of a numeric field -> (SI unit, factor to SI). A field's name ends in its unit (``/`` and
 #: spaces as ``_``, no ``^``: ``kg/m^3`` is ``_kg_m3``), dimensionless fields ("1") in none.
-UNITS = {
-    "1": ("1", 1.0),
-    "mm": ("m", 1e-3),
-    "m": ("m", 1.0),
-    "m^2": ("m^2", 1.0),
-    "kg": ("kg", 1.0),
-    "kg/m^3": ("kg/m^3", 1.0),
-    "MPa": ("Pa", 1e6),
-    "Pa": ("Pa", 1.0),
-    "Pa s/m": ("Pa s/m", 1.0),
-    "m/s": ("m/s", 1.0),
-    "s^2/m^2": ("s^2/m^2", 1.0),
+UNITS = {"mm": ("m", 1e-3), "MPa": ("Pa", 1e6)} | {
+    u: (u, 1.0) for u in ("1", "m", "m^2", "kg", "kg/m^3", "Pa", "Pa s/m", "m/s", "s^2/m^2")
 }
 # paper_constants' value and paper_value: the unit of each row is in another column.
 _PER_ROW = "per row: see field "

@@ -5,7 +5,7 @@ see :func:`replicate.data.validate`).
 
 * descriptor: every resource has a primary key and sources with a title; a ``commit`` is a
   40-digit git hash and a ``sha256`` 64 hex digits;
-* ``shots.flags``: each tag from the field's ``vocabulary``, none repeated;
+* ``shots.flags``: no tag repeated (the schema's pattern admits only the vocabulary's tags);
 * no row repeats another in every column but the primary key (a row pasted twice);
 * plausibility, for unit slips a range cannot catch: a striking velocity of 0, or one below
   :data:`KM_S_BELOW` m/s (km/s written in a m/s column); a depth below :data:`M_IN_MM_BELOW` mm
@@ -127,20 +127,20 @@ def _descriptor(desc: dict) -> list[str]:
 
 
 def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
+    """The flags' pattern (checked by frictionless) admits exactly the vocabulary's tags; no tag
+    is given twice."""
     fld = next(f for f in res["schema"]["fields"] if f["name"] == "flags")
-    allowed = [v["value"] for v in fld["vocabulary"]]
+    sep, tags = fld.get("separator", ";"), "|".join(v["value"] for v in fld["vocabulary"])
     out = []
-    for i, text in enumerate(shots["flags"]):
-        tags = text.split(fld.get("separator", ";")) if text else []
-        for tag in dict.fromkeys(tags):
-            if tag not in allowed:
-                out.append(
-                    f"{_where('shots.csv', i, 'flags')}: {tag!r} is not in the vocabulary "
-                    f"({', '.join(allowed)})"
-                )
-            elif tags.count(tag) > 1:
-                out.append(f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once")
-    return out
+    if fld.get("constraints", {}).get("pattern") != f"({tags})({sep}({tags}))*":
+        out.append("datapackage.json resource shots, field flags: the pattern is not the tags of "
+                   f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
+    return out + [
+        f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once"
+        for i, text in enumerate(shots["flags"])
+        for tag in dict.fromkeys(text.split(sep) if text else [])
+        if text.split(sep).count(tag) > 1
+    ]
 
 
 def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
