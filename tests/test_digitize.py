@@ -386,7 +386,12 @@ def test_directory_and_huge_input_are_refused_up_front(tmp_path, copy):
 
 @pytest.mark.parametrize(
     ("kwargs", "name"),
-    [({"figure": 123}, "figure"), ({"source": b"x"}, "source"), ({"data_dir": 123}, "data_dir")],
+    [
+        ({"figure": 123}, "figure"),
+        ({"source": b"x"}, "source"),
+        ({"data_dir": 123}, "data_dir"),
+        ({"paper_case": "3"}, "paper_case"),
+    ],
 )
 def test_wrong_argument_types_are_type_errors(copy, kwargs, name):
     args = {"source": "SYNTHETIC", "data_dir": copy} | kwargs

@@ -309,7 +309,8 @@ def import_wpd(
     Raises
     ------
     TypeError
-        If ``path``, ``data_dir``, ``source`` or ``figure`` is not of the type given above.
+        If ``path``, ``data_dir``, ``source``, ``figure`` or ``paper_case`` is not of the type
+        given above.
     ValueError
         On malformed input (see :func:`read_wpd`), an unknown set, quantity or unit, a mass loss
         above 1, a velocity beyond the schema's range, a case or key that contradicts the set,
@@ -328,6 +329,8 @@ def import_wpd(
         )
     if y_unit not in Y_UNITS:
         raise ValueError(f"{path}: unknown y unit {y_unit!r} (allowed: {', '.join(Y_UNITS)})")
+    if paper_case is not None and (isinstance(paper_case, bool) or not isinstance(paper_case, int)):
+        raise check.InputTypeError(f"paper_case must be an integer or None, got {paper_case!r:.60}")
     points = read_wpd(path)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     with contextlib.nullcontext() if dry_run else _locked(ddir):
