@@ -53,19 +53,8 @@ PAPER_UNITS = {
     "1": ("1", 1.0),
 }
 
-# Projectile parameter -> its column in the CSV of each table that describes projectiles.
-_PROJECTILE_COLUMNS = {
-    "shots": dict(zip(
-        ("mass", "diameter", "length", "crh", "density", "yield_strength"),
-        ("projectile_mass_kg", "projectile_diameter_mm", "projectile_length_mm", "crh",
-         "projectile_density_kg_m3", "projectile_yield_MPa"),
-    )),
-    "cases": dict(zip(
-        ("mass", "diameter", "length", "crh", "density", "yield_strength"),
-        ("projectile_mass_kg", "projectile_diameter_m", "projectile_length_m", "crh",
-         "projectile_density_kg_m3", "projectile_yield_strength_Pa"),
-    )),
-}  # fmt: skip
+# Projectile's parameters, in the order of adapters.PROJECTILE_KEYS (their loaded columns).
+_PARAMETERS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
@@ -79,7 +68,7 @@ def _fmt(value: float) -> str:
 
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
-    """The project's checks on a package that passed :func:`schema_problems`.
+    """The project's checks on a package that passed its Table Schema (``replicate.data.validate``).
 
     Parameters
     ----------
@@ -98,7 +87,7 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
         _descriptor(desc)
         + _vocabulary(res["shots"], tables["shots"])
         + [p for name in res for p in _repeated_rows(res[name], tables[name], res[name]["path"])]
-        + _plausibility(tables)
+        + _plausibility(res, tables)
         + _paper_constants(tables["paper_constants"])
         + _cross_tables(res, tables)
         + _transcription(tables["shots"], tables["second_transcription"])
@@ -162,7 +151,7 @@ def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
     return out
 
 
-def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
+def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     out = []
     for name, vcol, fname in (
         ("shots", "striking_velocity_m_s", "shots.csv"),
@@ -182,7 +171,11 @@ def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
                 f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
-    for name, columns in _PROJECTILE_COLUMNS.items():
+    from .data import _loaded_name  # data imports this module
+
+    for name in ("shots", "cases"):
+        csv_name = {_loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
+        columns = {p: csv_name[k] for p, k in zip(_PARAMETERS, PROJECTILE_KEYS)}
         for i, row in tables[name].iterrows():
             if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):
                 continue  # an incomplete projectile: the schema says which cells may be empty

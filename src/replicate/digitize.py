@@ -1,28 +1,20 @@
 """Import WebPlotDigitizer exports of mass-loss plots into the data package's ``mass_loss.csv``.
 
-The per-shot mass loss of the paper's Figs. 1, 2 and 4 (refs. [6], [7], [13]) is not available in
-any reachable source, so ``data/mass_loss.csv`` ships with its schema and no rows. The only way
-to add rows is to digitize a calibrated plot of relative mass loss dm/m0 against striking
-velocity Vs (or Vs^2) with WebPlotDigitizer, export the points as CSV and import them here, which
-records for every point where it came from (``source``, ``digitized_from``, the file name, its
-sha256, the line, the raw x and y as written and their units).
+The per-shot mass loss of the paper's Figs. 1, 2 and 4 (refs. [6], [7], [13]) is in no reachable
+source, so ``data/mass_loss.csv`` ships with no rows. Rows are added only by digitizing a
+calibrated plot of dm/m0 against Vs (or Vs^2) with WebPlotDigitizer and importing its CSV export
+here, which records where every point came from (``source``, ``digitized_from``, the file name
+and sha256, the line, the raw x and y and their units).
 
-Accepted input: at most :data:`MAX_INPUT_BYTES` of comma-separated UTF-8 text (a byte-order mark
-is skipped: this is a foreign export, unlike the data package's own files), LF or CRLF line
-endings, two columns ``x,y`` per line, without a header or with WebPlotDigitizer's (a line
-``X,Y``, optionally after a line with the data set's name). Blank lines are ignored. Anything
-else is refused with a one-line ``ValueError`` naming the file, the line and the problem.
-
-An import cannot lose rows. It holds an exclusive lock (``fcntl.flock`` on :data:`LOCK_NAME` in
-the data folder) from reading the package to replacing ``mass_loss.csv``, so a second import
-into the same folder waits and then sees the first one's rows. Under the lock the new rows are
-appended to a copy of the package in a temporary folder and the whole copy is validated
-(:func:`replicate.data.validate`); only then is ``mass_loss.csv`` replaced, atomically (a
-temporary file renamed over it). A failed import leaves the table as it was. The temporary
-folder is removed on every exit; one left by a killed run (its name holds the process id) is
-removed by the next import. Points are compared by content, not by file: a point is a duplicate
-if its set (or the same file) holds a point within :data:`TOLERANCE` of it in both striking
-velocity and mass loss, whatever the file's line endings, header or units.
+An import cannot lose rows: it holds an exclusive lock (``fcntl.flock`` on :data:`LOCK_NAME` in
+the data folder) from reading the package to replacing ``mass_loss.csv``, so a concurrent import
+waits and then sees the first one's rows. Under the lock the new rows are appended to a copy of
+the package in a temporary folder, the copy is validated (:func:`replicate.data.validate`), and
+only then is ``mass_loss.csv`` replaced atomically (a temporary file renamed over it). The
+temporary folder is removed on every exit; one left by a killed run (its name holds the process
+id) is removed by the next import. A point is refused if its set, or the same file, holds one
+within :data:`TOLERANCE` in both striking velocity and mass loss, whatever the file's line
+endings, header or units.
 
 Example (command line)::
 
@@ -92,10 +84,15 @@ def _path(name: str, value) -> Path:
 def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
     """Read a WebPlotDigitizer CSV export.
 
+    Accepted: at most :data:`MAX_INPUT_BYTES` of UTF-8 text (a byte-order mark is skipped: a
+    foreign export, unlike the package's own files), LF or CRLF line endings, ``x,y`` per line,
+    with no header or WebPlotDigitizer's (``X,Y``, optionally after a line naming the data set).
+    Blank lines are ignored.
+
     Parameters
     ----------
     path : str or Path
-        The exported file, at most :data:`MAX_INPUT_BYTES`.
+        The exported file.
 
     Returns
     -------
