@@ -810,3 +810,17 @@ def test_mass_in_grams_in_a_shot_row_is_named(copy):
         "shots.csv row 12 (line 13), column projectile_mass_kg: mass 904 kg: values are in kg"
     )
     assert "did you mean 904e-3 (g)?" in str(err.value)
+
+
+@pytest.mark.parametrize(("table", "column"), [("shots", "cited_article"), ("cases", "shots_set")])
+def test_column_renamed_in_schema_and_csv_is_named(copy, table, column):
+    """Valid for the standard, but the loader and the project's checks need the column."""
+    path = copy / "datapackage.json"
+    desc = json.loads(path.read_text(encoding="utf-8"))
+    data.field(data.resource(desc, table), column)["name"] = "renamed"
+    path.write_text(json.dumps(desc), encoding="utf-8")
+    csv_path = copy / f"{table}.csv"
+    lines = csv_path.read_text(encoding="utf-8").split("\n", 1)
+    csv_path.write_text(lines[0].replace(column, "renamed") + "\n" + lines[1], encoding="utf-8")
+    with pytest.raises(ValueError, match=column):
+        data.validate(copy)

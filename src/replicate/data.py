@@ -228,8 +228,12 @@ def resource(desc: dict, name: str) -> dict:
 
 
 def field(res: dict, name: str) -> dict:
-    """The field ``name`` of a resource's schema (a dict with ``type``, ``constraints``, ...)."""
-    return next(f for f in res["schema"]["fields"] if f["name"] == name)
+    """The field ``name`` of a resource's schema (a dict with ``type``, ``constraints``, ...);
+    ``ValueError`` if the schema has none."""
+    found = [f for f in res["schema"]["fields"] if f["name"] == name]
+    if not found:
+        raise ValueError(f"{DESCRIPTOR} resource {res['name']}: no field {name!r} in the schema")
+    return found[0]
 
 
 def _message(fname: str, error) -> str:
@@ -328,6 +332,11 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
         else:
             out[fld["name"]] = pd.Series(["" if v is None else str(v) for v in cells], dtype=str)
     frame = pd.DataFrame(out).rename(columns={f["name"]: _loaded_name(f) for f in fields})
+    if name == "shots" and set(_SHOTS_ORDER) - set(frame.columns):
+        raise ValueError(
+            f"{DESCRIPTOR} resource shots: no field loads as "
+            f"{', '.join(sorted(set(_SHOTS_ORDER) - set(frame.columns)))}"
+        )
     return frame[_SHOTS_ORDER] if name == "shots" else frame
 
 
@@ -367,7 +376,10 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
         problems += [_message(Path(task.place).name, e) for e in task.errors]
     if not problems:
         tables = {n: load(n, ddir) for n in TABLES}
-        problems = datacheck.project_problems(desc, tables)
+        try:
+            problems = datacheck.project_problems(desc, tables)
+        except KeyError as exc:  # a column renamed in both schema and CSV: the checks need it
+            problems = [f"{DESCRIPTOR}: the project's checks need the column {exc}, missing"]
     if problems:
         raise ValueError("\n".join(problems))
     return {n: len(t) for n, t in tables.items()}

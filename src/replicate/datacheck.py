@@ -59,6 +59,14 @@ _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
 
+def _field(res: dict, name: str) -> dict:
+    """The field ``name`` of a resource; KeyError (reported by the caller) if it has none."""
+    for f in res["schema"]["fields"]:
+        if f["name"] == name:
+            return f
+    raise KeyError(name)
+
+
 def _where(fname: str, index: int, column: str) -> str:
     return f"{fname} row {index + 1} (line {index + 2}), column {column}"
 
@@ -118,7 +126,7 @@ def _descriptor(desc: dict) -> list[str]:
 def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
     """The flags' pattern (checked by frictionless) admits exactly the vocabulary's tags; no tag
     is given twice."""
-    fld = next(f for f in res["schema"]["fields"] if f["name"] == "flags")
+    fld = _field(res, "flags")
     sep, tags = fld.get("separator", ";"), "|".join(v["value"] for v in fld["vocabulary"])
     out = []
     if fld.get("constraints", {}).get("pattern") != f"({tags})({sep}({tags}))*":
@@ -226,7 +234,7 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                 )
     present = sorted(shots["set"].unique())
     for name, fld in (("shots", "set"), ("cases", "shots_set"), ("mass_loss", "set")):
-        f = next(f for f in res[name]["schema"]["fields"] if f["name"] == fld)
+        f = _field(res[name], fld)
         enum = sorted(f.get("constraints", {}).get("enum", []))
         if enum != present:
             out.append(
