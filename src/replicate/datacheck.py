@@ -1,19 +1,17 @@
-"""Checks of the data package: the Table Schema by ``frictionless``, then the project's own rules.
+"""The data package's checks that a Table Schema cannot make (``frictionless`` makes the others,
+see :func:`replicate.data.validate`).
 
-:func:`schema_problems` runs Frictionless Data's validator (``frictionless``, pinned in
-``requirements.txt``) on ``datapackage.json``: field types, required cells, ranges, enums,
-patterns, unique fields, primary keys, the header, blank and ragged rows. It reports every error.
-
-:func:`project_problems` checks, on the loaded SI tables, what a Table Schema cannot say:
+:func:`project_problems` checks, on the loaded SI tables:
 
 * descriptor: every resource has a primary key and sources with a title; a ``commit`` is a
   40-digit git hash and a ``sha256`` 64 hex digits;
-* ``shots.flags``: each tag from the field's ``vocabulary``, none repeated;
+* ``shots.flags``: no tag repeated (the schema's pattern admits only the vocabulary's tags);
 * no row repeats another in every column but the primary key (a row pasted twice);
 * plausibility, for unit slips a range cannot catch: a striking velocity of 0, or one below
   :data:`KM_S_BELOW` m/s (km/s written in a m/s column); a depth below :data:`M_IN_MM_BELOW` mm
-  in a mm column (metres written in a mm column); a projectile no longer than its tangent-ogive
-  nose, l = a sqrt(4 psi - 1) (a CRH or a length in the wrong unit);
+  in a mm column (metres written in a mm column); every complete projectile row of ``shots``
+  and ``cases`` is a :class:`replicate.Projectile` (its checks and unit-slip hints: a mass in g
+  given as kg, a length shorter than the nose, ...);
 * ``paper_constants``: ``value`` is ``paper_value`` converted from ``paper_unit``;
 * agreement between tables: one ``paper_case`` and one ``reference_key`` per set; the sets
   enumerated in the schemas are the sets of ``shots.csv``; each case's ``shots_set`` holds the
@@ -30,9 +28,10 @@ from __future__ import annotations
 
 import math
 import re
-from pathlib import Path
 
 import pandas as pd
+
+from .adapters import PROJECTILE_KEYS, shot_projectile
 
 __all__ = [
     "KM_S_BELOW",
@@ -40,7 +39,6 @@ __all__ = [
     "PAPER_UNITS",
     "compare_transcription",
     "project_problems",
-    "schema_problems",
 ]
 
 #: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
@@ -55,49 +53,18 @@ PAPER_UNITS = {
     "1": ("1", 1.0),
 }
 
+# Projectile's parameters, in the order of adapters.PROJECTILE_KEYS (their loaded columns).
+_PARAMETERS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
 
-def schema_problems(descriptor: str | Path) -> list[str]:
-    """Validate a data package against its Table Schemas with ``frictionless``.
-
-    Parameters
-    ----------
-    descriptor : str or Path
-        Path of ``datapackage.json``.
-
-    Returns
-    -------
-    list of str
-        Every error, one line each (``"shots.csv row 12 (line 13), column crh: ..."``); empty if
-        the package is valid.
-    """
-    import frictionless  # imported here: 0.25 s, needed only when validating
-
-    path = Path(descriptor)
-    report = frictionless.validate(str(path))
-    problems = [f"{path.name}: {e.message}" for e in report.errors]
-    for task in report.tasks:
-        problems += [_message(Path(task.place).name, e) for e in task.errors]
-    return problems
-
-
-def _message(fname: str, error) -> str:
-    row = getattr(error, "row_number", None)
-    col = getattr(error, "field_name", None)
-    if row is not None:
-        where = f"{fname} row {row - 1} (line {row})"
-    elif col is not None:
-        where = f"{fname} line 1 (header)"
-    else:
-        where = fname
-    if col:
-        where += f", column {col}"
-    cell = getattr(error, "cell", None)
-    label = getattr(error, "label", None)
-    shown = f"{cell!r}: " if cell else (f"header {label!r}: " if label and row is None else "")
-    return f"{where}: {shown}{error.title.lower()}" + (f" ({error.note})" if error.note else "")
+def _field(res: dict, name: str) -> dict:
+    """The field ``name`` of a resource; KeyError (reported by the caller) if it has none."""
+    for f in res["schema"]["fields"]:
+        if f["name"] == name:
+            return f
+    raise KeyError(name)
 
 
 def _where(fname: str, index: int, column: str) -> str:
@@ -109,7 +76,7 @@ def _fmt(value: float) -> str:
 
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
-    """The project's checks on a package that passed :func:`schema_problems`.
+    """The project's checks on a package that passed its Table Schema (``replicate.data.validate``).
 
     Parameters
     ----------
@@ -128,7 +95,7 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
         _descriptor(desc)
         + _vocabulary(res["shots"], tables["shots"])
         + [p for name in res for p in _repeated_rows(res[name], tables[name], res[name]["path"])]
-        + _plausibility(tables)
+        + _plausibility(res, tables)
         + _paper_constants(tables["paper_constants"])
         + _cross_tables(res, tables)
         + _transcription(tables["shots"], tables["second_transcription"])
@@ -157,20 +124,20 @@ def _descriptor(desc: dict) -> list[str]:
 
 
 def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
-    fld = next(f for f in res["schema"]["fields"] if f["name"] == "flags")
-    allowed = [v["value"] for v in fld["vocabulary"]]
+    """The flags' pattern (checked by frictionless) admits exactly the vocabulary's tags; no tag
+    is given twice."""
+    fld = _field(res, "flags")
+    sep, tags = fld.get("separator", ";"), "|".join(v["value"] for v in fld["vocabulary"])
     out = []
-    for i, text in enumerate(shots["flags"]):
-        tags = text.split(fld.get("separator", ";")) if text else []
-        for tag in dict.fromkeys(tags):
-            if tag not in allowed:
-                out.append(
-                    f"{_where('shots.csv', i, 'flags')}: {tag!r} is not in the vocabulary "
-                    f"({', '.join(allowed)})"
-                )
-            elif tags.count(tag) > 1:
-                out.append(f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once")
-    return out
+    if fld.get("constraints", {}).get("pattern") != f"({tags})({sep}({tags}))*":
+        out.append("datapackage.json resource shots, field flags: the pattern is not the tags of "
+                   f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
+    return out + [
+        f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once"
+        for i, text in enumerate(shots["flags"])
+        for tag in dict.fromkeys(text.split(sep) if text else [])
+        if text.split(sep).count(tag) > 1
+    ]
 
 
 def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
@@ -192,7 +159,7 @@ def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
     return out
 
 
-def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
+def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     out = []
     for name, vcol, fname in (
         ("shots", "striking_velocity_m_s", "shots.csv"),
@@ -212,19 +179,19 @@ def _plausibility(tables: dict[str, pd.DataFrame]) -> list[str]:
                 f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
-    for name, lcol, fname in (
-        ("shots", "projectile_length_mm", "shots.csv"),
-        ("cases", "projectile_length_m", "cases.csv"),
-    ):
-        t = tables[name]
-        nose = 0.5 * t["projectile_diameter_m"] * (4.0 * t["crh"] - 1.0).clip(lower=0.0) ** 0.5
-        for i in t.index[t["projectile_length_m"] <= nose]:
-            out.append(
-                f"{_where(fname, int(i), lcol)}: projectile length "
-                f"{_fmt(t.at[i, 'projectile_length_m'])} m is not longer than its nose "
-                f"({_fmt(nose[i])} m for diameter {_fmt(t.at[i, 'projectile_diameter_m'])} m, "
-                f"CRH {_fmt(t.at[i, 'crh'])}): a length or CRH in the wrong unit?"
-            )
+    from .data import _loaded_name  # data imports this module
+
+    for name in ("shots", "cases"):
+        csv_name = {_loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
+        columns = {p: csv_name[k] for p, k in zip(_PARAMETERS, PROJECTILE_KEYS)}
+        for i, row in tables[name].iterrows():
+            if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):
+                continue  # an incomplete projectile: the schema says which cells may be empty
+            try:
+                shot_projectile(row)
+            except ValueError as exc:
+                column = columns[str(exc).split(" ", 1)[0]]
+                out.append(f"{_where(f'{name}.csv', int(i), column)}: {exc} (the row in SI units)")
     return out
 
 
@@ -267,7 +234,7 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                 )
     present = sorted(shots["set"].unique())
     for name, fld in (("shots", "set"), ("cases", "shots_set"), ("mass_loss", "set")):
-        f = next(f for f in res[name]["schema"]["fields"] if f["name"] == fld)
+        f = _field(res[name], fld)
         enum = sorted(f.get("constraints", {}).get("enum", []))
         if enum != present:
             out.append(
