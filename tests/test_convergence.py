@@ -60,17 +60,46 @@ def test_richardson_and_order_reject_bad_ratio_and_order():
 
 
 def test_refined_numerics():
-    assert cv.refined_numerics("nodes", 2).nodes == 4 * Numerics().nodes
-    assert cv.refined_numerics("nodes", 2).dt is None
-    n = cv.refined_numerics("dt", 3, scheme="paper")
-    assert n.dt == pytest.approx(DEFAULT_DT["paper"] / 8)
+    n, opts = cv.refined_numerics("nodes", 2)
+    assert n.nodes == 4 * Numerics().nodes and n.dt is None and opts == {}
+    n, opts = cv.refined_numerics("dt", 3, scheme="paper")
+    assert n.dt == pytest.approx(DEFAULT_DT["paper"] / 8) and opts == {}
     assert n.nodes == Numerics().nodes
-    g = cv.refined_numerics("dt", 1, scheme="godunov")
+    g, opts = cv.refined_numerics("dt", 1, scheme="godunov")
     assert g.dt == pytest.approx(DEFAULT_DT["godunov"] / 2)
-    assert g.cfl == pytest.approx(Numerics().cfl / 2)
-    assert cv.refined_numerics("dt", 0, scheme="godunov").dt == DEFAULT_DT["godunov"]
+    assert opts == {"cfl": pytest.approx(0.25)}  # the scheme option, halved with dt
+    assert cv.refined_numerics("dt", 2, scheme="godunov", options={"cfl": 0.4})[1]["cfl"] == 0.1
+    assert cv.refined_numerics("dt", 0, scheme="godunov")[0].dt == DEFAULT_DT["godunov"]
     with pytest.raises(ValueError, match="parameter"):
         cv.refined_numerics("cells", 1)
+
+
+def test_converged_needs_every_level_valid_and_the_last_two_agreeing():
+    assert cv.converged([1.0, 1.01, 1.0101], [True] * 3)
+    assert not cv.converged([1.0, 1.01, 1.03], [True] * 3)  # the last two differ by 2 %
+    # the finer level folds: the coarser levels agree perfectly, but that is no convergence
+    assert not cv.converged([1.0, 1.0, 1.0], [True, True, False])
+    with pytest.raises(ValueError, match="two or more levels"):
+        cv.converged([1.0], [True])
+
+
+def test_a_run_that_folds_at_the_finest_level_is_not_converged():
+    # the pinned paper scheme under the sliding law, case 3 at 1024 m/s: valid at 64 and 128
+    # nodes (1.3 % apart), folded at 256; the summary must not call it converged
+    runs = cv.refinement_runs(
+        3,
+        [1024.0],
+        parameter="nodes",
+        levels=3,
+        scheme="paper",
+        base=Numerics(nodes=64, dt=1.25e-7),
+        law="sliding",
+        junction="pinned",
+    )
+    assert runs["valid"].tolist() == [True, True, False]
+    assert runs["reason"].iloc[-1] == "folded contour"
+    table = cv.summarize(runs, rtol=0.5)  # even a loose tolerance: the finest level is invalid
+    assert not table["all_valid"].any() and not table["converged"].any()
 
 
 def test_summarize_on_synthetic_runs():

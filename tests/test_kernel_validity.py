@@ -82,7 +82,9 @@ def assert_physical(res):
     assert np.all(np.diff(res.z) >= 0) and np.all(np.diff(res.v) <= 0)
     assert np.all(np.diff(res.m) <= MASS_ROUNDING * res.m[0])
     assert 0 <= res.mass_loss < 1 and res.nose.valid
-    assert res.nose.r.max() <= res.nose_initial.r[-1] and res.nose.r[-1] == res.nose_initial.r[-1]
+    assert res.nose.r.max() <= res.nose_initial.r[-1]
+    if res.inputs.get("junction") == "pinned":
+        assert res.nose.r[-1] == res.nose_initial.r[-1]
     assert res.tip_depth == res.depth - res.tip_recession and res.tip_recession >= 0
 
 
@@ -110,31 +112,36 @@ def test_R_B_folds_instead_of_gaining_mass():
 
 
 def test_R_C_junction_on_the_shank_carries_the_load():
-    """Before: 3.61 m, "nose exhausted" while still moving at 237 m/s: the junction node moved
-    inward and the shank face it exposed carried no load. With the junction kept on the shank
-    the run stops (2.05 m) with a physical history and nose. With this friction (0.174) the
-    paper scheme still goes deeper than the rigid projectile (1.82 m); the default scheme
-    does not."""
-    res = run(R_C)
+    """The scheme as printed: the junction node moves inward and the shank face it exposes
+    carries no load; the nose collapses onto the axis while the projectile still moves at
+    237 m/s (3.56 m), and the run says so. With the junction kept on the shank ("pinned") the
+    run stops (2.05 m) with a physical history and nose, and so it does with the annulus
+    loaded ("loaded", 1.79 m). With this friction (0.174) the pinned paper scheme still goes
+    deeper than the rigid projectile (1.82 m); the default scheme does not."""
+    printed = run(R_C)
+    assert printed.reason == "collapsed while moving" and not printed.valid
+    res = run(R_C, junction="pinned")
     assert res.valid
     assert_physical(res)
+    assert_physical(run(R_C, junction="loaded"))
     rigid = run(R_C, abrasion=False)
     godunov = run(R_C, scheme="godunov")
     assert godunov.valid and godunov.depth < rigid.depth < res.depth
 
 
 def test_coarse_step_collapse_is_gone_with_the_junction_on_the_shank():
-    """Before: at dt = 2e-6 s this run eroded every node onto the axis ("nose exhausted")."""
-    res = run(
-        {
-            "projectile": {**P_C3, "crh": 3.0},
-            "target": {"density": 2300.0, "strength": 20e6, "mohs": 10.0},
-            "velocity": 1175.0,
-            "friction": 0.0,
-            "numerics": {"dt": 2e-6, "nodes": 32},
-        }
-    )
-    assert_physical(res)
+    """At dt = 2e-6 s the printed scheme erodes the junction onto the axis and folds (before
+    the breakdown rules: "nose exhausted"); pinned or loaded, the run stops physically."""
+    inputs = {
+        "projectile": {**P_C3, "crh": 3.0},
+        "target": {"density": 2300.0, "strength": 20e6, "mohs": 10.0},
+        "velocity": 1175.0,
+        "friction": 0.0,
+        "numerics": {"dt": 2e-6, "nodes": 32},
+    }
+    assert run(inputs).reason == "folded contour"
+    assert_physical(run(inputs, junction="pinned"))
+    assert_physical(run(inputs, junction="loaded"))
 
 
 # ---------------------------------------------------------------- the breakdown rules one by one
@@ -176,8 +183,8 @@ V_PAPER = np.arange(200.0, 1501.0, 100.0)
 @pytest.mark.parametrize("n", [3, 5])
 @pytest.mark.parametrize("scheme", ["godunov", "paper"])
 def test_paper_inputs_give_valid_runs(n, scheme):
-    """Default numerics, 200-1500 m/s. The literal paper scheme folds its contour for case 3
-    above about 1320 m/s (a zig-zag grows next to the junction), and says so."""
+    """Default numerics, 200-1500 m/s. The paper scheme as printed folds its contour next to
+    the junction for case 3 above 1335-1340 m/s, and says so."""
     c = case(n)
     table = rp.sweep(c.projectile, c.target, V_PAPER, forcing=c.forcing, scheme=scheme)
     folds = (scheme == "paper") & (n == 3) & (V_PAPER > 1320.0)

@@ -273,8 +273,12 @@ def test_bad_target(kwargs, words):
         ({"friction": -0.1}, "friction"),
         ({"scheme": "magic"}, "scheme"),
         ({"scheme": "paper", "tip": "pointed"}, "tip must be one of"),
-        ({"tip": "remesh"}, "tip='remesh' is a tip rule of scheme='paper'"),
+        ({"tip": "remesh"}, "scheme='godunov' takes no option 'tip'"),
         ({"law": "archard"}, "law must be one of"),
+        ({"load": "cap"}, "load must be one of"),
+        ({"cfl": 2.0}, "cfl must be"),
+        ({"integrator": "rk4"}, "integrator must be one of"),
+        ({"scheme": "paper", "cfl": 0.5}, "scheme='paper' takes no option 'cfl'"),
     ],
 )
 def test_bad_simulate_arguments(kwargs, words):
@@ -291,8 +295,8 @@ def test_bad_simulate_arguments(kwargs, words):
         ({"dt": -1e-6}, "dt"),
         ({"nodes": 2}, "nodes"),
         ({"nodes": 10.5}, "nodes"),
-        ({"cfl": 2.0}, "cfl"),
-        ({"integrator": "rk4"}, "integrator"),
+        ({"nodes": 10**12}, "nodes must be at most 4096"),
+        ({"max_steps": 2**63}, "max_steps must be below 2\\*\\*63"),
     ],
 )
 def test_bad_numerics(kwargs, words):

@@ -14,7 +14,7 @@ from replicate.abrasion import PAPER, wear_speed
 from replicate.cases import case
 from replicate.procedure import LAWS, REASONS, TIP_RULES
 from replicate.schemes import paper
-from replicate.stepping import MIRROR, ONE_SIDED, REMESH
+from replicate.schemes.paper import JUNCTIONS, MIRROR, ONE_SIDED, REMESH
 
 C3, C5 = case(3), case(5)
 TEST_SHOTS = [(C3, 1024.0), (C5, 1162.0)]
@@ -56,13 +56,10 @@ def test_mirror_is_the_default_and_bit_identical():
     assert np.array_equal(default.nose.h, mirror.nose.h)
 
 
-def test_godunov_takes_only_mirror():
+def test_godunov_has_no_tip_option():
     c = C3
-    base = rp.simulate(c.projectile, c.target, 700.0, forcing=c.forcing)
-    same = rp.simulate(c.projectile, c.target, 700.0, forcing=c.forcing, tip="mirror")
-    assert same.depth == base.depth and same.mass_loss == base.mass_loss
-    for tip in ("one-sided", "remesh"):
-        with pytest.raises(ValueError, match=rf"tip='{tip}'.*scheme='paper'.*scheme='godunov'"):
+    for tip in TIP_RULES:  # it has no tip node: its slopes are mirror-symmetric about the axis
+        with pytest.raises(TypeError, match=r"scheme='godunov' takes no option 'tip'"):
             rp.simulate(c.projectile, c.target, 700.0, forcing=c.forcing, tip=tip)
     with pytest.raises(ValueError, match="tip"):
         rp.simulate(c.projectile, c.target, 700.0, forcing=c.forcing, scheme="paper", tip="sharp")
@@ -174,6 +171,7 @@ def test_no_converged_tip_rule_of_the_paper_scheme_removes_a_tenth_of_the_depth(
             {
                 "scheme": st.just("paper"),
                 "tip": st.sampled_from(TIP_RULES),
+                "junction": st.sampled_from(JUNCTIONS),
                 "law": st.sampled_from(LAWS),
                 "crater": st.booleans(),
             }

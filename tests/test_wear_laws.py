@@ -146,10 +146,12 @@ def test_sliding_runs_are_valid_and_keep_the_tip_sharp(c, v, scheme):
         scheme=scheme,
     )
     assert df[["tip_depth_m", "mass_loss"]].notna().all().all()
-    # the default scheme stays valid throughout; the paper scheme's contour folds near the
-    # junction at 1500 m/s (measured: above 1040 m/s for case 3, 1300 m/s for case 5) and says so
-    assert df.valid[:3].all() and (df.valid.all() if scheme == "godunov" else not df.valid[3])
-    assert set(df.reason[~df.valid]) <= {"folded contour", "thrust", "mass gain"}
+    # the default scheme stays valid throughout; the paper scheme as printed collapses onto the
+    # axis at 1500 m/s for case 3 (measured: from 1350 m/s) and says so, and stays valid for
+    # case 5; pinned, its contour folds near the junction (from 1050 and 1320 m/s)
+    assert df.valid[:3].all()
+    assert df.valid[3] == (scheme == "godunov" or c.number == 5)
+    assert set(df.reason[~df.valid]) <= {"folded contour", "collapsed while moving"}
     sliding = rp.simulate(
         c.projectile, c.target, v, forcing=c.forcing, law="sliding", scheme=scheme
     )
@@ -158,17 +160,22 @@ def test_sliding_runs_are_valid_and_keep_the_tip_sharp(c, v, scheme):
     if scheme == "godunov":  # Eq. (7) blunts the tip under the viscosity solution
         assert paper.nose.front_face_radius > 3e-3
         assert sliding.tip_depth > paper.tip_depth
-    else:  # refined, the paper scheme's contour folds near the junction: flagged, not converged
-        fine = rp.simulate(
-            c.projectile,
-            c.target,
-            v,
-            forcing=c.forcing,
-            law="sliding",
-            scheme=scheme,
-            numerics=rp.Numerics(nodes=256, dt=1.25e-7),
-        )
-        assert not fine.valid and fine.reason == "folded contour"
+    else:  # refined, the pinned contour folds near the junction: flagged, not converged;
+        # the printed one (free junction) stays valid and changes by less than 0.1 %
+        fine = {
+            j: rp.simulate(
+                c,
+                v,
+                law="sliding",
+                scheme=scheme,
+                junction=j,
+                numerics=rp.Numerics(nodes=256, dt=1.25e-7),
+            )
+            for j in ("pinned", "printed")
+        }
+        assert not fine["pinned"].valid and fine["pinned"].reason == "folded contour"
+        assert fine["printed"].valid
+        assert fine["printed"].depth == pytest.approx(sliding.depth, rel=1e-3)
 
 
 @pytest.mark.parametrize("c,v", TEST_SHOTS)

@@ -49,7 +49,7 @@ class Nose:
     """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
 
     ``h`` is measured from the original tip towards the tail; the last point is the junction with
-    the shank (r = a).
+    the shank (r = a, or less where the paper scheme's junction moves inward).
     """
 
     r: np.ndarray
@@ -103,6 +103,14 @@ class Nose:
     def needle_length(self) -> float:
         """Length in m of the zero-radius needle in front of :attr:`front` (0 if there is none)."""
         return float(self.front - self.h[0])
+
+    def sawtooth(self, last: int = 20, order: int = 1) -> int:
+        """Sign changes of the radius differences of ``order`` over the ``last`` segments before
+        the junction: 0 on a smooth nose, about ``last - order`` on an odd-even pattern (order 1:
+        the radius zigzags; order 2: it rises in a staircase of alternately long and short steps).
+        """
+        d = np.diff(np.asarray(self.r, float)[-last - 1 :], n=order)
+        return int(np.count_nonzero(d[1:] * d[:-1] < 0.0))
 
     @property
     def front_face_radius(self) -> float:

@@ -20,14 +20,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
 
 from . import _validate as check
 from .cases import case as load_case
-from .procedure import DEFAULT_DT, SCHEMES, Numerics, sweep
+from .procedure import SCHEMES, Numerics, sweep
+from .schemes import SCHEMES as SCHEME_CLASSES
 
 #: The refinable parameters of :class:`replicate.Numerics`.
 PARAMETERS = ("dt", "nodes")
@@ -150,36 +151,46 @@ def refined_numerics(
     scheme: str = "godunov",
     ratio: float = 2.0,
     base: Numerics | None = None,
-) -> Numerics:
-    """The numerics of refinement ``level`` (0 = ``base``, the defaults if None).
+    options: dict | None = None,
+) -> tuple[Numerics, dict]:
+    """The numerics and the scheme options of refinement ``level`` (0 = ``base`` and ``options``).
 
-    ``parameter="dt"`` divides the time step (and the CFL number) by ``ratio**level``;
-    ``parameter="nodes"`` multiplies the number of cells by it (rounded to an integer).
+    ``parameter="dt"`` divides the time step (and a scheme's ``cfl`` option, default 0.5) by
+    ``ratio**level``; ``parameter="nodes"`` multiplies the number of cells by it (rounded to an
+    integer). Returns ``(numerics, options)`` for ``sweep(..., numerics=numerics, **options)``.
     """
     check.choice("parameter", parameter, PARAMETERS)
-    check.choice("scheme", scheme, SCHEMES)
+    method = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
     level = check.integer("level", level, ge=0)
-    r = check.finite("ratio", ratio, gt=1)
+    factor = check.finite("ratio", ratio, gt=1) ** level
     base = Numerics() if base is None else base
-    factor = r**level
+    options = dict(options or {})  # scheme and model options; only cfl is refined
     if parameter == "nodes":
-        return Numerics(
-            dt=base.dt,
-            nodes=round(base.nodes * factor),
-            integrator=base.integrator,
-            cfl=base.cfl,
-            t_max=base.t_max,
-            max_steps=base.max_steps,
-        )
-    dt = DEFAULT_DT[scheme] if base.dt is None else base.dt
-    return Numerics(
+        return replace(base, nodes=round(base.nodes * factor)), options
+    if "cfl" in method.options:
+        options["cfl"] = options.get("cfl", method.options["cfl"].default) / factor
+    dt = method.default_dt if base.dt is None else base.dt
+    return replace(
+        base,
         dt=dt / factor,
-        nodes=base.nodes,
-        integrator=base.integrator,
-        cfl=base.cfl / factor,
-        t_max=base.t_max,
-        max_steps=max(base.max_steps, int(base.max_steps * factor)),
-    )
+        max_steps=min(max(base.max_steps, int(base.max_steps * factor)), 2**62),
+    ), options
+
+
+def converged(values: Sequence[float], valid: Sequence[bool], rtol: float = 1e-3) -> bool:
+    """The convergence rule: True only if every level tried is valid and the last two agree.
+
+    ``values`` (coarsest first, at least two) agree when |f_last / f_before_last - 1| <= ``rtol``.
+    A claim of convergence therefore includes its finest level: a run that folds or breaks down
+    at any level (invalid) makes the velocity not converged, however well the coarser levels
+    agree.
+    """
+    f = np.asarray(values, dtype=float)
+    if f.ndim != 1 or f.size < 2 or np.size(valid) != f.size:
+        raise ValueError(f"values and valid must be two or more levels each, got {values!r}")
+    if not np.all(valid) or not np.all(np.isfinite(f)):
+        return False
+    return bool(abs(f[-1] / f[-2] - 1.0) <= check.finite("rtol", rtol, gt=0))
 
 
 def refinement_runs(
@@ -191,6 +202,7 @@ def refinement_runs(
     scheme: str = "godunov",
     ratio: float = 2.0,
     base: Numerics | None = None,
+    **options,
 ) -> pd.DataFrame:
     """Run one of the paper's cases (with abrasion, its forcing) at successive refinement levels.
 
@@ -209,22 +221,24 @@ def refinement_runs(
         Refinement ratio between levels.
     base : Numerics, optional
         Level 0; the defaults if None.
+    **options
+        Passed to :func:`replicate.sweep` (``law``, ``junction``, ``cfl`` at level 0, ...).
 
     Returns
     -------
     pandas.DataFrame
         One row per level and velocity: ``case``, ``scheme``, ``parameter``, ``level``, ``dt_s``
-        (largest time step), ``cfl``, ``nodes``, ``striking_velocity_m_s``, ``depth_m``,
-        ``mass_loss``, ``steps``, ``reason``.
+        (largest time step), ``cfl`` (NaN for a scheme without one), ``nodes``,
+        ``striking_velocity_m_s``, ``depth_m``, ``mass_loss``, ``steps``, ``reason``, ``valid``.
     """
     levels = check.integer("levels", levels, ge=3)
     c = load_case(case_number)
     frames = []
     for level in range(levels):
-        num = refined_numerics(parameter, level, scheme=scheme, ratio=ratio, base=base)
-        res = sweep(
-            c.projectile, c.target, velocities_m_s, forcing=c.forcing, scheme=scheme, numerics=num
+        num, opts = refined_numerics(
+            parameter, level, scheme=scheme, ratio=ratio, base=base, options=options
         )
+        res = sweep(c, velocities_m_s, scheme=scheme, numerics=num, **opts)
         frames.append(
             pd.DataFrame(
                 {
@@ -232,21 +246,22 @@ def refinement_runs(
                     "scheme": scheme,
                     "parameter": parameter,
                     "level": level,
-                    "dt_s": DEFAULT_DT[scheme] if num.dt is None else num.dt,
-                    "cfl": num.cfl,
+                    "dt_s": SCHEME_CLASSES[scheme].default_dt if num.dt is None else num.dt,
+                    "cfl": opts.get("cfl", np.nan),
                     "nodes": num.nodes,
                     "striking_velocity_m_s": res["striking_velocity_m_s"],
                     "depth_m": res["depth_m"],
                     "mass_loss": res["mass_loss"],
                     "steps": res["steps"],
                     "reason": res["reason"],
+                    "valid": res["valid"],
                 }
             )
         )
     return pd.concat(frames, ignore_index=True)
 
 
-def summarize(runs: pd.DataFrame, ratio: float = 2.0) -> pd.DataFrame:
+def summarize(runs: pd.DataFrame, ratio: float = 2.0, rtol: float = 1e-3) -> pd.DataFrame:
     """Observed order, reference value and the default's error for each group of ``runs``.
 
     Parameters
@@ -255,20 +270,25 @@ def summarize(runs: pd.DataFrame, ratio: float = 2.0) -> pd.DataFrame:
         Rows of :func:`refinement_runs` (several cases, schemes and parameters may be stacked).
     ratio : float
         The refinement ratio the runs used.
+    rtol : float
+        Tolerance of :func:`converged` between the two finest levels.
 
     Returns
     -------
     pandas.DataFrame
         One row per case, scheme, parameter, striking velocity and quantity (``depth_m`` or
         ``mass_loss``): ``levels``, ``default_value`` (level 0), ``finest_value``,
-        ``reference_value`` (:func:`extrapolate`), ``observed_order``, ``status`` and
-        ``default_rel_error`` = |default - reference| / |reference|.
+        ``reference_value`` (:func:`extrapolate`), ``observed_order``, ``status``,
+        ``default_rel_error`` = |default - reference| / |reference|, ``all_valid`` and
+        ``converged`` (:func:`converged` with ``rtol``; every level valid, where the runs have a
+        ``valid`` column).
     """
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
     rows = []
     for key, group in runs.sort_values("level").groupby(keys, sort=True):
         for quantity in QUANTITIES:
             values = group[quantity].to_numpy()
+            valid = group["valid"].to_numpy() if "valid" in group else np.ones(len(values), bool)
             ex = extrapolate(values, ratio)
             rows.append(
                 dict(
@@ -281,6 +301,8 @@ def summarize(runs: pd.DataFrame, ratio: float = 2.0) -> pd.DataFrame:
                     observed_order=ex.order,
                     status=ex.status,
                     default_rel_error=abs(values[0] - ex.value) / abs(ex.value),
+                    all_valid=bool(np.all(valid)),
+                    converged=converged(values, valid, rtol),
                 )
             )
     return pd.DataFrame(rows)

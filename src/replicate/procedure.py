@@ -1,19 +1,21 @@
 """The numerical procedure, Eqs. (8)-(22): time-stepping of the decelerating, abrading projectile.
 
-Two schemes share the model (Eqs. (7), (13), (17)) and differ in how they represent the nose:
+Two schemes (:mod:`replicate.schemes`) share the model (Eqs. (7), (13), (17)) and differ in how
+they represent the nose:
 
 ``scheme="godunov"`` (default)
     The nose profile h = f(r) on a radial grid, moved as a Hamilton-Jacobi front with Godunov's
-    flux (:mod:`replicate.schemes.godunov`); explicit midpoint time integration (second order) or
-    forward Euler. Converges to the viscosity solution, keeps the contour valid, and removes
-    exactly the mass that Eq. (4) prescribes.
+    flux (:mod:`replicate.schemes.godunov`); options ``integrator`` ("midpoint", second order,
+    or "euler") and ``cfl``. Converges to the viscosity solution, keeps the contour valid, and
+    removes exactly the mass that Eq. (4) prescribes.
 ``scheme="paper"``
     Nodes on the contour moved along averaged normals, Eqs. (8)-(22) in the paper's order with
-    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.schemes.paper`).
+    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.schemes.paper`);
+    options ``tip`` (:data:`TIP_RULES`) and ``junction`` ("printed", "pinned", "loaded").
 
-Options shared by both schemes: ``law`` (:data:`LAWS`: Eq. (7), or wear by sliding work) and
-``crater`` (Forrestal's entry phase over the first 4a); the paper scheme also takes a tip rule,
-``tip`` (:data:`TIP_RULES`). The defaults are the paper's model.
+Options of the model, for both: ``law`` (:data:`LAWS`), ``crater`` (Forrestal's entry phase over
+the first 4a) and ``load`` (:data:`LOADS`: Eq. (17), or its false-nose bound). The defaults are
+the paper's model.
 
 Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
 the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit; the paper
@@ -29,77 +31,75 @@ import numpy as np
 import pandas as pd
 
 from . import _validate as check
+from .abrasion import velocity_power
+from .cases import Case
 from .closed_form import rigid_duration
 from .contour import Nose
 from .forcing import Forcing, intact_force, intact_integrals
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
-from .stepping import Control, Model
+from .schemes import Scheme
+from .schemes.godunov import load_slope_bound
+from .schemes.paper import TIP_RULES
+from .stepping import MESSAGES, Control, Model
 from .target import Target
 
 SCHEMES = tuple(SCHEME_CLASSES)
-INTEGRATORS = ("midpoint", "euler")
-#: Tip rules of the paper scheme, indexed by the kernels' codes (:mod:`replicate.stepping`):
-#: "mirror" (the first segment bisected with its mirror image: angle 0 at the tip, which never
-#: moves without friction), "one-sided" (the tip node takes the first segment's angle),
-#: "remesh" (one-sided angle; the tip node moves back along the axis with the first segment's
-#: recession, and the nodes are redistributed by arc length every
-#: :data:`replicate.schemes.paper.REMESH_EVERY` steps). The default scheme takes only "mirror":
-#: it has no tip node, and its slopes are mirror-symmetric about the axis.
-TIP_RULES = ("mirror", "one-sided", "remesh")
+__all__ = ["LAWS", "LOADS", "REASONS", "SCHEMES", "TIP_RULES", "Numerics", "Result"]
 #: Wear laws, indexed by :data:`replicate.abrasion.PAPER` and ``SLIDING``: "paper" is Eq. (7);
 #: "sliding" makes the recession speed proportional to the sliding work sigma_n Vz cos(theta),
 #: scaled so that the intact nose loses mass at Eq. (4)'s rate (:mod:`replicate.abrasion`).
 LAWS = ("paper", "sliding")
+#: The load on the nose: "paper" is Eq. (17) at Vn = Vz sin(theta) everywhere; "false-nose"
+#: evaluates Eq. (17) at no larger sin(theta) than the intact nose's tip has
+#: (:func:`false_nose_sin`), so no element is loaded more than the sharpest point of the intact
+#: ogive.
+LOADS = ("paper", "false-nose")
 #: Depth of Forrestal's crater in shank radii a (``crater=True``).
 CRATER_RADII = 4.0
-#: Why a run ended, indexed by the kernels' codes (:mod:`replicate.stepping`). Only "stopped" can
-#: be valid; the last four are breakdowns of the paper scheme, detected after every step:
-#: "folded contour" (h decreases along it, or a radius leaves [0, a]), "thrust" (the resisting
-#: force is not positive while the projectile moves), "mass gain" and "collapsed while moving"
-#: (every node but the junction on the axis, within 1 % of a, while the projectile moves).
-REASONS = (
-    "stopped",
-    "nose exhausted",
-    "time limit",
-    "step limit",
-    "folded contour",
-    "thrust",
-    "mass gain",
-    "collapsed while moving",
-)
+#: Why a run ended, indexed by the kernels' codes (:data:`replicate.stepping.MESSAGES`, which
+#: also holds each reason's message). Only "stopped" can be valid; the last four are
+#: breakdowns of the paper scheme.
+REASONS = tuple(MESSAGES[code][0] for code in sorted(MESSAGES))
 #: Mass may rise by this fraction of m0 within a run (floating-point rounding of the sums).
 MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
 DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()}
-#: Largest time step per scheme as a fraction of the rigid penetration time
-#: (:func:`replicate.closed_form.rigid_duration`). The paper scheme is first order and takes its
-#: first step without deceleration (a_0 = 0), so its error grows as dt over that time.
+#: Largest time step per scheme as a fraction of the rigid penetration time.
 DT_FRACTION = {name: method.dt_fraction for name, method in SCHEME_CLASSES.items()}
+#: Bounded work: the most cells on the nose, the most steps one run may be expected to take
+#: (estimated up front from dt, the CFL condition and the rigid penetration time) and the most
+#: striking velocities in one :func:`sweep`. The paper scheme's default run is about 1e4 steps
+#: of 129 nodes (0.3 s); MAX_WORK node-steps is about a minute on one core.
+MAX_NODES = 4096
+MAX_WORK = 2e9
+MAX_RUNS = 10_000
+#: A valid run of a first-order integrator (the paper scheme, "euler") with fewer steps than
+#: this carries a warning: its error is of order 1/steps (forward Euler at the default dt took
+#: about 10 steps and missed the rigid closed form by 3.5 %), so below 1000 steps it may exceed
+#: the book's 0.1 % target.
+FIRST_ORDER_MIN_STEPS = 1000
 
 
 @dataclass(frozen=True)
 class Numerics:
-    """Numerical parameters of the procedure.
+    """Numerical parameters of the procedure, shared by the schemes.
 
     Parameters
     ----------
     dt : float or None
         Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`,
         capped at :data:`DT_FRACTION` of the rigid penetration time. A ``dt`` above that fraction
-        is refused. The default scheme also keeps the front's CFL number below ``cfl``; the
-        paper scheme uses ``dt`` throughout (Eq. (22)). No step ends past ``t_max``.
+        is refused. The default scheme also keeps the front's CFL number below its option
+        ``cfl``; the paper scheme uses ``dt`` throughout (Eq. (22)). No step ends past ``t_max``.
     nodes : int
-        Number of cells on the nose (radial cells for ``godunov``, contour segments for ``paper``).
-    integrator : {"midpoint", "euler"}
-        Time integration of the default scheme (ignored by ``paper``, which is Euler-type).
-    cfl : float
-        Largest Courant number of the front, 0 < cfl <= 1.
+        Number of cells on the nose (radial cells for ``godunov``, contour segments for
+        ``paper``), 4 <= nodes <= :data:`MAX_NODES`.
     t_max : float
         Time limit in s.
     max_steps : int
-        Step limit.
+        Step limit, 1 <= max_steps < 2**63.
 
     Notes
     -----
@@ -111,8 +111,6 @@ class Numerics:
 
     dt: float | None = None
     nodes: int = 128
-    integrator: str = "midpoint"
-    cfl: float = 0.5
     t_max: float = 0.1
     max_steps: int = 2_000_000
 
@@ -120,10 +118,15 @@ class Numerics:
         if self.dt is not None:
             object.__setattr__(self, "dt", check.finite("dt", self.dt, gt=0, unit="s"))
         object.__setattr__(self, "nodes", check.integer("nodes", self.nodes, ge=4))
-        check.choice("integrator", self.integrator, INTEGRATORS)
-        object.__setattr__(self, "cfl", check.finite("cfl", self.cfl, gt=0, le=1))
+        if self.nodes > MAX_NODES:
+            raise ValueError(
+                f"nodes must be at most {MAX_NODES}, got {self.nodes}: the cost grows as nodes^2 "
+                f"(about {(self.nodes / 128) ** 2:.3g} times the default run)"
+            )
         object.__setattr__(self, "t_max", check.finite("t_max", self.t_max, gt=0, unit="s"))
         object.__setattr__(self, "max_steps", check.integer("max_steps", self.max_steps, ge=1))
+        if self.max_steps >= 2**63:
+            raise ValueError(f"max_steps must be below 2**63, got {self.max_steps}")
 
 
 @dataclass(frozen=True)
@@ -135,30 +138,49 @@ class Result:
     velocity : float
         Striking velocity Vs in m/s.
     depth : float
-        Depth of penetration in m.
+        Displacement z of the body in m at the end of the run (Eq. (9)): how far the projectile
+        moved, measured at any material point of its shank. It is the depth of penetration of
+        the original tip position.
     mass_loss : float
-        (m0 - m_final) / m0, a fraction.
+        (m0 - m_final) / m0, a fraction (Eq. (18) for the paper scheme, the grid's volume for
+        the default scheme).
     reason : str
-        Why the run ended, one of :data:`REASONS`: "stopped", "nose exhausted", "time limit",
-        "step limit", or a breakdown of the paper scheme ("folded contour", "thrust", "mass
-        gain", "collapsed while moving").
+        Why the run ended, one of :data:`REASONS` (their messages:
+        :data:`replicate.stepping.MESSAGES`): "stopped" (Vz reached 0), "nose exhausted",
+        "time limit", "step limit", or a breakdown of the paper scheme ("folded contour",
+        "thrust", "mass gain", "collapsed while moving").
     valid : bool
         True only if the run ended with ``reason == "stopped"`` and its history is physical:
         velocity and mass never increase (mass up to a rounding tolerance of
         :data:`MASS_ROUNDING` m0), the final nose is valid (:attr:`Nose.valid`) and the depth is
-        finite. With ``record=False`` (:func:`sweep`) only the first and last rows are kept.
-    depth : float
-        Displacement of the body in m (of the original tip position) at the end of the run.
+        finite. An invalid run's numbers are not a result. With ``record=False`` (:func:`sweep`)
+        only the first and last rows are checked.
+    tip_depth : float
+        Final position in m of the foremost point of nose material in the target, measured from
+        the target surface: ``depth - tip_recession``. This is what a depth measured to the
+        crater bottom compares with.
     tip_recession : float
         How far in m the foremost point of nose material (:attr:`Nose.front`) has moved back from
         the original tip; 0 for rigid runs.
-    tip_depth : float
-        Final position in m of the foremost point of the nose in the target: ``depth -
-        tip_recession``.
     t, z, v, a, m : ndarray
-        Histories of time (s), depth (m), velocity (m/s), deceleration (m/s^2, positive) and mass (kg).
+        Histories of time (s), displacement (m), velocity (m/s), deceleration (m/s^2, positive)
+        and mass (kg); with :func:`sweep` only the first and the last rows.
     nose, nose_initial : Nose
-        Final and initial contours.
+        Final and initial contours, r and h in m (h from the original tip towards the tail).
+    scheme : str
+        The scheme's name.
+    abrasion : bool
+        Whether the nose abraded (False: the rigid projectile).
+    steps : int
+        Number of time steps taken.
+    numerics : Numerics
+        The numerical parameters used.
+    inputs : dict
+        The model inputs: ``projectile``, ``target``, ``forcing``, ``p``, ``q``, ``friction``,
+        ``law``, ``crater``, ``load`` and the scheme's options (its ``settings``).
+    warnings : tuple of str
+        Why a valid run may still be inaccurate: a first-order run with fewer than
+        :data:`FIRST_ORDER_MIN_STEPS` steps. Empty if none.
     """
 
     velocity: float
@@ -180,6 +202,7 @@ class Result:
     steps: int
     numerics: Numerics
     inputs: dict = field(repr=False)
+    warnings: tuple = ()
 
     @property
     def duration(self) -> float:
@@ -188,41 +211,46 @@ class Result:
 
 
 def simulate(
-    projectile: Projectile,
-    target: Target,
-    velocity: float,
+    projectile: Projectile | Case,
+    target,
+    velocity: float | None = None,
     *,
     forcing: Forcing | None = None,
     abrasion: bool = True,
     p: float = P_PAPER,
     q: float = Q_PAPER,
     friction: float = 0.0,
-    scheme: str = "godunov",
+    scheme: str | type[Scheme] = "godunov",
     numerics: Numerics | None = None,
-    tip: str = "mirror",
     law: str = "paper",
     crater: bool = False,
+    load: str = "paper",
+    **options,
 ) -> Result:
     """Run the procedure of Eqs. (8)-(22) for one striking velocity.
 
     Parameters
     ----------
-    projectile, target : Projectile, Target
+    projectile : Projectile or Case
+        The projectile, or one of the paper's cases (:func:`replicate.case`): then its
+        projectile, target and forcing are used, and the call is ``simulate(case, velocity)``.
+    target : Target, or float with a Case
+        The target (or, after a Case, the striking velocity).
     velocity : float
         Striking velocity Vs in m/s, 0 < Vs <= 5000.
     forcing : Forcing, optional
-        Eq. (17) coefficients; default :meth:`Forcing.forrestal` of the target.
+        Eq. (17) coefficients; default :meth:`Forcing.forrestal` of the target (not allowed
+        with a Case, which has its own).
     abrasion : bool
         Abrade the nose (Eq. (13)); False gives the rigid projectile.
     p, q : float
         Constants of Eq. (2), dimensionless.
     friction : float
         Friction coefficient mu, 0 <= mu <= 1 (the paper uses 0).
-    scheme : {"godunov", "paper"}
+    scheme : {"godunov", "paper"} or a :class:`replicate.schemes.Scheme` subclass
+        How the nose is represented (:mod:`replicate.schemes`).
     numerics : Numerics, optional
-    tip : {"mirror", "one-sided", "remesh"}
-        The paper scheme's tip rule (:data:`TIP_RULES`); the default scheme accepts only
-        "mirror".
+        Time step, cells, limits; the defaults if None.
     law : {"paper", "sliding"}
         The local wear law (:data:`LAWS`): Eq. (7), or recession proportional to the sliding
         work sigma_n Vt, with the intact nose losing mass at Eq. (4)'s rate.
@@ -231,61 +259,40 @@ def simulate(
         c z, c chosen so that it meets the intact rigid nose's tunnel force at z = 4a with the
         velocity V1 there (:func:`crater_slope`); the nose load, and so the abrasion, is scaled
         by the same factor. Its rigid limit is :func:`replicate.forrestal_depth`.
+    load : {"paper", "false-nose"}
+        Eq. (17) as printed, or its false-nose bound (:data:`LOADS`, :func:`false_nose_sin`).
+    **options
+        The scheme's own options (its ``options``): ``tip`` (paper: "mirror", "one-sided",
+        "remesh"), ``junction`` (paper: "printed", "pinned", "loaded"), ``integrator``
+        (godunov: "midpoint", "euler") and ``cfl`` (godunov, 0 < cfl <= 1). An option the
+        scheme does not declare is refused.
 
     Returns
     -------
     Result
+        Check :attr:`Result.valid` before using its numbers.
+
+    Examples
+    --------
+    >>> import replicate
+    >>> res = replicate.simulate(replicate.case(3), 800.0, numerics=replicate.Numerics(nodes=16))
+    >>> res.reason, res.valid
+    ('stopped', True)
+    >>> round(res.depth, 2), round(100 * res.mass_loss, 1)
+    (0.74, 4.3)
+    >>> replicate.simulate(replicate.case(3), 800.0, tip="mirror")
+    Traceback (most recent call last):
+    ...
+    replicate._validate.InputTypeError: scheme='godunov' takes no option 'tip' (its options: integrator, cfl)
     """
+    if isinstance(projectile, Case):
+        projectile, target, velocity, forcing = _case(projectile, target, velocity, forcing)
     if np.ndim(velocity) != 0:
         raise ValueError(
             f"velocity must be one number in m/s (use sweep for many), got {velocity!r}"
         )
-    v = float(velocities(velocity, "velocity"))
-    return _run(
-        projectile,
-        target,
-        np.array([v]),
-        forcing,
-        abrasion,
-        p,
-        q,
-        friction,
-        scheme,
-        numerics,
-        record=True,
-        options=(tip, law, crater),
-    )[0]
-
-
-def sweep(
-    projectile: Projectile,
-    target: Target,
-    velocities_m_s,
-    *,
-    forcing: Forcing | None = None,
-    abrasion: bool = True,
-    p: float = P_PAPER,
-    q: float = Q_PAPER,
-    friction: float = 0.0,
-    scheme: str = "godunov",
-    numerics: Numerics | None = None,
-    tip: str = "mirror",
-    law: str = "paper",
-    crater: bool = False,
-) -> pd.DataFrame:
-    """Run the procedure for many striking velocities at once (batched), one row per velocity.
-
-    Parameters are those of :func:`simulate`, with ``velocities_m_s`` an array of velocities in m/s.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``, ``tip_recession_m``,
-        ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
-        ``reason``, ``valid`` (see :class:`Result`).
-    """
-    v = velocities(velocities_m_s, "velocities").ravel()
-    results = _run(
+    v = np.array([float(velocities(velocity, "velocity"))])
+    model, method, inputs = _setup(
         projectile,
         target,
         v,
@@ -296,9 +303,70 @@ def sweep(
         friction,
         scheme,
         numerics,
-        record=False,
-        options=(tip, law, crater),
+        law,
+        crater,
+        load,
+        options,
     )
+    return _run(method, model, inputs, v, True)[0]
+
+
+def sweep(
+    projectile: Projectile | Case,
+    target,
+    velocities_m_s=None,
+    *,
+    forcing: Forcing | None = None,
+    abrasion: bool = True,
+    p: float = P_PAPER,
+    q: float = Q_PAPER,
+    friction: float = 0.0,
+    scheme: str | type[Scheme] = "godunov",
+    numerics: Numerics | None = None,
+    law: str = "paper",
+    crater: bool = False,
+    load: str = "paper",
+    **options,
+) -> pd.DataFrame:
+    """Run the procedure for many striking velocities at once (batched), one row per velocity.
+
+    Parameters are those of :func:`simulate` (``sweep(case, velocities)`` too), with
+    ``velocities_m_s`` an array of at most :data:`MAX_RUNS` velocities in m/s.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``, ``tip_recession_m``,
+        ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
+        ``reason``, ``valid`` (see :class:`Result`).
+    """
+    if isinstance(projectile, Case):
+        projectile, target, velocities_m_s, forcing = _case(
+            projectile, target, velocities_m_s, forcing
+        )
+    if np.size(velocities_m_s) > MAX_RUNS:
+        raise ValueError(
+            f"velocities_m_s has {np.size(velocities_m_s):,} values, more than {MAX_RUNS:,} runs "
+            "(split the sweep)"
+        )
+    v = velocities(velocities_m_s, "velocities").ravel()
+    model, method, inputs = _setup(
+        projectile,
+        target,
+        v,
+        forcing,
+        abrasion,
+        p,
+        q,
+        friction,
+        scheme,
+        numerics,
+        law,
+        crater,
+        load,
+        options,
+    )
+    results = _run(method, model, inputs, v, False)
     return pd.DataFrame(
         {
             "striking_velocity_m_s": v,
@@ -370,40 +438,70 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     return intact_force(forcing, (j0, j1, j2), v1) / depth, float(v1)
 
 
-def _run(
-    projectile, target, v0, forcing, abrasion, p, q, friction, scheme, numerics, record, options
+def false_nose_sin(projectile: Projectile) -> float:
+    """The bound on sin(theta) of ``load="false-nose"``: l / s of the sharp ogive (dimensionless).
+
+    A blunt nose pushing into concrete carries a false nose of comminuted target material ahead
+    of it, and the target responds to the false nose's shape rather than the blunt face's: the
+    idea behind the nose factors that Forrestal and co-workers and Li and Chen give blunt and
+    flat noses. The bound here takes the sharpest false nose the flow can be assumed to see as
+    no blunter than the intact ogive at its point, so that Eq. (17) is evaluated at no larger
+    Vn than V sin(theta_0), theta_0 = arcsin(l / s) the intact sharp ogive's tip angle between
+    tangent and axis (33.6 degrees at CRH 3). No element of a worn nose is then loaded more
+    than the most loaded point of the intact one. The false-nose angle itself is an assumption,
+    not a measured value; with CRH 0.5 (a hemisphere) the bound is 1, no bound.
+    """
+    return float(projectile.sharp_nose_length / projectile.ogive_radius)
+
+
+def _case(c: Case, velocity, extra, forcing):
+    """(projectile, target, velocity, forcing) of ``simulate(case, velocity)``."""
+    if extra is not None:
+        raise check.InputTypeError(
+            f"with a Case the call is simulate(case, velocity); got a third argument {extra!r}"
+        )
+    if forcing is not None:
+        raise ValueError(
+            "forcing must not be given with a Case, which brings its own (case.forcing); "
+            "use simulate(case.projectile, case.target, velocity, forcing=...) to change it"
+        )
+    return c.projectile, c.target, velocity, c.forcing
+
+
+def _setup(
+    projectile,
+    target,
+    v0,
+    forcing,
+    abrasion,
+    p,
+    q,
+    friction,
+    scheme,
+    numerics,
+    law,
+    crater,
+    load,
+    options,
 ):
-    """Validate the inputs once, then run the chosen scheme's kernel for each striking velocity."""
+    """Validate the inputs once; the kernel's Model, the scheme instance and the inputs record."""
     check.instance("projectile", projectile, Projectile)
     check.instance("target", target, Target)
     forcing = Forcing.forrestal(target) if forcing is None else forcing
     check.instance("forcing", forcing, Forcing)
     p, q = check_pq(p, q)
     mu = check.friction(friction)
-    check.choice("scheme", scheme, SCHEMES)
+    if isinstance(scheme, type) and issubclass(scheme, Scheme):
+        method = scheme
+    else:
+        method = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
-    if not isinstance(abrasion, bool):
-        raise check.InputTypeError(f"abrasion must be True or False, got {abrasion!r}")
-    tip, law, crater = options
-    check.choice("tip", tip, TIP_RULES)
+    for name, flag in (("abrasion", abrasion), ("crater", crater)):
+        if not isinstance(flag, bool):
+            raise check.InputTypeError(f"{name} must be True or False, got {flag!r}")
     check.choice("law", law, LAWS)
-    if scheme != "paper" and tip != "mirror":
-        raise ValueError(
-            f"tip={tip!r} is a tip rule of scheme='paper'; scheme={scheme!r} has no tip node "
-            "(its slopes are mirror-symmetric about the axis) and takes only tip='mirror'"
-        )
-    if not isinstance(crater, bool):
-        raise check.InputTypeError(f"crater must be True or False, got {crater!r}")
+    check.choice("load", load, LOADS)
     k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
-    inputs = {
-        "projectile": projectile,
-        "target": target,
-        "forcing": forcing,
-        "p": p,
-        "q": q,
-        "friction": mu,
-    }
-    inputs.update(tip=tip, law=law, crater=crater)
     model = Model(
         k,
         q,
@@ -411,34 +509,64 @@ def _run(
         forcing.B,
         forcing.C,
         mu,
-        tip=TIP_RULES.index(tip),
         law=LAWS.index(law),
+        sin_cap=false_nose_sin(projectile) if load == "false-nose" else 1.0,
         intact=intact_integrals(projectile, mu)
         if law != "paper"
         else Model._field_defaults["intact"],
     )
-    method = SCHEME_CLASSES[scheme](
-        projectile, numerics.nodes, forcing, mu, float(np.max(v0)), law=LAWS.index(law)
-    )
+    method = method(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
+    inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
+    inputs.update(friction=mu, law=law, crater=crater, load=load, numerics=numerics)
+    inputs.update(method.settings)
+    for vs in v0:  # bounded work, refused before anything runs
+        _work(method, model, inputs, float(vs))
+    return model, method, inputs
+
+
+def _work(method, model, inputs, vs):
+    """The time step in s of the run at ``vs`` m/s; refuses a run expected to exceed MAX_WORK."""
+    projectile, numerics = inputs["projectile"], inputs["numerics"]
+    dt = _time_step(method, numerics.dt, projectile, inputs["forcing"], vs)
+    step = dt
+    if "cfl" in method.settings and model.k > 0.0:  # the front's CFL condition at Vs
+        bound = load_slope_bound(vs, model.A, model.B, model.C, model.mu)
+        dr = projectile.radius / numerics.nodes
+        step = min(
+            dt, method.settings["cfl"] * dr / (model.k * velocity_power(vs, model.q) * bound)
+        )
+    duration = min(numerics.t_max, rigid_duration(projectile, inputs["forcing"], vs))
+    steps = min(duration / step, numerics.max_steps)
+    if steps * (numerics.nodes + 1) > MAX_WORK:
+        raise ValueError(
+            f"the run at {vs:g} m/s would take about {steps:.3g} steps of {numerics.nodes + 1} "
+            f"nodes ({steps * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
+            "raise dt or cfl, or lower nodes, t_max or max_steps"
+        )
+    return dt
+
+
+def _run(method, model, inputs, v0, record):
+    """Run the scheme's kernel for each striking velocity (inputs already checked)."""
+    projectile, numerics = inputs["projectile"], inputs["numerics"]
+    first_order = method.name == "paper" or inputs.get("integrator") == "euler"
     nose0 = method.nose_initial
     results = []
     for vs in v0:
-        if crater:
-            slope = crater_slope(projectile, forcing, float(vs), mu)[0]
+        vs = float(vs)
+        if inputs["crater"]:
+            slope = crater_slope(projectile, inputs["forcing"], vs, model.mu)[0]
             model = model._replace(
                 crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
             )
-        dt = _time_step(method, numerics.dt, projectile, forcing, float(vs))
         control = Control(
-            dt,
-            numerics.cfl,
+            _work(method, model, inputs, vs),
             numerics.t_max,
             numerics.max_steps,
-            numerics.integrator == "midpoint",
             record,
             MASS_ROUNDING * projectile.mass,
         )
-        hist, steps, reason, nose = method.run(model, control, float(vs))
+        hist, steps, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
         recession = nose.front - nose0.front
         valid = bool(
@@ -448,9 +576,15 @@ def _run(
             and np.all(np.diff(v) <= 0.0)
             and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
         )
+        warnings = ()
+        if valid and first_order and steps < FIRST_ORDER_MIN_STEPS:
+            warnings = (
+                f"{method.name} is first order and took only {steps} steps (fewer than "
+                + f"{FIRST_ORDER_MIN_STEPS}): its error may exceed 0.1 %; use a smaller dt",
+            )
         results.append(
             Result(
-                velocity=float(vs),
+                velocity=vs,
                 depth=float(z[-1]),
                 mass_loss=float(1.0 - m[-1] / projectile.mass),
                 reason=REASONS[reason],
@@ -464,11 +598,12 @@ def _run(
                 m=m,
                 nose=nose,
                 nose_initial=nose0,
-                scheme=scheme,
-                abrasion=abrasion,
+                scheme=method.name,
+                abrasion=model.k > 0.0,
                 steps=int(steps),
                 numerics=numerics,
                 inputs=inputs,
+                warnings=warnings,
             )
         )
     return results

@@ -8,36 +8,25 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .abrasion import velocity_power
-
-# velocity_power is re-exported for code that imported it from here.
-__all__ = [
-    "COLLAPSED_MOVING",
-    "EXHAUSTED",
-    "FOLDED",
-    "MASS_GAIN",
-    "RUNNING",
-    "STEP_LIMIT",
-    "STOPPED",
-    "THRUST",
-    "TIME_LIMIT",
-    "Control",
-    "Model",
-    "add_row",
-    "crater_factor",
-    "crater_step",
-    "new_history",
-    "step_limit",
-    "stop_reason",
-    "velocity_power",
-]
-
-#: Reason codes returned by the kernels; :data:`replicate.procedure.REASONS` names them. The
-#: last four are breakdowns of the paper scheme (:func:`replicate.schemes.paper.breakdown`).
-RUNNING, STOPPED, EXHAUSTED, TIME_LIMIT, STEP_LIMIT = -1, 0, 1, 2, 3
-FOLDED, THRUST, MASS_GAIN, COLLAPSED_MOVING = 4, 5, 6, 7
-#: Codes of the tip rules of the paper scheme (``replicate.procedure.TIP_RULES`` names them).
-MIRROR, ONE_SIDED, REMESH = 0, 1, 2
+#: The reason codes the kernels return (RUNNING: not ended yet). The last four are breakdowns of
+#: the paper scheme (:func:`replicate.schemes.paper.breakdown`).
+RUNNING = -1
+STOPPED, EXHAUSTED, TIME_LIMIT, STEP_LIMIT, FOLDED, THRUST, MASS_GAIN, COLLAPSED_MOVING = range(8)
+#: The one table of reasons, as scipy's MESSAGES: code -> (name, message). Only "stopped" can be
+#: valid (:class:`replicate.Result`).
+MESSAGES = {
+    STOPPED: ("stopped", "Vz reached 0"),
+    EXHAUSTED: ("nose exhausted", "the nose was abraded back to the tail, or the mass to 0"),
+    TIME_LIMIT: ("time limit", "the run reached Numerics.t_max"),
+    STEP_LIMIT: ("step limit", "the run reached Numerics.max_steps"),
+    FOLDED: ("folded contour", "h decreases along the contour, or a radius leaves [0, r_J]"),
+    THRUST: ("thrust", "the resisting force is not positive while the projectile moves"),
+    MASS_GAIN: ("mass gain", "the mass grew by more than rounding in a step"),
+    COLLAPSED_MOVING: (
+        "collapsed while moving",
+        "every node but the junction is within 1 % of a of the axis while the projectile moves",
+    ),
+}
 
 
 class Model(NamedTuple):
@@ -47,9 +36,10 @@ class Model(NamedTuple):
     m^3/kg (s/m)^(2q); 0 for the rigid projectile); ``q``: the exponent of Eq. (2); ``A`` (Pa),
     ``B`` (Pa s/m), ``C`` (kg/m^3): Eq. (17); ``mu``: the friction coefficient.
 
-    Options (the defaults are the paper's model): ``tip``: the paper scheme's tip rule
-    (:data:`MIRROR`, :data:`ONE_SIDED` or :data:`REMESH`); ``law``: the wear law
+    Options (the defaults are the paper's model): ``law``: the wear law
     (:data:`replicate.abrasion.PAPER` for Eq. (7), :data:`replicate.abrasion.SLIDING`);
+    ``sin_cap``: the largest sin(theta) at which Eq. (17) is evaluated (1: none; the false-nose
+    bound of ``load="false-nose"``, :func:`replicate.procedure.simulate`);
     ``intact``: the six load integrals of the intact nose in m^2
     (:func:`replicate.forcing.intact_integrals`, flattened), which the sliding law needs;
     ``crater_depth`` (m, 0: no crater) and ``crater_slope`` (N/m): Forrestal's entry phase, a
@@ -63,8 +53,8 @@ class Model(NamedTuple):
     B: float
     C: float
     mu: float
-    tip: int = MIRROR
     law: int = 0
+    sin_cap: float = 1.0
     intact: tuple = (1.0, 1.0, 1.0, 1.0, 1.0, 1.0)
     crater_depth: float = 0.0
     crater_slope: float = 0.0
@@ -73,17 +63,14 @@ class Model(NamedTuple):
 class Control(NamedTuple):
     """How a kernel steps and when it stops.
 
-    ``dt``: largest step in s; ``cfl``: largest Courant number of the default scheme's front;
-    ``t_max`` (s) and ``max_steps``: limits; ``midpoint``: the default scheme's integrator
-    (False: forward Euler); ``record``: keep every history row (False: the first and the last);
-    ``mass_tolerance``: the mass gain in kg that rounding may give within a step.
+    ``dt``: largest step in s; ``t_max`` (s) and ``max_steps``: limits; ``record``: keep every
+    history row (False: the first and the last); ``mass_tolerance``: the mass gain in kg that
+    rounding may give within a step.
     """
 
     dt: float
-    cfl: float
     t_max: float
     max_steps: int
-    midpoint: bool
     record: bool
     mass_tolerance: float
 

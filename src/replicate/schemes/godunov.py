@@ -37,7 +37,7 @@ where Vz = 0.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -48,8 +48,6 @@ from ..forcing import Forcing, normal_stress
 from ..geometry import Projectile
 from ..stepping import (
     RUNNING,
-    Control,
-    Model,
     add_row,
     crater_factor,
     crater_step,
@@ -57,6 +55,12 @@ from ..stepping import (
     step_limit,
     stop_reason,
 )
+from .base import Range
+from .base import Scheme as Base
+
+#: Time integrators (``integrator``), the default first: explicit midpoint (second order) or
+#: forward Euler.
+INTEGRATORS = ("midpoint", "euler")
 
 
 class RadialGrid:
@@ -95,15 +99,18 @@ class RadialGrid:
 
 
 @njit(cache=True)
-def wear_load(s, v, A, B, C, mu, law, ratio):
+def wear_load(s, v, A, B, C, mu, law, ratio, cap2=1.0):
     """g(s, V) under wear law ``law`` in Pa, with s = |f_r| = cot(theta).
 
     The recession speed (:func:`replicate.abrasion.wear_speed`) divided by k Vz^(2q-1)
     sin(theta): the axial rate of the profile per unit of k Vz^(2q-1). Eq. (7):
     sigma_n(V sin theta) (1 + mu s); sliding: ``ratio`` sigma_n(V sin theta) s, with ``ratio``
-    the factor c(V) of :func:`replicate.abrasion.sliding_ratio`. Scalars or arrays.
+    the factor c(V) of :func:`replicate.abrasion.sliding_ratio`. ``cap2`` < 1 bounds sin^2
+    theta in sigma_n (``load="false-nose"``). Scalars or arrays.
     """
     sin2 = 1.0 / (1.0 + s * s)
+    if cap2 < 1.0:
+        sin2 = np.minimum(sin2, cap2)
     return wear_speed(1.0, normal_stress(v, np.sqrt(sin2), sin2, A, B, C), 1.0, s, mu, law, ratio)
 
 
@@ -142,7 +149,7 @@ def eno2_slopes(f, dr, pm, pp):
 
 
 @njit(cache=True)
-def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min):
+def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min, cap2=1.0):
     """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
 
     The maximum of g (:func:`wear_load`) over [p-, p+] where p- <= p+, the minimum over
@@ -151,20 +158,21 @@ def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min):
     rise again (Eq. (7) with friction, which grows with s; the sliding law above
     V = sqrt(8 A / C), below which it only rises), so the extremes over a range of |p| lie at
     its ends or at ``s_max`` / ``s_min`` clipped to it (:func:`load_extrema` gives both, 0 where
-    g has no interior extremum).
+    g has no interior extremum). The false-nose bound ``cap2`` makes g flat below the cap's
+    slope, which keeps it non-increasing in the first case.
     """
     a, b = abs(pm), abs(pp)
     s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
     s_hi = max(a, b)
     if mu == 0.0 and law == PAPER:
-        return wear_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0, PAPER, 1.0)
-    g_lo = wear_load(s_lo, v, A, B, C, mu, law, ratio)
-    g_hi = wear_load(s_hi, v, A, B, C, mu, law, ratio)
+        return wear_load(s_lo if pm <= pp else s_hi, v, A, B, C, 0.0, PAPER, 1.0, cap2)
+    g_lo = wear_load(s_lo, v, A, B, C, mu, law, ratio, cap2)
+    g_hi = wear_load(s_hi, v, A, B, C, mu, law, ratio, cap2)
     if pm <= pp:
         s_in = min(max(s_max, s_lo), s_hi)
-        return max(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio))
+        return max(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio, cap2))
     s_in = min(max(s_min, s_lo), s_hi)
-    return min(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio))
+    return min(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio, cap2))
 
 
 @njit(cache=True)
@@ -180,6 +188,7 @@ def load_extrema(
     samples: int = 129,
     resolution: int = 4096,
     law: int = PAPER,
+    cap2: float = 1.0,
 ):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
@@ -187,13 +196,13 @@ def load_extrema(
     factor c(V) does not move its extremes). Found on a grid of ``resolution`` angles arctan(s)
     in [0, pi/2) (g is flat at its extremes, so the grid error in g is second order). Where g
     has no interior extremum both are 0; under Eq. (7) with no friction, g decreases and the
-    table is (0, inf).
+    table is (0, inf). ``cap2``: the false-nose bound of :func:`wear_load`.
     """
     v = np.linspace(0.0, v_max, samples)
     if friction == 0 and law == PAPER:
         return v, np.zeros(samples), np.full(samples, np.inf)
     s = np.tan(np.linspace(0.0, 0.5 * np.pi, resolution, endpoint=False))
-    g = wear_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction, law, 1.0)
+    g = wear_load(s[None, :], v[:, None], forcing.A, forcing.B, forcing.C, friction, law, 1.0, cap2)
     rising = np.diff(g, axis=1) > 0
     s_max, s_min = np.zeros(samples), np.zeros(samples)
     for i in range(samples):
@@ -225,7 +234,8 @@ class Grid(NamedTuple):
     ``f0`` (m): the intact profile; ``weights`` (m^2) and ``dr`` (m): of :class:`RadialGrid`;
     ``m0`` (kg): the initial mass; ``rho`` (kg/m^3): the projectile density; ``length`` (m): the
     overall length L; ``tab_v`` (m/s), ``tab_max``, ``tab_min``: the table of
-    :func:`load_extrema`.
+    :func:`load_extrema`; ``cfl``: the largest Courant number of the front; ``midpoint``: the
+    integrator (False: forward Euler).
     """
 
     f0: np.ndarray
@@ -237,10 +247,12 @@ class Grid(NamedTuple):
     tab_v: np.ndarray
     tab_max: np.ndarray
     tab_min: np.ndarray
+    cfl: float
+    midpoint: bool
 
 
 @njit(cache=True)
-def polyline_force(f, dr, v, A, B, C, mu):
+def polyline_force(f, dr, v, A, B, C, mu, cap2=1.0):
     """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N.
 
     Each cell k has the constant slope s = |f_{k+1} - f_k| / dr, so its axial force is
@@ -250,7 +262,7 @@ def polyline_force(f, dr, v, A, B, C, mu):
     force = 0.0
     for j in range(f.size - 1):
         s = abs(f[j + 1] - f[j]) / dr
-        force += np.pi * dr * dr * (2 * j + 1) * wear_load(s, v, A, B, C, mu, PAPER, 1.0)
+        force += np.pi * dr * dr * (2 * j + 1) * wear_load(s, v, A, B, C, mu, PAPER, 1.0, cap2)
     return force
 
 
@@ -265,6 +277,7 @@ def _rates(body, model, v, z, f, pm, pp, load):
     m below ``model.crater_depth``) F and the load are scaled by :func:`crater_factor`.
     """
     A, B, C, mu, w = model.A, model.B, model.C, model.mu, body.weights
+    cap2 = model.sin_cap * model.sin_cap
     eno2_slopes(f, body.dr, pm, pp)
     tabulated = mu > 0.0 or model.law != PAPER
     s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
@@ -272,15 +285,17 @@ def _rates(body, model, v, z, f, pm, pp, load):
     force, volume = 0.0, 0.0
     if model.law == PAPER:
         for j in range(f.size):
-            load[j] = godunov_load(pm[j], pp[j], v, A, B, C, mu, s_max, s_min)
+            load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, PAPER, 1.0, s_max, s_min, cap2)
             force += w[j] * load[j]
             volume += w[j] * (f[j] - body.f0[j])
     else:
         ratio = sliding_ratio(v, A, B, C, model.intact)
         for j in range(f.size):
-            load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min)
+            load[j] = godunov_flux(
+                pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min, cap2
+            )
             volume += w[j] * (f[j] - body.f0[j])
-        force = polyline_force(f, body.dr, v, A, B, C, mu)
+        force = polyline_force(f, body.dr, v, A, B, C, mu, cap2)
     if model.crater_depth > 0.0:
         factor = crater_factor(z, force, model.crater_depth, model.crater_slope)
         force *= factor
@@ -312,14 +327,14 @@ def run(body, model, control, v0):
             ratio = sliding_ratio(v, model.A, model.B, model.C, model.intact)
             bound = load_slope_bound(v, model.A, model.B, model.C, model.mu, model.law, ratio)
             speed = k * velocity_power(v, q) * bound
-            if speed * dt > control.cfl * dr:
-                dt = control.cfl * dr / speed
+            if speed * dt > body.cfl * dr:
+                dt = body.cfl * dr / speed
         if model.crater_depth > 0.0:
-            dt = crater_step(dt, z, v, acc if control.midpoint else 0.0, model.crater_depth)
+            dt = crater_step(dt, z, v, acc if body.midpoint else 0.0, model.crater_depth)
         final = v + acc * dt <= 0.0
         if final:
             dt = v / -acc
-        if control.midpoint:
+        if body.midpoint:
             v_half = v + 0.5 * dt * acc
             c = 0.5 * dt * k * velocity_power(v, q)
             for j in range(n):
@@ -347,26 +362,21 @@ def run(body, model, control, v0):
     return hist[:rows], steps, reason, f
 
 
-class Scheme:
-    """Registry entry of ``scheme="godunov"`` (see :mod:`replicate.schemes`)."""
+class Scheme(Base):
+    """``scheme="godunov"``: options ``integrator`` (:data:`INTEGRATORS`) and ``cfl``, the largest
+    Courant number of the front, 0 < cfl <= 1 (default 0.5)."""
 
     name = "godunov"
-    #: Default largest time step in s (the CFL condition usually takes over), and the largest
-    #: as a fraction of the rigid penetration time.
+    #: The CFL condition usually takes over from the default step.
     default_dt = 1e-5
     dt_fraction = 0.1
+    options: ClassVar[dict] = {"integrator": INTEGRATORS, "cfl": Range(0.5, 0.0, 1.0)}
 
-    def __init__(
-        self,
-        projectile: Projectile,
-        nodes: int,
-        forcing: Forcing,
-        friction: float,
-        v_max: float,
-        law: int = PAPER,
-    ):
+    def __init__(self, projectile: Projectile, nodes, forcing: Forcing, model, v_max, **options):
+        super().__init__(projectile, nodes, forcing, model, v_max, **options)
         grid = RadialGrid(projectile, nodes)
-        table = load_extrema(v_max, forcing, friction, law=law)
+        cap2 = model.sin_cap**2
+        table = load_extrema(v_max, forcing, model.mu, law=model.law, cap2=cap2)
         self.r = grid.r
         self.body = Grid(
             grid.f0,
@@ -376,10 +386,11 @@ class Scheme:
             projectile.density,
             projectile.length,
             *table,
+            self.settings["cfl"],
+            self.settings["integrator"] == "midpoint",
         )
         self.nose_initial = Nose(grid.r.copy(), grid.f0.copy())
 
-    def run(self, model: Model, control: Control, v0: float):
-        """One penetration: (history rows, steps, reason code, final :class:`Nose`)."""
+    def run(self, model, control, v0: float):
         hist, steps, reason, f = run(self.body, model, control, v0)
         return hist, steps, reason, Nose(self.r.copy(), f)

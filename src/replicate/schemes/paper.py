@@ -21,21 +21,32 @@ Choices the paper leaves open, made here and listed in the book:
   (:func:`tip_recession`), lets the junction go back with a node that passes it, and
   redistributes the nodes by arc length (:func:`remesh`) every :data:`REMESH_EVERY` steps.
 * A node whose radius would become negative is put on the axis (r = 0).
-* The junction node keeps r = a: it slides along the shank by Eq. (15) alone, as the default
-  scheme's junction does, and the shank then starts at it (it loses pi a^2 rho_p per metre the
-  junction recedes). Moved inward like the other nodes, it would expose a shank face that
-  carries no load and holds no counted mass.
+* The junction, ``junction`` (:data:`JUNCTIONS`). "printed" (default), the scheme as printed:
+  the junction node (j = J) moves by Eqs. (14)-(15) along its normal like every other node. Its
+  angle is, by Eq. (11)'s index rule, the mean of theta_{J-1} (the last segment) and theta_J;
+  the paper defines no segment J, and the reading here is that it is the shank, angle 0 (the
+  contour continues into the shank's surface). The load is the sum over the contour alone
+  (Eqs. (19)-(20)) and the mass the shank mass plus rho_p times the contour's frustum volume
+  (Eq. (18) fixed): once r_J < a, the face of the shank outside r_J carries no load and the
+  shank keeps its initial mass. "pinned" (the repair the book used before): the junction keeps
+  r = a and slides along the shank by Eq. (15) alone; the shank starts at the junction, so it
+  loses pi a^2 rho_p (h_J - h_J0). "loaded": the junction moves as printed, the shank starts at
+  it (the same pi a^2 rho_p (h_J - h_J0) off the shank), and the exposed annulus of the shank
+  face, pi (a^2 - r_J^2), a face normal to the axis, adds pi (a^2 - r_J^2) sigma_n(Vn = Vz) to
+  the axial force (Eq. (17), no friction on a face normal to the axis); the annulus itself is
+  not moved (its material is the shank's, counted by the shank mass).
 * The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
   no step ends past t_max.
 * After every step :func:`breakdown` ends the run where the scheme can no longer represent the
   nose: a folded contour, thrust, mass gain, or a nose collapsed onto the axis while the
   projectile still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
-  Otherwise the scheme is kept literal: the point is to report where it breaks.
+  A contour counts as folded also where a radius exceeds the junction's (it would turn back to
+  the junction, and Eq. (19) would load the backward face). Otherwise the scheme is kept literal: the point is to report where it breaks.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -48,12 +59,8 @@ from ..stepping import (
     COLLAPSED_MOVING,
     FOLDED,
     MASS_GAIN,
-    MIRROR,
-    REMESH,
     RUNNING,
     THRUST,
-    Control,
-    Model,
     add_row,
     crater_factor,
     crater_step,
@@ -61,7 +68,16 @@ from ..stepping import (
     step_limit,
     stop_reason,
 )
+from .base import Scheme as Base
 
+#: Tip rules (``tip``), indexed by the kernel's codes :data:`MIRROR`, :data:`ONE_SIDED`,
+#: :data:`REMESH`; the first is the default.
+TIP_RULES = ("mirror", "one-sided", "remesh")
+MIRROR, ONE_SIDED, REMESH = range(3)
+#: Junction treatments (``junction``), indexed by the codes :data:`PRINTED`, :data:`PINNED`,
+#: :data:`LOADED`; the first is the default.
+JUNCTIONS = ("printed", "pinned", "loaded")
+PRINTED, PINNED, LOADED = range(3)
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
 #: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
@@ -92,12 +108,6 @@ class Contour:
         self.r = projectile.nose_radius(self.h)
         self.r[-1] = projectile.radius
         self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
-
-
-@njit(cache=True)
-def segment_angle(dr, dh):
-    """Eq. (16) (fixed): arctan(dr/dh) in rad, as printed (in (-pi/2, pi/2]); 0 for a zero-length segment."""
-    return np.arctan2(-dr if dh < 0.0 else dr, abs(dh))
 
 
 @njit(cache=True)
@@ -189,12 +199,13 @@ def axial_force(sigma, r, h, mu) -> float:
 def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
     """The reason the paper scheme can no longer represent the penetration, or RUNNING.
 
-    After a step: the contour folded (:func:`replicate.contour.folded`), the resisting force not
-    positive while the projectile moves (thrust), the mass grown by more than ``mass_tolerance``
-    kg, or every node but the junction within ``COLLAPSED`` of the axis while the projectile
-    moves (the nose has collapsed into a flat face). ``radius`` is the shank radius a in m.
+    After a step: the contour folded (:func:`replicate.contour.folded`, radii bounded by the
+    junction's, which is at most a), the resisting force not positive while the projectile
+    moves (thrust), the mass grown by more than ``mass_tolerance`` kg, or every node but the
+    junction within ``COLLAPSED`` of the axis while the projectile moves (the nose has
+    collapsed into a flat face). ``radius`` is the shank radius a in m.
     """
-    if folded(r, h, radius):
+    if folded(r, h, min(r[-1], radius)):
         return FOLDED
     if v > 0.0 and force <= 0.0:
         return THRUST
@@ -206,10 +217,11 @@ def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
 
 
 class Nodes(NamedTuple):
-    """The paper scheme's body for its kernel: the initial contour and what the mass needs.
+    """The paper scheme's body for its kernel: the initial contour, the mass, the options.
 
     ``r0``, ``h0`` (m): the initial nodes (:class:`Contour`); ``shank_mass`` (kg); ``rho``
-    (kg/m^3): the projectile density; ``length`` (m): the overall length L.
+    (kg/m^3): the projectile density; ``length`` (m): the overall length L; ``tip``,
+    ``junction``: the codes of the options (:data:`TIP_RULES`, :data:`JUNCTIONS`).
     """
 
     r0: np.ndarray
@@ -217,6 +229,8 @@ class Nodes(NamedTuple):
     shank_mass: float
     rho: float
     length: float
+    tip: int
+    junction: int
 
 
 @njit(cache=True)
@@ -225,14 +239,15 @@ def run(body, model, control, v0):
 
     ``body`` is a :class:`Nodes`, ``model`` and ``control`` the records of
     :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
-    :mod:`replicate.stepping` (named by ``replicate.procedure.REASONS``). The junction node (the
-    last) keeps r = a: it slides along the shank (Eq. (15) only). ``model.tip`` picks the tip
-    rule (:func:`node_directions`; REMESH also moves the tip node along the axis by
-    :func:`tip_recession` and calls :func:`remesh` every :data:`REMESH_EVERY` steps),
-    ``model.law`` the wear law (:func:`replicate.abrasion.wear_speed`); in Forrestal's crater
-    the load is scaled by :func:`replicate.stepping.crater_factor`.
+    :data:`replicate.stepping.MESSAGES`. ``body.junction`` picks the junction treatment (module
+    docstring), ``body.tip`` the tip rule (:func:`node_directions`; REMESH also moves the tip
+    node along the axis by :func:`tip_recession` and calls :func:`remesh` every
+    :data:`REMESH_EVERY` steps), ``model.law`` the wear law
+    (:func:`replicate.abrasion.wear_speed`), ``model.sin_cap`` the bound on sin(phi) in Eq. (17);
+    in Forrestal's crater the load is scaled by :func:`replicate.stepping.crater_factor`.
     """
-    r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, model.tip
+    r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, body.tip
+    junction, cap = body.junction, model.sin_cap
     n = r0.size
     radius = r0[n - 1]
     shank_area = np.pi * radius * radius
@@ -256,11 +271,15 @@ def run(body, model, control, v0):
         kv_dt = model.k * velocity_power(v, model.q) * dt
         ratio = 1.0 if law == PAPER else sliding_ratio(v, model.A, model.B, model.C, model.intact)
         for j in range(n):
-            sin_j = sin_phi[j]  # Vn = Vz sin(phi), Eq. (11)
+            sin_j = sin_phi[j] if cap >= 1.0 else min(sin_phi[j], cap)  # Vn = Vz sin(phi), (11)
             sigma[j] = normal_stress(v, sin_j, sin_j * sin_j, model.A, model.B, model.C)  # Eq. (17)
+        # the shank face outside the junction (LOADED): Eq. (17) at Vn = Vz, sin = 1 (or the cap)
+        face = normal_stress(v, min(1.0, cap), min(1.0, cap) ** 2, model.A, model.B, model.C)
         factor = 1.0
         if model.crater_depth > 0.0 and z < model.crater_depth:
             tunnel = volume_and_force(sigma, r, h, mu)[1]
+            if junction == LOADED:
+                tunnel += face * (shank_area - np.pi * r[n - 1] * r[n - 1])
             factor = crater_factor(z, tunnel, model.crater_depth, model.crater_slope)
         h_tip = h[0]
         for j in range(n):
@@ -268,7 +287,8 @@ def run(body, model, control, v0):
             va_dt = wear_speed(kv_dt, sigma[j], sin_phi[j], cos_phi[j], mu, law, ratio)  # Eq. (13)
             r[j] = max(r[j] - va_dt * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
             h[j] += va_dt * sin_phi[j]  # Eq. (15)
-        r[n - 1] = radius  # the junction stays on the shank
+        if junction == PINNED:
+            r[n - 1] = radius  # the junction stays on the shank
         if tip == REMESH:
             recession = tip_recession(kv_dt, sigma[0], sin_phi[0], cos_phi[0], mu, law, ratio)
             h[0] = min(h_tip + recession, h[1])  # not past the next node: no fold
@@ -277,7 +297,10 @@ def run(body, model, control, v0):
                 remesh(r, h, arc, target)
         mass_before = mass
         volume, force = volume_and_force(sigma, r, h, mu)  # Eqs. (18)-(20), (18) fixed
-        volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
+        if junction != PRINTED:
+            volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
+        if junction == LOADED:
+            force += factor * face * (shank_area - np.pi * r[n - 1] * r[n - 1])
         mass = body.shank_mass + rho * volume
         a = -force / mass  # Eq. (21)
         steps += 1
@@ -289,31 +312,29 @@ def run(body, model, control, v0):
     return hist[:rows], steps, reason, r, h
 
 
-class Scheme:
-    """Registry entry of ``scheme="paper"`` (see :mod:`replicate.schemes`)."""
+class Scheme(Base):
+    """``scheme="paper"``: options ``tip`` (:data:`TIP_RULES`) and ``junction`` (:data:`JUNCTIONS`)."""
 
     name = "paper"
-    #: Default largest time step in s, and the largest as a fraction of the rigid penetration
-    #: time: the scheme is first order and its first step has no deceleration (a_0 = 0).
+    #: The scheme is first order and its first step has no deceleration (a_0 = 0).
     default_dt = 2.5e-7
     dt_fraction = 0.01
+    options: ClassVar[dict] = {"tip": TIP_RULES, "junction": JUNCTIONS}
 
-    def __init__(
-        self,
-        projectile: Projectile,
-        nodes: int,
-        forcing,
-        friction: float,
-        v_max: float,
-        law: int = PAPER,
-    ):
+    def __init__(self, projectile: Projectile, nodes, forcing, model, v_max, **options):
+        super().__init__(projectile, nodes, forcing, model, v_max, **options)
         contour = Contour(projectile, nodes)
         self.body = Nodes(
-            contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length
+            contour.r,
+            contour.h,
+            contour.shank_mass,
+            projectile.density,
+            projectile.length,
+            TIP_RULES.index(self.settings["tip"]),
+            JUNCTIONS.index(self.settings["junction"]),
         )
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
 
-    def run(self, model: Model, control: Control, v0: float):
-        """One penetration: (history rows, steps, reason code, final :class:`Nose`)."""
+    def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
         return hist, steps, reason, Nose(r, h)

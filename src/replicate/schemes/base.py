@@ -1,0 +1,82 @@
+"""The contract every scheme implements (:class:`Scheme`), in the style of scipy's solve_ivp methods."""
+
+from __future__ import annotations
+
+from typing import ClassVar, NamedTuple
+
+from .. import _validate as check
+
+
+class Range(NamedTuple):
+    """A numeric scheme option: its default and the interval (low, high] it must lie in."""
+
+    default: float
+    low: float
+    high: float
+
+
+class Scheme:
+    """Base class of the schemes of :data:`replicate.schemes.SCHEMES`.
+
+    A subclass declares :attr:`name`, :attr:`default_dt`, :attr:`dt_fraction` and
+    :attr:`options`, prepares its kernel's body in ``__init__`` and runs the kernel in
+    :meth:`run`. :func:`replicate.simulate` builds one instance per batch of velocities.
+
+    Parameters
+    ----------
+    projectile : Projectile
+    nodes : int
+        Number of cells on the nose (:class:`replicate.Numerics`).
+    forcing : Forcing
+        Eq. (17) coefficients.
+    model : replicate.stepping.Model
+        The model constants (friction, wear law, load bound), already checked.
+    v_max : float
+        The largest striking velocity of the batch in m/s.
+    **options
+        The scheme's own options (:attr:`options`); one it does not declare is refused.
+
+    Attributes
+    ----------
+    settings : dict
+        The options after checking, with the defaults filled in.
+    nose_initial : Nose
+        The intact contour (set by the subclass).
+    """
+
+    #: The name under which :func:`replicate.simulate` finds the scheme.
+    name = ""
+    #: Default largest time step in s.
+    default_dt = 0.0
+    #: Largest time step as a fraction of the rigid penetration time
+    #: (:func:`replicate.rigid_duration`).
+    dt_fraction = 0.0
+    #: Option name -> its allowed values with the default first (a tuple of names), or a
+    #: :class:`Range` for a number.
+    options: ClassVar[dict] = {}
+
+    def __init__(self, projectile, nodes, forcing, model, v_max, **options):
+        self.settings = self.check_options(options)
+
+    @classmethod
+    def check_options(cls, options: dict) -> dict:
+        """The options with defaults filled in; an undeclared option or a bad value is refused."""
+        for key in options:
+            if key not in cls.options:
+                allowed = ", ".join(cls.options) or "none"
+                raise check.InputTypeError(
+                    f"scheme={cls.name!r} takes no option {key!r} (its options: {allowed})"
+                )
+        out = {}
+        for key, spec in cls.options.items():
+            if isinstance(spec, Range):
+                value = options.get(key, spec.default)
+                out[key] = check.finite(key, value, gt=spec.low, le=spec.high)
+            else:
+                out[key] = check.choice(key, options.get(key, spec[0]), spec)
+        return out
+
+    def run(self, model, control, v0: float):
+        """One penetration at ``v0`` m/s: (history rows (t, z, v, deceleration, m), steps, reason
+        code of :data:`replicate.stepping.MESSAGES`, final :class:`replicate.Nose`)."""
+        raise NotImplementedError
