@@ -70,16 +70,18 @@ DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()
 DT_FRACTION = {name: method.dt_fraction for name, method in SCHEME_CLASSES.items()}
 #: Bounded work: the most cells on the nose, the most steps one run may be expected to take
 #: (estimated up front from dt, the CFL condition and the rigid penetration time) and the most
-#: striking velocities in one :func:`sweep`. The paper scheme's default run is about 1e4 steps
-#: of 129 nodes (0.3 s); MAX_WORK node-steps is about a minute on one core.
+#: striking velocities in one :func:`sweep`. Measured: the paper scheme runs 1.8e8 node-steps per
+#: second, the default scheme 6e7, so MAX_WORK node-steps is 10-30 s on one core; the default
+#: runs take about 1e6 and the book's finest levels (1024 cells or dt/8) about 1e7.
 MAX_NODES = 4096
 MAX_WORK = 2e9
 MAX_RUNS = 10_000
 #: A valid run of a first-order integrator (the paper scheme, "euler") with fewer steps than
-#: this carries a warning: its error is of order 1/steps (forward Euler at the default dt took
-#: about 10 steps and missed the rigid closed form by 3.5 %), so below 1000 steps it may exceed
-#: the book's 0.1 % target.
-FIRST_ORDER_MIN_STEPS = 1000
+#: this carries a warning. Measured on the rigid case 3 at 100-1500 m/s against the closed form:
+#: the depth error is about 1/steps for forward Euler (28 steps: 3.6 %, 241: 0.32 %) and 2/steps
+#: for the paper scheme (a_0 = 0; 1094 steps: 0.18 %, 2176: 0.09 %), so 2000 steps keep both
+#: within the book's 0.1 %.
+FIRST_ORDER_MIN_STEPS = 2000
 
 
 @dataclass(frozen=True)
@@ -274,13 +276,21 @@ def simulate(
 
     Examples
     --------
+    Case 3 of the paper at 800 m/s, with the default scheme and then the paper's as printed:
+
     >>> import replicate
-    >>> res = replicate.simulate(replicate.case(3), 800.0, numerics=replicate.Numerics(nodes=16))
+    >>> res = replicate.simulate(replicate.case(3), 800.0)
     >>> res.reason, res.valid
     ('stopped', True)
-    >>> round(res.depth, 2), round(100 * res.mass_loss, 1)
-    (0.74, 4.3)
-    >>> replicate.simulate(replicate.case(3), 800.0, tip="mirror")
+    >>> print(f"{res.depth:.3f} m, mass loss {res.mass_loss:.3f}")
+    0.718 m, mass loss 0.043
+    >>> res = replicate.simulate(replicate.case(3), 800.0, scheme="paper")
+    >>> print(f"{res.depth:.3f} m, junction radius {res.nose.r[-1] * 1e3:.2f} mm")
+    0.762 m, junction radius 9.70 mm
+
+    An option that the scheme does not use is refused:
+
+    >>> replicate.simulate(replicate.case(3), 800.0, tip="one-sided")
     Traceback (most recent call last):
     ...
     replicate._validate.InputTypeError: scheme='godunov' takes no option 'tip' (its options: integrator, cfl)
