@@ -369,13 +369,15 @@ def default_error(summary: pd.DataFrame) -> pd.DataFrame:
     pandas.DataFrame
         One row per case, scheme, striking velocity and quantity: ``dt_rel_error``,
         ``nodes_rel_error``, their sum ``rel_error_bound``, and ``asymptotic`` (True if both
-        sequences were "asymptotic" or "converged", i.e. the bound rests on a converging sequence).
+        sequences were "asymptotic" or "converged", i.e. the bound rests on a converging sequence,
+        and every level was valid where the summary has ``all_valid``).
     """
     keys = ["case", "scheme", "striking_velocity_m_s", "quantity"]
     wide = summary.pivot_table(
         index=keys, columns="parameter", values="default_rel_error", sort=True
     )
-    ok = summary.assign(ok=summary["status"] != "erratic").pivot_table(
+    valid = summary.get("all_valid", True)
+    ok = summary.assign(ok=(summary["status"] != "erratic") & valid).pivot_table(
         index=keys, columns="parameter", values="ok", aggfunc="all", sort=True
     )
     out = pd.DataFrame({"dt_rel_error": wide["dt"], "nodes_rel_error": wide["nodes"]})

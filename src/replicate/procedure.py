@@ -41,12 +41,12 @@ from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes import Scheme
 from .schemes.godunov import load_slope_bound
-from .schemes.paper import TIP_RULES
 from .stepping import MESSAGES, Control, Model
 from .target import Target
 
 SCHEMES = tuple(SCHEME_CLASSES)
-__all__ = ["LAWS", "LOADS", "REASONS", "SCHEMES", "TIP_RULES", "Numerics", "Result"]
+#: The paper scheme's tip rules (its option ``tip``, :mod:`replicate.schemes.paper`).
+TIP_RULES = SCHEME_CLASSES["paper"].options["tip"]
 #: Wear laws, indexed by :data:`replicate.abrasion.PAPER` and ``SLIDING``: "paper" is Eq. (7);
 #: "sliding" makes the recession speed proportional to the sliding work sigma_n Vz cos(theta),
 #: scaled so that the intact nose loses mass at Eq. (4)'s rate (:mod:`replicate.abrasion`).
@@ -66,8 +66,6 @@ REASONS = tuple(MESSAGES[code][0] for code in sorted(MESSAGES))
 MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
 DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()}
-#: Largest time step per scheme as a fraction of the rigid penetration time.
-DT_FRACTION = {name: method.dt_fraction for name, method in SCHEME_CLASSES.items()}
 #: Bounded work: the most cells on the nose, the most steps one run may be expected to take
 #: (estimated up front from dt, the CFL condition and the rigid penetration time) and the most
 #: striking velocities in one :func:`sweep`. Measured: the paper scheme runs 1.8e8 node-steps per
@@ -295,53 +293,30 @@ def simulate(
     ...
     replicate._validate.InputTypeError: scheme='godunov' takes no option 'tip' (its options: integrator, cfl)
     """
-    if isinstance(projectile, Case):
-        projectile, target, velocity, forcing = _case(projectile, target, velocity, forcing)
-    if np.ndim(velocity) != 0:
-        raise ValueError(
-            f"velocity must be one number in m/s (use sweep for many), got {velocity!r}"
-        )
-    v = np.array([float(velocities(velocity, "velocity"))])
-    model, method, inputs = _setup(
+    return _batch(
         projectile,
         target,
-        v,
-        forcing,
-        abrasion,
-        p,
-        q,
-        friction,
-        scheme,
-        numerics,
-        law,
-        crater,
-        load,
-        options,
-    )
-    return _run(method, model, inputs, v, True)[0]
+        velocity,
+        True,
+        forcing=forcing,
+        abrasion=abrasion,
+        p=p,
+        q=q,
+        friction=friction,
+        scheme=scheme,
+        numerics=numerics,
+        law=law,
+        crater=crater,
+        load=load,
+        **options,
+    )[0]
 
 
-def sweep(
-    projectile: Projectile | Case,
-    target,
-    velocities_m_s=None,
-    *,
-    forcing: Forcing | None = None,
-    abrasion: bool = True,
-    p: float = P_PAPER,
-    q: float = Q_PAPER,
-    friction: float = 0.0,
-    scheme: str | type[Scheme] = "godunov",
-    numerics: Numerics | None = None,
-    law: str = "paper",
-    crater: bool = False,
-    load: str = "paper",
-    **options,
-) -> pd.DataFrame:
+def sweep(projectile: Projectile | Case, target, velocities_m_s=None, **kwargs) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
-    Parameters are those of :func:`simulate` (``sweep(case, velocities)`` too), with
-    ``velocities_m_s`` an array of at most :data:`MAX_RUNS` velocities in m/s.
+    Parameters are those of :func:`simulate` (``sweep(case, velocities)`` too, and the same
+    keywords), with ``velocities_m_s`` an array of at most :data:`MAX_RUNS` velocities in m/s.
 
     Returns
     -------
@@ -350,36 +325,10 @@ def sweep(
         ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
         ``reason``, ``valid`` (see :class:`Result`).
     """
-    if isinstance(projectile, Case):
-        projectile, target, velocities_m_s, forcing = _case(
-            projectile, target, velocities_m_s, forcing
-        )
-    if np.size(velocities_m_s) > MAX_RUNS:
-        raise ValueError(
-            f"velocities_m_s has {np.size(velocities_m_s):,} values, more than {MAX_RUNS:,} runs "
-            "(split the sweep)"
-        )
-    v = velocities(velocities_m_s, "velocities").ravel()
-    model, method, inputs = _setup(
-        projectile,
-        target,
-        v,
-        forcing,
-        abrasion,
-        p,
-        q,
-        friction,
-        scheme,
-        numerics,
-        law,
-        crater,
-        load,
-        options,
-    )
-    results = _run(method, model, inputs, v, False)
+    results = _batch(projectile, target, velocities_m_s, False, **kwargs)
     return pd.DataFrame(
         {
-            "striking_velocity_m_s": v,
+            "striking_velocity_m_s": [r.velocity for r in results],
             "depth_m": [r.depth for r in results],
             "tip_depth_m": [r.tip_depth for r in results],
             "tip_recession_m": [r.tip_recession for r in results],
@@ -395,20 +344,6 @@ def sweep(
 
 
 # --------------------------------------------------------------------------------------------
-
-
-def _time_step(method, dt, projectile, forcing, velocity):
-    """The largest step in s for one run: ``dt`` checked, or the default capped (see Numerics)."""
-    limit = method.dt_fraction * rigid_duration(projectile, forcing, velocity)
-    if dt is None:
-        return min(method.default_dt, limit)
-    if dt > limit:
-        raise ValueError(
-            f"dt {dt:g} s is too large for scheme={method.name!r} at {velocity:g} m/s: it must be "
-            f"at most {method.dt_fraction:g} of the rigid penetration time, {limit:.3g} s "
-            "(or pass dt=None for the scheme's default)"
-        )
-    return dt
 
 
 def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, friction: float = 0.0):
@@ -439,6 +374,10 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
     vs = float(velocities(velocity, "velocity"))
+    return _crater_slope(projectile, forcing, vs, check.friction(friction))
+
+
+def _crater_slope(projectile, forcing, vs, friction):
     j0, j1, j2 = intact_integrals(projectile, friction)[:3]
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
     quad = m + depth * forcing.C * j2  # m (Vs^2 - V1^2) = depth * F0(V1)
@@ -464,121 +403,90 @@ def false_nose_sin(projectile: Projectile) -> float:
     return float(projectile.sharp_nose_length / projectile.ogive_radius)
 
 
-def _case(c: Case, velocity, extra, forcing):
-    """(projectile, target, velocity, forcing) of ``simulate(case, velocity)``."""
-    if extra is not None:
-        raise check.InputTypeError(
-            f"with a Case the call is simulate(case, velocity); got a third argument {extra!r}"
-        )
-    if forcing is not None:
-        raise ValueError(
-            "forcing must not be given with a Case, which brings its own (case.forcing); "
-            "use simulate(case.projectile, case.target, velocity, forcing=...) to change it"
-        )
-    return c.projectile, c.target, velocity, c.forcing
-
-
-def _setup(
+def _batch(
     projectile,
     target,
-    v0,
-    forcing,
-    abrasion,
-    p,
-    q,
-    friction,
-    scheme,
-    numerics,
-    law,
-    crater,
-    load,
-    options,
-):
-    """Validate the inputs once; the kernel's Model, the scheme instance and the inputs record."""
+    velocity,
+    record,
+    *,
+    forcing=None,
+    abrasion=True,
+    p=P_PAPER,
+    q=Q_PAPER,
+    friction=0.0,
+    scheme="godunov",
+    numerics=None,
+    law="paper",
+    crater=False,
+    load="paper",
+    **options,
+) -> list[Result]:
+    """Validate the inputs once, refuse unbounded work, then run the scheme for each velocity."""
+    if isinstance(projectile, Case):
+        if velocity is not None:
+            raise check.InputTypeError(
+                f"with a Case the call is simulate(case, velocity); got a third argument {velocity!r}"
+            )
+        if forcing is not None:
+            raise ValueError(
+                "forcing must not be given with a Case, which brings its own (case.forcing); "
+                "use simulate(case.projectile, case.target, velocity, forcing=...) to change it"
+            )
+        c = projectile
+        projectile, target, velocity, forcing = c.projectile, c.target, target, c.forcing
+    if record and np.ndim(velocity) != 0:
+        raise ValueError(
+            f"velocity must be one number in m/s (use sweep for many), got {velocity!r}"
+        )
+    if np.size(velocity) > MAX_RUNS:
+        raise ValueError(
+            f"velocities_m_s has {np.size(velocity):,} values, more than {MAX_RUNS:,} runs "
+            "(split the sweep)"
+        )
+    v0 = velocities(velocity, "velocity" if record else "velocities").ravel()
     check.instance("projectile", projectile, Projectile)
     check.instance("target", target, Target)
     forcing = Forcing.forrestal(target) if forcing is None else forcing
     check.instance("forcing", forcing, Forcing)
     p, q = check_pq(p, q)
     mu = check.friction(friction)
-    if isinstance(scheme, type) and issubclass(scheme, Scheme):
-        method = scheme
-    else:
-        method = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
+    if not (isinstance(scheme, type) and issubclass(scheme, Scheme)):
+        scheme = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     for name, flag in (("abrasion", abrasion), ("crater", crater)):
         if not isinstance(flag, bool):
             raise check.InputTypeError(f"{name} must be True or False, got {flag!r}")
-    check.choice("law", law, LAWS)
-    check.choice("load", load, LOADS)
-    k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
     model = Model(
-        k,
+        abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0,
         q,
         forcing.A,
         forcing.B,
         forcing.C,
         mu,
-        law=LAWS.index(law),
-        sin_cap=false_nose_sin(projectile) if load == "false-nose" else 1.0,
+        law=LAWS.index(check.choice("law", law, LAWS)),
+        sin_cap=false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0,
         intact=intact_integrals(projectile, mu)
         if law != "paper"
         else Model._field_defaults["intact"],
     )
-    method = method(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
+    method = scheme(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
     inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
-    inputs.update(friction=mu, law=law, crater=crater, load=load, numerics=numerics)
-    inputs.update(method.settings)
-    for vs in v0:  # bounded work, refused before anything runs
-        _work(method, model, inputs, float(vs))
-    return model, method, inputs
-
-
-def _work(method, model, inputs, vs):
-    """The time step in s of the run at ``vs`` m/s; refuses a run expected to exceed MAX_WORK."""
-    projectile, numerics = inputs["projectile"], inputs["numerics"]
-    dt = _time_step(method, numerics.dt, projectile, inputs["forcing"], vs)
-    step = dt
-    if "cfl" in method.settings and model.k > 0.0:  # the front's CFL condition at Vs
-        bound = load_slope_bound(vs, model.A, model.B, model.C, model.mu)
-        dr = projectile.radius / numerics.nodes
-        step = min(
-            dt, method.settings["cfl"] * dr / (model.k * velocity_power(vs, model.q) * bound)
-        )
-    duration = min(numerics.t_max, rigid_duration(projectile, inputs["forcing"], vs))
-    steps = min(duration / step, numerics.max_steps)
-    if steps * (numerics.nodes + 1) > MAX_WORK:
-        raise ValueError(
-            f"the run at {vs:g} m/s would take about {steps:.3g} steps of {numerics.nodes + 1} "
-            f"nodes ({steps * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
-            "raise dt or cfl, or lower nodes, t_max or max_steps"
-        )
-    return dt
-
-
-def _run(method, model, inputs, v0, record):
-    """Run the scheme's kernel for each striking velocity (inputs already checked)."""
-    projectile, numerics = inputs["projectile"], inputs["numerics"]
-    first_order = method.name == "paper" or inputs.get("integrator") == "euler"
-    nose0 = method.nose_initial
+    inputs.update(friction=mu, law=law, crater=crater, load=load, **method.settings)
+    steps = [_time_step(method, model, projectile, forcing, numerics, float(vs)) for vs in v0]
+    first_order = method.name == "paper" or method.settings.get("integrator") == "euler"
     results = []
-    for vs in v0:
-        vs = float(vs)
-        if inputs["crater"]:
-            slope = crater_slope(projectile, inputs["forcing"], vs, model.mu)[0]
+    for vs, dt in zip(v0.tolist(), steps):
+        if crater:
+            slope = _crater_slope(projectile, forcing, vs, mu)[0]
             model = model._replace(
                 crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
             )
         control = Control(
-            _work(method, model, inputs, vs),
-            numerics.t_max,
-            numerics.max_steps,
-            record,
-            MASS_ROUNDING * projectile.mass,
+            dt, numerics.t_max, numerics.max_steps, record, MASS_ROUNDING * projectile.mass
         )
-        hist, steps, reason, nose = method.run(model, control, vs)
+        hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
-        recession = nose.front - nose0.front
+        recession = nose.front - method.nose_initial.front
         valid = bool(
             REASONS[reason] == "stopped"
             and nose.valid
@@ -587,9 +495,9 @@ def _run(method, model, inputs, v0, record):
             and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
         )
         warnings = ()
-        if valid and first_order and steps < FIRST_ORDER_MIN_STEPS:
+        if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
             warnings = (
-                f"{method.name} is first order and took only {steps} steps (fewer than "
+                f"{method.name} is first order and took only {n} steps (fewer than "
                 + f"{FIRST_ORDER_MIN_STEPS}): its error may exceed 0.1 %; use a smaller dt",
             )
         results.append(
@@ -607,13 +515,42 @@ def _run(method, model, inputs, v0, record):
                 a=a,
                 m=m,
                 nose=nose,
-                nose_initial=nose0,
+                nose_initial=method.nose_initial,
                 scheme=method.name,
-                abrasion=model.k > 0.0,
-                steps=int(steps),
+                abrasion=abrasion,
+                steps=int(n),
                 numerics=numerics,
                 inputs=inputs,
                 warnings=warnings,
             )
         )
     return results
+
+
+def _time_step(method, model, projectile, forcing, numerics, vs) -> float:
+    """The largest step in s of the run at ``vs`` m/s: ``numerics.dt`` checked (at most
+    ``method.dt_fraction`` of the rigid penetration time), or the default capped there. Refuses
+    a run whose estimated work (steps from dt, the CFL condition at Vs and the rigid
+    penetration time, times the nodes) exceeds :data:`MAX_WORK`."""
+    duration = rigid_duration(projectile, forcing, vs)
+    limit = method.dt_fraction * duration
+    if numerics.dt is not None and numerics.dt > limit:
+        raise ValueError(
+            f"dt {numerics.dt:g} s is too large for scheme={method.name!r} at {vs:g} m/s: it must "
+            f"be at most {method.dt_fraction:g} of the rigid penetration time, {limit:.3g} s "
+            "(or pass dt=None for the scheme's default)"
+        )
+    dt = min(method.default_dt, limit) if numerics.dt is None else numerics.dt
+    step = dt
+    if "cfl" in method.settings and model.k > 0.0:
+        speed = model.k * velocity_power(vs, model.q)
+        speed *= load_slope_bound(vs, model.A, model.B, model.C, model.mu)
+        step = min(dt, method.settings["cfl"] * projectile.radius / numerics.nodes / speed)
+    steps = min(min(numerics.t_max, duration) / step, numerics.max_steps)
+    if steps * (numerics.nodes + 1) > MAX_WORK:
+        raise ValueError(
+            f"the run at {vs:g} m/s would take about {steps:.3g} steps of {numerics.nodes + 1} "
+            f"nodes ({steps * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
+            "raise dt or cfl, or lower nodes, t_max or max_steps"
+        )
+    return dt

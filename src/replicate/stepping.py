@@ -76,15 +76,6 @@ class Control(NamedTuple):
 
 
 @njit(cache=True)
-def step_limit(dt_max, t, t_max):
-    """The step in s: ``dt_max``, shortened so that the step ends at ``t_max`` rather than past it.
-
-    The kernels advance the time as ``min(t + dt, t_max)``, so rounding cannot overrun t_max.
-    """
-    return min(dt_max, t_max - t)
-
-
-@njit(cache=True)
 def new_history(record, t, z, v, deceleration, mass):
     """A history array of rows (t, z, v, deceleration, m) holding the initial row."""
     hist = np.empty((1024 if record else 2, 5))

@@ -18,9 +18,9 @@ class Range(NamedTuple):
 class Scheme:
     """Base class of the schemes of :data:`replicate.schemes.SCHEMES`.
 
-    A subclass declares :attr:`name`, :attr:`default_dt`, :attr:`dt_fraction` and
-    :attr:`options`, prepares its kernel's body in ``__init__`` and runs the kernel in
-    :meth:`run`. :func:`replicate.simulate` builds one instance per batch of velocities.
+    A subclass declares the class attributes below, prepares its kernel's body in ``__init__``
+    (after calling this one) and runs the kernel in :meth:`run`. :func:`replicate.simulate`
+    builds one instance per batch of striking velocities.
 
     Parameters
     ----------
@@ -46,35 +46,27 @@ class Scheme:
 
     #: The name under which :func:`replicate.simulate` finds the scheme.
     name = ""
-    #: Default largest time step in s.
+    #: Default largest time step in s, and the largest as a fraction of the rigid penetration
+    #: time (:func:`replicate.rigid_duration`).
     default_dt = 0.0
-    #: Largest time step as a fraction of the rigid penetration time
-    #: (:func:`replicate.rigid_duration`).
     dt_fraction = 0.0
-    #: Option name -> its allowed values with the default first (a tuple of names), or a
-    #: :class:`Range` for a number.
+    #: Option name -> allowed values with the default first (a tuple of names), or a Range.
     options: ClassVar[dict] = {}
 
     def __init__(self, projectile, nodes, forcing, model, v_max, **options):
-        self.settings = self.check_options(options)
-
-    @classmethod
-    def check_options(cls, options: dict) -> dict:
-        """The options with defaults filled in; an undeclared option or a bad value is refused."""
         for key in options:
-            if key not in cls.options:
-                allowed = ", ".join(cls.options) or "none"
+            if key not in self.options:
                 raise check.InputTypeError(
-                    f"scheme={cls.name!r} takes no option {key!r} (its options: {allowed})"
+                    f"scheme={self.name!r} takes no option {key!r} "
+                    f"(its options: {', '.join(self.options) or 'none'})"
                 )
-        out = {}
-        for key, spec in cls.options.items():
+        self.settings = {}
+        for key, spec in self.options.items():
+            value = options.get(key, spec[0])
             if isinstance(spec, Range):
-                value = options.get(key, spec.default)
-                out[key] = check.finite(key, value, gt=spec.low, le=spec.high)
+                self.settings[key] = check.finite(key, value, gt=spec.low, le=spec.high)
             else:
-                out[key] = check.choice(key, options.get(key, spec[0]), spec)
-        return out
+                self.settings[key] = check.choice(key, value, spec)
 
     def run(self, model, control, v0: float):
         """One penetration at ``v0`` m/s: (history rows (t, z, v, deceleration, m), steps, reason

@@ -52,7 +52,6 @@ from ..stepping import (
     crater_factor,
     crater_step,
     new_history,
-    step_limit,
     stop_reason,
 )
 from .base import Range
@@ -322,7 +321,7 @@ def run(body, model, control, v0):
     acc, mass = _rates(body, model, v, z, f, pm, pp, load)
     hist, rows = new_history(control.record, t, z, v, -acc, mass), 1
     while reason == RUNNING:
-        dt = step_limit(control.dt, t, control.t_max)
+        dt = min(control.dt, control.t_max - t)  # t = min(t + dt, t_max): never past it
         if k > 0.0:
             ratio = sliding_ratio(v, model.A, model.B, model.C, model.intact)
             bound = load_slope_bound(v, model.A, model.B, model.C, model.mu, model.law, ratio)

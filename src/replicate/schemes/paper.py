@@ -65,7 +65,6 @@ from ..stepping import (
     crater_factor,
     crater_step,
     new_history,
-    step_limit,
     stop_reason,
 )
 from .base import Scheme as Base
@@ -189,12 +188,6 @@ def frustum_volume(r, h) -> float:
     return volume_and_force(np.zeros(r.size), r, h, 0.0)[0]
 
 
-def axial_force(sigma, r, h, mu) -> float:
-    """Eqs. (19)-(20): the total axial force in N from the nodal normal stresses ``sigma`` (Pa)."""
-    r, h = np.asarray(r, float), np.asarray(h, float)
-    return volume_and_force(np.asarray(sigma, float), r, h, float(mu))[1]
-
-
 @njit(cache=True)
 def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
     """The reason the paper scheme can no longer represent the penetration, or RUNNING.
@@ -258,7 +251,7 @@ def run(body, model, control, v0):
     mass = body.shank_mass + rho * volume_and_force(sigma, r, h, 0.0)[0]
     hist, rows = new_history(control.record, t, z, v, -a, mass), 1
     while reason == RUNNING:
-        dt = step_limit(control.dt, t, control.t_max)
+        dt = min(control.dt, control.t_max - t)  # t = min(t + dt, t_max): never past it
         if model.crater_depth > 0.0:
             dt = crater_step(dt, z, v, a, model.crater_depth)
         final = v + a * dt <= 0.0  # Vz reaches 0 in this step
