@@ -117,8 +117,9 @@ def test_a_valid_first_order_run_with_few_steps_warns():
     assert abs(fine.depth / exact - 1) < 1e-3
     midpoint = rp.simulate(C3, 1000.0, abrasion=False)  # second order: few steps are enough
     assert midpoint.warnings == () and abs(midpoint.depth / exact - 1) < 1e-3
-    assert rp.simulate(C3, 1000.0, scheme="paper").warnings == ()
-    assert rp.simulate(C3, 100.0, scheme="paper").warnings  # 1094 steps
+    assert rp.simulate(C3, 1000.0, scheme="paper", junction="pinned").warnings == ()
+    slow = rp.simulate(C3, 100.0, scheme="paper")  # 1094 steps
+    assert slow.valid and any("first order" in w for w in slow.warnings)
 
 
 # ---------------------------------------------------------------- the false-nose bound (issue 18.5)

@@ -126,3 +126,17 @@ def test_junction_is_a_paper_scheme_option():
         rp.simulate(C3, 800.0, junction="printed")
     with pytest.raises(ValueError, match=r"junction must be one of 'printed', 'pinned', 'loaded'"):
         rp.simulate(C3, 800.0, scheme="paper", junction="free")
+
+
+def test_printed_run_warns_of_the_unloaded_shank_face():
+    res = rp.simulate(C3, 1024.0, scheme="paper")
+    exposed = 1 - (res.nose.r[-1] / C3.projectile.radius) ** 2
+    assert res.valid and exposed > paper.EXPOSED_FACE
+    assert (
+        len(res.warnings) == 1
+        and f"exposed {100 * exposed:.1f} % of the shank face" in (res.warnings[0])
+    )
+    for junction in ("pinned", "loaded"):
+        assert rp.simulate(C3, 1024.0, scheme="paper", junction=junction).warnings == ()
+    slow = rp.simulate(C3, 300.0, scheme="paper")  # r_J = 10.13 mm: 0.4 % of the face exposed
+    assert slow.valid and slow.warnings == ()

@@ -232,14 +232,18 @@ def plausible_inputs():
 
 
 @settings(suppress_health_check=[HealthCheck.too_slow])
-@given(inputs=plausible_inputs(), scheme=st.sampled_from(["godunov", "paper"]))
-@example(inputs=R_A, scheme="paper")
-@example(inputs=R_A2, scheme="paper")
-@example(inputs=R_B, scheme="paper")
-@example(inputs=R_C, scheme="paper")
-@example(inputs={**R_C, "friction": 0.0}, scheme="paper")
-def test_valid_implies_physical(inputs, scheme):
-    res = run(inputs, scheme)
+@given(
+    inputs=plausible_inputs(), variant=st.sampled_from(["godunov", "printed", "pinned", "loaded"])
+)
+@example(inputs=R_A, variant="pinned")
+@example(inputs=R_A2, variant="pinned")
+@example(inputs=R_B, variant="pinned")
+@example(inputs=R_C, variant="pinned")
+@example(inputs=R_C, variant="printed")
+@example(inputs={**R_C, "friction": 0.0}, variant="pinned")
+def test_valid_implies_physical(inputs, variant):
+    scheme, kw = ("godunov", {}) if variant == "godunov" else ("paper", {"junction": variant})
+    res = run(inputs, scheme, **kw)
     assert not res.valid or res.reason == "stopped"
     if scheme == "godunov":
         assert res.valid, res.reason  # the default scheme represents every plausible run
@@ -247,8 +251,10 @@ def test_valid_implies_physical(inputs, scheme):
         assert_physical(res)
         if scheme == "godunov":
             assert np.all(res.nose.h >= res.nose_initial.h - 1e-15)
-        if inputs["friction"] == 0.0:  # abrasion blunts the nose and sheds mass: never deeper
-            assert res.depth <= run(inputs, scheme, abrasion=False).depth
+        if inputs["friction"] == 0.0:  # abrasion blunts the nose and sheds mass: never deeper,
+            deeper = res.depth > run(inputs, scheme, abrasion=False, **kw).depth
+            # unless the printed junction moved in and left the shank face without load
+            assert not deeper or (variant == "printed" and res.nose.r[-1] < res.nose_initial.r[-1])
     else:
         assert res.reason != "stopped" or not res.nose.valid
 

@@ -179,8 +179,9 @@ class Result:
         The model inputs: ``projectile``, ``target``, ``forcing``, ``p``, ``q``, ``friction``,
         ``law``, ``crater``, ``load`` and the scheme's options (its ``settings``).
     warnings : tuple of str
-        Why a valid run may still be inaccurate: a first-order run with fewer than
-        :data:`FIRST_ORDER_MIN_STEPS` steps. Empty if none.
+        Why a run may still be inaccurate: a valid first-order run with fewer than
+        :data:`FIRST_ORDER_MIN_STEPS` steps, or the scheme's own (:meth:`Scheme.warnings`: the
+        printed paper scheme's unloaded shank face). Empty if none.
     """
 
     velocity: float
@@ -494,9 +495,9 @@ def _batch(
             and np.all(np.diff(v) <= 0.0)
             and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
         )
-        warnings = ()
+        warnings = method.warnings(nose)
         if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
-            warnings = (
+            warnings += (
                 f"{method.name} is first order and took only {n} steps (fewer than "
                 + f"{FIRST_ORDER_MIN_STEPS}): its error may exceed 0.1 %; use a smaller dt",
             )

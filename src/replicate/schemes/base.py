@@ -68,6 +68,10 @@ class Scheme:
             else:
                 self.settings[key] = check.choice(key, value, spec)
 
+    def warnings(self, nose) -> tuple[str, ...]:
+        """Why a run that ended with the final ``nose`` may misrepresent the physics (none here)."""
+        return ()
+
     def run(self, model, control, v0: float):
         """One penetration at ``v0`` m/s: (history rows (t, z, v, deceleration, m), steps, reason
         code of :data:`replicate.stepping.MESSAGES`, final :class:`replicate.Nose`)."""

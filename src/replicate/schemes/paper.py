@@ -77,6 +77,9 @@ MIRROR, ONE_SIDED, REMESH = range(3)
 #: :data:`LOADED`; the first is the default.
 JUNCTIONS = ("printed", "pinned", "loaded")
 PRINTED, PINNED, LOADED = range(3)
+#: A run of the printed junction carries a warning when the exposed, unloaded annulus of the
+#: shank face exceeds this fraction of its area (about that fraction of the static load A pi a^2).
+EXPOSED_FACE = 0.01
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
 #: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
@@ -327,6 +330,16 @@ class Scheme(Base):
             JUNCTIONS.index(self.settings["junction"]),
         )
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
+
+    def warnings(self, nose) -> tuple[str, ...]:
+        exposed = 1.0 - (nose.r[-1] / self.body.r0[-1]) ** 2
+        if self.body.junction != PRINTED or exposed <= EXPOSED_FACE:
+            return ()
+        message = f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
+        message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
+        return (
+            message + " (Eqs. (19)-(20) sum over the contour only; junction='loaded' loads it)",
+        )
 
     def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
