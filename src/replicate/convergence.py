@@ -239,25 +239,10 @@ def refinement_runs(
             parameter, level, scheme=scheme, ratio=ratio, base=base, options=options
         )
         res = sweep(c, velocities_m_s, scheme=scheme, numerics=num, **opts)
-        frames.append(
-            pd.DataFrame(
-                {
-                    "case": c.number,
-                    "scheme": scheme,
-                    "parameter": parameter,
-                    "level": level,
-                    "dt_s": SCHEME_CLASSES[scheme].default_dt if num.dt is None else num.dt,
-                    "cfl": opts.get("cfl", np.nan),
-                    "nodes": num.nodes,
-                    "striking_velocity_m_s": res["striking_velocity_m_s"],
-                    "depth_m": res["depth_m"],
-                    "mass_loss": res["mass_loss"],
-                    "steps": res["steps"],
-                    "reason": res["reason"],
-                    "valid": res["valid"],
-                }
-            )
-        )
+        meta = {"case": c.number, "scheme": scheme, "parameter": parameter, "level": level}
+        meta.update(dt_s=num.dt or SCHEME_CLASSES[scheme].default_dt, cfl=opts.get("cfl", np.nan))
+        columns = ["striking_velocity_m_s", "depth_m", "mass_loss", "steps", "reason", "valid"]
+        frames.append(res[columns].assign(**meta, nodes=num.nodes)[[*meta, "nodes", *columns]])
     return pd.concat(frames, ignore_index=True)
 
 

@@ -90,7 +90,7 @@ class Numerics:
     ----------
     dt : float or None
         Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`,
-        capped at :data:`DT_FRACTION` of the rigid penetration time. A ``dt`` above that fraction
+        capped at its ``dt_fraction`` of the rigid penetration time. A ``dt`` above that fraction
         is refused. The default scheme also keeps the front's CFL number below its option
         ``cfl``; the paper scheme uses ``dt`` throughout (Eq. (22)). No step ends past ``t_max``.
     nodes : int

@@ -12,36 +12,35 @@ step, and with the two fixes the paper needs (see the book's errata table):
 Choices the paper leaves open, made here and listed in the book:
 
 * Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
-* Eq. (11) averages the angles of the two segments that meet at a node. At the junction the
-  other segment is the shank (angle 0). At the tip the paper gives no rule; ``tip`` picks one
-  (``replicate.procedure.TIP_RULES``): "mirror" (default) takes the mirror image of the first
+* Eq. (11) gives node j+1 the mean of theta_j and theta_{j+1}. At the junction (j = J) the
+  paper defines no segment J; the reading here is that it is the shank (angle 0: the contour
+  continues into the shank's surface). At the tip the paper gives no rule; ``tip``
+  (:data:`TIP_RULES`) picks one: "mirror" (default) takes the mirror image of the first
   segment (angle -theta_0), so the tip's angle is 0 and with mu = 0 the tip never moves;
   "one-sided" gives the tip node the first segment's angle; "remesh" does too, moves the tip
   node back along the axis to where the first segment, moved along its normal, meets it
   (:func:`tip_recession`), lets the junction go back with a node that passes it, and
   redistributes the nodes by arc length (:func:`remesh`) every :data:`REMESH_EVERY` steps.
 * A node whose radius would become negative is put on the axis (r = 0).
-* The junction, ``junction`` (:data:`JUNCTIONS`). "printed" (default), the scheme as printed:
-  the junction node (j = J) moves by Eqs. (14)-(15) along its normal like every other node. Its
-  angle is, by Eq. (11)'s index rule, the mean of theta_{J-1} (the last segment) and theta_J;
-  the paper defines no segment J, and the reading here is that it is the shank, angle 0 (the
-  contour continues into the shank's surface). The load is the sum over the contour alone
-  (Eqs. (19)-(20)) and the mass the shank mass plus rho_p times the contour's frustum volume
-  (Eq. (18) fixed): once r_J < a, the face of the shank outside r_J carries no load and the
-  shank keeps its initial mass. "pinned" (the repair the book used before): the junction keeps
-  r = a and slides along the shank by Eq. (15) alone; the shank starts at the junction, so it
-  loses pi a^2 rho_p (h_J - h_J0). "loaded": the junction moves as printed, the shank starts at
-  it (the same pi a^2 rho_p (h_J - h_J0) off the shank), and the exposed annulus of the shank
-  face, pi (a^2 - r_J^2), a face normal to the axis, adds pi (a^2 - r_J^2) sigma_n(Vn = Vz) to
-  the axial force (Eq. (17), no friction on a face normal to the axis); the annulus itself is
-  not moved (its material is the shank's, counted by the shank mass).
+* ``junction`` (:data:`JUNCTIONS`). "printed" (default) is the scheme as printed: the junction
+  node moves by Eqs. (14)-(15) along its normal like every other node, the load is the sum
+  over the contour (Eqs. (19)-(20)) and the mass the shank mass plus rho_p times the contour's
+  frustum volume (Eq. (18) fixed). Once r_J < a the exposed face of the shank, pi (a^2 -
+  r_J^2), carries no load, and the contour's volume behind the original junction plane is
+  counted by the shank mass as well (:meth:`Scheme.warnings` says so above
+  :data:`EXPOSED_FACE`). "pinned" (the book's earlier repair): the junction keeps r = a and
+  slides along the shank by Eq. (15) alone; the shank starts at the junction, so it loses
+  pi a^2 rho_p (h_J - h_J0). "loaded": the junction moves as printed, the shank starts at it
+  (the same pi a^2 rho_p (h_J - h_J0) off the shank mass), and the exposed annulus, a face
+  normal to the axis, adds pi (a^2 - r_J^2) sigma_n(Vn = Vz) to the axial force (Eq. (17); no
+  friction on a face normal to the axis); the annulus is shank material and is not moved.
 * The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
   no step ends past t_max.
 * After every step :func:`breakdown` ends the run where the scheme can no longer represent the
-  nose: a folded contour, thrust, mass gain, or a nose collapsed onto the axis while the
-  projectile still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
-  A contour counts as folded also where a radius exceeds the junction's (it would turn back to
-  the junction, and Eq. (19) would load the backward face). Otherwise the scheme is kept literal: the point is to report where it breaks.
+  nose: a folded contour (also where a radius exceeds the junction's: Eq. (19) would load the
+  backward face), thrust, mass gain, or a nose collapsed onto the axis while the projectile
+  still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
+  Otherwise the scheme is kept literal: the point is to report where it breaks.
 """
 
 from __future__ import annotations
