@@ -100,11 +100,17 @@ def test_sawtooth_counts_odd_even_patterns():
     assert rp.Nose(np.linspace(0, 1, 30), np.arange(30.0)).sawtooth(20) == 0
 
 
-COMBOS = list(itertools.product(paper.JUNCTIONS, TIP_RULES, rp.procedure.LAWS, (False, True)))
+COMBOS = list(
+    itertools.product(
+        paper.JUNCTIONS, TIP_RULES, rp.procedure.LAWS, (False, True), rp.procedure.LOADS
+    )
+)
 
 
-@pytest.mark.parametrize("junction, tip, law, crater", COMBOS, ids=str)
-def test_every_combination_reports_a_reason_and_valid_runs_are_physical(junction, tip, law, crater):
+@pytest.mark.parametrize("junction, tip, law, crater, load", COMBOS, ids=str)
+def test_every_combination_reports_a_reason_and_valid_runs_are_physical(
+    junction, tip, law, crater, load
+):
     table = rp.sweep(
         C3,
         [600.0, 1500.0, 2500.0],
@@ -113,6 +119,7 @@ def test_every_combination_reports_a_reason_and_valid_runs_are_physical(junction
         tip=tip,
         law=law,
         crater=crater,
+        load=load,
         numerics=rp.Numerics(nodes=16, dt=2e-6),
     )
     assert set(table["reason"]) <= set(REASONS)
