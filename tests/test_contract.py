@@ -139,3 +139,14 @@ def test_false_nose_bounds_the_default_scheme_abrasion_effect(c, v):
     assert rigid_fn.depth == pytest.approx(rigid, rel=1e-3)  # the intact nose is not capped
     for junction in paper.JUNCTIONS:  # the paper scheme takes it too
         assert rp.simulate(c, v, scheme="paper", junction=junction, load="false-nose").valid
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [{"scheme": None}, {"law": None}, {"load": 1}, {"scheme": "paper", "tip": None}],
+    ids=["scheme", "law", "load", "tip"],
+)
+def test_a_name_of_the_wrong_type_is_a_type_error(kwargs):
+    key = next(k for k in kwargs if kwargs[k] != "paper")
+    with pytest.raises(TypeError, match=rf"{key} must be one of"):
+        rp.simulate(C3, 800.0, **kwargs)

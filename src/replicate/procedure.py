@@ -1,26 +1,12 @@
 """The numerical procedure, Eqs. (8)-(22): time-stepping of the decelerating, abrading projectile.
 
-Two schemes (:mod:`replicate.schemes`) share the model (Eqs. (7), (13), (17)) and differ in how
-they represent the nose:
-
-``scheme="godunov"`` (default)
-    The nose profile h = f(r) on a radial grid, moved as a Hamilton-Jacobi front with Godunov's
-    flux (:mod:`replicate.schemes.godunov`); options ``integrator`` ("midpoint", second order,
-    or "euler") and ``cfl``. Converges to the viscosity solution, keeps the contour valid, and
-    removes exactly the mass that Eq. (4) prescribes.
-``scheme="paper"``
-    Nodes on the contour moved along averaged normals, Eqs. (8)-(22) in the paper's order with
-    a_0 = 0 and the deceleration held constant over each step (:mod:`replicate.schemes.paper`);
-    options ``tip`` (:data:`TIP_RULES`) and ``junction`` ("printed", "pinned", "loaded").
-
-Options of the model, for both: ``law`` (:data:`LAWS`), ``crater`` (Forrestal's entry phase over
-the first 4a) and ``load`` (:data:`LOADS`: Eq. (17), or its false-nose bound). The defaults are
-the paper's model.
-
-Both stop when Vz reaches 0 inside a step (the step is shortened so that it ends at Vz = 0), when
-the nose is abraded back to the tail ("nose exhausted"), or at a time or step limit; the paper
-scheme also stops where it breaks down (:data:`REASONS`). Only a run that stopped with a physical
-history is ``valid``. Every array is SI: m, kg, s, m/s, Pa.
+:func:`simulate` (one striking velocity) and :func:`sweep` (many, batched) run one of the schemes
+of :mod:`replicate.schemes`, which share the model (Eqs. (7), (13), (17)) and differ in how they
+represent the nose: ``"godunov"`` (default), a Hamilton-Jacobi front on a radial grid, and
+``"paper"``, the paper's nodes moved along averaged normals. Each run stops when Vz reaches 0
+(the last step is shortened to end there), when the nose is abraded back to the tail, at a time
+or step limit, or where the paper scheme breaks down (:data:`REASONS`); only a run that stopped
+with a physical history is valid (:class:`Result`). Every array is SI: m, kg, s, m/s, Pa.
 """
 
 from __future__ import annotations
@@ -40,6 +26,7 @@ from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes import Scheme
+from .schemes.base import named
 from .schemes.godunov import load_slope_bound
 from .stepping import MESSAGES, Control, Model
 from .target import Target
@@ -51,10 +38,8 @@ TIP_RULES = SCHEME_CLASSES["paper"].options["tip"]
 #: "sliding" makes the recession speed proportional to the sliding work sigma_n Vz cos(theta),
 #: scaled so that the intact nose loses mass at Eq. (4)'s rate (:mod:`replicate.abrasion`).
 LAWS = ("paper", "sliding")
-#: The load on the nose: "paper" is Eq. (17) at Vn = Vz sin(theta) everywhere; "false-nose"
-#: evaluates Eq. (17) at no larger sin(theta) than the intact nose's tip has
-#: (:func:`false_nose_sin`), so no element is loaded more than the sharpest point of the intact
-#: ogive.
+#: The load: "paper" is Eq. (17) at Vn = Vz sin(theta); "false-nose" bounds sin(theta) there by
+#: :func:`false_nose_sin`.
 LOADS = ("paper", "false-nose")
 #: Depth of Forrestal's crater in shank radii a (``crater=True``).
 CRATER_RADII = 4.0
@@ -213,7 +198,7 @@ class Result:
 
 def simulate(
     projectile: Projectile | Case,
-    target,
+    target: Target | float | None = None,
     velocity: float | None = None,
     *,
     forcing: Forcing | None = None,
@@ -313,7 +298,9 @@ def simulate(
     )[0]
 
 
-def sweep(projectile: Projectile | Case, target, velocities_m_s=None, **kwargs) -> pd.DataFrame:
+def sweep(
+    projectile: Projectile | Case, target=None, velocities_m_s=None, **kwargs
+) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
     Parameters are those of :func:`simulate` (``sweep(case, velocities)`` too, and the same
@@ -452,7 +439,7 @@ def _batch(
     p, q = check_pq(p, q)
     mu = check.friction(friction)
     if not (isinstance(scheme, type) and issubclass(scheme, Scheme)):
-        scheme = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
+        scheme = SCHEME_CLASSES[named("scheme", scheme, SCHEMES)]
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     for name, flag in (("abrasion", abrasion), ("crater", crater)):
         if not isinstance(flag, bool):
@@ -464,8 +451,8 @@ def _batch(
         forcing.B,
         forcing.C,
         mu,
-        law=LAWS.index(check.choice("law", law, LAWS)),
-        sin_cap=false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0,
+        law=LAWS.index(named("law", law, LAWS)),
+        sin_cap=false_nose_sin(projectile) if named("load", load, LOADS) != "paper" else 1.0,
         intact=intact_integrals(projectile, mu)
         if law != "paper"
         else Model._field_defaults["intact"],
