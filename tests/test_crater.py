@@ -157,6 +157,9 @@ for name, kw in (
     ("paper remesh", dict(scheme="paper", tip="remesh", numerics=rp.Numerics(dt=2e-6, nodes=16))),
     ("paper sliding crater", dict(scheme="paper", law="sliding", crater=True,
                                   numerics=rp.Numerics(dt=2e-6, nodes=16))),
+    ("godunov false-nose friction", dict(load="false-nose", friction=0.1)),
+    ("paper loaded false-nose crater", dict(scheme="paper", junction="loaded", load="false-nose",
+                                            crater=True, numerics=rp.Numerics(dt=2e-6, nodes=16))),
 ):
     kw.setdefault("numerics", rp.Numerics(nodes=16))
     res = rp.simulate(c.projectile, c.target, 300.0, forcing=c.forcing, **kw)
@@ -174,7 +177,7 @@ def test_new_options_run_as_plain_python_with_the_compiled_numbers():
         return json.loads(done.stdout)
 
     compiled, plain = runs(False), runs(True)
-    assert compiled.keys() == plain.keys() and len(compiled) == 3
+    assert compiled.keys() == plain.keys() and len(compiled) == 5
     for key, (depth, mass_loss, reason, steps, h) in compiled.items():
         assert mass_loss > 1e-3, key
         assert plain[key][2:4] == [reason, steps], key

@@ -183,7 +183,8 @@ def converged(values: Sequence[float], valid: Sequence[bool], rtol: float = 1e-3
     ``values`` (coarsest first, at least two) agree when |f_last / f_before_last - 1| <= ``rtol``.
     A claim of convergence therefore includes its finest level: a run that folds or breaks down
     at any level (invalid) makes the velocity not converged, however well the coarser levels
-    agree.
+    agree. (:func:`extrapolate`'s status "converged" only says that the last change is below
+    its noise floor; it knows nothing of validity.)
     """
     f = np.asarray(values, dtype=float)
     if f.ndim != 1 or f.size < 2 or np.size(valid) != f.size:
