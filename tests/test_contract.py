@@ -150,3 +150,21 @@ def test_a_name_of_the_wrong_type_is_a_type_error(kwargs):
     key = next(k for k in kwargs if kwargs[k] != "paper")
     with pytest.raises(TypeError, match=rf"{key} must be one of"):
         rp.simulate(C3, 800.0, **kwargs)
+
+
+def test_an_under_resolved_rounded_tip_warns():
+    # the paper scheme's nodes, equally spaced in h, resolve a rounded tip's cap poorly
+    import dataclasses
+
+    rounded = dataclasses.replace(C3.projectile, tip_radius=0.004)
+    exact = rp.rigid_depth(rounded, C3.forcing, 1000.0)
+    res = rp.simulate(
+        rounded, C3.target, 1000.0, forcing=C3.forcing, abrasion=False, scheme="paper"
+    )
+    assert res.valid and abs(res.depth / exact - 1) > 5e-3  # what the warning is about
+    assert any("nose factor" in w and "raise nodes" in w for w in res.warnings)
+    sharp = rp.simulate(C3, 1000.0, abrasion=False, scheme="paper")
+    assert (
+        sharp.warnings == ()
+        and abs(sharp.depth / rp.rigid_depth(C3.projectile, C3.forcing, 1000.0) - 1) < 1e-3
+    )

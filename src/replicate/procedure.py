@@ -166,7 +166,8 @@ class Result:
     warnings : tuple of str
         Why a run may still be inaccurate: a valid first-order run with fewer than
         :data:`FIRST_ORDER_MIN_STEPS` steps, or the scheme's own (:meth:`Scheme.warnings`: the
-        printed paper scheme's unloaded shank face). Empty if none.
+        paper scheme's under-resolved intact nose, as with rounded tips, and the printed
+        junction's unloaded shank face). Empty if none.
     """
 
     velocity: float

@@ -79,6 +79,11 @@ PRINTED, PINNED, LOADED = range(3)
 #: A run of the printed junction carries a warning when the exposed, unloaded annulus of the
 #: shank face exceeds this fraction of its area (about that fraction of the static load A pi a^2).
 EXPOSED_FACE = 0.01
+#: A run carries a warning when the intact contour's discrete nose factor (Eq. (19)'s C V^2 part
+#: with the node angles of Eq. (11)) misses the exact N* by more than this fraction. Measured on
+#: the rigid case 3 at 1000 m/s with rounded tips, 128 nodes: the depth error is about a quarter
+#: of it (tip radius 0.5 mm: N* -0.44 %, depth +0.09 %; 4 mm: -5.2 %, +1.1 %).
+RESOLUTION = 0.004
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
 #: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
@@ -329,16 +334,23 @@ class Scheme(Base):
             JUNCTIONS.index(self.settings["junction"]),
         )
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
+        sin2 = np.sin(node_angles(contour.r, contour.h, self.body.tip)) ** 2
+        n_star = np.sum((sin2[1:] + sin2[:-1]) * np.diff(contour.r**2)) / (2 * contour.r[-1] ** 2)
+        self.nose_factor_error = n_star / projectile.nose_factor - 1.0
 
     def warnings(self, nose) -> tuple[str, ...]:
+        out = ()
+        if abs(self.nose_factor_error) > RESOLUTION:
+            error = f"{100 * self.nose_factor_error:+.2f} %"
+            out += (f"the intact contour's nose factor is {error} off the exact N*: raise nodes",)
         exposed = 1.0 - (nose.r[-1] / self.body.r0[-1]) ** 2
-        if self.body.junction != PRINTED or exposed <= EXPOSED_FACE:
-            return ()
-        message = f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
-        message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
-        return (
-            message + " (Eqs. (19)-(20) sum over the contour only; junction='loaded' loads it)",
-        )
+        if self.body.junction == PRINTED and exposed > EXPOSED_FACE:
+            message = (
+                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
+            )
+            message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
+            out += (message + " (Eqs. (19)-(20) sum over the contour only; 'loaded' loads it)",)
+        return out
 
     def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
