@@ -12,30 +12,40 @@ step, and with the two fixes the paper needs (see the book's errata table):
 Choices the paper leaves open, made here and listed in the book:
 
 * Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
-* Eq. (11) averages the angles of the two segments that meet at a node. At the junction the
-  other segment is the shank (angle 0). At the tip the paper gives no rule; ``tip`` picks one
-  (``replicate.procedure.TIP_RULES``): "mirror" (default) takes the mirror image of the first
+* Eq. (11) gives node j+1 the mean of theta_j and theta_{j+1}. At the junction (j = J) the
+  paper defines no segment J; the reading here is that it is the shank (angle 0: the contour
+  continues into the shank's surface). At the tip the paper gives no rule; ``tip``
+  (:data:`TIP_RULES`) picks one: "mirror" (default) takes the mirror image of the first
   segment (angle -theta_0), so the tip's angle is 0 and with mu = 0 the tip never moves;
   "one-sided" gives the tip node the first segment's angle; "remesh" does too, moves the tip
   node back along the axis to where the first segment, moved along its normal, meets it
   (:func:`tip_recession`), lets the junction go back with a node that passes it, and
   redistributes the nodes by arc length (:func:`remesh`) every :data:`REMESH_EVERY` steps.
 * A node whose radius would become negative is put on the axis (r = 0).
-* The junction node keeps r = a: it slides along the shank by Eq. (15) alone, as the default
-  scheme's junction does, and the shank then starts at it (it loses pi a^2 rho_p per metre the
-  junction recedes). Moved inward like the other nodes, it would expose a shank face that
-  carries no load and holds no counted mass.
+* ``junction`` (:data:`JUNCTIONS`). "printed" (default) is the scheme as printed: the junction
+  node moves by Eqs. (14)-(15) along its normal like every other node, the load is the sum
+  over the contour (Eqs. (19)-(20)) and the mass the shank mass plus rho_p times the contour's
+  frustum volume (Eq. (18) fixed). Once r_J < a the exposed face of the shank, pi (a^2 -
+  r_J^2), carries no load, and the contour's volume behind the original junction plane is
+  counted by the shank mass as well (:meth:`Scheme.warnings` says so above
+  :data:`EXPOSED_FACE`). "pinned" (the book's earlier repair): the junction keeps r = a and
+  slides along the shank by Eq. (15) alone; the shank starts at the junction, so it loses
+  pi a^2 rho_p (h_J - h_J0). "loaded": the junction moves as printed, the shank starts at it
+  (the same pi a^2 rho_p (h_J - h_J0) off the shank mass), and the exposed annulus, a face
+  normal to the axis, adds pi (a^2 - r_J^2) sigma_n(Vn = Vz) to the axial force (Eq. (17); no
+  friction on a face normal to the axis); the annulus is shank material and is not moved.
 * The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
   no step ends past t_max.
 * After every step :func:`breakdown` ends the run where the scheme can no longer represent the
-  nose: a folded contour, thrust, mass gain, or a nose collapsed onto the axis while the
-  projectile still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
+  nose: a folded contour (also where a radius exceeds the junction's: Eq. (19) would load the
+  backward face), thrust, mass gain, or a nose collapsed onto the axis while the projectile
+  still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
   Otherwise the scheme is kept literal: the point is to report where it breaks.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -48,20 +58,32 @@ from ..stepping import (
     COLLAPSED_MOVING,
     FOLDED,
     MASS_GAIN,
-    MIRROR,
-    REMESH,
     RUNNING,
     THRUST,
-    Control,
-    Model,
     add_row,
     crater_factor,
     crater_step,
     new_history,
-    step_limit,
     stop_reason,
 )
+from .base import Scheme as Base
 
+#: Tip rules (``tip``), indexed by the kernel's codes :data:`MIRROR`, :data:`ONE_SIDED`,
+#: :data:`REMESH`; the first is the default.
+TIP_RULES = ("mirror", "one-sided", "remesh")
+MIRROR, ONE_SIDED, REMESH = range(3)
+#: Junction treatments (``junction``), indexed by the codes :data:`PRINTED`, :data:`PINNED`,
+#: :data:`LOADED`; the first is the default.
+JUNCTIONS = ("printed", "pinned", "loaded")
+PRINTED, PINNED, LOADED = range(3)
+#: A run of the printed junction carries a warning when the exposed, unloaded annulus of the
+#: shank face exceeds this fraction of its area (about that fraction of the static load A pi a^2).
+EXPOSED_FACE = 0.01
+#: A run carries a warning when the intact contour's discrete nose factor (Eq. (19)'s C V^2 part
+#: with the node angles of Eq. (11)) misses the exact N* by more than this fraction. Measured on
+#: the rigid case 3 at 1000 m/s with rounded tips, 128 nodes: the depth error is about a quarter
+#: of it (tip radius 0.5 mm: N* -0.44 %, depth +0.09 %; 4 mm: -5.2 %, +1.1 %).
+RESOLUTION = 0.004
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
 #: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
@@ -92,12 +114,6 @@ class Contour:
         self.r = projectile.nose_radius(self.h)
         self.r[-1] = projectile.radius
         self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
-
-
-@njit(cache=True)
-def segment_angle(dr, dh):
-    """Eq. (16) (fixed): arctan(dr/dh) in rad, as printed (in (-pi/2, pi/2]); 0 for a zero-length segment."""
-    return np.arctan2(-dr if dh < 0.0 else dr, abs(dh))
 
 
 @njit(cache=True)
@@ -179,22 +195,17 @@ def frustum_volume(r, h) -> float:
     return volume_and_force(np.zeros(r.size), r, h, 0.0)[0]
 
 
-def axial_force(sigma, r, h, mu) -> float:
-    """Eqs. (19)-(20): the total axial force in N from the nodal normal stresses ``sigma`` (Pa)."""
-    r, h = np.asarray(r, float), np.asarray(h, float)
-    return volume_and_force(np.asarray(sigma, float), r, h, float(mu))[1]
-
-
 @njit(cache=True)
 def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
     """The reason the paper scheme can no longer represent the penetration, or RUNNING.
 
-    After a step: the contour folded (:func:`replicate.contour.folded`), the resisting force not
-    positive while the projectile moves (thrust), the mass grown by more than ``mass_tolerance``
-    kg, or every node but the junction within ``COLLAPSED`` of the axis while the projectile
-    moves (the nose has collapsed into a flat face). ``radius`` is the shank radius a in m.
+    After a step: the contour folded (:func:`replicate.contour.folded`, radii bounded by the
+    junction's, which is at most a), the resisting force not positive while the projectile
+    moves (thrust), the mass grown by more than ``mass_tolerance`` kg, or every node but the
+    junction within ``COLLAPSED`` of the axis while the projectile moves (the nose has
+    collapsed into a flat face). ``radius`` is the shank radius a in m.
     """
-    if folded(r, h, radius):
+    if folded(r, h, min(r[-1], radius)):
         return FOLDED
     if v > 0.0 and force <= 0.0:
         return THRUST
@@ -206,10 +217,11 @@ def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
 
 
 class Nodes(NamedTuple):
-    """The paper scheme's body for its kernel: the initial contour and what the mass needs.
+    """The paper scheme's body for its kernel: the initial contour, the mass, the options.
 
     ``r0``, ``h0`` (m): the initial nodes (:class:`Contour`); ``shank_mass`` (kg); ``rho``
-    (kg/m^3): the projectile density; ``length`` (m): the overall length L.
+    (kg/m^3): the projectile density; ``length`` (m): the overall length L; ``tip``,
+    ``junction``: the codes of the options (:data:`TIP_RULES`, :data:`JUNCTIONS`).
     """
 
     r0: np.ndarray
@@ -217,6 +229,8 @@ class Nodes(NamedTuple):
     shank_mass: float
     rho: float
     length: float
+    tip: int
+    junction: int
 
 
 @njit(cache=True)
@@ -225,14 +239,15 @@ def run(body, model, control, v0):
 
     ``body`` is a :class:`Nodes`, ``model`` and ``control`` the records of
     :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
-    :mod:`replicate.stepping` (named by ``replicate.procedure.REASONS``). The junction node (the
-    last) keeps r = a: it slides along the shank (Eq. (15) only). ``model.tip`` picks the tip
-    rule (:func:`node_directions`; REMESH also moves the tip node along the axis by
-    :func:`tip_recession` and calls :func:`remesh` every :data:`REMESH_EVERY` steps),
-    ``model.law`` the wear law (:func:`replicate.abrasion.wear_speed`); in Forrestal's crater
-    the load is scaled by :func:`replicate.stepping.crater_factor`.
+    :data:`replicate.stepping.MESSAGES`. ``body.junction`` picks the junction treatment (module
+    docstring), ``body.tip`` the tip rule (:func:`node_directions`; REMESH also moves the tip
+    node along the axis by :func:`tip_recession` and calls :func:`remesh` every
+    :data:`REMESH_EVERY` steps), ``model.law`` the wear law
+    (:func:`replicate.abrasion.wear_speed`), ``model.sin_cap`` the bound on sin(phi) in Eq. (17);
+    in Forrestal's crater the load is scaled by :func:`replicate.stepping.crater_factor`.
     """
-    r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, model.tip
+    r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, body.tip
+    junction, cap = body.junction, model.sin_cap
     n = r0.size
     radius = r0[n - 1]
     shank_area = np.pi * radius * radius
@@ -243,7 +258,7 @@ def run(body, model, control, v0):
     mass = body.shank_mass + rho * volume_and_force(sigma, r, h, 0.0)[0]
     hist, rows = new_history(control.record, t, z, v, -a, mass), 1
     while reason == RUNNING:
-        dt = step_limit(control.dt, t, control.t_max)
+        dt = min(control.dt, control.t_max - t)  # t = min(t + dt, t_max): never past it
         if model.crater_depth > 0.0:
             dt = crater_step(dt, z, v, a, model.crater_depth)
         final = v + a * dt <= 0.0  # Vz reaches 0 in this step
@@ -256,11 +271,15 @@ def run(body, model, control, v0):
         kv_dt = model.k * velocity_power(v, model.q) * dt
         ratio = 1.0 if law == PAPER else sliding_ratio(v, model.A, model.B, model.C, model.intact)
         for j in range(n):
-            sin_j = sin_phi[j]  # Vn = Vz sin(phi), Eq. (11)
+            sin_j = sin_phi[j] if cap >= 1.0 else min(sin_phi[j], cap)  # Vn = Vz sin(phi), (11)
             sigma[j] = normal_stress(v, sin_j, sin_j * sin_j, model.A, model.B, model.C)  # Eq. (17)
+        # the shank face outside the junction (LOADED): Eq. (17) at Vn = Vz, sin = 1 (or the cap)
+        face = normal_stress(v, min(1.0, cap), min(1.0, cap) ** 2, model.A, model.B, model.C)
         factor = 1.0
         if model.crater_depth > 0.0 and z < model.crater_depth:
             tunnel = volume_and_force(sigma, r, h, mu)[1]
+            if junction == LOADED:
+                tunnel += face * (shank_area - np.pi * r[n - 1] * r[n - 1])
             factor = crater_factor(z, tunnel, model.crater_depth, model.crater_slope)
         h_tip = h[0]
         for j in range(n):
@@ -268,7 +287,8 @@ def run(body, model, control, v0):
             va_dt = wear_speed(kv_dt, sigma[j], sin_phi[j], cos_phi[j], mu, law, ratio)  # Eq. (13)
             r[j] = max(r[j] - va_dt * cos_phi[j], 0.0)  # Eq. (14), clipped at the axis
             h[j] += va_dt * sin_phi[j]  # Eq. (15)
-        r[n - 1] = radius  # the junction stays on the shank
+        if junction == PINNED:
+            r[n - 1] = radius  # the junction stays on the shank
         if tip == REMESH:
             recession = tip_recession(kv_dt, sigma[0], sin_phi[0], cos_phi[0], mu, law, ratio)
             h[0] = min(h_tip + recession, h[1])  # not past the next node: no fold
@@ -277,7 +297,10 @@ def run(body, model, control, v0):
                 remesh(r, h, arc, target)
         mass_before = mass
         volume, force = volume_and_force(sigma, r, h, mu)  # Eqs. (18)-(20), (18) fixed
-        volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
+        if junction != PRINTED:
+            volume -= shank_area * (h[n - 1] - h0[n - 1])  # the shank now starts at the junction
+        if junction == LOADED:
+            force += factor * face * (shank_area - np.pi * r[n - 1] * r[n - 1])
         mass = body.shank_mass + rho * volume
         a = -force / mass  # Eq. (21)
         steps += 1
@@ -289,31 +312,46 @@ def run(body, model, control, v0):
     return hist[:rows], steps, reason, r, h
 
 
-class Scheme:
-    """Registry entry of ``scheme="paper"`` (see :mod:`replicate.schemes`)."""
+class Scheme(Base):
+    """``scheme="paper"``: options ``tip`` (:data:`TIP_RULES`) and ``junction`` (:data:`JUNCTIONS`)."""
 
     name = "paper"
-    #: Default largest time step in s, and the largest as a fraction of the rigid penetration
-    #: time: the scheme is first order and its first step has no deceleration (a_0 = 0).
+    #: The scheme is first order and its first step has no deceleration (a_0 = 0).
     default_dt = 2.5e-7
     dt_fraction = 0.01
+    options: ClassVar[dict] = {"tip": TIP_RULES, "junction": JUNCTIONS}
 
-    def __init__(
-        self,
-        projectile: Projectile,
-        nodes: int,
-        forcing,
-        friction: float,
-        v_max: float,
-        law: int = PAPER,
-    ):
+    def __init__(self, projectile: Projectile, nodes, forcing, model, v_max, **options):
+        super().__init__(projectile, nodes, forcing, model, v_max, **options)
         contour = Contour(projectile, nodes)
         self.body = Nodes(
-            contour.r, contour.h, contour.shank_mass, projectile.density, projectile.length
+            contour.r,
+            contour.h,
+            contour.shank_mass,
+            projectile.density,
+            projectile.length,
+            TIP_RULES.index(self.settings["tip"]),
+            JUNCTIONS.index(self.settings["junction"]),
         )
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
+        sin2 = np.sin(node_angles(contour.r, contour.h, self.body.tip)) ** 2
+        n_star = np.sum((sin2[1:] + sin2[:-1]) * np.diff(contour.r**2)) / (2 * contour.r[-1] ** 2)
+        self.nose_factor_error = n_star / projectile.nose_factor - 1.0
 
-    def run(self, model: Model, control: Control, v0: float):
-        """One penetration: (history rows, steps, reason code, final :class:`Nose`)."""
+    def warnings(self, nose) -> tuple[str, ...]:
+        out = ()
+        if abs(self.nose_factor_error) > RESOLUTION:
+            error = f"{100 * self.nose_factor_error:+.2f} %"
+            out += (f"the intact contour's nose factor is {error} off the exact N*: raise nodes",)
+        exposed = 1.0 - (nose.r[-1] / self.body.r0[-1]) ** 2
+        if self.body.junction == PRINTED and exposed > EXPOSED_FACE:
+            message = (
+                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
+            )
+            message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
+            out += (message + " (Eqs. (19)-(20) sum over the contour only; 'loaded' loads it)",)
+        return out
+
+    def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
         return hist, steps, reason, Nose(r, h)
