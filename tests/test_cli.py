@@ -197,27 +197,14 @@ def test_input_file_equals_the_command_line(tmp_path, capsys, suffix):
     assert json.loads(capsys.readouterr().out)["inputs"]["projectile"]["crh"] == 3.0
 
 
-def test_unknown_options_go_to_simulate_if_it_takes_them(monkeypatch, capsys):
-    import inspect
-
-    from replicate import cli
-
-    seen = {}
-
-    def with_junction(*args, junction=None, **kwargs):
-        seen["junction"] = junction
-        return rp.simulate(*args, **kwargs)
-
-    options = dict(cli._OPTIONS)
-    options["junction"] = inspect.Parameter("junction", inspect.Parameter.KEYWORD_ONLY, default=0)
-    monkeypatch.setattr(cli, "simulate", with_junction)
-    monkeypatch.setattr(cli, "_OPTIONS", options)
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--junction", "0.5"]) == 0
-    assert seen["junction"] == 0.5
-    capsys.readouterr()
-    monkeypatch.undo()
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--junction", "0.5"]) == 2
-    assert "unknown option --junction" in capsys.readouterr().err
+def test_scheme_options_reach_the_scheme_and_the_other_scheme_refuses_them(capsys):
+    argv = ["simulate", "--case", "3", "--velocity-m-s", "800", "--scheme", "paper"]
+    assert main([*argv, "--junction", "pinned", "--nodes", "16", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["inputs"]["junction"] == "pinned"
+    assert main([*argv, "--junction", "0.5"]) == 2
+    assert "invalid choice" in capsys.readouterr().err
+    assert main([*argv[:-2], "--junction", "pinned"]) == 2  # godunov has no junction
+    assert "takes no option 'junction'" in capsys.readouterr().err
 
 
 def test_sweep_json_round_trip(capsys):
@@ -238,7 +225,7 @@ def test_version_without_installed_metadata():
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"], "memory"),
+        (["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"], "nodes must be at most"),
         (["sweep", "--case", "3", "--velocities-m-s", "100:1e308:1e-300"], "infinitely many"),
         (["simulate", *OWN[2:], "--velocity-m-s", "800"], "--mass-kg is required"),
         (["simulate", "--case", "3"], "--velocity-m-s is required"),
@@ -329,7 +316,7 @@ def test_predict_cli_bad_table_exits_2(tmp_path, edit, message):
         ({"case": 3, "mass_kg": "abc"}, "mass_kg must be a finite number, got 'abc'"),
         ({"case": 3, "nodes": 1.5}, "nodes must be an integer >= 4, got 1.5"),
         ({"case": 3, "crater": "yes"}, "crater must be True or False"),
-        ({"case": 3, "bogus_key": 1}, "unknown option --bogus-key"),
+        ({"case": 3, "bogus_key": 1}, "unknown key 'bogus_key'"),
         ({**OWN_FILE, "forcing_b_pa_s_m": 3}, "--forcing-a-mpa is required"),
         ([3], "must be a .toml or .json table"),
     ],

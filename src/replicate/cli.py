@@ -48,7 +48,9 @@ from .predict import (
     error_summary,
     predict,
 )
-from .procedure import INTEGRATORS, LAWS, SCHEMES, TIP_RULES, Numerics, simulate, sweep
+from .procedure import LAWS, LOADS, SCHEMES, Numerics, simulate, sweep
+from .schemes import SCHEMES as SCHEME_CLASSES
+from .schemes.base import Range
 from .target import Target
 
 #: Most runs one ``sweep`` may ask for.
@@ -163,8 +165,8 @@ _EXAMPLES = """examples:
   python -m replicate {cmd} --input shot.toml {v}
     (shot.toml: mass_kg = 0.9, diameter_mm = 26.9, ... : keys are the options' names)
 
-Options not listed here are passed to replicate.simulate as keyword arguments (for example
---junction VALUE if the scheme has that option). Defaults: --projectile-density-kg-m3 {rho:g}
+Each scheme's own options (--tip, --junction for paper; --integrator, --cfl for godunov) are
+refused by the other scheme. Defaults: --projectile-density-kg-m3 {rho:g}
 (steel), --yield-mpa {y:g} (the paper's 4340 Rc 45), forcing from Forrestal's recipe A = S f_c,
 B = 0, C = target density; the other options take replicate.simulate's defaults.
 """
@@ -180,13 +182,21 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--crater", action="store_const", const=True, help="Forrestal's crater")
     default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
-    choices = {"scheme": SCHEMES, "tip": TIP_RULES, "law": LAWS, "integrator": INTEGRATORS}
-    for name, allowed in choices.items():
+    for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
         parser.add_argument(f"--{name}", choices=allowed, help=f"(default {default[name]})")
-    for name, text in (("p", "Eq. (2) p"), ("q", "Eq. (2) q"), ("friction", "mu"), ("cfl", "")):
+    for name, text in (("p", "Eq. (2) p"), ("q", "Eq. (2) q"), ("friction", "mu")):
         parser.add_argument(
             f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})"
         )
+    for scheme, method in SCHEME_CLASSES.items():  # each scheme's own options
+        for name, spec in method.options.items():
+            what = (
+                f"option of --scheme {scheme} (default {spec[0]:g})"
+                if isinstance(spec, Range)
+                else f"option of --scheme {scheme} (default {spec[0]})"
+            )
+            kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
+            parser.add_argument(f"--{name}", help=what, **kind)
     for name in ("nodes", "max_steps"):
         flag = "--" + name.replace("_", "-")
         parser.add_argument(flag, type=int, metavar="N", help=f"(default {default[name]})")
@@ -205,26 +215,7 @@ def _read_input(path: Path) -> dict:
     return {k.lower().replace("-", "_"): v for k, v in table.items()}
 
 
-def _extra_options(tokens: list[str]) -> dict:
-    """``--name VALUE`` (or ``--name=VALUE``, or a bare flag: True) pairs for simulate."""
-    out, i = {}, 0
-    while i < len(tokens):
-        name, eq, value = tokens[i].partition("=")
-        if not name.startswith("--"):
-            raise ValueError(f"unrecognized argument {tokens[i]!r}")
-        if not eq:
-            has_value = i + 1 < len(tokens) and not tokens[i + 1].startswith("--")
-            value, i = (tokens[i + 1], i + 1) if has_value else ("true", i)
-        try:
-            value = json.loads(value)
-        except json.JSONDecodeError:
-            pass  # a plain string, such as a scheme option's name
-        out[name[2:].replace("-", "_")] = value
-        i += 1
-    return out
-
-
-def _setup(args: argparse.Namespace, extra: list[str]) -> tuple:
+def _setup(args: argparse.Namespace) -> tuple:
     """(label, projectile, target, keyword arguments of simulate, inputs in the options' units).
 
     Values come from the command line, else the input file, else the case, else the defaults.
@@ -232,13 +223,12 @@ def _setup(args: argparse.Namespace, extra: list[str]) -> tuple:
     given = _read_input(args.input) if args.input else {}
     for other in {"velocity_m_s", "velocities_m_s"} - set(vars(args)):
         given.pop(other, None)  # one input file serves simulate and sweep alike
-    unknown = {**_extra_options(extra), **{k: v for k, v in given.items() if k not in vars(args)}}
+    unknown = [k for k in given if k not in vars(args)]
     for key, value in given.items():
         if key in vars(args) and getattr(args, key) is None:
             setattr(args, key, value)
-    for key in unknown:
-        if key not in _OPTIONS or key in ("forcing", "numerics"):
-            raise ValueError(f"unknown option --{key.replace('_', '-')} (see --help)")
+    if unknown:
+        raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
     values = dict(DEFAULTS)
     label = ""
     if args.case is not None:
@@ -267,11 +257,13 @@ def _setup(args: argparse.Namespace, extra: list[str]) -> tuple:
         if "A" not in parts["forcing"]:
             raise ValueError("--forcing-a-mpa is required when --forcing-b/c are given")
         kwargs["forcing"] = Forcing(**{"C": target.density, **parts["forcing"]})
-    numerics = {k: getattr(args, k) for k in ("nodes", "integrator", "cfl", "max_steps")}
+    numerics = {k: getattr(args, k) for k in ("nodes", "max_steps")}
     numerics = {k: v for k, v in {**numerics, **parts["numerics"]}.items() if v is not None}
     kwargs["numerics"] = Numerics(**numerics)
+    names = {n for method in SCHEME_CLASSES.values() for n in method.options}
+    kwargs |= {n: getattr(args, n) for n in names if getattr(args, n) is not None}
     inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
-    return label, projectile, target, {**kwargs, **unknown}, {**inputs, **unknown}
+    return label, projectile, target, kwargs, inputs
 
 
 def _announce_compile(scheme: str) -> None:
@@ -288,8 +280,8 @@ def _announce_compile(scheme: str) -> None:
         )
 
 
-def _simulate(args: argparse.Namespace, extra: list[str]) -> int:
-    label, projectile, target, kwargs, _ = _setup(args, extra)
+def _simulate(args: argparse.Namespace) -> int:
+    label, projectile, target, kwargs, _ = _setup(args)
     if args.velocity_m_s is None:
         raise ValueError("--velocity-m-s is required (striking velocity in m/s)")
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
@@ -309,8 +301,8 @@ def _simulate(args: argparse.Namespace, extra: list[str]) -> int:
     return 0
 
 
-def _sweep(args: argparse.Namespace, extra: list[str]) -> int:
-    _, projectile, target, kwargs, inputs = _setup(args, extra)
+def _sweep(args: argparse.Namespace) -> int:
+    _, projectile, target, kwargs, inputs = _setup(args)
     if args.velocities_m_s is None:
         raise ValueError("--velocities-m-s is required (START:STOP:STEP or a list, in m/s)")
     text = args.velocities_m_s
@@ -605,11 +597,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", RangeWarning)
-            args, extra = build_parser().parse_known_args(argv)
-            if extra and args.command not in ("simulate", "sweep"):
-                raise SystemExit(_fail(f"unrecognized arguments: {' '.join(extra)}"))
-            runs = args.command in ("simulate", "sweep")  # these pass options on to simulate
-            status = args.func(args, extra) if runs else args.func(args)
+            args = build_parser().parse_args(argv)
+            status = args.func(args)
         for w in caught:
             print(f"replicate: warning: {w.message}", file=sys.stderr)
         return status
