@@ -199,7 +199,7 @@ def plausible_projectile(draw):
     (hollow) to 100 % (solid) of the solid body's."""
     diameter, crh = draw(st.floats(0.01, 0.05)), draw(st.floats(1.0, 6.0))
     density = draw(st.floats(7700.0, 8100.0))
-    shape = rp.Projectile(1e9, diameter, crh, 1.0, density, 1e9)  # for the nose's size only
+    shape = rp.Projectile(10.0, diameter, crh, 1.0, density, 1e9)  # for the nose's size only
     length = shape.nose_length + diameter * draw(st.floats(3.0, 12.0))
     solid = density * (shape.nose_volume + np.pi * shape.radius**2 * (length - shape.nose_length))
     return {

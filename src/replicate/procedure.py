@@ -483,16 +483,16 @@ def _batch(
             )
         c = projectile
         projectile, target, velocity, forcing = c.projectile, c.target, target, c.forcing
-    if record and np.ndim(velocity) != 0:
+    v0 = velocities(velocity, "velocity" if record else "velocities")  # types checked first
+    if record and v0.ndim != 0:
         raise ValueError(
             f"velocity must be one number in m/s (use sweep for many), got {velocity!r}"
         )
-    if np.size(velocity) > MAX_RUNS:
+    if v0.size > MAX_RUNS:
         raise ValueError(
-            f"velocities_m_s has {np.size(velocity):,} values, more than {MAX_RUNS:,} runs "
-            "(split the sweep)"
+            f"velocities_m_s has {v0.size:,} values, more than {MAX_RUNS:,} runs (split the sweep)"
         )
-    v0 = velocities(velocity, "velocity" if record else "velocities").ravel()
+    v0 = v0.ravel()
     check.instance("projectile", projectile, Projectile)
     check.instance("target", target, Target)
     forcing = Forcing.forrestal(target) if forcing is None else forcing
