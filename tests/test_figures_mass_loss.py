@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from analysis.figures import mass_loss as fm
+from analysis.figures._common import CASE_MARKER
 
 import replicate as rp
 from replicate import data, digitize
@@ -59,9 +60,16 @@ def _series(frame, name):
     return d
 
 
-def _line(ax, label):
-    lines = [ln for ln in ax.get_lines() if ln.get_label() == label]
-    assert len(lines) == 1, f"expected one line labelled {label!r}"
+def _line(ax, label=None, gid=None, case=None):
+    """The one line labelled ``label``, or of style key ``gid`` (with the marker of ``case``)."""
+    lines = [
+        ln
+        for ln in ax.get_lines()
+        if (label is None or ln.get_label() == label)
+        and (gid is None or ln.get_gid() == gid)
+        and (case is None or ln.get_marker() == CASE_MARKER[case])
+    ]
+    assert len(lines) == 1, f"expected one line labelled {label!r} of style {gid!r}, case {case}"
     return np.asarray(lines[0].get_xdata(), float), np.asarray(lines[0].get_ydata(), float)
 
 
@@ -90,7 +98,7 @@ def test_fig1_model_lines_are_eq1_and_eq2():
             eq2["mass_loss"], rp.mass_loss_eq2(v, c.projectile, c.target), rtol=1e-14
         )
         # what is drawn is what the data say
-        x, y = _line(ax, eq1["series"].iloc[0])
+        x, y = _line(ax, gid="eq1", case=n)
         np.testing.assert_allclose(x, (v / 1e3) ** 2)
         np.testing.assert_allclose(y, 100 * rp.mass_loss_eq1(v, c.c0), rtol=1e-14)
         np.testing.assert_allclose(eq2["mass_loss_percent"], 100 * eq2["mass_loss"])
@@ -161,7 +169,7 @@ def test_fig2_model_lines_are_eq2_against_the_group():
         np.testing.assert_allclose(eq2["mass_loss"], rp.P_PAPER * group**rp.Q_PAPER, rtol=1e-12)
         eq1 = d[(d["case"] == n) & d["series"].str.startswith("Eq. (1)")]
         np.testing.assert_allclose(eq1["mass_loss"], rp.mass_loss_eq1(v, c.c0), rtol=1e-14)
-        x, y = _line(fig.axes[0], eq2["series"].iloc[0])
+        x, y = _line(fig.axes[0], gid="eq2", case=n)
         np.testing.assert_allclose(x, group, rtol=1e-14)
         np.testing.assert_allclose(y, 100 * eq2["mass_loss"], rtol=1e-14)
     assert fm.NO_DATA_NOTE in _texts(fig.axes[0])
@@ -214,7 +222,7 @@ def test_fig4_lines_equal_the_laws_and_the_procedure(n):
             c.projectile, c.target, float(v[k]), forcing=c.forcing, abrasion=True, scheme=scheme
         )
         assert num["mass_loss"].iloc[k] == pytest.approx(res.mass_loss, rel=1e-12)
-        _, y = _line(fig.axes[0], num["series"].iloc[0])
+        _, y = _line(fig.axes[0], gid=scheme)
         np.testing.assert_allclose(y, 100 * num["mass_loss"], rtol=1e-14)
     assert "case" in fig.axes[0].get_title() and f"case {n}" in fig.axes[0].get_title()
     assert any("no measured mass-loss points" in t for t in _texts(fig.axes[0]))

@@ -1,4 +1,6 @@
-"""Figs. 3, 5, 6, 7 and the procedure chapter's helper figures: the plotted data against the solver."""
+"""Figs. 3, 5, 6, 7 and the procedure chapter's helper figures: the plotted data against the solver;
+and every figure of the book: its schemes and models in the style table's colours and line styles,
+its text legible on a phone."""
 
 import matplotlib
 
@@ -8,10 +10,24 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from analysis.figures import artefact as figart
+from analysis.figures import beyond as figbey
+from analysis.figures import calibration as figcal
 from analysis.figures import depth as figdepth
+from analysis.figures import mass_loss as fm
 from analysis.figures import noses as fignoses
 from analysis.figures import procedure as figproc
-from figure_helpers import book_png_width
+from analysis.figures._common import STYLES
+from figure_helpers import (
+    PHONE_COLUMN_PX,
+    PHONE_MIN_FONT_PX,
+    book_png,
+    phone_font_px,
+    rc_min_font_pt,
+)
+from matplotlib.colors import to_rgb
+from matplotlib.lines import Line2D
+from matplotlib.text import Text
 
 import replicate as rp
 from replicate.cases import case
@@ -99,7 +115,7 @@ def test_fig5_draws_given_curves_and_leaves_invalid_runs_out():
     curves.loc[1, "tip_depth_paper_m"] = np.nan  # as an invalid run would be
     fig, data = figdepth.fig5(3, curves=curves)
     assert data["curves"] is curves
-    paper = [ln for ln in fig.axes[0].lines if ln.get_label().startswith("with abrasion, paper")]
+    paper = [ln for ln in fig.axes[0].lines if ln.get_gid() == "paper"]
     assert len(paper) == 1 and np.isnan(paper[0].get_ydata()[1])
 
 
@@ -218,36 +234,132 @@ def test_convergence_figure_errors_are_against_the_reference():
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
 
 
-@pytest.mark.parametrize(
-    "draw",
-    [
-        lambda: figproc.verification_figure([300.0, 900.0]),
-        lambda: figproc.tip_figure(velocities=(1000.0, 1400.0, 1500.0), case_numbers=(3, 5)),
-        lambda: figproc.fig3(3, nodes=6, node=2),
-    ],
-    ids=["verification", "tip", "fig3"],
-)
-def test_procedure_figures_fit_seven_inches(draw):
-    # wider than 7 in at 200 dpi, the page shrinks the PNG and its text below the body text
-    assert book_png_width(draw) <= 1400
-
-
-def test_convergence_figure_fits_seven_inches():
-    from replicate import convergence as cv
-
-    study = cv.study(case_numbers=(3,), velocities_m_s=(500.0,))  # every panel, cheaply
-    assert book_png_width(lambda: figproc.convergence_figure(study)) <= 1400
-
-
 def test_nose_shapes_draw_given_data():
     data = fignoses.nose_data(5)
     fig, out = fignoses.fig7(data=data)
     assert out is data
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
-    # the book's Fig. 7 (and Fig. 6, drawn by the same code) within 7 in
-    assert book_png_width(lambda: fignoses.fig7(data=data)) <= 1400
 
 
-def test_fig5_fits_seven_inches(fig5_data):
-    n, data = fig5_data
-    assert book_png_width(lambda: figdepth.fig5(n, curves=data["curves"])) <= 1400
+# ------------------------------------------------------------- every figure: styles and legibility
+@pytest.fixture(scope="module")
+def studies():
+    from analysis.studies import artefact, calibration, friction, peer_laws, sensitivity, validation
+
+    from replicate import convergence
+
+    return {
+        "study": convergence.study(case_numbers=(3, 5), velocities_m_s=(500.0, 1500.0)),
+        "variants": artefact.variant_runs(),
+        "rounded": artefact.rounded_tip_runs(),
+        "rnoses": artefact.rounded_tip_noses(3),
+        "pred": validation.predict_shots(),
+        "peer": peer_laws.peer_mass_loss(),
+        "pnoses": peer_laws.equal_mass_loss_noses(),
+        "fric": friction.friction_study(),
+        "conv": friction.friction_convergence(),
+        "el": sensitivity.elasticities(),
+        "grids": calibration.calibrate(),
+    }
+
+
+# Every figure function of the book (as the chapters call it) and the style keys it must draw.
+S = ("godunov", "paper")
+FIGURES = {
+    "fig1": (lambda d: fm.fig1(), {"eq1", "eq2"}),
+    "fig2": (lambda d: fm.fig2(), {"eq1", "eq2"}),
+    "fig3": (lambda d: figproc.fig3(3, nodes=6, node=2), {"paper"}),
+    "fig4": (lambda d: fm.fig4_panels(), {"eq1", "eq2", "exact", *S, "invalid"}),
+    "fig5a": (lambda d: figdepth.fig5(3), {"rigid", "forrestal", "measured", "flagged", *S}),
+    "fig5b": (lambda d: figdepth.fig5(5), {"rigid", "forrestal", "measured", *S}),
+    "fig6": (lambda d: fignoses.fig6(), {"rigid", *S}),
+    "fig7": (lambda d: fignoses.fig7(), {"rigid", *S}),
+    "eq2_vs_exact": (lambda d: fm.eq2_vs_exact(), {"eq2", "exact"}),
+    "verification": (lambda d: figproc.verification_figure(), set(S)),
+    "convergence": (lambda d: figproc.convergence_figure(d["study"]), set(S)),
+    "tip": (lambda d: figproc.tip_figure((1000.0, 1400.0, 1500.0)), {"rigid", *S}),
+    "artefact_noses": (
+        lambda d: figart.noses_figure(d["variants"]["runs"], d["variants"]["noses"], 64),
+        {"godunov", "sliding", "paper", "paper_one_sided", "paper_remesh"},
+    ),
+    "rounded_tip": (lambda d: figart.rounded_tip_figure(d["rounded"]), set(S)),
+    "rounded_noses": (lambda d: figart.rounded_noses_figure(d["rnoses"]), set(S)),
+    "hamiltonian": (lambda d: figart.hamiltonian_figure(3), {"eq7", "sliding"}),
+    "parity": (lambda d: figbey.fig_parity(d["pred"]), {"flagged"}),
+    "depth_curves": (
+        lambda d: figbey.fig_depth_curves(d["pred"]),
+        {"rigid", "forrestal", "measured", "flagged", *S},
+    ),
+    "peer_laws": (lambda d: figbey.fig_peer_laws(d["peer"], d["pnoses"]), {"eq1", "eq2", "rigid"}),
+    "friction": (
+        lambda d: figbey.fig_friction(d["fric"], d["conv"]),
+        {"rigid", "exact", *S},
+    ),
+    "sensitivity": (lambda d: figbey.fig_sensitivity(d["el"]), set(S)),
+    "likelihood": (lambda d: figcal.fig_likelihood(d["grids"]), {"rigid", "eq7"}),
+    "kappa": (lambda d: figcal.fig_kappa(d["grids"]), {"rigid", "eq7"}),
+}
+
+
+@pytest.fixture(scope="module")
+def drawn(studies):
+    """Each figure drawn with book/matplotlibrc and saved as the book saves it."""
+    out = {}
+    for name, (draw, _keys) in FIGURES.items():
+        out[name] = book_png(lambda draw=draw: draw(studies))
+    yield out
+    plt.close("all")
+
+
+def _tint_of(colour, key) -> bool:
+    """colour is the table's colour of key, or a shade of it (mixed with white, the same hue)."""
+    c, ref = np.array(to_rgb(colour)), np.array(to_rgb(STYLES[key]["color"]))
+    if np.ptp(ref) == 0:  # a grey: its shades are greys
+        return np.ptp(c) < 1e-9
+    t = (1 - c) / (1 - ref)
+    return bool(np.allclose(t, t[0], atol=1e-6) and 0 < t[0] <= 1 + 1e-9)
+
+
+_LS = {"-": "-", "--": "--", "-.": "-.", ":": ":", "none": "None", "None": "None"}
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_figure_draws_each_scheme_and_model_in_the_style_table(drawn, name):
+    fig = drawn[name][0]
+    seen = set()
+    for artist in fig.findobj(lambda a: a.get_gid() in STYLES):
+        key = artist.get_gid()
+        seen.add(key)
+        if isinstance(artist, Line2D):
+            colours = [artist.get_color()]
+            if artist.get_linestyle() != "None":
+                assert artist.get_linestyle() == _LS[STYLES[key]["ls"]], (name, key)
+        else:  # a patch or a collection (fills, bars)
+            colours = [tuple(c[:3]) for c in np.atleast_2d(artist.get_facecolor())]
+        assert all(_tint_of(c, key) for c in colours), (name, key, colours)
+    assert FIGURES[name][1] <= seen, f"{name}: no artist styled as {FIGURES[name][1] - seen}"
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_figure_text_is_legible_on_a_phone(drawn, name):
+    fig, width, dpi = drawn[name]
+    smallest = rc_min_font_pt()
+    texts = [t for t in fig.findobj(Text) if t.get_text().strip() and t.get_visible()]
+    assert texts and min(t.get_fontsize() for t in texts) >= smallest - 1e-9, name
+    px = phone_font_px(smallest, width, dpi)
+    assert px >= PHONE_MIN_FONT_PX, (
+        f"{name}: {width} px at {dpi:g} dpi, text {px:.1f} px on a phone"
+    )
+    assert width >= 2 * PHONE_COLUMN_PX, f"{name}: below two image pixels per CSS px on a phone"
+
+
+def test_legibility_check_fails_for_a_wide_figure():
+    """Control: a 7-in figure at the rc font sizes is too small on a phone."""
+    fig, width, dpi = book_png(lambda: (plt.figure(figsize=(7.0, 3.0)), None))
+    assert phone_font_px(rc_min_font_pt(), width, dpi) < PHONE_MIN_FONT_PX
+
+
+def test_style_check_tells_a_scheme_from_another():
+    assert _tint_of(STYLES["godunov"]["color"], "godunov")
+    assert not _tint_of(STYLES["paper"]["color"], "godunov")
+    assert not _tint_of("0.5", "paper") and _tint_of("0.5", "rigid")

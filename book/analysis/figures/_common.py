@@ -1,27 +1,107 @@
-"""What the figure modules of the paper's chapters share: line styles, the book's figure width
-and small helpers (a paper case's sweep, tip depths of valid runs, axes, panel letters)."""
+"""What every figure module shares: the one style table of schemes and models, the book's figure
+width, legend and panel helpers, and the sweeps of a paper case.
+
+Style rules of the book's figures: the hue (and line style) names the scheme or model
+(:data:`STYLES`); a shade of that hue a parameter (velocity, friction, tip radius: :func:`shades`);
+the marker the paper case (:data:`CASE_MARKER`). Every drawn artist of a scheme or model carries
+its key as ``gid`` (tests check its style against the table).
+"""
 
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.colors import to_rgb
+from matplotlib.lines import Line2D
 
 from replicate.cases import case as _case
 from replicate.laws import velocities as _check_velocities
 from replicate.procedure import sweep
 
-_STYLE = {
-    "godunov": {"color": "tab:red", "ls": "-", "label": "with abrasion, default scheme (godunov)"},
-    "paper": {"color": "tab:blue", "ls": "-.", "label": "with abrasion, paper scheme"},
+#: Colour, line style, marker and legend label (mathtext where it has maths) of each scheme and
+#: model: the only place where they are defined.
+STYLES = {
+    "godunov": {
+        "color": "tab:red",
+        "ls": "-",
+        "marker": "o",
+        "label": "admissible (Godunov) scheme",
+    },
+    "paper": {"color": "tab:blue", "ls": "-.", "marker": "x", "label": "paper's scheme as printed"},
+    "paper_one_sided": {"color": "tab:cyan", "ls": "--", "marker": "+", "label": "one-sided tip"},
+    "paper_remesh": {"color": "tab:pink", "ls": ":", "marker": "d", "label": "remeshed tip"},
+    "eq7": {"color": "0.25", "ls": "-", "marker": "", "label": "Eq. (7), the paper's wear law"},
+    "sliding": {"color": "tab:olive", "ls": "--", "marker": "^", "label": "sliding law"},
+    "rigid": {"color": "black", "ls": "--", "marker": "", "label": "rigid projectile"},
+    "forrestal": {"color": "0.45", "ls": ":", "marker": "", "label": "Forrestal's closed form"},
+    "eq1": {"color": "tab:brown", "ls": ":", "marker": "s", "label": "Eq. (1), $c_0 V_s^2/2$"},
+    "eq2": {"color": "tab:green", "ls": "--", "marker": "o", "label": "Eq. (2), $p X^q$"},
+    "exact": {
+        "color": "tab:purple",
+        "ls": "-",
+        "marker": "",
+        "label": "exact, $1 - \\exp(-p X^q)$",
+    },
+    "measured": {"color": "black", "ls": "none", "marker": "o", "label": "measured"},
+    "flagged": {"color": "black", "ls": "none", "marker": "o", "label": "flagged (circled)"},
+    "invalid": {"color": "0.55", "ls": ":", "marker": "x", "label": "invalid run"},
 }
-_SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
-_CASE_LS = {3: "-", 5: "--"}
+#: Marker of each paper case (with a scheme's colour).
+CASE_MARKER = {3: "o", 5: "s"}
+#: Colours of data series that are not a scheme or model (measured sets, calibration series).
+SERIES_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#a6761d")
 _MM = 1e3
 
-# Width of the book's figures in inches: the inline backend saves with bbox_inches="tight" and
-# 0.1 in of padding on each side, so 6.8 in at 200 dpi stays within 1400 px (7 in).
-FIG_WIDTH_IN = 6.8
+# Width of the book's figures in inches. On a phone the column is 358 CSS px: text of s pt in a
+# PNG w in wide renders at s * 358 / (72 w) px, 10 px for 12 pt at 5.97 in. The inline backend
+# saves with bbox_inches="tight" and 0.1 in of padding on each side: 5.6 in gives at most 5.8 in.
+FIG_WIDTH_IN = 5.6
+
+
+def st(key: str, **kw) -> dict:
+    """Keyword arguments of ``ax.plot`` for a line of ``key`` (:data:`STYLES`); ``kw`` overrides
+    or adds (line width, a label, a shade of the colour from :func:`shades`)."""
+    s = STYLES[key]
+    return {"color": s["color"], "ls": s["ls"], "label": s["label"], "gid": key} | kw
+
+
+def mk(key: str, **kw) -> dict:
+    """Keyword arguments of ``ax.plot`` for markers of ``key`` without a line."""
+    s = STYLES[key]
+    out = {"color": s["color"], "marker": s["marker"] or "o", "ls": "none", "label": s["label"]}
+    if key == "flagged":  # a ring around the measured point
+        out |= {"ms": 13, "mfc": "none", "mew": 1.2}
+    return out | {"gid": key} | kw
+
+
+def handle(key: str, markers: bool = False, **kw) -> Line2D:
+    """A legend entry of ``key``: its line, or with ``markers`` its markers."""
+    return Line2D([], [], **(mk if markers else st)(key, **kw))
+
+
+def shades(key: str, n: int) -> list:
+    """``n`` shades of ``key``'s colour, light to full (mixed with white: the hue stays)."""
+    rgb = np.array(to_rgb(STYLES[key]["color"]))
+    return [tuple(1 - t * (1 - rgb)) for t in np.linspace(0.35, 1.0, n)] if n > 1 else [tuple(rgb)]
+
+
+def figure(nrows=1, ncols=1, height=3.6, **kw):
+    """``plt.subplots`` at the book's width, ``height`` in inches, axes always 2-d."""
+    return plt.subplots(nrows, ncols, figsize=(FIG_WIDTH_IN, height), squeeze=False, **kw)
+
+
+def legend_below(fig, handles=None, ncols=1, **kw):
+    """One legend under all panels (inside them legends hid data); ``handles`` default: the
+    labelled artists of the first axes."""
+    handles = handles if handles is not None else fig.axes[0].get_legend_handles_labels()[0]
+    return fig.legend(handles=handles, loc="outside lower center", ncols=ncols, **kw)
+
+
+def note(ax, text):
+    """A boxed note at the top of the axes (e.g. that measured points are missing)."""
+    box = {"boxstyle": "round", "facecolor": "lightyellow", "edgecolor": "0.6"}
+    ax.text(0.5, 0.97, text, transform=ax.transAxes, ha="center", va="top", bbox=box)
 
 
 def _velocity_array(velocities, default) -> np.ndarray:
@@ -32,10 +112,11 @@ def _velocity_array(velocities, default) -> np.ndarray:
 def _sweep(case_number, velocities, scheme, abrasion, numerics=None) -> pd.DataFrame:
     """:func:`replicate.sweep` of a paper case with its forcing."""
     c = _case(case_number)
+    v = np.atleast_1d(velocities)
     return sweep(
         c.projectile,
         c.target,
-        np.atleast_1d(velocities),
+        v,
         forcing=c.forcing,
         abrasion=abrasion,
         scheme=scheme,
@@ -48,9 +129,9 @@ def _tip(runs: pd.DataFrame) -> np.ndarray:
     return runs["tip_depth_m"].where(runs["valid"]).to_numpy()
 
 
-def _axes(ax, figsize=None):
+def _axes(ax, height=3.6):
     if ax is None:
-        _fig, ax = plt.subplots(figsize=figsize)
+        ax = figure(height=height)[1][0, 0]
     return ax.figure, ax
 
 

@@ -15,20 +15,20 @@
 
 Each function returns ``(fig, data)``, ``data`` the DataFrame of what is drawn (SI units in
 unit-suffixed columns); the figures show millimetres for the noses. Invalid runs
-(``valid`` False) are drawn hatched in grey or as crosses, and say so in the legend.
+(``valid`` False) are drawn hatched, dotted or as crosses in grey, and say so in the legend.
 """
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from analysis.admissibility import LOCAL_LAWS, hamiltonian, tip_slope
-from matplotlib.lines import Line2D
+from matplotlib.legend_handler import HandlerTuple
+from matplotlib.patches import Patch
 
 from replicate.cases import case
 
-from ._common import FIG_WIDTH_IN
+from ._common import _MM, STYLES, figure, handle, legend_below, shades, st
 
 __all__ = [
     "hamiltonian_figure",
@@ -38,10 +38,17 @@ __all__ = [
     "rounded_tip_figure",
 ]
 
-_MM = 1e3
-_SCHEME_COLOR = {"godunov": "tab:red", "paper": "tab:blue"}
 _NODE_MARKERS = {64: "o", 128: "s", 256: "^"}
 _SHANK_MM = 8.0  # shank drawn behind each nose, mm
+#: Style key (:data:`analysis.figures._common.STYLES`) of each variant of the study.
+VARIANT_KEYS = {
+    "default, Eq. (7)": "godunov",
+    "default, sliding law": "sliding",
+    "paper, mirror tip": "paper",
+    "paper, one-sided tip": "paper_one_sided",
+    "paper, remesh tip": "paper_remesh",
+}
+_SCHEMES = ("godunov", "paper")
 
 
 def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
@@ -55,22 +62,23 @@ def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
     )
 
 
-def _silhouette(ax, x0, r, h, length, color, hatch, label_top, label_bottom):
+def _silhouette(ax, x0, r, h, length, top_label, bottom_label, **fill):
     """A nose (tip up) centred on x0 mm: the contour (r, h) in m mirrored about the axis."""
     r_mm, h_mm = r * _MM, h * _MM
     top = length * _MM + _SHANK_MM
     xs = np.r_[x0 - r_mm[::-1], x0 + r_mm, x0 + r_mm[-1], x0 - r_mm[-1]]
     ys = -np.r_[h_mm[::-1], h_mm, top, top]
-    ax.fill(xs, ys, facecolor=color, edgecolor="black", lw=0.8, hatch=hatch, alpha=0.85)
-    ax.text(x0, 4.0, label_top, ha="center", va="bottom")
-    ax.text(x0, -top - 3.0, label_bottom, ha="center", va="top")
+    ax.fill(xs, ys, edgecolor="black", lw=0.8, alpha=0.85, **fill)
+    ax.text(x0, 4.0, top_label, ha="center", va="bottom")
+    ax.text(x0, -top - 3.0, bottom_label, ha="center", va="top")
 
 
 def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     """Final noses of :func:`analysis.studies.artefact.variant_runs` at ``nodes``, one row per case.
 
-    The intact ogive comes first with the rigid depth; each variant is labelled with its depth
-    (m) and its abrasion effect (depth / rigid depth - 1). Invalid runs are hatched in grey.
+    The intact ogive comes first with the rigid depth; each variant (its colour from
+    :data:`VARIANT_KEYS`, named in the legend) is labelled with its depth (m) and its abrasion
+    effect (depth / rigid depth - 1). Invalid runs are hatched in grey.
 
     Returns
     -------
@@ -82,64 +90,46 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     cases = sorted(sel["case"].unique())
     width = 1 + sel.groupby("case").size().max()
     p0 = case(cases[0]).projectile
+    spacing = 2.9 * p0.diameter * _MM
     # equal aspect: the row height follows from the drawn extent (mm) at the figure's width
-    extent = (p0.nose_length * _MM + _SHANK_MM + 38.0) / (width * 2.7 * p0.diameter * _MM)
-    fig, axes = plt.subplots(
-        len(cases),
-        1,
-        figsize=(FIG_WIDTH_IN, len(cases) * (FIG_WIDTH_IN * extent + 0.4)),
-        squeeze=False,
-    )
+    extent = (p0.nose_length * _MM + _SHANK_MM + 50.0) / (width * spacing)
+    fig, axes = figure(len(cases), 1, len(cases) * 5.4 * extent + 1.0)
     for ax, n in zip(axes[:, 0], cases):
-        c = case(n)
-        p = c.projectile
+        p = case(n).projectile
         g = sel[sel["case"] == n]
-        spacing = 2.7 * p.diameter * _MM
         h0 = np.linspace(0.0, p.nose_length, 200)
-        v = g["striking_velocity_m_s"].iloc[0]
-        _silhouette(
-            ax,
-            0.0,
-            p.nose_radius(h0),
-            h0,
-            p.nose_length,
-            "0.85",
-            None,
-            f"case {n}\n{v:.0f} m/s",
-            f"intact, rigid\n{g['rigid_depth_m'].iloc[0]:.3f} m",
-        )
+        rigid = f"intact\n{g['rigid_depth_m'].iloc[0]:.2f} m"
+        speed = f"case {n}\n{g['striking_velocity_m_s'].iloc[0]:.0f} m/s"
+        _silhouette(ax, 0.0, p.nose_radius(h0), h0, p.nose_length, speed, rigid, facecolor="0.85")
         for i, row in enumerate(g.itertuples(), start=1):
             nose = noses[
                 (noses["case"] == n) & (noses["variant"] == row.variant) & (noses["nodes"] == nodes)
             ]
-            top = row.variant.replace(", ", "\n")
-            bottom = f"{row.depth_m:.3f} m\n{100 * row.abrasion_effect:+.1f} %"
+            key = VARIANT_KEYS[row.variant]
+            bottom = f"{row.depth_m:.2f} m\n{100 * row.abrasion_effect:+.1f} %"
+            fill = {"facecolor": STYLES[key]["color"], "gid": key}
             if not row.valid:
                 bottom += "\ninvalid"
-            color = _SCHEME_COLOR[row.scheme] if row.valid else "0.6"
-            _silhouette(
-                ax,
-                i * spacing,
-                nose["r_m"].to_numpy(),
-                nose["h_m"].to_numpy(),
-                p.nose_length,
-                color,
-                None if row.valid else "//",
-                top,
-                bottom,
-            )
+                fill = {"facecolor": "0.6", "hatch": "//", "gid": "invalid"}
+            r, h = nose["r_m"].to_numpy(), nose["h_m"].to_numpy()
+            _silhouette(ax, i * spacing, r, h, p.nose_length, f"({i})", bottom, **fill)
         ax.set_aspect("equal")
-        ax.set_xlim(-0.6 * spacing, (width - 0.4) * spacing)
-        ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 22.0, 16.0)
+        ax.set_xlim(-0.5 * spacing, (width - 0.5) * spacing)
+        ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 30.0, 14.0)
         ax.axis("off")
+    names = [f"({i}) {v.split(', ')[0].replace('default', 'Godunov')}, {v.split(', ')[1]}"
+             for i, v in enumerate(dict.fromkeys(sel["variant"]), start=1)]  # fmt: skip
+    keys = [VARIANT_KEYS[v] for v in dict.fromkeys(sel["variant"])]
+    handles = [Patch(facecolor=STYLES[k]["color"], label=t, gid=k) for k, t in zip(keys, names)]
+    legend_below(fig, handles, ncols=2)
     return fig, sel
 
 
 def rounded_tip_figure(runs: pd.DataFrame):
     """Depth against tip radius (:func:`analysis.studies.artefact.rounded_tip_runs`).
 
-    One panel per case; red: default scheme, blue: paper scheme; markers: node counts; crosses
-    without a line: invalid runs.
+    One panel per case (stacked); colour and line: the scheme; markers: node counts; grey
+    crosses without a line: invalid runs.
 
     Returns
     -------
@@ -147,57 +137,45 @@ def rounded_tip_figure(runs: pd.DataFrame):
         ``data``: ``runs`` as drawn.
     """
     cases = sorted(runs["case"].unique())
-    fig, axes = plt.subplots(
-        1, len(cases), figsize=(FIG_WIDTH_IN, 4.0), squeeze=False, sharey=False
-    )
-    for ax, n in zip(axes[0], cases):
+    fig, axes = figure(len(cases), 1, 2.6 * len(cases) + 1.6, sharex=True)
+    for ax, n in zip(axes[:, 0], cases):
         g = runs[runs["case"] == n]
         for (scheme, count), d in g.groupby(["scheme", "nodes"], sort=True):
             d = d.sort_values("tip_radius_m")
-            ok = d[d["valid"]]
-            bad = d[~d["valid"]]
+            ok, bad = d[d["valid"]], d[~d["valid"]]
             marker = _NODE_MARKERS.get(count, "o")
+            kw = st(scheme, marker=marker, ms=6, lw=1, mfc="none", alpha=0.85)
+            ax.plot(ok["tip_radius_m"] * _MM, ok["depth_m"], **kw)
             ax.plot(
-                ok["tip_radius_m"] * _MM,
-                ok["depth_m"],
-                marker=marker,
-                ms=5,
-                lw=1,
-                color=_SCHEME_COLOR[scheme],
-                alpha=0.8,
-                mfc="none",
+                bad["tip_radius_m"] * _MM,
+                bad["depth_m"],
+                **st("invalid", ls="none", marker="x", ms=8),
             )
-            ax.plot(
-                bad["tip_radius_m"] * _MM, bad["depth_m"], "x", ms=7, color=_SCHEME_COLOR[scheme]
-            )
-        ax.set_xlabel("tip radius (mm)")
-    axes[0, 0].set_ylabel("depth (m)")
-    handles = [
-        Line2D([], [], color=c, lw=1, label=s)
-        for s, c in (
-            ("default scheme", _SCHEME_COLOR["godunov"]),
-            ("paper scheme", _SCHEME_COLOR["paper"]),
+        ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
+        ax.set_ylabel("depth (m)")
+    axes[-1, 0].set_xlabel("tip radius (mm)")
+    handles = [handle(s) for s in _SCHEMES] + [
+        handle(
+            "invalid", ls="none", marker=m, color="0.3", mfc="none", label=f"{k} nodes", gid=None
         )
-    ]
-    handles += [
-        Line2D([], [], color="0.3", marker=m, mfc="none", ls="none", label=f"{k} nodes")
         for k, m in _NODE_MARKERS.items()
     ]
-    handles.append(Line2D([], [], color="0.3", marker="x", ls="none", label="invalid run"))
-    fig.legend(handles=handles, loc="outside lower center", ncol=3)
+    handles.append(handle("invalid", ls="none", marker="x", label="invalid run"))
+    legend_below(fig, handles, ncols=2)
     return fig, runs
 
 
-_LAW_TITLE = {"paper": "Eq. (7)", "sliding": "sliding work"}
+_LAW = {"paper": ("eq7", "Eq. (7)"), "sliding": ("sliding", "sliding law")}
 
 
 def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
-    """H(theta) / H(theta_0) for each local wear law (one panel each), frictionless.
+    """H(theta) / H(theta_0) for each local wear law (one panel each, stacked), frictionless.
 
     H is the axial recession speed of a surface element whose tangent makes the angle theta with
     the axis (:func:`analysis.admissibility.hamiltonian`, slope s = cot theta); theta_0 is the
     ogive's angle at the tip (dotted line) and 90 degrees a face normal to the axis. A curve above
-    1 between theta_0 and 90 degrees means the face outruns the flank: the tip blunts.
+    1 between theta_0 and 90 degrees means the face outruns the flank: the tip blunts. Shades of
+    the law's colour: the striking velocities, light to dark.
 
     Returns
     -------
@@ -206,60 +184,62 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     """
     c = case(case_number)
     p = c.projectile
-    theta0 = float(p.tip_angle)
     theta = np.linspace(np.radians(5.0), 0.5 * np.pi, 300)
     slope = 1.0 / np.tan(theta)
     slope[-1] = 0.0
     rows = []
-    fig, axes = plt.subplots(
-        1, len(LOCAL_LAWS), figsize=(FIG_WIDTH_IN, 3.8), sharey=True, squeeze=False
-    )
-    for ax, law in zip(axes[0], LOCAL_LAWS):
-        for v in velocities:
+    fig, axes = figure(len(LOCAL_LAWS), 1, 2.7 * len(LOCAL_LAWS) + 0.6, sharex=True)
+    for ax, law in zip(axes[:, 0], LOCAL_LAWS):
+        key, title = _LAW[law]
+        for v, colour in zip(velocities, shades(key, len(velocities))):
             h = hamiltonian(slope, v, p, c.target, c.forcing, law=law)
             h0 = float(hamiltonian(tip_slope(p), v, p, c.target, c.forcing, law=law))
-            ratio = h / h0
-            ax.plot(np.degrees(theta), ratio, label=f"{v:.0f} m/s")
+            ax.plot(np.degrees(theta), h / h0, **st(key, color=colour, label=f"{v:.0f} m/s"))
             rows.append(
                 pd.DataFrame(
-                    {"law": law, "striking_velocity_m_s": v, "theta_rad": theta, "ratio": ratio}
+                    {"law": law, "striking_velocity_m_s": v, "theta_rad": theta, "ratio": h / h0}
                 )
             )
-        ax.axvline(np.degrees(theta0), color="0.3", ls=":", lw=1)
+        ax.axvline(np.degrees(float(p.tip_angle)), color="0.3", ls=":", lw=1)
         ax.axhline(1.0, color="0.3", lw=0.8)
-        ax.set_title(_LAW_TITLE.get(law, law), loc="left")
-        ax.set_xlabel("angle to the axis (deg)")
-    axes[0, 0].set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
-    axes[0, 0].set_ylabel("H / H at the tip's flank")
-    axes[0, 0].legend(loc="upper left")
+        ax.set_title(title, loc="left")
+        ax.set_ylabel(r"$H / H(\theta_0)$")
+        ax.set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
+        ax.legend(loc="upper left", ncols=len(velocities), handlelength=1.5, columnspacing=1.0)
+    axes[-1, 0].set_xlabel(r"angle $\theta$ to the axis (deg)")
     return fig, pd.concat(rows, ignore_index=True)
-
-
-_SCHEME_TITLE = {"godunov": "default scheme", "paper": "paper scheme"}
 
 
 def rounded_noses_figure(noses: pd.DataFrame):
     """Final nose contours of :func:`analysis.studies.artefact.rounded_tip_noses`.
 
-    One panel per scheme (default left, paper right), one line per initial tip radius; r (mm)
-    against h (mm, from the tip of the initial nose); dashed: invalid runs.
+    One panel per scheme (Godunov on top), one line per initial tip radius (shades of the scheme's
+    colour, light to dark as the radius grows; grey dotted: invalid runs); r (mm) against h (mm,
+    from the tip of the initial nose).
 
     Returns
     -------
     fig, data
         ``data``: ``noses`` as drawn.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 3.8), sharey=True, squeeze=False)
+    fig, axes = figure(2, 1, 5.6, sharex=True, sharey=True)
     radii = sorted(noses["tip_radius_m"].unique())
-    colors = plt.cm.viridis(np.linspace(0.0, 0.85, len(radii)))
-    for ax, scheme in zip(axes[0], ("godunov", "paper")):
-        for b, color in zip(radii, colors):
+    for ax, scheme in zip(axes[:, 0], _SCHEMES):
+        for b, colour in zip(radii, shades(scheme, len(radii))):
             d = noses[(noses["scheme"] == scheme) & (noses["tip_radius_m"] == b)]
-            ls = "-" if d["valid"].all() else "--"
-            label = f"{b * _MM:g} mm" + ("" if d["valid"].all() else " (invalid)")
-            ax.plot(d["h_m"] * _MM, d["r_m"] * _MM, ls=ls, color=color, lw=1.5, label=label)
-        ax.set_title(_SCHEME_TITLE[scheme], loc="left")
-        ax.set_xlabel("h (mm)")
-        ax.legend(title="tip radius", loc="lower right" if scheme == "godunov" else "upper left")
-    axes[0, 0].set_ylabel("r (mm)")
+            kw = st(scheme, color=colour, lw=1.6) if d["valid"].all() else st("invalid", lw=1.6)
+            ax.plot(d["h_m"] * _MM, d["r_m"] * _MM, **kw)
+        ax.set_title(STYLES[scheme]["label"], loc="left")
+        ax.set_ylabel("$r$ (mm)")
+    axes[-1, 0].set_xlabel("$h$ from the initial tip (mm)")
+    handles = [
+        tuple(handle(s, color=shades(s, len(radii))[k], lw=1.6) for s in _SCHEMES)
+        for k in range(len(radii))
+    ]
+    labels = [f"tip radius {b * _MM:g} mm" for b in radii]
+    if not noses["valid"].all():
+        handles.append(handle("invalid", lw=1.6))
+        labels.append("invalid run")
+    fig.legend(handles, labels, loc="outside lower center", ncols=2,
+               handler_map={tuple: HandlerTuple(ndivide=None)})  # fmt: skip
     return fig, noses

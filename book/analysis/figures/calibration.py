@@ -5,11 +5,10 @@ They only draw the grids they are given (:class:`~analysis.studies.calibration.L
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ._common import FIG_WIDTH_IN
+from ._common import SERIES_COLOURS, figure, legend_below, st
 
 __all__ = ["LEVELS", "fig_kappa", "fig_likelihood"]
 
@@ -54,32 +53,35 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
     data = pd.concat([_long(g) for g in grids], ignore_index=True)
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
-    fig, axes = plt.subplots(
-        nrows, ncols, figsize=(FIG_WIDTH_IN, 3.0 * nrows + 0.6), squeeze=False, sharex=True
-    )
-    colours = ["#c6dbef", "#6baed6", "#08519c"]
+    fig, axes = figure(nrows, ncols, 2.7 * nrows + 1.0, sharex=True)
+    colours = ["#fee6ce", "#fdae6b", "#e6550d"]
     for ax, g in zip(axes.flat, grids):
         rel = np.exp(g.log_likelihood - np.max(g.log_likelihood))
         ax.contourf(g.kappa, g.A_Pa / 1e6, rel, levels=[*LEVELS, 1.0001], colors=colours)
         ax.contour(g.kappa, g.A_Pa / 1e6, rel, levels=LEVELS, colors="k", linewidths=0.6)
         i, j = np.unravel_index(np.argmax(g.log_likelihood), rel.shape)
-        ax.plot(g.kappa[j], g.A_Pa[i] / 1e6, "+", color="tab:red", ms=12, mew=2)
+        ax.plot(g.kappa[j], g.A_Pa[i] / 1e6, "+", color="k", ms=12, mew=2, label="maximum")
         bad = ~g.valid.all(axis=-1)
         if bad.any():
             A, k = np.meshgrid(g.A_Pa, g.kappa, indexing="ij")
-            ax.plot(k[bad], A[bad] / 1e6, "x", color="0.5", ms=4)
-        for kappa, label in ((0.0, "rigid"), (1.0, "paper")):
-            ax.axvline(kappa, color="tab:red" if kappa else "k", lw=1.2, ls="--")
-            ax.text(kappa + 0.04, 0.97, label, transform=ax.get_xaxis_transform(), va="top")
+            ax.plot(k[bad], A[bad] / 1e6, **st("invalid", ls="none", marker="x", ms=4))
+        _kappa_lines(ax)
         ref = g.series.forcing.A if reference_A_Pa is None else reference_A_Pa[g.series.label]
-        ax.axhline(ref / 1e6, color="0.3", lw=0.9, ls=":")
+        ax.axhline(ref / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$")
         ax.set_title(g.series.label)
-        ax.set_ylabel("A (MPa)")
+        ax.set_ylabel("$A$ (MPa)")
     for ax in axes[-1]:
-        ax.set_xlabel("abrasion multiplier κ")
+        ax.set_xlabel(r"abrasion multiplier $\kappa$")
     for ax in list(axes.flat)[len(grids) :]:
         ax.set_axis_off()
+    legend_below(fig, ncols=2)
     return fig, data
+
+
+def _kappa_lines(ax):
+    """kappa = 0 (the rigid projectile) and kappa = 1 (the paper's wear law)."""
+    ax.axvline(0.0, **st("rigid", lw=1.2, label=r"$\kappa$ = 0: rigid"))
+    ax.axvline(1.0, **st("eq7", lw=1.2, label=r"$\kappa$ = 1: the paper's law"))
 
 
 def fig_kappa(grids):
@@ -91,19 +93,18 @@ def fig_kappa(grids):
         ``data``: ``series``, ``kappa``, ``posterior_density`` (per unit kappa).
     """
     frames = []
-    fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 3.6))
-    for g in grids:
-        step = np.gradient(g.kappa)
-        density = g.marginal_kappa() / step
+    fig, axes = figure(height=4.6)
+    ax = axes[0, 0]
+    for g, colour in zip(grids, SERIES_COLOURS):
+        density = g.marginal_kappa() / np.gradient(g.kappa)
         frames.append(
             pd.DataFrame({"series": g.series.label, "kappa": g.kappa, "posterior_density": density})
         )
-        ax.plot(g.kappa, density, lw=1.8, label=g.series.label)
-    for kappa in (0.0, 1.0):
-        ax.axvline(kappa, color="tab:red" if kappa else "k", lw=1.0, ls="--")
-    ax.set_xlabel("abrasion multiplier κ (0: rigid, 1: the paper's law)")
+        ax.plot(g.kappa, density, lw=1.8, color=colour, label=g.series.label)
+    _kappa_lines(ax)
+    ax.set_xlabel(r"abrasion multiplier $\kappa$")
     ax.set_ylabel("posterior density")
     ax.set_xlim(g.kappa[0], g.kappa[-1])
     ax.set_ylim(bottom=0)
-    ax.legend()
+    legend_below(fig, ncols=2)
     return fig, pd.concat(frames, ignore_index=True)

@@ -16,15 +16,7 @@ from replicate.cases import case as _case
 from replicate.closed_form import forrestal_depth
 from replicate.procedure import SCHEMES, Numerics
 
-from ._common import (
-    _STYLE,
-    FIG_WIDTH_IN,
-    _axes,
-    _panel,
-    _sweep,
-    _tip,
-    _velocity_array,
-)
+from ._common import STYLES, _axes, _panel, _sweep, _tip, _velocity_array, legend_below, mk, st
 
 __all__ = [
     "FIG5_VELOCITIES",
@@ -115,7 +107,7 @@ def fig5(
     Draws :func:`depth_curves` (computed here unless ``curves`` is given): the rigid depth,
     each scheme's tip depth (invalid runs left out of the line) and Forrestal's closed form.
     Markers: the case's test shots (:meth:`replicate.cases.Case.shots`); shots with a flag of
-    their own (:func:`marked_flags`, e.g. ``depth_saturation``) are drawn open and labelled.
+    their own (:func:`marked_flags`, e.g. ``depth_saturation``) are circled and labelled.
 
     Parameters
     ----------
@@ -147,65 +139,34 @@ def fig5(
     )
     table["marked"] = table["marked_flags"] != ""
 
-    fig, ax = _axes(ax, figsize=(FIG_WIDTH_IN, 6.6))
+    fig, ax = _axes(ax, 6.2)
     ax.plot(
-        v,
-        curves["depth_rigid_m"],
-        color="k",
-        ls="--",
-        lw=1.3,
-        label="without abrasion (rigid nose)",
+        v, curves["depth_rigid_m"], **st("rigid", lw=1.3, label="rigid projectile (no abrasion)")
     )
     for scheme in SCHEMES:
-        st = _STYLE[scheme]
-        ax.plot(
-            v,
-            curves[f"tip_depth_{scheme}_m"],
-            color=st["color"],
-            ls=st["ls"],
-            lw=1.6,
-            label=st["label"] + ", tip depth",
-        )
+        label = f"{STYLES[scheme]['label']}, tip depth"
+        ax.plot(v, curves[f"tip_depth_{scheme}_m"], **st(scheme, lw=1.6, label=label))
+    A, C = f"{c.forcing.A / 1e6:.0f} MPa", f"{c.forcing.C:.0f} kg/m$^3$"
     ax.plot(
         v,
         curves["depth_forrestal_m"],
-        color="0.45",
-        ls=":",
-        lw=1.6,
-        label=f"Forrestal's closed form (A = {c.forcing.A / 1e6:.0f} MPa, C = {c.forcing.C:.0f} kg/m³)",
+        **st("forrestal", lw=1.8, label=f"{STYLES['forrestal']['label']}, $A$ = {A}, $C$ = {C}"),
     )
     ref = ", ".join(pd.unique(shots["reference_key"]))
     fc = ", ".join(f"{x / 1e6:.1f}" for x in pd.unique(shots["target_strength_Pa"]))
-    plain = table[~table["marked"]]
-    ax.plot(
-        plain["striking_velocity_m_s"],
-        plain["depth_m"],
-        "o",
-        color="k",
-        ms=6,
-        label=f"test shots, {ref} ({fc} MPa), n = {len(plain)}",
-    )
-    for k, (flag, d) in enumerate(table[table["marked"]].groupby("marked_flags", sort=True)):
-        ax.plot(
-            d["striking_velocity_m_s"],
-            d["depth_m"],
-            "sD^v"[k % 4],
-            color="tab:orange",
-            mfc="none",
-            mew=1.8,
-            ms=8,
-            label=f"test shots flagged {flag.replace(';', ', ')}, n = {len(d)}",
-        )
+    label = f"measured, {ref} ({fc} MPa), n = {len(table)}"
+    ax.plot(table["striking_velocity_m_s"], table["depth_m"], **mk("measured", ms=6, label=label))
+    for flag, d in table[table["marked"]].groupby("marked_flags", sort=True):
+        label = f"flagged {flag.replace(';', ', ')} (circled), n = {len(d)}"
+        ax.plot(d["striking_velocity_m_s"], d["depth_m"], **mk("flagged", label=label))
     ax.set_title(
-        f"{_panel(c.number)} case {c.number}: {c.aggregate} aggregate, "
-        f"{c.target.strength / 1e6:.1f} MPa, {c.target.density:.0f} kg/m³".strip()
+        f"{_panel(c.number)} case {c.number}: {c.aggregate}, {c.target.strength / 1e6:.1f} MPa".strip()
     )
-    ax.set_xlabel("striking velocity Vs (m/s)")
+    ax.set_xlabel(r"striking velocity $V_s$ (m/s)")
     ax.set_ylabel("depth of penetration (m)")
     ax.set_xlim(0, v.max())
     ax.set_ylim(bottom=0)
-    # below the axes, so that it hides no curve or shot
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14))
+    legend_below(fig, ax.get_legend_handles_labels()[0])
     return fig, {"curves": curves, "shots": table}
 
 

@@ -4,7 +4,7 @@ Every figure function returns ``(fig, data)``: the Matplotlib figure and a long-
 :class:`pandas.DataFrame` of exactly what was plotted, one row per plotted point, with the columns
 
 ``series``
-    Legend label of the line or point set.
+    Name of the line or point set (plain text; the legend writes it in mathtext).
 ``kind``
     ``"law"`` (Eqs. (1), (2), the exact integral of Eq. (4)), ``"procedure"`` (the numerical
     procedure, Eqs. (8)-(22)) or ``"test"`` (a measured point of ``data/mass_loss.csv``).
@@ -19,28 +19,40 @@ Every figure function returns ``(fig, data)``: the Matplotlib figure and a long-
 ``valid``
     False for a run of the procedure that ended in a breakdown of its scheme (the sweep's
     ``valid`` column, :attr:`replicate.Result.valid`); True for every other row. Fig. 4 draws
-    such runs apart (grey, labelled "invalid run") and its summaries leave them out.
+    such runs apart (grey crosses, "invalid run") and its summaries leave them out.
 
 plus the plotted abscissa where it is not Vs: ``velocity_squared_km2_s2`` (Fig. 1) or
 ``hardness_group_1`` (Fig. 2, the dimensionless Moh rho_t Vs^2/(2 Y_p)).
 
 The measured mass loss of refs. [6], [7], [13] is not available (``data/mass_loss.csv`` has no
-rows); the figures then say so on their face. Points added with ``python -m replicate digitize``
-appear without any change here.
+rows); the figures then say so on their face.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 from replicate import data as _data
 from replicate import laws
 from replicate.cases import case as _case
-from replicate.procedure import Numerics, sweep
+from replicate.procedure import SCHEMES, Numerics
+
+from ._common import (
+    CASE_MARKER,
+    STYLES,
+    _axes,
+    _panel,
+    _sweep,
+    _velocity_array,
+    figure,
+    legend_below,
+    mk,
+    note,
+    st,
+)
 
 __all__ = [
     "FIG4_VELOCITIES",
@@ -52,18 +64,18 @@ __all__ = [
     "fig2",
     "fig4",
     "fig4_differences",
+    "fig4_panels",
     "fig4_summary",
 ]
 
 #: Text written on a figure whose measured points are missing.
-NO_DATA_NOTE = "no measured mass-loss points available: see data appendix"
+NO_DATA_NOTE = "no measured mass-loss points available:\nsee data appendix"
 #: Default striking velocities of the model lines of Figs. 1 and 2, in m/s.
 LINE_VELOCITIES = np.linspace(10.0, 1500.0, 150)
 #: Default striking velocities of Fig. 4 (the procedure runs at each), in m/s: 200-1500 by 50.
 FIG4_VELOCITIES = np.linspace(200.0, 1500.0, 27)
 
 _CASES = (3, 5)
-_COLOURS = {3: "tab:red", 5: "tab:blue"}
 _MARKERS = ("o", "s", "^", "v", "D", "P", "X", "<", ">")
 _COLUMNS = [
     "series",
@@ -76,11 +88,8 @@ _COLUMNS = [
     "mass_loss_percent",
     "valid",
 ]
-
-
-def _velocities(velocities, default):
-    v = default if velocities is None else velocities
-    return np.atleast_1d(laws.velocities(v, "velocities")).astype(float)
+_YLABEL = r"$\Delta m / m_0$ (%)"
+_VS = r"striking velocity $V_s$ (m/s)"
 
 
 def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
@@ -98,8 +107,7 @@ def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
 
 
 def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **extra) -> pd.DataFrame:
-    v = np.asarray(v, dtype=float)
-    loss = np.asarray(loss, dtype=float)
+    v, loss = np.asarray(v, dtype=float), np.asarray(loss, dtype=float)
     frame = pd.DataFrame(
         {
             "series": series,
@@ -118,24 +126,6 @@ def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **ext
     return frame
 
 
-def _axes(ax, figsize=None):
-    if ax is None:
-        _, ax = plt.subplots(figsize=figsize)
-    return ax.figure, ax
-
-
-def _no_data(ax, text=NO_DATA_NOTE):
-    ax.text(
-        0.5,
-        0.97,
-        text,
-        transform=ax.transAxes,
-        ha="center",
-        va="top",
-        bbox={"boxstyle": "round", "facecolor": "lightyellow", "edgecolor": "0.6"},
-    )
-
-
 def _concat(frames, extra=()) -> pd.DataFrame:
     cols = _COLUMNS + list(extra)
     frames = [f for f in frames if len(f)]
@@ -151,6 +141,42 @@ def _case_of(row) -> int | None:
 def _test_label(set_name: str, table: pd.DataFrame) -> str:
     key = table.loc[table["set"] == set_name, "reference_key"] if "reference_key" in table else None
     return f"test: {set_name}" + (f" ({key.iloc[0]})" if key is not None and len(key) else "")
+
+
+def _law_line(ax, law, n, x, loss, label):
+    """A law's line for case n: the law's style, the case's marker every 15 points."""
+    kw = st(law, label=label, marker=CASE_MARKER[n], markevery=15, ms=5, mfc="none")
+    ax.plot(x, 100 * np.atleast_1d(loss), **kw)
+
+
+def _tests(ax, table, x_of, extra):
+    """The measured points of each set (x from ``x_of(rows)``, None to skip a row): frames."""
+    frames, unplaced = [], 0
+    for k, (set_name, rows) in enumerate(table.groupby("set", sort=True)):
+        x = np.array([x_of(r) for _, r in rows.iterrows()], dtype=object)
+        keep = np.array([xi is not None for xi in x], dtype=bool)
+        unplaced += int((~keep).sum())
+        if not keep.any():
+            continue
+        rows, x = rows[keep], x[keep].astype(float)
+        vs, loss = rows["striking_velocity_m_s"].to_numpy(float), rows["mass_loss"].to_numpy(float)
+        label = _test_label(set_name, table)
+        ax.plot(x, 100 * loss, **mk("measured", marker=_MARKERS[k % 9], mfc="none", label=label))
+        case = _case_of(rows.iloc[0])
+        frames.append(_rows(label, "test", case, vs, loss, set_name=set_name, **{extra: x}))
+    return frames, unplaced
+
+
+def _finish(ax, xlabel, table, unplaced=0):
+    if table.empty:
+        note(ax, NO_DATA_NOTE)
+    elif unplaced:
+        note(ax, f"{unplaced} measured point(s) of no paper case\nnot shown (Moh unknown)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(_YLABEL)
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.15)  # room for the note
+    legend_below(ax.figure, ax.get_legend_handles_labels()[0])
 
 
 def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
@@ -173,53 +199,25 @@ def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
     (matplotlib.figure.Figure, pandas.DataFrame)
         The figure and what it plotted (see the module docstring), with ``velocity_squared_km2_s2``.
     """
-    fig, ax = _axes(ax)
-    v = _velocities(velocities, LINE_VELOCITIES)
-    frames = []
+    fig, ax = _axes(ax, 4.6)
+    v = _velocity_array(velocities, LINE_VELOCITIES)
+    x, frames = (v / 1e3) ** 2, []
     for n in _CASES:
         c = _case(n, data_dir)
-        for label, loss, style in (
-            (f"Eq. (1), case {n}, c0 = {c.c0 * 1e6:.3g} s²/km²", laws.mass_loss_eq1(v, c.c0), "-"),
-            (
-                f"Eq. (2), case {n} (Moh = {c.target.mohs:g})",
-                laws.mass_loss_eq2(v, c.projectile, c.target),
-                "--",
-            ),
-        ):
-            loss = np.atleast_1d(loss)
-            ax.plot((v / 1e3) ** 2, 100 * loss, style, color=_COLOURS[n], label=label)
-            frames.append(_rows(label, "law", n, v, loss, velocity_squared_km2_s2=(v / 1e3) ** 2))
+        c0 = f"{c.c0 * 1e6:.3g}"
+        for law, series, label, loss in (
+            ("eq1", f"Eq. (1), case {n}, c0 = {c0} s²/km²", f"$c_0$ = {c0} s$^2$/km$^2$",
+             laws.mass_loss_eq1(v, c.c0)),
+            ("eq2", f"Eq. (2), case {n} (Moh = {c.target.mohs:g})", f"Moh {c.target.mohs:g}",
+             laws.mass_loss_eq2(v, c.projectile, c.target)),
+        ):  # fmt: skip
+            _law_line(ax, law, n, x, loss, f"{series[:7]}, case {n}: {label}")
+            frames.append(_rows(series, "law", n, v, loss, velocity_squared_km2_s2=x))
     table = _mass_loss_table(mass_loss, data_dir)
-    for k, (set_name, rows) in enumerate(table.groupby("set", sort=True)):
-        vs, loss = rows["striking_velocity_m_s"].to_numpy(float), rows["mass_loss"].to_numpy(float)
-        label = _test_label(set_name, table)
-        ax.plot(
-            (vs / 1e3) ** 2,
-            100 * loss,
-            _MARKERS[k % len(_MARKERS)],
-            color="k",
-            mfc="none",
-            label=label,
-        )
-        frames.append(
-            _rows(
-                label,
-                "test",
-                _case_of(rows.iloc[0]),
-                vs,
-                loss,
-                set_name=set_name,
-                velocity_squared_km2_s2=(vs / 1e3) ** 2,
-            )
-        )
-    if table.empty:
-        _no_data(ax)
-    ax.set_xlabel("Vs² (km²/s²)")
-    ax.set_ylabel("dm/m0 (%)")
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0)
-    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
-    return fig, _concat(frames, ["velocity_squared_km2_s2"])
+    f = lambda r: (r["striking_velocity_m_s"] / 1e3) ** 2
+    tests, _ = _tests(ax, table, f, "velocity_squared_km2_s2")
+    _finish(ax, r"$V_s^2$ (km$^2$/s$^2$)", table)
+    return fig, _concat(frames + tests, ["velocity_squared_km2_s2"])
 
 
 def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
@@ -233,67 +231,36 @@ def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
 
     Parameters, returns: as :func:`fig1`; the abscissa column is ``hardness_group_1``.
     """
-    fig, ax = _axes(ax)
-    v = _velocities(velocities, LINE_VELOCITIES)
+    fig, ax = _axes(ax, 4.6)
+    v = _velocity_array(velocities, LINE_VELOCITIES)
     frames = []
     for n in _CASES:
         c = _case(n, data_dir)
-        k = laws.hardness_group(c.projectile, c.target)
-        x = k * v**2
-        for label, loss, style in (
-            (
-                f"Eq. (2), p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g} (case {n} range)",
-                laws.mass_loss_eq2(v, c.projectile, c.target),
-                "-",
-            ),
-            (f"Eq. (1), case {n}, c0 = {c.c0 * 1e6:.3g} s²/km²", laws.mass_loss_eq1(v, c.c0), ":"),
-        ):
-            loss = np.atleast_1d(loss)
-            ax.plot(
-                x,
-                100 * loss,
-                style,
-                color=_COLOURS[n],
-                label=label,
-                lw=2.4 if style == "-" and n == 3 else 1.5,
-            )
-            frames.append(_rows(label, "law", n, v, loss, hardness_group_1=x))
+        x = laws.hardness_group(c.projectile, c.target) * v**2
+        c0 = f"{c.c0 * 1e6:.3g}"
+        pq = f"p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}"
+        for law, series, label, loss in (
+            ("eq2", f"Eq. (2), {pq} (case {n} range)", f"${pq}$",
+             laws.mass_loss_eq2(v, c.projectile, c.target)),
+            ("eq1", f"Eq. (1), case {n}, c0 = {c0} s²/km²", f"$c_0$ = {c0} s$^2$/km$^2$",
+             laws.mass_loss_eq1(v, c.c0)),
+        ):  # fmt: skip
+            _law_line(ax, law, n, x, loss, f"{series[:7]}, case {n}: {label}")
+            frames.append(_rows(series, "law", n, v, loss, hardness_group_1=x))
     table = _mass_loss_table(mass_loss, data_dir)
-    unplaced = 0
-    for j, (set_name, rows) in enumerate(table.groupby("set", sort=True)):
-        label = _test_label(set_name, table)
-        placed = []
-        for _, row in rows.iterrows():
-            cn = _case_of(row)
-            if cn is None:
-                unplaced += 1
-                continue
-            c = _case(cn, data_dir)
-            vs = float(row["striking_velocity_m_s"])
-            placed.append(
-                (
-                    cn,
-                    vs,
-                    float(row["mass_loss"]),
-                    laws.hardness_group(c.projectile, c.target) * vs**2,
-                )
-            )
-        if placed:
-            cn, vs, loss, x = map(np.array, zip(*placed))
-            ax.plot(x, 100 * loss, _MARKERS[j % len(_MARKERS)], color="k", mfc="none", label=label)
-            frames.append(
-                _rows(label, "test", int(cn[0]), vs, loss, set_name=set_name, hardness_group_1=x)
-            )
-    if table.empty:
-        _no_data(ax)
-    elif unplaced:
-        _no_data(ax, f"{unplaced} measured point(s) of no paper case not shown (Moh unknown)")
-    ax.set_xlabel("Moh ρt Vs² / (2 Yp) (dimensionless)")
-    ax.set_ylabel("dm/m0 (%)")
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0)
-    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
-    return fig, _concat(frames, ["hardness_group_1"])
+
+    def group(row):
+        n = _case_of(row)
+        if n is None:
+            return None
+        c = _case(n, data_dir)
+        return (
+            laws.hardness_group(c.projectile, c.target) * float(row["striking_velocity_m_s"]) ** 2
+        )
+
+    tests, unplaced = _tests(ax, table, group, "hardness_group_1")
+    _finish(ax, r"Moh $\rho_t V_s^2 / (2 Y_p)$", table, unplaced)
+    return fig, _concat(frames + tests, ["hardness_group_1"])
 
 
 def fig4(
@@ -304,6 +271,7 @@ def fig4(
     data_dir: str | Path | None = None,
     schemes=("godunov", "paper"),
     numerics: Numerics | None = None,
+    legend: bool = True,
 ):
     """One panel of the paper's Fig. 4: dm/m0 against Vs for case 3 (panel a) or case 5 (panel b).
 
@@ -326,6 +294,8 @@ def fig4(
         Schemes of the procedure to draw.
     numerics : replicate.Numerics, optional
         Numerical parameters (default: each scheme's default).
+    legend : bool
+        Draw the legend below the figure's panels (:func:`fig4_panels` draws one for both).
 
     Returns
     -------
@@ -333,76 +303,60 @@ def fig4(
         The figure and what it plotted (see the module docstring).
     """
     c = _case(case_number, data_dir)
-    fig, ax = _axes(ax)
-    v = _velocities(velocities, FIG4_VELOCITIES)
+    fig, ax = _axes(ax, 4.6)
+    v = _velocity_array(velocities, FIG4_VELOCITIES)
     frames = []
-    lines = (
-        ("Eq. (1)", laws.mass_loss_eq1(v, c.c0), {"ls": ":", "color": "0.35"}),
-        (
-            "Eq. (2)",
-            laws.mass_loss_eq2(v, c.projectile, c.target),
-            {"ls": "--", "color": "tab:green"},
-        ),
-        (
-            "exact integral of Eq. (4)",
-            laws.mass_loss_exact(v, c.projectile, c.target),
-            {"ls": "-", "color": "tab:purple", "lw": 1.0},
-        ),
-    )
-    for label, loss, style in lines:
+    for key, series, loss in (
+        ("eq1", "Eq. (1)", laws.mass_loss_eq1(v, c.c0)),
+        ("eq2", "Eq. (2)", laws.mass_loss_eq2(v, c.projectile, c.target)),
+        ("exact", "exact integral of Eq. (4)", laws.mass_loss_exact(v, c.projectile, c.target)),
+    ):
         loss = np.atleast_1d(loss)
-        ax.plot(v, 100 * loss, label=label, **style)
-        frames.append(_rows(label, "law", c.number, v, loss))
-    marks = {
-        "godunov": ("o", "tab:red", "numerical, scheme godunov"),
-        "paper": ("x", "tab:blue", "numerical, scheme paper"),
-    }
+        ax.plot(v, 100 * loss, **st(key, lw=1.2))
+        frames.append(_rows(series, "law", c.number, v, loss))
     for scheme in schemes:
-        if scheme not in marks:
-            raise ValueError(f"scheme must be one of {', '.join(marks)}, got {scheme!r}")
-        res = sweep(
-            c.projectile,
-            c.target,
-            v,
-            forcing=c.forcing,
-            abrasion=True,
-            scheme=scheme,
-            numerics=numerics,
+        if scheme not in SCHEMES:
+            raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
+        res = _sweep(c.number, v, scheme, True, numerics)
+        loss, ok = res["mass_loss"].to_numpy(float), res["valid"].to_numpy(bool)
+        series = f"numerical, scheme {scheme}"
+        ax.plot(
+            v[ok],
+            100 * loss[ok],
+            **mk(scheme, ms=6, mfc="none", label=f"numerical, {STYLES[scheme]['label']}"),
         )
-        marker, colour, label = marks[scheme]
-        loss = res["mass_loss"].to_numpy(float)
-        valid = res["valid"].to_numpy(bool)
-        for ok, (col, name) in (
-            (True, (colour, label)),
-            (False, ("0.55", f"{label}, invalid run")),
-        ):
-            if (valid == ok).any():
-                ax.plot(
-                    v[valid == ok],
-                    100 * loss[valid == ok],
-                    marker,
-                    color=col,
-                    ms=4,
-                    mfc="none" if marker == "o" else None,
-                    label=name,
-                )
-        frames.append(_rows(label, "procedure", c.number, v, loss, scheme=scheme, valid=valid))
+        if not ok.all():
+            lab = f"numerical, {STYLES[scheme]['label'].split(' ')[0]}: invalid run"
+            ax.plot(v[~ok], 100 * loss[~ok], **mk("invalid", ms=6, label=lab))
+        frames.append(_rows(series, "procedure", c.number, v, loss, scheme=scheme, valid=ok))
     table = _mass_loss_table(mass_loss, data_dir)
     mine = table[(table["paper_case"] == c.number).fillna(False)]
-    for k, (set_name, rows) in enumerate(mine.groupby("set", sort=True)):
-        label = _test_label(set_name, table)
-        vs, loss = rows["striking_velocity_m_s"].to_numpy(float), rows["mass_loss"].to_numpy(float)
-        ax.plot(vs, 100 * loss, _MARKERS[(k + 2) % len(_MARKERS)], color="k", ms=6, label=label)
-        frames.append(_rows(label, "test", c.number, vs, loss, set_name=set_name))
+    frames += _tests(ax, mine, lambda r: float(r["striking_velocity_m_s"]), "_x")[0]
+    frames = [f.drop(columns="_x", errors="ignore") for f in frames]
     if mine.empty:
-        _no_data(ax, f"no measured mass-loss points for case {c.number}: see data appendix")
-    panel = {3: "(a)", 5: "(b)"}.get(c.number, "")
-    ax.set_title(f"{panel} case {c.number}: {c.aggregate} aggregate, Moh {c.target.mohs:g}".strip())
-    ax.set_xlabel("striking velocity Vs (m/s)")
-    ax.set_ylabel("dm/m0 (%)")
-    ax.set_ylim(bottom=0)
-    ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.9))  # under the note
+        note(ax, f"no measured mass-loss points for case {c.number}:\nsee data appendix")
+    ax.set_title(
+        f"{_panel(c.number)} case {c.number}: {c.aggregate}, Moh {c.target.mohs:g}".strip()
+    )
+    ax.set_xlabel(_VS)
+    ax.set_ylabel(_YLABEL)
+    ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.2)  # room for the note
+    if legend:
+        legend_below(fig, ax.get_legend_handles_labels()[0])
     return fig, _concat(frames)
+
+
+def fig4_panels(case_numbers=(3, 5), **kwargs):
+    """The paper's Fig. 4 as the book shows it: :func:`fig4` of each case stacked, one legend.
+
+    ``kwargs`` go to :func:`fig4`. Returns the figure and the panels' data concatenated.
+    """
+    fig, axes = figure(len(case_numbers), 1, 4.0 * len(case_numbers) + 1.4, sharex=True)
+    data = [fig4(n, ax=ax, legend=False, **kwargs)[1] for n, ax in zip(case_numbers, axes[:, 0])]
+    for ax in axes[:-1, 0]:
+        ax.set_xlabel("")
+    legend_below(fig, axes[0, 0].get_legend_handles_labels()[0])
+    return fig, pd.concat(data, ignore_index=True)
 
 
 def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
@@ -462,42 +416,29 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for n in pd.unique(data["case"].dropna()):
         d = data[data["case"] == n]
-        laws_ = {
-            s: d[(d["kind"] == "law") & (d["series"] == s)].set_index("striking_velocity_m_s")[
-                "mass_loss"
-            ]
-            for s in ("Eq. (2)", "exact integral of Eq. (4)")
-        }
+
+        def law(series, d=d):
+            return d[(d["kind"] == "law") & (d["series"] == series)].set_index(
+                "striking_velocity_m_s"
+            )["mass_loss"]
+
         for scheme in pd.unique(d.loc[d["kind"] == "procedure", "scheme"]):
             runs = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
             num = runs[runs["valid"].astype(bool)].set_index("striking_velocity_m_s")["mass_loss"]
-            out = {"case": int(n), "scheme": scheme, "invalid_runs": int((~runs["valid"]).sum())}
-            for key, law in (
-                ("eq2", laws_["Eq. (2)"]),
-                ("exact", laws_["exact integral of Eq. (4)"]),
-            ):
-                rel = (num / law.reindex(num.index) - 1.0).abs()
+            out = {"case": int(n), "scheme": scheme}
+            for key, series in (("eq2", "Eq. (2)"), ("exact", "exact integral of Eq. (4)")):
+                rel = (num / law(series).reindex(num.index) - 1.0).abs()
                 out[f"max_rel_diff_{key}"] = float(rel.max())
                 out[f"at_{key}_m_s"] = float(rel.idxmax())
-            rows.append(out)
-    return pd.DataFrame(
-        rows,
-        columns=[
-            "case",
-            "scheme",
-            "max_rel_diff_eq2",
-            "at_eq2_m_s",
-            "max_rel_diff_exact",
-            "at_exact_m_s",
-            "invalid_runs",
-        ],
-    )
+            rows.append(out | {"invalid_runs": int((~runs["valid"]).sum())})
+    cols = ["case", "scheme", "max_rel_diff_eq2", "at_eq2_m_s", "max_rel_diff_exact"]
+    return pd.DataFrame(rows, columns=cols + ["at_exact_m_s", "invalid_runs"])
 
 
-def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=(7.0, 3.8)):
+def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=None):
     """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper).
 
-    Left: dm/m0 of both laws against Vs; right: the relative departure Eq. (2)/exact - 1 in %.
+    Top: dm/m0 of both laws against Vs; bottom: the relative departure Eq. (2)/exact - 1 in %.
 
     Parameters
     ----------
@@ -505,8 +446,8 @@ def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=(7
         Striking velocities in m/s (default 10-1500 m/s, 150 points).
     data_dir : str or Path, optional
         Data folder for the cases.
-    figsize : (float, float)
-        Figure size in inches.
+    figsize : (float, float), optional
+        Figure size in inches (default: the book's width, 6.4 in high).
 
     Returns
     -------
@@ -514,43 +455,30 @@ def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=(7
         The figure and a DataFrame with ``case``, ``striking_velocity_m_s``, ``eq2``, ``exact``
         (dm/m0, fractions), ``eq2_percent``, ``exact_percent`` and ``departure_percent``.
     """
-    v = _velocities(velocities, LINE_VELOCITIES)
+    v = _velocity_array(velocities, LINE_VELOCITIES)
     frame = eq2_vs_exact_table(v, data_dir)
-    fig, (left, right) = plt.subplots(1, 2, figsize=figsize)
+    fig, axes = figure(2, 1, 6.4, sharex=True)
+    if figsize is not None:
+        fig.set_size_inches(figsize)
+    top, bottom = axes[:, 0]
     for n, d in frame.groupby("case", sort=True):
-        left.plot(
-            d["striking_velocity_m_s"],
-            d["eq2_percent"],
-            "--",
-            color=_COLOURS[n],
-            label=f"Eq. (2), case {n}",
-        )
-        left.plot(
-            d["striking_velocity_m_s"],
-            d["exact_percent"],
-            "-",
-            color=_COLOURS[n],
-            lw=1.0,
-            label=f"exact, case {n}",
-        )
-        right.plot(
-            d["striking_velocity_m_s"], d["departure_percent"], color=_COLOURS[n], label=f"case {n}"
-        )
-    left.set_xlabel("striking velocity Vs (m/s)")
-    left.set_ylabel("dm/m0 (%)")
-    left.legend()
-    right.set_xlabel("striking velocity Vs (m/s)")
-    right.set_ylabel("Eq. (2) / exact - 1 (%)")
-    right.legend()
-    for a in (left, right):
+        vs = d["striking_velocity_m_s"]
+        _law_line(top, "eq2", n, vs, d["eq2"], f"Eq. (2), case {n}")
+        _law_line(top, "exact", n, vs, d["exact"], f"exact, case {n}")
+        _law_line(bottom, "eq2", n, vs, d["departure_percent"] / 100, f"case {n}")
+    top.set_ylabel(_YLABEL)
+    bottom.set_ylabel("Eq. (2) / exact $-$ 1 (%)")
+    bottom.set_xlabel(_VS)
+    for a in (top, bottom):
         a.set_xlim(0, v.max())
         a.set_ylim(bottom=0)
+        a.legend(loc="upper left")
     return fig, frame
 
 
 def eq2_vs_exact_table(velocities, data_dir: str | Path | None = None) -> pd.DataFrame:
     """Eq. (2) and the exact law at ``velocities`` (m/s), cases 3 and 5 (see ``eq2_vs_exact``)."""
-    v = _velocities(velocities, LINE_VELOCITIES)
+    v = _velocity_array(velocities, LINE_VELOCITIES)
     frames = []
     for n in _CASES:
         c = _case(n, data_dir)

@@ -8,7 +8,6 @@ not available; the figures say so on their face.
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
@@ -16,15 +15,12 @@ from matplotlib.lines import Line2D
 from replicate.cases import case as _case
 from replicate.procedure import SCHEMES, Numerics, simulate
 
-from ._common import (
-    _MM,
-    FIG_WIDTH_IN,
-)
+from ._common import _MM, STYLES, figure, legend_below, st
 
 __all__ = ["NO_SILHOUETTES_NOTE", "fig6", "fig7", "nose_data", "nose_shapes"]
 
 #: Written on Figs. 6 and 7.
-NO_SILHOUETTES_NOTE = "experimental nose silhouettes (the paper's photographs) not available"
+NO_SILHOUETTES_NOTE = "experimental nose silhouettes\n(the paper's photographs) not available"
 
 
 # --------------------------------------------------------------------------- Figs. 6 and 7
@@ -107,8 +103,8 @@ def nose_shapes(
     """Original and predicted nose shapes at the striking velocities of the case's test shots.
 
     One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
-    the paper's scheme (red solid, the paper's convention for its prediction) and of the
-    default scheme (blue dash-dot), each mirrored about the axis
+    the paper's scheme and of the default scheme (styles of :data:`analysis.figures._common.STYLES`),
+    each mirrored about the axis
     and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
     not available; the figure says so.
 
@@ -146,54 +142,37 @@ def nose_shapes(
     shots = summary[["shot_id"]]
     a = c.projectile.radius
 
-    n = len(shots)
-    ncols = 2
+    n, ncols = len(shots), 2
     nrows = int(np.ceil(n / ncols))
-    fig, axes = plt.subplots(
-        nrows,
-        ncols,
-        figsize=(FIG_WIDTH_IN, 2.05 * nrows + 1.3),
-        sharex=True,
-        sharey=True,
-        squeeze=False,
-    )
-    # the paper's convention: broken line the original nose, red solid its (paper scheme's) prediction
+    fig, axes = figure(nrows, ncols, 1.95 * nrows + 1.9, sharex=True, sharey=True)
     styles = {
-        "original": {"color": "k", "ls": "--", "lw": 1.1},
-        "paper": {"color": "tab:red", "ls": "-", "lw": 1.6},
-        "godunov": {"color": "tab:blue", "ls": "-.", "lw": 1.3},
+        "original": st("rigid", lw=1.1, label="original nose"),
+        "paper": st("paper", lw=1.6, label=f"predicted, {STYLES['paper']['label']}"),
+        "godunov": st("godunov", lw=1.3, label=f"predicted, {STYLES['godunov']['label']}"),
     }
     for k, ax in enumerate(axes.flat):
         if k >= n:
             ax.set_axis_off()
             continue
-        sid = shots.loc[k, "shot_id"]
-        d = contours[contours["shot_id"] == sid]
+        d = contours[contours["shot_id"] == shots.loc[k, "shot_id"]]
         for name, style in styles.items():
             for part in ("nose", "shank"):
                 e = d[(d["curve"] == name) & (d["part"] == part)]
                 for side in (1, -1):
                     ax.plot(e["h_m"] * _MM, side * e["r_m"] * _MM, **style)
         row = summary.iloc[k]
-        # two lines: one line at the rc font size is wider than a panel of a 7-in figure
-        ax.set_title(
-            f"{sid}, Vs = {row['striking_velocity_m_s']:.0f} m/s\n"
-            f"measured depth {row['depth_measured_m']:.2f} m",
-        )
+        # two lines: one is wider than a panel
+        ax.set_title(f"{row['shot_id']}, {row['striking_velocity_m_s']:.0f} m/s\n"
+                     f"measured depth {row['depth_measured_m']:.2f} m")  # fmt: skip
         ax.set_aspect("equal")
         ax.set_xlim(-2.0, shank_to_m * _MM)
         ax.set_ylim(-1.25 * a * _MM, 1.25 * a * _MM)
         if k % ncols == 0:
-            ax.set_ylabel("r (mm)")
+            ax.set_ylabel("$r$ (mm)")
         if k >= n - ncols:
-            ax.set_xlabel("h from the original tip (mm)")
+            ax.set_xlabel("$h$ from the tip (mm)")
             ax.xaxis.set_tick_params(labelbottom=True)
-    handles = [
-        Line2D([], [], **styles["original"], label="original nose"),
-        Line2D([], [], **styles["paper"], label="predicted, paper scheme"),
-        Line2D([], [], **styles["godunov"], label="predicted, default scheme"),
-    ]
-    fig.legend(handles=handles, loc="outside lower center", ncols=2)
+    legend_below(fig, [Line2D([], [], **s) for s in styles.values()])
     fig.suptitle(f"Paper Fig. {number}: case {c.number} ({c.aggregate})\n{NO_SILHOUETTES_NOTE}")
     return fig, data
 

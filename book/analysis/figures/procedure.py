@@ -12,6 +12,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc
 
@@ -22,14 +23,17 @@ from replicate.procedure import SCHEMES, Numerics, simulate
 from replicate.schemes import paper as _lg
 
 from ._common import (
-    _CASE_LS,
     _MM,
-    _SHORT,
-    _STYLE,
-    FIG_WIDTH_IN,
+    CASE_MARKER,
+    STYLES,
     _axes,
     _sweep,
     _velocity_array,
+    figure,
+    handle,
+    legend_below,
+    shades,
+    st,
 )
 
 __all__ = [
@@ -43,6 +47,15 @@ __all__ = [
 
 #: Striking velocities of the verification in m/s: 200-1500 m/s by 100.
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
+_VS = r"striking velocity $V_s$ (m/s)"
+_SHORT = {"godunov": "Godunov", "paper": "paper"}
+
+
+def _case_handles(cases, color="0.3"):
+    return [
+        Line2D([], [], color=color, marker=CASE_MARKER[n], ls="none", mfc="none", label=f"case {n}")
+        for n in cases
+    ]
 
 
 # ---------------------------------------------------------------------------------- Fig. 3
@@ -77,36 +90,32 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
         next, NaN at the last node) and ``node_angle_rad`` (the mean angle of Eq. (11));
         ``"vectors"``: the arrows drawn (``name``, ``Z_m``, ``X_m`` of the tail, ``dZ_m``, ``dX_m``).
     """
-    c = _case(case_number)
-    proj = c.projectile
+    proj = _case(case_number).projectile
     if not (isinstance(node, int) and 0 <= node < nodes - 1):
         raise ValueError(f"node must be an integer from 0 to {nodes - 2}, got {node!r}")
     a, l = proj.radius, proj.nose_length
-    z_tip = 1.1 * l
-    shank = 1.0 * proj.diameter
-
+    z_tip, shank = 1.1 * l, 1.0 * proj.diameter
     h_nose = np.linspace(0.0, l, 201)
     r_nose = proj.nose_radius(h_nose)
     r_nose[-1] = a
-    h_shank = np.array([l, l + shank])
-    r_shank = np.array([a, a])
-    rows = []
-    for part, hh, rr in (("nose", h_nose, r_nose), ("shank", h_shank, r_shank)):
-        for side in (1, -1):
-            rows.append(
-                pd.DataFrame(
-                    {
-                        "part": part,
-                        "side": side,
-                        "h_m": hh,
-                        "r_m": rr,
-                        "Z_m": z_tip - hh,
-                        "X_m": side * rr,
-                    }
-                )
+    parts = (("nose", h_nose, r_nose), ("shank", np.array([l, l + shank]), np.array([a, a])))
+    contour = pd.concat(
+        [
+            pd.DataFrame(
+                {
+                    "part": part,
+                    "side": side,
+                    "h_m": hh,
+                    "r_m": rr,
+                    "Z_m": z_tip - hh,
+                    "X_m": side * rr,
+                }
             )
-    contour = pd.concat(rows, ignore_index=True)
-
+            for part, hh, rr in parts
+            for side in (1, -1)
+        ],
+        ignore_index=True,
+    )
     cont = _lg.Contour(proj, nodes)
     rn, hn = cont.r.copy(), cont.h.copy()
     phi = _lg.node_angles(rn, hn)
@@ -123,13 +132,13 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
         }
     )
 
-    fig, ax = _axes(ax, figsize=(7.0, 4.4))
-    mm = _MM
+    fig, ax = _axes(ax, 4.4)
+    mm, blue = _MM, STYLES["paper"]["color"]
     zmax = (z_tip + 0.3 * l) * mm
     ax.axvspan(0.0, zmax, color="0.9", zorder=0)
     ax.axvline(0.0, color="0.3", lw=1.0)
-    ax.text(0.93 * zmax, 1.9 * a * mm, "target", ha="right", va="center", color="0.35")
-    for (part, side), d in contour.groupby(["part", "side"], sort=False):
+    ax.text(0.97 * zmax, 1.9 * a * mm, "target", ha="right", va="center", color="0.35")
+    for _, d in contour.groupby(["part", "side"], sort=False):
         ax.plot(d["Z_m"] * mm, d["X_m"] * mm, color="k", lw=1.4)
     ax.plot([(z_tip - l - shank) * mm] * 2, [-a * mm, a * mm], color="k", lw=0.8, ls=":")
     ax.plot([(z_tip - l) * mm] * 2, [-a * mm, a * mm], color="0.5", lw=0.6, ls="--")
@@ -138,114 +147,63 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
         node_table["Z_m"] * mm,
         node_table["X_m"] * mm,
         "o",
-        color="tab:blue",
+        color=blue,
         ms=4.5,
         zorder=3,
+        gid="paper",
         label=f"nodes of the paper's scheme ({nodes} segments)",
     )
     j = node
     pj, pk = node_table.iloc[j], node_table.iloc[j + 1]
     zj, xj, zk, xk = pj["Z_m"] * mm, pj["X_m"] * mm, pk["Z_m"] * mm, pk["X_m"] * mm
-    ax.plot([zj, zk], [xj, xk], color="tab:blue", lw=2.4, zorder=2)
+    ax.plot([zj, zk], [xj, xk], color=blue, lw=2.4, zorder=2)
+    line = {"arrowstyle": "-", "color": blue, "lw": 0.6}
+    ax.annotate("node j", (zj, xj), (zj + 3.0, xj + 3.5), color=blue, arrowprops=line)
     ax.annotate(
-        "node j",
-        (zj, xj),
-        xytext=(zj + 3.0, xj + 3.5),
-        color="tab:blue",
-        ha="left",
-        arrowprops={"arrowstyle": "-", "color": "tab:blue", "lw": 0.6},
-    )
-    ax.annotate(
-        "node j+1",
-        (zk, xk),
-        xytext=(zk - 1.0, xk + 4.5),
-        color="tab:blue",
-        ha="center",
-        arrowprops={"arrowstyle": "-", "color": "tab:blue", "lw": 0.6},
+        "node j+1", (zk, xk), (zk - 1.0, xk + 4.5), color=blue, ha="center", arrowprops=line
     )
     # theta_j: between the segment j -> j+1 and the axis direction towards the tail (-Z)
     ref = 1.15 * (zj - zk)
-    ax.plot([zj, zj - ref], [xj, xj], color="tab:blue", lw=0.8, ls="--")
-    th_deg = np.degrees(theta[j])
-    radius = 0.75 * ref
-    ax.add_patch(
-        Arc(
-            (zj, xj),
-            2 * radius,
-            2 * radius,
-            theta1=180.0 - th_deg,
-            theta2=180.0,
-            color="tab:blue",
-            lw=1.0,
-        )
-    )
-    ax.text(zj - 0.6 * ref, xj - 0.4, r"$\theta_j$", color="tab:blue", ha="center", va="top")
+    ax.plot([zj, zj - ref], [xj, xj], color=blue, lw=0.8, ls="--")
+    th = np.degrees(theta[j])
+    ax.add_patch(Arc((zj, xj), 1.5 * ref, 1.5 * ref, theta1=180.0 - th, theta2=180.0, color=blue))
+    ax.text(zj - 0.6 * ref, xj - 0.4, r"$\theta_j$", color=blue, ha="center", va="top")
     # inward normal at node j+1: (dh, dr) = (sin phi, -cos phi), so dZ = -sin phi, dX = -cos phi
-    arrow = 0.5 * a
-    nz, nx = -np.sin(phi[j + 1]) * arrow, -np.cos(phi[j + 1]) * arrow
-    vectors = [("inward normal, v_a", pk["Z_m"], pk["X_m"], nz, nx)]
-    vectors += [
-        ("local h", z_tip, 0.0, -0.5 * l, 0.0),
-        ("local r", z_tip, 0.0, 0.0, 1.3 * a),
-        ("global Z", 0.0, -1.65 * a, 0.45 * l, 0.0),
-        ("global X", 0.0, -1.65 * a, 0.0, 0.8 * a),
-        ("Vz", z_tip - l - 0.7 * shank, 1.4 * a, 0.35 * l, 0.0),
+    nz, nx = -np.sin(phi[j + 1]) * 0.5 * a, -np.cos(phi[j + 1]) * 0.5 * a
+    vectors = [
+        ("inward normal, v_a", pk["Z_m"], pk["X_m"], nz, nx, "tab:red"),
+        ("local h", z_tip, 0.0, -0.5 * l, 0.0, "tab:green"),
+        ("local r", z_tip, 0.0, 0.0, 1.3 * a, "tab:green"),
+        ("global Z", 0.0, -1.65 * a, 0.45 * l, 0.0, "k"),
+        ("global X", 0.0, -1.65 * a, 0.0, 0.8 * a, "k"),
+        ("Vz", z_tip - l - 0.7 * shank, 1.4 * a, 0.35 * l, 0.0, "tab:purple"),
     ]
-    colours = {
-        "inward normal, v_a": "tab:red",
-        "local h": "tab:green",
-        "local r": "tab:green",
-        "global Z": "k",
-        "global X": "k",
-        "Vz": "tab:purple",
-    }
-    for name, z0, x0, dz, dx in vectors:
-        ax.annotate(
-            "",
-            xy=((z0 + dz) * mm, (x0 + dx) * mm),
-            xytext=(z0 * mm, x0 * mm),
-            arrowprops={"arrowstyle": "-|>", "color": colours[name], "lw": 1.4},
-        )
-    ax.text(
-        zk + nz * mm - 0.6,
-        xk + nx * mm + 0.2,
-        r"$v_a$ along the inward normal",
-        color="tab:red",
-        ha="right",
-        va="center",
-    )
-    ax.text((z_tip - 0.5 * l) * mm - 0.5, -0.6, "h", color="tab:green", ha="right", va="top")
-    ax.text(z_tip * mm + 0.7, 1.3 * a * mm, "r", color="tab:green", ha="left", va="center")
-    ax.text(z_tip * mm + 0.7, -0.7, "o (tip)", color="tab:green", ha="left", va="top")
-    ax.text(0.45 * l * mm + 0.7, -1.65 * a * mm, "Z", ha="left", va="center")
-    ax.text(0.7, (-1.65 * a + 0.8 * a) * mm, "X", ha="left", va="center")
-    ax.text(-0.7, -1.65 * a * mm, "O", ha="right", va="center")
-    ax.text(
-        (z_tip - l - 0.7 * shank + 0.175 * l) * mm,
-        1.4 * a * mm + 0.6,
-        r"$V_z$",
-        color="tab:purple",
-        ha="center",
-        va="bottom",
-    )
-    ax.text(
-        (z_tip - l) * mm + 0.5,
-        -a * mm + 0.6,
-        "junction",
-        color="0.4",
-        ha="left",
-        va="bottom",
-    )
+    for _name, z0, x0, dz, dx, colour in vectors:
+        arrow = {"arrowstyle": "-|>", "color": colour, "lw": 1.4}
+        ax.annotate("", ((z0 + dz) * mm, (x0 + dx) * mm), (z0 * mm, x0 * mm), arrowprops=arrow)
+    labels = [
+        (zk + nz * mm - 0.6, xk + nx * mm + 0.2, r"$v_a$ along the inward normal", "tab:red", "right", "center"),
+        ((z_tip - 0.5 * l) * mm - 0.5, -0.6, "$h$", "tab:green", "right", "top"),
+        (z_tip * mm + 0.7, 1.3 * a * mm, "$r$", "tab:green", "left", "center"),
+        (z_tip * mm + 0.7, -0.7, "o (tip)", "tab:green", "left", "top"),
+        (0.45 * l * mm + 0.7, -1.65 * a * mm, "$Z$", "k", "left", "center"),
+        (0.7, -0.85 * a * mm, "$X$", "k", "left", "center"),
+        (-0.7, -1.65 * a * mm, "O", "k", "right", "center"),
+        ((z_tip - l - 0.525 * shank) * mm, 1.4 * a * mm + 0.6, "$V_z$", "tab:purple", "center", "bottom"),
+        ((z_tip - l) * mm + 0.5, -a * mm + 0.6, "junction", "0.4", "left", "bottom"),
+    ]  # fmt: skip
+    for x, y, text, colour, ha, va in labels:
+        ax.text(x, y, text, color=colour, ha=ha, va=va)
     ax.set_xlim((z_tip - l - shank) * mm - 2.0, zmax)
     ax.set_ylim(-2.2 * a * mm, 2.3 * a * mm)
     ax.set_aspect("equal")
-    ax.set_xlabel("Z (mm), depth below the target face")
-    ax.set_ylabel("X (mm)")
+    ax.set_xlabel("$Z$ (mm), depth below the target face")
+    ax.set_ylabel("$X$ (mm)")
     ax.set_title(
-        f"CRH-{proj.crh:g} ogive, d = {proj.diameter * mm:.1f} mm, nose length l = {l * mm:.1f} mm",
+        f"CRH-{proj.crh:g} ogive, $d$ = {proj.diameter * mm:.1f} mm, $l$ = {l * mm:.1f} mm"
     )
-    ax.legend(loc="lower left")
-    vec = pd.DataFrame(vectors, columns=["name", "Z_m", "X_m", "dZ_m", "dX_m"])
+    legend_below(fig, ax.get_legend_handles_labels()[0])
+    vec = pd.DataFrame([v[:5] for v in vectors], columns=["name", "Z_m", "X_m", "dZ_m", "dX_m"])
     return fig, {"contour": contour, "nodes": node_table, "vectors": vec}
 
 
@@ -281,57 +239,55 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
         exact_depth = np.atleast_1d(rigid_depth(c.projectile, c.forcing, v))
         exact_loss = np.atleast_1d(mass_loss_exact(v, c.projectile, c.target))
         for scheme in SCHEMES:
-            rigid = _sweep(n, v, scheme, False)
+            rigid = _sweep(n, v, scheme, False)["depth_m"].to_numpy()
             abr = _sweep(n, v, scheme, True)
+            loss = abr["mass_loss"].to_numpy()
             frames.append(
                 pd.DataFrame(
                     {
                         "case": n,
                         "scheme": scheme,
                         "striking_velocity_m_s": v,
-                        "depth_no_abrasion_m": rigid["depth_m"].to_numpy(),
+                        "depth_no_abrasion_m": rigid,
                         "rigid_depth_exact_m": exact_depth,
-                        "rigid_rel_error": rigid["depth_m"].to_numpy() / exact_depth - 1.0,
+                        "rigid_rel_error": rigid / exact_depth - 1.0,
                         "depth_m": abr["depth_m"].to_numpy(),
-                        "mass_loss": abr["mass_loss"].to_numpy(),
+                        "mass_loss": loss,
                         "mass_loss_exact": exact_loss,
-                        "mass_loss_rel_error": abr["mass_loss"].to_numpy() / exact_loss - 1.0,
+                        "mass_loss_rel_error": loss / exact_loss - 1.0,
                         "reason": abr["reason"].to_numpy(),
                     }
                 )
             )
     data = pd.concat(frames, ignore_index=True)
-    default = data[data["scheme"] == "godunov"].set_index(["case", "striking_velocity_m_s"])[
-        "depth_m"
-    ]
-    ref = default.reindex(
-        pd.MultiIndex.from_frame(data[["case", "striking_velocity_m_s"]])
-    ).to_numpy()
+    keys = ["case", "striking_velocity_m_s"]
+    default = data[data["scheme"] == "godunov"].set_index(keys)["depth_m"]
+    ref = default.reindex(pd.MultiIndex.from_frame(data[keys])).to_numpy()
     data["depth_vs_default_percent"] = 100.0 * (data["depth_m"].to_numpy() / ref - 1.0)
 
-    fig, axes = plt.subplots(3, 1, figsize=(FIG_WIDTH_IN, 8.0), sharex=True)
+    fig, axes = figure(3, 1, 8.6, sharex=True)
+    axes = axes[:, 0]
     for (n, scheme), d in data.groupby(["case", "scheme"], sort=True):
-        st = {"color": _STYLE[scheme]["color"], "ls": _CASE_LS.get(n, "-"), "lw": 1.4}
-        label = f"case {n}, {_SHORT[scheme]}"
-        axes[0].plot(
-            d["striking_velocity_m_s"], 100 * d["rigid_rel_error"].abs(), label=label, **st
-        )
-        axes[1].plot(d["striking_velocity_m_s"], 100 * d["mass_loss_rel_error"].abs(), **st)
+        kw = st(scheme, marker=CASE_MARKER[n], ms=5, mfc="none", lw=1.4)
+        x = d["striking_velocity_m_s"]
+        axes[0].plot(x, 100 * d["rigid_rel_error"].abs(), **kw)
+        axes[1].plot(x, 100 * d["mass_loss_rel_error"].abs(), **kw)
         if scheme != "godunov":
-            axes[2].plot(d["striking_velocity_m_s"], d["depth_vs_default_percent"], **st)
-    axes[0].set_ylabel("|depth/exact - 1| (%)")
-    axes[0].set_title("(a) no abrasion: depth against the exact rigid depth")
-    axes[1].set_ylabel("|dm/m0/exact - 1| (%)")
-    axes[1].set_title("(b) with abrasion: mass loss against Eq. (4)")
+            axes[2].plot(x, d["depth_vs_default_percent"], **kw)
+    titles = (
+        ("(a) no abrasion: depth vs exact rigid depth", "|depth/exact $-$ 1| (%)"),
+        ("(b) abrasion: mass loss vs Eq. (4)", r"$|\Delta m/m_0$/exact $-$ 1| (%)"),
+        ("(c) abrasion: depth, paper's vs Godunov", "paper/Godunov $-$ 1 (%)"),
+    )
+    for ax, (title, ylabel) in zip(axes, titles):
+        ax.set_title(title)
+        ax.set_ylabel(ylabel)
     for ax in axes[:2]:
         ax.set_yscale("log")
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
     axes[2].axhline(0.0, color="0.4", lw=0.8)
-    axes[2].set_ylabel("paper/default - 1 (%)")
-    axes[2].set_title("(c) with abrasion: depth, paper against default scheme")
-    axes[2].set_xlabel("striking velocity Vs (m/s)")
-    # one legend below the panels: inside them it hid curves, beside them it widened the figure
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
+    axes[2].set_xlabel(_VS)
+    legend_below(fig, [handle(s) for s in SCHEMES] + _case_handles(case_numbers), ncols=2)
     return fig, data
 
 
@@ -352,9 +308,7 @@ def scheme_differences(verification: pd.DataFrame) -> pd.DataFrame:
     out["depth_diff_percent"] = 100.0 * (out["depth_paper_m"] / out["depth_godunov_m"] - 1.0)
     out["mass_loss_godunov"] = g["mass_loss"]
     out["mass_loss_paper"] = p["mass_loss"]
-    out["mass_loss_diff_percent"] = 100.0 * (
-        out["mass_loss_paper"] / out["mass_loss_godunov"] - 1.0
-    )
+    out["mass_loss_diff_percent"] = 100.0 * (out["mass_loss_paper"] / out["mass_loss_godunov"] - 1)
     out["depth_rigid_m"] = g["rigid_depth_exact_m"]
     return out.reset_index()
 
@@ -373,7 +327,8 @@ def convergence_figure(study: dict):
         One row per run and quantity: ``case``, ``scheme``, ``parameter``, ``level``, ``dt_s``,
         ``cfl``, ``nodes``, ``striking_velocity_m_s``, ``quantity``, ``value``,
         ``reference_value``, ``rel_error`` (|value/reference - 1|; zero errors are not drawn on
-        the log scale). Columns (depth, mass loss) by rows (scheme and refined parameter).
+        the log scale). Rows: the refined parameter and the quantity; columns: the scheme (its
+        colour; shades: striking velocity, light to dark; markers: case).
     """
     runs, summary = study["runs"], study["summary"]
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
@@ -387,17 +342,13 @@ def convergence_figure(study: dict):
     data["rel_error"] = (data["value"] / data["reference_value"] - 1.0).abs()
     data = data.sort_values(keys + ["quantity", "level"]).reset_index(drop=True)
 
-    columns = [(s, p) for s in SCHEMES for p in ("dt", "nodes")]
-    quantities = [("depth_m", "depth"), ("mass_loss", "mass loss")]
-    # one row per scheme and refined parameter, one column per quantity: two panels side by side
-    fig, axes = plt.subplots(4, 2, figsize=(FIG_WIDTH_IN, 10.0), sharey="col")
+    rows = [(p, q) for p in ("dt", "nodes") for q in ("depth_m", "mass_loss")]
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
-    cmap = plt.get_cmap("viridis")
-    colour = {v: cmap(0.85 * k / max(len(speeds) - 1, 1)) for k, v in enumerate(speeds)}
-    markers = {3: "o", 5: "s"}
-    for i, (quantity, qname) in enumerate(quantities):
-        for j, (scheme, parameter) in enumerate(columns):
-            ax = axes[j, i]
+    colour = {s: dict(zip(speeds, shades(s, len(speeds)))) for s in SCHEMES}
+    fig, axes = figure(len(rows), len(SCHEMES), 10.4, sharey="row", sharex="row")
+    for i, (parameter, quantity) in enumerate(rows):
+        for j, scheme in enumerate(SCHEMES):
+            ax = axes[i, j]
             sel = data[
                 (data["scheme"] == scheme)
                 & (data["parameter"] == parameter)
@@ -406,57 +357,46 @@ def convergence_figure(study: dict):
             for (n, v), d in sel.groupby(["case", "striking_velocity_m_s"], sort=True):
                 x = d["dt_s"] * 1e6 if parameter == "dt" else d["nodes"]
                 y = (100 * d["rel_error"]).where(d["rel_error"] > 0)
-                ax.plot(
-                    x,
-                    y,
-                    marker=markers.get(n, "^"),
-                    ms=3.5,
-                    color=colour[v],
-                    ls=_CASE_LS.get(n, "-"),
-                    lw=1.0,
-                )
+                kw = st(scheme, color=colour[scheme][v], marker=CASE_MARKER[n], ms=4, lw=1.0)
+                ax.plot(x, y, **kw)
             ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
             ax.set_xscale("log")
             ax.set_yscale("log")
             ticks = sorted(pd.unique(sel["dt_s"] * 1e6 if parameter == "dt" else sel["nodes"]))
-            ax.set_xticks(
-                ticks,
-                [f"{x:g}" for x in ticks],
-                rotation=45 if parameter == "dt" else 0,
-            )
+            ax.set_xticks(ticks[::2], [f"{x:g}" for x in ticks[::2]])
             ax.xaxis.set_minor_locator(plt.NullLocator())
-            # short titles: two panels side by side leave about 2.7 in for each
-            ax.set_title(
-                f"{qname}: {'default' if scheme == 'godunov' else 'paper'}, "
-                f"{'Δt' if parameter == 'dt' else 'cells'} refined"
+            what = "depth" if quantity == "depth_m" else "mass loss"
+            ax.set_title(f"{_SHORT[scheme]}: {what}")
+            ax.set_xlabel(
+                r"largest $\Delta t$ ($\mu$s)" if parameter == "dt" else "cells on the nose"
             )
-            ax.set_xlabel("largest Δt (µs)" if parameter == "dt" else "cells on the nose")
-            if i == 0:
-                ax.set_ylabel("|f / f* - 1| (%)")
-    handles = [Line2D([], [], color=colour[v], lw=1.5, label=f"{v:.0f} m/s") for v in speeds]
-    handles += [
-        Line2D(
-            [],
-            [],
-            color="0.3",
-            marker=markers.get(n, "^"),
-            ls=_CASE_LS.get(n, "-"),
-            label=f"case {n}",
-        )
-        for n in sorted(pd.unique(data["case"]))
-    ]
-    handles.append(Line2D([], [], color="0.4", ls=":", label="0.1 %"))
-    fig.legend(handles=handles, loc="outside lower center", ncols=4)
+        axes[i, 0].set_ylabel("$|f/f^* - 1|$ (%)")
+    handles = [tuple(handle(s, color=colour[s][v]) for s in SCHEMES) for v in speeds]
+    labels = [f"{v:.0f} m/s" for v in speeds]
+    cases = _case_handles(sorted(pd.unique(data["case"])))
+    fig.legend(
+        handles + cases,
+        labels + [h.get_label() for h in cases],
+        loc="outside lower center",
+        ncols=3,
+        handler_map={tuple: HandlerTuple(ndivide=None)},
+    )
     return fig, data
 
 
 def _front_face_radius(nose) -> float:
     """Radius in m out to which the contour, from its tip, stays within 45 degrees of normal to the axis."""
     dr, dh = np.diff(nose.r), np.diff(nose.h)
-    steep = np.abs(dh) <= np.abs(dr)
-    steep &= dr > 0
+    steep = (np.abs(dh) <= np.abs(dr)) & (dr > 0)
     k = int(np.argmin(steep)) if not steep.all() else steep.size
     return float(nose.r[k])
+
+
+_FLAGS = {
+    "on_axis": ({"marker": "|", "ms": 8, "mew": 1.4}, "paper node on the axis"),
+    "backward": ({"marker": "v", "mfc": "none", "ms": 7, "mew": 1.2}, "paper contour turns back"),
+    "folded": ({"marker": "o", "mfc": "none", "ms": 9, "mew": 1.5}, "paper contour folds"),
+}
 
 
 def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numerics | None = None):
@@ -508,21 +448,16 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
             }
             curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
             for name, nose in curves.items():
-                on_axis = np.r_[False, nose.r[1:] == 0.0]
-                backward = np.r_[False, np.diff(nose.r) < 0.0]
-                folded = np.r_[False, np.diff(nose.h) < 0.0]
+                flags = {
+                    "on_axis": np.r_[False, nose.r[1:] == 0.0],
+                    "backward": np.r_[False, np.diff(nose.r) < 0.0],
+                    "folded": np.r_[False, np.diff(nose.h) < 0.0],
+                }
                 frames.append(
                     pd.DataFrame(
-                        {
-                            **labels,
-                            "scheme": name,
-                            "point": np.arange(nose.r.size),
-                            "h_m": nose.h,
-                            "r_m": nose.r,
-                            "on_axis": on_axis,
-                            "backward": backward,
-                            "folded": folded,
-                        }
+                        {**labels, "scheme": name, "point": np.arange(nose.r.size)}
+                        | {"h_m": nose.h, "r_m": nose.r}
+                        | flags
                     )
                 )
                 if name == "original":
@@ -536,9 +471,9 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
                         "nose_length_m": nose.length,
                         "tip_h_m": float(nose.h[0]),
                         "needle_length_m": needle,
-                        "nodes_on_axis": int(on_axis.sum()),
-                        "backward_segments": int(backward.sum()),
-                        "folds": int(folded.sum()),
+                        "nodes_on_axis": int(flags["on_axis"].sum()),
+                        "backward_segments": int(flags["backward"].sum()),
+                        "folds": int(flags["folded"].sum()),
                         "valid": nose.valid,
                         "max_r_m": float(nose.r.max()),
                         "front_face_radius_m": _front_face_radius(nose),
@@ -552,47 +487,13 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     contours = pd.concat(frames, ignore_index=True)
     summary = pd.DataFrame(summary)
 
-    fig, axes = plt.subplots(
-        v.size,
-        len(case_numbers),
-        figsize=(FIG_WIDTH_IN, 2.0 * v.size + 1.8),
-        sharex=True,
-        sharey=True,
-        squeeze=False,
-    )
+    fig, axes = figure(v.size, len(case_numbers), 2.0 * v.size + 2.4, sharex=True, sharey=True)
     styles = {
-        "original": {"color": "k", "ls": "--", "lw": 1.0},
-        "godunov": {"color": "tab:red", "ls": "-", "lw": 1.6},
-        "paper": {"color": "tab:blue", "ls": "-", "lw": 0.9, "marker": ".", "ms": 3},
+        "original": st("rigid", lw=1.0, label="original nose"),
+        "godunov": st("godunov", lw=1.6),
+        "paper": st("paper", lw=1.0, marker=".", ms=4),
     }
-    marks = {
-        "on_axis": {
-            "marker": "|",
-            "color": "tab:blue",
-            "ms": 7,
-            "mew": 1.2,
-            "ls": "none",
-            "label": "paper node on the axis",
-        },
-        "backward": {
-            "marker": "v",
-            "color": "tab:green",
-            "mfc": "none",
-            "ms": 6,
-            "mew": 1.2,
-            "ls": "none",
-            "label": "paper contour turns back",
-        },
-        "folded": {
-            "marker": "o",
-            "color": "tab:orange",
-            "mfc": "none",
-            "ms": 8,
-            "mew": 1.5,
-            "ls": "none",
-            "label": "paper contour folds",
-        },
-    }
+    paper_colour = STYLES["paper"]["color"]
     a = _case(case_numbers[0]).projectile.radius
     for j, n in enumerate(case_numbers):
         for i, vs in enumerate(v):
@@ -602,26 +503,20 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
                 e = d[d["scheme"] == name]
                 ax.plot(e["h_m"] * _MM, e["r_m"] * _MM, **style)
             p = d[d["scheme"] == "paper"]
-            for flag, style in marks.items():
+            for flag, (style, label) in _FLAGS.items():
                 sel = p[p[flag]]
-                ax.plot(
-                    sel["h_m"] * _MM,
-                    sel["r_m"] * _MM,
-                    **{k: x for k, x in style.items() if k != "label"},
-                )
+                ax.plot(sel["h_m"] * _MM, sel["r_m"] * _MM, ls="none", color=paper_colour, **style)
             ax.axhline(a * _MM, color="0.6", lw=0.6, ls=":")
-            ax.set_title(f"case {n}, Vs = {vs:.0f} m/s")
+            ax.set_title(f"case {n}, {vs:.0f} m/s")
             ax.set_ylim(-0.6, 1.15 * a * _MM)
-            if j == 0:
-                ax.set_ylabel("r (mm)")
-            if i == v.size - 1:
-                ax.set_xlabel("h from the original tip (mm)")
-    handles = [
-        Line2D([], [], **styles["original"], label="original"),
-        Line2D([], [], **styles["godunov"], label="default scheme"),
-        Line2D([], [], **styles["paper"], label="paper scheme (nodes)"),
-        Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius a"),
+        axes[i, 0].set_ylabel("$r$ (mm)")
+    for ax in axes[-1]:
+        ax.set_xlabel("$h$ from the tip (mm)")
+    handles = [Line2D([], [], **s) for s in styles.values()]
+    handles.append(Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius $a$"))
+    handles += [
+        Line2D([], [], ls="none", color=paper_colour, label=label, **style)
+        for style, label in _FLAGS.values()
     ]
-    handles += [Line2D([], [], **style) for style in marks.values()]
-    fig.legend(handles=handles, loc="outside lower center", ncols=2)
+    legend_below(fig, handles, ncols=1)
     return fig, {"contours": contours, "summary": summary}
