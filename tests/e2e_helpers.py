@@ -461,7 +461,7 @@ RC_FONT_KEYS = (
 # at 1280 px the smallest figure text must be no smaller than the page's body text; at 390 px (a
 # phone) no smaller than PHONE_MIN_FONT_PX, with at least MIN_PIXELS_PER_CSS_PX image pixels per CSS
 # pixel so that the figure stays sharp when the reader zooms in; and every PNG at MIN_DPI or more.
-PHONE_MIN_FONT_PX = 8.0
+PHONE_MIN_FONT_PX = 10.0
 MIN_PIXELS_PER_CSS_PX = 2.0
 MIN_DPI = 200
 
@@ -533,6 +533,12 @@ _LAYOUT_JS = r"""
       if (w > have + 1) out.overflow.push(`table ${Math.round(w)} px wide in a ${Math.round(have)} px column: ${head}`);
     }
   }
+  // Printed output (a cell's text output): no line wider than the column (it would be cut off or
+  // need a sideways scroll inside its box). Outputs in a collapsed toggle have no width: skipped.
+  for (const pre of article.querySelectorAll('div.cell_output pre, div.output pre')) {
+    const have = Math.min(pre.clientWidth, box.width);
+    if (have > 0 && pre.scrollWidth > have + 1) out.overflow.push(`printed output ${pre.scrollWidth} px wide in ${Math.round(have)} px: ${describe(pre)}`);
+  }
   // The page itself must not scroll sideways (something wider than the window, or cut off).
   const doc = document.documentElement;
   const sw = Math.max(doc.scrollWidth, document.body ? document.body.scrollWidth : 0);
@@ -551,6 +557,38 @@ _LAYOUT_JS = r"""
 """
 
 
+#: Longest page at 1280 px: about 12 screens of a 720 px high viewport.
+MAX_PAGE_SCREENS = 12
+SCREEN_PX = 720
+
+
+def page_height(context, html_root: Path, rel: str) -> float:
+    """Height (CSS px) of a page at the context's viewport, its images loaded and math typeset."""
+    page_file = html_root / rel
+    page = context.new_page()
+    page.route(
+        "**/*",
+        lambda route, request: (
+            route.continue_() if scheme(request.url) in LOCAL_SCHEMES else route.abort()
+        ),
+    )
+    try:
+        page.goto(page_file.resolve().as_uri(), wait_until="load", timeout=30000)
+        if static_math_count(page_file):
+            try:
+                page.wait_for_function(
+                    "() => window.MathJax && MathJax.startup && MathJax.startup.promise",
+                    timeout=15000,
+                )
+                page.evaluate("() => MathJax.startup.promise.then(() => true)")
+            except PlaywrightError:
+                pass  # reported by the math check of check_page
+        page.evaluate(_IMAGES_JS)
+        return float(page.evaluate("() => document.documentElement.scrollHeight"))
+    finally:
+        page.close()
+
+
 def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: bool) -> list[str]:
     """Problems of one page at the context's viewport: overflowing display math and tables, a page
     that scrolls sideways, raw Markdown, and figures (PNG) whose smallest text renders too small or
@@ -567,8 +605,12 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
       scrolls sideways (overflow-x auto or scroll) and is itself no wider than the column, so the
       reader can scroll the table and nothing is cut off; a table in no such box, or in one that
       clips it (hidden, clip) or is wider than the column, fails;
+    - printed output (``pre`` of a cell's output): no wider than its box and the column, at both
+      widths (a wider line is cut off or scrolls inside its box);
     - the page (document) does not scroll sideways: its scrollWidth is at most its clientWidth
-      (+1 px for rounding), at both widths.
+      (+1 px for rounding), at both widths;
+    - figures (PNG with a recorded dpi): the smallest rc font size, scaled by the dpi and the shown
+      over the natural width, is at least the body text at 1280 px and PHONE_MIN_FONT_PX at 390 px.
     """
     page_file = html_root / rel
     page = context.new_page()

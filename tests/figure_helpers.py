@@ -4,13 +4,14 @@ import io
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-from e2e_helpers import smallest_rc_font_pt
+from e2e_helpers import PHONE_MIN_FONT_PX, smallest_rc_font_pt
 from PIL import Image
 
 BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
-#: The text column on a phone (390 px window) in CSS px, and the smallest legible text there.
+#: The text column on a phone (390 px window) in CSS px (the smallest legible text there:
+#: e2e_helpers.PHONE_MIN_FONT_PX, as the browser tests measure it).
 PHONE_COLUMN_PX = 358
-PHONE_MIN_FONT_PX = 10.0
+__all__ = ["PHONE_MIN_FONT_PX", "book_png", "book_png_width", "phone_font_px", "rc_min_font_pt"]
 
 
 def rc_min_font_pt() -> float:

@@ -9,11 +9,15 @@ A full-page screenshot of each page is saved under _build/screenshots/ for revie
 Layout, at 1280 px and at 390 px (a phone): no display equation wider than its column; no table
 wider than its column at 1280 px, while at 390 px a wider table passes if it sits in a box that
 scrolls sideways and fits the column (e2e_helpers.check_layout); no page that scrolls sideways; no
-raw Markdown (a "|---|" table printed as text), and every figure legible (its smallest text, from
+raw Markdown (a "|---|" table printed as text), no printed output wider than the column, and every
+figure legible (its smallest text, from
 book/matplotlibrc's font sizes and the PNG's dpi, scaled as the page shows the image: no smaller
 than the body text at 1280 px, at least e2e_helpers.PHONE_MIN_FONT_PX at 390 px, at 200 dpi or
 more). Numbering: no automatic "Fig. N" caption number, no bare "Figure N" caption and no Sphinx
 equation number "(n)" that could be read as one of the paper's.
+
+Page length: at 1280 px no page is longer than e2e_helpers.MAX_PAGE_SCREENS screens of
+e2e_helpers.SCREEN_PX (each page's height is printed; run with -s to see them).
 
 Book-level: every built page is one of the pages checked, and each figure of the paper has its
 regenerated counterpart with a caption on the page given in PAPER_FIGURE_PAGES.
@@ -181,6 +185,17 @@ def test_page_layout_desktop(browser_context, built_html, rel):
 def test_page_layout_phone(phone_context, built_html, rel):
     problems = h.check_layout(phone_context, built_html, rel, MIN_FONT_PT, phone=True)
     assert not problems, f"{rel} at 390 px:\n  {_fmt(problems)}"
+
+
+@pytest.mark.parametrize("rel", TOC_PAGES, ids=lambda p: p[:-5])
+def test_page_is_at_most_twelve_screens_at_desktop_width(browser_context, built_html, rel):
+    height = h.page_height(browser_context, built_html, rel)
+    screens = height / h.SCREEN_PX
+    print(f"{rel}: {height:.0f} px at 1280 px = {screens:.1f} screens of {h.SCREEN_PX} px")
+    assert screens <= h.MAX_PAGE_SCREENS, (
+        f"{rel} is {height:.0f} px long at 1280 px: {screens:.1f} screens of {h.SCREEN_PX} px "
+        f"(at most {h.MAX_PAGE_SCREENS})"
+    )
 
 
 @pytest.mark.parametrize("rel", TOC_PAGES, ids=lambda p: p[:-5])
@@ -443,6 +458,30 @@ def test_selfcheck_layout_problems_are_reported(browser_context, phone_context, 
     phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
     assert any("at 390 px" in p and "table" in p for p in phone), phone
     assert any("selfcheck_100dpi.png at the phone width" in p for p in phone), phone
+
+
+def test_selfcheck_wide_output_small_figure_and_long_page_are_reported(
+    browser_context, phone_context, broken
+):
+    """A printed output line wider than the column, a figure whose text is below 10 px on a phone
+    (7 in at 200 dpi), and a page of 30 screens are reported; the control page is not."""
+    rel = _first_page(broken)
+    assert h.page_height(browser_context, broken, rel) > 0
+    depth = "../" * (len(Path(rel).parts) - 1)
+    (broken / "_images").mkdir(exist_ok=True)
+    _png(broken / "_images" / "selfcheck_7in.png", 1400, 200)
+    h.insert_into_article(
+        broken / rel,
+        '<div class="cell_output"><pre>' + "x" * 400 + "</pre></div>"
+        f'<div class="cell_output"><img src="{depth}_images/selfcheck_7in.png" alt="wide"></div>'
+        f'<div style="height: {30 * h.SCREEN_PX}px"></div>',
+    )
+    for context, phone in ((phone_context, True), (browser_context, False)):
+        found = h.check_layout(context, broken, rel, MIN_FONT_PT, phone=phone)
+        assert any("printed output" in p and "xxxx" in p for p in found), found
+    phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
+    assert any("selfcheck_7in.png at the phone width: smallest text" in p for p in phone), phone
+    assert h.page_height(browser_context, broken, rel) > 30 * h.SCREEN_PX
 
 
 def test_selfcheck_phone_tables_may_scroll_in_their_box(browser_context, phone_context, broken):

@@ -355,7 +355,7 @@ def test_figure_text_is_legible_on_a_phone(drawn, name):
 
 def test_legibility_check_fails_for_a_wide_figure():
     """Control: a 7-in figure at the rc font sizes is too small on a phone."""
-    fig, width, dpi = book_png(lambda: (plt.figure(figsize=(7.0, 3.0)), None))
+    _fig, width, dpi = book_png(lambda: (plt.figure(figsize=(7.0, 3.0)), None))
     assert phone_font_px(rc_min_font_pt(), width, dpi) < PHONE_MIN_FONT_PX
 
 
