@@ -240,17 +240,9 @@ def abrasion_effect(
         out[f"tip_effect_{scheme}_percent"] = 100.0 * (
             out[f"tip_depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
         )
+    effects = [f"{k}effect_{s}_percent" for k in ("", "tip_") for s in SCHEMES]
+    depths = [f"depth_{s}_m" for s in SCHEMES]
     return out[
-        [
-            "striking_velocity_m_s",
-            "depth_rigid_m",
-            "depth_godunov_m",
-            "depth_paper_m",
-            "effect_godunov_percent",
-            "effect_paper_percent",
-            "tip_effect_godunov_percent",
-            "tip_effect_paper_percent",
-            "mass_loss_godunov",
-            "mass_loss_paper",
-        ]
+        ["striking_velocity_m_s", "depth_rigid_m", *depths, *effects]
+        + [f"mass_loss_{s}" for s in SCHEMES]
     ]

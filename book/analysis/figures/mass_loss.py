@@ -77,17 +77,8 @@ FIG4_VELOCITIES = np.linspace(200.0, 1500.0, 27)
 
 _CASES = (3, 5)
 _MARKERS = ("o", "s", "^", "v", "D", "P", "X", "<", ">")
-_COLUMNS = [
-    "series",
-    "kind",
-    "case",
-    "scheme",
-    "set",
-    "striking_velocity_m_s",
-    "mass_loss",
-    "mass_loss_percent",
-    "valid",
-]
+_COLUMNS = ["series", "kind", "case", "scheme", "set", "striking_velocity_m_s", "mass_loss"]
+_COLUMNS += ["mass_loss_percent", "valid"]
 _YLABEL = r"$\Delta m / m_0$ (%)"
 _VS = r"striking velocity $V_s$ (m/s)"
 
