@@ -8,9 +8,10 @@ from e2e_helpers import PHONE_MIN_FONT_PX, smallest_rc_font_pt
 from PIL import Image
 
 BOOK_RC = Path(__file__).resolve().parents[1] / "book" / "matplotlibrc"
-#: The text column on a phone (390 px window) in CSS px (the smallest legible text there:
-#: e2e_helpers.PHONE_MIN_FONT_PX, as the browser tests measure it).
-PHONE_COLUMN_PX = 358
+#: Width in CSS px at which the book shows an output image in a phone's 390 px window (the text
+#: column is 358 px, the output box's padding takes 16; measured by tests/test_e2e_book.py). The
+#: smallest legible text there: e2e_helpers.PHONE_MIN_FONT_PX.
+PHONE_COLUMN_PX = 342
 __all__ = ["PHONE_MIN_FONT_PX", "book_png", "book_png_width", "phone_font_px", "rc_min_font_pt"]
 
 

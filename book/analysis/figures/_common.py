@@ -53,10 +53,10 @@ CASE_MARKER = {3: "o", 5: "s"}
 SERIES_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#a6761d")
 _MM = 1e3
 
-# Width of the book's figures in inches. On a phone the column is 358 CSS px: text of s pt in a
-# PNG w in wide renders at s * 358 / (72 w) px, 10 px for 12 pt at 5.97 in. The inline backend
-# saves with bbox_inches="tight" and 0.1 in of padding on each side: 5.6 in gives at most 5.8 in.
-FIG_WIDTH_IN = 5.6
+# Width of the book's figures in inches. On a phone (390 px) an output image gets 342 CSS px: text
+# of s pt in a PNG w in wide renders at s * 342 / (72 w) px, 10 px for 12 pt at 5.7 in. The inline
+# backend saves with bbox_inches="tight" and 0.1 in of padding on each side: 5.4 in gives 5.6 in.
+FIG_WIDTH_IN = 5.4
 
 
 def st(key: str, **kw) -> dict:

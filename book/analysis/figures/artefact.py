@@ -48,6 +48,13 @@ VARIANT_KEYS = {
     "paper, one-sided tip": "paper_one_sided",
     "paper, remesh tip": "paper_remesh",
 }
+_VARIANT_LABEL = {
+    "godunov": "Godunov, Eq. (7)",
+    "sliding": "Godunov, sliding law",
+    "paper": "paper's, as printed",
+    "paper_one_sided": "paper's, one-sided tip",
+    "paper_remesh": "paper's, remeshed tip",
+}
 _SCHEMES = ("godunov", "paper")
 
 
@@ -92,7 +99,7 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     p0 = case(cases[0]).projectile
     spacing = 2.9 * p0.diameter * _MM
     # equal aspect: the row height follows from the drawn extent (mm) at the figure's width
-    extent = (p0.nose_length * _MM + _SHANK_MM + 50.0) / (width * spacing)
+    extent = (p0.nose_length * _MM + _SHANK_MM + 58.0) / (width * spacing)
     fig, axes = figure(len(cases), 1, len(cases) * 5.4 * extent + 1.0)
     for ax, n in zip(axes[:, 0], cases):
         p = case(n).projectile
@@ -115,13 +122,14 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
             _silhouette(ax, i * spacing, r, h, p.nose_length, f"({i})", bottom, **fill)
         ax.set_aspect("equal")
         ax.set_xlim(-0.5 * spacing, (width - 0.5) * spacing)
-        ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 30.0, 14.0)
+        ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 38.0, 14.0)
         ax.axis("off")
-    names = [f"({i}) {v.split(', ')[0].replace('default', 'Godunov')}, {v.split(', ')[1]}"
-             for i, v in enumerate(dict.fromkeys(sel["variant"]), start=1)]  # fmt: skip
     keys = [VARIANT_KEYS[v] for v in dict.fromkeys(sel["variant"])]
-    handles = [Patch(facecolor=STYLES[k]["color"], label=t, gid=k) for k, t in zip(keys, names)]
-    legend_below(fig, handles, ncols=2)
+    handles = [
+        Patch(facecolor=STYLES[k]["color"], label=f"({i}) {_VARIANT_LABEL[k]}", gid=k)
+        for i, k in enumerate(keys, start=1)
+    ]
+    legend_below(fig, handles, ncols=2, handlelength=1.2)
     return fig, sel
 
 
@@ -205,8 +213,14 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
         ax.set_title(title, loc="left")
         ax.set_ylabel(r"$H / H(\theta_0)$")
         ax.set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
-        ax.legend(loc="upper left", ncols=len(velocities), handlelength=1.5, columnspacing=1.0)
     axes[-1, 0].set_xlabel(r"angle $\theta$ to the axis (deg)")
+    keys = [_LAW[law][0] for law in LOCAL_LAWS]
+    handles = [
+        tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
+        for i in range(len(velocities))
+    ]
+    fig.legend(handles, [f"{v:.0f} m/s" for v in velocities], loc="outside lower center",
+               ncols=len(velocities), handler_map={tuple: HandlerTuple(ndivide=None)})  # fmt: skip
     return fig, pd.concat(rows, ignore_index=True)
 
 

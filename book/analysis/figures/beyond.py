@@ -187,8 +187,8 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         "known": st("godunov", lw=2.2, label="Godunov, known Moh"),
         "bound": st("godunov", lw=0.8, label="Godunov, Moh 3 or 7"),
         "rigid": st("rigid", lw=1.2),
-        "forrestal": st("forrestal", lw=1.6),
-        "paper": st("paper", lw=1.4, label="paper's scheme, known Moh"),
+        "forrestal": st("forrestal", lw=1.6, label="Forrestal"),
+        "paper": st("paper", lw=1.4, label="paper's, known Moh"),
         "measured": mk("measured", ms=5),
         "flagged": mk("flagged"),
     }
@@ -424,7 +424,7 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
                     {"panel": title, "input": order, "scheme": scheme, "case": number}
                 ).assign(step=step, elasticity=s[col].to_numpy())
             )
-        ax.set_yticks(np.arange(len(order)), order)
+        ax.set_yticks(np.arange(len(order)), [{"mu": r"$\mu$"}.get(x, x) for x in order])
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_xlabel(r"elasticity $\partial \ln y / \partial \ln x$")
         ax.set_title(title)

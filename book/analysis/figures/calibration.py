@@ -53,7 +53,7 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
     data = pd.concat([_long(g) for g in grids], ignore_index=True)
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
-    fig, axes = figure(nrows, ncols, 2.7 * nrows + 1.0, sharex=True)
+    fig, axes = figure(nrows, ncols, 2.9 * nrows, sharex=True)
     colours = ["#fee6ce", "#fdae6b", "#e6550d"]
     for ax, g in zip(axes.flat, grids):
         rel = np.exp(g.log_likelihood - np.max(g.log_likelihood))
@@ -70,11 +70,17 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
         ax.axhline(ref / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$")
         ax.set_title(g.series.label)
         ax.set_ylabel("$A$ (MPa)")
-    for ax in axes[-1]:
+    for ax in axes.flat:
         ax.set_xlabel(r"abrasion multiplier $\kappa$")
-    for ax in list(axes.flat)[len(grids) :]:
+        ax.xaxis.set_tick_params(labelbottom=True)
+    handles = axes[0, 0].get_legend_handles_labels()[0]
+    spare = list(axes.flat)[len(grids) :]
+    for ax in spare:
         ax.set_axis_off()
-    legend_below(fig, ncols=2)
+    if spare:  # the legend in the empty panel
+        spare[0].legend(handles=handles, loc="center")
+    else:
+        legend_below(fig, handles, ncols=2)
     return fig, data
 
 
@@ -106,5 +112,5 @@ def fig_kappa(grids):
     ax.set_ylabel("posterior density")
     ax.set_xlim(g.kappa[0], g.kappa[-1])
     ax.set_ylim(bottom=0)
-    legend_below(fig, ncols=2)
+    legend_below(fig)
     return fig, pd.concat(frames, ignore_index=True)
