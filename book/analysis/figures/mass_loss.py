@@ -286,7 +286,8 @@ def fig4(
     numerics : replicate.Numerics, optional
         Numerical parameters (default: each scheme's default).
     legend : bool
-        Draw the legend below the figure's panels (:func:`fig4_panels` draws one for both).
+        Draw the legend: below the panel on a new figure, in the panel on given axes
+        (:func:`fig4_panels` draws one for both panels).
 
     Returns
     -------
@@ -294,6 +295,7 @@ def fig4(
         The figure and what it plotted (see the module docstring).
     """
     c = _case(case_number, data_dir)
+    own = ax is None
     fig, ax = _axes(ax, 4.6)
     v = _velocity_array(velocities, FIG4_VELOCITIES)
     frames = []
@@ -332,8 +334,10 @@ def fig4(
     ax.set_xlabel(_VS)
     ax.set_ylabel(_YLABEL)
     ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.2)  # room for the note
-    if legend:
+    if legend and own:
         legend_below(fig, ax.get_legend_handles_labels()[0])
+    elif legend:  # on the caller's axes, under the note (the curves rise on the right)
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.8))
     return fig, _concat(frames)
 
 
