@@ -8,6 +8,7 @@ coefficient; a marker is a paper case or, in the parity plot, a measured series.
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from analysis.studies import validation as val
@@ -18,6 +19,7 @@ from matplotlib.patches import Patch
 from ._common import (
     _MM,
     CASE_MARKER,
+    FIG_WIDTH_IN,
     SERIES_COLOURS,
     STYLES,
     figure,
@@ -71,14 +73,14 @@ def fig_parity(pred: pd.DataFrame):
         ``measured_depth_m``, ``predicted_depth_m`` (NaN for a band), ``band_low_m``,
         ``band_high_m`` (NaN unless a band), ``marked``.
     """
-    # three panels and the legend on a 2 x 2 grid: at most two panels side by side
-    fig, grid = figure(2, 2, 6.6)
-    axes = grid.ravel()[:3]
+    # at most two panels side by side; (c) centred below them, the legend under all three
+    fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(FIG_WIDTH_IN, 9.4))
+    axes = [mosaic[k] for k in "abc"]
     lo, hi = 0.05, 4.0
     panels = [
-        ("(a) rigid projectile", "depth_rigid_m"),
+        ("(a) no abrasion", "depth_rigid_m"),
         ("(b) abrasion, Eq. (2)", "depth_known_m"),
-        ("(c) Forrestal", "depth_forrestal_m"),
+        ("(c) Forrestal closed form", "depth_forrestal_m"),
     ]
     rows = []
     flagged = pred[pred["mark"] == "*"]
@@ -134,13 +136,12 @@ def fig_parity(pred: pd.DataFrame):
         ax.plot(flagged["depth_m"], y, zorder=4, **mk("flagged", label=f"flagged depth: {names}"))
         ax.set_ylabel("predicted depth (m)")
         ax.set_xlabel("measured depth (m)")
-    # what filled and open markers mean in (b), in the legend panel (as text in (b) it hid points)
+    # what filled and open markers mean in (b), in the legend (as text in (b) it hid points)
     handles = axes[0].get_legend_handles_labels()[0] + [
         Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
         Line2D([], [], color="0.4", ls="none", marker="o", mfc="none", label="(b) open: Moh 3-7"),
     ]
-    grid[1, 1].set_axis_off()
-    grid[1, 1].legend(handles=handles, loc="center")
+    legend_below(fig, handles)
     return fig, pd.concat(rows, ignore_index=True)
 
 
