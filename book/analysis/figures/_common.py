@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.colors import to_rgb
+from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 
 from replicate.cases import case as _case
@@ -91,11 +92,23 @@ def figure(nrows=1, ncols=1, height=3.6, **kw):
     return plt.subplots(nrows, ncols, figsize=(FIG_WIDTH_IN, height), squeeze=False, **kw)
 
 
-def legend_below(fig, handles=None, ncols=1, **kw):
+def legend_below(fig, handles=None, ncols=1, labels=None, **kw):
     """One legend under all panels (inside them legends hid data); ``handles`` default: the
-    labelled artists of the first axes."""
+    labelled artists of the first axes; a tuple of handles is one entry (e.g. one shade of each
+    scheme); ``labels`` default: the handles' labels."""
     handles = handles if handles is not None else fig.axes[0].get_legend_handles_labels()[0]
-    return fig.legend(handles=handles, loc="outside lower center", ncols=ncols, **kw)
+    if labels is None:
+        labels = [h.get_label() for h in handles]
+    kw |= {"handler_map": {tuple: HandlerTuple(ndivide=None)}}
+    return fig.legend(handles, labels, loc="outside lower center", ncols=ncols, **kw)
+
+
+def case_handles(cases) -> list:
+    """Legend entries of the paper cases' markers."""
+    return [
+        Line2D([], [], color="0.3", marker=CASE_MARKER[n], ls="none", mfc="none", label=f"case {n}")
+        for n in cases
+    ]
 
 
 def note(ax, text):

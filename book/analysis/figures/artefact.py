@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 from analysis.admissibility import LOCAL_LAWS, hamiltonian, tip_slope
-from matplotlib.legend_handler import HandlerTuple
 from matplotlib.patches import Patch
 
 from replicate.cases import case
@@ -219,8 +218,8 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
         tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
         for i in range(len(velocities))
     ]
-    fig.legend(handles, [f"{v:.0f} m/s" for v in velocities], loc="outside lower center",
-               ncols=len(velocities), handler_map={tuple: HandlerTuple(ndivide=None)})  # fmt: skip
+    labels = [f"{v:.0f} m/s" for v in velocities]
+    legend_below(fig, handles, ncols=len(velocities), labels=labels)
     return fig, pd.concat(rows, ignore_index=True)
 
 
@@ -254,6 +253,5 @@ def rounded_noses_figure(noses: pd.DataFrame):
     if not noses["valid"].all():
         handles.append(handle("invalid", lw=1.6))
         labels.append("invalid run")
-    fig.legend(handles, labels, loc="outside lower center", ncols=2,
-               handler_map={tuple: HandlerTuple(ndivide=None)})  # fmt: skip
+    legend_below(fig, handles, ncols=2, labels=labels)
     return fig, noses

@@ -12,7 +12,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from analysis.studies import validation as val
-from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
@@ -22,6 +21,7 @@ from ._common import (
     FIG_WIDTH_IN,
     SERIES_COLOURS,
     STYLES,
+    case_handles,
     figure,
     handle,
     legend_below,
@@ -45,12 +45,6 @@ _SERIES_MARKER = dict(
 )
 _SERIES_COLOUR = dict(zip(_SERIES_MARKER, SERIES_COLOURS))
 _VS = "striking velocity (m/s)"
-_TUPLES = {tuple: HandlerTuple(ndivide=None)}
-
-
-def _case_handles(cases):
-    return [handle("measured", True, color="0.3", marker=CASE_MARKER[n], mfc="none",
-                   label=f"case {n}", gid=None) for n in cases]  # fmt: skip
 
 
 def fig_parity(pred: pd.DataFrame):
@@ -287,7 +281,7 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ax.set_ylabel("$r$ (mm)")
         ax.set_title(f"{tag} case {number}, equal mass loss")
     handles = [handle("eq1", label="Eq. (1), $q$ = 1"), handle("eq2", label="Eq. (2)")]
-    handles += _case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose")]
+    handles += case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose")]
     handles += [
         Line2D([], [], color="0.3", lw=width[t], label=f"nose at {100 * t:.0f} % loss")
         for t in targets
@@ -372,12 +366,11 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set(xlabel="nodes on the nose", ylabel="depth (m)", title=f"(d) case {n0}, {v0:.0f} m/s")
     handles = [tuple(handle(s, color=shade[s][mu]) for s in ("godunov", "paper")) for mu in mus]
     labels = [rf"$\mu$ = {mu:g}" for mu in mus]
-    extra = _case_handles((3, 5)) + [
+    extra = case_handles((3, 5)) + [
         handle("rigid", lw=1.0, label="intact nose / rigid"),
         handle("exact"),
     ]
-    fig.legend(handles + extra, labels + [h.get_label() for h in extra],
-               loc="outside lower center", ncols=2, handler_map=_TUPLES)  # fmt: skip
+    legend_below(fig, handles + extra, ncols=2, labels=labels + [h.get_label() for h in extra])
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
 

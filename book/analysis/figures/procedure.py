@@ -12,7 +12,6 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc
 
@@ -29,6 +28,7 @@ from ._common import (
     _axes,
     _sweep,
     _velocity_array,
+    case_handles,
     figure,
     handle,
     legend_below,
@@ -49,13 +49,6 @@ __all__ = [
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
 _VS = r"striking velocity $V_s$ (m/s)"
 _SHORT = {"godunov": "Godunov", "paper": "paper"}
-
-
-def _case_handles(cases, color="0.3"):
-    return [
-        Line2D([], [], color=color, marker=CASE_MARKER[n], ls="none", mfc="none", label=f"case {n}")
-        for n in cases
-    ]
 
 
 # ---------------------------------------------------------------------------------- Fig. 3
@@ -287,7 +280,7 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
     axes[2].axhline(0.0, color="0.4", lw=0.8)
     axes[2].set_xlabel(_VS)
-    legend_below(fig, [handle(s) for s in SCHEMES] + _case_handles(case_numbers), ncols=2)
+    legend_below(fig, [handle(s) for s in SCHEMES] + case_handles(case_numbers), ncols=2)
     return fig, data
 
 
@@ -345,7 +338,7 @@ def convergence_figure(study: dict):
     rows = [(p, q) for p in ("dt", "nodes") for q in ("depth_m", "mass_loss")]
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
     colour = {s: dict(zip(speeds, shades(s, len(speeds)))) for s in SCHEMES}
-    fig, axes = figure(len(rows), len(SCHEMES), 10.4, sharey="row", sharex="row")
+    fig, axes = figure(len(rows), len(SCHEMES), 10.4, sharey="row")
     for i, (parameter, quantity) in enumerate(rows):
         for j, scheme in enumerate(SCHEMES):
             ax = axes[i, j]
@@ -372,15 +365,9 @@ def convergence_figure(study: dict):
             )
         axes[i, 0].set_ylabel("$|f/f^* - 1|$ (%)")
     handles = [tuple(handle(s, color=colour[s][v]) for s in SCHEMES) for v in speeds]
-    labels = [f"{v:.0f} m/s" for v in speeds]
-    cases = _case_handles(sorted(pd.unique(data["case"])))
-    fig.legend(
-        handles + cases,
-        labels + [h.get_label() for h in cases],
-        loc="outside lower center",
-        ncols=3,
-        handler_map={tuple: HandlerTuple(ndivide=None)},
-    )
+    cases = case_handles(sorted(pd.unique(data["case"])))
+    labels = [f"{v:.0f} m/s" for v in speeds] + [h.get_label() for h in cases]
+    legend_below(fig, handles + cases, ncols=3, labels=labels)
     return fig, data
 
 
