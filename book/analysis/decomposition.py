@@ -1,0 +1,405 @@
+"""From the paper's "few percent" to the admissible solution, step by step (issue 18).
+
+At the fastest test shot of each paper case (:func:`fastest_shot`, from the data) the abrasion
+effect on depth is computed for each step of :data:`STEPS`: the paper's scheme as printed
+(``scheme="paper"`` with no options), each repair of its junction, each tip rule (on the loaded
+junction, and on the printed one as a check), the admissible (Godunov) scheme, the sliding wear
+law on it, and, as a bound rather than a step, the false-nose load on the admissible solution.
+
+* The abrasion effect (:func:`effect`) is the book's ``abrasion_effect`` of
+  :mod:`analysis.studies.artefact`: depth with abrasion / rigid depth - 1, the depth being the
+  body's displacement (``Result.depth``), with the rigid depth computed by the same scheme, options
+  and numerics (``abrasion=False``). The same ratio of tip depths (``Result.tip_depth``, what a
+  depth measured to the crater bottom compares with) is given beside it.
+* Each step is run at :data:`LEVELS` numerics levels (:func:`level_numerics`) and quoted at the
+  finest, only if every level (with abrasion and rigid) is valid and the last two agree within
+  :data:`RTOL` in both depths (:func:`replicate.convergence.converged`); otherwise it is marked
+  "not valid" or "not converged" and its effect is not quoted (:func:`status`).
+* Its share (:func:`shares`) is the fraction of the way from the printed scheme's effect to the
+  admissible one that the step's effect reaches; increments are shares minus the share of the
+  step it modifies (:data:`STEPS`' parent). Shares outside [0, 1] are kept as they are (never
+  clipped) and named in ``overshoot``, so the increments along the ladder still add up to 1.
+
+Everything is SI (m, s, m/s); effects, shares and load fractions are fractions.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+from analysis.summary import stable
+
+from replicate.cases import case
+from replicate.contour import Nose, volume_and_force
+from replicate.convergence import converged, refined_numerics
+from replicate.procedure import simulate
+from replicate.schemes.paper import node_angles
+
+
+class Step(NamedTuple):
+    """One configuration of the decomposition: ``scheme`` and keyword ``options`` of
+    :func:`replicate.simulate`, the ``parent`` step it modifies ("" for the printed scheme), its
+    ``label`` and the ``role``: "ladder" (the way from printed to admissible and beyond), "check"
+    (a tip rule on the printed junction) or "bound" (the false-nose load)."""
+
+    key: str
+    label: str
+    scheme: str
+    options: dict
+    parent: str
+    role: str
+
+
+#: The steps, in the ladder's order.
+STEPS = (
+    Step("printed", "scheme as printed", "paper", {}, "", "ladder"),
+    Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed", "ladder"),
+    Step("loaded", "junction loaded", "paper", {"junction": "loaded"}, "printed", "ladder"),
+    Step(
+        "loaded_one_sided",
+        "loaded + one-sided tip",
+        "paper",
+        {"junction": "loaded", "tip": "one-sided"},
+        "loaded",
+        "ladder",
+    ),
+    Step(
+        "loaded_remesh",
+        "loaded + remeshed tip",
+        "paper",
+        {"junction": "loaded", "tip": "remesh"},
+        "loaded",
+        "ladder",
+    ),
+    Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh", "ladder"),
+    Step(
+        "sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible", "ladder"
+    ),
+    Step(
+        "printed_one_sided",
+        "printed + one-sided tip",
+        "paper",
+        {"tip": "one-sided"},
+        "printed",
+        "check",
+    ),
+    Step(
+        "printed_remesh", "printed + remeshed tip", "paper", {"tip": "remesh"}, "printed", "check"
+    ),
+    Step(
+        "false_nose",
+        "admissible, false-nose load",
+        "godunov",
+        {"load": "false-nose"},
+        "admissible",
+        "bound",
+    ),
+)
+STEP = {s.key: s for s in STEPS}
+#: The paper cases.
+CASES = (3, 5)
+#: Numerics levels 0, 1, 2 (128, 256, 512 cells; :func:`level_numerics`). The paper scheme's
+#: finest level runs in about 0.5 s at the test shots (measured), 1024 cells four times longer.
+LEVELS = 3
+#: The convergence tolerance (chosen): the two finest levels' depths agree within 0.1 %, so the
+#: quoted effects are good to about 0.1 percentage point, well below the gaps between steps.
+RTOL = 1e-3
+#: Segments before the junction in which the odd-even pattern is counted (issue 18's window).
+SAWTOOTH_WINDOW = 20
+#: Bisection of the printed scheme's breakdown velocity: upper end (the solver's largest
+#: striking velocity) and the width at which it stops, m/s.
+V_UPPER, V_TOL = 5000.0, 10.0
+#: Parallel processes (the machine has two cores).
+WORKERS = 2
+
+
+def fastest_shot(case_number: int) -> float:
+    """The largest striking velocity in m/s among the case's test shots (from the data)."""
+    return float(case(case_number).shots()["striking_velocity_m_s"].max())
+
+
+def effect(depth, rigid):
+    """The abrasion effect on depth: ``depth / rigid - 1`` (a fraction; negative: shallower)."""
+    return np.asarray(depth, float) / np.asarray(rigid, float) - 1.0
+
+
+def level_numerics(scheme: str, level: int):
+    """``(Numerics, options)`` of numerics ``level``: cells doubled per level from 128
+    (:func:`replicate.convergence.refined_numerics`) and the step halved with them. The paper
+    scheme is explicit with a fixed dt, so its dt is halved too (at fixed dt, 2048 nodes fold);
+    the admissible scheme's step is set by its CFL number at these shots, which halves it."""
+    num, opts = refined_numerics("nodes", level, scheme=scheme)
+    if scheme == "paper":
+        num, opts = refined_numerics("dt", level, scheme=scheme, base=num, options=opts)
+    return num, opts
+
+
+def odd_even_load(nose: Nose, last: int = SAWTOOTH_WINDOW) -> float:
+    """What the odd-even pattern next to the junction does to the dynamic load on ``nose``.
+
+    The static part of Eq. (17), A, gives the axial force A pi (r_J^2 - r_0^2) whatever the
+    radii between (Eq. (19) telescopes), so a sawtooth cannot change it. The dynamic part,
+    C Vz^2 sin^2(phi) at the scheme's node angles (Eqs. (11), (19)), depends on them: returned is
+    its relative change, that force summed over the final nose as it is, over the same with the
+    period-2 mode removed from the ``last`` nodes before the junction (radii replaced by
+    (r_{j-1} + 2 r_j + r_{j+1}) / 4, which removes (-1)^j exactly and keeps a linear trend). The
+    node next to the junction keeps its radius: averaging it with the junction's would also
+    remove the step at the junction, which is not the odd-even pattern.
+    """
+    r, h = np.asarray(nose.r, float), np.asarray(nose.h, float)
+    smooth = r.copy()
+    j = np.arange(max(r.size - 1 - last, 1), r.size - 2)
+    smooth[j] = (r[j - 1] + 2.0 * r[j] + r[j + 1]) / 4.0
+
+    def dynamic(radii):
+        return volume_and_force(np.sin(node_angles(radii, h)) ** 2, radii, h, 0.0)[1]
+
+    return float(dynamic(r) / dynamic(smooth) - 1.0)
+
+
+def run_step(task) -> dict:
+    """One step at one level: the run with abrasion and its rigid twin (same scheme, options and
+    numerics). ``task`` is ``(case_number, velocity_m_s, step_key, level)``; returns a row of
+    :func:`runs`."""
+    n, v, key, level = task
+    step = STEP[key]
+    num, opts = level_numerics(step.scheme, level)
+    kw = {"scheme": step.scheme, "numerics": num, **opts, **step.options}
+    res = simulate(case(n), v, **kw)
+    rigid = simulate(case(n), v, abrasion=False, **kw)
+    radius = case(n).projectile.radius
+    return {
+        "case": n,
+        "step": key,
+        "level": level,
+        "nodes": num.nodes,
+        "dt_s": num.dt if num.dt is not None else np.nan,
+        "striking_velocity_m_s": v,
+        "depth_m": res.depth,
+        "tip_depth_m": res.tip_depth,
+        "rigid_depth_m": rigid.depth,
+        "rigid_tip_depth_m": rigid.tip_depth,
+        "mass_loss": res.mass_loss,
+        "valid": res.valid and rigid.valid,
+        "reason": res.reason if not res.valid else rigid.reason,
+        "junction_radius_m": float(res.nose.r[-1]),
+        "static_load_fraction": float((res.nose.r[-1] / radius) ** 2),
+        "sawtooth": res.nose.sawtooth(SAWTOOTH_WINDOW, 1),
+        "staircase": res.nose.sawtooth(SAWTOOTH_WINDOW, 2),
+        "odd_even_load": odd_even_load(res.nose) if step.scheme == "paper" else np.nan,
+    }
+
+
+def breakdown_velocity(task) -> dict:
+    """Bisect the striking velocity at which the printed scheme stops being valid.
+
+    ``task`` is ``(case_number, level)``. Starts from the fastest test shot (which must be
+    valid) and :data:`V_UPPER` (which must not be) and halves the bracket to :data:`V_TOL`; it
+    finds one transition from valid to not valid, the first if validity changes only once.
+    Returns ``case``, ``level``, ``nodes``, ``valid_to_m_s``, ``invalid_from_m_s``, ``reason``
+    (of the run at ``invalid_from_m_s``).
+    """
+    n, level = task
+    num, opts = level_numerics("paper", level)
+
+    def trial(v):
+        return simulate(case(n), v, scheme="paper", numerics=num, **opts)
+
+    lo, hi = fastest_shot(n), V_UPPER
+    top = trial(hi)
+    if not trial(lo).valid or top.valid:
+        raise ValueError(f"case {n}: no change of validity between {lo} and {hi} m/s")
+    reason = top.reason
+    while hi - lo > V_TOL:
+        mid = 0.5 * (lo + hi)
+        res = trial(mid)
+        if res.valid:
+            lo = mid
+        else:
+            hi, reason = mid, res.reason
+    return {
+        "case": n,
+        "level": level,
+        "nodes": num.nodes,
+        "valid_to_m_s": lo,
+        "invalid_from_m_s": hi,
+        "reason": reason,
+    }
+
+
+def compute(cases=CASES, levels=LEVELS, workers=WORKERS) -> dict[str, pd.DataFrame]:
+    """Every step at every level for each case, and the printed scheme's breakdown velocity at
+    the finest level, over ``workers`` processes (independent runs).
+
+    Returns
+    -------
+    dict of pandas.DataFrame
+        ``"runs"``: one row per case, step and level (:func:`run_step`); ``"breakdown"``: one
+        row per case (:func:`breakdown_velocity`).
+    """
+    tasks = [
+        (n, fastest_shot(n), s.key, k)
+        for k in reversed(range(levels))
+        for n in cases
+        for s in STEPS
+    ]
+    cuts = [(n, levels - 1) for n in cases]
+    if workers > 1:
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+            cut_jobs = [pool.submit(breakdown_velocity, c) for c in cuts]  # longest first
+            rows = list(pool.map(run_step, tasks))
+            cut_rows = [job.result() for job in cut_jobs]
+    else:
+        rows, cut_rows = [run_step(t) for t in tasks], [breakdown_velocity(c) for c in cuts]
+    runs = pd.DataFrame(rows).sort_values(["case", "step", "level"], ignore_index=True)
+    return {"runs": runs, "breakdown": pd.DataFrame(cut_rows)}
+
+
+def status(depths, rigid, valid, rtol: float = RTOL) -> str:
+    """ "not valid" if a level is not valid, else "not converged" unless both the depths and the
+    rigid depths (coarsest first) are :func:`replicate.convergence.converged`, else "converged"."""
+    if not np.all(valid):
+        return "not valid"
+    ok = converged(depths, valid, rtol) and converged(rigid, valid, rtol)
+    return "converged" if ok else "not converged"
+
+
+def shares(table: pd.DataFrame, start: str = "printed", end: str = "admissible") -> pd.DataFrame:
+    """Add ``share``, ``increment`` and ``overshoot`` to a table of steps.
+
+    ``table`` has one row per step of one case with ``step``, ``parent`` and ``effect`` (NaN
+    where the step is not quoted). ``share`` = (effect - effect[start]) / (effect[end] -
+    effect[start]); ``increment`` = share - share[parent] (NaN for the start or where either is
+    NaN); ``overshoot`` is "beyond" for a share above 1, "backwards" below 0, else "". All NaN
+    if ``start`` or ``end`` is not quoted or they are equal.
+    """
+    out = table.copy()
+    e = out.set_index("step")["effect"]
+    span = e.get(end, np.nan) - e.get(start, np.nan)
+    if not np.isfinite(span) or span == 0.0:
+        span = np.nan
+    out["share"] = (out["effect"] - e.get(start, np.nan)) / span + 0.0  # no -0.0 at the start
+    by_step = out.set_index("step")["share"]
+    out["increment"] = out["share"] - out["parent"].map(by_step).astype(float)
+    out["overshoot"] = np.select(
+        [out["share"] > 1.0, out["share"] < 0.0], ["beyond", "backwards"], ""
+    )
+    return out
+
+
+def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
+    """One row per case and step at the finest level: the numbers quoted, their status, shares.
+
+    Columns: ``case``, ``step``, ``label``, ``role``, ``parent``, ``scheme``,
+    ``striking_velocity_m_s``, ``nodes``,
+    ``dt_s`` (paper scheme; NaN for the CFL-limited admissible scheme), ``status``
+    (:func:`status`), ``last_change`` (|depth finest / next coarser - 1|), ``effect`` and
+    ``tip_effect`` (:func:`effect` of the depths and of the tip depths, NaN unless converged),
+    ``mass_loss``, ``junction_radius_m``, ``static_load_fraction`` ((r_J / a)^2), then
+    :func:`shares` (per case) and ``survival`` (the false-nose bound's effect over the
+    admissible one, on its row only).
+    """
+    frames = []
+    for n, g in runs.groupby("case", sort=True):
+        rows = []
+        for s in STEPS:
+            lv = g[g["step"] == s.key].sort_values("level")
+            fin = lv.iloc[-1]
+            st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"], rtol)
+            ok = st == "converged"
+            rows.append(
+                {
+                    "case": n,
+                    "step": s.key,
+                    "label": s.label,
+                    "role": s.role,
+                    "parent": s.parent,
+                    "scheme": s.scheme,
+                    "striking_velocity_m_s": fin["striking_velocity_m_s"],
+                    "nodes": fin["nodes"],
+                    "dt_s": fin["dt_s"],
+                    "status": st,
+                    "last_change": abs(lv["depth_m"].iloc[-1] / lv["depth_m"].iloc[-2] - 1.0),
+                    "effect": float(effect(fin["depth_m"], fin["rigid_depth_m"])) if ok else np.nan,
+                    "tip_effect": float(effect(fin["tip_depth_m"], fin["rigid_tip_depth_m"]))
+                    if ok
+                    else np.nan,
+                    "mass_loss": fin["mass_loss"] if ok else np.nan,
+                    "junction_radius_m": fin["junction_radius_m"],
+                    "static_load_fraction": fin["static_load_fraction"],
+                }
+            )
+        t = shares(pd.DataFrame(rows))
+        admissible = t.set_index("step")["effect"]["admissible"]
+        t["survival"] = np.where(t["role"] == "bound", t["effect"] / admissible, np.nan)
+        frames.append(t)
+    return pd.concat(frames, ignore_index=True)
+
+
+def sawtooth_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """The odd-even pattern next to the junction per junction option (tip as printed), case and
+    level: ``case``, ``junction``, ``nodes``, ``dt_s``, ``sawtooth`` (sign changes of the radius
+    increments over the last :data:`SAWTOOTH_WINDOW` segments; a zigzag gives 19),
+    ``staircase`` (of the second differences: alternately long and short steps give 18) and
+    ``odd_even_load`` (:func:`odd_even_load`)."""
+    junctions = {"printed": "printed", "pinned": "pinned", "loaded": "loaded"}
+    sel = runs[runs["step"].isin(junctions)].copy()
+    sel["junction"] = sel["step"].map(junctions)
+    cols = ["case", "junction", "nodes", "dt_s", "sawtooth", "staircase", "odd_even_load"]
+    order = {k: i for i, k in enumerate(junctions)}
+    return sel.sort_values(
+        ["case", "junction", "nodes"], key=lambda c: c.map(order) if c.name == "junction" else c
+    )[cols].reset_index(drop=True)
+
+
+def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> dict:
+    """The numbers the chapter quotes, keyed ``decomp_*`` for myst-nb glue, at 3 significant
+    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4). Effects are given as how much shallower than rigid,
+    in percent (``decomp_c3_printed_pct`` = -100 effect); shares, increments and survivals in
+    percent; ``_factor``: a step's effect over the printed scheme's; radii in mm; velocities in
+    m/s. A step that is not quoted has no key (so a prose
+    that quotes it fails to build), only its status and ``_change_pct`` (the last change)."""
+    out = {"decomp_rtol_pct": 100 * RTOL, "decomp_window": SAWTOOTH_WINDOW}
+    for n, g in table.groupby("case", sort=True):
+        c, t = f"decomp_c{n}", g.set_index("step")
+        out[f"{c}_v"] = t["striking_velocity_m_s"].iloc[0]
+        out[f"{c}_nodes"] = int(t["nodes"].max())
+        out[f"{c}_a_mm"] = 1e3 * case(n).projectile.radius
+        for key, row in t.iterrows():
+            out[f"{c}_{key}_status"] = row["status"]
+            out[f"{c}_{key}_change_pct"] = 100 * row["last_change"]
+            if row["status"] != "converged":
+                continue
+            out[f"{c}_{key}_pct"] = -100 * row["effect"]
+            out[f"{c}_{key}_tip_pct"] = -100 * row["tip_effect"]
+            if row["role"] == "bound":
+                out[f"{c}_{key}_survival_pct"] = 100 * row["survival"]
+            elif np.isfinite(row["share"]):
+                if key != "printed" and np.isfinite(t.loc["printed", "effect"]):
+                    out[f"{c}_{key}_factor"] = row["effect"] / t.loc["printed", "effect"]
+                out[f"{c}_{key}_share_pct"] = 100 * row["share"]
+                if np.isfinite(row["increment"]):
+                    out[f"{c}_{key}_increment_pct"] = 100 * row["increment"]
+        for key in ("printed", "loaded"):
+            out[f"{c}_{key}_rj_mm"] = 1e3 * t.loc[key, "junction_radius_m"]
+            out[f"{c}_{key}_load_drop_pct"] = 100 * (1 - t.loc[key, "static_load_fraction"])
+        b = breakdown[breakdown["case"] == n].sort_values("level")
+        for row in b.itertuples():
+            out[f"{c}_breakdown_{row.nodes}_valid_to"] = row.valid_to_m_s
+            out[f"{c}_breakdown_{row.nodes}_invalid_from"] = row.invalid_from_m_s
+            out[f"{c}_breakdown_{row.nodes}_reason"] = row.reason
+        s = saw[saw["case"] == n]
+        for j, gj in s.groupby("junction"):
+            out[f"{c}_{j}_sawtooth_min"] = int(gj["sawtooth"].min())
+            out[f"{c}_{j}_sawtooth_max"] = int(gj["sawtooth"].max())
+            out[f"{c}_{j}_staircase_min"] = int(gj["staircase"].min())
+            out[f"{c}_{j}_staircase_max"] = int(gj["staircase"].max())
+            fine = gj.sort_values("nodes").iloc[-1]
+            out[f"{c}_{j}_odd_even_load_pct"] = -100 * fine["odd_even_load"]
+    # velocities and the shank radius (inputs and bisection ends) keep 4 digits, the rest 3
+    exact = ("_v", "_valid_to", "_invalid_from", "_a_mm")
+    return {k: stable(v, 4 if k.endswith(exact) else 3) for k, v in out.items()}

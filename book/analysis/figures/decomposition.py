@@ -1,0 +1,150 @@
+"""Figure and table of the decomposition (:mod:`analysis.decomposition`).
+
+:func:`ladder_figure`
+    For each case (panels stacked), one row per step: a bar from the effect of the step it
+    modifies to its own effect, the effect written beside it; steps not quoted say why.
+:func:`steps_html`, :func:`sawtooth_html`
+    The tables of the steps and of the odd-even pattern for the chapter
+    (:func:`analysis.figures.artefact.html_table`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ._common import STYLES, figure
+from .artefact import html_table
+
+__all__ = ["ladder_figure", "sawtooth_html", "steps_html"]
+
+#: Style key (:data:`analysis.figures._common.STYLES`) of each step: the junction repairs are
+#: the paper's scheme, the tip rules and the wear law have their own.
+STEP_KEYS = {
+    "printed": "paper",
+    "pinned": "paper",
+    "loaded": "paper",
+    "loaded_one_sided": "paper_one_sided",
+    "loaded_remesh": "paper_remesh",
+    "admissible": "godunov",
+    "sliding": "sliding",
+    "printed_one_sided": "paper_one_sided",
+    "printed_remesh": "paper_remesh",
+    "false_nose": "godunov",
+}
+_PCT = 100.0
+
+
+def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
+    """The steps of :func:`analysis.decomposition.steps_table` with a role in ``roles``.
+
+    Each row is a bar from the parent step's effect (0, the rigid depth, for the printed scheme)
+    to the step's effect in percent; the false-nose bound is hatched. A step that is not
+    converged or not valid has no bar, only its status.
+
+    Returns
+    -------
+    fig, data
+        ``data``: the drawn rows (``case``, ``step``, ``label``, ``from_pct``, ``to_pct``,
+        ``status``).
+    """
+    sel = table[table["role"].isin(roles)]
+    cases = sorted(sel["case"].unique())
+    rows_per = sel.groupby("case").size().max()
+    fig, axes = figure(len(cases), 1, height=len(cases) * (0.42 * rows_per + 1.0), sharex=True)
+    drawn = []
+    for ax, (n, g) in zip(axes[:, 0], sel.groupby("case", sort=True)):
+        effects = g.set_index("step")["effect"] * _PCT
+        for y, row in enumerate(g.itertuples()):
+            start = effects.get(row.parent, 0.0) if row.parent else 0.0
+            end = row.effect * _PCT
+            key = STEP_KEYS[row.step]
+            if row.status != "converged" or not np.isfinite(start):
+                ax.text(
+                    start if np.isfinite(start) else 0.0,
+                    y,
+                    f" {row.status}",
+                    va="center",
+                    color="0.3",
+                )
+                drawn.append(
+                    {
+                        "case": n,
+                        "step": row.step,
+                        "label": row.label,
+                        "from_pct": start,
+                        "to_pct": np.nan,
+                        "status": row.status,
+                    }
+                )
+                continue
+            ax.barh(
+                y,
+                end - start,
+                left=start,
+                height=0.6,
+                color=STYLES[key]["color"],
+                hatch="//" if row.role == "bound" else None,
+                edgecolor="black",
+                lw=0.6,
+                gid=key,
+            )
+            ax.text(min(start, end) - 0.4, y, f"{end:+.1f} %", va="center", ha="right")
+            drawn.append(
+                {
+                    "case": n,
+                    "step": row.step,
+                    "label": row.label,
+                    "from_pct": start,
+                    "to_pct": end,
+                    "status": row.status,
+                }
+            )
+        ax.axvline(0.0, color="black", lw=0.8)
+        ax.set_yticks(range(len(g)), g["label"])
+        ax.set_ylim(len(g) - 0.4, -0.6)
+        ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
+        ax.set_xlim(-30.0, 1.0)
+    axes[-1, 0].set_xlabel("abrasion effect on depth (%)")
+    return fig, pd.DataFrame(drawn)
+
+
+def _cells(values, spec: str) -> list[str]:
+    """``values`` formatted by ``spec``, blank where NaN (a step not quoted, a column not
+    applicable)."""
+    return ["" if not np.isfinite(x) else spec.format(x) for x in np.asarray(values, float)]
+
+
+def steps_html(table: pd.DataFrame) -> str:
+    """The steps table for the chapter: case, step, numerics, status, effects and shares in %
+    (blank where a step is not quoted; the bound has a survival instead of a share)."""
+    share = table["share"].where(table["role"] != "bound")
+    increment = table["increment"].where(table["role"] != "bound")
+    out = pd.DataFrame(
+        {
+            "case": table["case"],
+            "step": table["label"],
+            "cells": table["nodes"],
+            "dt (ns)": _cells(table["dt_s"] * 1e9, "{:.3g}"),
+            "status": table["status"],
+            "last change (%)": _cells(table["last_change"] * _PCT, "{:.2g}"),
+            "effect (%)": _cells(table["effect"] * _PCT, "{:+.2f}"),
+            "tip-depth effect (%)": _cells(table["tip_effect"] * _PCT, "{:+.2f}"),
+            "share (%)": _cells(share * _PCT, "{:.1f}"),
+            "increment (%)": _cells(increment * _PCT, "{:+.1f}"),
+            "survival (%)": _cells(table["survival"] * _PCT, "{:.0f}"),
+        }
+    )
+    return html_table(out)
+
+
+def sawtooth_html(saw: pd.DataFrame) -> str:
+    """The table of :func:`analysis.decomposition.sawtooth_table` for the chapter (dt in ns, the
+    dynamic load change in %)."""
+    out = saw.assign(
+        dt_s=_cells(saw["dt_s"] * 1e9, "{:.3g}"),
+        odd_even_load=_cells(saw["odd_even_load"] * _PCT, "{:+.2g}"),
+    )
+    return html_table(
+        out.rename(columns={"dt_s": "dt (ns)", "odd_even_load": "dynamic load change (%)"})
+    )
