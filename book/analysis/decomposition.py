@@ -368,6 +368,7 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
         c, t = f"decomp_c{n}", g.set_index("step")
         out[f"{c}_v"] = t["striking_velocity_m_s"].iloc[0]
         out[f"{c}_nodes"] = int(t["nodes"].max())
+        out[f"{c}_dt_ns"] = 1e9 * t.loc["printed", "dt_s"]
         out[f"{c}_a_mm"] = 1e3 * case(n).projectile.radius
         for key, row in t.iterrows():
             out[f"{c}_{key}_status"] = row["status"]

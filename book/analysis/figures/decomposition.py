@@ -116,16 +116,16 @@ def _cells(values, spec: str) -> list[str]:
 
 
 def steps_html(table: pd.DataFrame) -> str:
-    """The steps table for the chapter: case, step, numerics, status, effects and shares in %
-    (blank where a step is not quoted; the bound has a survival instead of a share)."""
+    """The steps table for the chapter: case, step, status, effects and shares in % (blank where
+    a step is not quoted; the bound has a survival instead of a share). Every step is quoted at
+    the same finest level, so the numerics are left to the caption (narrow enough for the
+    column at 1280 px)."""
     share = table["share"].where(table["role"] != "bound")
     increment = table["increment"].where(table["role"] != "bound")
     out = pd.DataFrame(
         {
             "case": table["case"],
             "step": table["label"],
-            "cells": table["nodes"],
-            "dt (ns)": _cells(table["dt_s"] * 1e9, "{:.3g}"),
             "status": table["status"],
             "last change (%)": _cells(table["last_change"] * _PCT, "{:.2g}"),
             "effect (%)": _cells(table["effect"] * _PCT, "{:+.2f}"),
