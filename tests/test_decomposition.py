@@ -184,3 +184,19 @@ def test_ladder_is_legible_on_a_phone():
     plt.close(fig)
     assert min(sizes) >= rc_min_font_pt()
     assert phone_font_px(min(sizes), width, dpi) >= PHONE_MIN_FONT_PX
+
+
+def test_breakdown_velocity_brackets_the_change_of_validity():
+    """At the coarsest level the bisection ends with a valid run below and an invalid one above,
+    within V_TOL, both above the fastest shot."""
+    from replicate import procedure, simulate
+    from replicate.cases import case
+
+    cut = d.breakdown_velocity((3, 0))
+    assert d.fastest_shot(3) <= cut["valid_to_m_s"] < cut["invalid_from_m_s"]
+    assert cut["invalid_from_m_s"] - cut["valid_to_m_s"] <= d.V_TOL
+    num, opts = d.level_numerics("paper", 0)
+    below = simulate(case(3), cut["valid_to_m_s"], scheme="paper", numerics=num, **opts)
+    above = simulate(case(3), cut["invalid_from_m_s"], scheme="paper", numerics=num, **opts)
+    assert below.valid and not above.valid
+    assert above.reason == cut["reason"] != "stopped" and cut["reason"] in procedure.REASONS

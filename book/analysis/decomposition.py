@@ -164,7 +164,7 @@ def odd_even_load(nose: Nose, last: int = SAWTOOTH_WINDOW) -> float:
 def run_step(task) -> dict:
     """One step at one level: the run with abrasion and its rigid twin (same scheme, options and
     numerics). ``task`` is ``(case_number, velocity_m_s, step_key, level)``; returns a row of
-    :func:`runs`."""
+    :func:`compute`'s ``"runs"``."""
     n, v, key, level = task
     step = STEP[key]
     num, opts = level_numerics(step.scheme, level)
@@ -346,20 +346,18 @@ def sawtooth_table(runs: pd.DataFrame) -> pd.DataFrame:
     increments over the last :data:`SAWTOOTH_WINDOW` segments; a zigzag gives 19),
     ``staircase`` (of the second differences: alternately long and short steps give 18) and
     ``odd_even_load`` (:func:`odd_even_load`)."""
-    junctions = {"printed": "printed", "pinned": "pinned", "loaded": "loaded"}
-    sel = runs[runs["step"].isin(junctions)].copy()
-    sel["junction"] = sel["step"].map(junctions)
+    junctions = ["printed", "pinned", "loaded"]  # the step keys of the junction options
+    sel = runs[runs["step"].isin(junctions)].rename(columns={"step": "junction"})
+    sel["junction"] = pd.Categorical(sel["junction"], junctions, ordered=True)
     cols = ["case", "junction", "nodes", "dt_s", "sawtooth", "staircase", "odd_even_load"]
-    order = {k: i for i, k in enumerate(junctions)}
-    return sel.sort_values(
-        ["case", "junction", "nodes"], key=lambda c: c.map(order) if c.name == "junction" else c
-    )[cols].reset_index(drop=True)
+    out = sel.sort_values(["case", "junction", "nodes"])[cols].reset_index(drop=True)
+    return out.astype({"junction": str})
 
 
 def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> dict:
     """The numbers the chapter quotes, keyed ``decomp_*`` for myst-nb glue, at 3 significant
-    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4). Effects are given as how much shallower than rigid,
-    in percent (``decomp_c3_printed_pct`` = -100 effect); shares, increments and survivals in
+    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4). Effects are
+    given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` = -100 effect); shares, increments and survivals in
     percent; ``_factor``: a step's effect over the printed scheme's; radii in mm; velocities in
     m/s. A step that is not quoted has no key (so a prose
     that quotes it fails to build), only its status and ``_change_pct`` (the last change)."""
