@@ -130,7 +130,8 @@ def effect(depth, rigid):
 def level_numerics(scheme: str, level: int):
     """``(Numerics, options)`` of numerics ``level``: cells doubled per level from 128
     (:func:`replicate.convergence.refined_numerics`) and the step halved with them. The paper
-    scheme is explicit with a fixed dt, so its dt is halved too (at fixed dt, 2048 nodes fold);
+    scheme is explicit with a fixed dt, so its dt is halved too (measured at the case-3 shot: at
+    the default dt, 2048 segments fold under the tip rules and the loaded junction);
     the admissible scheme's step is set by its CFL number at these shots, which halves it."""
     num, opts = refined_numerics("nodes", level, scheme=scheme)
     if scheme == "paper":
