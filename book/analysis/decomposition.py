@@ -357,11 +357,14 @@ def sawtooth_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> dict:
     """The numbers the chapter quotes, keyed ``decomp_*`` for myst-nb glue, at 3 significant
-    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4). Effects are
-    given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` = -100 effect); shares, increments and survivals in
-    percent; ``_factor``: a step's effect over the printed scheme's; radii in mm; velocities in
-    m/s. A step that is not quoted has no key (so a prose
-    that quotes it fails to build), only its status and ``_change_pct`` (the last change)."""
+    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4).
+
+    Effects are given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` =
+    -100 effect); shares, increments and survivals in percent; ``_factor``: a step's effect over
+    the printed scheme's; radii in mm; velocities in m/s. A step that is not quoted has no key
+    (so prose that quotes it fails to build), only its ``_status`` and ``_change_pct`` (the last
+    change).
+    """
     out = {"decomp_rtol_pct": 100 * RTOL, "decomp_window": SAWTOOTH_WINDOW}
     for n, g in table.groupby("case", sort=True):
         c, t = f"decomp_c{n}", g.set_index("step")
