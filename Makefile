@@ -55,7 +55,7 @@ notebooks: $(STAMP)
 	$(PY) scripts/execute_notebooks.py book
 
 bench: $(STAMP)
-	$(PY) benchmarks/run.py
+	$(PY) benchmarks/bench.py
 
 clean:
 	rm -rf _build .pytest_cache .hypothesis

@@ -1,34 +1,19 @@
-"""A straightforward transcription of the paper's procedure, Eqs. (8)-(22), in plain Python.
+"""The paper's procedure, Eqs. (8)-(22), transcribed in plain Python: the speed baseline of
+``make bench`` and an oracle of ``replicate``'s ``scheme="paper"`` (``tests/test_baseline.py``).
 
-This is the speed baseline and an independent cross-check of ``replicate``'s ``scheme="paper"``:
-one loop over time steps, inner loops over the contour nodes, scalars from the :mod:`math`
-module and Python lists, the way the paper's MATLAB procedure reads. No numpy, no numba.
-
-The numerics are exactly those of ``scheme="paper"`` (``replicate.schemes.paper``):
-
-* the nose contour has J segments, nodes j = 0 (tip) .. J (shank junction), equally spaced in h
-  from h = 0 to h = l, with r_j on the intact tangent ogive and r_J = a;
-* Eq. (16) with both differences at the same time level: theta_j = arctan(dr/dh) of segment j
-  (pi/2 with the sign of dr for a zero-length dh, 0 for a zero-length segment);
-* Eqs. (11)-(12): the angle at a node is the mean of the two segments meeting there; at the tip
-  the other segment is the mirror image of the first (angle -theta_0), at the junction the shank
-  (angle 0);
-* Eq. (13) with Vz = 0 giving v_a = 0; Eqs. (14)-(15) with r clipped at 0 (a node never crosses
-  the axis); the junction node keeps r = a (it slides along the shank by Eq. (15) only);
-* Eq. (18) with the frustum volume (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j) rho_p per
-  segment plus the shank mass (m0 minus the initial frustum mass), less the shank length the
-  junction has receded along (pi a^2 (h_J - l) rho_p);
-* a_0 = 0; the deceleration is constant over a step; the step in which Vz would become negative
-  is shortened to end at Vz = 0;
-* no step ends past t_max;
-* after each step the run ends, in this order, if the contour has folded (h decreasing along it,
-  or r outside [0, a]: "folded contour"), if the axial force is not positive while Vz > 0
-  ("thrust"), if the mass has grown by more than 1e-12 m0 ("mass gain"), if every node but the
-  junction is within 1 % of a from the axis while Vz > 0 ("collapsed while moving"); then when
-  Vz = 0 ("stopped"), when a node reaches the tail or the mass is used up ("nose exhausted"), at
-  t >= t_max ("time limit") or after max_steps steps ("step limit").
-
-Everything is SI: m, kg, s, m/s, Pa.
+One loop over the time steps, inner loops over the contour nodes, :mod:`math` and lists, the way
+the paper's MATLAB procedure reads; no numpy, no numba. The numerics are those of the paper
+scheme: J segments, nodes j = 0 (tip) .. J (junction) equally spaced in h on the intact tangent
+ogive; Eq. (16) at one time level, theta = arctan(dr/dh) of each segment; the angle at a node the
+mean of its two segments' (at the tip the mirror image of the first, at the junction the shank's
+0), Eqs. (11)-(12); Eq. (13) with v_a = 0 once Vz = 0; Eqs. (14)-(15) with r clipped at the axis
+and the junction kept at r = a; Eq. (18) as frustums plus the shank, less the shank length the
+junction has receded along; a_0 = 0, a constant deceleration per step, the last step shortened to
+end at Vz = 0, no step past t_max. After each step the run ends, in this order, on a folded contour
+(h decreasing, or r outside [0, a]), a non-positive axial force while Vz > 0 ("thrust"), a mass
+gain above 1e-12 m0, every node but the junction within 1 % of a from the axis while Vz > 0
+("collapsed while moving"); then at Vz = 0 ("stopped"), a node at the tail or no mass left ("nose
+exhausted"), t >= t_max ("time limit") or max_steps ("step limit"). Everything is SI.
 """
 
 from __future__ import annotations
@@ -36,35 +21,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-REASONS = (
-    "stopped",
-    "nose exhausted",
-    "time limit",
-    "step limit",
-    "folded contour",
-    "thrust",
-    "mass gain",
-    "collapsed while moving",
-)
-
 
 @dataclass
 class BaselineResult:
-    """Outcome of :func:`simulate`: final values, histories (lists) and the final contour.
-
-    Attributes
-    ----------
-    depth : float
-        Depth of penetration z in m.
-    mass_loss : float
-        (m0 - m_final) / m0, a fraction.
-    reason : str
-    steps : int
-    t, z, v, a, m : list of float
-        Histories of time (s), depth (m), velocity (m/s), deceleration (m/s^2, positive), mass (kg).
-    r, h : list of float
-        Final node radii and axial positions in m, tip to junction.
-    """
+    """Outcome of :func:`simulate`: depth (m), mass_loss ((m0 - m) / m0), reason, steps; the
+    histories t (s), z (m), v (m/s), a (deceleration, m/s^2, positive), m (kg) as lists; the final
+    node radii r and axial positions h (m), tip to junction."""
 
     depth: float
     mass_loss: float
@@ -111,37 +73,13 @@ def simulate(
     t_max=0.1,
     max_steps=2_000_000,
 ):
-    """Run Eqs. (8)-(22) for one striking velocity.
+    """Run Eqs. (8)-(22) for one striking velocity ``velocity`` (m/s).
 
-    Parameters
-    ----------
-    projectile : replicate.Projectile
-        Only its attributes are read: mass (kg), diameter (m), crh, length (m), density (kg/m^3),
-        yield_strength (Pa).
-    target : replicate.Target
-        density (kg/m^3) and mohs.
-    velocity : float
-        Striking velocity Vs in m/s.
-    forcing : replicate.Forcing
-        A (Pa), B (Pa s/m), C (kg/m^3) of Eq. (17).
-    abrasion : bool
-        False keeps the nose intact (v_a = 0).
-    p, q : float
-        Constants of Eq. (2).
-    friction : float
-        mu of Eqs. (13) and (19).
-    dt : float
-        Time step Delta t in s (Eq. (22)).
-    nodes : int
-        Number of contour segments J.
-    t_max : float
-        Time limit in s.
-    max_steps : int
-        Step limit.
-
-    Returns
-    -------
-    BaselineResult
+    Reads only the attributes of ``projectile`` (mass, diameter, crh, length, density,
+    yield_strength), ``target`` (density, mohs) and ``forcing`` (A, B, C of Eq. (17)); ``p``, ``q``
+    are Eq. (2)'s constants, ``friction`` is mu of Eqs. (13) and (19), ``dt`` the step (s),
+    ``nodes`` the number of segments J, ``t_max`` (s) and ``max_steps`` the limits. Returns a
+    :class:`BaselineResult`.
     """
     mu = friction
     A, B, C = forcing.A, forcing.B, forcing.C
@@ -223,33 +161,33 @@ def simulate(
 
         folded = any(h[j + 1] < h[j] for j in range(J)) or min(r) < 0.0 or max(r) > a_shank
         if folded:
-            reason = 4
+            reason = "folded contour"
             break
         if v > 0.0 and force <= 0.0:
-            reason = 5
+            reason = "thrust"
             break
         if mass > mass_before + 1e-12 * m0:
-            reason = 6
+            reason = "mass gain"
             break
         if v > 0.0 and max(r[:J]) < 0.01 * a_shank:
-            reason = 7
+            reason = "collapsed while moving"
             break
         if v <= 0.0:
-            reason = 0
+            reason = "stopped"
             break
         if max(h) >= projectile.length or mass <= 0.0:
-            reason = 1
+            reason = "nose exhausted"
             break
         if t >= t_max:
-            reason = 2
+            reason = "time limit"
             break
         if steps >= max_steps:
-            reason = 3
+            reason = "step limit"
             break
     return BaselineResult(
         depth=z,
         mass_loss=1.0 - mass / m0,
-        reason=REASONS[reason],
+        reason=reason,
         steps=steps,
         t=T,
         z=Z,

@@ -1,14 +1,15 @@
 """Re-execute the book's notebooks in place, in this environment, with stable metadata.
 
 Usage:
-    python scripts/execute_notebooks.py [book/ | NOTEBOOK.ipynb ...]          (write)
-    python scripts/execute_notebooks.py --check [book/ | NOTEBOOK.ipynb ...]  (compare, write nothing)
+    python scripts/execute_notebooks.py [--jobs N] [book/ | NOTEBOOK.ipynb ...]          (write)
+    python scripts/execute_notebooks.py [--jobs N] --check [book/ | NOTEBOOK.ipynb ...]  (compare)
 
 Each notebook runs top to bottom in a fresh "python3" kernel with book/ as the working directory
 (so book/matplotlibrc applies), execution counts come out as 1..N, and volatile metadata
 (timestamps, interpreter version) is removed so that an unchanged notebook re-executes to an
 unchanged file. The notebook metadata kept are the kernelspec and the book's own "replicate" entry
-(the typed-numbers list of tests/test_prose_numbers.py).
+(the typed-numbers list of tests/test_prose_numbers.py). ``--jobs N`` executes N notebooks at a
+time, each in its own worker process and kernel; the files written are the same as with one.
 
 A code cell tagged "install-package" gets the source of INSTALL_CELL, with the repository URL and
 branch of _config.yml: the chapter's first (hidden) cell, which pip-installs the package when the
@@ -16,11 +17,11 @@ chapter runs where it is missing (Binder, Colab) and does nothing, printing noth
 installed (make book, nbval).
 
 --check executes into memory and compares with the committed file: it exits 1 at the first
-notebook that differs, naming the first differing cell and field, or whose execution rewrites a
-file of book/figures/ (the CSV downloads); outputs of cells tagged nbval-ignore-output (machine
-facts) are not compared, as under nbval. It runs in a scratch copy of book/ and writes
-nothing to the working tree. So CI can require that the
-committed outputs are the executor's own (`make notebooks` then leaves `git status` clean).
+notebook (in path order) that differs, naming the first differing cell and field, or whose
+execution rewrites a file of book/figures/ (the CSV downloads); outputs of cells tagged
+nbval-ignore-output (machine facts) are not compared, as under nbval. It runs in a scratch copy of
+book/ and writes nothing to the working tree, so CI can require that the committed outputs are the
+executor's own (`make notebooks` then leaves `git status` clean).
 
 Stops with the notebook's name and the error on the first failing cell.
 """
@@ -35,6 +36,7 @@ import shutil
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import nbformat
@@ -81,50 +83,39 @@ def install_cell_source(config: Path = ROOT / "_config.yml") -> str:
 
 
 def clean(nb: nbformat.NotebookNode) -> None:
-    """Drop metadata that changes from run to run; merge stream outputs that arrived in pieces."""
+    """Drop metadata that changes from run to run; join consecutive stdout (or stderr) outputs,
+    since how a print is split depends on timing."""
     kept = {k: nb.metadata[k] for k in KEPT_METADATA if k in nb.metadata}
     nb.metadata = {"kernelspec": KERNELSPEC, "language_info": {"name": "python"}, **kept}
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
         cell.metadata.pop("ExecuteTime", None)
         if cell.cell_type == "code":
-            cell.outputs = coalesce_streams(cell.outputs)
+            merged = []
+            for out in cell.outputs:
+                prev = merged[-1] if merged else None
+                if (
+                    prev
+                    and out.output_type == prev.output_type == "stream"
+                    and out.name == prev.name
+                ):
+                    prev.text += out.text
+                else:
+                    merged.append(out)
+            cell.outputs = merged
 
 
-def coalesce_streams(outputs: list) -> list:
-    """Join consecutive stdout (or stderr) outputs: how a print is split depends on timing."""
-    merged = []
-    for out in outputs:
-        if (
-            out.output_type == "stream"
-            and merged
-            and merged[-1].output_type == "stream"
-            and merged[-1].name == out.name
-        ):
-            merged[-1].text += out.text
-        else:
-            merged.append(out)
-    return merged
-
-
-def executed(path: Path, workdir: Path | None = None) -> tuple[nbformat.NotebookNode, float]:
-    """The notebook at `path` executed in memory (in `workdir`, default its folder) and cleaned,
-    and the seconds it took."""
+def executed(path: Path, workdir: Path | None = None) -> nbformat.NotebookNode:
+    """The notebook at `path` executed in memory (in `workdir`, default its folder) and cleaned."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata["kernelspec"] = KERNELSPEC
-    install = install_cell_source()
     for cell in nb.cells:
         if cell.cell_type == "code" and INSTALL_TAG in cell.metadata.get("tags", []):
-            cell.source = install
-    start = time.perf_counter()
-    NotebookClient(
-        nb,
-        timeout=600,
-        kernel_name="python3",
-        resources={"metadata": {"path": str(workdir or path.parent)}},
-    ).execute()
+            cell.source = install_cell_source()
+    resources = {"metadata": {"path": str(workdir or path.parent)}}
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources=resources).execute()
     clean(nb)
-    return nb, time.perf_counter() - start
+    return nb
 
 
 def first_difference(committed: str, fresh: str) -> str:
@@ -139,22 +130,17 @@ def first_difference(committed: str, fresh: str) -> str:
     if nbformat.writes(old) == nbformat.writes(new):
         return ""
     where = "the notebook's metadata or format"
+    if len(old.cells) != len(new.cells):
+        where = f"number of cells: {len(old.cells)} committed, {len(new.cells)} executed"
+    fields = ("cell_type", "source", "metadata", "execution_count", "outputs")
     for i, (a, b) in enumerate(zip(old.cells, new.cells)):
-        for name in ("cell_type", "source", "metadata", "execution_count", "outputs"):
-            if a.get(name) != b.get(name):
-                where = f"cell {i} ({a.cell_type}), field {name!r}"
-                break
-        else:
-            continue
-        break
-    else:
-        if len(old.cells) != len(new.cells):
-            where = f"number of cells: {len(old.cells)} committed, {len(new.cells)} executed"
-    lines = difflib.unified_diff(
-        committed.splitlines(), fresh.splitlines(), "committed", "executed", n=0, lineterm=""
-    )
-    diff = [ln for ln in lines if not ln.startswith(("---", "+++", "@@"))][:6]
-    return where + "\n" + "\n".join(ln[:200] for ln in diff)
+        name = next((f for f in fields if a.get(f) != b.get(f)), None)
+        if name:
+            where = f"cell {i} ({a.cell_type}), field {name!r}"
+            break
+    lines = difflib.unified_diff(committed.splitlines(), fresh.splitlines(), n=0, lineterm="")
+    diff = [ln[:200] for ln in lines if not ln.startswith(("---", "+++", "@@"))][:6]
+    return where + "\n" + "\n".join(diff)
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:
@@ -173,54 +159,58 @@ def scratch_copy(book: Path, tmp: Path) -> Path:
     return tmp / book.name
 
 
+def process(path: Path, check: bool) -> str | None:
+    """Execute one notebook (write it, or with `check` compare it); None or the error message."""
+    start = time.perf_counter()
+    try:
+        if not check:
+            nbformat.write(executed(path), path)
+            print(f"executed {path} in {time.perf_counter() - start:.1f} s", flush=True)
+            return None
+        with tempfile.TemporaryDirectory() as tmp:
+            workdir = scratch_copy(path.parent, Path(tmp))
+            before = snapshot(workdir / "figures")
+            nb = executed(path, workdir)
+            after = snapshot(workdir / "figures")
+    except CellExecutionError as exc:
+        return f"error: {path} failed:\n{exc}"
+    changed = sorted(f for f in before.keys() | after.keys() if before.get(f) != after.get(f))
+    if changed:
+        return (
+            f"error: re-executing {path} rewrites {', '.join(changed)} in book/figures/ "
+            "(run `make notebooks` and commit)"
+        )
+    fresh = nbformat.writes(nb)
+    diff = first_difference(path.read_text(encoding="utf-8"), fresh + "\n" * (fresh[-1:] != "\n"))
+    if diff:
+        return (
+            f"error: {path} differs from its re-execution (run `make notebooks` and commit): "
+            f"first difference in {diff}"
+        )
+    print(f"checked {path} in {time.perf_counter() - start:.1f} s: identical to its re-execution")
+    return None
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("targets", nargs="*", type=Path, default=[Path("book")])
     parser.add_argument(
         "--check", action="store_true", help="compare with the committed files, write nothing"
     )
+    parser.add_argument("--jobs", type=int, default=1, help="notebooks executed at a time")
     args = parser.parse_args(argv)
+    if args.jobs < 1:
+        parser.error(f"--jobs must be a positive integer, got {args.jobs}")
     os.environ.pop("MPLBACKEND", None)  # figures must come out inline (image/png)
-    targets = args.targets or [Path("book")]
-    paths = sorted(p for t in targets for p in (t.glob("*.ipynb") if t.is_dir() else [t]))
-    for path in paths:
-        try:
-            if args.check:
-                with tempfile.TemporaryDirectory() as tmp:
-                    workdir = scratch_copy(path.parent, Path(tmp))
-                    before = snapshot(workdir / "figures")
-                    nb, seconds = executed(path, workdir)
-                    after = snapshot(workdir / "figures")
-            else:
-                nb, seconds = executed(path)
-        except CellExecutionError as exc:
-            print(f"error: {path} failed:\n{exc}", file=sys.stderr)
-            return 1
-        if args.check:
-            changed = sorted(
-                f for f in before.keys() | after.keys() if before.get(f) != after.get(f)
-            )
-            if changed:
-                print(
-                    f"error: re-executing {path} rewrites {', '.join(changed)} in book/figures/ "
-                    "(run `make notebooks` and commit)",
-                    file=sys.stderr,
-                )
+    paths = sorted(p for t in args.targets for p in (t.glob("*.ipynb") if t.is_dir() else [t]))
+    with ProcessPoolExecutor(args.jobs) as pool:
+        # one job: in this process, stopping at the first failure; more: the first in path order
+        run = map if args.jobs == 1 else pool.map
+        for error in run(process, paths, [args.check] * len(paths)):
+            if error:
+                print(error, file=sys.stderr)
+                pool.shutdown(cancel_futures=True)
                 return 1
-            fresh = nbformat.writes(nb)
-            fresh += "" if fresh.endswith("\n") else "\n"  # as nbformat.write ends the file
-            diff = first_difference(path.read_text(encoding="utf-8"), fresh)
-            if diff:
-                print(
-                    f"error: {path} differs from its re-execution (run `make notebooks` and "
-                    f"commit): first difference in {diff}",
-                    file=sys.stderr,
-                )
-                return 1
-            print(f"checked {path} in {seconds:.1f} s: identical to its re-execution")
-        else:
-            nbformat.write(nb, path)
-            print(f"executed {path} in {seconds:.1f} s")
     return 0
 
 

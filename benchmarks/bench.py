@@ -1,0 +1,328 @@
+"""``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
+
+It measures what the performance appendix reports, for the paper's case 3 at 1000 m/s with
+abrasion unless said otherwise, through the public API (``replicate.simulate``, ``sweep``,
+``Numerics(dt=, nodes=)``) with every scheme's default options: the cold start (fresh processes,
+an empty numba cache, then the cache filled); one run of each scheme, the paper scheme against the
+plain-Python baseline (``benchmarks/baseline.py``) at the same dt and nodes; the ``rp.sweep``
+calls behind Figs. 4 and 5; work-precision over dt; the default run's error at the check points
+against references extrapolated in the node count; the cost's growth in nodes and steps.
+
+Run times are CPU times of this single-threaded process (``time.process_time``) from
+:class:`timeit.Timer` (calls per repeat from ``autorange``, gc off), medians of repeats; the
+package and the baseline are timed in turn within every repeat and compared as a ratio. Cold
+starts are wall times. No test asserts a timing. ``results.json`` records the commit and a hash
+of the timed code (:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+import timeit
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "benchmarks"), str(ROOT / "book")]
+import baseline  # benchmarks/ and book/ are not packages: found on sys.path
+from analysis.figures.depth import FIG5_VELOCITIES
+from analysis.figures.mass_loss import FIG4_VELOCITIES
+
+import replicate as rp
+from replicate.convergence import extrapolate
+from replicate.schemes import SCHEMES
+
+OUT = ROOT / "benchmarks" / "results.json"
+REPEATS, SERIES_REPEATS, COLD_REPEATS = 5, 3, 3
+CASE, VELOCITY, NODES = 3, 1000.0, 128  # the single run and the work-precision series (m/s)
+RATIO = 2.0  # refinement ratio of every series
+DTS = {  # s, coarsest first, around each scheme's default step
+    "paper": [8e-6 / RATIO**k for k in range(8)],
+    "godunov": [1.6e-4 / RATIO**k for k in range(13)],
+}
+SPACE_NODES, SPACE_DT = [16, 32, 64, 128, 256, 512], 2.5e-7  # s
+CHECK_VELOCITIES = [200.0, 1000.0, 1500.0]  # m/s
+case = functools.cache(rp.case)  # the paper's cases, loaded once (outside every timing)
+SCALE_NODES, SCALE_DT = [16, 32, 64, 128, 256, 512, 1024], 1e-6  # s (the baseline: up to 256)
+
+
+def kernel_modules() -> list[str]:
+    """The modules the timed code is built from: the baseline, that of ``simulate`` and ``sweep``,
+    each scheme's in the registry :data:`replicate.schemes.SCHEMES` and, transitively, every
+    ``replicate`` module whose objects they use. Other files may change or move freely."""
+    todo = [rp.simulate.__module__, rp.sweep.__module__, *(s.__module__ for s in SCHEMES.values())]
+    todo.append(baseline.__name__)
+    seen = set()
+    while todo:
+        name = todo.pop()
+        if name not in seen:
+            seen.add(name)
+            for value in vars(sys.modules[name]).values():
+                used = getattr(value, "__name__" if type(value) is type(sys) else "__module__", "")
+                if isinstance(used, str) and used.partition(".")[0] == "replicate":
+                    todo.append(used)
+    return sorted(seen)
+
+
+def kernel_sha256() -> str:
+    """SHA-256 of the :func:`kernel_modules`' names and sources (not their paths)."""
+    digest = hashlib.sha256()
+    for name in kernel_modules():
+        digest.update(name.encode() + b"\0" + Path(sys.modules[name].__file__).read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def provenance() -> dict:
+    """The commit, the kernel modules, :func:`kernel_sha256` and which of the kernel modules'
+    files differ from the commit."""
+    files = [sys.modules[name].__file__ for name in kernel_modules()]
+
+    def git(*args):
+        done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
+        return done.stdout.splitlines()
+
+    return {
+        "commit": git("rev-parse", "HEAD")[0],
+        "kernel_modules": kernel_modules(),
+        "kernel_sha256": kernel_sha256(),
+        "kernels_uncommitted": [line[3:] for line in git("status", "--porcelain", "--", *files)],
+    }
+
+
+def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) -> dict:
+    """Seconds per call of each of ``calls`` (name -> function), timed in turn within every
+    repeat: ``{name: {"s": median, "samples_s": [one per repeat]}}``."""
+    timers = {k: timeit.Timer(f, timer=clock) for k, f in calls.items()}
+    loops = {k: number or t.autorange()[0] for k, t in timers.items()}
+    samples = {k: [] for k in calls}
+    for _ in range(repeats):
+        for k, t in timers.items():
+            samples[k].append(t.timeit(loops[k]) / loops[k])
+    return {k: {"s": float(np.median(s)), "samples_s": s} for k, s in samples.items()}
+
+
+def cpu_s(call, repeats=SERIES_REPEATS) -> float:
+    return measure({"run": call}, repeats)["run"]["s"]
+
+
+def run(n, v, scheme="godunov", abrasion=True, fn=rp.simulate, **numerics):
+    """``fn`` (:func:`replicate.simulate` or ``sweep``) of paper case ``n`` at ``v`` m/s."""
+    c, num = case(n), rp.Numerics(**numerics) if numerics else None
+    kw = {"forcing": c.forcing, "abrasion": abrasion, "scheme": scheme, "numerics": num}
+    return fn(c.projectile, c.target, v, **kw)
+
+
+def base(v=VELOCITY, **numerics):
+    c = case(CASE)
+    return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
+
+
+def row(res, **extra) -> dict:
+    keys = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}
+    return extra | {k: getattr(res, a) for k, a in keys.items()} | {"valid": bool(res.valid)}
+
+
+def add_errors(r: dict, ref: dict) -> dict:
+    """Adds ``depth_m_error`` and ``mass_loss_error`` of ``r`` against ``ref`` (relative)."""
+    return r.update({q + "_error": abs(r[q] / ref[q]["value"] - 1) for q in ref}) or r
+
+
+def reference(rows: list[dict]) -> dict:
+    """The reference of ``depth_m`` and ``mass_loss`` over ``rows`` (coarsest first), extrapolated
+    with the book's :func:`~replicate.convergence.extrapolate`; adds each row's errors."""
+    ref = {}
+    for q in ("depth_m", "mass_loss"):
+        ex = extrapolate([r[q] for r in rows], RATIO)
+        order = None if np.isnan(ex.order) else ex.order
+        ref[q] = {"value": ex.value, "status": ex.status, "order": order}
+    for r in rows:
+        add_errors(r, ref)
+    return ref
+
+
+def slope(x, y) -> float:
+    """Least-squares exponent of y against x (log-log)."""
+    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+
+
+COLD = """import json, sys, time
+t0 = time.perf_counter()
+import replicate as rp
+t = [time.perf_counter()]
+c = rp.case(3)
+t.append(time.perf_counter())
+for _ in range(2):
+    rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme=sys.argv[1])
+    t.append(time.perf_counter())
+print(json.dumps({"import_s": t[0] - t0, "first_call_s": t[2] - t[1], "second_call_s": t[3] - t[2]}))
+"""
+
+
+def cold_start() -> dict:
+    """Per scheme: a fresh process with an empty numba cache, then one with that cache filled."""
+    env = dict(os.environ, PYTHONPATH=str(Path(rp.__file__).parents[1]))
+    runs = {s: {"empty_cache": [], "filled_cache": []} for s in SCHEMES}
+    for _ in range(COLD_REPEATS):
+        for scheme, out in runs.items():
+            with tempfile.TemporaryDirectory() as cache:
+                for key in out:
+                    cmd, env["NUMBA_CACHE_DIR"] = [sys.executable, "-c", COLD, scheme], cache
+                    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+                    out[key].append(json.loads(done.stdout))
+    median = {q: np.median for q in ("import_s", "first_call_s", "second_call_s")}
+    return {
+        s: {k: {q: float(f([r[q] for r in rs])) for q, f in median.items()} for k, rs in o.items()}
+        for s, o in runs.items()
+    }
+
+
+def single_run() -> dict:
+    """One run of each scheme at its defaults, and the baseline at the paper scheme's dt and
+    nodes, timed in turn."""
+    dt, nodes = float(run(CASE, VELOCITY, "paper").t[1]), rp.Numerics().nodes  # Eq. (22)'s step
+    calls = {
+        "paper": lambda: run(CASE, VELOCITY, "paper"),
+        "baseline": lambda: base(dt=dt, nodes=nodes),
+        "godunov": lambda: run(CASE, VELOCITY),
+    }
+    timed, runs = measure(calls), {k: f() for k, f in calls.items()}
+    out = {"paper_dt_s": dt, "nodes": nodes, "valid": {s: bool(runs[s].valid) for s in SCHEMES}}
+    for k, a in {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}.items():
+        out[k] = {s: getattr(r, a) for s, r in runs.items()}
+    out["cpu_s"] = {k: t["s"] for k, t in timed.items()}
+    out["samples_s"] = {k: t["samples_s"] for k, t in timed.items()}
+    return out
+
+
+def figure_sweeps() -> list[tuple]:
+    """The ``rp.sweep`` calls of the book's Figs. 4 (mass loss with abrasion, both schemes) and 5
+    (rigid depth, default scheme; depth with abrasion, both schemes), as (figure, case, scheme,
+    abrasion, velocities in m/s)."""
+    kinds = (
+        [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)] + [(5, s, True) for s in SCHEMES]
+    )
+    v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
+    return [(f, n, s, a, v[f]) for n in (3, 5) for f, s, a in kinds]
+
+
+def sweeps() -> dict:
+    calls = figure_sweeps()
+
+    def every(scheme):
+        return [run(n, v, s, a, rp.sweep) for _, n, s, a, v in calls if s == scheme]
+
+    timed = measure({s: lambda s=s: every(s) for s in SCHEMES}, number=1)
+    out = {"cpu_s": {s: t["s"] for s, t in timed.items()}, "runs": {}, "invalid_runs": {}}
+    for s in SCHEMES:
+        out["runs"][s] = sum(len(c[-1]) for c in calls if c[2] == s)
+        out["invalid_runs"][s] = int(sum((~r["valid"]).sum() for r in every(s)))
+    out["runs_per_figure"] = {f: sum(len(c[-1]) for c in calls if c[0] == f) for f in (4, 5)}
+    return out
+
+
+def work_precision(single: dict) -> dict:
+    """Each scheme over :data:`DTS` at 128 nodes, and its default run, against the reference
+    extrapolated in dt; the exponent of the cost per run in the number of steps (>= 500)."""
+    out = {}
+    for s, dts in DTS.items():
+        rows = []
+        for dt in dts:
+            cpu = cpu_s(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES))
+            rows.append(row(run(CASE, VELOCITY, s, dt=dt, nodes=NODES), dt_s=dt, cpu_s=cpu))
+        ref = reference(rows)
+        default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
+        big = [r for r in rows if r["steps"] >= 500]
+        exponent = slope([r["steps"] for r in big], [r["cpu_s"] for r in big])
+        out[s] = {"rows": rows, "reference": ref, "default": add_errors(default, ref)}
+        out[s]["steps_exponent"] = exponent
+    return out
+
+
+def spatial() -> list[dict]:
+    """The default run at the check points (cases 3 and 5 at :data:`CHECK_VELOCITIES`) against
+    the reference extrapolated in the node count from runs over :data:`SPACE_NODES` at
+    :data:`SPACE_DT` (which it carries), and the rigid run at 1500 m/s against the exact depth."""
+    points = []
+    for n in (3, 5):
+        c = case(n)
+        for v in CHECK_VELOCITIES:
+            rows = [row(run(n, v, dt=SPACE_DT, nodes=k), nodes=k) for k in SPACE_NODES]
+            ref = reference(rows)
+            point = row(run(n, v), case=n, velocity_m_s=v, rows=rows, reference=ref)
+            point["mass_loss_exact"] = float(rp.mass_loss_exact(v, c.projectile, c.target))
+            points.append(add_errors(point, ref))
+        rigid = row(run(n, 1500.0, abrasion=False), case=n, velocity_m_s=1500.0, rigid=True)
+        exact = rp.rigid_depth(c.projectile, c.forcing, 1500.0)
+        rigid |= {"depth_m_error": abs(rigid["depth_m"] / exact - 1)}
+        points.append(rigid | {"mass_loss_error": abs(rigid["mass_loss"])})
+    return points
+
+
+def scaling() -> dict:
+    """CPU time per step against the node count at :data:`SCALE_DT`, with the power-law exponent
+    fitted over 64 nodes and more."""
+    out = {}
+    for impl in (*SCHEMES, "baseline"):
+        rows = []
+        for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
+
+            def call(n=n, impl=impl):
+                if impl == "baseline":
+                    return base(dt=SCALE_DT, nodes=n)
+                return run(CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n)
+
+            cpu, steps = cpu_s(call), call().steps
+            rows.append({"nodes": n, "steps": steps, "cpu_s": cpu, "cpu_s_per_step": cpu / steps})
+        big = [r for r in rows if r["nodes"] >= 64]
+        exponent = slope([r["nodes"] for r in big], [r["cpu_s_per_step"] for r in big])
+        out[impl] = {"rows": rows, "nodes_exponent": exponent}
+    return out
+
+
+def main() -> int:
+    start, record = time.perf_counter(), provenance()
+    cpu = [ln for ln in Path("/proc/cpuinfo").read_text().splitlines() if "model name" in ln]
+    res = {
+        "generated_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "provenance": record,
+        "machine": {
+            "cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown",
+            "cores": os.cpu_count(),
+            "python": platform.python_version(),
+            "versions": {p: metadata.version(p) for p in ("numpy", "numba", "llvmlite")},
+            "load_average_start": os.getloadavg()[0],
+        },
+        "case": CASE,
+        "velocity_m_s": VELOCITY,
+        "repeats": {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS},
+    }
+    for step in (cold_start, single_run, sweeps, spatial, scaling, work_precision):
+        print(f"{step.__name__} ...", flush=True)
+        res[step.__name__] = step(res["single_run"]) if step is work_precision else step()
+    res["machine"]["load_average_end"] = os.getloadavg()[0]
+    res["bench_s"] = time.perf_counter() - start
+    OUT.write_text(json.dumps(res, indent=1, allow_nan=False) + "\n")
+    print(f"wrote {OUT.relative_to(ROOT)} in {res['bench_s']:.0f} s")
+    cpu = res["single_run"]["cpu_s"]
+    for s in SCHEMES:
+        cold = res["cold_start"][s]["empty_cache"]["first_call_s"]
+        ratio = cpu["baseline"] / cpu[s]
+        print(f"{s}: cold start {cold:.2g} s, one run {cpu[s]:.2g} s, baseline/{s} {ratio:.0f}x")
+    if kernel_sha256() != record["kernel_sha256"]:
+        print("error: the kernel sources changed during the run: run make bench again")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
