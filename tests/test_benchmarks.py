@@ -91,7 +91,10 @@ def test_tables_and_figures_show_the_results():
     speedup = s["cpu_s"]["baseline"] / s["cpu_s"]["paper"]
     verdicts = perf.targets(RESULTS)
     assert verdicts["verdict"].iloc[2] == ("met" if speedup >= perf.TARGET_SPEEDUP else "missed")
-    assert f"{speedup:.3g}" in set(perf.speed_table(RESULTS)["speed-up"])
+    shown = perf.speed_table(RESULTS).set_index("what")["speed-up"]
+    assert float(shown["paper scheme (scheme='paper')"].replace(",", "")) == pytest.approx(
+        speedup, 5e-3
+    )
     assert len(perf.order_table(RESULTS)) == len(RESULTS["work_precision"]) + 1
     assert len(perf.scaling_table(RESULTS)) == len(RESULTS["scaling"])
     fig, data = perf.fig_work_precision(RESULTS)
@@ -106,10 +109,12 @@ def test_tables_and_figures_show_the_results():
     assert list(data["nodes"]) == bench.SPACE_NODES
 
 
-def test_invalid_runs_are_not_drawn():
+def test_invalid_runs_are_not_drawn_and_errors_miss_the_target():
     res = json.loads(json.dumps(RESULTS))
     res["work_precision"]["paper"]["rows"][0]["valid"] = False
     fig, data = perf.fig_work_precision(res)
     plt.close(fig)
     first = data[data["scheme"] == "paper"].iloc[0]
     assert not first["valid"] and math.isnan(first["depth_m_error"])
+    res["spatial"][0]["mass_loss_error"] = 2 * perf.TOL
+    assert perf.targets(res)["verdict"].iloc[0] == "missed"

@@ -22,6 +22,11 @@ from ._common import FIG_WIDTH_IN
 #: default scheme's runs behind Figs. 4 and 5, and the speed-up over the plain-Python baseline.
 TARGET_RUN_S, TARGET_SWEEP_S, TARGET_SPEEDUP, TOL = 0.050, 3.0, 100.0, 1e-3
 _STYLE = {"paper": ("tab:red", "s"), "godunov": ("tab:blue", "o"), "baseline": ("tab:gray", "D")}
+_TARGETS = [
+    "one converged run (0.1 % in depth and mass loss), default scheme",
+    "the default scheme's runs behind Figs. 4 and 5",
+    "speed-up of the paper scheme over the plain-Python baseline, same numerics",
+]
 _NAME = {"paper": "paper scheme", "godunov": "default scheme", "baseline": "plain-Python baseline"}
 
 
@@ -40,34 +45,20 @@ def check_errors(results: dict) -> dict:
     """The default run's worst relative errors at the check points (against the references
     extrapolated in the node count, or the exact rigid depth) and whether every run was valid."""
     points = results["spatial"]
-    return {
-        "depth": max(p["depth_m_error"] for p in points),
-        "mass_loss": max(p["mass_loss_error"] for p in points),
-        "points": len(points),
-        "valid": all(p["valid"] for p in points),
-    }
+    worst = {q: max(p[q + "_error"] for p in points) for q in ("depth_m", "mass_loss")}
+    return worst | {"points": len(points), "valid": all(p["valid"] for p in points)}
 
 
 def targets(results: dict) -> pd.DataFrame:
     """The targets, the measured values and the verdicts."""
-    s, sw, err = results["single_run"], results["sweeps"], check_errors(results)
-    speedup = s["cpu_s"]["baseline"] / s["cpu_s"]["paper"]
-    converged = err["valid"] and max(err["depth"], err["mass_loss"]) <= TOL
+    err, cpu, sweep = check_errors(results), results["single_run"]["cpu_s"], results["sweeps"]
+    run, speedup, sweep = cpu["godunov"], cpu["baseline"] / cpu["paper"], sweep["cpu_s"]["godunov"]
+    converged = err["valid"] and max(err["depth_m"], err["mass_loss"]) <= TOL
     rows = [
+        (_TARGETS[0], f"<= {_t(TARGET_RUN_S)}", _t(run), converged and run <= TARGET_RUN_S),
+        (_TARGETS[1], f"<= {_t(TARGET_SWEEP_S)}", _t(sweep), sweep <= TARGET_SWEEP_S),
         (
-            "one converged run (0.1 % in depth and mass loss), default scheme",
-            f"<= {_t(TARGET_RUN_S)}",
-            _t(s["cpu_s"]["godunov"]),
-            converged and s["cpu_s"]["godunov"] <= TARGET_RUN_S,
-        ),
-        (
-            f"the default scheme's {sw['runs']['godunov']} runs behind Figs. 4 and 5",
-            f"<= {_t(TARGET_SWEEP_S)}",
-            _t(sw["cpu_s"]["godunov"]),
-            sw["cpu_s"]["godunov"] <= TARGET_SWEEP_S,
-        ),
-        (
-            "speed-up of the paper scheme over the plain-Python baseline, same numerics",
+            _TARGETS[2],
             f">= {TARGET_SPEEDUP:.0f}x",
             f"{_sig(speedup, 3)}x",
             speedup >= TARGET_SPEEDUP,
@@ -80,49 +71,31 @@ def targets(results: dict) -> pd.DataFrame:
 def speed_table(results: dict) -> pd.DataFrame:
     """CPU time of one run of case 3 at 1000 m/s and of the sweeps behind Figs. 4 and 5."""
     s, sw = results["single_run"], results["sweeps"]
-    same = f"dt {_sig(1e6 * s['paper_dt_s'])} µs, {s['nodes']} nodes"
-    rows = [
-        ("baseline (plain Python)", same, s["steps"]["baseline"], _t(s["cpu_s"]["baseline"]), "1"),
-        *(
-            (
-                f"{_NAME[k]} (scheme='{k}')",
-                same if k == "paper" else "its defaults",
-                s["steps"][k],
-                _t(s["cpu_s"][k]),
-                _sig(s["cpu_s"]["baseline"] / s["cpu_s"][k], 3),
-            )
-            for k in ("paper", "godunov")
-        ),
-        *(
-            (
-                f"{_NAME[k]}: Figs. 4-5 sweeps, {sw['runs'][k]} runs",
-                "its defaults",
-                "",
-                _t(sw["cpu_s"][k]),
-                "",
-            )
-            for k in ("paper", "godunov")
-        ),
-    ]
+    cpu, same = s["cpu_s"], f"dt {_sig(1e6 * s['paper_dt_s'])} µs, {s['nodes']} nodes"
+    rows = [("baseline (plain Python)", same, s["steps"]["baseline"], _t(cpu["baseline"]), "1")]
+    for k, numerics in (("paper", same), ("godunov", "its defaults")):
+        ratio = _sig(cpu["baseline"] / cpu[k], 3)
+        rows.append((f"{_NAME[k]} (scheme='{k}')", numerics, s["steps"][k], _t(cpu[k]), ratio))
+    for k in ("paper", "godunov"):
+        what = f"{_NAME[k]}: Figs. 4-5 sweeps, {sw['runs'][k]} runs"
+        rows.append((what, "its defaults", "", _t(sw["cpu_s"][k]), ""))
     return pd.DataFrame(rows, columns=["what", "numerics", "steps", "CPU time", "speed-up"])
 
 
 def cold_start_table(results: dict) -> pd.DataFrame:
     """Wall time of a fresh process: importing the package, and the first and second calls of
     each scheme with an empty numba cache and with the cache that the first process filled."""
+    columns = ["scheme", "import", "first call, empty cache", "first call, cache filled", "second"]
     rows = []
     for k, c in results["cold_start"].items():
         empty, filled = c["empty_cache"], c["filled_cache"]
-        rows.append(
-            (
-                _NAME[k],
-                _t(empty["import_s"]),
-                _t(empty["first_call_s"]),
-                _t(filled["first_call_s"]),
-                _t(empty["second_call_s"]),
-            )
+        times = (
+            empty["import_s"],
+            empty["first_call_s"],
+            filled["first_call_s"],
+            empty["second_call_s"],
         )
-    columns = ["scheme", "import", "first call, empty cache", "first call, cache filled", "second"]
+        rows.append((_NAME[k], *map(_t, times)))
     return pd.DataFrame(rows, columns=columns)
 
 
