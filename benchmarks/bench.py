@@ -307,8 +307,9 @@ def main() -> int:
         "repeats": {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS},
     }
     for step in (cold_start, single_run, sweeps, spatial, scaling, work_precision):
-        print(f"{step.__name__} ...", flush=True)
+        began = time.perf_counter()
         res[step.__name__] = step(res["single_run"]) if step is work_precision else step()
+        print(f"{step.__name__}: {time.perf_counter() - began:.0f} s", flush=True)
     res["machine"]["load_average_end"] = os.getloadavg()[0]
     res["bench_s"] = time.perf_counter() - start
     OUT.write_text(json.dumps(res, indent=1, allow_nan=False) + "\n")
