@@ -20,6 +20,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import math
 import os
 import platform
 import subprocess
@@ -43,7 +44,7 @@ from replicate.convergence import extrapolate
 from replicate.schemes import SCHEMES
 
 OUT = ROOT / "benchmarks" / "results.json"
-REPEATS, SERIES_REPEATS, COLD_REPEATS = 5, 3, 3
+REPEATS, SERIES_REPEATS, SERIES_REPEAT_S, COLD_REPEATS = 5, 3, 0.05, 3
 CASE, VELOCITY, NODES = 3, 1000.0, 128  # the single run and the work-precision series (m/s)
 RATIO = 2.0  # refinement ratio of every series
 DTS = {  # s, coarsest first, around each scheme's default step
@@ -111,8 +112,13 @@ def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) 
     return {k: {"s": float(np.median(s)), "samples_s": s} for k, s in samples.items()}
 
 
-def cpu_s(call, repeats=SERIES_REPEATS) -> float:
-    return measure({"run": call}, repeats)["run"]["s"]
+def timed(call, repeats=SERIES_REPEATS) -> tuple:
+    """``call()`` and its median CPU seconds per call, in repeats of at least
+    :data:`SERIES_REPEAT_S` (shorter than ``autorange``'s, so that a series stays quick)."""
+    start = time.process_time()
+    res = call()
+    number = math.ceil(SERIES_REPEAT_S / max(time.process_time() - start, 1e-6))
+    return res, measure({"run": call}, repeats, number)["run"]["s"]
 
 
 def run(n, v, scheme="godunov", abrasion=True, fn=rp.simulate, **numerics):
@@ -237,8 +243,8 @@ def work_precision(single: dict) -> dict:
     for s, dts in DTS.items():
         rows = []
         for dt in dts:
-            cpu = cpu_s(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES))
-            rows.append(row(run(CASE, VELOCITY, s, dt=dt, nodes=NODES), dt_s=dt, cpu_s=cpu))
+            res, cpu = timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES))
+            rows.append(row(res, dt_s=dt, cpu_s=cpu))
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
         big = [r for r in rows if r["steps"] >= 500]
@@ -281,7 +287,8 @@ def scaling() -> dict:
                     return base(dt=SCALE_DT, nodes=n)
                 return run(CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n)
 
-            cpu, steps = cpu_s(call), call().steps
+            res, cpu = timed(call)
+            steps = res.steps
             rows.append({"nodes": n, "steps": steps, "cpu_s": cpu, "cpu_s_per_step": cpu / steps})
         big = [r for r in rows if r["nodes"] >= 64]
         exponent = slope([r["nodes"] for r in big], [r["cpu_s_per_step"] for r in big])
