@@ -164,18 +164,19 @@ def slope(x, y) -> float:
 COLD = """import json, sys, time
 t0 = time.perf_counter()
 import replicate as rp
-t = [time.perf_counter()]
-c = rp.case(3)
-t.append(time.perf_counter())
+c, t, cpu = rp.case(3), [time.perf_counter()], [time.process_time()]
 for _ in range(2):
     rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme=sys.argv[1])
     t.append(time.perf_counter())
-print(json.dumps({"import_s": t[0] - t0, "first_call_s": t[2] - t[1], "second_call_s": t[3] - t[2]}))
+    cpu.append(time.process_time())
+print(json.dumps({"import_s": t[0] - t0, "first_call_s": t[1] - t[0], "second_call_s": t[2] - t[1],
+                  "first_call_cpu_s": cpu[1] - cpu[0]}))
 """
 
 
 def cold_start() -> dict:
-    """Per scheme: a fresh process with an empty numba cache, then one with that cache filled."""
+    """Per scheme: a fresh process with an empty numba cache, then one with that cache filled;
+    wall times (and the first call's CPU time, which the machine's load does not inflate)."""
     env = dict(os.environ, PYTHONPATH=str(Path(rp.__file__).parents[1]))
     runs = {s: {"empty_cache": [], "filled_cache": []} for s in SCHEMES}
     for _ in range(COLD_REPEATS):
@@ -185,9 +186,8 @@ def cold_start() -> dict:
                     cmd, env["NUMBA_CACHE_DIR"] = [sys.executable, "-c", COLD, scheme], cache
                     done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
                     out[key].append(json.loads(done.stdout))
-    median = {q: np.median for q in ("import_s", "first_call_s", "second_call_s")}
     return {
-        s: {k: {q: float(f([r[q] for r in rs])) for q, f in median.items()} for k, rs in o.items()}
+        s: {k: {q: float(np.median([r[q] for r in rs])) for q in rs[0]} for k, rs in o.items()}
         for s, o in runs.items()
     }
 

@@ -83,18 +83,21 @@ def speed_table(results: dict) -> pd.DataFrame:
 
 
 def cold_start_table(results: dict) -> pd.DataFrame:
-    """Wall time of a fresh process: importing the package, and the first and second calls of
-    each scheme with an empty numba cache and with the cache that the first process filled."""
-    columns = ["scheme", "import", "first call, empty cache", "first call, cache filled", "second"]
+    """Times of a fresh process: importing the package, and the first call of each scheme with an
+    empty numba cache (wall and CPU time), with the cache that process filled, and the second."""
+    columns = [
+        "scheme",
+        "import",
+        "first call, empty cache",
+        "its CPU time",
+        "cache filled",
+        "second",
+    ]
     rows = []
     for k, c in results["cold_start"].items():
         empty, filled = c["empty_cache"], c["filled_cache"]
-        times = (
-            empty["import_s"],
-            empty["first_call_s"],
-            filled["first_call_s"],
-            empty["second_call_s"],
-        )
+        times = empty["import_s"], empty["first_call_s"], empty["first_call_cpu_s"]
+        times += filled["first_call_s"], empty["second_call_s"]
         rows.append((_NAME[k], *map(_t, times)))
     return pd.DataFrame(rows, columns=columns)
 
