@@ -28,12 +28,12 @@ RESULTS = json.loads(bench.OUT.read_text())
 
 
 def test_results_describe_the_timed_code():
-    recorded, now = RESULTS["provenance"], bench.provenance()
-    changed = sorted(set(recorded["kernel_modules"]) ^ set(now["kernel_modules"]))
-    assert now["kernel_sha256"] == recorded["kernel_sha256"], (
+    recorded, now = RESULTS["provenance"], bench.kernel_sha256()
+    changed = sorted(set(recorded["kernel_modules"]) ^ set(bench.kernel_modules()))
+    assert now == recorded["kernel_sha256"], (
         f"benchmarks/results.json was measured on other code than the tree holds (sha256 "
         f"{recorded['kernel_sha256'][:12]} recorded at commit {recorded['commit'][:12]}, "
-        f"{now['kernel_sha256'][:12]} now; modules added or removed: {changed or 'none'}): "
+        f"{now[:12]} now; modules added or removed: {changed or 'none'}): "
         "run make bench, then re-execute book/appendix_performance.ipynb"
     )
 
