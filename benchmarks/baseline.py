@@ -6,11 +6,11 @@ the paper's MATLAB procedure reads; no numpy, no numba. The numerics are those o
 scheme: J segments, nodes j = 0 (tip) .. J (junction) equally spaced in h on the intact tangent
 ogive; Eq. (16) at one time level, theta = arctan(dr/dh) of each segment; the angle at a node the
 mean of its two segments' (at the tip the mirror image of the first, at the junction the shank's
-0), Eqs. (11)-(12); Eq. (13) with v_a = 0 once Vz = 0; Eqs. (14)-(15) with r clipped at the axis
-and the junction kept at r = a; Eq. (18) as frustums plus the shank, less the shank length the
-junction has receded along; a_0 = 0, a constant deceleration per step, the last step shortened to
-end at Vz = 0, no step past t_max. After each step the run ends, in this order, on a folded contour
-(h decreasing, or r outside [0, a]), a non-positive axial force while Vz > 0 ("thrust"), a mass
+0), Eqs. (11)-(12); Eq. (13) with v_a = 0 once Vz = 0; Eqs. (14)-(15) with r clipped at the axis,
+every node moved (``junction="printed"``: Eq. (18) as frustums plus the shank) or the junction
+kept at r = a (``"pinned"``: the shank less the length the junction has receded along); a_0 = 0,
+a constant deceleration per step, the last step shortened to end at Vz = 0, no step past t_max.
+After each step the run ends, in this order, on a folded contour (h decreasing, or r outside [0, r_J]), a non-positive axial force while Vz > 0 ("thrust"), a mass
 gain above 1e-12 m0, every node but the junction within 1 % of a from the axis while Vz > 0
 ("collapsed while moving"); then at Vz = 0 ("stopped"), a node at the tail or no mass left ("nose
 exhausted"), t >= t_max ("time limit") or max_steps ("step limit"). Everything is SI.
@@ -72,6 +72,7 @@ def simulate(
     nodes=128,
     t_max=0.1,
     max_steps=2_000_000,
+    junction="printed",
 ):
     """Run Eqs. (8)-(22) for one striking velocity ``velocity`` (m/s).
 
@@ -142,11 +143,12 @@ def simulate(
                 va = 0.0
             r[j] = max(r[j] - va * math.cos(theta[j]) * step, 0.0)  # Eq. (14), clipped at the axis
             h[j] = h[j] + va * math.sin(theta[j]) * step  # Eq. (15)
-        r[J] = a_shank  # the junction stays on the shank
-
+        if junction == "pinned":
+            r[J] = a_shank  # the junction stays on the shank
         mass_before = mass
         mass = shank_mass + frustum_mass(r, h, rho)  # Eq. (18)
-        mass -= rho * math.pi * a_shank**2 * (h[J] - l_nose)  # the shank starts at the junction
+        if junction == "pinned":
+            mass -= rho * math.pi * a_shank**2 * (h[J] - l_nose)  # the shank starts at the junction
         force = 0.0
         for j in range(J):  # Eqs. (19)-(20)
             area = r[j + 1] ** 2 - r[j] ** 2 + 2.0 * mu * r[j] * (h[j + 1] - h[j])
@@ -159,7 +161,9 @@ def simulate(
         D.append(-a)
         M.append(mass)
 
-        folded = any(h[j + 1] < h[j] for j in range(J)) or min(r) < 0.0 or max(r) > a_shank
+        folded = (
+            any(h[j + 1] < h[j] for j in range(J)) or min(r) < 0.0 or max(r) > min(r[J], a_shank)
+        )
         if folded:
             reason = "folded contour"
             break

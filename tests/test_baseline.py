@@ -56,8 +56,9 @@ def close(a, b, rel=REL, floor=1e-15):
 @pytest.mark.parametrize("n,v", [(3, 300.0), (3, 900.0), (5, 500.0), (5, 1400.0)])
 @pytest.mark.parametrize("abrasion", [True, False])
 @pytest.mark.parametrize("mu", [0.0, 0.1])
-def test_baseline_equals_paper_scheme(n, v, abrasion, mu):
-    pkg, base = both(n, v, abrasion, mu)
+@pytest.mark.parametrize("junction", ["printed", "pinned"])
+def test_baseline_equals_paper_scheme(n, v, abrasion, mu, junction):
+    pkg, base = both(n, v, abrasion, mu, junction=junction)
     assert base.reason == pkg.reason == "stopped"
     assert base.steps == pkg.steps
     assert close(base.depth, pkg.depth)
