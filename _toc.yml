@@ -13,13 +13,16 @@ parts:
   - caption: Beyond the paper
     chapters:
       - file: book/artefact
+      - file: book/admissible
       - file: book/beyond_validation
       - file: book/calibration
       - file: book/beyond_sensitivity
+      - file: book/verdicts
   - caption: Appendices
     chapters:
       - file: book/appendix_data
       - file: book/deviations
+      - file: book/appendix_rerun
       - file: book/appendix_environment
       - file: book/appendix_performance
       - file: book/bibliography

@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from analysis import headline
 from analysis.figures.artefact import (
     hamiltonian_figure,
     html_table,
@@ -30,31 +31,28 @@ def variants():
 
 def test_variants_follow_what_the_solver_offers():
     v = art.variants()
-    rules, laws = art.tip_rules(), art.wear_laws()
+    rules, laws = procedure.TIP_RULES, procedure.LAWS
     assert list(v["scheme"]) == ["godunov"] * len(laws) + ["paper"] * len(rules)
     assert set(v.loc[v["scheme"] == "paper", "tip"]) == set(rules)
-    assert "mirror" in rules and "paper" in laws
-    # a rule or law the solver does not have is never listed
-    assert set(rules) <= set(getattr(procedure, "TIP_RULES", ("mirror",)))
-    assert set(laws) <= set(getattr(procedure, "LAWS", ("paper",)))
+    assert set(v.loc[v["scheme"] == "godunov", "law"]) == set(laws)
     assert v["variant"].is_unique
 
 
 def test_variant_runs_are_the_solver_runs(variants):
     runs = variants["runs"]
     assert len(runs) == 3 * len(art.variants())
-    default = runs[(runs["variant"] == "default, Eq. (7)") & (runs["nodes"] == 64)].iloc[0]
+    default = runs[(runs["variant"] == "Godunov, Eq. (7)") & (runs["nodes"] == 64)].iloc[0]
     c = case(3)
     res = procedure.simulate(
         c.projectile, c.target, 1024.0, forcing=c.forcing, numerics=procedure.Numerics(nodes=64)
     )
     assert default["depth_m"] == res.depth and default["mass_loss"] == res.mass_loss
-    assert default["abrasion_effect"] == pytest.approx(res.depth / default["rigid_depth_m"] - 1)
-    # the default scheme removes Eq. (4)'s mass exactly and blunts the tip
+    assert default["abrasion_effect"] == pytest.approx(1 - res.depth / default["rigid_depth_m"])
+    # the Godunov scheme removes Eq. (4)'s mass exactly and blunts the tip
     assert default["mass_loss"] == pytest.approx(default["mass_loss_exact"], rel=1e-3)
     assert default["nose_factor"] > 0.3 and default["tip_recession_m"] > 0.01
     noses = variants["noses"]
-    sel = noses[(noses["variant"] == "default, Eq. (7)") & (noses["nodes"] == 64)]
+    sel = noses[(noses["variant"] == "Godunov, Eq. (7)") & (noses["nodes"] == 64)]
     assert np.array_equal(sel["h_m"].to_numpy(), res.nose.h)
 
 
@@ -78,11 +76,11 @@ def test_summary_and_verdict(variants):
     s = art.summarize_refinement(variants["runs"], ["case", "variant"])
     assert len(s) == len(art.variants()) and s["converged"].dtype == bool
     # the reference is the extrapolation of the depths over the node counts
-    g = variants["runs"][variants["runs"]["variant"] == "default, Eq. (7)"].sort_values("nodes")
-    row = s[s["variant"] == "default, Eq. (7)"].iloc[0]
+    g = variants["runs"][variants["runs"]["variant"] == "Godunov, Eq. (7)"].sort_values("nodes")
+    row = s[s["variant"] == "Godunov, Eq. (7)"].iloc[0]
     assert row["depth_reference_m"] == pytest.approx(art.extrapolate(g["depth_m"].to_numpy()).value)
     assert row["effect_reference"] == pytest.approx(
-        row["depth_reference_m"] / row["rigid_depth_m"] - 1
+        1 - row["depth_reference_m"] / row["rigid_depth_m"]
     )
     text = art.verdict(s)
     few = f"{100 * art.FEW_PERCENT:.0f} %"
@@ -107,13 +105,13 @@ def test_convergence_map_and_range():
     cmap = art.convergence_map(case_numbers=(5,), velocities_m_s=(300.0, 600.0), levels=3)
     assert set(cmap["scheme"]) == set(procedure.SCHEMES) and cmap["converged"].all()
     assert (cmap["depth_error"] <= art.TOLERANCE).all()
-    r = art.converged_range(cmap)
+    r = headline.converged_range(cmap)
     assert (r["converged_to_m_s"] == 600.0).all() and r["first_failure_m_s"].isna().all()
     fake = cmap.assign(converged=[True, False] * (len(cmap) // 2))
-    r = art.converged_range(fake)
+    r = headline.converged_range(fake)
     assert (r["converged_to_m_s"] == 300.0).all() and (r["first_failure_m_s"] == 600.0).all()
     fake = cmap.assign(converged=False)
-    assert art.converged_range(fake)["converged_to_m_s"].isna().all()
+    assert headline.converged_range(fake)["converged_to_m_s"].isna().all()
 
 
 def test_figures_draw_what_they_return(variants):

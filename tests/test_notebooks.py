@@ -144,3 +144,56 @@ def test_selfcheck_figure_code_patterns():
     )
     assert [m.group(1) for m in _FONT.finditer(code)] == ["9", "8"]
     assert [m.group(1) for m in _FIGSIZE.finditer(code)] == ["8.0"]
+
+
+# Reader-facing hygiene: every chapter can install its package, code is shown by one rule, results
+# are tables or sentences (no printed dumps), and the prose speaks of the work, not of its history.
+# The code is the point of these chapters (book/appendix_rerun.md states the rule).
+CODE_OPEN = {"rederivation.ipynb"}
+# Printed output is allowed where the code is the point (its checks print their result) and in the
+# environment listing; the performance appendix's grid summary is still a printout (its owner's).
+PRINTS_ALLOWED = CODE_OPEN | {"appendix_environment.ipynb", "appendix_performance.ipynb"}
+CHATTER = re.compile(
+    r"\(issue \d+\)|\bissue \d+\b|earlier version|Every planned|not yet in the solver",
+    re.IGNORECASE,
+)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_chapter_has_install_cell_and_one_code_rule(path):
+    nb = nbformat.read(path, as_version=4)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert code and executor.INSTALL_TAG in code[0].metadata.get("tags", []), (
+        f"{path.name}: the first code cell must be the install cell (tag {executor.INSTALL_TAG})"
+    )
+    if path.name not in CODE_OPEN:
+        shown = [
+            c.source.splitlines()[0]
+            for c in code
+            if not {"hide-input", "remove-input"} & set(c.metadata.get("tags", []))
+        ]
+        assert not shown, f"{path.name}: code cells neither collapsed nor removed: {shown}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_no_printed_dumps_and_no_chatter(path):
+    nb = nbformat.read(path, as_version=4)
+    streams = (
+        []
+        if path.name in PRINTS_ALLOWED
+        else [
+            c.source.splitlines()[0]
+            for c in nb.cells
+            if c.cell_type == "code"
+            for o in c.get("outputs", [])
+            if o.get("output_type") == "stream"
+        ]
+    )
+    assert not streams, f"{path.name}: printed output (show a table or a sentence): {streams}"
+    said = [
+        m.group(0)
+        for c in nb.cells
+        if c.cell_type == "markdown"
+        for m in CHATTER.finditer(c.source)
+    ]
+    assert not said, f"{path.name}: text about the project's history or plans: {said}"

@@ -16,6 +16,11 @@ longer in the prose (a stale list), and when the prose uses a glue key that no c
 glues (the committed outputs are searched; under `jupyter-book build -W` myst-nb's warning for a
 missing key would fail the build, but only after a full execution).
 
+Across chapters (item "one number per quantity"): a glue key glued by two chapters must hold the
+same value in both (a key has one meaning), and no chapter may type a headline number
+(:mod:`analysis.headline`, the ``h_...`` keys): a typed number with the unit of a headline key
+that equals one of its values at the typed precision fails.
+
 The test_selfcheck_* tests run the same functions on synthetic notebooks, so each check is shown
 to be able to fail.
 """
@@ -27,6 +32,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from analysis.headline import UNITS as HEADLINE_UNITS
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "book").glob("*.ipynb"))
@@ -108,7 +114,7 @@ TYPED = re.compile(
 )
 
 GLUE_ROLE = re.compile(r"\{glue(?::[a-z]+)?\}`([^`]*)`")
-GLUE_DIRECTIVE = re.compile(r"^```\{glue(?::[a-z]+)?\}\s+(\S+)", re.MULTILINE)
+GLUE_DIRECTIVE = re.compile(r"^```\{glue(?::[a-z]*)?\}\s+(\S+)", re.MULTILINE)
 # What is not prose, removed before the scan (in this order).
 NOT_PROSE = [
     re.compile(r"^(```+|~~~+).*?^\1[ \t]*$", re.MULTILINE | re.DOTALL),  # fenced blocks, {math}
@@ -140,8 +146,13 @@ def typed_numbers(markdown: str) -> list[str]:
 
 
 def glue_keys_used(markdown: str) -> set[str]:
-    keys = {m.group(1).split(":")[0].strip() for m in GLUE_ROLE.finditer(markdown)}
+    keys = {
+        m.group(1).split(":")[0].strip()
+        for m in GLUE_ROLE.finditer(markdown)
+        if "::" not in m.group(1)  # "notebook::key" is glued in another notebook
+    }
     keys |= set(GLUE_DIRECTIVE.findall(markdown))
+    keys -= {key for _, key in cross_keys_used(markdown) if f"::{key}" not in markdown}
     return {k for k in keys if "::" not in k}  # "notebook::key" is glued in another notebook
 
 
@@ -191,6 +202,106 @@ def problems(nb) -> list[str]:
     if missing:
         out.append(f"glue keys used in the prose that no cell glues: {missing}")
     return out
+
+
+def glued_values(nb) -> dict[str, str]:
+    """Key -> the text/plain value of every glue in the notebook's committed outputs."""
+    out = {}
+    for cell in nb.cells:
+        for o in cell.get("outputs", []) if cell.cell_type == "code" else []:
+            name = o.get("metadata", {}).get("scrapbook", {}).get("name")
+            text = o.get("data", {}).get("application/papermill.record/text/plain")
+            if name and text is not None:
+                out[name] = text
+    return out
+
+
+def conflicts(books: dict[str, dict[str, str]]) -> list[str]:
+    """Keys glued with different values by different chapters (chapter -> glued_values)."""
+    seen: dict[str, dict[str, str]] = {}
+    for chapter, values in books.items():
+        for key, value in values.items():
+            seen.setdefault(key, {})[chapter] = value
+    return [f"{k}: {v}" for k, v in sorted(seen.items()) if len(set(v.values())) > 1]
+
+
+_PARTS = re.compile(r"(?<![\d.])[-−+]?\d+(?:\.\d+)?")
+
+
+# The headline keys a chapter must never type. Where a scheme converges (h_converged_to_*,
+# h_first_failure_*) is a velocity of the convergence map's grid, which chapters type as an input
+# of their own sweeps ("at 1300 m/s"); those keys are held to one value by the consistency test.
+NEVER_TYPED = ("h_v_fastest_", "h_yield_", "h_effect_", "h_exact_gap_")
+
+
+def typed_headlines(typed: list[str], headline: dict[str, str]) -> list[str]:
+    """The typed numbers that equal a headline value (same unit, at the typed precision).
+
+    Numbers of one significant digit ("5 %", "2 mm") are too coarse to name a quantity and are
+    not compared (criteria such as "within 10 %" are typed)."""
+    out = []
+    for token in typed:
+        for key, value in headline.items():
+            unit = next((u for p, u in HEADLINE_UNITS.items() if key.startswith(p)), None)
+            if not key.startswith(NEVER_TYPED) or unit is None or not token.endswith(unit):
+                continue
+            for number in _PARTS.findall(token[: -len(unit)].replace("−", "-")):
+                digits = len(number.split(".")[1]) if "." in number else 0
+                if len(number.strip("-−+0.").replace(".", "")) < 2:
+                    continue
+                if round(float(value), digits) == float(number):
+                    out.append(f"{token} (= {key} {value})")
+    return out
+
+
+def _all_notebooks():
+    return {p.name: nbformat.read(p, as_version=4) for p in NOTEBOOKS}
+
+
+def cross_keys_used(markdown: str) -> set[tuple[str, str]]:
+    """The (notebook, key) pairs that the prose pastes from another chapter ("doc.ipynb::key",
+    as role text or a glue directive's :doc: option)."""
+    pairs = {
+        tuple(m.group(1).rsplit(":", 1)[0].split("::", 1))
+        if m.group(1).count(":") > 2
+        else tuple(m.group(1).split("::", 1))
+        for m in GLUE_ROLE.finditer(markdown)
+        if "::" in m.group(1)
+    }
+    for key, doc in re.findall(
+        r"^```\{glue(?::[a-z]*)?\}\s+(\S+)\n:doc:\s*(\S+)", markdown, re.MULTILINE
+    ):
+        pairs.add((doc, key))
+    return pairs
+
+
+def test_keys_pasted_from_other_chapters_exist():
+    books = _all_notebooks()
+    missing = []
+    for name, nb in books.items():
+        for text in prose_texts(nb):
+            for doc, key in cross_keys_used(text):
+                if key not in glued_values(books[doc]) and key not in glue_keys_defined(books[doc]):
+                    missing.append(f"{name}: {doc}::{key}")
+    assert not missing, "pasted keys that the other chapter does not glue: " + ", ".join(missing)
+
+
+def test_one_value_per_glue_key_across_chapters():
+    found = conflicts({name: glued_values(nb) for name, nb in _all_notebooks().items()})
+    assert not found, "keys glued with different values:\n  " + "\n  ".join(found)
+
+
+def test_no_chapter_types_a_headline_number():
+    books = _all_notebooks()
+    headline = {}
+    for nb in books.values():
+        headline |= {k: v for k, v in glued_values(nb).items() if k.startswith("h_")}
+    assert headline, "no chapter glues the headline numbers (analysis.headline.glue_headline)"
+    found = []
+    for name, nb in books.items():
+        typed = [t for text in prose_texts(nb) for t in typed_numbers(text)]
+        found += [f"{name}: {t}" for t in typed_headlines(typed, headline)]
+    assert not found, "headline numbers typed in the prose (glue them):\n  " + "\n  ".join(found)
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
@@ -266,3 +377,20 @@ def test_selfcheck_clean_notebook_passes():
     assert problems(nb) == []
     assert problems(_nb(["No number here."])) == []
     assert problems(_nb(["At 800 m/s."])) != []  # no metadata at all: unlisted
+
+
+def test_selfcheck_cross_keys():
+    text = "{glue:text}`verdicts.ipynb::h_x:.2g` and {glue:text}`a.ipynb::y`\n```{glue:} t\n:doc: b.ipynb\n```"
+    assert cross_keys_used(text) == {("verdicts.ipynb", "h_x"), ("a.ipynb", "y"), ("b.ipynb", "t")}
+
+
+def test_selfcheck_conflicts_and_typed_headlines():
+    books = {"a": {"h_effect_paper_3": "6.11", "x": "1"}, "b": {"h_effect_paper_3": "6.3"}}
+    assert conflicts(books) == ["h_effect_paper_3: {'a': '6.11', 'b': '6.3'}"]
+    assert conflicts({"a": {"x": "1"}, "b": {"x": "1"}}) == []
+    head = {"h_effect_paper_3": "6.11444", "h_v_fastest_3": "1024.0", "other": "6.1"}
+    assert typed_headlines(["6.1 %", "6.11 %", "6.2 %", "200-1024 m/s", "6.1 m", "6 %"], head) == [
+        "6.1 % (= h_effect_paper_3 6.11444)",
+        "6.11 % (= h_effect_paper_3 6.11444)",
+        "200-1024 m/s (= h_v_fastest_3 1024.0)",
+    ]

@@ -174,7 +174,7 @@ def test_best_models_and_the_glance_table():
     assert row.loc["one_model", "verdict"] == one
     # "a few percent": the verdict follows the criterion, scheme by scheme
     for paper, default, expected in (
-        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper scheme only"),
+        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper's scheme only"),
         (0.5 * sm.FEW_PERCENT, 0.5 * sm.FEW_PERCENT, "holds"),
         (1.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "does not hold"),
         (np.nan, 0.5 * sm.FEW_PERCENT, "not testable"),
@@ -186,7 +186,7 @@ def test_best_models_and_the_glance_table():
 
 
 def test_stable_rounds_floats_only():
-    from analysis.summary import stable
+    from analysis.headline import stable
 
     assert stable(8.078999336875443) == stable(8.078999336875441) == 8.079
     assert stable(np.float64(1.23456789e-7)) == 1.23457e-7

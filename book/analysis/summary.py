@@ -12,18 +12,19 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from analysis import headline
 from analysis.studies import artefact
 from analysis.studies import verdict as depth_verdict
 
 from replicate.cases import all_cases
 from replicate.closed_form import rigid_depth
-from replicate.laws import mass_loss_eq2, mass_loss_exact
+from replicate.laws import mass_loss_eq2
 from replicate.procedure import SCHEMES, sweep
 
-__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "stable"]
+__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "label"]
 
 #: Short names of the schemes in the table's cells.
-SHORT = {"godunov": "default scheme", "paper": "paper scheme"}
+SHORT = {"godunov": "Godunov scheme", "paper": "paper's scheme"}
 #: Keys of the claims of :func:`at_a_glance`, in the order of the table.
 CLAIMS = (
     "mass_law",
@@ -42,17 +43,6 @@ ALMOST_IDENTICAL, GOOD_AGREEMENT, RIGID_TOLERANCE = 0.10, 10.0, 1e-3
 FEW_PERCENT = artefact.FEW_PERCENT
 
 
-def stable(value, digits: int = 6):
-    """``value`` rounded to ``digits`` significant digits (integers and non-numbers unchanged).
-
-    For numbers the book stores (myst-nb glue): the last bits of a float move with harmless
-    changes of the arithmetic, and the stored outputs must not.
-    """
-    if isinstance(value, bool) or not isinstance(value, float | np.floating):
-        return value
-    return float(f"{float(value):.{digits}g}")
-
-
 def case_numbers(case, convergence: pd.DataFrame) -> dict:
     """Headline numbers of one paper case (fractions, not percent), from converged runs only.
 
@@ -65,32 +55,27 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
     Returns
     -------
     dict
-        ``converged_to`` per scheme (m/s: the top of the range from the lowest velocity over
-        which every velocity converges) and ``not_converged`` (velocities above it that do not);
-        ``eq2_gap`` and ``exact_gap`` per scheme: the largest |numerical/law - 1| over that range;
-        ``rigid_gap``: the largest |rigid depth/closed form - 1| over the map's velocities;
-        ``abrasion_effect`` per scheme: 1 - depth with abrasion / rigid depth at the highest
-        test velocity, depths being the body's displacement as in the paper (NaN if that run is
-        not valid or above the converged range);
-        ``v_max`` (m/s), ``shots``.
+        ``converged_to`` per scheme (m/s, :func:`analysis.headline.converged_range`) and
+        ``not_converged`` (velocities above it that do not); ``eq2_gap`` per scheme: the largest
+        |numerical/Eq. (2) - 1| over that range; ``exact_gap`` per scheme
+        (:func:`analysis.headline.exact_gap`); ``rigid_gap``: the largest |rigid depth/closed
+        form - 1| over the map's velocities; ``abrasion_effect`` per scheme at the fastest shot
+        (:func:`analysis.headline.effect_at`, NaN if not valid or above the converged range);
+        ``v_max`` (m/s, :func:`analysis.headline.fastest_shot`), ``shots``.
     """
-    proj, targ, forcing = case.projectile, case.target, case.forcing
-    v_max = float(case.shots()["striking_velocity_m_s"].max())
-    cmap = convergence[convergence["case"] == case.number].sort_values("striking_velocity_m_s")
-    ranges = artefact.converged_range(cmap).set_index("scheme")
+    proj, targ, forcing, n = case.projectile, case.target, case.forcing, case.number
+    v_max = headline.fastest_shot(n)
+    cmap = convergence[convergence["case"] == n]
+    ranges = headline.converged_range(cmap).set_index("scheme")
     v = np.sort(cmap["striking_velocity_m_s"].unique())
+    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)
     out = {
         "shots": len(case.shots()),
         "v_max": v_max,
-        "converged_to": {},
-        "not_converged": {},
-        "eq2_gap": {},
-        "exact_gap": {},
-        "abrasion_effect": {},
+        "rigid_gap": float(np.max(np.abs(rigid["depth_m"] / rigid_depth(proj, forcing, v) - 1))),
     }
-    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)
-    out["rigid_gap"] = float(np.max(np.abs(rigid["depth_m"] / rigid_depth(proj, forcing, v) - 1)))
-    rigid_top = sweep(proj, targ, [v_max], forcing=forcing, abrasion=False)["depth_m"].iloc[0]
+    for key in ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect"):
+        out[key] = {}
     for scheme in SCHEMES:
         top = float(ranges.loc[scheme, "converged_to_m_s"])
         ok = v <= top
@@ -98,12 +83,9 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
         out["not_converged"][scheme] = v[~ok]
         worn = sweep(proj, targ, v[ok], forcing=forcing, scheme=scheme)["mass_loss"].to_numpy()
         out["eq2_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_eq2(v[ok], proj, targ) - 1)))
-        out["exact_gap"][scheme] = float(
-            np.max(np.abs(worn / mass_loss_exact(v[ok], proj, targ) - 1))
-        )
-        run = sweep(proj, targ, [v_max], forcing=forcing, scheme=scheme).iloc[0]
-        effect = 1 - run["depth_m"] / rigid_top
-        out["abrasion_effect"][scheme] = float(effect) if run["valid"] and v_max <= top else np.nan
+        out["exact_gap"][scheme] = headline.exact_gap(n, scheme, cmap)
+        effect = headline.effect_at(n, scheme)
+        out["abrasion_effect"][scheme] = effect if v_max <= top else np.nan
     return out
 
 
@@ -115,12 +97,17 @@ def best_models(summary: pd.DataFrame, forcing: str, subset: str = "all shots") 
     return sel.loc[sel.groupby("case")["mean_abs_err_pct"].idxmin()].set_index("case")["model"]
 
 
-#: Names of the verdict's models in the table's cells.
-_NAMES = {"Forrestal (crater)": "Forrestal"}
+def label(model: str) -> str:
+    """A model of the depth verdict as the book's prose names it."""
+    return (
+        model.replace("Forrestal (crater)", "Forrestal")
+        .replace("default scheme", SHORT["godunov"])
+        .replace("paper scheme", SHORT["paper"])
+    )
 
 
 def _pct(x: float) -> str:
-    return "not valid" if np.isnan(x) else f"{100 * x:.2g} %"
+    return "n/a" if np.isnan(x) else f"{100 * x:.2g} %"
 
 
 def at_a_glance(
@@ -206,7 +193,7 @@ def at_a_glance(
         ),
         (
             "depth",
-            "Depth agrees with the tests (paper scheme, tip depth)",
+            "Depth agrees with the tests (paper's scheme, tip depth)",
             "good agreement (Fig. 5)",
             "mean |error| "
             + "; ".join(
@@ -221,9 +208,9 @@ def at_a_glance(
             "One abrasion model fits both series",
             "implied (Fig. 5)",
             "best fit "
-            + "; ".join(f"case {k}: {_NAMES.get(best[k], best[k])} ({err(k, best[k])})" for k in n)
+            + "; ".join(f"case {k}: {label(best[k])} ({err(k, best[k])})" for k in n)
             + f"; {depth_verdict.SUBSETS[2]} with A refitted: "
-            + ", ".join(f"case {k} {_NAMES.get(best_refit[k], best_refit[k])}" for k in n),
+            + ", ".join(f"case {k} {label(best_refit[k])}" for k in n),
             "does not hold" if best.nunique() > 1 or best_refit.nunique() > 1 else "holds",
         ),
         (
@@ -233,7 +220,7 @@ def at_a_glance(
             both(
                 lambda v: (
                     ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
-                    + f" at {v['v_max']:.0f} m/s (body displacement)"
+                    + f" at {v['v_max']:.0f} m/s (body depth)"
                 )
             ),
             "not testable"
@@ -241,7 +228,7 @@ def at_a_glance(
             else (
                 "holds"
                 if paper_small and default_small
-                else "holds for the paper scheme only"
+                else "holds for the paper's scheme only"
                 if paper_small
                 else "does not hold"
             ),

@@ -1,6 +1,6 @@
-"""Is the paper's small abrasion effect an artefact of its node scheme? (issue 13)
+"""Is the paper's small abrasion effect an artefact of its node scheme?
 
-Four studies on the paper's two test shots (case 3 at 1024 m/s, case 5 at 1162 m/s, the paper's
+Four studies on each case's fastest shot (:func:`analysis.headline.fastest_shot`; the paper's
 forcing, mu = 0):
 
 * :func:`variant_runs`: the same shot under each scheme, tip rule and local wear law that
@@ -14,22 +14,20 @@ forcing, mu = 0):
   refining the nodes and the time step with :mod:`replicate.convergence`.
 * :func:`verdict`: the sentence that the tables support about "within a few percent".
 
-Tip rules and wear laws are read from ``replicate.procedure.TIP_RULES`` and
-``replicate.procedure.LAWS`` where they exist and :func:`replicate.simulate` accepts the ``tip``
-and ``law`` keywords; otherwise only today's rule (the mirror segment) and Eq. (7)'s law are run.
-Nothing is filled in for a rule or law that the solver does not have.
+Tip rules and wear laws are ``replicate.procedure.TIP_RULES`` and ``replicate.procedure.LAWS``.
+The abrasion effect is :func:`analysis.headline.abrasion_effect` (positive: shallower).
 
 Everything is SI: m, m/s; mass loss, abrasion effect and errors are fractions.
 """
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 from analysis.admissibility import mean_nose_factor, scheme_nose_factor
+from analysis.headline import abrasion_effect, fastest_shot
 
 from replicate import procedure
 from replicate.cases import case
@@ -38,8 +36,6 @@ from replicate.convergence import extrapolate, refined_numerics
 from replicate.laws import mass_loss_exact
 from replicate.procedure import Numerics, simulate, sweep
 
-#: The paper's test shot of each case (striking velocity in m/s) at which the book quotes the effect.
-SHOTS = {3: 1024.0, 5: 1162.0}
 #: Node counts of the refinement studies (the default, 128, second).
 NODES = (64, 128, 256)
 #: Node counts of :func:`variant_runs`: one more level, so that the reference is extrapolated
@@ -61,44 +57,17 @@ NOISE = 1e-4
 FEW_PERCENT = 0.10
 
 
-def _keywords() -> set[str]:
-    return set(inspect.signature(simulate).parameters)
-
-
-def tip_rules() -> tuple[str, ...]:
-    """The paper scheme's tip rules the solver offers (``("mirror",)`` until ``tip=`` exists)."""
-    rules = getattr(procedure, "TIP_RULES", None)
-    return tuple(rules) if rules and "tip" in _keywords() else ("mirror",)
-
-
-def wear_laws() -> tuple[str, ...]:
-    """The local wear laws the solver offers (``("paper",)``, Eq. (7), until ``law=`` exists)."""
-    laws = getattr(procedure, "LAWS", None)
-    return tuple(laws) if laws and "law" in _keywords() else ("paper",)
-
-
 def variants() -> pd.DataFrame:
-    """The variants to compare: the default scheme under each wear law, the paper scheme under
+    """The variants to compare: the Godunov scheme under each wear law, the paper's scheme under
     each tip rule (Eq. (7)'s law). Columns ``variant`` (a label), ``scheme``, ``tip``, ``law``."""
-    rows = [{"scheme": "godunov", "tip": "", "law": law} for law in wear_laws()]
-    rows += [{"scheme": "paper", "tip": rule, "law": "paper"} for rule in tip_rules()]
+    rows = [{"scheme": "godunov", "tip": "mirror", "law": law} for law in procedure.LAWS]
+    rows += [{"scheme": "paper", "tip": rule, "law": "paper"} for rule in procedure.TIP_RULES]
     for row in rows:
         law = "Eq. (7)" if row["law"] == "paper" else f"{row['law']} law"
         row["variant"] = (
-            f"default, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
+            f"Godunov, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
         )
     return pd.DataFrame(rows, columns=["variant", "scheme", "tip", "law"])
-
-
-def _options(tip: str, law: str) -> dict:
-    """Keywords for :func:`replicate.simulate`: only those it accepts and that differ from today."""
-    keywords = _keywords()
-    out = {}
-    if tip and "tip" in keywords:
-        out["tip"] = tip
-    if law and "law" in keywords:
-        out["law"] = law
-    return out
 
 
 def _row(res, rigid: float) -> dict:
@@ -115,7 +84,7 @@ def _row(res, rigid: float) -> dict:
         "depth_m": res.depth,
         "tip_depth_m": res.tip_depth,
         "rigid_depth_m": rigid,
-        "abrasion_effect": res.depth / rigid - 1.0,
+        "abrasion_effect": float(abrasion_effect(res.depth, rigid)),
         "mass_loss": res.mass_loss,
         "mass_loss_exact": exact,
         "tip_recession_m": res.tip_recession,
@@ -135,7 +104,7 @@ def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataF
         ``"runs"``: one row per case, variant and node count with ``case``, ``variant``,
         ``scheme``, ``tip``, ``law``, ``nodes``, ``striking_velocity_m_s``, ``depth_m``,
         ``tip_depth_m``, ``rigid_depth_m`` (exact, :func:`replicate.rigid_depth`),
-        ``abrasion_effect`` (depth / rigid depth - 1), ``mass_loss``, ``mass_loss_exact``
+        ``abrasion_effect`` (:func:`analysis.headline.abrasion_effect`), ``mass_loss``, ``mass_loss_exact``
         (Eq. (4)), ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
         :func:`analysis.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
         mean N over the run, :func:`analysis.admissibility.mean_nose_factor`), ``valid``,
@@ -146,7 +115,7 @@ def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataF
     rows, noses = [], []
     for n in case_numbers:
         c = case(n)
-        v = SHOTS[n]
+        v = fastest_shot(n)
         rigid = float(rigid_depth(c.projectile, c.forcing, v))
         for var in variants().itertuples(index=False):
             for count in nodes:
@@ -157,7 +126,8 @@ def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataF
                     forcing=c.forcing,
                     scheme=var.scheme,
                     numerics=Numerics(nodes=count),
-                    **_options(var.tip, var.law),
+                    tip=var.tip,
+                    law=var.law,
                 )
                 key = {"case": n, "variant": var.variant, "nodes": count}
                 rows.append(
@@ -210,7 +180,7 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     the default 128 nodes); ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status`
     over the node counts); ``depth_reference_m`` (the depth extrapolated over the node counts,
     :func:`replicate.convergence.extrapolate`, NaN if a run is invalid), ``effect_reference``
-    (it over the rigid depth, minus 1), ``depth_error`` (|depth(128) / reference - 1|),
+    (:func:`analysis.headline.abrasion_effect` of it), ``depth_error`` (|depth(128) / reference - 1|),
     ``last_change`` (|depth(finest) / depth(next coarser) - 1|) and ``converged`` (both
     sequences :func:`settled`).
     """
@@ -239,7 +209,7 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
                 "depth_status": depth,
                 "mass_loss_status": loss,
                 "depth_reference_m": reference,
-                "effect_reference": reference / base["rigid_depth_m"] - 1.0,
+                "effect_reference": float(abrasion_effect(reference, base["rigid_depth_m"])),
                 "depth_error": abs(base["depth_m"] / reference - 1.0),
                 "last_change": abs(values[-1] / values[-2] - 1.0),
                 "converged": settled(values, depth) and settled(g["mass_loss"], loss),
@@ -258,7 +228,7 @@ def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.Da
     rows = []
     for n in case_numbers:
         c = case(n)
-        v = SHOTS[n]
+        v = fastest_shot(n)
         for b in radii:
             p = replace(c.projectile, tip_radius=b)
             rigid = float(rigid_depth(p, c.forcing, v))
@@ -294,7 +264,7 @@ def rounded_tip_noses(
     ``h_m`` (``h`` from the tip of the rounded nose), for case ``case_number``'s test shot.
     """
     c = case(case_number)
-    v = SHOTS[case_number]
+    v = fastest_shot(case_number)
     frames = []
     for b in radii:
         p = replace(c.projectile, tip_radius=b)
@@ -386,35 +356,11 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
     return pd.DataFrame(rows)
 
 
-def converged_range(cmap: pd.DataFrame) -> pd.DataFrame:
-    """Per case and scheme, the velocity range in m/s from the lowest velocity of
-    :func:`convergence_map` over which every velocity converges (``converged_to_m_s``; NaN if
-    the lowest does not), and the lowest velocity that does not (``first_failure_m_s``, NaN if
-    none)."""
-    out = []
-    for (n, scheme), g in cmap.sort_values("striking_velocity_m_s").groupby(
-        ["case", "scheme"], sort=True
-    ):
-        v, ok = g["striking_velocity_m_s"].to_numpy(), g["converged"].to_numpy()
-        bad = np.flatnonzero(~ok)
-        first = bad[0] if bad.size else v.size
-        out.append(
-            {
-                "case": n,
-                "scheme": scheme,
-                "from_m_s": float(v[0]),
-                "converged_to_m_s": float(v[first - 1]) if first > 0 else np.nan,
-                "first_failure_m_s": float(v[first]) if bad.size else np.nan,
-            }
-        )
-    return pd.DataFrame(out)
-
-
 def verdict(summary: pd.DataFrame) -> str:
     """The sentence the variant table supports about the paper's "within a few percent".
 
     ``summary`` is :func:`summarize_refinement` of :func:`variant_runs` by case and variant.
-    "A few percent" is read as an abrasion effect (refined depth / rigid depth - 1,
+    "A few percent" is read as an abrasion effect (of the refined depth,
     ``effect_reference``) of at most :data:`FEW_PERCENT` in magnitude; only converged variants
     count.
     """

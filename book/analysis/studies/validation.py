@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 import pandas as pd
+from analysis.headline import valid_tip_depth
 
 from replicate import data
 from replicate.adapters import (
@@ -241,7 +242,7 @@ def predict_shots(
     def tip(res, index):
         """Tip depths of a sweep, NaN for invalid runs (counted per shot)."""
         out.loc[index, "invalid_runs"] += (~res["valid"]).to_numpy().astype(int)
-        return res["tip_depth_m"].where(res["valid"]).to_numpy()
+        return valid_tip_depth(res).to_numpy()
 
     ok = np.ones(len(shots), dtype=bool)
     for i, row in shots.iterrows():
@@ -482,13 +483,13 @@ def velocity_curves(
         )
 
     r = sweep(proj, targ, v, forcing=forcing, abrasion=False, numerics=numerics)
-    add(MODELS["rigid"], np.nan, r["tip_depth_m"].where(r["valid"]), r["mass_loss"])
+    add(MODELS["rigid"], np.nan, valid_tip_depth(r), r["mass_loss"])
     for m in MOH_BAND:
         r = sweep(proj, shot_target(row, m), v, forcing=forcing, numerics=numerics)
         add(
             f"procedure, abrasion, Moh {m:.0f}",
             m,
-            r["tip_depth_m"].where(r["valid"]),
+            valid_tip_depth(r),
             r["mass_loss"],
         )
     if paper_scheme and not np.isnan(moh):
@@ -498,7 +499,7 @@ def velocity_curves(
         add(
             f"paper scheme, abrasion, Moh {moh:.0f}",
             moh,
-            r["tip_depth_m"].where(r["valid"]),
+            valid_tip_depth(r),
             r["mass_loss"],
         )
     add(MODELS["forrestal"], np.nan, np.atleast_1d(forrestal_depth(proj, targ, v)), 0.0)

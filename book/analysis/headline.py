@@ -1,0 +1,177 @@
+"""The book's headline quantities: one definition each, called by every chapter that quotes one.
+
+Each function below defines one quantity; :func:`glue_headline` glues them under keys with one
+meaning each (``h_...``, :data:`UNITS`), so that two chapters quoting a quantity quote the same
+number (tests/test_prose_numbers.py checks it across the committed chapters). A variant of a
+quantity (another depth, another yield strength, refined numerics) is glued under its own key by
+the chapter that shows it, never under these.
+
+The definitions (chosen):
+
+* the *fastest shot* of a case: its highest measured striking velocity;
+* a case's *yield strength*: the projectile yield strength the paper gives for it;
+* the *numerics level*: every headline number uses the default numerics (:class:`Numerics`);
+* the *abrasion effect on depth*: ``1 - depth / rigid depth`` at a striking velocity, the depth
+  being the body's displacement (the paper's depth, Eq. (8)) with abrasion and the rigid depth
+  the closed form of the rigid projectile (:func:`replicate.rigid_depth`); positive when abrasion
+  makes the penetration shallower; NaN (shown "n/a") for a run that is not valid;
+* where a scheme *converges*: the top of the velocity range, from the lowest velocity of the
+  convergence map, over which every velocity converges, and the first that does not
+  (:func:`converged_range`);
+* a scheme's *mass loss against the exact law*: the largest ``|mass loss / Eq. (4)'s exact
+  integral - 1|`` over the velocities of the convergence map at which that scheme converges.
+
+Everything is SI (m/s, Pa) and fractions; :func:`glue_headline` converts for display (m/s, MPa,
+percent).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from replicate.cases import case
+from replicate.closed_form import rigid_depth
+from replicate.laws import mass_loss_exact
+from replicate.procedure import SCHEMES, Numerics, simulate, sweep
+
+__all__ = [
+    "NAMES",
+    "UNITS",
+    "abrasion_effect",
+    "converged_range",
+    "effect_at",
+    "exact_gap",
+    "fastest_shot",
+    "glue_headline",
+    "run_at",
+    "stable",
+    "valid_tip_depth",
+    "yield_strength",
+]
+
+#: The schemes' names in the book's prose and tables.
+NAMES = {"paper": "the paper's scheme", "godunov": "the Godunov scheme"}
+#: Display unit of each headline key, by prefix (for the test that no chapter types one).
+UNITS = {
+    "h_v_fastest_": "m/s",
+    "h_yield_": "MPa",
+    "h_effect_": "%",
+    "h_converged_to_": "m/s",
+    "h_first_failure_": "m/s",
+    "h_exact_gap_": "%",
+}
+
+
+def stable(value, digits: int = 6):
+    """``value`` rounded to ``digits`` significant digits (integers and non-numbers unchanged).
+
+    For numbers the book stores (myst-nb glue): the last bits of a float move with harmless
+    changes of the arithmetic, and the stored outputs must not.
+    """
+    if isinstance(value, bool) or not isinstance(value, float | np.floating):
+        return value
+    return float(f"{float(value):.{digits}g}")
+
+
+def fastest_shot(case_number: int) -> float:
+    """The highest measured striking velocity of a case, in m/s."""
+    return float(case(case_number).shots()["striking_velocity_m_s"].max())
+
+
+def yield_strength(case_number: int) -> float:
+    """The projectile yield strength of a case as the paper gives it, in Pa."""
+    return float(case(case_number).projectile.yield_strength)
+
+
+def abrasion_effect(depth_m, rigid_depth_m):
+    """The abrasion effect on depth, ``1 - depth / rigid depth`` (fraction; positive: shallower)."""
+    return 1.0 - np.asarray(depth_m, dtype=float) / np.asarray(rigid_depth_m, dtype=float)
+
+
+def valid_tip_depth(runs: pd.DataFrame) -> pd.Series:
+    """The tip depth in m of each run of a :func:`replicate.sweep` frame, NaN where not valid
+    (a run that is not valid is never a result)."""
+    return runs["tip_depth_m"].where(runs["valid"])
+
+
+def run_at(case_number: int, scheme: str, velocity_m_s: float | None = None, **options):
+    """One run at the default numerics and the closed-form rigid depth in m: ``(result, rigid)``.
+
+    ``velocity_m_s`` defaults to the case's :func:`fastest_shot`; ``options`` go to
+    :func:`replicate.simulate` (a variant: its own glue key).
+    """
+    c = case(case_number)
+    v = fastest_shot(case_number) if velocity_m_s is None else float(velocity_m_s)
+    run = simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme, **options)
+    return run, float(rigid_depth(c.projectile, c.forcing, v))
+
+
+def effect_at(case_number: int, scheme: str, velocity_m_s: float | None = None, **options) -> float:
+    """The abrasion effect on depth of :func:`run_at` (NaN if the run is not valid)."""
+    run, rigid = run_at(case_number, scheme, velocity_m_s, **options)
+    return float(abrasion_effect(run.depth, rigid)) if run.valid else float("nan")
+
+
+def converged_range(cmap: pd.DataFrame) -> pd.DataFrame:
+    """Per case and scheme of a convergence map, where the scheme converges.
+
+    ``cmap`` is :func:`analysis.studies.artefact.convergence_map`. Columns ``case``, ``scheme``,
+    ``from_m_s`` (the map's lowest velocity), ``converged_to_m_s`` (the top of the range from it
+    over which every velocity converges; NaN if the lowest does not) and ``first_failure_m_s``
+    (the lowest velocity that does not; NaN if none).
+    """
+    out = []
+    for (n, scheme), g in cmap.sort_values("striking_velocity_m_s").groupby(["case", "scheme"]):
+        v, ok = g["striking_velocity_m_s"].to_numpy(), g["converged"].to_numpy()
+        bad = np.flatnonzero(~ok)
+        first = bad[0] if bad.size else v.size
+        out.append(
+            {
+                "case": n,
+                "scheme": scheme,
+                "from_m_s": float(v[0]),
+                "converged_to_m_s": float(v[first - 1]) if first > 0 else np.nan,
+                "first_failure_m_s": float(v[first]) if bad.size else np.nan,
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
+    """Largest ``|mass loss / exact integral of Eq. (4) - 1|`` (fraction, default numerics) over
+    the velocities of ``cmap`` up to where ``scheme`` converges (:func:`converged_range`)."""
+    c = case(case_number)
+    ranges = converged_range(cmap).set_index(["case", "scheme"])
+    top = ranges.loc[(case_number, scheme), "converged_to_m_s"]
+    v = np.sort(cmap.loc[cmap["case"] == case_number, "striking_velocity_m_s"].unique())
+    v = v[v <= top]
+    loss = sweep(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)["mass_loss"]
+    return float(np.max(np.abs(loss.to_numpy() / mass_loss_exact(v, c.projectile, c.target) - 1)))
+
+
+def glue_headline(glue, cmap: pd.DataFrame | None = None, case_numbers=(3, 5)) -> None:
+    """Glue the headline quantities (display units, :data:`UNITS`).
+
+    ``glue`` is :func:`myst_nb.glue`; ``cmap`` the chapter's convergence map
+    (:func:`analysis.studies.artefact.convergence_map`; without it only the data's quantities,
+    the fastest shots and yield strengths, and the default node count). A chapter that quotes a
+    headline number calls this once and uses its keys. Where a scheme converges at every
+    velocity of the map, ``h_converged_to_*`` and ``h_first_failure_*`` are not glued (there is
+    no breakdown to quote), nor is a NaN.
+    """
+    values = {"h_nodes_default": Numerics().nodes}
+    for n in case_numbers:
+        values[f"h_v_fastest_{n}"] = fastest_shot(n)
+        values[f"h_yield_{n}"] = yield_strength(n) / 1e6
+    ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
+    for n in case_numbers if cmap is not None else ():
+        for s in SCHEMES:
+            values[f"h_effect_{s}_{n}"] = 100 * effect_at(n, s)
+            if not np.isnan(ranges.loc[(n, s), "first_failure_m_s"]):
+                values[f"h_converged_to_{s}_{n}"] = ranges.loc[(n, s), "converged_to_m_s"]
+                values[f"h_first_failure_{s}_{n}"] = ranges.loc[(n, s), "first_failure_m_s"]
+            values[f"h_exact_gap_{s}_{n}"] = 100 * exact_gap(n, s, cmap)
+    values = {k: v for k, v in values.items() if not (isinstance(v, float) and np.isnan(v))}
+    for key, value in values.items():  # a NaN (no failure, not valid) is not glued: no key
+        glue(key, stable(float(value)) if isinstance(value, float) else value, display=False)
