@@ -275,11 +275,16 @@ def cross_keys_used(markdown: str) -> set[tuple[str, str]]:
     return pairs
 
 
+UNFORMATTED_PASTE = re.compile(r"\{glue:text\}`[^`:]+::[^`:]+`")
+
+
 def test_keys_pasted_from_other_chapters_exist():
     books = _all_notebooks()
     missing = []
     for name, nb in books.items():
         for text in prose_texts(nb):
+            # myst-nb reads "doc::key" without a format as key "doc:" and format "key"
+            missing += [f"{name}: {m} needs a format (:s)" for m in UNFORMATTED_PASTE.findall(text)]
             for doc, key in cross_keys_used(text):
                 if key not in glued_values(books[doc]) and key not in glue_keys_defined(books[doc]):
                     missing.append(f"{name}: {doc}::{key}")
@@ -380,6 +385,9 @@ def test_selfcheck_clean_notebook_passes():
 
 
 def test_selfcheck_cross_keys():
+    assert UNFORMATTED_PASTE.findall("{glue:text}`a.ipynb::k` {glue:text}`a.ipynb::k:s`") == [
+        "{glue:text}`a.ipynb::k`"
+    ]
     text = "{glue:text}`verdicts.ipynb::h_x:.2g` and {glue:text}`a.ipynb::y`\n```{glue:} t\n:doc: b.ipynb\n```"
     assert cross_keys_used(text) == {("verdicts.ipynb", "h_x"), ("a.ipynb", "y"), ("b.ipynb", "t")}
 

@@ -150,28 +150,30 @@ def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
     return float(np.max(np.abs(loss.to_numpy() / mass_loss_exact(v, c.projectile, c.target) - 1)))
 
 
-def glue_headline(glue, cmap: pd.DataFrame | None = None, case_numbers=(3, 5)) -> None:
+def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True, case_numbers=(3, 5)):
     """Glue the headline quantities (display units, :data:`UNITS`).
 
-    ``glue`` is :func:`myst_nb.glue`; ``cmap`` the chapter's convergence map
-    (:func:`analysis.studies.artefact.convergence_map`; without it only the data's quantities,
-    the fastest shots and yield strengths, and the default node count). A chapter that quotes a
-    headline number calls this once and uses its keys. Where a scheme converges at every
-    velocity of the map, ``h_converged_to_*`` and ``h_first_failure_*`` are not glued (there is
-    no breakdown to quote), nor is a NaN.
+    ``glue`` is :func:`myst_nb.glue`. Always glued: the fastest shots, the yield strengths and the
+    default node count; with ``runs`` the abrasion effects (:func:`effect_at`, one solver run per
+    case and scheme); with ``cmap`` (:func:`analysis.studies.artefact.convergence_map`) where each
+    scheme converges and its mass loss against the exact law. A chapter that quotes a headline
+    number calls this once and uses its keys. Where a scheme converges at every velocity of the
+    map, ``h_converged_to_*`` and ``h_first_failure_*`` are not glued (there is no breakdown to
+    quote), nor is a NaN (a run that is not valid).
     """
     values = {"h_nodes_default": Numerics().nodes}
+    ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
     for n in case_numbers:
         values[f"h_v_fastest_{n}"] = fastest_shot(n)
         values[f"h_yield_{n}"] = yield_strength(n) / 1e6
-    ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
-    for n in case_numbers if cmap is not None else ():
         for s in SCHEMES:
-            values[f"h_effect_{s}_{n}"] = 100 * effect_at(n, s)
-            if not np.isnan(ranges.loc[(n, s), "first_failure_m_s"]):
-                values[f"h_converged_to_{s}_{n}"] = ranges.loc[(n, s), "converged_to_m_s"]
-                values[f"h_first_failure_{s}_{n}"] = ranges.loc[(n, s), "first_failure_m_s"]
-            values[f"h_exact_gap_{s}_{n}"] = 100 * exact_gap(n, s, cmap)
-    values = {k: v for k, v in values.items() if not (isinstance(v, float) and np.isnan(v))}
-    for key, value in values.items():  # a NaN (no failure, not valid) is not glued: no key
-        glue(key, stable(float(value)) if isinstance(value, float) else value, display=False)
+            if runs:
+                values[f"h_effect_{s}_{n}"] = 100 * effect_at(n, s)
+            if ranges is not None:
+                if not np.isnan(ranges.loc[(n, s), "first_failure_m_s"]):
+                    values[f"h_converged_to_{s}_{n}"] = ranges.loc[(n, s), "converged_to_m_s"]
+                    values[f"h_first_failure_{s}_{n}"] = ranges.loc[(n, s), "first_failure_m_s"]
+                values[f"h_exact_gap_{s}_{n}"] = 100 * exact_gap(n, s, cmap)
+    for key, value in values.items():
+        if not (isinstance(value, float) and np.isnan(value)):
+            glue(key, stable(float(value)) if isinstance(value, float) else value, display=False)

@@ -25,6 +25,8 @@ __all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "lab
 
 #: Short names of the schemes in the table's cells.
 SHORT = {"godunov": "Godunov scheme", "paper": "paper's scheme"}
+#: Shorter still, where a cell lists both schemes per case.
+CELL = {"godunov": "Godunov", "paper": "paper's scheme"}
 #: Keys of the claims of :func:`at_a_glance`, in the order of the table.
 CLAIMS = (
     "mass_law",
@@ -143,11 +145,10 @@ def at_a_glance(
     def both(fmt):
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
 
-    def converged(v, scheme):
+    def upto(v, scheme):
+        """Where a scheme stops converging, for the cells (nothing if it converges everywhere)."""
         top = v["converged_to"][scheme]
-        return f"200-{top:.0f} m/s" + (
-            "" if v["not_converged"][scheme].size == 0 else f" (not converged above {top:.0f} m/s)"
-        )
+        return "" if v["not_converged"][scheme].size == 0 else f" (to {top:.0f} m/s)"
 
     paper_a = depth_verdict.FORCINGS[0]
     mae = vs[(vs["forcing"] == paper_a) & (vs["subset"] == "all shots")].set_index(
@@ -170,9 +171,8 @@ def at_a_glance(
             "Numerical mass loss follows Eq. (2)",
             "almost identical (Fig. 4)",
             both(
-                lambda v: "; ".join(
-                    f"{SHORT[s]} within {_pct(v['eq2_gap'][s])} over {converged(v, s)}"
-                    for s in SCHEMES
+                lambda v: ", ".join(
+                    f"{CELL[s]} {_pct(v['eq2_gap'][s])}{upto(v, s)}" for s in SCHEMES
                 )
             ),
             "holds" if worst_eq2 <= ALMOST_IDENTICAL else "does not hold",
@@ -181,7 +181,11 @@ def at_a_glance(
             "exact_law",
             "Numerical mass loss vs the exact integral of Eq. (4)",
             "not stated",
-            both(lambda v: ", ".join(f"{SHORT[s]} {_pct(v['exact_gap'][s])}" for s in SCHEMES)),
+            both(
+                lambda v: ", ".join(
+                    f"{CELL[s]} {_pct(v['exact_gap'][s])}{upto(v, s)}" for s in SCHEMES
+                )
+            ),
             "verification",
         ),
         (
