@@ -7,6 +7,7 @@ parts:
       - file: book/mass_loss_laws
       - file: book/rederivation
       - file: book/procedure
+      - file: book/verification
       - file: book/fig4_mass_loss
       - file: book/fig5_depth
       - file: book/fig6_7_nose_shapes
