@@ -15,6 +15,7 @@ parts:
     chapters:
       - file: book/artefact
       - file: book/admissible
+      - file: book/convergence_map
       - file: book/beyond_validation
       - file: book/calibration
       - file: book/beyond_sensitivity
