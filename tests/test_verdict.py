@@ -167,7 +167,9 @@ def test_best_models_and_the_glance_table():
     assert list(glance["key"]) == list(sm.CLAIMS)
     assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
     row = glance.set_index("key")
-    assert "not converged above 800 m/s" in row.loc["mass_law", "replicated"]
+    assert "paper's scheme" in row.loc["mass_law", "replicated"]
+    assert "(to 800 m/s)" in row.loc["mass_law", "replicated"].split("case 5")[0]
+    assert "(to " not in row.loc["mass_law", "replicated"].split("case 5")[1]
     assert row.loc["eq2_data", "verdict"] == "not testable"
     fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
     one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
