@@ -167,14 +167,16 @@ def test_best_models_and_the_glance_table():
     assert list(glance["key"]) == list(sm.CLAIMS)
     assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
     row = glance.set_index("key")
-    assert "not converged above 800 m/s" in row.loc["mass_law", "replicated"]
+    assert "paper's scheme" in row.loc["mass_law", "replicated"]
+    assert "(to 800 m/s)" in row.loc["mass_law", "replicated"].split("case 5")[0]
+    assert "(to " not in row.loc["mass_law", "replicated"].split("case 5")[1]
     assert row.loc["eq2_data", "verdict"] == "not testable"
     fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
     one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
     assert row.loc["one_model", "verdict"] == one
     # "a few percent": the verdict follows the criterion, scheme by scheme
     for paper, default, expected in (
-        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper scheme only"),
+        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper's scheme only"),
         (0.5 * sm.FEW_PERCENT, 0.5 * sm.FEW_PERCENT, "holds"),
         (1.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "does not hold"),
         (np.nan, 0.5 * sm.FEW_PERCENT, "not testable"),
@@ -186,7 +188,7 @@ def test_best_models_and_the_glance_table():
 
 
 def test_stable_rounds_floats_only():
-    from analysis.summary import stable
+    from analysis.headline import stable
 
     assert stable(8.078999336875443) == stable(8.078999336875441) == 8.079
     assert stable(np.float64(1.23456789e-7)) == 1.23457e-7
