@@ -13,6 +13,7 @@ parts:
       - file: book/fig6_7_nose_shapes
   - caption: Beyond the paper
     chapters:
+      - file: book/decomposition
       - file: book/artefact
       - file: book/admissible
       - file: book/convergence_map
