@@ -31,7 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
-from analysis.summary import stable
+from analysis.headline import stable
 
 from replicate.cases import case
 from replicate.contour import Nose, volume_and_force
