@@ -21,6 +21,7 @@ parts:
       - file: book/calibration
       - file: book/beyond_sensitivity
       - file: book/verdicts
+      - file: book/tutorial_predict
   - caption: Appendices
     chapters:
       - file: book/appendix_data
