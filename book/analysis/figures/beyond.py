@@ -55,17 +55,8 @@ def fig_parity(pred: pd.DataFrame):
     lines; shots with a flagged measured depth are circled (named in the legend, not on the
     panels, where the names hid points).
 
-    Parameters
-    ----------
-    pred : DataFrame
-        Output of :func:`replicate.validation.predict_shots`.
-
-    Returns
-    -------
-    fig, data
-        ``data``: one row per shot and panel: ``shot_id``, ``reference_key``, ``panel``,
-        ``measured_depth_m``, ``predicted_depth_m`` (NaN for a band), ``band_low_m``,
-        ``band_high_m`` (NaN unless a band), ``marked``.
+    ``pred``: :func:`analysis.studies.validation.predict_shots`. Data: one row per shot and panel,
+    the measured and predicted depths in m (a band's ends where Moh is unknown), ``marked``.
     """
     # at most two panels side by side; (c) centred below them, the legend under all three
     fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(FIG_WIDTH_IN, 9.4))
@@ -90,39 +81,22 @@ def fig_parity(pred: pd.DataFrame):
             if sub.empty:
                 continue
             colour, meas = _SERIES_COLOUR[key], sub["depth_m"].to_numpy()
-            known = (
-                sub["mohs"].notna().to_numpy()
-                if col == "depth_known_m"
-                else np.ones(len(sub), bool)
-            )
+            known = sub["mohs"].notna().to_numpy() | (col != "depth_known_m")
             y = sub[col].to_numpy()
             label = f"{val.SERIES[key]} ({len(sub)})"
-            ax.plot(
-                meas[known], y[known], marker, color=colour, ms=5, ls="none", label=label, zorder=3
-            )
+            ax.plot(meas[known], y[known], marker, color=colour, ms=5, ls="none", label=label,
+                    zorder=3)  # fmt: skip
             if not known.all():
-                lo_b, hi_b = (
-                    sub["band_low_m"].to_numpy()[~known],
-                    sub["band_high_m"].to_numpy()[~known],
-                )
+                lo_b, hi_b = sub["band_low_m"].values[~known], sub["band_high_m"].values[~known]
                 mid = np.sqrt(lo_b * hi_b)
                 ax.errorbar(meas[~known], mid, yerr=[mid - lo_b, hi_b - mid], fmt=marker, ms=4.5,
                             mfc="none", mec=colour, ecolor=colour, elinewidth=1.2, capsize=1.5, zorder=3)  # fmt: skip
             band = ~known
-            rows.append(
-                pd.DataFrame(
-                    {
-                        "shot_id": sub["shot_id"].to_numpy(),
-                        "reference_key": key,
-                        "panel": title,
-                        "measured_depth_m": meas,
-                        "predicted_depth_m": np.where(band, np.nan, y),
-                        "band_low_m": np.where(band, sub["band_low_m"], np.nan),
-                        "band_high_m": np.where(band, sub["band_high_m"], np.nan),
-                        "marked": (sub["mark"] == "*").to_numpy(),
-                    }
-                )
-            )
+            row = {"shot_id": sub["shot_id"].to_numpy(), "reference_key": key, "panel": title}
+            row |= {"measured_depth_m": meas, "predicted_depth_m": np.where(band, np.nan, y)}
+            row |= {"band_low_m": np.where(band, sub["band_low_m"], np.nan)}
+            row |= {"band_high_m": np.where(band, sub["band_high_m"], np.nan)}
+            rows.append(pd.DataFrame(row | {"marked": (sub["mark"] == "*").to_numpy()}))
         y = flagged[col]
         if col == "depth_known_m":
             y = y.fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"]))
@@ -164,14 +138,8 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
     Per set (:data:`CURVE_SETS`): rigid procedure, the procedure with abrasion (Godunov scheme) at
     Moh 3 and 7 (band shaded; the known Moh drawn bold), the paper's scheme at the known Moh,
     Forrestal's closed form, and the set's measured depths (flagged ones circled). Draws ``curves``
-    (:func:`depth_curve_data`, computed from ``sets`` and ``points`` if not given).
-
-    Returns
-    -------
-    fig, data
-        ``data``: dict with ``"curves"`` (:func:`replicate.validation.velocity_curves` of every
-        set) and ``"shots"`` (``set``, ``shot_id``, ``striking_velocity_m_s``, ``depth_m``,
-        ``marked``).
+    (:func:`depth_curve_data`, computed from ``sets`` and ``points`` if not given). Data:
+    ``"curves"`` and ``"shots"`` (the measured depths drawn, m).
     """
     sets = CURVE_SETS if sets is None else sets
     curves = depth_curve_data(sets, points) if curves is None else curves
@@ -215,14 +183,9 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         ax.set_title(f"{head}, Moh {known}\n{rest}")
         ax.set_xlabel(_VS)
         ax.set_ylabel("depth (m)")
-        shots.append(
-            sub[["shot_id", "striking_velocity_m_s", "depth_m"]].assign(
-                set=name, marked=sub["mark"] == "*"
-            )
-        )
-    handles = [Patch(**styles["band"])] + [
-        Line2D([], [], **s) for k, s in styles.items() if k != "band"
-    ]
+        drawn = sub[["shot_id", "striking_velocity_m_s", "depth_m"]]
+        shots.append(drawn.assign(set=name, marked=sub["mark"] == "*"))
+    handles = [Patch(**styles["band"])] + [Line2D([], [], **s) for s in list(styles.values())[1:]]
     legend_below(fig, handles, ncols=2)
     cols = ["set", "shot_id", "striking_velocity_m_s", "depth_m", "marked"]
     return fig, {"curves": curves, "shots": pd.concat(shots, ignore_index=True)[cols]}
@@ -234,20 +197,9 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
     (a) Mass loss against striking velocity for cases 3 and 5: the procedure (markers: the case)
     and the exact integral 1 - exp(-p X^q) of each law (lines in the law's style); (b), (c) final
     noses at equal mass loss, case 3 and 5 (thin: the smaller, thick: the larger mass loss).
-
-    Parameters
-    ----------
-    peer : DataFrame
-        :func:`replicate.validation.peer_mass_loss`.
-    noses : dict
-        :func:`replicate.validation.equal_mass_loss_noses`.
-
-    Returns
-    -------
-    fig, data
-        dict with ``"mass_loss"`` (``case``, ``law``, ``striking_velocity_m_s``, ``mass_loss``,
-        ``mass_loss_exact``) and ``"profiles"`` (``case``, ``target_mass_loss``, ``law``,
-        ``r_m``, ``h_m``).
+    ``peer``, ``noses``: :func:`analysis.studies.peer_laws.peer_mass_loss` and
+    :func:`~analysis.studies.peer_laws.equal_mass_loss_noses`. Data: ``"mass_loss"`` (fractions)
+    and ``"profiles"`` (r, h in m) as plotted.
     """
     fig, axes = figure(3, 1, 9.0)
     ax = axes[0, 0]
@@ -258,11 +210,8 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
     for (number, law), sub in peer.groupby(["case", "law"], sort=False):
         v = sub["striking_velocity_m_s"].to_numpy()
         ax.plot(v, 100 * sub["mass_loss_exact"], **st(key(law), lw=1.0, label="_"))
-        ax.plot(
-            v,
-            100 * sub["mass_loss"],
-            **mk(key(law), marker=CASE_MARKER[number], mfc="none", ms=5, label="_"),
-        )
+        kw = mk(key(law), marker=CASE_MARKER[number], mfc="none", ms=5, label="_")
+        ax.plot(v, 100 * sub["mass_loss"], **kw)
     ax.set_xlabel(_VS)
     ax.set_ylabel("mass loss (%)")
     ax.set_title(r"(a) mass loss; lines: $1 - \exp(-p X^q)$")
@@ -273,9 +222,8 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         sub = prof[prof["case"] == number]
         intact = sub[sub["law"] == "intact"].drop_duplicates("r_m")
         ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0, label="intact"))
-        for (ml, law), s in sub[sub["law"] != "intact"].groupby(
-            ["target_mass_loss", "law"], sort=False
-        ):
+        worn = sub[sub["law"] != "intact"]
+        for (ml, law), s in worn.groupby(["target_mass_loss", "law"], sort=False):
             ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(key(law), lw=width[ml]))
         ax.set_xlabel("$h$ from the original tip (mm)")
         ax.set_ylabel("$r$ (mm)")
@@ -287,11 +235,9 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         for t in targets
     ]
     legend_below(fig, handles, ncols=2)
-    data = {
-        "mass_loss": peer[["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]],
-        "profiles": prof[["case", "target_mass_loss", "law", "r_m", "h_m"]],
-    }
-    return fig, data
+    cols = ["case", "law", "striking_velocity_m_s", "mass_loss", "mass_loss_exact"]
+    profiles = prof[["case", "target_mass_loss", "law", "r_m", "h_m"]]
+    return fig, {"mass_loss": peer[cols], "profiles": profiles}
 
 
 def fig_friction(study: dict, convergence: pd.DataFrame):
@@ -302,19 +248,10 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     scheme) on the exact integral; (c) final noses at the nose velocity, case 3, both schemes;
     (d) depth against the number of nodes for each mu and scheme
     (:func:`replicate.validation.friction_convergence`). Shades of a scheme's colour: mu, light
-    to dark as it grows; one legend below the panels (in the panels they hid curves).
-
-    Parameters
-    ----------
-    study : dict
-        :func:`replicate.validation.friction_study`.
-    convergence : DataFrame
-        :func:`replicate.validation.friction_convergence`.
-
-    Returns
-    -------
-    fig, data
-        dict with ``"summary"``, ``"profiles"`` (case 3) and ``"convergence"`` as plotted.
+    to dark as it grows; one legend below the panels (in the panels they hid curves). ``study``,
+    ``convergence``: :func:`analysis.studies.friction.friction_study` and
+    :func:`~analysis.studies.friction.friction_convergence`. Data: ``"summary"``, ``"profiles"``
+    (case 3) and ``"convergence"`` as plotted.
     """
     fig, axes = figure(2, 2, 7.4)
     summ, prof = study["summary"], study["profiles"]
@@ -332,11 +269,8 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
         for mu in mus[1:]:
             s = of(summ, scheme="paper", case=number, friction=mu)
             v = s["striking_velocity_m_s"]
-            ax.plot(
-                v,
-                s["depth_ratio"],
-                **st("paper", color=shade["paper"][mu], marker=CASE_MARKER[number], ms=4),
-            )
+            kw = st("paper", color=shade["paper"][mu], marker=CASE_MARKER[number], ms=4)
+            ax.plot(v, s["depth_ratio"], **kw)
             ax.plot(v, s["depth_rigid_ratio"], **st("rigid", color=shade["rigid"][mu], lw=0.7))
     ax.set(xlabel=_VS, ylabel=r"depth / depth at $\mu = 0$", title="(a) paper's scheme")
     ax = axes[0, 1]
@@ -366,10 +300,8 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.set(xlabel="nodes on the nose", ylabel="depth (m)", title=f"(d) case {n0}, {v0:.0f} m/s")
     handles = [tuple(handle(s, color=shade[s][mu]) for s in ("godunov", "paper")) for mu in mus]
     labels = [rf"$\mu$ = {mu:g}" for mu in mus]
-    extra = case_handles((3, 5)) + [
-        handle("rigid", lw=1.0, label="intact nose / rigid"),
-        handle("exact"),
-    ]
+    extra = case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose / rigid")]
+    extra.append(handle("exact"))
     legend_below(fig, handles + extra, ncols=2, labels=labels + [h.get_label() for h in extra])
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
@@ -378,20 +310,9 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
     """Ranked elasticities of depth (a) and mass loss (b) at one velocity, both cases and schemes.
 
     Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute
-    elasticity of the panel; the panels are stacked.
-
-    Parameters
-    ----------
-    el : DataFrame
-        :func:`replicate.validation.elasticities`.
-    step : float
-        Which relative step to plot.
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``panel``, ``input``, ``scheme``, ``case``, ``step``, ``elasticity`` as plotted
-        (rank order within a panel).
+    elasticity of the panel; the panels are stacked. ``el``:
+    :func:`analysis.studies.sensitivity.elasticities`, drawn at the relative ``step``. Data: the
+    plotted elasticities in rank order within a panel.
     """
     sub = el[np.isclose(el["step"], step)]
     fig, axes = figure(2, 1, 9.0)
@@ -404,20 +325,14 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
     ):
         order = list(sub.groupby("input")[col].apply(lambda x: x.abs().max()).sort_values().index)
         for k, (scheme, number) in enumerate(combos):
-            s = (
-                sub[(sub["scheme"] == scheme) & (sub["case"] == number)]
-                .set_index("input")
-                .loc[order]
-            )
+            s = sub[(sub["scheme"] == scheme) & (sub["case"] == number)]
+            s = s.set_index("input").loc[order]
             y = np.arange(len(order)) + (k - (len(combos) - 1) / 2) * width
             ax.barh(y, s[col], height=width, color=STYLES[scheme]["color"], gid=scheme,
                     hatch="///" if number != combos[0][1] else None, edgecolor="black", lw=0.3,
                     label=f"case {number}, {STYLES[scheme]['label']}")  # fmt: skip
-            rows.append(
-                pd.DataFrame(
-                    {"panel": title, "input": order, "scheme": scheme, "case": number}
-                ).assign(step=step, elasticity=s[col].to_numpy())
-            )
+            row = {"panel": title, "input": order, "scheme": scheme, "case": number, "step": step}
+            rows.append(pd.DataFrame(row | {"elasticity": s[col].to_numpy()}))
         ax.set_yticks(np.arange(len(order)), [{"mu": r"$\mu$"}.get(x, x) for x in order])
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_xlabel(r"elasticity $\partial \ln y / \partial \ln x$")

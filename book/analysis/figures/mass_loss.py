@@ -1,31 +1,12 @@
 """The paper's mass-loss figures: Figs. 1 (dm/m0 vs Vs^2), 2 (vs Moh rho_t Vs^2/(2 Y_p)) and 4.
 
-Every figure function returns ``(fig, data)``: the Matplotlib figure and a long-format
-:class:`pandas.DataFrame` of exactly what was plotted, one row per plotted point, with the columns
-
-``series``
-    Name of the line or point set (plain text; the legend writes it in mathtext).
-``kind``
-    ``"law"`` (Eqs. (1), (2), the exact integral of Eq. (4)), ``"procedure"`` (the numerical
-    procedure, Eqs. (8)-(22)) or ``"test"`` (a measured point of ``data/mass_loss.csv``).
-``case``
-    The paper's case (3 or 5); <NA> for a test point of no case.
-``scheme``, ``set``
-    The procedure's scheme, the test point's set ("" otherwise).
-``striking_velocity_m_s``, ``mass_loss``
-    SI values: Vs in m/s and dm/m0 as a fraction.
-``mass_loss_percent``
-    The plotted ordinate, dm/m0 in %.
-``valid``
-    False for a run of the procedure that ended in a breakdown of its scheme (the sweep's
-    ``valid`` column, :attr:`replicate.Result.valid`); True for every other row. Fig. 4 draws
-    such runs apart (grey crosses, "invalid run") and its summaries leave them out.
-
-plus the plotted abscissa where it is not Vs: ``velocity_squared_km2_s2`` (Fig. 1) or
-``hardness_group_1`` (Fig. 2, the dimensionless Moh rho_t Vs^2/(2 Y_p)).
-
-The measured mass loss of refs. [6], [7], [13] is not available (``data/mass_loss.csv`` has no
-rows); the figures then say so on their face.
+Every figure function returns ``(fig, data)``, data a long-format DataFrame of what was plotted,
+one row per point: ``series``, ``kind`` ("law": Eqs. (1), (2), the exact integral of Eq. (4);
+"procedure": Eqs. (8)-(22); "test": a point of ``data/mass_loss.csv``), ``case``, ``scheme``,
+``set``, Vs in m/s, dm/m0 as a fraction and in %, ``valid`` (False for a run that broke down,
+:attr:`replicate.Result.valid`: drawn apart, left out of summaries), plus the abscissa where it is
+not Vs. The measured mass loss of refs. [6], [7], [13] is not available (``data/mass_loss.csv``
+has no rows); the figures then say so on their face.
 """
 
 from __future__ import annotations
@@ -81,6 +62,7 @@ _COLUMNS = ["series", "kind", "case", "scheme", "set", "striking_velocity_m_s", 
 _COLUMNS += ["mass_loss_percent", "valid"]
 _YLABEL = r"$\Delta m / m_0$ (%)"
 _VS = r"striking velocity $V_s$ (m/s)"
+_V = "striking_velocity_m_s"
 
 
 def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
@@ -99,22 +81,11 @@ def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
 
 def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **extra) -> pd.DataFrame:
     v, loss = np.asarray(v, dtype=float), np.asarray(loss, dtype=float)
-    frame = pd.DataFrame(
-        {
-            "series": series,
-            "kind": kind,
-            "case": pd.array([case] * v.size, dtype="Int64"),
-            "scheme": scheme,
-            "set": set_name,
-            "striking_velocity_m_s": v,
-            "mass_loss": loss,
-            "mass_loss_percent": 100.0 * loss,
-            "valid": np.broadcast_to(np.asarray(valid, dtype=bool), v.shape),
-        }
-    )
-    for name, values in extra.items():
-        frame[name] = np.asarray(values, dtype=float)
-    return frame
+    frame = {"series": series, "kind": kind, "case": pd.array([case] * v.size, dtype="Int64")}
+    frame |= {"scheme": scheme, "set": set_name, "striking_velocity_m_s": v, "mass_loss": loss}
+    frame |= {"mass_loss_percent": 100.0 * loss}
+    frame["valid"] = np.broadcast_to(np.asarray(valid, dtype=bool), v.shape)
+    return pd.DataFrame(frame | {k: np.asarray(x, dtype=float) for k, x in extra.items()})
 
 
 def _concat(frames, extra=()) -> pd.DataFrame:
@@ -170,45 +141,46 @@ def _finish(ax, xlabel, table, unplaced=0):
     legend_below(ax.figure, ax.get_legend_handles_labels()[0])
 
 
+def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
+    """Figs. 1 (``hardness`` False: against Vs^2) and 2 (against Moh rho_t Vs^2/(2 Y_p))."""
+    fig, ax = _axes(ax, 4.6)
+    v = _velocity_array(velocities, LINE_VELOCITIES)
+    column = "hardness_group_1" if hardness else "velocity_squared_km2_s2"
+
+    def x_of(n, vs):
+        if not hardness:
+            return (vs / 1e3) ** 2
+        c = None if n is None else _case(n, data_dir)
+        return None if c is None else laws.hardness_group(c.projectile, c.target) * vs**2
+
+    frames, pq = [], f"p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}"
+    for n in _CASES:
+        c = _case(n, data_dir)
+        c0, moh = f"{c.c0 * 1e6:.3g}", f"{c.target.mohs:g}"
+        eq1, eq2 = laws.mass_loss_eq1(v, c.c0), laws.mass_loss_eq2(v, c.projectile, c.target)
+        lines = [("eq1", f"Eq. (1), case {n}, c0 = {c0} s²/km²", f"$c_0$ = {c0} s$^2$/km$^2$", eq1)]
+        if hardness:
+            lines.insert(0, ("eq2", f"Eq. (2), {pq} (case {n} range)", f"${pq}$", eq2))
+        else:
+            lines.append(("eq2", f"Eq. (2), case {n} (Moh = {moh})", f"Moh {moh}", eq2))
+        for law, series, label, loss in lines:
+            _law_line(ax, law, n, x_of(n, v), loss, f"{series[:7]}, case {n}: {label}")
+            frames.append(_rows(series, "law", n, v, loss, **{column: x_of(n, v)}))
+    table = _mass_loss_table(mass_loss, data_dir)
+    tests, unplaced = _tests(ax, table, lambda r: x_of(_case_of(r), r[_V]), column)
+    xlabel = r"Moh $\rho_t V_s^2 / (2 Y_p)$" if hardness else r"$V_s^2$ (km$^2$/s$^2$)"
+    _finish(ax, xlabel, table, unplaced)
+    return fig, _concat(frames + tests, [column])
+
+
 def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
     """The paper's Fig. 1: dm/m0 against Vs^2 with Eq. (1) (c0 of cases 3 and 5) and Eq. (2).
 
-    Parameters
-    ----------
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on; a new figure if omitted.
-    velocities : array, optional
-        Striking velocities of the model lines in m/s (default 10-1500 m/s, 150 points).
-    mass_loss : pandas.DataFrame, optional
-        Measured points as returned by ``data.load("mass_loss")``; read from ``data_dir`` if
-        omitted.
-    data_dir : str or Path, optional
-        Data folder (default: the project's ``data/``), for the points and the cases.
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, pandas.DataFrame)
-        The figure and what it plotted (see the module docstring), with ``velocity_squared_km2_s2``.
+    ``velocities`` of the lines in m/s (default 10-1500 m/s, 150 points); measured points
+    ``mass_loss`` as ``data.load("mass_loss")`` gives them (read from ``data_dir`` if omitted).
+    The abscissa column is ``velocity_squared_km2_s2``.
     """
-    fig, ax = _axes(ax, 4.6)
-    v = _velocity_array(velocities, LINE_VELOCITIES)
-    x, frames = (v / 1e3) ** 2, []
-    for n in _CASES:
-        c = _case(n, data_dir)
-        c0 = f"{c.c0 * 1e6:.3g}"
-        for law, series, label, loss in (
-            ("eq1", f"Eq. (1), case {n}, c0 = {c0} s²/km²", f"$c_0$ = {c0} s$^2$/km$^2$",
-             laws.mass_loss_eq1(v, c.c0)),
-            ("eq2", f"Eq. (2), case {n} (Moh = {c.target.mohs:g})", f"Moh {c.target.mohs:g}",
-             laws.mass_loss_eq2(v, c.projectile, c.target)),
-        ):  # fmt: skip
-            _law_line(ax, law, n, x, loss, f"{series[:7]}, case {n}: {label}")
-            frames.append(_rows(series, "law", n, v, loss, velocity_squared_km2_s2=x))
-    table = _mass_loss_table(mass_loss, data_dir)
-    f = lambda r: (r["striking_velocity_m_s"] / 1e3) ** 2
-    tests, _ = _tests(ax, table, f, "velocity_squared_km2_s2")
-    _finish(ax, r"$V_s^2$ (km$^2$/s$^2$)", table)
-    return fig, _concat(frames + tests, ["velocity_squared_km2_s2"])
+    return _law_figure(ax, velocities, mass_loss, data_dir, hardness=False)
 
 
 def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
@@ -218,40 +190,9 @@ def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
     (Vs within ``velocities``). Eq. (1) of each case becomes the straight line
     dm/m0 = (c0 / (2 K)) X with K = Moh rho_t/(2 Y_p). A test point is placed only if it belongs to
     case 3 or 5 (``paper_case``), whose Moh, rho_t and Y_p are known; the others are counted on
-    the figure.
-
-    Parameters, returns: as :func:`fig1`; the abscissa column is ``hardness_group_1``.
+    the figure. Parameters: as :func:`fig1`; the abscissa column is ``hardness_group_1``.
     """
-    fig, ax = _axes(ax, 4.6)
-    v = _velocity_array(velocities, LINE_VELOCITIES)
-    frames = []
-    for n in _CASES:
-        c = _case(n, data_dir)
-        x = laws.hardness_group(c.projectile, c.target) * v**2
-        c0 = f"{c.c0 * 1e6:.3g}"
-        pq = f"p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}"
-        for law, series, label, loss in (
-            ("eq2", f"Eq. (2), {pq} (case {n} range)", f"${pq}$",
-             laws.mass_loss_eq2(v, c.projectile, c.target)),
-            ("eq1", f"Eq. (1), case {n}, c0 = {c0} s²/km²", f"$c_0$ = {c0} s$^2$/km$^2$",
-             laws.mass_loss_eq1(v, c.c0)),
-        ):  # fmt: skip
-            _law_line(ax, law, n, x, loss, f"{series[:7]}, case {n}: {label}")
-            frames.append(_rows(series, "law", n, v, loss, hardness_group_1=x))
-    table = _mass_loss_table(mass_loss, data_dir)
-
-    def group(row):
-        n = _case_of(row)
-        if n is None:
-            return None
-        c = _case(n, data_dir)
-        return (
-            laws.hardness_group(c.projectile, c.target) * float(row["striking_velocity_m_s"]) ** 2
-        )
-
-    tests, unplaced = _tests(ax, table, group, "hardness_group_1")
-    _finish(ax, r"Moh $\rho_t V_s^2 / (2 Y_p)$", table, unplaced)
-    return fig, _concat(frames + tests, ["hardness_group_1"])
+    return _law_figure(ax, velocities, mass_loss, data_dir, hardness=True)
 
 
 def fig4(
@@ -268,31 +209,9 @@ def fig4(
 
     Lines: Eq. (1) with the case's c0, Eq. (2), the exact integral of Eq. (4), and the numerical
     procedure (:func:`replicate.sweep`, ``abrasion=True``, the paper's forcing of the case) under
-    each scheme of ``schemes``; markers: the case's test points of ``data/mass_loss.csv`` (or a
-    note on the figure that there are none).
-
-    Parameters
-    ----------
-    case_number : int
-        3 or 5.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on; a new figure if omitted.
-    velocities : array, optional
-        Striking velocities in m/s (default :data:`FIG4_VELOCITIES`, 200-1500 m/s by 50).
-    mass_loss, data_dir
-        As in :func:`fig1`.
-    schemes : sequence of {"godunov", "paper"}
-        Schemes of the procedure to draw.
-    numerics : replicate.Numerics, optional
-        Numerical parameters (default: each scheme's default).
-    legend : bool
-        Draw the legend: below the panel on a new figure, in the panel on given axes
-        (:func:`fig4_panels` draws one for both panels).
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, pandas.DataFrame)
-        The figure and what it plotted (see the module docstring).
+    each scheme of ``schemes``; markers: the case's test points (or a note that there are none).
+    ``velocities`` in m/s (default :data:`FIG4_VELOCITIES`); ``legend``: below the panel on a new
+    figure, in the panel on given axes (:func:`fig4_panels` draws one for both panels).
     """
     c = _case(case_number, data_dir)
     own = ax is None
@@ -355,21 +274,8 @@ def fig4_panels(case_numbers=(3, 5), **kwargs):
 
 
 def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
-    """Fig. 4's lines at a few striking velocities, one row per (case, velocity).
-
-    Parameters
-    ----------
-    data : pandas.DataFrame
-        ``fig4``'s data (one or several cases concatenated).
-    at : sequence of float
-        Striking velocities in m/s; each must be one of the plotted velocities.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``case``, ``striking_velocity_m_s`` and one column per law or procedure series
-        (dm/m0 as a fraction), named after the series; NaN where the run is invalid.
-    """
+    """Fig. 4's lines (``fig4``'s data) at the striking velocities ``at`` (m/s, each a plotted
+    one): one row per case and velocity, one column of dm/m0 per series, NaN for an invalid run."""
     lines = data[data["kind"] != "test"].copy()
     lines.loc[~lines["valid"].astype(bool), "mass_loss"] = np.nan  # invalid runs are left out
     wide = lines.pivot_table(
@@ -393,21 +299,9 @@ def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
 
 
 def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
-    """Largest relative difference of the numerical mass loss from Eq. (2) and from the exact law.
-
-    Parameters
-    ----------
-    data : pandas.DataFrame
-        ``fig4``'s data (one or several cases).
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per (case, scheme): ``case``, ``scheme``, ``max_rel_diff_eq2`` and
-        ``max_rel_diff_exact`` (largest |numerical/law - 1| over the plotted velocities of the
-        valid runs) and the velocities where they occur, ``at_eq2_m_s``, ``at_exact_m_s``, and
-        ``invalid_runs``, the number of runs left out.
-    """
+    """Largest |numerical/law - 1| of the mass loss (``fig4``'s data, valid runs) against Eq. (2)
+    and the exact law, per case and scheme, the velocities (m/s) where they occur and the number
+    of invalid runs left out."""
     rows = []
     for n in pd.unique(data["case"].dropna()):
         d = data[data["case"] == n]
@@ -433,22 +327,8 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
 def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=None):
     """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper).
 
-    Top: dm/m0 of both laws against Vs; bottom: the relative departure Eq. (2)/exact - 1 in %.
-
-    Parameters
-    ----------
-    velocities : array, optional
-        Striking velocities in m/s (default 10-1500 m/s, 150 points).
-    data_dir : str or Path, optional
-        Data folder for the cases.
-    figsize : (float, float), optional
-        Figure size in inches (default: the book's width, 6.4 in high).
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, pandas.DataFrame)
-        The figure and a DataFrame with ``case``, ``striking_velocity_m_s``, ``eq2``, ``exact``
-        (dm/m0, fractions), ``eq2_percent``, ``exact_percent`` and ``departure_percent``.
+    Top: dm/m0 of both laws against Vs; bottom: Eq. (2)/exact - 1 in %. Data:
+    :func:`eq2_vs_exact_table`.
     """
     v = _velocity_array(velocities, LINE_VELOCITIES)
     frame = eq2_vs_exact_table(v, data_dir)
@@ -479,17 +359,7 @@ def eq2_vs_exact_table(velocities, data_dir: str | Path | None = None) -> pd.Dat
         c = _case(n, data_dir)
         eq2 = np.atleast_1d(laws.mass_loss_eq2(v, c.projectile, c.target))
         exact = np.atleast_1d(laws.mass_loss_exact(v, c.projectile, c.target))
-        frames.append(
-            pd.DataFrame(
-                {
-                    "case": n,
-                    "striking_velocity_m_s": v,
-                    "eq2": eq2,
-                    "exact": exact,
-                    "eq2_percent": 100 * eq2,
-                    "exact_percent": 100 * exact,
-                    "departure_percent": 100 * (eq2 / exact - 1.0),
-                }
-            )
-        )
+        frame = {"case": n, "striking_velocity_m_s": v, "eq2": eq2, "exact": exact}
+        frame |= {"eq2_percent": 100 * eq2, "exact_percent": 100 * exact}
+        frames.append(pd.DataFrame(frame | {"departure_percent": 100 * (eq2 / exact - 1.0)}))
     return pd.concat(frames, ignore_index=True)

@@ -1,10 +1,7 @@
-"""Figures of the procedure chapter: the paper's Fig. 3 and the book's checks of the procedure.
+"""Figures of the procedure chapter: the paper's Fig. 3 (Eqs. (8)-(22)) and the book's checks.
 
-:func:`fig3` (the coordinates and nodes of the procedure, Eqs. (8)-(22)); :func:`verification_figure`
-(rigid limit and exact mass law) with :func:`scheme_differences`; :func:`convergence_figure`
-(errors of refined runs, :mod:`replicate.convergence`); :func:`tip_figure` (the tip under the two
-schemes). Every figure function returns ``(fig, data)``, data being a DataFrame (or a dict of
-DataFrames) of exactly what was plotted, SI units in unit-suffixed columns.
+Every figure function returns ``(fig, data)``, data being a DataFrame (or a dict of DataFrames) of
+exactly what was plotted, SI units in unit-suffixed columns.
 """
 
 from __future__ import annotations
@@ -51,9 +48,6 @@ _VS = r"striking velocity $V_s$ (m/s)"
 _SHORT = {"godunov": "Godunov", "paper": "paper"}
 
 
-# ---------------------------------------------------------------------------------- Fig. 3
-
-
 def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     """The paper's Fig. 3: global (X, Z) and local (r, h) coordinates of the CRH-3 ogive nose.
 
@@ -64,24 +58,9 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     normal at node j+1 (the averaged angle of Eqs. (11)-(12)) along which the node moves at the
     abrasion velocity v_a (Eqs. (13)-(15)), and the projectile velocity Vz.
 
-    Parameters
-    ----------
-    case_number : int
-        3 or 5 (both use the same projectile).
-    nodes : int
-        Number of segments of the drawn contour (a few, for legibility).
-    node : int
-        Index j of the highlighted segment, 0 <= j < nodes - 1.
-    ax : matplotlib.axes.Axes, optional
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"contour"``: the outline (``part`` "nose" or "shank", ``side`` +1 upper / -1 lower,
-        ``h_m``, ``r_m`` local, ``Z_m``, ``X_m`` global); ``"nodes"``: ``node``, ``h_m``, ``r_m``,
-        ``Z_m``, ``X_m``, ``segment_angle_rad`` (theta_j of the segment from this node to the
-        next, NaN at the last node) and ``node_angle_rad`` (the mean angle of Eq. (11));
-        ``"vectors"``: the arrows drawn (``name``, ``Z_m``, ``X_m`` of the tail, ``dZ_m``, ``dX_m``).
+    ``node`` is j, 0 <= j < ``nodes`` - 1. Data: ``"contour"`` (the outline, local h, r and global
+    Z, X in m), ``"nodes"`` (with theta_j of Eq. (16) and the mean angle of Eq. (11), rad) and
+    ``"vectors"`` (the arrows drawn).
     """
     proj = _case(case_number).projectile
     if not (isinstance(node, int) and 0 <= node < nodes - 1):
@@ -95,15 +74,8 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     contour = pd.concat(
         [
             pd.DataFrame(
-                {
-                    "part": part,
-                    "side": side,
-                    "h_m": hh,
-                    "r_m": rr,
-                    "Z_m": z_tip - hh,
-                    "X_m": side * rr,
-                }
-            )
+                {"part": part, "side": side, "h_m": hh, "r_m": rr, "Z_m": z_tip - hh}
+            ).assign(X_m=side * rr)
             for part, hh, rr in parts
             for side in (1, -1)
         ],
@@ -113,17 +85,8 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     rn, hn = cont.r.copy(), cont.h.copy()
     phi = _lg.node_angles(rn, hn)
     theta = np.append(np.arctan2(np.diff(rn), np.diff(hn)), np.nan)
-    node_table = pd.DataFrame(
-        {
-            "node": np.arange(rn.size),
-            "h_m": hn,
-            "r_m": rn,
-            "Z_m": z_tip - hn,
-            "X_m": rn,
-            "segment_angle_rad": theta,
-            "node_angle_rad": phi,
-        }
-    )
+    node_table = pd.DataFrame({"node": np.arange(rn.size), "h_m": hn, "r_m": rn, "Z_m": z_tip - hn})
+    node_table = node_table.assign(X_m=rn, segment_angle_rad=theta, node_angle_rad=phi)
 
     fig, ax = _axes(ax, 4.4)
     mm, blue = _MM, STYLES["paper"]["color"]
@@ -136,25 +99,16 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     ax.plot([(z_tip - l - shank) * mm] * 2, [-a * mm, a * mm], color="k", lw=0.8, ls=":")
     ax.plot([(z_tip - l) * mm] * 2, [-a * mm, a * mm], color="0.5", lw=0.6, ls="--")
     ax.axhline(0.0, color="0.5", lw=0.6, ls="-.", zorder=1)
-    ax.plot(
-        node_table["Z_m"] * mm,
-        node_table["X_m"] * mm,
-        "o",
-        color=blue,
-        ms=4.5,
-        zorder=3,
-        gid="paper",
-        label=f"nodes of the paper's scheme ({nodes} segments)",
-    )
+    label = f"nodes of the paper's scheme ({nodes} segments)"
+    ax.plot(node_table["Z_m"] * mm, node_table["X_m"] * mm, "o", color=blue, ms=4.5, zorder=3,
+            gid="paper", label=label)  # fmt: skip
     j = node
     pj, pk = node_table.iloc[j], node_table.iloc[j + 1]
     zj, xj, zk, xk = pj["Z_m"] * mm, pj["X_m"] * mm, pk["Z_m"] * mm, pk["X_m"] * mm
     ax.plot([zj, zk], [xj, xk], color=blue, lw=2.4, zorder=2)
     line = {"arrowstyle": "-", "color": blue, "lw": 0.6}
     ax.annotate("node j", (zj, xj), (zj + 3.0, xj + 3.5), color=blue, arrowprops=line)
-    ax.annotate(
-        "node j+1", (zk, xk), (zk - 1.0, xk + 4.5), color=blue, ha="center", arrowprops=line
-    )
+    ax.annotate("node j+1", (zk, xk), (zk - 1, xk + 4.5), color=blue, ha="center", arrowprops=line)
     # theta_j: between the segment j -> j+1 and the axis direction towards the tail (-Z)
     ref = 1.15 * (zj - zk)
     ax.plot([zj, zj - ref], [xj, xj], color=blue, lw=0.8, ls="--")
@@ -200,9 +154,6 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     return fig, {"contour": contour, "nodes": node_table, "vectors": vec}
 
 
-# ----------------------------------------------------------------- procedure chapter helpers
-
-
 def verification_figure(velocities=None, case_numbers=(3, 5)):
     """Checks of the procedure against exact results, both schemes, the given cases.
 
@@ -211,19 +162,9 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
     integral of Eq. (4) (:func:`replicate.mass_loss_exact`); (c) depth with abrasion of the paper
     scheme relative to the default scheme.
 
-    Parameters
-    ----------
-    velocities : array, optional
-        Striking velocities in m/s (default :data:`CHECK_VELOCITIES`, 200-1500 m/s by 100).
-    case_numbers : sequence of int
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, pandas.DataFrame)
-        One row per case, scheme and velocity: ``case``, ``scheme``, ``striking_velocity_m_s``,
-        ``depth_no_abrasion_m``, ``rigid_depth_exact_m``, ``rigid_rel_error``, ``depth_m`` (with
-        abrasion), ``mass_loss``, ``mass_loss_exact``, ``mass_loss_rel_error``, ``reason``,
-        ``depth_vs_default_percent`` (100 (depth/depth of the default scheme - 1)).
+    ``velocities`` in m/s (default :data:`CHECK_VELOCITIES`). Data: one row per case, scheme and
+    velocity with both depths in m, mass losses (fractions), relative errors and
+    ``depth_vs_default_percent`` (100 (depth/depth of the default scheme - 1)).
     """
     v = _velocity_array(velocities, CHECK_VELOCITIES)
     frames = []
@@ -235,23 +176,12 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
             rigid = _sweep(n, v, scheme, False)["depth_m"].to_numpy()
             abr = _sweep(n, v, scheme, True)
             loss = abr["mass_loss"].to_numpy()
-            frames.append(
-                pd.DataFrame(
-                    {
-                        "case": n,
-                        "scheme": scheme,
-                        "striking_velocity_m_s": v,
-                        "depth_no_abrasion_m": rigid,
-                        "rigid_depth_exact_m": exact_depth,
-                        "rigid_rel_error": rigid / exact_depth - 1.0,
-                        "depth_m": abr["depth_m"].to_numpy(),
-                        "mass_loss": loss,
-                        "mass_loss_exact": exact_loss,
-                        "mass_loss_rel_error": loss / exact_loss - 1.0,
-                        "reason": abr["reason"].to_numpy(),
-                    }
-                )
-            )
+            frame = {"case": n, "scheme": scheme, "striking_velocity_m_s": v}
+            frame |= {"depth_no_abrasion_m": rigid, "rigid_depth_exact_m": exact_depth}
+            frame |= {"rigid_rel_error": rigid / exact_depth - 1, "depth_m": abr["depth_m"].values}
+            frame |= {"mass_loss": loss, "mass_loss_exact": exact_loss}
+            frame |= {"mass_loss_rel_error": loss / exact_loss - 1, "reason": abr["reason"].values}
+            frames.append(pd.DataFrame(frame))
     data = pd.concat(frames, ignore_index=True)
     keys = ["case", "striking_velocity_m_s"]
     default = data[data["scheme"] == "godunov"].set_index(keys)["depth_m"]
@@ -285,15 +215,8 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
 
 
 def scheme_differences(verification: pd.DataFrame) -> pd.DataFrame:
-    """Depth and mass loss of the two schemes side by side, from :func:`verification_figure`'s data.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per case and velocity: ``depth_godunov_m``, ``depth_paper_m``,
-        ``depth_diff_percent`` (100 (paper/godunov - 1)), ``mass_loss_godunov``,
-        ``mass_loss_paper``, ``mass_loss_diff_percent``, ``depth_rigid_m`` (exact rigid depth).
-    """
+    """Depth (m) and mass loss of the two schemes side by side per case and velocity, with their
+    differences in percent (100 (paper/godunov - 1)), from :func:`verification_figure`'s data."""
     keys = ["case", "striking_velocity_m_s"]
     g = verification[verification["scheme"] == "godunov"].set_index(keys)
     p = verification[verification["scheme"] == "paper"].set_index(keys)
@@ -307,22 +230,10 @@ def scheme_differences(verification: pd.DataFrame) -> pd.DataFrame:
 
 
 def convergence_figure(study: dict):
-    """Relative error of each refinement level against the study's reference value.
-
-    Parameters
-    ----------
-    study : dict
-        :func:`replicate.convergence.study`'s result (``"runs"`` and ``"summary"``).
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, pandas.DataFrame)
-        One row per run and quantity: ``case``, ``scheme``, ``parameter``, ``level``, ``dt_s``,
-        ``cfl``, ``nodes``, ``striking_velocity_m_s``, ``quantity``, ``value``,
-        ``reference_value``, ``rel_error`` (|value/reference - 1|; zero errors are not drawn on
-        the log scale). Rows: the refined parameter and the quantity; columns: the scheme (its
-        colour; shades: striking velocity, light to dark; markers: case).
-    """
+    """Relative error |value/reference - 1| of each refinement level of
+    :func:`replicate.convergence.study`'s result, one row per run and quantity (zero errors are not
+    drawn on the log scale). Panel rows: the refined parameter and the quantity; columns: the
+    scheme (its colour; shades: striking velocity, light to dark; markers: case)."""
     runs, summary = study["runs"], study["summary"]
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
     long = runs.melt(
@@ -342,11 +253,9 @@ def convergence_figure(study: dict):
     for i, (parameter, quantity) in enumerate(rows):
         for j, scheme in enumerate(SCHEMES):
             ax = axes[i, j]
-            sel = data[
-                (data["scheme"] == scheme)
-                & (data["parameter"] == parameter)
-                & (data["quantity"] == quantity)
-            ]
+            sel = data.query(
+                "scheme == @scheme and parameter == @parameter and quantity == @quantity"
+            )
             for (n, v), d in sel.groupby(["case", "striking_velocity_m_s"], sort=True):
                 x = d["dt_s"] * 1e6 if parameter == "dt" else d["nodes"]
                 y = (100 * d["rel_error"]).where(d["rel_error"] > 0)
@@ -371,14 +280,6 @@ def convergence_figure(study: dict):
     return fig, data
 
 
-def _front_face_radius(nose) -> float:
-    """Radius in m out to which the contour, from its tip, stays within 45 degrees of normal to the axis."""
-    dr, dh = np.diff(nose.r), np.diff(nose.h)
-    steep = (np.abs(dh) <= np.abs(dr)) & (dr > 0)
-    k = int(np.argmin(steep)) if not steep.all() else steep.size
-    return float(nose.r[k])
-
-
 _FLAGS = {
     "on_axis": ({"marker": "|", "ms": 8, "mew": 1.4}, "paper node on the axis"),
     "backward": ({"marker": "v", "mfc": "none", "ms": 7, "mew": 1.2}, "paper contour turns back"),
@@ -396,25 +297,10 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
     outwards) or fold (h decreasing along it: self-intersection). The default scheme's viscosity
     solution blunts the tip into a face normal to the axis. The r axis is stretched.
 
-    Parameters
-    ----------
-    velocities : sequence of float
-        Striking velocities in m/s (one row of panels each).
-    case_numbers : sequence of int
-        Paper cases (one column of panels each; two fit side by side).
-    numerics : replicate.Numerics, optional
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"contours"``: ``case``, ``striking_velocity_m_s``, ``scheme`` ("original", "godunov",
-        "paper"), ``point``, ``h_m``, ``r_m``, ``on_axis`` (r = 0 behind the first point),
-        ``backward`` (r decreases into this point), ``folded`` (h decreases into this point).
-        ``"summary"``: ``case``, ``striking_velocity_m_s``, ``scheme``, ``nose_length_m``,
-        ``tip_h_m`` (axial position of the first point), ``needle_length_m`` (contour on the
-        axis behind the first point), ``nodes_on_axis``, ``backward_segments``, ``folds``,
-        ``valid`` (:attr:`replicate.Nose.valid`), ``max_r_m``, ``front_face_radius_m``
-        (:func:`_front_face_radius`), ``depth_m``, ``mass_loss``, ``mass_loss_exact``.
+    One row of panels per velocity (m/s), one column per case. Data: ``"contours"`` (h, r in m
+    per point with the flags ``on_axis``, ``backward``, ``folded``) and ``"summary"`` (per run:
+    lengths in m of the nose, needle and front face (:attr:`replicate.Nose.front_face_radius`),
+    flag counts, ``valid``, depth and mass loss with the exact Eq. (4)).
     """
     v = _velocity_array(velocities, None)
     frames, summary = [], []
@@ -422,17 +308,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
         c = _case(n)
         for vs in v:
             labels = {"case": n, "striking_velocity_m_s": float(vs)}
-            res = {
-                s: simulate(
-                    c.projectile,
-                    c.target,
-                    float(vs),
-                    forcing=c.forcing,
-                    scheme=s,
-                    numerics=numerics,
-                )
-                for s in SCHEMES
-            }
+            res = {s: simulate(c, float(vs), scheme=s, numerics=numerics) for s in SCHEMES}
             curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
             for name, nose in curves.items():
                 flags = {
@@ -440,37 +316,21 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
                     "backward": np.r_[False, np.diff(nose.r) < 0.0],
                     "folded": np.r_[False, np.diff(nose.h) < 0.0],
                 }
-                frames.append(
-                    pd.DataFrame(
-                        {**labels, "scheme": name, "point": np.arange(nose.r.size)}
-                        | {"h_m": nose.h, "r_m": nose.r}
-                        | flags
-                    )
-                )
+                point = {"point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
+                frames.append(pd.DataFrame({**labels, "scheme": name} | point | flags))
                 if name == "original":
                     continue
                 off = np.flatnonzero(nose.r > 0)
                 needle = float(nose.h[off[0] - 1] - nose.h[0]) if off.size and off[0] > 0 else 0.0
-                summary.append(
-                    {
-                        **labels,
-                        "scheme": name,
-                        "nose_length_m": nose.length,
-                        "tip_h_m": float(nose.h[0]),
-                        "needle_length_m": needle,
-                        "nodes_on_axis": int(flags["on_axis"].sum()),
-                        "backward_segments": int(flags["backward"].sum()),
-                        "folds": int(flags["folded"].sum()),
-                        "valid": nose.valid,
-                        "max_r_m": float(nose.r.max()),
-                        "front_face_radius_m": _front_face_radius(nose),
-                        "depth_m": res[name].depth,
-                        "mass_loss": res[name].mass_loss,
-                        "mass_loss_exact": float(
-                            mass_loss_exact(float(vs), c.projectile, c.target)
-                        ),
-                    }
-                )
+                counts = ("nodes_on_axis", "backward_segments", "folds")
+                row = {"scheme": name, "nose_length_m": nose.length, "tip_h_m": float(nose.h[0])}
+                row |= {"needle_length_m": needle}
+                row |= {k: int(f.sum()) for k, f in zip(counts, flags.values())}
+                row |= {"valid": nose.valid, "max_r_m": float(nose.r.max())}
+                row |= {"front_face_radius_m": nose.front_face_radius, "depth_m": res[name].depth}
+                exact = float(mass_loss_exact(float(vs), c.projectile, c.target))
+                row |= {"mass_loss": res[name].mass_loss, "mass_loss_exact": exact}
+                summary.append(labels | row)
     contours = pd.concat(frames, ignore_index=True)
     summary = pd.DataFrame(summary)
 
