@@ -77,10 +77,6 @@ def _texts(ax):
     return [t.get_text() for t in ax.texts]
 
 
-# --------------------------------------------------------------------------------------------
-# Fig. 1
-
-
 def test_fig1_model_lines_are_eq1_and_eq2():
     v = np.array([100.0, 400.0, 800.0, 1234.0, 1500.0])
     fig, d = fm.fig1(velocities=v)
@@ -151,10 +147,6 @@ def test_figures_refuse_a_table_without_the_columns():
         fm.fig2(mass_loss=[(500.0, 0.01)])
 
 
-# --------------------------------------------------------------------------------------------
-# Fig. 2
-
-
 def test_fig2_model_lines_are_eq2_against_the_group():
     v = np.array([150.0, 600.0, 1000.0, 1500.0])
     fig, d = fm.fig2(velocities=v)
@@ -194,10 +186,6 @@ def test_fig2_places_points_of_cases_and_counts_the_others(synthetic_dir):
     assert any(t.startswith(f"{unplaced} measured point(s)") for t in _texts(fig.axes[0]))
 
 
-# --------------------------------------------------------------------------------------------
-# Fig. 4
-
-
 @pytest.mark.parametrize("n", [3, 5])
 def test_fig4_lines_equal_the_laws_and_the_procedure(n):
     v = np.array([300.0, 700.0, 1100.0])
@@ -218,9 +206,7 @@ def test_fig4_lines_equal_the_laws_and_the_procedure(n):
         num = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
         np.testing.assert_allclose(num["striking_velocity_m_s"], v)
         k = 1
-        res = rp.simulate(
-            c.projectile, c.target, float(v[k]), forcing=c.forcing, abrasion=True, scheme=scheme
-        )
+        res = rp.simulate(c, float(v[k]), abrasion=True, scheme=scheme)
         assert num["mass_loss"].iloc[k] == pytest.approx(res.mass_loss, rel=1e-12)
         _, y = _line(fig.axes[0], gid=scheme)
         np.testing.assert_allclose(y, 100 * num["mass_loss"], rtol=1e-14)
@@ -259,7 +245,7 @@ def test_fig4_summary_and_differences():
         rp.mass_loss_eq2(800.0, c5.projectile, c5.target), rel=1e-14
     )
     assert row["numerical, scheme paper"] == pytest.approx(
-        rp.simulate(c5.projectile, c5.target, 800.0, forcing=c5.forcing, scheme="paper").mass_loss,
+        rp.simulate(c5, 800.0, scheme="paper").mass_loss,
         rel=1e-12,
     )
     with pytest.raises(ValueError, match="not a plotted velocity"):
@@ -267,9 +253,7 @@ def test_fig4_summary_and_differences():
     diff = fm.fig4_differences(d).set_index(["case", "scheme"])
     for n in (3, 5):
         c = case(n)
-        num = rp.sweep(c.projectile, c.target, v, forcing=c.forcing, scheme="godunov")[
-            "mass_loss"
-        ].to_numpy()
+        num = rp.sweep(c, v, scheme="godunov")["mass_loss"].to_numpy()
         rel2 = np.abs(num / rp.mass_loss_eq2(v, c.projectile, c.target) - 1)
         relx = np.abs(num / rp.mass_loss_exact(v, c.projectile, c.target) - 1)
         assert diff.loc[(n, "godunov"), "max_rel_diff_eq2"] == pytest.approx(rel2.max(), rel=1e-12)
@@ -289,7 +273,7 @@ def test_fig4_marks_invalid_runs_and_leaves_them_out_of_the_summaries():
     v = np.array([800.0, 1400.0])
     c = case(3)
     fig, d = fm.fig4(3, velocities=v, schemes=("paper",))
-    sweep_valid = rp.sweep(c.projectile, c.target, v, forcing=c.forcing, scheme="paper")["valid"]
+    sweep_valid = rp.sweep(c, v, scheme="paper")["valid"]
     runs = d[d["kind"] == "procedure"]
     np.testing.assert_array_equal(runs["valid"], sweep_valid)
     assert d.loc[d["kind"] == "law", "valid"].all()
@@ -308,10 +292,6 @@ def test_fig4_marks_invalid_runs_and_leaves_them_out_of_the_summaries():
     assert np.isnan(summary.loc[1400.0, "numerical, scheme paper"])
     assert summary.loc[800.0, "numerical, scheme paper"] == runs["mass_loss"].iloc[0]
     plt.close(fig)
-
-
-# --------------------------------------------------------------------------------------------
-# Eq. (2) against the exact law (rederivation chapter)
 
 
 def test_eq2_vs_exact_departure():

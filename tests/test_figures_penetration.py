@@ -46,7 +46,6 @@ def fig5_data(request):
     return request.param, data
 
 
-# ------------------------------------------------------------------------------------ Fig. 3
 def test_fig3_geometry_is_the_projectile():
     c = case(3)
     p = c.projectile
@@ -84,7 +83,6 @@ def test_fig3_rejects_a_bad_node():
         figproc.fig3(nodes=6, node=5)
 
 
-# ------------------------------------------------------------------------------------ Fig. 5
 def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
     n, data = fig5_data
     c = case(n)
@@ -96,7 +94,7 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
         ("depth_godunov_m", {}),
         ("depth_paper_m", {"scheme": "paper"}),
     ):
-        res = rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing, **kwargs)
+        res = rp.simulate(c, 800.0, **kwargs)
         assert row[column] == pytest.approx(res.depth, rel=1e-12), column
         tip = column.replace("depth_", "tip_depth_")
         if tip in row.index:  # the drawn line: the tip depth, for a valid run
@@ -143,19 +141,16 @@ def test_depth_comparison_and_abrasion_effect_are_the_solver():
     table = figdepth.depth_comparison(5)
     assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
     last = table.iloc[-1]
-    res = rp.simulate(
-        c.projectile, c.target, last["striking_velocity_m_s"], forcing=c.forcing, scheme="paper"
-    )
+    res = rp.simulate(c, last["striking_velocity_m_s"], scheme="paper")
     # measured depths are compared with the tip depth
     assert res.valid and last["depth_paper_m"] == pytest.approx(res.tip_depth, rel=1e-12)
     assert last["error_paper_percent"] == pytest.approx(100 * (res.tip_depth / last["depth_m"] - 1))
     effect = figdepth.abrasion_effect(5, [900.0])
-    rigid = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, abrasion=False).depth
-    godunov = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing).depth
+    rigid = rp.simulate(c, 900.0, abrasion=False).depth
+    godunov = rp.simulate(c, 900.0).depth
     assert effect["effect_godunov_percent"].iloc[0] == pytest.approx(100 * (godunov / rigid - 1))
 
 
-# ------------------------------------------------------------------------------ Figs. 6 and 7
 @pytest.mark.parametrize("number, func", [(3, fignoses.fig6), (5, fignoses.fig7)])
 def test_nose_contours_are_the_solver_noses(number, func):
     c = case(number)
@@ -168,7 +163,7 @@ def test_nose_contours_are_the_solver_noses(number, func):
         v = float(s["striking_velocity_m_s"])
         d = contours[(contours["shot_id"] == s["shot_id"]) & (contours["part"] == "nose")]
         for scheme in ("godunov", "paper"):
-            res = rp.simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)
+            res = rp.simulate(c, v, scheme=scheme)
             e = d[d["curve"] == scheme]
             assert np.array_equal(e["r_m"].to_numpy(), res.nose.r)
             assert np.array_equal(e["h_m"].to_numpy(), res.nose.h)
@@ -183,7 +178,6 @@ def NO_SILHOUETTES_IN(fig):
     return fignoses.NO_SILHOUETTES_NOTE in fig.get_suptitle()
 
 
-# --------------------------------------------------------------------- procedure-chapter helpers
 def test_verification_against_the_exact_results():
     v = [300.0, 900.0]
     _fig, data = figproc.verification_figure(v, case_numbers=(3,))
@@ -199,7 +193,7 @@ def test_verification_against_the_exact_results():
     assert (g["rigid_rel_error"].abs() < 1e-3).all() and (
         g["mass_loss_rel_error"].abs() < 1e-3
     ).all()
-    res = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, scheme="paper")
+    res = rp.simulate(c, 900.0, scheme="paper")
     p = data[data["scheme"] == "paper"].set_index("striking_velocity_m_s")
     assert p.loc[900.0, "mass_loss"] == res.mass_loss
     assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(
@@ -213,8 +207,8 @@ def test_tip_figure_shows_needle_and_face():
     _fig, data = figproc.tip_figure(velocities=(1000.0,), case_numbers=(3,))
     c = case(3)
     s = data["summary"].set_index("scheme")
-    paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
-    godunov = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing)
+    paper = rp.simulate(c, 1000.0, scheme="paper")
+    godunov = rp.simulate(c, 1000.0)
     assert s.loc["paper", "tip_h_m"] == 0.0  # the tip node never moves
     assert s.loc["paper", "nodes_on_axis"] == int(np.sum(paper.nose.r[1:] == 0.0)) > 0
     assert s.loc["godunov", "tip_h_m"] == pytest.approx(godunov.nose.h[0]) and godunov.nose.h[0] > 0
@@ -241,7 +235,6 @@ def test_nose_shapes_draw_given_data():
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
 
 
-# ------------------------------------------------------------- every figure: styles and legibility
 @pytest.fixture(scope="module")
 def studies():
     from analysis.studies import artefact, calibration, friction, peer_laws, sensitivity, validation

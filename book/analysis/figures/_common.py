@@ -42,7 +42,7 @@ STYLES = {
         "color": "tab:purple",
         "ls": "-",
         "marker": "",
-        "label": "exact, $1 - \\exp(-p X^q)$",
+        "label": r"exact, $1 - \exp(-p X^q)$",
     },
     "measured": {"color": "black", "ls": "none", "marker": "o", "label": "measured"},
     "flagged": {"color": "black", "ls": "none", "marker": "o", "label": "flagged (circled)"},
@@ -105,10 +105,8 @@ def legend_below(fig, handles=None, ncols=1, labels=None, **kw):
 
 def case_handles(cases) -> list:
     """Legend entries of the paper cases' markers."""
-    return [
-        Line2D([], [], color="0.3", marker=CASE_MARKER[n], ls="none", mfc="none", label=f"case {n}")
-        for n in cases
-    ]
+    kw = {"color": "0.3", "ls": "none", "mfc": "none"}
+    return [Line2D([], [], marker=CASE_MARKER[n], label=f"case {n}", **kw) for n in cases]
 
 
 def note(ax, text):
@@ -124,17 +122,8 @@ def _velocity_array(velocities, default) -> np.ndarray:
 
 def _sweep(case_number, velocities, scheme, abrasion, numerics=None) -> pd.DataFrame:
     """:func:`replicate.sweep` of a paper case with its forcing."""
-    c = _case(case_number)
     v = np.atleast_1d(velocities)
-    return sweep(
-        c.projectile,
-        c.target,
-        v,
-        forcing=c.forcing,
-        abrasion=abrasion,
-        scheme=scheme,
-        numerics=numerics,
-    )
+    return sweep(_case(case_number), v, abrasion=abrasion, scheme=scheme, numerics=numerics)
 
 
 def _tip(runs: pd.DataFrame) -> np.ndarray:

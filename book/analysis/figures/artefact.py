@@ -1,17 +1,5 @@
-"""Figures of the "is it an artefact?" study (:mod:`analysis.studies.artefact`).
-
-:func:`noses_figure`
-    The same projectile after the same shot under each scheme, tip rule and wear law: the final
-    noses side by side, each with its depth and abrasion effect.
-:func:`rounded_tip_figure`
-    Depth against the tip radius of the initial nose, both schemes, three node counts.
-:func:`rounded_noses_figure`
-    The final noses of both schemes started from rounded tips.
-:func:`hamiltonian_figure`
-    The recession speed H of a surface element against its angle to the axis, for each local wear
-    law: whether a face normal to the axis outruns the flank at the tip (blunting).
-:func:`html_table`
-    A compact HTML table (no index, fixed formats) for the chapters.
+"""Figures of the "is it an artefact?" study (:mod:`analysis.studies.artefact`) and
+:func:`html_table`, the chapters' compact HTML tables.
 
 Each function returns ``(fig, data)``, ``data`` the DataFrame of what is drawn (SI units in
 unit-suffixed columns); the figures show millimetres for the noses. Invalid runs
@@ -84,13 +72,8 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
 
     The intact ogive comes first with the rigid depth; each variant (its colour from
     :data:`VARIANT_KEYS`, named in the legend) is labelled with its depth (m) and its abrasion
-    effect (depth / rigid depth - 1). Invalid runs are hatched in grey.
-
-    Returns
-    -------
-    fig, data
-        ``data``: the drawn rows of ``runs`` (``case``, ``variant``, ``depth_m``,
-        ``abrasion_effect``, ``valid``, ...).
+    effect (depth / rigid depth - 1). Invalid runs are hatched in grey. Data: the drawn rows of
+    ``runs``.
     """
     sel = runs[runs["nodes"] == nodes].reset_index(drop=True)
     cases = sorted(sel["case"].unique())
@@ -108,9 +91,8 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
         speed = f"case {n}\n{g['striking_velocity_m_s'].iloc[0]:.0f} m/s"
         _silhouette(ax, 0.0, p.nose_radius(h0), h0, p.nose_length, speed, rigid, facecolor="0.85")
         for i, row in enumerate(g.itertuples(), start=1):
-            nose = noses[
-                (noses["case"] == n) & (noses["variant"] == row.variant) & (noses["nodes"] == nodes)
-            ]
+            mask = (noses["case"] == n) & (noses["variant"] == row.variant)
+            nose = noses[mask & (noses["nodes"] == nodes)]
             key = VARIANT_KEYS[row.variant]
             bottom = f"{row.depth_m:.2f} m\n{100 * row.abrasion_effect:+.1f} %"
             fill = {"facecolor": STYLES[key]["color"], "gid": key}
@@ -136,12 +118,7 @@ def rounded_tip_figure(runs: pd.DataFrame):
     """Depth against tip radius (:func:`analysis.studies.artefact.rounded_tip_runs`).
 
     One panel per case (stacked); colour and line: the scheme; markers: node counts; grey
-    crosses without a line: invalid runs.
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``runs`` as drawn.
+    crosses without a line: invalid runs. Data: ``runs`` as drawn.
     """
     cases = sorted(runs["case"].unique())
     fig, axes = figure(len(cases), 1, 2.6 * len(cases) + 1.6, sharex=True)
@@ -153,19 +130,15 @@ def rounded_tip_figure(runs: pd.DataFrame):
             marker = _NODE_MARKERS.get(count, "o")
             kw = st(scheme, marker=marker, ms=6, lw=1, mfc="none", alpha=0.85)
             ax.plot(ok["tip_radius_m"] * _MM, ok["depth_m"], **kw)
-            ax.plot(
-                bad["tip_radius_m"] * _MM,
-                bad["depth_m"],
-                **st("invalid", ls="none", marker="x", ms=8),
-            )
+            kw = st("invalid", ls="none", marker="x", ms=8)
+            ax.plot(bad["tip_radius_m"] * _MM, bad["depth_m"], **kw)
         ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
         ax.set_ylabel("depth (m)")
     axes[-1, 0].set_xlabel("tip radius (mm)")
-    handles = [handle(s) for s in _SCHEMES] + [
-        handle(
-            "invalid", ls="none", marker=m, color="0.3", mfc="none", label=f"{k} nodes", gid=None
-        )
-        for k, m in _NODE_MARKERS.items()
+    kw = {"ls": "none", "color": "0.3", "mfc": "none", "gid": None}
+    handles = [handle(s) for s in _SCHEMES]
+    handles += [
+        handle("invalid", marker=m, label=f"{k} nodes", **kw) for k, m in _NODE_MARKERS.items()
     ]
     handles.append(handle("invalid", ls="none", marker="x", label="invalid run"))
     legend_below(fig, handles, ncols=2)
@@ -182,12 +155,8 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     the axis (:func:`analysis.admissibility.hamiltonian`, slope s = cot theta); theta_0 is the
     ogive's angle at the tip (dotted line) and 90 degrees a face normal to the axis. A curve above
     1 between theta_0 and 90 degrees means the face outruns the flank: the tip blunts. Shades of
-    the law's colour: the striking velocities, light to dark.
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``law``, ``striking_velocity_m_s``, ``theta_rad``, ``ratio`` (H / H(theta_0)).
+    the law's colour: the striking velocities (m/s), light to dark. Data: the ratio per law,
+    velocity and angle (rad).
     """
     c = case(case_number)
     p = c.projectile
@@ -202,11 +171,8 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
             h = hamiltonian(slope, v, p, c.target, c.forcing, law=law)
             h0 = float(hamiltonian(tip_slope(p), v, p, c.target, c.forcing, law=law))
             ax.plot(np.degrees(theta), h / h0, **st(key, color=colour, label=f"{v:.0f} m/s"))
-            rows.append(
-                pd.DataFrame(
-                    {"law": law, "striking_velocity_m_s": v, "theta_rad": theta, "ratio": h / h0}
-                )
-            )
+            row = {"law": law, "striking_velocity_m_s": v, "theta_rad": theta, "ratio": h / h0}
+            rows.append(pd.DataFrame(row))
         ax.axvline(np.degrees(float(p.tip_angle)), color="0.3", ls=":", lw=1)
         ax.axhline(1.0, color="0.3", lw=0.8)
         ax.set_title(title, loc="left")
@@ -214,10 +180,8 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
         ax.set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
     axes[-1, 0].set_xlabel(r"angle $\theta$ to the axis (deg)")
     keys = [_LAW[law][0] for law in LOCAL_LAWS]
-    handles = [
-        tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
-        for i in range(len(velocities))
-    ]
+    handles = [tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
+               for i in range(len(velocities))]  # fmt: skip
     labels = [f"{v:.0f} m/s" for v in velocities]
     legend_below(fig, handles, ncols=len(velocities), labels=labels)
     return fig, pd.concat(rows, ignore_index=True)
@@ -228,12 +192,7 @@ def rounded_noses_figure(noses: pd.DataFrame):
 
     One panel per scheme (Godunov on top), one line per initial tip radius (shades of the scheme's
     colour, light to dark as the radius grows; grey dotted: invalid runs); r (mm) against h (mm,
-    from the tip of the initial nose).
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``noses`` as drawn.
+    from the tip of the initial nose). Data: ``noses`` as drawn.
     """
     fig, axes = figure(2, 1, 5.6, sharex=True, sharey=True)
     radii = sorted(noses["tip_radius_m"].unique())
@@ -245,10 +204,8 @@ def rounded_noses_figure(noses: pd.DataFrame):
         ax.set_title(STYLES[scheme]["label"], loc="left")
         ax.set_ylabel("$r$ (mm)")
     axes[-1, 0].set_xlabel("$h$ from the initial tip (mm)")
-    handles = [
-        tuple(handle(s, color=shades(s, len(radii))[k], lw=1.6) for s in _SCHEMES)
-        for k in range(len(radii))
-    ]
+    handles = [tuple(handle(s, color=shades(s, len(radii))[k], lw=1.6) for s in _SCHEMES)
+               for k in range(len(radii))]  # fmt: skip
     labels = [f"tip radius {b * _MM:g} mm" for b in radii]
     if not noses["valid"].all():
         handles.append(handle("invalid", lw=1.6))

@@ -20,15 +20,9 @@ LEVELS = (np.exp(-4.5), np.exp(-2.0), np.exp(-0.5))
 def _long(grid) -> pd.DataFrame:
     rel = np.exp(grid.log_likelihood - np.max(grid.log_likelihood))
     A, k = np.meshgrid(grid.A_Pa, grid.kappa, indexing="ij")
-    return pd.DataFrame(
-        {
-            "series": grid.series.label,
-            "A_Pa": A.ravel(),
-            "kappa": k.ravel(),
-            "relative_likelihood": rel.ravel(),
-            "all_valid": grid.valid.all(axis=-1).ravel(),
-        }
-    )
+    out = {"series": grid.series.label, "A_Pa": A.ravel(), "kappa": k.ravel()}
+    out |= {"relative_likelihood": rel.ravel(), "all_valid": grid.valid.all(axis=-1).ravel()}
+    return pd.DataFrame(out)
 
 
 def fig_likelihood(grids, reference_A_Pa: dict | None = None):
@@ -36,19 +30,9 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
 
     Filled contours at :data:`LEVELS`, kappa = 0 (rigid) and kappa = 1 (the paper's law) as
     vertical lines, the maximum as a cross and the series' reference A (the paper's, Eq. (17)) as
-    a dotted horizontal line. Grid points with an invalid run (no likelihood) are drawn as grey x.
-
-    Parameters
-    ----------
-    grids : list of LikelihoodGrid
-    reference_A_Pa : dict, optional
-        Series label -> A in Pa to draw; default each series' reference forcing.
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``series``, ``A_Pa``, ``kappa``, ``relative_likelihood``, ``all_valid``, one row
-        per grid point.
+    a dotted horizontal line (``reference_A_Pa``: series label -> A in Pa; default each series'
+    reference forcing). Grid points with an invalid run (no likelihood) are drawn as grey x. Data:
+    one row per grid point.
     """
     data = pd.concat([_long(g) for g in grids], ignore_index=True)
     ncols = 2 if len(grids) > 1 else 1
@@ -91,21 +75,15 @@ def _kappa_lines(ax):
 
 
 def fig_kappa(grids):
-    """Marginal posterior density of kappa for each series (flat priors over the grid).
-
-    Returns
-    -------
-    fig, data
-        ``data``: ``series``, ``kappa``, ``posterior_density`` (per unit kappa).
-    """
+    """Marginal posterior density of kappa (per unit kappa) for each series, flat priors over the
+    grid."""
     frames = []
     fig, axes = figure(height=4.6)
     ax = axes[0, 0]
     for g, colour in zip(grids, SERIES_COLOURS):
         density = g.marginal_kappa() / np.gradient(g.kappa)
-        frames.append(
-            pd.DataFrame({"series": g.series.label, "kappa": g.kappa, "posterior_density": density})
-        )
+        row = {"series": g.series.label, "kappa": g.kappa, "posterior_density": density}
+        frames.append(pd.DataFrame(row))
         ax.plot(g.kappa, density, lw=1.8, color=colour, label=g.series.label)
     _kappa_lines(ax)
     ax.set_xlabel(r"abrasion multiplier $\kappa$")

@@ -1,11 +1,5 @@
-"""Figure and table of the decomposition (:mod:`analysis.decomposition`).
-
-:func:`ladder_figure`
-    For each case (panels stacked), one row per step: a bar from the effect of the step it
-    modifies to its own effect, the effect written beside it; steps not quoted say why.
-:func:`steps_html`, :func:`sawtooth_html`
-    The tables of the steps and of the odd-even pattern for the chapter
-    (:func:`analysis.figures.artefact.html_table`).
+"""Figure and tables of the decomposition (:mod:`analysis.decomposition`): the ladder of the steps'
+effects, and the chapter's HTML tables of the steps and the odd-even pattern.
 """
 
 from __future__ import annotations
@@ -40,13 +34,7 @@ def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
 
     Each row is a bar from the parent step's effect (0, the rigid depth, for the printed scheme)
     to the step's effect in percent; the false-nose bound is hatched. A step that is not
-    converged or not valid has no bar, only its status.
-
-    Returns
-    -------
-    fig, data
-        ``data``: the drawn rows (``case``, ``step``, ``label``, ``from_pct``, ``to_pct``,
-        ``status``).
+    converged or not valid has no bar, only its status. Data: the drawn rows, effects in %.
     """
     sel = table[table["role"].isin(roles)]
     cases = sorted(sel["case"].unique())
@@ -59,47 +47,17 @@ def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
             start = effects.get(row.parent, 0.0) if row.parent else 0.0
             end = row.effect * _PCT
             key = STEP_KEYS[row.step]
-            if row.status != "converged" or not np.isfinite(start):
-                ax.text(
-                    start if np.isfinite(start) else 0.0,
-                    y,
-                    f" {row.status}",
-                    va="center",
-                    color="0.3",
-                )
-                drawn.append(
-                    {
-                        "case": n,
-                        "step": row.step,
-                        "label": row.label,
-                        "from_pct": start,
-                        "to_pct": np.nan,
-                        "status": row.status,
-                    }
-                )
+            shown = row.status == "converged" and np.isfinite(start)
+            out = {"case": n, "step": row.step, "label": row.label, "from_pct": start}
+            drawn.append(out | {"to_pct": end if shown else np.nan, "status": row.status})
+            if not shown:
+                x = start if np.isfinite(start) else 0.0
+                ax.text(x, y, f" {row.status}", va="center", color="0.3")
                 continue
-            ax.barh(
-                y,
-                end - start,
-                left=start,
-                height=0.6,
-                color=STYLES[key]["color"],
-                hatch="//" if row.role == "bound" else None,
-                edgecolor="black",
-                lw=0.6,
-                gid=key,
-            )
+            hatch = "//" if row.role == "bound" else None
+            ax.barh(y, end - start, left=start, height=0.6, color=STYLES[key]["color"], hatch=hatch,
+                    edgecolor="black", lw=0.6, gid=key)  # fmt: skip
             ax.text(min(start, end) - 0.4, y, f"{end:+.1f} %", va="center", ha="right")
-            drawn.append(
-                {
-                    "case": n,
-                    "step": row.step,
-                    "label": row.label,
-                    "from_pct": start,
-                    "to_pct": end,
-                    "status": row.status,
-                }
-            )
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_yticks(range(len(g)), g["label"])
         ax.set_ylim(len(g) - 0.4, -0.6)
@@ -122,20 +80,17 @@ def steps_html(table: pd.DataFrame) -> str:
     column at 1280 px)."""
     share = table["share"].where(table["role"] != "bound")
     increment = table["increment"].where(table["role"] != "bound")
-    out = pd.DataFrame(
-        {
-            "case": table["case"],
-            "step": table["label"],
-            "status": table["status"],
-            "last change (%)": _cells(table["last_change"] * _PCT, "{:.2g}"),
-            "effect (%)": _cells(table["effect"] * _PCT, "{:+.2f}"),
-            "tip-depth effect (%)": _cells(table["tip_effect"] * _PCT, "{:+.2f}"),
-            "share (%)": _cells(share * _PCT, "{:.1f}"),
-            "increment (%)": _cells(increment * _PCT, "{:+.1f}"),
-            "survival (%)": _cells(table["survival"] * _PCT, "{:.0f}"),
-        }
+    out = {"case": table["case"], "step": table["label"], "status": table["status"]}
+    columns = (
+        ("last change (%)", table["last_change"], "{:.2g}"),
+        ("effect (%)", table["effect"], "{:+.2f}"),
+        ("tip-depth effect (%)", table["tip_effect"], "{:+.2f}"),
+        ("share (%)", share, "{:.1f}"),
+        ("increment (%)", increment, "{:+.1f}"),
+        ("survival (%)", table["survival"], "{:.0f}"),
     )
-    return html_table(out)
+    out |= {name: _cells(x * _PCT, spec) for name, x, spec in columns}
+    return html_table(pd.DataFrame(out))
 
 
 def sawtooth_html(saw: pd.DataFrame) -> str:

@@ -38,9 +38,6 @@ _VERDICT_MODELS = {
 }
 
 
-# ---------------------------------------------------------------------------------- Fig. 5
-
-
 def marked_flags(shots: pd.DataFrame) -> pd.Series:
     """The flags of each shot that not every shot of the table carries, ';'-joined ('' if none).
 
@@ -52,6 +49,11 @@ def marked_flags(shots: pd.DataFrame) -> pd.Series:
     return flags.map(lambda fs: ";".join(f for f in fs if f not in common))
 
 
+def _shot_table(shots: pd.DataFrame) -> pd.DataFrame:
+    table = shots[["shot_id", "striking_velocity_m_s", "depth_m"]].reset_index(drop=True)
+    return table.assign(marked_flags=marked_flags(shots).to_numpy())
+
+
 def depth_curves(
     case_number: int, velocities=None, numerics: Numerics | None = None
 ) -> pd.DataFrame:
@@ -59,39 +61,22 @@ def depth_curves(
 
     Without abrasion (rigid nose), with abrasion under each scheme (:func:`replicate.sweep` with
     the case's forcing) and Forrestal's closed form (:func:`replicate.forrestal_depth` with the
-    case's A and C).
-
-    Parameters
-    ----------
-    case_number : int
-    velocities : array, optional
-        Striking velocities in m/s (default :data:`FIG5_VELOCITIES`).
-    numerics : replicate.Numerics, optional
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``striking_velocity_m_s``, ``depth_rigid_m``; per scheme ``depth_<scheme>_m`` (the
-        body's displacement), ``tip_depth_<scheme>_m`` (the nose tip's final depth, NaN for an
-        invalid run), ``valid_<scheme>``, ``reason_<scheme>``; ``depth_forrestal_m``.
+    case's A and C), at ``velocities`` in m/s (default :data:`FIG5_VELOCITIES`). Per scheme
+    ``depth_<scheme>_m`` (the body's displacement) and ``tip_depth_<scheme>_m`` (NaN for an
+    invalid run), in m.
     """
     c = _case(case_number)
     v = _velocity_array(velocities, FIG5_VELOCITIES)
-    curves = pd.DataFrame(
-        {
-            "striking_velocity_m_s": v,
-            "depth_rigid_m": _sweep(c.number, v, "godunov", False, numerics)["depth_m"].to_numpy(),
-        }
-    )
+    rigid = _sweep(c.number, v, "godunov", False, numerics)["depth_m"].to_numpy()
+    curves = pd.DataFrame({"striking_velocity_m_s": v, "depth_rigid_m": rigid})
     for scheme in SCHEMES:
         runs = _sweep(c.number, v, scheme, True, numerics)
         curves[f"depth_{scheme}_m"] = runs["depth_m"].to_numpy()
         curves[f"tip_depth_{scheme}_m"] = _tip(runs)
         curves[f"valid_{scheme}"] = runs["valid"].to_numpy()
         curves[f"reason_{scheme}"] = runs["reason"].to_numpy()
-    curves["depth_forrestal_m"] = np.atleast_1d(
-        forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
-    )
+    forrestal = forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
+    curves["depth_forrestal_m"] = np.atleast_1d(forrestal)
     return curves
 
 
@@ -108,35 +93,14 @@ def fig5(
     each scheme's tip depth (invalid runs left out of the line) and Forrestal's closed form.
     Markers: the case's test shots (:meth:`replicate.cases.Case.shots`); shots with a flag of
     their own (:func:`marked_flags`, e.g. ``depth_saturation``) are circled and labelled.
-
-    Parameters
-    ----------
-    case_number : int
-        3 (panel a) or 5 (panel b).
-    ax : matplotlib.axes.Axes, optional
-    velocities, numerics
-        Passed to :func:`depth_curves` when ``curves`` is not given.
-    curves : DataFrame, optional
-        :func:`depth_curves` of this case.
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"curves"``: :func:`depth_curves`; ``"shots"``: ``shot_id``, ``striking_velocity_m_s``,
-        ``depth_m``, ``marked_flags``, ``marked``.
+    ``case_number`` 3 is panel (a), 5 panel (b); ``velocities`` and ``numerics`` go to
+    :func:`depth_curves` when ``curves`` is not given. Data: ``"curves"`` and ``"shots"``.
     """
     c = _case(case_number)
     curves = depth_curves(case_number, velocities, numerics) if curves is None else curves
     v = curves["striking_velocity_m_s"].to_numpy()
     shots = c.shots()
-    table = pd.DataFrame(
-        {
-            "shot_id": shots["shot_id"],
-            "striking_velocity_m_s": shots["striking_velocity_m_s"],
-            "depth_m": shots["depth_m"],
-            "marked_flags": marked_flags(shots),
-        }
-    )
+    table = _shot_table(shots)
     table["marked"] = table["marked_flags"] != ""
 
     fig, ax = _axes(ax, 6.2)
@@ -147,11 +111,8 @@ def fig5(
         label = f"{STYLES[scheme]['label']}, tip depth"
         ax.plot(v, curves[f"tip_depth_{scheme}_m"], **st(scheme, lw=1.6, label=label))
     A, C = f"{c.forcing.A / 1e6:.0f} MPa", f"{c.forcing.C:.0f} kg/m$^3$"
-    ax.plot(
-        v,
-        curves["depth_forrestal_m"],
-        **st("forrestal", lw=1.8, label=f"{STYLES['forrestal']['label']}, $A$ = {A}, $C$ = {C}"),
-    )
+    label = f"{STYLES['forrestal']['label']}, $A$ = {A}, $C$ = {C}"
+    ax.plot(v, curves["depth_forrestal_m"], **st("forrestal", lw=1.8, label=label))
     ref = ", ".join(pd.unique(shots["reference_key"]))
     fc = ", ".join(f"{x / 1e6:.1f}" for x in pd.unique(shots["target_strength_Pa"]))
     label = f"measured, {ref} ({fc} MPa), n = {len(table)}"
@@ -159,9 +120,8 @@ def fig5(
     for flag, d in table[table["marked"]].groupby("marked_flags", sort=True):
         label = f"flagged {flag.replace(';', ', ')} (circled), n = {len(d)}"
         ax.plot(d["striking_velocity_m_s"], d["depth_m"], **mk("flagged", label=label))
-    ax.set_title(
-        f"{_panel(c.number)} case {c.number}: {c.aggregate}, {c.target.strength / 1e6:.1f} MPa".strip()
-    )
+    title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, {c.target.strength / 1e6:.1f} MPa"
+    ax.set_title(title.strip())
     ax.set_xlabel(r"striking velocity $V_s$ (m/s)")
     ax.set_ylabel("depth of penetration (m)")
     ax.set_xlim(0, v.max())
@@ -171,33 +131,19 @@ def fig5(
 
 
 def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.DataFrame:
-    """Measured against predicted depth for each test shot of the case, with the errors in percent.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``shot_id``, ``striking_velocity_m_s``, ``depth_m`` (measured), ``marked_flags``, the
-        predicted tip depths ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``,
-        ``depth_forrestal_m`` (:func:`analysis.studies.verdict.predict`; NaN for an invalid
-        run) and for each ``error_<model>_percent`` = 100 (predicted/measured - 1).
-    """
+    """Measured against predicted tip depth (m, :func:`analysis.studies.verdict.predict`, NaN for
+    an invalid run) for each test shot of the case, with ``error_<model>_percent`` = 100
+    (predicted/measured - 1)."""
     c = _case(case_number)
     shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
     v = shots["striking_velocity_m_s"].to_numpy(float)
-    out = pd.DataFrame(
-        {
-            "shot_id": shots["shot_id"],
-            "striking_velocity_m_s": v,
-            "depth_m": shots["depth_m"],
-            "marked_flags": marked_flags(shots),
-        }
-    )
+    out = _shot_table(shots)
     for key, label in _VERDICT_MODELS.items():
         pred = depth_verdict.predict(
             depth_verdict.MODELS[label], c.projectile, c.target, v, c.forcing, numerics
         )
         out[f"depth_{key}_m"] = pred["tip_depth_m"].where(pred["valid"]).to_numpy()
-    for model in ("rigid", "godunov", "paper", "forrestal"):
+    for model in _VERDICT_MODELS:
         out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
     return out
 
@@ -205,23 +151,10 @@ def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.D
 def abrasion_effect(
     case_number: int, velocities=None, numerics: Numerics | None = None
 ) -> pd.DataFrame:
-    """How much abrasion reduces the depth, under each scheme, at the given striking velocities.
-
-    Parameters
-    ----------
-    case_number : int
-    velocities : array, optional
-        Striking velocities in m/s; default the highest test shot of the case and 1500 m/s.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``striking_velocity_m_s``, ``depth_rigid_m``, ``depth_godunov_m``, ``depth_paper_m``
-        (the body's displacement, the paper's quantity), ``effect_godunov_percent`` and
-        ``effect_paper_percent`` (100 (depth/rigid - 1)), ``tip_effect_godunov_percent`` and
-        ``tip_effect_paper_percent`` (the same for the tip depth), ``mass_loss_godunov``,
-        ``mass_loss_paper`` (fractions). Invalid runs give NaN.
-    """
+    """How much abrasion reduces the depth, under each scheme, at ``velocities`` in m/s (default the
+    highest test shot of the case and 1500 m/s): depths in m (the body's displacement, the paper's
+    quantity), ``effect_<scheme>_percent`` = 100 (depth/rigid - 1), the same for the tip depth,
+    and the mass losses (fractions). Invalid runs give NaN."""
     c = _case(case_number)
     if velocities is None:
         velocities = [float(c.shots()["striking_velocity_m_s"].max()), 1500.0]
@@ -233,16 +166,12 @@ def abrasion_effect(
         out[f"depth_{scheme}_m"] = res["depth_m"].where(res["valid"]).to_numpy()
         out[f"tip_depth_{scheme}_m"] = _tip(res)
         out[f"mass_loss_{scheme}"] = res["mass_loss"].where(res["valid"]).to_numpy()
-    for scheme in SCHEMES:
-        out[f"effect_{scheme}_percent"] = 100.0 * (
-            out[f"depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
-        )
-        out[f"tip_effect_{scheme}_percent"] = 100.0 * (
-            out[f"tip_depth_{scheme}_m"] / out["depth_rigid_m"] - 1.0
-        )
+    for k in ("", "tip_"):
+        for s in SCHEMES:
+            out[f"{k}effect_{s}_percent"] = 100.0 * (
+                out[f"{k}depth_{s}_m"] / out["depth_rigid_m"] - 1
+            )
     effects = [f"{k}effect_{s}_percent" for k in ("", "tip_") for s in SCHEMES]
     depths = [f"depth_{s}_m" for s in SCHEMES]
-    return out[
-        ["striking_velocity_m_s", "depth_rigid_m", *depths, *effects]
-        + [f"mass_loss_{s}" for s in SCHEMES]
-    ]
+    losses = [f"mass_loss_{s}" for s in SCHEMES]
+    return out[["striking_velocity_m_s", "depth_rigid_m", *depths, *effects, *losses]]

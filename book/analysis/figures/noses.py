@@ -23,9 +23,6 @@ __all__ = ["NO_SILHOUETTES_NOTE", "fig6", "fig7", "nose_data", "nose_shapes"]
 NO_SILHOUETTES_NOTE = "experimental nose silhouettes\n(the paper's photographs) not available"
 
 
-# --------------------------------------------------------------------------- Figs. 6 and 7
-
-
 def _contour_rows(nose, **labels) -> pd.DataFrame:
     return pd.DataFrame(
         {**labels, "part": "nose", "point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
@@ -33,20 +30,8 @@ def _contour_rows(nose, **labels) -> pd.DataFrame:
 
 
 def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: float = 0.05) -> dict:
-    """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the case.
-
-    Parameters
-    ----------
-    case_number : int
-    numerics : replicate.Numerics, optional
-    shank_to_m : float
-        Axial position in m up to which the shank is given (and drawn).
-
-    Returns
-    -------
-    dict of pandas.DataFrame
-        ``"contours"`` and ``"summary"`` as described in :func:`nose_shapes`.
-    """
+    """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the
+    case; the shank is given up to ``shank_to_m`` (m). See :func:`nose_shapes` for the data."""
     c = _case(case_number)
     shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
     a = c.projectile.radius
@@ -54,41 +39,19 @@ def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: fl
     for _, shot in shots.iterrows():
         vs = float(shot["striking_velocity_m_s"])
         labels = {"shot_id": shot["shot_id"], "striking_velocity_m_s": vs}
-        res = {
-            s: simulate(c.projectile, c.target, vs, forcing=c.forcing, scheme=s, numerics=numerics)
-            for s in SCHEMES
-        }
+        res = {s: simulate(c, vs, scheme=s, numerics=numerics) for s in SCHEMES}
         curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
         for name, nose in curves.items():
             frames.append(_contour_rows(nose, **labels, curve=name))
-            frames.append(
-                pd.DataFrame(
-                    {
-                        **labels,
-                        "curve": name,
-                        "part": "shank",
-                        "point": [0, 1],
-                        "h_m": [float(nose.h[-1]), max(shank_to_m, float(nose.h[-1]))],
-                        "r_m": [a, a],
-                    }
-                )
-            )
-        summary.append(
-            {
-                **labels,
-                "depth_measured_m": float(shot["depth_m"]),
-                "nose_length_original_m": curves["original"].length,
-                "nose_length_godunov_m": res["godunov"].nose.length,
-                "nose_length_paper_m": res["paper"].nose.length,
-                "body_front_godunov_m": float(res["godunov"].nose.h[-1])
-                - res["godunov"].nose.length,
-                "body_front_paper_m": float(res["paper"].nose.h[-1]) - res["paper"].nose.length,
-                "mass_loss_godunov": res["godunov"].mass_loss,
-                "mass_loss_paper": res["paper"].mass_loss,
-                "depth_godunov_m": res["godunov"].depth,
-                "depth_paper_m": res["paper"].depth,
-            }
-        )
+            h = [float(nose.h[-1]), max(shank_to_m, float(nose.h[-1]))]
+            shank = {"curve": name, "part": "shank", "point": [0, 1], "h_m": h, "r_m": [a, a]}
+            frames.append(pd.DataFrame(labels | shank))
+        row = labels | {"depth_measured_m": float(shot["depth_m"])}
+        row["nose_length_original_m"] = curves["original"].length
+        row |= {f"nose_length_{s}_m": res[s].nose.length for s in SCHEMES}
+        row |= {f"body_front_{s}_m": float(res[s].nose.h[-1]) - res[s].nose.length for s in SCHEMES}
+        row |= {f"mass_loss_{s}": res[s].mass_loss for s in SCHEMES}
+        summary.append(row | {f"depth_{s}_m": res[s].depth for s in SCHEMES})
     contours = pd.concat(frames, ignore_index=True)
     return {"contours": contours, "summary": pd.DataFrame(summary)}
 
@@ -106,34 +69,12 @@ def nose_shapes(
     the paper's scheme and of the default scheme (styles of :data:`analysis.figures._common.STYLES`),
     each mirrored about the axis
     and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
-    not available; the figure says so.
-
-    Parameters
-    ----------
-    case_number : int
-        3 (the paper's Fig. 6) or 5 (Fig. 7).
-    figure_number : int, optional
-        Number shown in the title (default 6 for case 3, 7 for case 5).
-    numerics : replicate.Numerics, optional
-    shank_to_m : float
-        Axial position in m up to which the shank is drawn.
-    data : dict, optional
-        :func:`nose_data` of this case (computed here with ``numerics`` and ``shank_to_m`` if
-        not given).
-
-    Returns
-    -------
-    (matplotlib.figure.Figure, dict of pandas.DataFrame)
-        ``"contours"``: ``shot_id``, ``striking_velocity_m_s``, ``curve`` ("original", "godunov",
-        "paper"), ``part`` ("nose": the contour tip -> junction, :attr:`replicate.Result.nose`;
-        "shank": the two points of the drawn shank), ``point``, ``h_m``, ``r_m`` (the upper half;
-        the lower half drawn is its mirror image). ``"summary"``: per shot ``shot_id``,
-        ``striking_velocity_m_s``, ``depth_measured_m``, ``nose_length_original_m``,
-        ``nose_length_godunov_m``, ``nose_length_paper_m`` (:attr:`replicate.Nose.length`: from the
-        front of the body to the junction; the paper scheme's zero-radius needle is not counted),
-        ``body_front_godunov_m``, ``body_front_paper_m`` (axial position of that front, from the
-        original tip), ``mass_loss_godunov``, ``mass_loss_paper`` (fractions), ``depth_godunov_m``,
-        ``depth_paper_m``.
+    not available; the figure says so. ``case_number`` 3 is the paper's Fig. 6, 5 its Fig. 7
+    (``figure_number``, shown in the title). ``data``: :func:`nose_data` (computed here with
+    ``numerics`` and ``shank_to_m`` if not given), returned as it is: ``"contours"`` (the upper
+    half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`, and of the two points
+    of its shank) and ``"summary"`` per shot (nose lengths, :attr:`replicate.Nose.length`, and the
+    body's front from the original tip, m; mass losses; depths, m).
     """
     c = _case(case_number)
     number = figure_number if figure_number is not None else {3: 6, 5: 7}.get(c.number)

@@ -85,14 +85,8 @@ def speed_table(results: dict) -> pd.DataFrame:
 def cold_start_table(results: dict) -> pd.DataFrame:
     """Times of a fresh process: importing the package, and the first call of each scheme with an
     empty numba cache (wall and CPU time), with the cache that process filled, and the second."""
-    columns = [
-        "scheme",
-        "import",
-        "first call, empty cache",
-        "its CPU time",
-        "cache filled",
-        "second",
-    ]
+    columns = ["scheme", "import", "first call, empty cache", "its CPU time"]
+    columns += ["cache filled", "second"]
     rows = []
     for k, c in results["cold_start"].items():
         empty, filled = c["empty_cache"], c["filled_cache"]
@@ -147,12 +141,8 @@ def fig_work_precision(results: dict):
     axes[0].set_ylabel("relative error")
     handles, labels = axes[0].get_legend_handles_labels()
     handles.append(plt.Line2D([], [], marker="o", ls="none", ms=11, mfc="none", mec="k"))
-    fig.legend(
-        [*handles, plt.Line2D([], [], color="k", ls="--", lw=1)],
-        [*labels, "default run", "0.1 %"],
-        loc="outside lower center",
-        ncols=2,
-    )
+    handles.append(plt.Line2D([], [], color="k", ls="--", lw=1))
+    fig.legend(handles, [*labels, "default run", "0.1 %"], loc="outside lower center", ncols=2)
     return fig, data
 
 
