@@ -133,9 +133,11 @@ def base(v=VELOCITY, **numerics):
     return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
 
 
+FIELDS = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}  # key: Result attribute
+
+
 def row(res, **extra) -> dict:
-    keys = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}
-    return extra | {k: getattr(res, a) for k, a in keys.items()} | {"valid": bool(res.valid)}
+    return extra | {k: getattr(res, a) for k, a in FIELDS.items()} | {"valid": bool(res.valid)}
 
 
 def add_errors(r: dict, ref: dict) -> dict:
@@ -203,8 +205,7 @@ def single_run() -> dict:
     }
     timed, runs = measure(calls), {k: f() for k, f in calls.items()}
     out = {"paper_dt_s": dt, "nodes": nodes, "valid": {s: bool(runs[s].valid) for s in SCHEMES}}
-    for k, a in {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}.items():
-        out[k] = {s: getattr(r, a) for s, r in runs.items()}
+    out |= {k: {s: getattr(r, a) for s, r in runs.items()} for k, a in FIELDS.items()}
     out["cpu_s"] = {k: t["s"] for k, t in timed.items()}
     out["samples_s"] = {k: t["samples_s"] for k, t in timed.items()}
     return out
@@ -214,9 +215,8 @@ def figure_sweeps() -> list[tuple]:
     """The ``rp.sweep`` calls of the book's Figs. 4 (mass loss with abrasion, both schemes) and 5
     (rigid depth, default scheme; depth with abrasion, both schemes), as (figure, case, scheme,
     abrasion, velocities in m/s)."""
-    kinds = (
-        [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)] + [(5, s, True) for s in SCHEMES]
-    )
+    kinds = [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)]
+    kinds += [(5, s, True) for s in SCHEMES]
     v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
     return [(f, n, s, a, v[f]) for n in (3, 5) for f, s, a in kinds]
 
@@ -241,10 +241,10 @@ def work_precision(single: dict) -> dict:
     extrapolated in dt; the exponent of the cost per run in the number of steps (>= 500)."""
     out = {}
     for s, dts in DTS.items():
-        rows = []
-        for dt in dts:
-            res, cpu = timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES))
-            rows.append(row(res, dt_s=dt, cpu_s=cpu))
+        series = [
+            timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES)) for dt in dts
+        ]
+        rows = [row(res, dt_s=dt, cpu_s=cpu) for dt, (res, cpu) in zip(dts, series)]
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
         big = [r for r in rows if r["steps"] >= 500]
@@ -281,15 +281,12 @@ def scaling() -> dict:
     for impl in (*SCHEMES, "baseline"):
         rows = []
         for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
-
-            def call(n=n, impl=impl):
-                if impl == "baseline":
-                    return base(dt=SCALE_DT, nodes=n)
-                return run(CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n)
-
-            res, cpu = timed(call)
-            steps = res.steps
-            rows.append({"nodes": n, "steps": steps, "cpu_s": cpu, "cpu_s_per_step": cpu / steps})
+            if impl == "baseline":
+                res, cpu = timed(lambda n=n: base(dt=SCALE_DT, nodes=n))
+            else:
+                res, cpu = timed(lambda n=n, i=impl: run(CASE, VELOCITY, i, dt=SCALE_DT, nodes=n))
+            rows.append({"nodes": n, "steps": res.steps, "cpu_s": cpu})
+            rows[-1]["cpu_s_per_step"] = cpu / res.steps
         big = [r for r in rows if r["nodes"] >= 64]
         exponent = slope([r["nodes"] for r in big], [r["cpu_s_per_step"] for r in big])
         out[impl] = {"rows": rows, "nodes_exponent": exponent}

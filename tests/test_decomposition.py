@@ -21,27 +21,13 @@ from analysis.figures.decomposition import STEP_KEYS, ladder_figure, steps_html
 
 
 def _table(effects: dict) -> pd.DataFrame:
-    return pd.DataFrame(
-        {
-            "step": list(effects),
-            "parent": [d.STEP[k].parent for k in effects],
-            "effect": list(effects.values()),
-        }
-    )
+    parents = [d.STEP[k].parent for k in effects]
+    return pd.DataFrame({"step": list(effects), "parent": parents, "effect": [*effects.values()]})
 
 
 def test_shares_are_fractions_of_the_way_and_increments_add_up():
-    t = d.shares(
-        _table(
-            {
-                "printed": -0.02,
-                "pinned": -0.06,
-                "loaded": -0.10,
-                "loaded_remesh": -0.12,
-                "admissible": -0.22,
-            }
-        )
-    ).set_index("step")
+    effects = {"printed": -0.02, "pinned": -0.06, "loaded": -0.10, "loaded_remesh": -0.12}
+    t = d.shares(_table(effects | {"admissible": -0.22})).set_index("step")
     assert t.loc["printed", "share"] == 0.0 and not np.signbit(t.loc["printed", "share"])
     assert t.loc["admissible", "share"] == pytest.approx(1.0)
     assert t.loc["pinned", "share"] == pytest.approx(0.2)
@@ -56,9 +42,8 @@ def test_shares_are_fractions_of_the_way_and_increments_add_up():
 
 
 def test_overshoot_is_kept_and_named():
-    t = d.shares(
-        _table({"printed": -0.02, "loaded": 0.0, "admissible": -0.22, "sliding": -0.30})
-    ).set_index("step")
+    effects = {"printed": -0.02, "loaded": 0.0, "admissible": -0.22, "sliding": -0.30}
+    t = d.shares(_table(effects)).set_index("step")
     assert t.loc["loaded", "share"] == pytest.approx(-0.1)  # not clipped
     assert t.loc["loaded", "overshoot"] == "backwards"
     assert t.loc["sliding", "share"] == pytest.approx(1.4)
@@ -85,32 +70,15 @@ def test_status_marks_invalid_and_unconverged_levels():
 def _runs(step_values: dict) -> pd.DataFrame:
     """Synthetic rows of compute()['runs']: step -> (depths per level, valid per level)."""
     rows = []
-    for n in (3,):
-        for s in d.STEPS:
-            depths, valid = step_values.get(s.key, ([0.9, 0.95, 0.9502], [True] * 3))
-            for level, (depth, ok) in enumerate(zip(depths, valid)):
-                rows.append(
-                    {
-                        "case": n,
-                        "step": s.key,
-                        "level": level,
-                        "nodes": 128 * 2**level,
-                        "dt_s": np.nan,
-                        "striking_velocity_m_s": 1000.0,
-                        "depth_m": depth,
-                        "tip_depth_m": depth,
-                        "rigid_depth_m": 1.0,
-                        "rigid_tip_depth_m": 1.0,
-                        "mass_loss": 0.05,
-                        "valid": ok,
-                        "reason": "stopped" if ok else "folded contour",
-                        "junction_radius_m": 0.01,
-                        "static_load_fraction": 1.0,
-                        "sawtooth": 0,
-                        "staircase": 0,
-                        "odd_even_load": 0.0,
-                    }
-                )
+    same = {"case": 3, "dt_s": np.nan, "striking_velocity_m_s": 1000.0, "rigid_depth_m": 1.0}
+    same |= {"rigid_tip_depth_m": 1.0, "mass_loss": 0.05, "junction_radius_m": 0.01}
+    same |= {"static_load_fraction": 1.0, "sawtooth": 0, "staircase": 0, "odd_even_load": 0.0}
+    for s in d.STEPS:
+        depths, valid = step_values.get(s.key, ([0.9, 0.95, 0.9502], [True] * 3))
+        for level, (depth, ok) in enumerate(zip(depths, valid)):
+            row = {"step": s.key, "level": level, "nodes": 128 * 2**level, "depth_m": depth}
+            row |= {"tip_depth_m": depth, "valid": ok}
+            rows.append(same | row | {"reason": "stopped" if ok else "folded contour"})
     return pd.DataFrame(rows)
 
 

@@ -54,51 +54,23 @@ class Step(NamedTuple):
     role: str
 
 
+_LOADED, _ONE_SIDED, _REMESH = {"junction": "loaded"}, {"tip": "one-sided"}, {"tip": "remesh"}
 #: The steps, in the ladder's order.
 STEPS = (
     Step("printed", "scheme as printed", "paper", {}, "", "ladder"),
     Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed", "ladder"),
-    Step("loaded", "junction loaded", "paper", {"junction": "loaded"}, "printed", "ladder"),
-    Step(
-        "loaded_one_sided",
-        "loaded + one-sided tip",
-        "paper",
-        {"junction": "loaded", "tip": "one-sided"},
-        "loaded",
-        "ladder",
-    ),
-    Step(
-        "loaded_remesh",
-        "loaded + remeshed tip",
-        "paper",
-        {"junction": "loaded", "tip": "remesh"},
-        "loaded",
-        "ladder",
-    ),
+    Step("loaded", "junction loaded", "paper", _LOADED, "printed", "ladder"),
+    Step("loaded_one_sided", "loaded + one-sided tip", "paper", _LOADED | _ONE_SIDED, "loaded",
+         "ladder"),
+    Step("loaded_remesh", "loaded + remeshed tip", "paper", _LOADED | _REMESH, "loaded", "ladder"),
     Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh", "ladder"),
-    Step(
-        "sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible", "ladder"
-    ),
-    Step(
-        "printed_one_sided",
-        "printed + one-sided tip",
-        "paper",
-        {"tip": "one-sided"},
-        "printed",
-        "check",
-    ),
-    Step(
-        "printed_remesh", "printed + remeshed tip", "paper", {"tip": "remesh"}, "printed", "check"
-    ),
-    Step(
-        "false_nose",
-        "admissible, false-nose load",
-        "godunov",
-        {"load": "false-nose"},
-        "admissible",
-        "bound",
-    ),
-)
+    Step("sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible",
+         "ladder"),
+    Step("printed_one_sided", "printed + one-sided tip", "paper", _ONE_SIDED, "printed", "check"),
+    Step("printed_remesh", "printed + remeshed tip", "paper", _REMESH, "printed", "check"),
+    Step("false_nose", "admissible, false-nose load", "godunov", {"load": "false-nose"},
+         "admissible", "bound"),
+)  # fmt: skip
 STEP = {s.key: s for s in STEPS}
 #: The paper cases.
 CASES = (3, 5)
@@ -173,26 +145,17 @@ def run_step(task) -> dict:
     res = simulate(case(n), v, **kw)
     rigid = simulate(case(n), v, abrasion=False, **kw)
     radius = case(n).projectile.radius
-    return {
-        "case": n,
-        "step": key,
-        "level": level,
-        "nodes": num.nodes,
-        "dt_s": num.dt if num.dt is not None else np.nan,
-        "striking_velocity_m_s": v,
-        "depth_m": res.depth,
-        "tip_depth_m": res.tip_depth,
-        "rigid_depth_m": rigid.depth,
-        "rigid_tip_depth_m": rigid.tip_depth,
-        "mass_loss": res.mass_loss,
-        "valid": res.valid and rigid.valid,
-        "reason": res.reason if not res.valid else rigid.reason,
-        "junction_radius_m": float(res.nose.r[-1]),
-        "static_load_fraction": float((res.nose.r[-1] / radius) ** 2),
-        "sawtooth": res.nose.sawtooth(SAWTOOTH_WINDOW, 1),
-        "staircase": res.nose.sawtooth(SAWTOOTH_WINDOW, 2),
-        "odd_even_load": odd_even_load(res.nose) if step.scheme == "paper" else np.nan,
-    }
+    dt = num.dt if num.dt is not None else np.nan
+    row = {"case": n, "step": key, "level": level, "nodes": num.nodes, "dt_s": dt}
+    row |= {"striking_velocity_m_s": v, "depth_m": res.depth, "tip_depth_m": res.tip_depth}
+    row |= {"rigid_depth_m": rigid.depth, "rigid_tip_depth_m": rigid.tip_depth}
+    row |= {"mass_loss": res.mass_loss, "valid": res.valid and rigid.valid}
+    row["reason"] = res.reason if not res.valid else rigid.reason
+    r_j = float(res.nose.r[-1])
+    row |= {"junction_radius_m": r_j, "static_load_fraction": (r_j / radius) ** 2}
+    row |= {"sawtooth": res.nose.sawtooth(SAWTOOTH_WINDOW, 1)}
+    row |= {"staircase": res.nose.sawtooth(SAWTOOTH_WINDOW, 2)}
+    return row | {"odd_even_load": odd_even_load(res.nose) if step.scheme == "paper" else np.nan}
 
 
 def breakdown_velocity(task) -> dict:
@@ -200,9 +163,8 @@ def breakdown_velocity(task) -> dict:
 
     ``task`` is ``(case_number, level)``. Starts from the fastest test shot (which must be
     valid) and :data:`V_UPPER` (which must not be) and halves the bracket to :data:`V_TOL`; it
-    finds one transition from valid to not valid, the first if validity changes only once.
-    Returns ``case``, ``level``, ``nodes``, ``valid_to_m_s``, ``invalid_from_m_s``, ``reason``
-    (of the run at ``invalid_from_m_s``).
+    finds one transition from valid to not valid, the first if validity changes only once. The
+    reason is that of the run at ``invalid_from_m_s``.
     """
     n, level = task
     num, opts = level_numerics("paper", level)
@@ -222,32 +184,17 @@ def breakdown_velocity(task) -> dict:
             lo = mid
         else:
             hi, reason = mid, res.reason
-    return {
-        "case": n,
-        "level": level,
-        "nodes": num.nodes,
-        "valid_to_m_s": lo,
-        "invalid_from_m_s": hi,
-        "reason": reason,
-    }
+    out = {"case": n, "level": level, "nodes": num.nodes, "valid_to_m_s": lo}
+    return out | {"invalid_from_m_s": hi, "reason": reason}
 
 
 def compute(cases=CASES, levels=LEVELS, workers=WORKERS) -> dict[str, pd.DataFrame]:
     """Every step at every level for each case, and the printed scheme's breakdown velocity at
-    the finest level, over ``workers`` processes (independent runs).
-
-    Returns
-    -------
-    dict of pandas.DataFrame
-        ``"runs"``: one row per case, step and level (:func:`run_step`); ``"breakdown"``: one
-        row per case (:func:`breakdown_velocity`).
+    the finest level, over ``workers`` processes (independent runs): ``"runs"`` (one row per case,
+    step and level, :func:`run_step`) and ``"breakdown"`` (per case, :func:`breakdown_velocity`).
     """
-    tasks = [
-        (n, fastest_shot(n), s.key, k)
-        for k in reversed(range(levels))
-        for n in cases
-        for s in STEPS
-    ]
+    levels_down = reversed(range(levels))
+    tasks = [(n, fastest_shot(n), s.key, k) for k in levels_down for n in cases for s in STEPS]
     cuts = [(n, levels - 1) for n in cases]
     if workers > 1:
         with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
@@ -293,16 +240,10 @@ def shares(table: pd.DataFrame, start: str = "printed", end: str = "admissible")
 
 
 def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
-    """One row per case and step at the finest level: the numbers quoted, their status, shares.
-
-    Columns: ``case``, ``step``, ``label``, ``role``, ``parent``, ``scheme``,
-    ``striking_velocity_m_s``, ``nodes``,
-    ``dt_s`` (paper scheme; NaN for the CFL-limited admissible scheme), ``status``
-    (:func:`status`), ``last_change`` (|depth finest / next coarser - 1|), ``effect`` and
-    ``tip_effect`` (:func:`effect` of the depths and of the tip depths, NaN unless converged),
-    ``mass_loss``, ``junction_radius_m``, ``static_load_fraction`` ((r_J / a)^2), then
-    :func:`shares` (per case) and ``survival`` (the false-nose bound's effect over the
-    admissible one, on its row only).
+    """One row per case and step at the finest level: the numbers quoted, their :func:`status`,
+    ``last_change`` (|depth finest / next coarser - 1|), :func:`effect` of the depths and of the tip
+    depths (NaN unless converged), the junction radius (m) and (r_J / a)^2, :func:`shares` (per
+    case) and ``survival`` (the false-nose bound's effect over the admissible one, its row only).
     """
     frames = []
     for n, g in runs.groupby("case", sort=True):
@@ -312,28 +253,21 @@ def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
             fin = lv.iloc[-1]
             st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"], rtol)
             ok = st == "converged"
-            rows.append(
-                {
-                    "case": n,
-                    "step": s.key,
-                    "label": s.label,
-                    "role": s.role,
-                    "parent": s.parent,
-                    "scheme": s.scheme,
-                    "striking_velocity_m_s": fin["striking_velocity_m_s"],
-                    "nodes": fin["nodes"],
-                    "dt_s": fin["dt_s"],
-                    "status": st,
-                    "last_change": abs(lv["depth_m"].iloc[-1] / lv["depth_m"].iloc[-2] - 1.0),
-                    "effect": float(effect(fin["depth_m"], fin["rigid_depth_m"])) if ok else np.nan,
-                    "tip_effect": float(effect(fin["tip_depth_m"], fin["rigid_tip_depth_m"]))
-                    if ok
-                    else np.nan,
-                    "mass_loss": fin["mass_loss"] if ok else np.nan,
-                    "junction_radius_m": fin["junction_radius_m"],
-                    "static_load_fraction": fin["static_load_fraction"],
-                }
-            )
+            row = {"case": n, "step": s.key, "label": s.label, "role": s.role, "parent": s.parent}
+            row |= {"scheme": s.scheme} | fin[["striking_velocity_m_s", "nodes", "dt_s"]].to_dict()
+            row |= {
+                "status": st,
+                "last_change": abs(lv["depth_m"].iloc[-1] / lv["depth_m"].iloc[-2] - 1),
+            }
+            pairs = {
+                "effect": ("depth_m", "rigid_depth_m"),
+                "tip_effect": ("tip_depth_m", "rigid_tip_depth_m"),
+            }
+            row |= {
+                k: float(effect(fin[a], fin[b])) if ok else np.nan for k, (a, b) in pairs.items()
+            }
+            row["mass_loss"] = fin["mass_loss"] if ok else np.nan
+            rows.append(row | fin[["junction_radius_m", "static_load_fraction"]].to_dict())
         t = shares(pd.DataFrame(rows))
         admissible = t.set_index("step")["effect"]["admissible"]
         t["survival"] = np.where(t["role"] == "bound", t["effect"] / admissible, np.nan)
