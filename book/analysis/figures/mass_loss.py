@@ -69,10 +69,9 @@ def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
     """The measured points: the given DataFrame, or ``data.load("mass_loss", data_dir)``."""
     table = _data.load("mass_loss", data_dir) if mass_loss is None else mass_loss
     if not isinstance(table, pd.DataFrame):
-        kind = type(table).__name__
-        raise ValueError(  # noqa: TRY004 - the package reports every bad input as ValueError
-            f"mass_loss must be a pandas DataFrame like data.load('mass_loss'), got {kind}"
-        )
+        kind = type(table).__name__  # a ValueError, as for every bad input of the package
+        msg = f"mass_loss must be a pandas DataFrame like data.load('mass_loss'), got {kind}"
+        raise ValueError(msg)  # noqa: TRY004
     missing = {"striking_velocity_m_s", "mass_loss", "set", "paper_case"} - set(table.columns)
     if missing:
         raise ValueError(f"mass_loss table lacks the column(s) {', '.join(sorted(missing))}")
@@ -232,11 +231,8 @@ def fig4(
         res = _sweep(c.number, v, scheme, True, numerics)
         loss, ok = res["mass_loss"].to_numpy(float), res["valid"].to_numpy(bool)
         series = f"numerical, scheme {scheme}"
-        ax.plot(
-            v[ok],
-            100 * loss[ok],
-            **mk(scheme, ms=6, mfc="none", label=f"numerical, {STYLES[scheme]['label']}"),
-        )
+        kw = mk(scheme, ms=6, mfc="none", label=f"numerical, {STYLES[scheme]['label']}")
+        ax.plot(v[ok], 100 * loss[ok], **kw)
         if not ok.all():
             lab = f"numerical, {STYLES[scheme]['label'].split(' ')[0]}: invalid run"
             ax.plot(v[~ok], 100 * loss[~ok], **mk("invalid", ms=6, label=lab))
@@ -247,9 +243,8 @@ def fig4(
     frames = [f.drop(columns="_x", errors="ignore") for f in frames]
     if mine.empty:
         note(ax, f"no measured mass-loss points for case {c.number}:\nsee data appendix")
-    ax.set_title(
-        f"{_panel(c.number)} case {c.number}: {c.aggregate}, Moh {c.target.mohs:g}".strip()
-    )
+    title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, Moh {c.target.mohs:g}"
+    ax.set_title(title.strip())
     ax.set_xlabel(_VS)
     ax.set_ylabel(_YLABEL)
     ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.2)  # room for the note
@@ -278,13 +273,8 @@ def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
     one): one row per case and velocity, one column of dm/m0 per series, NaN for an invalid run."""
     lines = data[data["kind"] != "test"].copy()
     lines.loc[~lines["valid"].astype(bool), "mass_loss"] = np.nan  # invalid runs are left out
-    wide = lines.pivot_table(
-        dropna=False,
-        index=["case", "striking_velocity_m_s"],
-        columns="series",
-        values="mass_loss",
-        sort=False,
-    ).reset_index()
+    keys = ["case", "striking_velocity_m_s"]
+    wide = lines.pivot_table("mass_loss", keys, "series", dropna=False, sort=False).reset_index()
     wide.columns.name = None
     picked = []
     for n in pd.unique(wide["case"]):
@@ -294,7 +284,7 @@ def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
             if hit.empty:
                 raise ValueError(f"{v:g} m/s is not a plotted velocity of case {n}")
             picked.append(hit)
-    order = ["case", "striking_velocity_m_s"] + list(pd.unique(lines["series"]))
+    order = keys + list(pd.unique(lines["series"]))
     return pd.concat(picked, ignore_index=True)[order]
 
 
@@ -306,17 +296,14 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     for n in pd.unique(data["case"].dropna()):
         d = data[data["case"] == n]
 
-        def law(series, d=d):
-            return d[(d["kind"] == "law") & (d["series"] == series)].set_index(
-                "striking_velocity_m_s"
-            )["mass_loss"]
+        laws_of_case = d[d["kind"] == "law"].set_index(["series", "striking_velocity_m_s"])
 
         for scheme in pd.unique(d.loc[d["kind"] == "procedure", "scheme"]):
             runs = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
             num = runs[runs["valid"].astype(bool)].set_index("striking_velocity_m_s")["mass_loss"]
             out = {"case": int(n), "scheme": scheme}
             for key, series in (("eq2", "Eq. (2)"), ("exact", "exact integral of Eq. (4)")):
-                rel = (num / law(series).reindex(num.index) - 1.0).abs()
+                rel = (num / laws_of_case.loc[series, "mass_loss"].reindex(num.index) - 1.0).abs()
                 out[f"max_rel_diff_{key}"] = float(rel.max())
                 out[f"at_{key}_m_s"] = float(rel.idxmax())
             rows.append(out | {"invalid_runs": int((~runs["valid"]).sum())})
