@@ -17,14 +17,6 @@ from replicate.cases import case
 
 from ._common import _MM, STYLES, figure, handle, legend_below, shades, st
 
-__all__ = [
-    "hamiltonian_figure",
-    "html_table",
-    "noses_figure",
-    "rounded_noses_figure",
-    "rounded_tip_figure",
-]
-
 _NODE_MARKERS = {64: "o", 128: "s", 256: "^"}
 _SHANK_MM = 8.0  # shank drawn behind each nose, mm
 #: Style key (:data:`analysis.figures._common.STYLES`) of each variant of the study.

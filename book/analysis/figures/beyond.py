@@ -30,16 +30,6 @@ from ._common import (
     st,
 )
 
-__all__ = [
-    "CURVE_SETS",
-    "depth_curve_data",
-    "fig_depth_curves",
-    "fig_friction",
-    "fig_parity",
-    "fig_peer_laws",
-    "fig_sensitivity",
-]
-
 _SERIES_MARKER = dict(
     zip(("forrestal1994", "forrestal1996", "forrestal2003", "frew1998", "frew2006"), "so^Dv")
 )

@@ -10,8 +10,6 @@ import pandas as pd
 
 from ._common import SERIES_COLOURS, figure, legend_below, st
 
-__all__ = ["LEVELS", "fig_kappa", "fig_likelihood"]
-
 #: Contours of the relative likelihood L / L_max drawn: Delta ln L = 0.5, 2 and 4.5 (the 1, 2
 #: and 3 standard-deviation levels of a Gaussian likelihood in one parameter).
 LEVELS = (np.exp(-4.5), np.exp(-2.0), np.exp(-0.5))

@@ -10,8 +10,6 @@ import pandas as pd
 from ._common import STYLES, figure
 from .artefact import html_table
 
-__all__ = ["ladder_figure", "sawtooth_html", "steps_html"]
-
 #: Style key (:data:`analysis.figures._common.STYLES`) of each step: the junction repairs are
 #: the paper's scheme, the tip rules and the wear law have their own.
 STEP_KEYS = {

@@ -18,15 +18,6 @@ from replicate.procedure import SCHEMES, Numerics
 
 from ._common import STYLES, _axes, _panel, _sweep, _tip, _velocity_array, legend_below, mk, st
 
-__all__ = [
-    "FIG5_VELOCITIES",
-    "abrasion_effect",
-    "depth_comparison",
-    "depth_curves",
-    "fig5",
-    "marked_flags",
-]
-
 #: Striking velocities of Fig. 5's lines in m/s: 100-1500 m/s by 25.
 FIG5_VELOCITIES = np.linspace(100.0, 1500.0, 57)
 #: Column tags of :func:`depth_comparison` -> models of :data:`analysis.studies.verdict.MODELS`.

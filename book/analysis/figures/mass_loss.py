@@ -35,20 +35,6 @@ from ._common import (
     st,
 )
 
-__all__ = [
-    "FIG4_VELOCITIES",
-    "LINE_VELOCITIES",
-    "NO_DATA_NOTE",
-    "eq2_vs_exact",
-    "eq2_vs_exact_table",
-    "fig1",
-    "fig2",
-    "fig4",
-    "fig4_differences",
-    "fig4_panels",
-    "fig4_summary",
-]
-
 #: Text written on a figure whose measured points are missing.
 NO_DATA_NOTE = "no measured mass-loss points available:\nsee data appendix"
 #: Default striking velocities of the model lines of Figs. 1 and 2, in m/s.

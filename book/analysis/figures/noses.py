@@ -17,8 +17,6 @@ from replicate.procedure import SCHEMES, Numerics, simulate
 
 from ._common import _MM, STYLES, figure, legend_below, st
 
-__all__ = ["NO_SILHOUETTES_NOTE", "fig6", "fig7", "nose_data", "nose_shapes"]
-
 #: Written on Figs. 6 and 7.
 NO_SILHOUETTES_NOTE = "experimental nose silhouettes\n(the paper's photographs) not available"
 

@@ -33,15 +33,6 @@ from ._common import (
     st,
 )
 
-__all__ = [
-    "CHECK_VELOCITIES",
-    "convergence_figure",
-    "fig3",
-    "scheme_differences",
-    "tip_figure",
-    "verification_figure",
-]
-
 #: Striking velocities of the verification in m/s: 200-1500 m/s by 100.
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
 _VS = r"striking velocity $V_s$ (m/s)"
