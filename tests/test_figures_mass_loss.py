@@ -176,10 +176,8 @@ def test_fig2_places_points_of_cases_and_counts_the_others(synthetic_dir):
         c = case(n)
         mine = tests[tests["set"] == set_name].sort_values("striking_velocity_m_s")
         vs = np.array([v for v, _ in points])
-        np.testing.assert_allclose(
-            mine["hardness_group_1"],
-            c.target.mohs * c.target.density * vs**2 / (2 * c.projectile.yield_strength),
-        )
+        group = c.target.mohs * c.target.density * vs**2 / (2 * c.projectile.yield_strength)
+        np.testing.assert_allclose(mine["hardness_group_1"], group)
         x, _ = _line(fig.axes[0], mine["series"].iloc[0])
         np.testing.assert_allclose(np.sort(x), mine["hardness_group_1"])
     unplaced = sum(len(p) for _, n, p in SYNTHETIC if n is None)
@@ -191,17 +189,12 @@ def test_fig4_lines_equal_the_laws_and_the_procedure(n):
     v = np.array([300.0, 700.0, 1100.0])
     c = case(n)
     fig, d = fm.fig4(n, velocities=v)
-    np.testing.assert_allclose(
-        _series(d, "Eq. (2)")["mass_loss"], rp.mass_loss_eq2(v, c.projectile, c.target), rtol=1e-14
-    )
-    np.testing.assert_allclose(
-        _series(d, "Eq. (1)")["mass_loss"], rp.mass_loss_eq1(v, c.c0), rtol=1e-14
-    )
-    np.testing.assert_allclose(
-        _series(d, "exact integral of Eq. (4)")["mass_loss"],
-        rp.mass_loss_exact(v, c.projectile, c.target),
-        rtol=1e-14,
-    )
+    for series, law in (
+        ("Eq. (2)", rp.mass_loss_eq2(v, c.projectile, c.target)),
+        ("Eq. (1)", rp.mass_loss_eq1(v, c.c0)),
+        ("exact integral of Eq. (4)", rp.mass_loss_exact(v, c.projectile, c.target)),
+    ):
+        np.testing.assert_allclose(_series(d, series)["mass_loss"], law, rtol=1e-14)
     for scheme in ("godunov", "paper"):
         num = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
         np.testing.assert_allclose(num["striking_velocity_m_s"], v)
@@ -241,13 +234,12 @@ def test_fig4_summary_and_differences():
     assert list(summary["case"]) == [3, 3, 5, 5]
     row = summary[(summary["case"] == 5) & (summary["striking_velocity_m_s"] == 800.0)].iloc[0]
     c5 = case(5)
-    assert row["Eq. (2)"] == pytest.approx(
-        rp.mass_loss_eq2(800.0, c5.projectile, c5.target), rel=1e-14
+    eq2, paper = (
+        rp.mass_loss_eq2(800.0, c5.projectile, c5.target),
+        rp.simulate(c5, 800.0, scheme="paper"),
     )
-    assert row["numerical, scheme paper"] == pytest.approx(
-        rp.simulate(c5, 800.0, scheme="paper").mass_loss,
-        rel=1e-12,
-    )
+    assert row["Eq. (2)"] == pytest.approx(eq2, rel=1e-14)
+    assert row["numerical, scheme paper"] == pytest.approx(paper.mass_loss, rel=1e-12)
     with pytest.raises(ValueError, match="not a plotted velocity"):
         fm.fig4_summary(d, at=(500.0,))
     diff = fm.fig4_differences(d).set_index(["case", "scheme"])
@@ -256,17 +248,12 @@ def test_fig4_summary_and_differences():
         num = rp.sweep(c, v, scheme="godunov")["mass_loss"].to_numpy()
         rel2 = np.abs(num / rp.mass_loss_eq2(v, c.projectile, c.target) - 1)
         relx = np.abs(num / rp.mass_loss_exact(v, c.projectile, c.target) - 1)
-        assert diff.loc[(n, "godunov"), "max_rel_diff_eq2"] == pytest.approx(rel2.max(), rel=1e-12)
-        assert diff.loc[(n, "godunov"), "at_eq2_m_s"] == v[rel2.argmax()]
-        assert diff.loc[(n, "godunov"), "max_rel_diff_exact"] == pytest.approx(
-            relx.max(), rel=1e-12
-        )
+        row = diff.loc[(n, "godunov")]
+        assert row["max_rel_diff_eq2"] == pytest.approx(rel2.max(), rel=1e-12)
+        assert row["at_eq2_m_s"] == v[rel2.argmax()]
+        assert row["max_rel_diff_exact"] == pytest.approx(relx.max(), rel=1e-12)
         # the default scheme follows the exact law far more closely than Eq. (2)
-        assert (
-            diff.loc[(n, "godunov"), "max_rel_diff_exact"]
-            < 1e-3
-            < diff.loc[(n, "godunov"), "max_rel_diff_eq2"]
-        )
+        assert row["max_rel_diff_exact"] < 1e-3 < row["max_rel_diff_eq2"]
 
 
 def test_fig4_marks_invalid_runs_and_leaves_them_out_of_the_summaries():
@@ -285,9 +272,8 @@ def test_fig4_marks_invalid_runs_and_leaves_them_out_of_the_summaries():
     diff = fm.fig4_differences(d).iloc[0]
     assert diff["invalid_runs"] == 1 and diff["at_exact_m_s"] == 800.0
     exact = rp.mass_loss_exact(800.0, c.projectile, c.target)
-    assert diff["max_rel_diff_exact"] == pytest.approx(
-        abs(runs["mass_loss"].iloc[0] / exact - 1), rel=1e-12
-    )
+    expected = abs(runs["mass_loss"].iloc[0] / exact - 1)
+    assert diff["max_rel_diff_exact"] == pytest.approx(expected, rel=1e-12)
     summary = fm.fig4_summary(d, at=(800.0, 1400.0)).set_index("striking_velocity_m_s")
     assert np.isnan(summary.loc[1400.0, "numerical, scheme paper"])
     assert summary.loc[800.0, "numerical, scheme paper"] == runs["mass_loss"].iloc[0]

@@ -73,9 +73,7 @@ def test_fig3_geometry_is_the_projectile():
     arrow = data["vectors"].set_index("name").loc["inward normal, v_a"]
     phi = nodes["node_angle_rad"].iloc[3]
     assert (arrow["dX_m"] < 0) and (arrow["dZ_m"] < 0)
-    assert np.isclose(
-        arrow["dZ_m"] * np.cos(phi) * -1 + arrow["dX_m"] * np.sin(phi), 0.0, atol=1e-15
-    )
+    assert np.isclose(arrow["dX_m"] * np.sin(phi) - arrow["dZ_m"] * np.cos(phi), 0.0, atol=1e-15)
 
 
 def test_fig3_rejects_a_bad_node():
@@ -99,9 +97,8 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
         tip = column.replace("depth_", "tip_depth_")
         if tip in row.index:  # the drawn line: the tip depth, for a valid run
             assert res.valid and row[tip] == pytest.approx(res.tip_depth, rel=1e-12), tip
-    assert row["depth_forrestal_m"] == pytest.approx(
-        rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing), rel=1e-12
-    )
+    forrestal = rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing)
+    assert row["depth_forrestal_m"] == pytest.approx(forrestal, rel=1e-12)
     # the rigid curve is the exact rigid depth of the model
     assert row["depth_rigid_m"] == pytest.approx(
         rp.rigid_depth(c.projectile, c.forcing, 800.0), rel=1e-3
@@ -183,22 +180,16 @@ def test_verification_against_the_exact_results():
     _fig, data = figproc.verification_figure(v, case_numbers=(3,))
     c = case(3)
     g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
-    assert np.allclose(
-        g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, np.array(v))
-    )
-    assert np.allclose(
-        g["mass_loss_exact"], rp.mass_loss_exact(np.array(v), c.projectile, c.target)
-    )
+    v = np.array(v)
+    assert np.allclose(g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, v))
+    assert np.allclose(g["mass_loss_exact"], rp.mass_loss_exact(v, c.projectile, c.target))
     # the default scheme meets both exact results within 0.1 %
-    assert (g["rigid_rel_error"].abs() < 1e-3).all() and (
-        g["mass_loss_rel_error"].abs() < 1e-3
-    ).all()
+    assert (g[["rigid_rel_error", "mass_loss_rel_error"]].abs() < 1e-3).all().all()
     res = rp.simulate(c, 900.0, scheme="paper")
     p = data[data["scheme"] == "paper"].set_index("striking_velocity_m_s")
     assert p.loc[900.0, "mass_loss"] == res.mass_loss
-    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(
-        100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
-    )
+    expected = 100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
+    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(expected)
     diff = figproc.scheme_differences(data).set_index("striking_velocity_m_s")
     assert diff.loc[900.0, "depth_paper_m"] == res.depth
 
@@ -284,10 +275,7 @@ FIGURES = {
         {"rigid", "forrestal", "measured", "flagged", *S},
     ),
     "peer_laws": (lambda d: figbey.fig_peer_laws(d["peer"], d["pnoses"]), {"eq1", "eq2", "rigid"}),
-    "friction": (
-        lambda d: figbey.fig_friction(d["fric"], d["conv"]),
-        {"rigid", "exact", *S},
-    ),
+    "friction": (lambda d: figbey.fig_friction(d["fric"], d["conv"]), {"rigid", "exact", *S}),
     "sensitivity": (lambda d: figbey.fig_sensitivity(d["el"]), set(S)),
     "likelihood": (lambda d: figcal.fig_likelihood(d["grids"]), {"rigid", "eq7"}),
     "kappa": (lambda d: figcal.fig_kappa(d["grids"]), {"rigid", "eq7"}),
@@ -340,9 +328,7 @@ def test_figure_text_is_legible_on_a_phone(drawn, name):
     texts = [t for t in fig.findobj(Text) if t.get_text().strip() and t.get_visible()]
     assert texts and min(t.get_fontsize() for t in texts) >= smallest - 1e-9, name
     px = phone_font_px(smallest, width, dpi)
-    assert px >= PHONE_MIN_FONT_PX, (
-        f"{name}: {width} px at {dpi:g} dpi, text {px:.1f} px on a phone"
-    )
+    assert px >= PHONE_MIN_FONT_PX, f"{name}: {width} px at {dpi:g} dpi, text {px:.1f} px"
     assert width >= 2 * PHONE_COLUMN_PX, f"{name}: below two image pixels per CSS px on a phone"
 
 
