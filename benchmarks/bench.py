@@ -1,18 +1,14 @@
 """``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
 
-It measures what the performance appendix reports, for the paper's case 3 at 1000 m/s with
-abrasion unless said otherwise, through the public API (``replicate.simulate``, ``sweep``,
-``Numerics(dt=, nodes=)``) with every scheme's default options: the cold start (fresh processes,
-an empty numba cache, then the cache filled); one run of each scheme, the paper scheme against the
-plain-Python baseline (``benchmarks/baseline.py``) at the same dt and nodes; the ``rp.sweep``
-calls behind Figs. 4 and 5; work-precision over dt; the default run's error at the check points
-against references extrapolated in the node count; the cost's growth in nodes and steps.
-
-Run times are CPU times of this single-threaded process (``time.process_time``) from
-:class:`timeit.Timer` (calls per repeat from ``autorange``, gc off), medians of repeats; the
-package and the baseline are timed in turn within every repeat and compared as a ratio. Cold
-starts are wall times. No test asserts a timing. ``results.json`` records the commit and a hash
-of the timed code (:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
+What the performance appendix reports, for case 3 at 1000 m/s with abrasion unless said otherwise,
+through the public API with every scheme's default options: the cold start (fresh processes, empty
+then filled numba cache); one run of each scheme, the paper scheme against the plain-Python
+baseline (``benchmarks/baseline.py``) at the same dt and nodes; the sweeps behind Figs. 4 and 5;
+work-precision over dt; the default run's error at the check points; the cost's growth in nodes
+and steps. Run times are CPU seconds (``time.process_time``, :class:`timeit.Timer`, gc off),
+medians of repeats, the package and the baseline timed in turn and compared as a ratio; cold
+starts are wall times. ``results.json`` records the commit and a hash of the timed code
+(:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
 """
 
 from __future__ import annotations
@@ -92,11 +88,10 @@ def provenance() -> dict:
         done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
         return done.stdout.splitlines()
 
-    return {
-        "commit": git("rev-parse", "HEAD")[0],
-        "kernel_modules": kernel_modules(),
-        "kernel_sha256": kernel_sha256(),
-        "kernels_uncommitted": [line[3:] for line in git("status", "--porcelain", "--", *files)],
+    out = {"commit": git("rev-parse", "HEAD")[0], "kernel_modules": kernel_modules()}
+    out["kernel_sha256"] = kernel_sha256()
+    return out | {
+        "kernels_uncommitted": [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
     }
 
 
@@ -296,20 +291,14 @@ def scaling() -> dict:
 def main() -> int:
     start, record = time.perf_counter(), provenance()
     cpu = [ln for ln in Path("/proc/cpuinfo").read_text().splitlines() if "model name" in ln]
-    res = {
-        "generated_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "provenance": record,
-        "machine": {
-            "cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown",
-            "cores": os.cpu_count(),
-            "python": platform.python_version(),
-            "versions": {p: metadata.version(p) for p in ("numpy", "numba", "llvmlite")},
-            "load_average_start": os.getloadavg()[0],
-        },
-        "case": CASE,
-        "velocity_m_s": VELOCITY,
-        "repeats": {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS},
-    }
+    machine = {"cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown"}
+    machine |= {"cores": os.cpu_count(), "python": platform.python_version()}
+    machine["versions"] = {p: metadata.version(p) for p in ("numpy", "numba", "llvmlite")}
+    machine["load_average_start"] = os.getloadavg()[0]
+    now = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    res = {"generated_utc": now, "provenance": record, "machine": machine, "case": CASE}
+    res["velocity_m_s"] = VELOCITY
+    res["repeats"] = {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS}
     for step in (cold_start, single_run, sweeps, spatial, scaling, work_precision):
         began = time.perf_counter()
         res[step.__name__] = step(res["single_run"]) if step is work_precision else step()
