@@ -1,18 +1,14 @@
 """``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
 
-It measures what the performance appendix reports, for the paper's case 3 at 1000 m/s with
-abrasion unless said otherwise, through the public API (``replicate.simulate``, ``sweep``,
-``Numerics(dt=, nodes=)``) with every scheme's default options: the cold start (fresh processes,
-an empty numba cache, then the cache filled); one run of each scheme, the paper scheme against the
-plain-Python baseline (``benchmarks/baseline.py``) at the same dt and nodes; the ``rp.sweep``
-calls behind Figs. 4 and 5; work-precision over dt; the default run's error at the check points
-against references extrapolated in the node count; the cost's growth in nodes and steps.
-
-Run times are CPU times of this single-threaded process (``time.process_time``) from
-:class:`timeit.Timer` (calls per repeat from ``autorange``, gc off), medians of repeats; the
-package and the baseline are timed in turn within every repeat and compared as a ratio. Cold
-starts are wall times. No test asserts a timing. ``results.json`` records the commit and a hash
-of the timed code (:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
+What the performance appendix reports, for case 3 at 1000 m/s with abrasion unless said otherwise,
+through the public API with every scheme's default options: the cold start (fresh processes, empty
+then filled numba cache); one run of each scheme, the paper scheme against the plain-Python
+baseline (``benchmarks/baseline.py``) at the same dt and nodes; the sweeps behind Figs. 4 and 5;
+work-precision over dt; the default run's error at the check points; the cost's growth in nodes
+and steps. Run times are CPU seconds (``time.process_time``, :class:`timeit.Timer`, gc off),
+medians of repeats, the package and the baseline timed in turn and compared as a ratio; cold
+starts are wall times. ``results.json`` records the commit and a hash of the timed code
+(:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
 """
 
 from __future__ import annotations
@@ -92,11 +88,10 @@ def provenance() -> dict:
         done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
         return done.stdout.splitlines()
 
-    return {
-        "commit": git("rev-parse", "HEAD")[0],
-        "kernel_modules": kernel_modules(),
-        "kernel_sha256": kernel_sha256(),
-        "kernels_uncommitted": [line[3:] for line in git("status", "--porcelain", "--", *files)],
+    out = {"commit": git("rev-parse", "HEAD")[0], "kernel_modules": kernel_modules()}
+    out["kernel_sha256"] = kernel_sha256()
+    return out | {
+        "kernels_uncommitted": [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
     }
 
 
@@ -133,9 +128,11 @@ def base(v=VELOCITY, **numerics):
     return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
 
 
+FIELDS = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}  # key: Result attribute
+
+
 def row(res, **extra) -> dict:
-    keys = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}
-    return extra | {k: getattr(res, a) for k, a in keys.items()} | {"valid": bool(res.valid)}
+    return extra | {k: getattr(res, a) for k, a in FIELDS.items()} | {"valid": bool(res.valid)}
 
 
 def add_errors(r: dict, ref: dict) -> dict:
@@ -203,8 +200,7 @@ def single_run() -> dict:
     }
     timed, runs = measure(calls), {k: f() for k, f in calls.items()}
     out = {"paper_dt_s": dt, "nodes": nodes, "valid": {s: bool(runs[s].valid) for s in SCHEMES}}
-    for k, a in {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}.items():
-        out[k] = {s: getattr(r, a) for s, r in runs.items()}
+    out |= {k: {s: getattr(r, a) for s, r in runs.items()} for k, a in FIELDS.items()}
     out["cpu_s"] = {k: t["s"] for k, t in timed.items()}
     out["samples_s"] = {k: t["samples_s"] for k, t in timed.items()}
     return out
@@ -214,9 +210,8 @@ def figure_sweeps() -> list[tuple]:
     """The ``rp.sweep`` calls of the book's Figs. 4 (mass loss with abrasion, both schemes) and 5
     (rigid depth, default scheme; depth with abrasion, both schemes), as (figure, case, scheme,
     abrasion, velocities in m/s)."""
-    kinds = (
-        [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)] + [(5, s, True) for s in SCHEMES]
-    )
+    kinds = [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)]
+    kinds += [(5, s, True) for s in SCHEMES]
     v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
     return [(f, n, s, a, v[f]) for n in (3, 5) for f, s, a in kinds]
 
@@ -241,10 +236,10 @@ def work_precision(single: dict) -> dict:
     extrapolated in dt; the exponent of the cost per run in the number of steps (>= 500)."""
     out = {}
     for s, dts in DTS.items():
-        rows = []
-        for dt in dts:
-            res, cpu = timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES))
-            rows.append(row(res, dt_s=dt, cpu_s=cpu))
+        series = [
+            timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES)) for dt in dts
+        ]
+        rows = [row(res, dt_s=dt, cpu_s=cpu) for dt, (res, cpu) in zip(dts, series)]
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
         big = [r for r in rows if r["steps"] >= 500]
@@ -281,15 +276,12 @@ def scaling() -> dict:
     for impl in (*SCHEMES, "baseline"):
         rows = []
         for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
-
-            def call(n=n, impl=impl):
-                if impl == "baseline":
-                    return base(dt=SCALE_DT, nodes=n)
-                return run(CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n)
-
-            res, cpu = timed(call)
-            steps = res.steps
-            rows.append({"nodes": n, "steps": steps, "cpu_s": cpu, "cpu_s_per_step": cpu / steps})
+            if impl == "baseline":
+                res, cpu = timed(lambda n=n: base(dt=SCALE_DT, nodes=n))
+            else:
+                res, cpu = timed(lambda n=n, i=impl: run(CASE, VELOCITY, i, dt=SCALE_DT, nodes=n))
+            rows.append({"nodes": n, "steps": res.steps, "cpu_s": cpu})
+            rows[-1]["cpu_s_per_step"] = cpu / res.steps
         big = [r for r in rows if r["nodes"] >= 64]
         exponent = slope([r["nodes"] for r in big], [r["cpu_s_per_step"] for r in big])
         out[impl] = {"rows": rows, "nodes_exponent": exponent}
@@ -299,20 +291,14 @@ def scaling() -> dict:
 def main() -> int:
     start, record = time.perf_counter(), provenance()
     cpu = [ln for ln in Path("/proc/cpuinfo").read_text().splitlines() if "model name" in ln]
-    res = {
-        "generated_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "provenance": record,
-        "machine": {
-            "cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown",
-            "cores": os.cpu_count(),
-            "python": platform.python_version(),
-            "versions": {p: metadata.version(p) for p in ("numpy", "numba", "llvmlite")},
-            "load_average_start": os.getloadavg()[0],
-        },
-        "case": CASE,
-        "velocity_m_s": VELOCITY,
-        "repeats": {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS},
-    }
+    machine = {"cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown"}
+    machine |= {"cores": os.cpu_count(), "python": platform.python_version()}
+    machine["versions"] = {p: metadata.version(p) for p in ("numpy", "numba", "llvmlite")}
+    machine["load_average_start"] = os.getloadavg()[0]
+    now = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    res = {"generated_utc": now, "provenance": record, "machine": machine, "case": CASE}
+    res["velocity_m_s"] = VELOCITY
+    res["repeats"] = {"runs": REPEATS, "series": SERIES_REPEATS, "cold_start": COLD_REPEATS}
     for step in (cold_start, single_run, sweeps, spatial, scaling, work_precision):
         began = time.perf_counter()
         res[step.__name__] = step(res["single_run"]) if step is work_precision else step()

@@ -46,7 +46,6 @@ def fig5_data(request):
     return request.param, data
 
 
-# ------------------------------------------------------------------------------------ Fig. 3
 def test_fig3_geometry_is_the_projectile():
     c = case(3)
     p = c.projectile
@@ -74,9 +73,7 @@ def test_fig3_geometry_is_the_projectile():
     arrow = data["vectors"].set_index("name").loc["inward normal, v_a"]
     phi = nodes["node_angle_rad"].iloc[3]
     assert (arrow["dX_m"] < 0) and (arrow["dZ_m"] < 0)
-    assert np.isclose(
-        arrow["dZ_m"] * np.cos(phi) * -1 + arrow["dX_m"] * np.sin(phi), 0.0, atol=1e-15
-    )
+    assert np.isclose(arrow["dX_m"] * np.sin(phi) - arrow["dZ_m"] * np.cos(phi), 0.0, atol=1e-15)
 
 
 def test_fig3_rejects_a_bad_node():
@@ -84,7 +81,6 @@ def test_fig3_rejects_a_bad_node():
         figproc.fig3(nodes=6, node=5)
 
 
-# ------------------------------------------------------------------------------------ Fig. 5
 def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
     n, data = fig5_data
     c = case(n)
@@ -96,14 +92,13 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
         ("depth_godunov_m", {}),
         ("depth_paper_m", {"scheme": "paper"}),
     ):
-        res = rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing, **kwargs)
+        res = rp.simulate(c, 800.0, **kwargs)
         assert row[column] == pytest.approx(res.depth, rel=1e-12), column
         tip = column.replace("depth_", "tip_depth_")
         if tip in row.index:  # the drawn line: the tip depth, for a valid run
             assert res.valid and row[tip] == pytest.approx(res.tip_depth, rel=1e-12), tip
-    assert row["depth_forrestal_m"] == pytest.approx(
-        rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing), rel=1e-12
-    )
+    forrestal = rp.forrestal_depth(c.projectile, c.target, 800.0, forcing=c.forcing)
+    assert row["depth_forrestal_m"] == pytest.approx(forrestal, rel=1e-12)
     # the rigid curve is the exact rigid depth of the model
     assert row["depth_rigid_m"] == pytest.approx(
         rp.rigid_depth(c.projectile, c.forcing, 800.0), rel=1e-3
@@ -143,19 +138,16 @@ def test_depth_comparison_and_abrasion_effect_are_the_solver():
     table = figdepth.depth_comparison(5)
     assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
     last = table.iloc[-1]
-    res = rp.simulate(
-        c.projectile, c.target, last["striking_velocity_m_s"], forcing=c.forcing, scheme="paper"
-    )
+    res = rp.simulate(c, last["striking_velocity_m_s"], scheme="paper")
     # measured depths are compared with the tip depth
     assert res.valid and last["depth_paper_m"] == pytest.approx(res.tip_depth, rel=1e-12)
     assert last["error_paper_percent"] == pytest.approx(100 * (res.tip_depth / last["depth_m"] - 1))
     effect = figdepth.abrasion_effect(5, [900.0])
-    rigid = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, abrasion=False).depth
-    godunov = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing).depth
+    rigid = rp.simulate(c, 900.0, abrasion=False).depth
+    godunov = rp.simulate(c, 900.0).depth
     assert effect["effect_godunov_percent"].iloc[0] == pytest.approx(100 * (godunov / rigid - 1))
 
 
-# ------------------------------------------------------------------------------ Figs. 6 and 7
 @pytest.mark.parametrize("number, func", [(3, fignoses.fig6), (5, fignoses.fig7)])
 def test_nose_contours_are_the_solver_noses(number, func):
     c = case(number)
@@ -168,7 +160,7 @@ def test_nose_contours_are_the_solver_noses(number, func):
         v = float(s["striking_velocity_m_s"])
         d = contours[(contours["shot_id"] == s["shot_id"]) & (contours["part"] == "nose")]
         for scheme in ("godunov", "paper"):
-            res = rp.simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)
+            res = rp.simulate(c, v, scheme=scheme)
             e = d[d["curve"] == scheme]
             assert np.array_equal(e["r_m"].to_numpy(), res.nose.r)
             assert np.array_equal(e["h_m"].to_numpy(), res.nose.h)
@@ -183,28 +175,21 @@ def NO_SILHOUETTES_IN(fig):
     return fignoses.NO_SILHOUETTES_NOTE in fig.get_suptitle()
 
 
-# --------------------------------------------------------------------- procedure-chapter helpers
 def test_verification_against_the_exact_results():
     v = [300.0, 900.0]
     _fig, data = figproc.verification_figure(v, case_numbers=(3,))
     c = case(3)
     g = data[data["scheme"] == "godunov"].set_index("striking_velocity_m_s")
-    assert np.allclose(
-        g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, np.array(v))
-    )
-    assert np.allclose(
-        g["mass_loss_exact"], rp.mass_loss_exact(np.array(v), c.projectile, c.target)
-    )
+    v = np.array(v)
+    assert np.allclose(g["rigid_depth_exact_m"], rp.rigid_depth(c.projectile, c.forcing, v))
+    assert np.allclose(g["mass_loss_exact"], rp.mass_loss_exact(v, c.projectile, c.target))
     # the default scheme meets both exact results within 0.1 %
-    assert (g["rigid_rel_error"].abs() < 1e-3).all() and (
-        g["mass_loss_rel_error"].abs() < 1e-3
-    ).all()
-    res = rp.simulate(c.projectile, c.target, 900.0, forcing=c.forcing, scheme="paper")
+    assert (g[["rigid_rel_error", "mass_loss_rel_error"]].abs() < 1e-3).all().all()
+    res = rp.simulate(c, 900.0, scheme="paper")
     p = data[data["scheme"] == "paper"].set_index("striking_velocity_m_s")
     assert p.loc[900.0, "mass_loss"] == res.mass_loss
-    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(
-        100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
-    )
+    expected = 100 * (res.depth / g.loc[900.0, "depth_m"] - 1)
+    assert p.loc[900.0, "depth_vs_default_percent"] == pytest.approx(expected)
     diff = figproc.scheme_differences(data).set_index("striking_velocity_m_s")
     assert diff.loc[900.0, "depth_paper_m"] == res.depth
 
@@ -213,8 +198,8 @@ def test_tip_figure_shows_needle_and_face():
     _fig, data = figproc.tip_figure(velocities=(1000.0,), case_numbers=(3,))
     c = case(3)
     s = data["summary"].set_index("scheme")
-    paper = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme="paper")
-    godunov = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing)
+    paper = rp.simulate(c, 1000.0, scheme="paper")
+    godunov = rp.simulate(c, 1000.0)
     assert s.loc["paper", "tip_h_m"] == 0.0  # the tip node never moves
     assert s.loc["paper", "nodes_on_axis"] == int(np.sum(paper.nose.r[1:] == 0.0)) > 0
     assert s.loc["godunov", "tip_h_m"] == pytest.approx(godunov.nose.h[0]) and godunov.nose.h[0] > 0
@@ -241,7 +226,6 @@ def test_nose_shapes_draw_given_data():
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
 
 
-# ------------------------------------------------------------- every figure: styles and legibility
 @pytest.fixture(scope="module")
 def studies():
     from analysis.studies import artefact, calibration, friction, peer_laws, sensitivity, validation
@@ -291,10 +275,7 @@ FIGURES = {
         {"rigid", "forrestal", "measured", "flagged", *S},
     ),
     "peer_laws": (lambda d: figbey.fig_peer_laws(d["peer"], d["pnoses"]), {"eq1", "eq2", "rigid"}),
-    "friction": (
-        lambda d: figbey.fig_friction(d["fric"], d["conv"]),
-        {"rigid", "exact", *S},
-    ),
+    "friction": (lambda d: figbey.fig_friction(d["fric"], d["conv"]), {"rigid", "exact", *S}),
     "sensitivity": (lambda d: figbey.fig_sensitivity(d["el"]), set(S)),
     "likelihood": (lambda d: figcal.fig_likelihood(d["grids"]), {"rigid", "eq7"}),
     "kappa": (lambda d: figcal.fig_kappa(d["grids"]), {"rigid", "eq7"}),
@@ -347,9 +328,7 @@ def test_figure_text_is_legible_on_a_phone(drawn, name):
     texts = [t for t in fig.findobj(Text) if t.get_text().strip() and t.get_visible()]
     assert texts and min(t.get_fontsize() for t in texts) >= smallest - 1e-9, name
     px = phone_font_px(smallest, width, dpi)
-    assert px >= PHONE_MIN_FONT_PX, (
-        f"{name}: {width} px at {dpi:g} dpi, text {px:.1f} px on a phone"
-    )
+    assert px >= PHONE_MIN_FONT_PX, f"{name}: {width} px at {dpi:g} dpi, text {px:.1f} px"
     assert width >= 2 * PHONE_COLUMN_PX, f"{name}: below two image pixels per CSS px on a phone"
 
 
