@@ -16,18 +16,17 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ._common import FIG_WIDTH_IN
+from ._common import FIG_WIDTH_IN, STYLES
 
 #: The performance targets (chosen criteria): one converged run of the default scheme, the
 #: default scheme's runs behind Figs. 4 and 5, and the speed-up over the plain-Python baseline.
 TARGET_RUN_S, TARGET_SWEEP_S, TARGET_SPEEDUP, TOL = 0.050, 3.0, 100.0, 1e-3
-_STYLE = {"paper": ("tab:red", "s"), "godunov": ("tab:blue", "o"), "baseline": ("tab:gray", "D")}
 _TARGETS = [
     "one converged run (0.1 % in depth and mass loss), default scheme",
     "the default scheme's runs behind Figs. 4 and 5",
     "speed-up of the paper scheme over the plain-Python baseline, same numerics",
 ]
-_NAME = {"paper": "paper scheme", "godunov": "default scheme", "baseline": "plain-Python baseline"}
+_NAME = {"paper": "paper's scheme", "godunov": "Godunov scheme", "baseline": "plain-Python baseline"}
 
 
 def _sig(x: float, n: int = 2) -> str:
@@ -131,7 +130,7 @@ def fig_work_precision(results: dict):
     fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 4.6), sharex=True, sharey=True)
     for ax, q, title in zip(axes, ("depth_m_error", "mass_loss_error"), ("depth", "mass loss")):
         for k, d in data.groupby("scheme", sort=False):
-            colour, marker = _STYLE[k]
+            colour, marker = STYLES[k]["color"], STYLES[k]["marker"] or "o"
             series = d[~d["default"]]
             ax.loglog(series["cpu_s"], series[q], marker=marker, color=colour, label=_NAME[k])
             dd = d[d["default"]]
