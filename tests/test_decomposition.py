@@ -26,8 +26,8 @@ def _table(effects: dict) -> pd.DataFrame:
 
 
 def test_shares_are_fractions_of_the_way_and_increments_add_up():
-    effects = {"printed": -0.02, "pinned": -0.06, "loaded": -0.10, "loaded_remesh": -0.12}
-    t = d.shares(_table(effects | {"admissible": -0.22})).set_index("step")
+    effects = {"printed": 0.02, "pinned": 0.06, "loaded": 0.10, "loaded_remesh": 0.12}
+    t = d.shares(_table(effects | {"admissible": 0.22})).set_index("step")
     assert t.loc["printed", "share"] == 0.0 and not np.signbit(t.loc["printed", "share"])
     assert t.loc["admissible", "share"] == pytest.approx(1.0)
     assert t.loc["pinned", "share"] == pytest.approx(0.2)
@@ -42,7 +42,7 @@ def test_shares_are_fractions_of_the_way_and_increments_add_up():
 
 
 def test_overshoot_is_kept_and_named():
-    effects = {"printed": -0.02, "loaded": 0.0, "admissible": -0.22, "sliding": -0.30}
+    effects = {"printed": 0.02, "loaded": 0.0, "admissible": 0.22, "sliding": 0.30}
     t = d.shares(_table(effects)).set_index("step")
     assert t.loc["loaded", "share"] == pytest.approx(-0.1)  # not clipped
     assert t.loc["loaded", "overshoot"] == "backwards"
@@ -98,7 +98,7 @@ def test_steps_table_never_quotes_a_step_that_is_not_valid_or_not_converged():
         assert np.isnan(
             t.loc[key, ["effect", "tip_effect", "share", "mass_loss"]].astype(float)
         ).all()
-    assert t.loc["printed", "effect"] == pytest.approx(-0.0199)
+    assert t.loc["printed", "effect"] == pytest.approx(0.0199)
     assert t.loc["admissible", "share"] == pytest.approx(1.0)
     numbers = d.numbers(
         t.reset_index(), pd.DataFrame(columns=["case", "level"]), d.sawtooth_table(runs)
@@ -136,8 +136,8 @@ def test_printed_scheme_has_the_smallest_effect_at_the_case3_shot():
     rows = {k: d.run_step((3, v, k, 0)) for k in ("printed", "pinned", "loaded")}
     assert all(row["valid"] for row in rows.values())
     e = {k: d.effect(row["depth_m"], row["rigid_depth_m"]) for k, row in rows.items()}
-    assert e["printed"] < 0.0
-    assert e["pinned"] < e["printed"] and e["loaded"] < e["printed"]
+    assert e["printed"] > 0.0  # shallower than rigid
+    assert e["pinned"] > e["printed"] and e["loaded"] > e["printed"]
     assert rows["printed"]["junction_radius_m"] < 0.999 * rows["pinned"]["junction_radius_m"]
 
 

@@ -6,9 +6,9 @@ effect on depth is computed for each step of :data:`STEPS`: the paper's scheme a
 junction, and on the printed one as a check), the admissible (Godunov) scheme, the sliding wear
 law on it, and, as a bound rather than a step, the false-nose load on the admissible solution.
 
-* The abrasion effect (:func:`effect`) is the book's ``abrasion_effect`` of
-  :mod:`analysis.studies.artefact`: depth with abrasion / rigid depth - 1, the depth being the
-  body's displacement (``Result.depth``), with the rigid depth computed by the same scheme, options
+* The abrasion effect is the book's :func:`analysis.headline.abrasion_effect`: 1 - depth with
+  abrasion / rigid depth (positive: shallower), the depth being the body's displacement
+  (``Result.depth``), with the rigid depth computed by the same scheme, options
   and numerics (``abrasion=False``). The same ratio of tip depths (``Result.tip_depth``, what a
   depth measured to the crater bottom compares with) is given beside it.
 * Each step is run at :data:`LEVELS` numerics levels (:func:`level_numerics`) and quoted at the
@@ -31,6 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
+from analysis.headline import abrasion_effect as effect
 from analysis.headline import stable
 
 from replicate.cases import case
@@ -92,11 +93,6 @@ WORKERS = 2
 def fastest_shot(case_number: int) -> float:
     """The largest striking velocity in m/s among the case's test shots (from the data)."""
     return float(case(case_number).shots()["striking_velocity_m_s"].max())
-
-
-def effect(depth, rigid):
-    """The abrasion effect on depth: ``depth / rigid - 1`` (a fraction; negative: shallower)."""
-    return np.asarray(depth, float) / np.asarray(rigid, float) - 1.0
 
 
 def level_numerics(scheme: str, level: int):
@@ -294,7 +290,7 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
     digits (:func:`analysis.summary.stable`; velocities and the shank radius 4).
 
     Effects are given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` =
-    -100 effect); shares, increments and survivals in percent; ``_factor``: a step's effect over
+    100 effect); shares, increments and survivals in percent; ``_factor``: a step's effect over
     the printed scheme's; radii in mm; velocities in m/s. A step that is not quoted has no key
     (so prose that quotes it fails to build), only its ``_status`` and ``_change_pct`` (the last
     change).
@@ -311,8 +307,8 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
             out[f"{c}_{key}_change_pct"] = 100 * row["last_change"]
             if row["status"] != "converged":
                 continue
-            out[f"{c}_{key}_pct"] = -100 * row["effect"]
-            out[f"{c}_{key}_tip_pct"] = -100 * row["tip_effect"]
+            out[f"{c}_{key}_pct"] = 100 * row["effect"]
+            out[f"{c}_{key}_tip_pct"] = 100 * row["tip_effect"]
             if row["role"] == "bound":
                 out[f"{c}_{key}_survival_pct"] = 100 * row["survival"]
             elif np.isfinite(row["share"]):
