@@ -61,7 +61,7 @@ def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
         ax.set_ylim(len(g) - 0.4, -0.6)
         ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
         ax.set_xlim(-30.0, 1.0)
-    axes[-1, 0].set_xlabel("abrasion effect: depth shallower than rigid (%)")
+    axes[-1, 0].set_xlabel("depth shallower than rigid (%)")
     return fig, pd.DataFrame(drawn)
 
 
