@@ -50,28 +50,26 @@ KEPT_METADATA = ("replicate",)
 INSTALL_TAG = "install-package"
 IGNORE_OUTPUT_TAG = "nbval-ignore-output"
 INSTALL_CELL = """\
-# Where the book's package is missing (a chapter opened on Binder or Colab), install it first.
-# Where it is installed (the book build, the tests) this cell does nothing and prints nothing.
+# Where the book's package is missing (Binder, Colab), install it; elsewhere this does nothing.
+import os
 import subprocess
 import sys
 from pathlib import Path
 
-REPOSITORY = {url}  # _config.yml's repository: url: and branch:, set by `make notebooks`
-BRANCH = {branch}
+REPOSITORY, BRANCH = {url}, {branch}  # _config.yml's repository, set by `make notebooks`
 try:
+    import analysis  # noqa: F401 (the chapters' own code, in book/analysis)
     import replicate.procedure  # noqa: F401 (the book's package, not a namesake on PyPI)
 except ImportError:
-    checkout = Path.cwd().parent  # Binder: the repository, with the chapters in book/
-    if (checkout / "pyproject.toml").is_file():
-        source = str(checkout)
-    elif REPOSITORY:  # Colab: only this notebook is here
-        source = f"git+{{REPOSITORY}}@{{BRANCH}}"
-    else:
-        raise RuntimeError(
-            "the book's package `replicate` is not installed and _config.yml names no repository "
-            "(repository: url:) to install it from: pip install the repository, then rerun"
-        )
-    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", source], check=True)"""
+    book = Path.cwd()  # Binder: the repository, with the chapters in book/
+    if not (book.parent / "pyproject.toml").is_file():  # Colab: only this notebook is here
+        if not REPOSITORY:
+            raise RuntimeError("_config.yml names no repository (repository: url:) to install from")
+        subprocess.run(["git", "clone", "-q", "-b", BRANCH, REPOSITORY, "repo"], check=True)
+        book = Path("repo", "book").resolve()
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", str(book.parent)], check=True)
+    sys.path.insert(0, str(book))
+    os.chdir(book)  # as in the book build: book/matplotlibrc and book/figures"""
 
 
 def install_cell_source(config: Path = ROOT / "_config.yml") -> str:
