@@ -329,8 +329,9 @@ def test_unknown_table():
 
 
 def test_project_does_not_read_shared():
-    for mod in ("data.py", "datacheck.py", "digitize.py"):
-        assert "shared" not in (Path(data.__file__).parent / mod).read_text(encoding="utf-8")
+    root = Path(__file__).parents[1]
+    for mod in ("src/replicate/data.py", "src/replicate/datacheck.py", "scripts/digitize.py"):
+        assert "shared" not in (root / mod).read_text(encoding="utf-8")
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Tests of replicate.digitize on SYNTHETIC fixtures (tests/fixtures/synthetic_*.csv).
+"""Tests of scripts/digitize.py on SYNTHETIC fixtures (tests/fixtures/synthetic_*.csv).
 
 Every import writes into a copy of data/ under tmp_path; the real data/ is never modified.
 """
@@ -6,17 +6,26 @@ Every import writes into a copy of data/ under tmp_path; the real data/ is never
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import multiprocessing
 import os
 import re
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 import pytest
 
-from replicate import data, digitize
-from replicate.cli import main
+from replicate import data
+
+_SPEC = importlib.util.spec_from_file_location(
+    "digitize", Path(__file__).parents[1] / "scripts" / "digitize.py"
+)
+digitize = importlib.util.module_from_spec(_SPEC)
+sys.modules["digitize"] = digitize  # the concurrent-import test's worker processes find it
+_SPEC.loader.exec_module(digitize)
+main = digitize.main
 
 FIX = Path(__file__).parent / "fixtures"
 SET3 = "forrestal1996_62.8MPa_0.478kg"
@@ -236,7 +245,6 @@ def test_bad_arguments_are_refused(copy, kwargs, message):
 
 def test_cli_digitize(copy, capsys):
     argv = [
-        "digitize",
         str(FIX / "synthetic_wpd_header.csv"),
         "--set",
         SET3,
@@ -262,7 +270,6 @@ def test_cli_digitize(copy, capsys):
     assert "appended 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 2
     bad = [
-        "digitize",
         str(FIX / "synthetic_bad_text.csv"),
         "--set",
         SET3,
@@ -273,14 +280,13 @@ def test_cli_digitize(copy, capsys):
     ]
     assert main(bad) == 2
     err = capsys.readouterr().err
-    assert err.startswith("replicate: error: ") and "synthetic_bad_text.csv line 2" in err
+    assert err.startswith("digitize: error: ") and "synthetic_bad_text.csv line 2" in err
     assert len(err.strip().splitlines()) == 1
 
 
 def test_missing_input_file_is_an_input_error(tmp_path, copy, capsys):
     missing = tmp_path / "synthetic_missing.csv"
     argv = [
-        "digitize",
         str(missing),
         "--set",
         SET3,
@@ -291,7 +297,7 @@ def test_missing_input_file_is_an_input_error(tmp_path, copy, capsys):
     ]
     assert main(argv) == 2
     assert capsys.readouterr().err.strip() == (
-        f"replicate: error: {missing}: no such file (expected a WebPlotDigitizer CSV export)"
+        f"digitize: error: {missing}: no such file (expected a WebPlotDigitizer CSV export)"
     )
 
 

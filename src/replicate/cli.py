@@ -1,15 +1,10 @@
-"""Command line: ``python -m replicate simulate | sweep | predict | data | digitize``.
-
-Every subcommand lives here; the modules they call (:mod:`replicate.procedure`,
-:mod:`replicate.predict`, :mod:`replicate.data`, :mod:`replicate.digitize`) hold no command-line
-code.
+"""Command line: ``python -m replicate simulate | sweep | predict | data``.
 
 Exit status: 0 on success; 2 with one line ``replicate: error: ...`` on bad input (bad arguments,
-every ``ValueError``/``TypeError`` raised by the package's own input checks, and sizes that do
-not fit in memory); 1 with one line ``replicate: internal error: ...`` and a hint to rerun with
-``--debug`` on any other exception; ``--debug`` shows the full traceback instead. ``data --check``
-prints every problem of the data package, one per line, and exits with 1 if there is any.
-Warnings (:class:`replicate.predict.RangeWarning`) are printed once each on stderr.
+a ``ValueError``/``TypeError`` raised by the package's own input checks, sizes that do not fit in
+memory); 1 with one line ``replicate: internal error: ...`` on any other exception (``--debug``
+shows the traceback). ``data --check`` prints every problem of the data package, one per line,
+and exits with 1 if there is any. :class:`replicate.predict.RangeWarning` s go to stderr.
 """
 
 from __future__ import annotations
@@ -30,7 +25,7 @@ from typing import NoReturn
 import numpy as np
 import pandas as pd
 
-from . import __version__, data, digitize
+from . import __version__, data
 from . import _validate as check
 from .cases import case
 from .forcing import Forcing
@@ -48,13 +43,10 @@ from .predict import (
     error_summary,
     predict,
 )
-from .procedure import LAWS, LOADS, SCHEMES, Numerics, simulate, sweep
+from .procedure import LAWS, LOADS, MAX_RUNS, SCHEMES, Numerics, simulate, sweep
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes.base import Range
 from .target import Target
-
-#: Most runs one ``sweep`` may ask for.
-MAX_RUNS = 10_000
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
 
@@ -72,59 +64,47 @@ def _fail(message: str, kind: str = "error") -> int:
 def parse_velocities(text: str) -> np.ndarray:
     """Velocities in m/s from ``START:STOP:STEP`` (STOP included) or a comma-separated list.
 
-    Parameters
-    ----------
-    text : str
-        ``"400:1200:50"`` or ``"450,612,821"``.
-
-    Returns
-    -------
-    numpy.ndarray
-        The velocities, m/s.
-
-    Raises
-    ------
-    ValueError
-        If the text is neither form, STEP is not > 0, STOP < START, or the range holds more
-        than :data:`MAX_RUNS` velocities (checked before anything is allocated).
+    ``ValueError`` if the text is neither, STEP is not > 0, STOP < START, or there are more than
+    :data:`replicate.procedure.MAX_RUNS` velocities (checked before anything is allocated).
     """
     form = "START:STOP:STEP with STEP > 0 and STOP >= START, or a comma-separated list of m/s"
+    bad = ValueError(f"--velocities-m-s must be {form}, got {text!r}")
     try:
         parts = [float(x) for x in text.split(":" if ":" in text else ",")]
     except ValueError:
-        raise ValueError(f"--velocities-m-s must be {form}, got {text!r}") from None
-    if ":" in text:
-        if len(parts) != 3 or not all(np.isfinite(parts)):
-            raise ValueError(f"--velocities-m-s must be {form}, got {text!r}")
-        start, stop, step = parts
-        if not step > 0 or stop < start:
-            raise ValueError(f"--velocities-m-s must be {form}, got {text!r}")
-        count = (stop - start) / step + 1.5  # inf for 1e308/1e-300: compare before int()
-        if not count <= MAX_RUNS + 1:
-            many = f"{int(count):,}" if np.isfinite(count) else "infinitely many"
+        raise bad from None
+    if ":" not in text:
+        if len(parts) > MAX_RUNS:
             raise ValueError(
-                f"--velocities-m-s {text!r} asks for {many} runs, more than the {MAX_RUNS:,} "
-                "allowed; use a larger STEP"
+                f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}"
             )
-        return np.arange(int(count)) * step + start
-    if len(parts) > MAX_RUNS:
-        raise ValueError(f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}")
-    return np.array(parts)
+        return np.array(parts)
+    if len(parts) != 3 or not all(np.isfinite(parts)) or not parts[2] > 0 or parts[1] < parts[0]:
+        raise bad
+    start, stop, step = parts
+    count = (stop - start) / step + 1.5  # inf for 1e308/1e-300: compare before int()
+    if not count <= MAX_RUNS + 1:
+        many = f"{int(count):,}" if np.isfinite(count) else "infinitely many"
+        raise ValueError(
+            f"--velocities-m-s {text!r} asks for {many} runs, more than the {MAX_RUNS:,} "
+            "allowed; use a larger STEP"
+        )
+    return np.arange(int(count)) * step + start
 
 
-def _writable(path: Path) -> Path:
+def _writable(path: str | None) -> Path | None:
     """Refuse an output path that cannot be written, before any run, by opening it (an existing
     file for appending, else a temporary file beside it): ``os.access`` says yes to root."""
+    if path is None:
+        return None
+    path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
     if path.is_dir():
         raise ValueError(f"--out {str(path)!r} is a directory; give a file name")
     if not parent.is_dir():
         raise ValueError(f"--out {str(path)!r}: the folder {str(parent)!r} does not exist")
     try:
-        if path.exists():
-            path.open("ab").close()
-        else:
-            tempfile.TemporaryFile(dir=parent).close()
+        path.open("ab").close() if path.exists() else tempfile.TemporaryFile(dir=parent).close()
     except OSError as exc:
         raise ValueError(f"--out {str(path)!r} cannot be written ({exc.strerror})") from None
     return path
@@ -158,6 +138,8 @@ DEFAULTS = {
 _OPTIONS = {
     n: p for n, p in inspect.signature(simulate).parameters.items() if p.kind == p.KEYWORD_ONLY
 }
+#: Every scheme's own options (simulate refuses one that the chosen scheme does not declare).
+_SCHEME_OPTIONS = {n: s for method in SCHEME_CLASSES.values() for n, s in method.options.items()}
 _EXAMPLES = """examples:
   python -m replicate {cmd} --case 3 {v}
   python -m replicate {cmd} --mass-kg 0.9 --diameter-mm 26.9 --length-mm 242 --crh 2 \\
@@ -173,34 +155,26 @@ B = 0, C = target density; the other options take replicate.simulate's defaults.
 
 
 def _model_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
-    parser.add_argument("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
-    for key, (_, _, _, text) in INPUTS.items():
-        parser.add_argument("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
-    parser.add_argument(
-        "--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose"
-    )
-    parser.add_argument("--crater", action="store_const", const=True, help="Forrestal's crater")
+    """The options of simulate and sweep, generated from :data:`INPUTS` and simulate's signature."""
+    add = parser.add_argument
+    add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
+    add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
+    for key, (*_, text) in INPUTS.items():
+        add("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
+    add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
+    add("--crater", action="store_const", const=True, help="Forrestal's crater")
     default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
     for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
-        parser.add_argument(f"--{name}", choices=allowed, help=f"(default {default[name]})")
-    for name, text in (("p", "Eq. (2) p"), ("q", "Eq. (2) q"), ("friction", "mu")):
-        parser.add_argument(
-            f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})"
-        )
-    for scheme, method in SCHEME_CLASSES.items():  # each scheme's own options
-        for name, spec in method.options.items():
-            what = (
-                f"option of --scheme {scheme} (default {spec[0]:g})"
-                if isinstance(spec, Range)
-                else f"option of --scheme {scheme} (default {spec[0]})"
-            )
-            kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
-            parser.add_argument(f"--{name}", help=what, **kind)
+        add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
+    for name, text in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
+        add(f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})")
+    for name, spec in _SCHEME_OPTIONS.items():
+        scheme = next(s for s, m in SCHEME_CLASSES.items() if name in m.options)
+        kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
+        add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
     for name in ("nodes", "max_steps"):
-        flag = "--" + name.replace("_", "-")
-        parser.add_argument(flag, type=int, metavar="N", help=f"(default {default[name]})")
-    parser.add_argument("--json", action="store_true", help="print JSON")
+        add("--" + name.replace("_", "-"), type=int, metavar="N", help=f"(default {default[name]})")
+    add("--json", action="store_true", help="print JSON")
 
 
 def _read_input(path: Path) -> dict:
@@ -224,13 +198,12 @@ def _setup(args: argparse.Namespace) -> tuple:
     for other in {"velocity_m_s", "velocities_m_s"} - set(vars(args)):
         given.pop(other, None)  # one input file serves simulate and sweep alike
     unknown = [k for k in given if k not in vars(args)]
-    for key, value in given.items():
-        if key in vars(args) and getattr(args, key) is None:
-            setattr(args, key, value)
     if unknown:
         raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
-    values = dict(DEFAULTS)
-    label = ""
+    for key, value in given.items():
+        if getattr(args, key) is None:
+            setattr(args, key, value)
+    values, label = dict(DEFAULTS), ""
     if args.case is not None:
         c = case(args.case)
         label = f"case {c.number}, "
@@ -243,25 +216,21 @@ def _setup(args: argparse.Namespace) -> tuple:
     for key, value in values.items():
         obj, field, factor, _ = INPUTS[key]
         parts[obj][field] = check.finite(key, value) * factor
-    for obj, keys in (
-        ("projectile", ("mass", "diameter", "length", "crh")),
-        ("target", ("strength", "density")),
-    ):
-        for key in keys:
-            if key not in parts[obj]:
-                option = next(k for k, v in INPUTS.items() if v[:2] == (obj, key))
-                raise ValueError(f"--{option.replace('_', '-')} is required (or --case, --input)")
+    required = {("projectile", f) for f in ("mass", "diameter", "length", "crh")}
+    for key, (obj, field, *_) in INPUTS.items():
+        if (obj, field) in required | {("target", "strength"), ("target", "density")} and (
+            field not in parts[obj]
+        ):
+            raise ValueError(f"--{key.replace('_', '-')} is required (or --case, --input)")
     projectile, target = Projectile(**parts["projectile"]), Target(**parts["target"])
-    kwargs = {k: getattr(args, k) for k in _OPTIONS if getattr(args, k, None) is not None}
+    names = [*_OPTIONS, *_SCHEME_OPTIONS]
+    kwargs = {k: getattr(args, k) for k in names if getattr(args, k, None) is not None}
     if parts["forcing"]:
         if "A" not in parts["forcing"]:
             raise ValueError("--forcing-a-mpa is required when --forcing-b/c are given")
         kwargs["forcing"] = Forcing(**{"C": target.density, **parts["forcing"]})
-    numerics = {k: getattr(args, k) for k in ("nodes", "max_steps")}
-    numerics = {k: v for k, v in {**numerics, **parts["numerics"]}.items() if v is not None}
-    kwargs["numerics"] = Numerics(**numerics)
-    names = {n for method in SCHEME_CLASSES.values() for n in method.options}
-    kwargs |= {n: getattr(args, n) for n in names if getattr(args, n) is not None}
+    numerics = {k: getattr(args, k) for k in ("nodes", "max_steps")} | parts["numerics"]
+    kwargs["numerics"] = Numerics(**{k: v for k, v in numerics.items() if v is not None})
     inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
     return label, projectile, target, kwargs, inputs
 
@@ -270,10 +239,9 @@ def _announce_compile(scheme: str) -> None:
     """Say once on stderr that numba is compiling, when no cached kernel of ``scheme`` exists."""
     if scheme not in SCHEMES:
         return  # simulate refuses it, before any compiling
-    pattern = f"{scheme}.*.nbi"
     roots = [_PACKAGE_DIR / "schemes" / "__pycache__", Path.home() / ".cache" / "numba"]
     roots += [Path(os.environ["NUMBA_CACHE_DIR"])] if os.environ.get("NUMBA_CACHE_DIR") else []
-    if not any(next(root.rglob(pattern), None) for root in roots if root.is_dir()):
+    if not any(next(root.rglob(f"{scheme}.*.nbi"), None) for root in roots if root.is_dir()):
         print(
             "replicate: compiling the numerical kernels (first run only, a few seconds) ...",
             file=sys.stderr,
@@ -289,15 +257,15 @@ def _simulate(args: argparse.Namespace) -> int:
     if args.json:
         out = {"case": args.case} if args.case is not None else {}
         print(json.dumps(out | res.to_dict(history=args.history)))
-    else:
-        print(
-            f"{label}Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
-            f"abrasion {'on' if res.abrasion else 'off'}: depth {res.depth:.4f} m "
-            f"(tip {res.tip_depth:.4f} m), mass loss {100 * res.mass_loss:.3f} %, "
-            f"nose length {1e3 * res.nose.length:.2f} mm, {res.reason} after "
-            f"{1e3 * res.duration:.3f} ms ({res.steps} steps), "
-            + ("valid" if res.valid else "NOT VALID (unphysical history: see reason)")
-        )
+        return 0
+    print(
+        f"{label}Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
+        f"abrasion {'on' if res.abrasion else 'off'}: depth {res.depth:.4f} m "
+        f"(tip {res.tip_depth:.4f} m), mass loss {100 * res.mass_loss:.3f} %, "
+        f"nose length {1e3 * res.nose.length:.2f} mm, {res.reason} after "
+        f"{1e3 * res.duration:.3f} ms ({res.steps} steps), "
+        + ("valid" if res.valid else "NOT VALID (unphysical history: see reason)")
+    )
     return 0
 
 
@@ -307,22 +275,18 @@ def _sweep(args: argparse.Namespace) -> int:
         raise ValueError("--velocities-m-s is required (START:STOP:STEP or a list, in m/s)")
     text = args.velocities_m_s
     velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else str(text))
-    out = _writable(Path(args.out)) if args.out else None
+    out = _writable(args.out)
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
     table = sweep(projectile, target, velocities, **kwargs)
     if args.case is not None:
         table.insert(0, "case", args.case)
-    invalid = int((~table["valid"]).sum())
     if args.json:
         runs = json.loads(table.to_json(orient="records"))
-        text = json.dumps({"inputs": inputs, "runs": runs})
+        text = json.dumps({"inputs": inputs, "runs": runs}) + "\n"
     else:
         text = table.to_csv(index=False)
-    if out is None:
-        print(text, end="" if not args.json else "\n")
-    else:
-        out.write_text(text)
-        print(f"wrote {len(table)} rows to {out}")
+    _write(text, out, len(table))
+    invalid = int((~table["valid"]).sum())
     if invalid:
         print(
             f"replicate: warning: {invalid} of {len(table)} runs are not valid (column valid, "
@@ -332,11 +296,19 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _write(text: str, out: Path | None, rows: int) -> None:
+    if out is None:
+        print(text, end="")
+    else:
+        out.write_text(text)
+        print(f"wrote {rows} rows to {out}")
+
+
 def _predict(args: argparse.Namespace) -> int:
     path = args.shots
     if not path.is_file():
         raise ValueError(f"{str(path)!r}: {'is a directory' if path.is_dir() else 'no such file'}")
-    out = _writable(Path(args.out)) if args.out else None
+    out = _writable(args.out)
     try:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
@@ -346,145 +318,56 @@ def _predict(args: argparse.Namespace) -> int:
     if any(MODELS[m][1] for m in models if m in MODELS):
         _announce_compile("godunov")
     table = predict(shots, models, preset=None if args.preset == "none" else args.preset)
-    if out is None:
-        print(table.to_csv(index=False), end="")
-    else:
-        table.to_csv(out, index=False)
-        print(f"wrote {len(table)} rows to {out}")
+    _write(table.to_csv(index=False), out, len(table))
     summary = error_summary(table)
+    stream = sys.stdout if out is not None else sys.stderr
     if len(summary):
-        stream = sys.stdout if out is not None else sys.stderr
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
-        for r in summary.itertuples(index=False):
-            print(
-                f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
-                f"bias {r.bias_pct:+6.1f} %",
-                file=stream,
-            )
+    for r in summary.itertuples(index=False):
+        print(
+            f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
+            f"bias {r.bias_pct:+6.1f} %",
+            file=stream,
+        )
     return 0
 
 
 def _data(args: argparse.Namespace) -> int:
     ddir = args.data_dir or data.DATA_DIR
-    if args.check:
-        try:
-            counts = data.validate(ddir)
-        except ValueError as exc:
-            problems = str(exc).splitlines()
-            for line in problems:
-                print(f"replicate: data: {line}", file=sys.stderr)
-            print(f"replicate: data: {len(problems)} problem(s) in {ddir}", file=sys.stderr)
-            return 1
-        print(
-            f"data OK: {data.DESCRIPTOR} and {len(counts)} tables in {ddir} are valid ("
-            + ", ".join(f"{n} {k} rows" for n, k in counts.items())
-            + ")"
-        )
+    if not args.check:
+        for t in data.describe(ddir).itertuples(index=False):
+            print(f"{t.name:<22} {t.rows:>4} rows  {t.path}: {t.title}")
+            for s in t.sources.split(" | "):
+                print(f"{'':<22}   source: {s}")
         return 0
-    for t in data.describe(ddir).itertuples(index=False):
-        print(f"{t.name:<22} {t.rows:>4} rows  {t.path}: {t.title}")
-        for s in t.sources.split(" | "):
-            print(f"{'':<22}   source: {s}")
+    try:
+        counts = data.validate(ddir)
+    except ValueError as exc:
+        problems = str(exc).splitlines()
+        for line in [*problems, f"{len(problems)} problem(s) in {ddir}"]:
+            print(f"replicate: data: {line}", file=sys.stderr)
+        return 1
+    rows = ", ".join(f"{n} {k} rows" for n, k in counts.items())
+    print(f"data OK: {data.DESCRIPTOR} and {len(counts)} tables in {ddir} are valid ({rows})")
     return 0
 
 
-def _digitize(args: argparse.Namespace) -> int:
-    rows = digitize.import_wpd(
-        args.file,
-        args.set_name,
-        args.source,
-        x=args.x,
-        x_unit=args.x_unit,
-        y_unit=args.y_unit,
-        paper_case=args.paper_case,
-        reference_key=args.reference_key,
-        data_dir=args.data_dir,
-        dry_run=args.dry_run,
-        figure=args.figure,
-    )
-    for r in rows.itertuples(index=False):
-        print(
-            f"  line {r.input_line}: Vs = {r.striking_velocity_m_s:.6g} m/s, "
-            f"dm/m0 = {r.mass_loss:.6g}"
-        )
-    target = Path(args.data_dir or data.DATA_DIR) / "mass_loss.csv"
-    if args.dry_run:
-        print(f"dry run: {len(rows)} rows from {args.file} are valid; {target} not changed")
-    else:
-        print(f"appended {len(rows)} rows from {args.file} (set {args.set_name}) to {target}")
-    return 0
-
-
-def _data_dir_arg(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--data-dir",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="data folder (default: the package's data)",
-    )
-
-
-def _add_data(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "data",
-        help="list the data tables (rows, sources) or check them",
-        description="List the tables of the data package with their row counts and sources, "
-        "or check the whole package (Table Schema with frictionless, then plausibility and "
-        "cross-table checks) with --check.",
-    )
-    p.add_argument(
-        "--check", action="store_true", help="validate everything; exit status 1 on any problem"
-    )
-    _data_dir_arg(p)
-    p.set_defaults(func=_data)
-
-
-def _add_digitize(sub: argparse._SubParsersAction) -> None:
-    units = sorted({u for d in digitize.X_UNITS.values() for u in d})
-    p = sub.add_parser(
-        "digitize",
-        help="import a WebPlotDigitizer CSV of dm/m0 against Vs into mass_loss.csv",
-        description="Import a WebPlotDigitizer CSV export (two columns x, y) of a calibrated plot "
-        "of the relative mass loss dm/m0 against the striking velocity Vs or Vs^2 into the data "
-        "package's mass_loss.csv, with its provenance. Everything is checked before anything is "
-        "written; the file is replaced atomically.",
-    )
-    p.add_argument("file", type=Path, help="the WebPlotDigitizer CSV export")
-    p.add_argument("--set", dest="set_name", required=True, metavar="NAME", help="set of shots.csv")
-    p.add_argument("--source", required=True, help="where the numbers were digitized from")
-    p.add_argument(
-        "--x",
-        choices=list(digitize.X_UNITS),
-        default="velocity",
-        help="x axis quantity (default velocity)",
-    )
-    p.add_argument("--x-unit", choices=units, default="m/s", help="unit of x (default m/s)")
-    p.add_argument(
-        "--y-unit",
-        choices=list(digitize.Y_UNITS),
-        default="fraction",
-        help="unit of dm/m0 (default fraction)",
-    )
-    p.add_argument(
-        "--case",
-        dest="paper_case",
-        type=int,
-        default=None,
-        metavar="N",
-        help="the paper's case (default: the set's)",
-    )
-    p.add_argument(
-        "--reference-key", default=None, metavar="KEY", help="BibTeX key (default: the set's)"
-    )
-    p.add_argument("--figure", default=None, help="figure digitized, e.g. 'paper Fig. 4(a)'")
-    p.add_argument("--dry-run", action="store_true", help="check only, write nothing")
-    _data_dir_arg(p)
-    p.set_defaults(func=_digitize)
+_PREDICT = (
+    "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
+    f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}; "
+    "optional id, depth_mm (measured: prints the errors), moh (missing: the band "
+    f"{MOH_BAND[0]:g}-{MOH_BAND[1]:g}, both ends reported), yield_MPa (missing: "
+    f"{OPTIONAL['yield_MPa'][1]:g}, the paper's 4340 Rc 45), projectile_density_kg_m3 (missing: "
+    f"{OPTIONAL['projectile_density_kg_m3'][1]:g}, steel). Other columns are carried through. "
+    f"Warnings where f_c is outside {S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa (where "
+    f"Forrestal's S was fitted), Moh is unknown, the velocity is above {V_TESTED_MAX:g} m/s (the "
+    f"fastest test the book compares with) or the mass above {MASS_TESTED_MAX:g} kg (where the "
+    "book finds every model too shallow)."
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``python -m replicate`` with its five subcommands."""
+    """The argument parser of ``python -m replicate`` with its four subcommands."""
     parser = _Parser(
         prog="python -m replicate",
         description="Abrasion of ogive-nose projectiles in concrete: the paper's procedure, for "
@@ -495,61 +378,29 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     raw = {"formatter_class": argparse.RawDescriptionHelpFormatter, "allow_abbrev": False}
-    p = sub.add_parser(
-        "simulate",
-        help="one penetration of any projectile and target (or a paper case)",
-        epilog=_EXAMPLES.format(
-            cmd="simulate",
-            v="--velocity-m-s 800",
-            rho=DEFAULTS["projectile_density_kg_m3"],
-            y=DEFAULTS["yield_mpa"],
-        ),
-        **raw,
+    rho, y = DEFAULTS["projectile_density_kg_m3"], DEFAULTS["yield_mpa"]
+    for cmd, what, v, func in (
+        ("simulate", "one penetration of any projectile and target (or a paper case)",
+         "--velocity-m-s 800", _simulate),
+        ("sweep", "penetrations over a range of striking velocities",
+         "--velocities-m-s 400:1200:50", _sweep),
+    ):  # fmt: skip
+        epilog = _EXAMPLES.format(cmd=cmd, v=v, rho=rho, y=y)
+        p = sub.add_parser(cmd, help=what, epilog=epilog, **raw)
+        _model_args(p)
+        p.set_defaults(func=func)
+    simulate_p, sweep_p = sub.choices["simulate"], sub.choices["sweep"]
+    simulate_p.add_argument(
+        "--velocity-m-s", type=float, metavar="V", help="striking velocity in m/s"
     )
-    _model_args(p)
-    p.add_argument("--velocity-m-s", type=float, metavar="V", help="striking velocity in m/s")
-    p.add_argument("--history", action="store_true", help="with --json: histories and contours")
-    p.set_defaults(func=_simulate)
-    p = sub.add_parser(
-        "sweep",
-        help="penetrations over a range of striking velocities",
-        epilog=_EXAMPLES.format(
-            cmd="sweep",
-            v="--velocities-m-s 400:1200:50",
-            rho=DEFAULTS["projectile_density_kg_m3"],
-            y=DEFAULTS["yield_mpa"],
-        ),
-        **raw,
-    )
-    _model_args(p)
-    p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list, in m/s")
-    p.add_argument("--out", help="file to write (default: standard output)")
-    p.set_defaults(func=_sweep)
-    _add_predict(sub, raw)
-    _add_data(sub)
-    _add_digitize(sub)
-    return parser
-
-
-def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
-    models = inspect.signature(predict).parameters["models"].default
+    simulate_p.add_argument("--history", action="store_true", help="with --json: histories")
+    sweep_p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list")
+    sweep_p.add_argument("--out", help="file to write (default: standard output)")
+    models = ",".join(inspect.signature(predict).parameters["models"].default)
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
-        description=textwrap.fill(
-            "Predict the depth of every shot of a CSV file with several models "
-            "(replicate.predict: the same numbers from Python). Columns, units in their names: "
-            f"required {', '.join(REQUIRED)}; optional id, depth_mm (measured: prints the "
-            f"errors), moh (missing: the band {MOH_BAND[0]:g}-{MOH_BAND[1]:g}, both ends "
-            f"reported), yield_MPa (missing: {OPTIONAL['yield_MPa'][1]:g}, the paper's 4340 Rc "
-            f"45), projectile_density_kg_m3 (missing: {OPTIONAL['projectile_density_kg_m3'][1]:g}"
-            ", steel). Other columns are carried through. Warnings where f_c is outside "
-            f"{S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa (where Forrestal's S was fitted), Moh "
-            f"is unknown, the velocity is above {V_TESTED_MAX:g} m/s (the fastest test the "
-            f"book compares with) or the mass above {MASS_TESTED_MAX:g} kg (where the book "
-            "finds every model too shallow).",
-            width=79,
-        ),
+        description=textwrap.fill(_PREDICT, width=79),
         epilog="models:\n"
         + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
         + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
@@ -558,7 +409,7 @@ def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
     )
     p.add_argument("shots", type=Path, help="CSV file of shots")
     p.add_argument("--out", help="CSV file to write (default: standard output)")
-    p.add_argument("--models", help=f"comma-separated (default {','.join(models)})")
+    p.add_argument("--models", help=f"comma-separated (default {models})")
     p.add_argument(
         "--preset",
         choices=[*PRESETS, "none"],
@@ -566,6 +417,17 @@ def _add_predict(sub: argparse._SubParsersAction, raw: dict) -> None:
         help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
     )
     p.set_defaults(func=_predict)
+    p = sub.add_parser(
+        "data",
+        help="list the data tables (rows, sources) or check them",
+        description="List the tables of the data package with their row counts and sources, "
+        "or check the whole package (Table Schema with frictionless, then plausibility and "
+        "cross-table checks) with --check.",
+    )
+    p.add_argument("--check", action="store_true", help="validate; exit status 1 on any problem")
+    p.add_argument("--data-dir", type=Path, metavar="DIR", help="default: the package's data")
+    p.set_defaults(func=_data)
+    return parser
 
 
 def _raised_by_package(exc: BaseException) -> bool:
@@ -579,52 +441,34 @@ def _raised_by_package(exc: BaseException) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit status (see the module docstring).
-
-    Parameters
-    ----------
-    argv : list of str, optional
-        Arguments without the program name; defaults to ``sys.argv[1:]``.
-
-    Returns
-    -------
-    int
-        0 on success, 2 on bad input, 1 on an internal error or an invalid data package.
-    """
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status: 0 on
+    success, 2 on bad input, 1 on an internal error or an invalid data package."""
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv  # accepted anywhere on the line, not only before the subcommand
-    argv = [a for a in argv if a != "--debug"]
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", RangeWarning)
-            args = build_parser().parse_args(argv)
+            args = build_parser().parse_args([a for a in argv if a != "--debug"])
             status = args.func(args)
         for w in caught:
             print(f"replicate: warning: {w.message}", file=sys.stderr)
         return status
-    except MemoryError as exc:  # a size asked for (nodes, runs) that this machine cannot hold
-        return _fail(
-            f"not enough memory for the sizes asked for ({exc}); reduce --nodes or the runs"
-        )
     except SystemExit as exc:
         return exc.code if isinstance(exc.code, int) else _fail(str(exc.code))
-    except (ValueError, TypeError) as exc:
-        if debug or not _raised_by_package(exc):
-            if debug:
-                raise
-            return _internal(exc)
-        return _fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
     except Exception as exc:  # one line instead of a traceback, unless --debug
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if isinstance(exc, MemoryError):  # sizes (nodes, runs) this machine cannot hold
+            return _fail(
+                f"not enough memory for the sizes asked for ({exc}); reduce --nodes or the runs"
+            )
+        if isinstance(exc, (ValueError, TypeError)) and _raised_by_package(exc) and not debug:
+            return _fail(first)
         if debug:
             raise
-        return _internal(exc)
-
-
-def _internal(exc: BaseException) -> int:
-    where = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
-    at = f" at {Path(where.filename).name}:{where.lineno}" if where else ""
-    first = str(exc).splitlines()[0] if str(exc) else ""
-    return _fail(
-        f"{type(exc).__name__}{at}: {first} (rerun with --debug for the traceback)",
-        kind="internal error",
-    )
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        at = f" at {Path(where.filename).name}:{where.lineno}"
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        return _fail(
+            f"{type(exc).__name__}{at}: {first} (rerun with --debug for the traceback)",
+            kind="internal error",
+        )

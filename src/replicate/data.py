@@ -6,7 +6,7 @@ each a ``tabular-data-resource`` with a Table Schema (provenance in ``data/READM
 the project's columns), ``cases`` (the paper's cases 3 and 5, SI), ``paper_constants`` (in SI and
 as printed), ``second_transcription`` (18 shots from the original articles' tables) and
 ``mass_loss`` (empty: no source could be reached; rows come only from
-:func:`replicate.digitize.import_wpd`). The folder is ``replicate/datapackage`` (found with
+``scripts/digitize.py``). The folder is ``replicate/datapackage`` (found with
 :mod:`importlib.resources`, so a wheel carries it); in the repository a link to ``data/``.
 
 ``frictionless`` reads the tables: the Table Schema's types, required cells, ranges, enums and

@@ -1,17 +1,12 @@
-"""The numerical procedure, Eqs. (8)-(22): time-stepping of the decelerating, abrading projectile.
-
-:func:`simulate` (one striking velocity) and :func:`sweep` (many, batched) run one of the schemes
-of :mod:`replicate.schemes`, which share the model (Eqs. (7), (13), (17)) and differ in how they
-represent the nose: ``"godunov"`` (default), a Hamilton-Jacobi front on a radial grid, and
-``"paper"``, the paper's nodes moved along averaged normals. Each run stops when Vz reaches 0
-(the last step is shortened to end there), when the nose is abraded back to the tail, at a time
-or step limit, or where the paper scheme breaks down (:data:`REASONS`); only a run that stopped
-with a physical history is valid (:class:`Result`). Every array is SI: m, kg, s, m/s, Pa.
+"""The numerical procedure, Eqs. (8)-(22): :func:`simulate` (one striking velocity) and
+:func:`sweep` (many, batched) run one of the schemes of :mod:`replicate.schemes`. Every array is
+SI: m, kg, s, m/s, Pa.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import inspect
+from dataclasses import asdict, dataclass, field, is_dataclass
 
 import numpy as np
 import pandas as pd
@@ -19,14 +14,13 @@ import pandas as pd
 from . import _validate as check
 from .abrasion import velocity_power
 from .cases import Case
-from .closed_form import rigid_duration
+from .closed_form import CRATER_RADII, crater_exit_velocity, rigid_duration
 from .contour import Nose
 from .forcing import Forcing, intact_force, intact_integrals
 from .geometry import Projectile
 from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes import Scheme
-from .schemes.base import named
 from .schemes.godunov import load_slope_bound
 from .stepping import MESSAGES, Control, Model
 from .target import Target
@@ -34,36 +28,25 @@ from .target import Target
 SCHEMES = tuple(SCHEME_CLASSES)
 #: The paper scheme's tip rules (its option ``tip``, :mod:`replicate.schemes.paper`).
 TIP_RULES = SCHEME_CLASSES["paper"].options["tip"]
-#: Wear laws, indexed by :data:`replicate.abrasion.PAPER` and ``SLIDING``: "paper" is Eq. (7);
-#: "sliding" makes the recession speed proportional to the sliding work sigma_n Vz cos(theta),
-#: scaled so that the intact nose loses mass at Eq. (4)'s rate (:mod:`replicate.abrasion`).
+#: Wear laws, indexed by :data:`replicate.abrasion.PAPER` and ``SLIDING``: Eq. (7), or recession
+#: proportional to the sliding work (:mod:`replicate.abrasion`).
 LAWS = ("paper", "sliding")
-#: The load: "paper" is Eq. (17) at Vn = Vz sin(theta); "false-nose" bounds sin(theta) there by
-#: :func:`false_nose_sin`.
+#: The load: Eq. (17) at Vn = Vz sin(theta), or sin(theta) bounded by :func:`false_nose_sin`.
 LOADS = ("paper", "false-nose")
-#: Depth of Forrestal's crater in shank radii a (``crater=True``).
-CRATER_RADII = 4.0
-#: Why a run ended, indexed by the kernels' codes (:data:`replicate.stepping.MESSAGES`, which
-#: also holds each reason's message). Only "stopped" can be valid; the last four are
-#: breakdowns of the paper scheme.
+#: Why a run ended, indexed by the kernels' codes (:data:`replicate.stepping.MESSAGES`).
 REASONS = tuple(MESSAGES[code][0] for code in sorted(MESSAGES))
 #: Mass may rise by this fraction of m0 within a run (floating-point rounding of the sums).
 MASS_ROUNDING = 1e-12
 #: Default largest time step per scheme in s (see :class:`Numerics`).
 DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()}
-#: Bounded work: the most cells on the nose, the most steps one run may be expected to take
-#: (estimated up front from dt, the CFL condition and the rigid penetration time) and the most
-#: striking velocities in one :func:`sweep`. Measured: the paper scheme runs 1.8e8 node-steps per
-#: second, the default scheme 6e7, so MAX_WORK node-steps is 10-30 s on one core; the default
-#: runs take about 1e6 and the book's finest levels (1024 cells or dt/8) about 1e7.
+#: Bounded work: the most cells on the nose, the most node-steps one run may be expected to take
+#: (estimated up front from dt, the CFL condition and the rigid penetration time; 10-30 s on one
+#: core) and the most striking velocities in one :func:`sweep`.
 MAX_NODES = 4096
 MAX_WORK = 2e9
 MAX_RUNS = 10_000
 #: A valid run of a first-order integrator (the paper scheme, "euler") with fewer steps than
-#: this carries a warning. Measured on the rigid case 3 at 100-1500 m/s against the closed form:
-#: the depth error is about 1/steps for forward Euler (28 steps: 3.6 %, 241: 0.32 %) and 2/steps
-#: for the paper scheme (a_0 = 0; 1094 steps: 0.18 %, 2176: 0.09 %), so 2000 steps keep both
-#: within the book's 0.1 %.
+#: this carries a warning: its depth error, about 1-2/steps, may exceed the book's 0.1 %.
 FIRST_ORDER_MIN_STEPS = 2000
 
 
@@ -88,10 +71,8 @@ class Numerics:
 
     Notes
     -----
-    The defaults come from the book's convergence study: with them the default scheme's depth
-    and mass loss are within 0.1 % of the refined solution over 200-1500 m/s for the paper's
-    two cases. The paper's scheme is first order in time (a_0 = 0 and a constant deceleration
-    per step), so it needs a much smaller step.
+    With the defaults the default scheme's depth and mass loss are within 0.1 % of the refined
+    solution over 200-1500 m/s for the paper's two cases (the book's convergence study).
     """
 
     dt: float | None = None
@@ -123,17 +104,14 @@ class Result:
     velocity : float
         Striking velocity Vs in m/s.
     depth : float
-        Displacement z of the body in m at the end of the run (Eq. (9)): how far the projectile
-        moved, measured at any material point of its shank. It is the depth of penetration of
-        the original tip position.
+        Displacement z of the body in m at the end of the run (Eq. (9)): the depth reached by
+        the original tip position (any material point of the shank moves as much).
     mass_loss : float
         (m0 - m_final) / m0, a fraction (Eq. (18) for the paper scheme, the grid's volume for
         the default scheme).
     reason : str
-        Why the run ended, one of :data:`REASONS` (their messages:
-        :data:`replicate.stepping.MESSAGES`): "stopped" (Vz reached 0), "nose exhausted",
-        "time limit", "step limit", or a breakdown of the paper scheme ("folded contour",
-        "thrust", "mass gain", "collapsed while moving").
+        Why the run ended, one of :data:`REASONS` (messages in
+        :data:`replicate.stepping.MESSAGES`); only "stopped" (Vz reached 0) can be valid.
     valid : bool
         True only if the run ended with ``reason == "stopped"`` and its history is physical:
         velocity and mass never increase (mass up to a rounding tolerance of
@@ -141,11 +119,10 @@ class Result:
         finite. An invalid run's numbers are not a result. With ``record=False`` (:func:`sweep`)
         only the first and last rows are checked.
     tip_depth : float
-        Final position in m of the foremost point of nose material in the target, measured from
-        the target surface: ``depth - tip_recession``. This is what a depth measured to the
-        crater bottom compares with.
+        Final position in m of the foremost point of nose material, from the target surface:
+        ``depth - tip_recession``, what a depth measured to the crater bottom compares with.
     tip_recession : float
-        How far in m the foremost point of nose material (:attr:`Nose.front`) has moved back from
+        How far in m the foremost point of nose material (:attr:`Nose.front`) moved back from
         the original tip; 0 for rigid runs.
     t, z, v, a, m : ndarray
         Histories of time (s), displacement (m), velocity (m/s), deceleration (m/s^2, positive)
@@ -165,9 +142,7 @@ class Result:
         ``law``, ``crater``, ``load`` and the scheme's options (its ``settings``).
     warnings : tuple of str
         Why a run may still be inaccurate: a valid first-order run with fewer than
-        :data:`FIRST_ORDER_MIN_STEPS` steps, or the scheme's own (:meth:`Scheme.warnings`: the
-        paper scheme's under-resolved intact nose, as with rounded tips, and the printed
-        junction's unloaded shank face). Empty if none.
+        :data:`FIRST_ORDER_MIN_STEPS` steps, or the scheme's own (:meth:`Scheme.warnings`).
     """
 
     velocity: float
@@ -196,43 +171,9 @@ class Result:
         """Time from impact to the end of the run in s."""
         return float(self.t[-1])
 
-    def to_dict(self, history: bool = False) -> dict:
-        """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
-
-        Keys: the final values (``depth_m``, ``tip_depth_m``, ``tip_recession_m``, ``mass_loss``
-        as a fraction, ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
-        ``reason``, ``valid``, ``scheme``, ``abrasion``, ``striking_velocity_m_s``), ``inputs``
-        (projectile, target and forcing as dicts of their fields, and every other option of the
-        run) and ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2,
-        m_kg) and the contours ``nose`` and ``nose_initial`` (r_m, h_m).
-        """
-        import dataclasses  # only this method needs it (the rest of the module is the solver's)
-
-        units = {  # field -> key with its SI unit
-            "mass": "mass_kg",
-            "diameter": "diameter_m",
-            "length": "length_m",
-            "tip_radius": "tip_radius_m",
-            "yield_strength": "yield_strength_Pa",
-            "strength": "strength_Pa",
-            "A": "A_Pa",
-            "B": "B_Pa_s_m",
-            "C": "C_kg_m3",
-            "dt": "dt_s",
-            "t_max": "t_max_s",
-        }
-
-        def plain(value):
-            if dataclasses.is_dataclass(value):
-                fields = dataclasses.asdict(value)
-                if isinstance(value, (Projectile, Target)):
-                    fields["density_kg_m3"] = fields.pop("density")
-                return {units.get(k, k): plain(v) for k, v in fields.items()}
-            if isinstance(value, np.ndarray):
-                return value.tolist()
-            return value.item() if isinstance(value, np.generic) else value
-
-        out = {
+    def summary(self) -> dict:
+        """The final values, units in the keys (SI): one row of :func:`sweep`."""
+        return {
             "striking_velocity_m_s": self.velocity,
             "depth_m": self.depth,
             "tip_depth_m": self.tip_depth,
@@ -244,17 +185,41 @@ class Result:
             "steps": self.steps,
             "reason": self.reason,
             "valid": self.valid,
-            "scheme": self.scheme,
-            "abrasion": self.abrasion,
-            "inputs": {k: plain(v) for k, v in self.inputs.items()},
-            "numerics": plain(self.numerics),
         }
+
+    def to_dict(self, history: bool = False) -> dict:
+        """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
+
+        Keys: those of :meth:`summary`, ``scheme``, ``abrasion``, ``inputs`` (projectile, target
+        and forcing as dicts of their fields, and every other option of the run) and
+        ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2, m_kg) and
+        the contours ``nose`` and ``nose_initial`` (r_m, h_m).
+        """
+
+        def plain(value):
+            if is_dataclass(value):
+                fields = asdict(value)
+                if isinstance(value, (Projectile, Target)):
+                    fields["density_kg_m3"] = fields.pop("density")
+                return {_UNITS.get(k, k): plain(v) for k, v in fields.items()}
+            return value.item() if isinstance(value, np.generic) else value
+
+        out = self.summary() | {"scheme": self.scheme, "abrasion": self.abrasion}
+        out["inputs"] = {k: plain(v) for k, v in self.inputs.items()}
+        out["numerics"] = plain(self.numerics)
         if history:
             hist = {"t_s": self.t, "z_m": self.z, "v_m_s": self.v, "a_m_s2": self.a, "m_kg": self.m}
             out["history"] = {key: values.tolist() for key, values in hist.items()}
             for name, nose in (("nose", self.nose), ("nose_initial", self.nose_initial)):
                 out[name] = {"r_m": nose.r.tolist(), "h_m": nose.h.tolist()}
         return out
+
+
+#: Field -> key with its SI unit in :meth:`Result.to_dict`.
+_UNITS = {"mass": "mass_kg", "diameter": "diameter_m", "length": "length_m",
+          "tip_radius": "tip_radius_m", "yield_strength": "yield_strength_Pa",
+          "strength": "strength_Pa", "A": "A_Pa", "B": "B_Pa_s_m", "C": "C_kg_m3", "dt": "dt_s",
+          "t_max": "t_max_s"}  # fmt: skip
 
 
 def simulate(
@@ -340,23 +305,7 @@ def simulate(
     ...
     replicate._validate.InputTypeError: scheme='godunov' takes no option 'tip' (its options: integrator, cfl)
     """
-    return _batch(
-        projectile,
-        target,
-        velocity,
-        True,
-        forcing=forcing,
-        abrasion=abrasion,
-        p=p,
-        q=q,
-        friction=friction,
-        scheme=scheme,
-        numerics=numerics,
-        law=law,
-        crater=crater,
-        load=load,
-        **options,
-    )[0]
+    return _batch(True, **locals())[0]
 
 
 def sweep(
@@ -374,22 +323,9 @@ def sweep(
         ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
         ``reason``, ``valid`` (see :class:`Result`).
     """
-    results = _batch(projectile, target, velocities_m_s, False, **kwargs)
-    return pd.DataFrame(
-        {
-            "striking_velocity_m_s": [r.velocity for r in results],
-            "depth_m": [r.depth for r in results],
-            "tip_depth_m": [r.tip_depth for r in results],
-            "tip_recession_m": [r.tip_recession for r in results],
-            "mass_loss": [r.mass_loss for r in results],
-            "final_mass_kg": [float(r.m[-1]) for r in results],
-            "nose_length_m": [r.nose.length for r in results],
-            "duration_s": [r.duration for r in results],
-            "steps": [r.steps for r in results],
-            "reason": [r.reason for r in results],
-            "valid": np.array([r.valid for r in results], dtype=bool),
-        }
-    )
+    bound = inspect.signature(simulate).bind(projectile, target, velocities_m_s, **kwargs)
+    bound.apply_defaults()
+    return pd.DataFrame([r.summary() for r in _batch(False, **bound.arguments)])
 
 
 # --------------------------------------------------------------------------------------------
@@ -398,27 +334,10 @@ def sweep(
 def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, friction: float = 0.0):
     """Forrestal's crater: the slope c in N/m of its force F = c z and the velocity V1 in m/s at 4a.
 
-    Forrestal et al. (refs. [5], [6]) take the force to grow linearly over a crater of depth 4a
-    and to meet the tunnel force there: c 4a = F0(V1), F0(V) = A J0 + B V J1 + C V^2 J2 the
-    force of Eq. (17) on the intact rigid nose (:func:`replicate.forcing.intact_force`), and the
-    crater takes the kinetic energy m (Vs^2 - V1^2) / 2 = c (4a)^2 / 2 = 2a F0(V1). That is a
-    quadratic in V1; where it has no positive root the projectile stops in the crater, V1 = 0
-    and c = F0(0) / (4a). With B = 0 and mu = 0 this is Forrestal's
-    V1^2 = (m Vs^2 - 4 pi a^3 A) / (m + 4 pi a^3 N* C).
-
-    Parameters
-    ----------
-    projectile : Projectile
-    forcing : Forcing
-    velocity : float
-        Striking velocity Vs in m/s.
-    friction : float
-        Friction coefficient mu, 0 <= mu <= 1.
-
-    Returns
-    -------
-    tuple of float
-        (c in N/m, V1 in m/s).
+    The force grows linearly over the crater of depth D = 4a and meets the tunnel force
+    F0(V) = A J0 + B V J1 + C V^2 J2 on the intact rigid nose there (c D = F0(V1),
+    :func:`replicate.forcing.intact_force`); V1 is :func:`replicate.closed_form.crater_exit_velocity`
+    (0 where the projectile stops in the crater). Returns (c, V1); ``velocity`` in m/s.
     """
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
@@ -427,49 +346,30 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
 
 
 def _crater_slope(projectile, forcing, vs, friction):
-    j0, j1, j2 = intact_integrals(projectile, friction)[:3]
+    j = intact_integrals(projectile, friction)[:3]
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
-    quad = m + depth * forcing.C * j2  # m (Vs^2 - V1^2) = depth * F0(V1)
-    lin = depth * forcing.B * j1
-    const = depth * forcing.A * j0 - m * vs * vs
-    v1 = 0.0 if const >= 0 else (-lin + np.sqrt(lin * lin - 4.0 * quad * const)) / (2.0 * quad)
-    return intact_force(forcing, (j0, j1, j2), v1) / depth, float(v1)
+    # D times each coefficient, then a crater of unit depth: the same equation
+    coefficients = (depth * forcing.A * j[0], depth * forcing.B * j[1], depth * forcing.C * j[2])
+    v1 = crater_exit_velocity(m, 1.0, *coefficients, vs)
+    return intact_force(forcing, j, v1) / depth, v1
 
 
 def false_nose_sin(projectile: Projectile) -> float:
     """The bound on sin(theta) of ``load="false-nose"``: l / s of the sharp ogive (dimensionless).
 
-    A blunt nose pushing into concrete carries a false nose of comminuted target material ahead
-    of it, and the target responds to the false nose's shape rather than the blunt face's: the
-    idea behind the nose factors that Forrestal and co-workers and Li and Chen give blunt and
-    flat noses. The bound here takes the sharpest false nose the flow can be assumed to see as
-    no blunter than the intact ogive at its point, so that Eq. (17) is evaluated at no larger
-    Vn than V sin(theta_0), theta_0 = arcsin(l / s) the intact sharp ogive's tip angle between
-    tangent and axis (33.6 degrees at CRH 3). No element of a worn nose is then loaded more
-    than the most loaded point of the intact one. The false-nose angle itself is an assumption,
-    not a measured value; with CRH 0.5 (a hemisphere) the bound is 1, no bound.
+    A blunt nose pushes a false nose of comminuted target ahead of it; the bound assumes it is no
+    blunter than the intact ogive at its point, so Eq. (17) is evaluated at no larger Vn than
+    V sin(theta_0), theta_0 = arcsin(l / s) (33.6 degrees at CRH 3): no element of a worn nose
+    is loaded more than the most loaded point of the intact one. An assumption, not a measured
+    value; 1 (no bound) for CRH 0.5.
     """
     return float(projectile.sharp_nose_length / projectile.ogive_radius)
 
 
 def _batch(
-    projectile,
-    target,
-    velocity,
-    record,
-    *,
-    forcing=None,
-    abrasion=True,
-    p=P_PAPER,
-    q=Q_PAPER,
-    friction=0.0,
-    scheme="godunov",
-    numerics=None,
-    law="paper",
-    crater=False,
-    load="paper",
-    **options,
-) -> list[Result]:
+    record, projectile, target, velocity, forcing, abrasion, p, q, friction, scheme, numerics,
+    law, crater, load, options,
+) -> list[Result]:  # fmt: skip
     """Validate the inputs once, refuse unbounded work, then run the scheme for each velocity."""
     if isinstance(projectile, Case):
         if velocity is not None:
@@ -500,7 +400,7 @@ def _batch(
     p, q = check_pq(p, q)
     mu = check.friction(friction)
     if not (isinstance(scheme, type) and issubclass(scheme, Scheme)):
-        scheme = SCHEME_CLASSES[named("scheme", scheme, SCHEMES)]
+        scheme = SCHEME_CLASSES[check.choice("scheme", scheme, SCHEMES)]
     numerics = check.instance("numerics", Numerics() if numerics is None else numerics, Numerics)
     for name, flag in (("abrasion", abrasion), ("crater", crater)):
         if not isinstance(flag, bool):
@@ -512,8 +412,8 @@ def _batch(
         forcing.B,
         forcing.C,
         mu,
-        law=LAWS.index(named("law", law, LAWS)),
-        sin_cap=false_nose_sin(projectile) if named("load", load, LOADS) != "paper" else 1.0,
+        law=LAWS.index(check.choice("law", law, LAWS)),
+        sin_cap=false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0,
         intact=intact_integrals(projectile, mu)
         if law != "paper"
         else Model._field_defaults["intact"],

@@ -7,15 +7,6 @@ from typing import ClassVar, NamedTuple
 from .. import _validate as check
 
 
-def named(key: str, value, allowed: tuple[str, ...]) -> str:
-    """``value`` if it is one of the names ``allowed``; a non-string is a type error."""
-    if not isinstance(value, str):
-        raise check.InputTypeError(
-            f"{key} must be one of {', '.join(map(repr, allowed))}, got {value!r}"
-        )
-    return check.choice(key, value, allowed)
-
-
 class Range(NamedTuple):
     """A numeric scheme option: its default and the interval (low, high] it must lie in."""
 
@@ -75,7 +66,7 @@ class Scheme:
             if isinstance(spec, Range):
                 self.settings[key] = check.finite(key, value, gt=spec.low, le=spec.high)
             else:
-                self.settings[key] = named(key, value, spec)
+                self.settings[key] = check.choice(key, value, spec)
 
     def warnings(self, nose) -> tuple[str, ...]:
         """Why a run that ended with the final ``nose`` may misrepresent the physics (none here)."""

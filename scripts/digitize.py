@@ -16,15 +16,18 @@ id) is removed by the next import. A point is refused if its set, or the same fi
 within :data:`TOLERANCE` in both striking velocity and mass loss, whatever the file's line
 endings, header or units.
 
-Example (command line)::
+Project tooling, not part of the package. Example::
 
-    replicate digitize fig4a.csv --set forrestal1996_62.8MPa_0.478kg \\
+    python scripts/digitize.py fig4a.csv --set forrestal1996_62.8MPa_0.478kg \\
         --source "paper Fig. 4(a), digitized with WebPlotDigitizer 4.6 by J. Doe" \\
         --figure "paper Fig. 4(a)" --x velocity --x-unit m/s --y-unit percent --dry-run
+
+Exit status 0, or 2 with one line ``digitize: error: ...`` on bad input.
 """
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import csv
 import fcntl
@@ -34,23 +37,14 @@ import math
 import os
 import re
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 import pandas as pd
 
-from . import _validate as check
-from . import data
-
-__all__ = [
-    "LOCK_NAME",
-    "MAX_INPUT_BYTES",
-    "TOLERANCE",
-    "X_UNITS",
-    "Y_UNITS",
-    "import_wpd",
-    "read_wpd",
-]
+from replicate import _validate as check
+from replicate import data
 
 #: Two points of a set are the same point if velocity and mass loss agree within this relative
 #: tolerance (mass losses near 0 within a tenth of it, absolute): far below what a digitizer
@@ -414,3 +408,44 @@ def _rows(path, ddir, res, points, digest, set_name, source, figure, x, x_unit, 
         )  # fmt: skip
     _duplicates(path, set_name, new, data.load("mass_loss", ddir))
     return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line (module docstring); returns the exit status."""
+    p = argparse.ArgumentParser(
+        prog="python scripts/digitize.py",
+        description="Import a WebPlotDigitizer CSV export (x, y) of dm/m0 against Vs or Vs^2 "
+        "into the data package's mass_loss.csv, with its provenance (import_wpd).",
+    )
+    p.add_argument("file", type=Path, help="the WebPlotDigitizer CSV export")
+    p.add_argument("--set", dest="set_name", required=True, metavar="NAME", help="set of shots.csv")
+    p.add_argument("--source", required=True, help="where the numbers were digitized from")
+    p.add_argument("--x", choices=list(X_UNITS), default="velocity", help="x axis quantity")
+    units = sorted({u for d in X_UNITS.values() for u in d})
+    p.add_argument("--x-unit", choices=units, default="m/s", help="unit of x (default m/s)")
+    p.add_argument("--y-unit", choices=list(Y_UNITS), default="fraction", help="unit of dm/m0")
+    p.add_argument("--case", dest="paper_case", type=int, metavar="N", help="default: the set's")
+    p.add_argument("--reference-key", metavar="KEY", help="BibTeX key (default: the set's)")
+    p.add_argument("--figure", help="figure digitized, e.g. 'paper Fig. 4(a)'")
+    p.add_argument("--dry-run", action="store_true", help="check only, write nothing")
+    p.add_argument("--data-dir", type=Path, metavar="DIR", help="default: the package's data")
+    args = vars(p.parse_args(argv))
+    path, dry_run = args.pop("file"), args["dry_run"]
+    try:
+        rows = import_wpd(path, **args)
+    except (ValueError, TypeError) as exc:
+        print(f"digitize: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
+    for r in rows.itertuples(index=False):
+        print(f"  line {r.input_line}: Vs = {r.striking_velocity_m_s:.6g} m/s, "
+              f"dm/m0 = {r.mass_loss:.6g}")  # fmt: skip
+    target = Path(args["data_dir"] or data.DATA_DIR) / "mass_loss.csv"
+    if dry_run:
+        print(f"dry run: {len(rows)} rows from {path} are valid; {target} not changed")
+    else:
+        print(f"appended {len(rows)} rows from {path} (set {args['set_name']}) to {target}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
