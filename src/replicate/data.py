@@ -1,25 +1,15 @@
 """The project's data tables, loaded in SI units from the data package shipped with the package.
 
-The data package is a Frictionless Data Package: ``datapackage.json`` and five tidy CSV tables,
-each a ``tabular-data-resource`` with a Table Schema (provenance in ``data/README.md``):
-``shots`` (96 depth-of-penetration shots, verbatim from a secondary compilation in its units, with
-the project's columns), ``cases`` (the paper's cases 3 and 5, SI), ``paper_constants`` (in SI and
-as printed), ``second_transcription`` (18 shots from the original articles' tables) and
-``mass_loss`` (empty: no source could be reached; rows come only from
-``scripts/digitize.py``). The folder is ``replicate/datapackage`` (found with
-:mod:`importlib.resources`, so a wheel carries it); in the repository a link to ``data/``.
-
-``frictionless`` reads the tables: the Table Schema's types, required cells, ranges, enums and
-patterns, the header and the cell counts. This module adds what the standard cannot say, before
-frictionless sees anything: files are UTF-8 without BOM or NUL bytes, the descriptor names five
-files of its own folder with inline schemas (nothing is fetched or opened elsewhere), and every
-numeric field's unit is the one its name ends in (``_mm``: ``mm``), the unit :func:`load`
-converts from. :func:`validate` also checks keys and runs :mod:`replicate.datacheck`. Every
-problem is a :class:`ValueError` naming the file, the data row (1-based, header not counted) and
-its line, the column, the bad value and what is allowed, e.g.::
-
-    shots.csv row 12 (line 13), column striking_velocity_m_s: '-850': constraint error
-    (constraint "minimum" is "0")
+A Frictionless Data Package (provenance in ``data/README.md``): ``datapackage.json`` and the
+tables :data:`TABLES`, each with an inline Table Schema, in ``replicate/datapackage`` (found with
+:mod:`importlib.resources`, so a wheel carries it; in the repository a link to ``data/``).
+``frictionless`` checks types, required cells, ranges, enums, patterns, header and cell counts;
+this module adds what the standard cannot say (UTF-8 without BOM or NUL, five files of the
+folder itself, every numeric field's unit the one its name ends in, which :func:`load` converts
+from) and :func:`validate` runs :mod:`replicate.datacheck`. Every problem is a ``ValueError``
+naming the file, the data row (1-based, header not counted), its line, the column, the value
+and what is allowed, e.g. ``shots.csv row 12 (line 13), column striking_velocity_m_s: '-850':
+constraint error (constraint "minimum" is "0")``.
 """
 
 from __future__ import annotations
@@ -35,20 +25,6 @@ import pandas as pd
 
 from . import _validate as check
 from . import datacheck
-
-__all__ = [
-    "DATA_DIR",
-    "DESCRIPTOR",
-    "TABLES",
-    "UNITS",
-    "describe",
-    "folder",
-    "load",
-    "read_descriptor",
-    "resource",
-    "schema",
-    "validate",
-]
 
 #: The data package shipped inside the package (in the repository: a link to ``data/``).
 DATA_DIR = Path(str(resources.files("replicate") / "datapackage"))

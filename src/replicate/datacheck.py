@@ -1,27 +1,6 @@
 """The data package's checks that a Table Schema cannot make (``frictionless`` makes the others,
-see :func:`replicate.data.validate`).
-
-:func:`project_problems` checks, on the loaded SI tables:
-
-* descriptor: every resource has a primary key and sources with a title; a ``commit`` is a
-  40-digit git hash and a ``sha256`` 64 hex digits;
-* ``shots.flags``: no tag repeated (the schema's pattern admits only the vocabulary's tags);
-* no row repeats another in every column but the primary key (a row pasted twice);
-* plausibility, for unit slips a range cannot catch: a striking velocity of 0, or one below
-  :data:`KM_S_BELOW` m/s (km/s written in a m/s column); a depth below :data:`M_IN_MM_BELOW` mm
-  in a mm column (metres written in a mm column); every complete projectile row of ``shots``
-  and ``cases`` is a :class:`replicate.Projectile` (its checks and unit-slip hints: a mass in g
-  given as kg, a length shorter than the nose, ...);
-* ``paper_constants``: ``value`` is ``paper_value`` converted from ``paper_unit``;
-* agreement between tables: one ``paper_case`` and one ``reference_key`` per set; the sets
-  enumerated in the schemas are the sets of ``shots.csv``; each case's ``shots_set`` holds the
-  case's shots and no other shot has a ``paper_case``; ``cases.csv`` repeats the constants of
-  ``paper_constants.csv``; each mass-loss point has its set's case; each row of
-  ``second_transcription`` matches its ``shots.csv`` row in striking velocity and depth, and
-  ``shots.original_shot``/``original_table`` say the same as the transcription.
-
-Every problem is one line naming the file, the data row (1-based, header not counted) and its
-line, and the column.
+see :func:`replicate.data.validate`): :func:`project_problems`. Every problem is one line naming
+the file, the data row (1-based, header not counted) and its line, and the column.
 """
 
 from __future__ import annotations
@@ -32,14 +11,6 @@ import re
 import pandas as pd
 
 from .adapters import PROJECTILE_KEYS, shot_projectile
-
-__all__ = [
-    "KM_S_BELOW",
-    "M_IN_MM_BELOW",
-    "PAPER_UNITS",
-    "compare_transcription",
-    "project_problems",
-]
 
 #: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
 KM_S_BELOW = 20.0
@@ -77,6 +48,14 @@ def _fmt(value: float) -> str:
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     """The project's checks on a package that passed its Table Schema (``replicate.data.validate``).
+
+    Descriptor: primary keys, sources with a title, well-formed ``commit`` and ``sha256``; the
+    flags' pattern is the vocabulary and no tag is repeated; no row repeats another but for its
+    key; unit slips a range cannot catch (a velocity of 0 or below :data:`KM_S_BELOW` m/s, a
+    depth below :data:`M_IN_MM_BELOW` mm, a projectile row that :class:`replicate.Projectile`
+    refuses); ``paper_constants``' value is its paper_value converted; agreement between the
+    tables (one case and key per set, the sets of the schemas are those of ``shots.csv``, each
+    case's shots, the cases' constants, the mass-loss points' cases, the second transcription).
 
     Parameters
     ----------
@@ -315,55 +294,3 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
                 "second_transcription.csv has no row for this shot"
             )
     return out
-
-
-def compare_transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> pd.DataFrame:
-    """Compare each row of the second transcription with its ``shots.csv`` row, quantity by quantity.
-
-    Parameters
-    ----------
-    shots, tr : pandas.DataFrame
-        ``load("shots")`` and ``load("second_transcription")`` (SI units).
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per (series, quantity): ``series``, ``quantity``, ``unit``, ``shots`` (rows
-        compared), ``agree`` (rows equal within 1e-9 relative), ``transcription`` and
-        ``compilation`` (the distinct values, as text, in the unit given). The projectile length
-        of the transcription is shank plus nose; the compilation's target face area is compared
-        with pi D^2/4 of the transcription's target diameter D, within 0.1 % (the compilation
-        does not say how it rounded its areas).
-    """
-    s = shots.set_index("compilation_row").loc[tr["compilation_row"]].reset_index()
-    t = tr.reset_index(drop=True)
-    pairs = {
-        "striking velocity": ("m/s", t.striking_velocity_m_s, s.striking_velocity_m_s, 1.0),
-        "depth": ("mm", t.depth_m, s.depth_m, 1e3),
-        "projectile mass": ("kg", t.projectile_mass_kg, s.projectile_mass_kg, 1.0),
-        "projectile diameter": ("mm", t.projectile_diameter_m, s.projectile_diameter_m, 1e3),
-        "projectile length": ("mm", t.shank_length_m + t.nose_length_m, s.projectile_length_m, 1e3),
-        "concrete strength": ("MPa", t.target_strength_Pa, s.target_strength_Pa, 1e-6),
-        "concrete density": ("kg/m^3", t.target_density_kg_m3, s.target_density_kg_m3, 1.0),
-        "target length": ("m", t.target_length_m, s.target_thickness_m, 1.0),
-        "target face area": (
-            "m^2",
-            math.pi * t.target_diameter_m**2 / 4,
-            s.target_face_area_m2,
-            1.0,
-        ),
-    }
-    rows = []
-    for series in t["series"].unique():
-        sel = (t["series"] == series).to_numpy()
-        for quantity, (unit, a, b, f) in pairs.items():
-            a, b = a[sel] * f, b[sel] * f
-            rel = 1e-3 if quantity == "target face area" else 1e-9
-            agree = sum(math.isclose(x, y, rel_tol=rel) for x, y in zip(a, b))
-            rows.append({
-                "series": series, "quantity": quantity, "unit": unit, "shots": int(sel.sum()),
-                "agree": int(agree),
-                "transcription": ", ".join(f"{v:.6g}" for v in sorted(set(a.round(9)))),
-                "compilation": ", ".join(f"{v:.6g}" for v in sorted(set(b.round(9)))),
-            })  # fmt: skip
-    return pd.DataFrame(rows)

@@ -1,37 +1,19 @@
 """The default scheme (``scheme="godunov"``): the eroding nose as a Hamilton-Jacobi front.
 
-Each point of the nose surface moves along its inward normal at the abrasion velocity v_a of
-Eq. (7). Written for the profile h = f(r, t) (axial position of the surface at radius r, measured
-from the original tip), that motion is the Hamilton-Jacobi equation
+Each point of the surface moves along its inward normal at the abrasion velocity of Eq. (7);
+for the profile h = f(r, t) (axial position at radius r, from the original tip) that is
 
-    f_t = v_a sqrt(1 + f_r^2) = k Vz^(2q-1) g(|f_r|, Vz),
-    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
+    f_t = k Vz^(2q-1) g(|f_r|, Vz),    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
 
-since sin(theta) = 1/sqrt(1 + f_r^2) and cos(theta) = f_r/sqrt(1 + f_r^2), theta being the angle
-between the tangent and the axis as in the paper, and k the coefficient of Eq. (13). The axial
-force is the integral of the same g, F = int_0^a 2 pi r g(|f_r|) dr (Eqs. (19)-(20)), so the
-discrete mass loss obeys Eq. (4) exactly, including the material that the receding surface
-removes behind the nose-shank junction plane.
+with sin(theta) = 1/sqrt(1 + f_r^2) and k of Eq. (13). The axial force is int_0^a 2 pi r g dr
+(Eqs. (19)-(20)), so the discrete mass loss obeys Eq. (4) exactly. At the tip, a kink, Godunov's
+numerical Hamiltonian picks the viscosity solution, which blunts it. Under ``law="sliding"``
+g = c(Vz) sigma_n s (:mod:`replicate.abrasion`) and the force is :func:`polyline_force`.
 
-The tip is a kink of the profile. Godunov's numerical Hamiltonian picks the viscosity solution
-there: the orientation that abrades fastest (a face normal to the axis) appears at the tip and
-blunts it, instead of the needle that the paper's node scheme grows.
-
-Under the sliding law (``law="sliding"``, :mod:`replicate.abrasion`) only g changes:
-g = c(Vz) sigma_n(Vz / sqrt(1 + s^2)) s, which rises with s below Vz = sqrt(8 A / C) (B = 0), so the
-same flux keeps the tip sharp (the maximum over the tip's slopes is at its own slope), and has
-an interior maximum above, which the flux takes from the :func:`load_extrema` table as with
-friction. The axial force is then not the sum of g; it is :func:`polyline_force`.
-
-Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
-the axis. Beyond the shank junction r = a the ghost values continue the profile as a face normal to
-the axis (f = f(a)): the eroding nose meets the unloaded shank there in a corner, and Godunov's
-minimum over the slopes of that corner lets it recede along the shank no faster than such a face.
-Without friction this is the same as extrapolating the slope (g falls with the slope, and the
-information travels outwards, away from the axis); with friction, where the load grows with the
-slope, it is what keeps the junction from receding at a rate set by the last cell, so that the
-friction runs converge under refinement. Time: explicit midpoint (second
-order) or forward Euler, with the front's CFL number kept below ``cfl``; the last step ends
+Grid: r_k = k a / N, k = 0..N; second-order ENO slopes, mirrored at the axis; beyond r = a the
+ghost values continue the profile as a face normal to the axis, so that the junction recedes
+along the shank no faster than such a face (this keeps the friction runs convergent). Time:
+explicit midpoint or forward Euler, the front's CFL number below ``cfl``; the last step ends
 where Vz = 0.
 """
 
@@ -57,8 +39,7 @@ from ..stepping import (
 from .base import Range
 from .base import Scheme as Base
 
-#: Time integrators (``integrator``), the default first: explicit midpoint (second order) or
-#: forward Euler.
+#: Time integrators (``integrator``), the default first.
 INTEGRATORS = ("midpoint", "euler")
 
 
@@ -228,14 +209,8 @@ def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
 
 
 class Grid(NamedTuple):
-    """The default scheme's body for its kernel: the radial grid and what the mass needs.
-
-    ``f0`` (m): the intact profile; ``weights`` (m^2) and ``dr`` (m): of :class:`RadialGrid`;
-    ``m0`` (kg): the initial mass; ``rho`` (kg/m^3): the projectile density; ``length`` (m): the
-    overall length L; ``tab_v`` (m/s), ``tab_max``, ``tab_min``: the table of
-    :func:`load_extrema`; ``cfl``: the largest Courant number of the front; ``midpoint``: the
-    integrator (False: forward Euler).
-    """
+    """The kernel's body: :class:`RadialGrid`'s f0 (m), weights (m^2), dr (m); m0 (kg), rho_p
+    (kg/m^3), L (m); the :func:`load_extrema` table; ``cfl``; ``midpoint`` (else Euler)."""
 
     f0: np.ndarray
     weights: np.ndarray

@@ -1,46 +1,23 @@
 """The paper's scheme (``scheme="paper"``): nodes on the nose contour moved along averaged normals.
 
-Eqs. (8)-(22) in the paper's order, with a_0 = 0 and the deceleration held constant over each
-step, and with the two fixes the paper needs (see the book's errata table):
+Eqs. (8)-(22) in the paper's order, a_0 = 0 and the deceleration constant over each step, with
+the two fixes the book's errata table lists: Eq. (16) takes both differences at one time level,
+and Eq. (18) is the frustum volume (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j) rho_p
+(the shank keeps the rest of m0). Choices the paper leaves open (listed in the book): nodes start
+equally spaced in h; at the junction Eq. (11)'s missing segment is the shank (angle 0); a node
+whose radius would become negative is put on the axis; the last step ends where Vz = 0.
 
-* Eq. (16): the angle of segment j is arctan((r_{j+1} - r_j)/(h_{j+1} - h_j)) with both
-  differences at the same time level (the paper mixes h^{i+1} and h^i in the denominator).
-* Eq. (18): the mass of segment j is the frustum (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1}-h_j) rho_p;
-  the paper's (pi/2)(r_{j+1} + r_j)(h_{j+1} - h_j) rho_p is an area times a density. The shank keeps
-  the rest of the initial mass.
+Options: ``tip`` (:data:`TIP_RULES`): "mirror" mirrors the first segment (the tip's angle is 0),
+"one-sided" gives the tip the first segment's angle, "remesh" also moves the tip back along the
+axis (:func:`tip_recession`) and redistributes the nodes (:func:`remesh`) every
+:data:`REMESH_EVERY` steps. ``junction`` (:data:`JUNCTIONS`): "printed" moves the junction node
+like the others and loads only the contour, so the exposed shank face pi (a^2 - r_J^2) carries
+no load (:meth:`Scheme.warnings`); "pinned" keeps r_J = a, the junction sliding along the shank;
+"loaded" moves it as printed and loads the exposed annulus with sigma_n(Vn = Vz). With "pinned"
+and "loaded" the shank starts at the junction and loses pi a^2 rho_p (h_J - h_J0).
 
-Choices the paper leaves open, made here and listed in the book:
-
-* Nodes start equally spaced in h from the tip (h = 0) to the shank junction (h = l).
-* Eq. (11) gives node j+1 the mean of theta_j and theta_{j+1}. At the junction (j = J) the
-  paper defines no segment J; the reading here is that it is the shank (angle 0: the contour
-  continues into the shank's surface). At the tip the paper gives no rule; ``tip``
-  (:data:`TIP_RULES`) picks one: "mirror" (default) takes the mirror image of the first
-  segment (angle -theta_0), so the tip's angle is 0 and with mu = 0 the tip never moves;
-  "one-sided" gives the tip node the first segment's angle; "remesh" does too, moves the tip
-  node back along the axis to where the first segment, moved along its normal, meets it
-  (:func:`tip_recession`), lets the junction go back with a node that passes it, and
-  redistributes the nodes by arc length (:func:`remesh`) every :data:`REMESH_EVERY` steps.
-* A node whose radius would become negative is put on the axis (r = 0).
-* ``junction`` (:data:`JUNCTIONS`). "printed" (default) is the scheme as printed: the junction
-  node moves by Eqs. (14)-(15) along its normal like every other node, the load is the sum
-  over the contour (Eqs. (19)-(20)) and the mass the shank mass plus rho_p times the contour's
-  frustum volume (Eq. (18) fixed). Once r_J < a the exposed face of the shank, pi (a^2 -
-  r_J^2), carries no load, and the contour's volume behind the original junction plane is
-  counted by the shank mass as well (:meth:`Scheme.warnings` says so above
-  :data:`EXPOSED_FACE`). "pinned" (the book's earlier repair): the junction keeps r = a and
-  slides along the shank by Eq. (15) alone; the shank starts at the junction, so it loses
-  pi a^2 rho_p (h_J - h_J0). "loaded": the junction moves as printed, the shank starts at it
-  (the same pi a^2 rho_p (h_J - h_J0) off the shank mass), and the exposed annulus, a face
-  normal to the axis, adds pi (a^2 - r_J^2) sigma_n(Vn = Vz) to the axial force (Eq. (17); no
-  friction on a face normal to the axis); the annulus is shank material and is not moved.
-* The last step is shortened so that it ends where Vz = 0 (Eq. (10) with the constant a_i), and
-  no step ends past t_max.
-* After every step :func:`breakdown` ends the run where the scheme can no longer represent the
-  nose: a folded contour (also where a radius exceeds the junction's: Eq. (19) would load the
-  backward face), thrust, mass gain, or a nose collapsed onto the axis while the projectile
-  still moves (every node but the junction within ``COLLAPSED`` = 1 % of a from it).
-  Otherwise the scheme is kept literal: the point is to report where it breaks.
+After every step :func:`breakdown` ends a run the scheme can no longer represent (folded contour,
+thrust, mass gain, collapse onto the axis while moving); otherwise the scheme is kept literal.
 """
 
 from __future__ import annotations
@@ -80,15 +57,12 @@ PRINTED, PINNED, LOADED = range(3)
 #: shank face exceeds this fraction of its area (about that fraction of the static load A pi a^2).
 EXPOSED_FACE = 0.01
 #: A run carries a warning when the intact contour's discrete nose factor (Eq. (19)'s C V^2 part
-#: with the node angles of Eq. (11)) misses the exact N* by more than this fraction. Measured on
-#: the rigid case 3 at 1000 m/s with rounded tips, 128 nodes: the depth error is about a quarter
-#: of it (tip radius 0.5 mm: N* -0.44 %, depth +0.09 %; 4 mm: -5.2 %, +1.1 %).
+#: with the node angles of Eq. (11)) misses the exact N* by more than this fraction (the depth
+#: error is about a quarter of it).
 RESOLUTION = 0.004
 #: The nose counts as collapsed when all its radii but the junction's are below this fraction of a.
 COLLAPSED = 0.01
-#: The "remesh" tip rule redistributes the nodes by arc length every this many steps. Measured
-#: at the paper's test shots: every step and every 10 steps agree within 0.03 % in depth and mass
-#: loss (10 costs half as much); every 100 steps lets nodes crowd and gain mass (breakdown).
+#: The "remesh" tip rule redistributes the nodes by arc length every this many steps.
 REMESH_EVERY = 10
 
 
@@ -120,13 +94,11 @@ class Contour:
 def node_directions(r, h, cos_phi, sin_phi, tip=MIRROR):
     """Eqs. (11)-(12): fill cos and sin of each node's angle, the mean of its two segments' angles.
 
-    Each segment's angle is Eq. (16)'s arctan(dr/dh), in (-pi/2, pi/2]: the direction of its unit
-    vector turned to point towards the tail (a zero-length segment has angle 0). The mean of two
-    such angles is the direction of the sum of the two unit vectors, so no trigonometric function
-    is needed. At the junction the other segment is the shank (angle 0); at the tip it is the
-    mirror image of the first (``tip`` = MIRROR: angle 0) or the first segment itself (ONE_SIDED
-    and REMESH: the first segment's angle). The two loops are branch-free so that the compiler
-    vectorises them.
+    Each segment's angle is Eq. (16)'s arctan(dr/dh) in (-pi/2, pi/2] (0 for a zero-length
+    segment); the mean of two is the direction of the sum of their unit vectors, so no
+    trigonometric function is needed. At the junction the other segment is the shank; at the tip
+    the mirrored first segment (MIRROR) or the first itself (ONE_SIDED, REMESH). Branch-free
+    loops, which the compiler vectorises.
     """
     n = r.size - 1
     for j in range(n):  # unit vectors of the segments, stored in place
@@ -217,12 +189,8 @@ def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
 
 
 class Nodes(NamedTuple):
-    """The paper scheme's body for its kernel: the initial contour, the mass, the options.
-
-    ``r0``, ``h0`` (m): the initial nodes (:class:`Contour`); ``shank_mass`` (kg); ``rho``
-    (kg/m^3): the projectile density; ``length`` (m): the overall length L; ``tip``,
-    ``junction``: the codes of the options (:data:`TIP_RULES`, :data:`JUNCTIONS`).
-    """
+    """The kernel's body: :class:`Contour`'s r0, h0 (m) and shank mass (kg), rho_p (kg/m^3), L
+    (m), and the codes of ``tip`` and ``junction``."""
 
     r0: np.ndarray
     h0: np.ndarray
@@ -238,13 +206,8 @@ def run(body, model, control, v0):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
 
     ``body`` is a :class:`Nodes`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
-    :data:`replicate.stepping.MESSAGES`. ``body.junction`` picks the junction treatment (module
-    docstring), ``body.tip`` the tip rule (:func:`node_directions`; REMESH also moves the tip
-    node along the axis by :func:`tip_recession` and calls :func:`remesh` every
-    :data:`REMESH_EVERY` steps), ``model.law`` the wear law
-    (:func:`replicate.abrasion.wear_speed`), ``model.sin_cap`` the bound on sin(phi) in Eq. (17);
-    in Forrestal's crater the load is scaled by :func:`replicate.stepping.crater_factor`.
+    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s; options as in the module
+    docstring, the crater by :func:`replicate.stepping.crater_factor`.
     """
     r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, body.tip
     junction, cap = body.junction, model.sin_cap
