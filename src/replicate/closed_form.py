@@ -22,19 +22,9 @@ CRATER_RADII = 4.0
 
 
 def rigid_depth(projectile: Projectile, forcing: Forcing, velocity):
-    """Exact depth of the rigid projectile under sigma_n = A + C Vn^2 with no friction, in m.
-
-    m dV/dt = -pi a^2 (A + N C V^2) integrates to P = m / (2 pi a^2 C N) ln(1 + N C Vs^2 / A).
-    This is the limit the numerical procedure must reach with ``abrasion=False`` (B = 0, mu = 0).
-
-    Parameters
-    ----------
-    projectile : Projectile
-    forcing : Forcing
-        Must have B = 0; with C = 0 the depth is m Vs^2 / (2 pi a^2 A).
-    velocity : float or array
-        Striking velocity in m/s.
-    """
+    """Exact depth in m of the rigid projectile under sigma_n = A + C Vn^2 (``forcing.B`` = 0),
+    no friction, striking ``velocity`` in m/s: m dV/dt = -pi a^2 (A + N C V^2) integrates to
+    P = m / (2 pi a^2 C N) ln(1 + N C Vs^2 / A), the limit of ``simulate(abrasion=False)``."""
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
     if forcing.B != 0:
@@ -49,18 +39,9 @@ def rigid_depth(projectile: Projectile, forcing: Forcing, velocity):
 
 
 def rigid_duration(projectile: Projectile, forcing: Forcing, velocity):
-    """Time in s for the rigid projectile to stop under sigma_n = A + C Vn^2 with no friction.
-
-    m dV/dt = -pi a^2 (A + N C V^2) gives t = m / (pi a^2 sqrt(A N C)) arctan(Vs sqrt(N C / A))
-    (t = m Vs / (pi a^2 A) with C = 0). ``forcing.B`` and friction only add resistance, so this is
-    an upper bound on the rigid penetration time; the procedure measures its step against it.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    forcing : Forcing
-    velocity : float or array
-        Striking velocity in m/s.
+    """Time in s for the rigid projectile at ``velocity`` m/s to stop under A + C Vn^2, no
+    friction: t = m / (pi a^2 sqrt(A N C)) arctan(Vs sqrt(N C / A)). B and friction only add
+    resistance, so this bounds the rigid penetration time (the procedure's step scales with it).
     """
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
@@ -83,16 +64,8 @@ def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):
     sharp nose, f0 = pi a^2 S f_c, f1 = 0, f2 = pi a^2 N* rho_t and D = 4a, this is Forrestal's
     V1^2 = (m Vs^2 - 4 pi a^3 S f_c) / (m + 4 pi a^3 N* rho_t).
 
-    Parameters
-    ----------
-    mass : float
-        Projectile mass m in kg.
-    crater_depth : float
-        D in m.
-    f0, f1, f2 : float
-        Coefficients of the tunnel force in N, N s/m and N s^2/m^2.
-    velocity : float or array
-        Striking velocity Vs in m/s.
+    ``mass`` in kg, ``crater_depth`` D in m, ``f0``, ``f1``, ``f2`` in N, N s/m, N s^2/m^2,
+    ``velocity`` Vs in m/s.
     """
     v = np.asarray(velocity, dtype=float)
     quad, lin, const = mass + crater_depth * f2, crater_depth * f1, crater_depth * f0 - mass * v * v
@@ -100,14 +73,13 @@ def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):
     return _scalar(np.where(const < 0.0, root, 0.0))
 
 
-def _rigid_inputs(projectile, target, forcing, mass, diameter, crh, strength, density):
-    """(m in kg, d in m, N*, nose length in m, A = S f_c in Pa, rho_t in kg/m^3) of a closed form.
-
-    The projectile is a :class:`Projectile` or ``mass``, ``diameter`` and ``crh`` (a sharp ogive,
-    whose N* and nose length are :class:`Projectile`'s own formulas: they use nothing else); A
-    and rho_t come from ``forcing`` (A and C, B must be 0), else from Forrestal's recipe
-    (:meth:`Forcing.forrestal`) of ``target`` or of ``strength`` (Pa) and ``density`` (kg/m^3).
-    """
+def _rigid_inputs(
+    projectile, target, forcing, *, mass=None, diameter=None, crh=None, strength=None, density=None
+):
+    """(m in kg, d in m, N*, nose length in m, A = S f_c in Pa, rho_t in kg/m^3) of a closed form,
+    from a :class:`Projectile` or a sharp ogive's ``mass``, ``diameter``, ``crh`` (N* and the
+    nose length by :class:`Projectile`'s own formulas), and from ``forcing`` (B = 0) or
+    Forrestal's recipe of ``target`` or of ``strength`` and ``density``."""
     if projectile is None:
         m = check.finite("mass", mass, gt=0, unit="kg")
         d = check.finite("diameter", diameter, gt=0, le=DIAMETER_MAX, unit="m")
@@ -138,12 +110,7 @@ def forrestal_depth(
     target: Target | None = None,
     velocity=None,
     forcing: Forcing | None = None,
-    *,
-    mass=None,
-    diameter=None,
-    crh=None,
-    strength=None,
-    density=None,
+    **quantities,
 ):
     """Forrestal's closed-form depth (refs. [5], [6]): a crater of depth 4a, then a tunnel, in m.
 
@@ -160,8 +127,9 @@ def forrestal_depth(
     forcing : Forcing, optional
         Use its A for S f_c and its C for rho_t (for example the paper's rounded A = 540 MPa);
         by default Forrestal's recipe (:meth:`Forcing.forrestal`: S = 82.6 (f_c/1 MPa)^-0.544).
-    mass, diameter, crh, strength, density : float, optional
-        In place of ``projectile`` and ``target``, in kg, m, -, Pa and kg/m^3.
+    **quantities
+        ``mass``, ``diameter``, ``crh``, ``strength``, ``density`` in place of ``projectile`` and
+        ``target``, in kg, m, -, Pa and kg/m^3.
 
     Notes
     -----
@@ -174,9 +142,7 @@ def forrestal_depth(
     ...                       strength=63e6, density=2300.0), 3)
     0.781
     """
-    m, d, n, _, s_fc, rho = _rigid_inputs(
-        projectile, target, forcing, mass, diameter, crh, strength, density
-    )
+    m, d, n, _, s_fc, rho = _rigid_inputs(projectile, target, forcing, **quantities)
     v = velocities(velocity)
     a = d / 2
     area = np.pi * a * a
@@ -186,39 +152,21 @@ def forrestal_depth(
     return _scalar(np.where(v1 > 0, tunnel, crater))
 
 
-def li_chen_depth(
-    projectile: Projectile | None = None,
-    target: Target | None = None,
-    velocity=None,
-    forcing: Forcing | None = None,
-    *,
-    mass=None,
-    diameter=None,
-    crh=None,
-    strength=None,
-    density=None,
-):
+def li_chen_depth(projectile=None, target=None, velocity=None, forcing=None, **quantities):
     """Li and Chen's dimensionless depth of penetration of a rigid projectile into concrete, in m.
 
-    Li, Q.M. and Chen, X.W. (2003), "Dimensionless formulae for penetration depth of concrete
-    target impacted by a non-deformable projectile", Int. J. Impact Eng. 28, 93-116 (``li2003``
-    in references.bib). With the impact function I = M Vs^2 / (S f_c d^3) (their I*/S), the
-    geometry function N = M / (N* rho_t d^3) and the crater depth k d, k = 0.707 + h/d for an
-    ogive of nose length h:
+    Li and Chen (2003), Int. J. Impact Eng. 28, 93-116 (``li2003``). With the impact function
+    I = M Vs^2 / (S f_c d^3), the geometry function N = M / (N* rho_t d^3) and the crater depth
+    k d, k = 0.707 + h/d for a nose of length h:
 
     x/d = sqrt((1 + k pi / (4N)) / (1 + I/N) * 4 k I / pi)        for x/d <= k (crater only),
     x/d = (2 N / pi) ln((1 + I/N) / (1 + k pi / (4N))) + k         for x/d > k.
 
-    The branches meet at I = k pi / 4, where x/d = k. N* is the nose factor,
-    (8 psi - 1) / (24 psi^2) for an ogive of CRH psi (:attr:`Projectile.nose_factor`). S f_c is
-    taken from Forrestal's S = 82.6 (f_c/1 MPa)^-0.544 (:func:`replicate.forrestal_s`, the A of
-    :meth:`Forcing.forrestal`) or from ``forcing.A``, not from their paper's own fit of S, so
-    that this formula and :func:`forrestal_depth` differ only by the crater. Inputs as for
-    :func:`forrestal_depth`; with a rounded-tip :class:`Projectile`, h is its actual nose length.
+    N* is :attr:`Projectile.nose_factor`; S f_c is ``forcing.A`` or Forrestal's
+    (:meth:`Forcing.forrestal`), not Li and Chen's own fit, so that this formula and
+    :func:`forrestal_depth` differ only by the crater. Inputs as for :func:`forrestal_depth`.
     """
-    m, d, n_star, h, s_fc, rho = _rigid_inputs(
-        projectile, target, forcing, mass, diameter, crh, strength, density
-    )
+    m, d, n_star, h, s_fc, rho = _rigid_inputs(projectile, target, forcing, **quantities)
     v = velocities(velocity)
     impact, geometry, k = m * v**2 / (s_fc * d**3), m / (n_star * rho * d**3), 0.707 + h / d
     entry = 1 + k * np.pi / (4 * geometry)

@@ -1,12 +1,8 @@
 """The projectile: a tangent-ogive nose on a cylindrical shank (paper, section 3 and Fig. 3).
 
-Coordinates follow the paper's local frame: ``h`` is measured along the axis from the nose tip
-towards the tail, ``r`` is the distance from the axis. All lengths in m, masses in kg.
-
-The tip may be rounded (``tip_radius`` b > 0) by the standard blunted-ogive construction: a
-sphere of radius b with its centre on the axis, tangent to the ogive where the ogive's normal
-passes through that centre. ``h`` is then measured from the rounded tip, and the nose is shorter
-than the sharp ogive's by the height of the tip that the rounding removes.
+``h`` runs along the axis from the nose tip towards the tail, ``r`` is the distance from the
+axis (the paper's frame); lengths in m, masses in kg. A rounded tip (``tip_radius`` b > 0) is a
+sphere of radius b centred on the axis and tangent to the ogive; ``h`` then starts at it.
 """
 
 from __future__ import annotations
@@ -22,15 +18,13 @@ DENSITY_RANGE = (500.0, 30_000.0)  # kg/m^3: from balsa-like fillers to beyond t
 YIELD_RANGE = (50e6, 20e9)  # Pa: from soft aluminium to beyond maraging steel
 #: Largest diameter in m: a 2 m penetrator is a unit slip (mm given as m), not a projectile.
 DIAMETER_MAX = 2.0
-#: Largest length in calibers L/d: long-rod penetrators reach about 30-40; a length in mm given
-#: as m is 1000 times the true L/d (203 m for a 20.3 mm projectile).
+#: Largest length in calibers L/d (long rods reach 30-40; a length in mm given as m, 1000 times).
 CALIBERS_MAX = 200.0
-#: Largest mass as a multiple of the solid body's (shape filled with ``density``). The 96 shots
-#: of the data package lie at 0.76-1.01; no material is 100 times denser than steel, while a
-#: mass in g given as kg is 1000 times the true one.
+#: Largest mass as a multiple of the solid body's (shape filled with ``density``; the data's
+#: shots lie at 0.76-1.01, a mass in g given as kg at 1000).
 SOLID_MASS_MAX = 100.0
-#: Largest CRH: the nose volume's closed form loses digits to cancellation as CRH grows (1e-11
-#: relative at CRH 100, 1e-9 at 1000, 17 % at 1e7); real ogives have CRH below 20.
+#: Largest CRH: the nose volume's closed form loses digits to cancellation beyond (real ogives
+#: have CRH below 20).
 CRH_MAX = 100.0
 
 
@@ -75,14 +69,7 @@ class Projectile:
     ------
     ValueError
         For a value out of range, naming the parameter, the value, the range and the likely unit
-        slip (for example a yield strength given in MPa).
-    TypeError
-        For a value that is not a real number.
-
-    Notes
-    -----
-    The shank mass is ``mass`` minus the mass of a solid nose of density ``density``; real
-    penetrators are hollow, so the shank is allowed any positive mass.
+        slip (for example a yield strength given in MPa); ``TypeError`` for no real number.
     """
 
     mass: float
@@ -154,13 +141,8 @@ class Projectile:
 
     @property
     def cap(self) -> tuple[float, float, float]:
-        """The rounding of the tip in the sharp ogive's frame (h from the sharp point), in m.
-
-        Returns (h_c, r_t, h_t): the cap centre on the axis at h_c, tangent to the ogive at the
-        point (r_t, h_t). From the ogive centre (-(s - a), l) to the cap centre the distance is
-        s - b, so l - h_c = sqrt((s - b)^2 - (s - a)^2); the tangent point lies on the same line
-        at the distance s from the ogive centre. All three are 0 for a sharp tip.
-        """
+        """(h_c, r_t, h_t) in m, in the sharp ogive's frame (h from the sharp point): the cap
+        centre on the axis at h_c, tangent to the ogive at (r_t, h_t); 0 for a sharp tip."""
         b = self.tip_radius
         if b == 0.0:
             return 0.0, 0.0, 0.0
@@ -180,13 +162,9 @@ class Projectile:
 
     @property
     def nose_factor(self) -> float:
-        """Forrestal's nose shape factor N* = (2/a^2) int_0^a r sin^2(theta) dr (dimensionless).
-
-        The axial force of the forcing function A + C Vn^2 on the intact nose is
-        pi a^2 (A + N* C Vz^2). For the sharp ogive N* = (8 psi - 1) / (24 psi^2); with a rounded
-        tip the cap (sin^2 theta = 1 - r^2/b^2) and the ogive (cos theta = (r + s - a)/s) are
-        integrated in closed form.
-        """
+        """Forrestal's nose factor N* = (2/a^2) int_0^a r sin^2(theta) dr (dimensionless): the
+        force of A + C Vn^2 on the intact nose is pi a^2 (A + N* C Vz^2). (8 psi - 1) / (24 psi^2)
+        for the sharp ogive; cap and ogive in closed form for a rounded tip."""
         if self.tip_radius == 0.0:
             return (8.0 * self.crh - 1.0) / (24.0 * self.crh**2)
         a, b, s = self.radius, self.tip_radius, self.ogive_radius
@@ -222,12 +200,8 @@ class Projectile:
         return self.density * self.nose_volume
 
     def nose_radius(self, h):
-        """Radius r(h) of the intact nose in m, for 0 <= h <= :attr:`nose_length` (h from the tip).
-
-        The ogive r = sqrt(s^2 - (l - h)^2) - (s - a) for a sharp tip; with a rounded tip the cap
-        sqrt(b^2 - (h - b)^2) in front of the tangent point, and behind it the ogive shifted by
-        :attr:`tip_offset`.
-        """
+        """Radius r(h) in m of the intact nose, 0 <= h <= :attr:`nose_length`: the ogive
+        sqrt(s^2 - (l - h)^2) - (s - a), behind the cap sqrt(b^2 - (h - b)^2) of a rounded tip."""
         h = np.asarray(h, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
         if self.tip_radius == 0.0:
@@ -238,13 +212,8 @@ class Projectile:
         return np.where(h < self.cap[2] - offset, cap, ogive)
 
     def nose_height(self, r):
-        """Axial position h(r) of the intact nose in m, for 0 <= r <= a (h from the tip).
-
-        The ogive h = l - sqrt(s^2 - (r + s - a)^2) for a sharp tip; with a rounded tip the cap
-        b - sqrt(b^2 - r^2) inside the tangent radius r_t, the ogive less :attr:`tip_offset`
-        outside it. This is the
-        profile ``f0(r)`` that the default scheme evolves.
-        """
+        """Axial position h(r) in m of the intact nose, 0 <= r <= a (the default scheme's f0): the
+        ogive l - sqrt(s^2 - (r + s - a)^2), inside the cap b - sqrt(b^2 - r^2) of a rounded tip."""
         r = np.asarray(r, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
         ogive = l - np.sqrt(np.maximum(s**2 - (r + s - a) ** 2, 0.0))
@@ -256,10 +225,7 @@ class Projectile:
 
     @property
     def tip_angle(self) -> float:
-        """Angle theta between the surface tangent and the axis at the tip, in rad.
-
-        pi/2 for a rounded tip (the cap meets the axis normal to it).
-        """
+        """Angle theta in rad between the surface tangent and the axis at the tip (pi/2 if rounded)."""
         if self.tip_radius > 0.0:
             return 0.5 * np.pi
         return float(np.arctan2(self.nose_length, self.ogive_radius - self.radius))
