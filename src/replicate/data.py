@@ -105,26 +105,10 @@ def read_text(path: Path) -> str:
 
 
 def read_descriptor(data_dir: str | Path | None = None) -> dict:
-    """Read ``datapackage.json`` and check what the loader relies on; return it as a dict.
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder holding the descriptor and the CSV files; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    dict
-        The parsed descriptor.
-
-    Raises
-    ------
-    ValueError
-        If the descriptor is missing or not valid JSON; if it lacks one of :data:`TABLES`; if a
-        resource's path is not a file name of the folder, or its schema, dialect or profile is
-        given by reference (a URL or a file); if a numeric field's unit is not in :data:`UNITS`
-        or not the one its name ends in.
-    """
+    """The descriptor of ``data_dir`` (default :data:`DATA_DIR`) as a dict, checked for what the
+    loader relies on: valid JSON, exactly :data:`TABLES`, paths that are file names of the
+    folder, inline schemas, dialects and profiles, numeric units of :data:`UNITS` that the field
+    names end in (``ValueError`` otherwise)."""
     text = read_text(folder(data_dir) / DESCRIPTOR)
     try:
         desc = json.loads(text)
@@ -238,25 +222,17 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        One row per data row of the CSV. Lengths in m, stresses in Pa, masses in kg, densities in
-        kg/m^3, velocities in m/s, areas in m^2, ``c0`` in s^2/m^2; the unit is the suffix of the
-        column name. Numbers are ``float64``, required integers ``int64``, optional integers
-        nullable ``Int64``, strings ``str`` with ``""`` for an empty cell. For ``shots`` the
-        columns are ``shot_id, compilation_row, set, paper_case, flags`` (``;``-separated, ``""``
-        if none), ``projectile_material, projectile_uts_Pa, projectile_yield_strength_Pa,
-        projectile_mass_kg, projectile_diameter_m, projectile_length_m, crh,
-        projectile_density_kg_m3, target_label, target_density_kg_m3, target_strength_Pa,
-        target_thickness_m, target_face_area_m2, striking_velocity_m_s, depth_m, cited_article,
-        reference_key, compilation_author_label, original_shot, original_table``.
+        One row per data row, in SI units, the unit the suffix of the column name. Numbers are
+        ``float64``, required integers ``int64``, optional ones ``Int64``, strings ``str`` (``""``
+        if empty; ``flags`` are ``;``-separated).
 
     Raises
     ------
     TypeError
         If ``data_dir`` is not a path.
     ValueError
-        If the name is unknown, or the descriptor or the table cannot be read or breaks its
-        Table Schema (one line naming the file, row, line, column, value and what is allowed).
-        Keys and the project's own checks are made by :func:`validate`.
+        If the name is unknown, or the table cannot be read or breaks its Table Schema (keys and
+        the project's own checks: :func:`validate`).
 
     Examples
     --------
@@ -317,29 +293,10 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
 
 
 def validate(data_dir: str | Path | None = None) -> dict[str, int]:
-    """Check the data package completely: Table Schema, then the project's own checks.
-
-    First ``frictionless`` validates every table against its Table Schema (types, required
-    cells, ranges, enums, patterns, unique and primary keys), reporting every error. Then
-    :mod:`replicate.datacheck` checks what the standard cannot say (sources, flags, physical
-    plausibility, agreement between tables) on the loaded tables.
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder to check; defaults to :data:`DATA_DIR`. Any folder name is accepted.
-
-    Returns
-    -------
-    dict of str to int
-        Number of data rows of each table.
-
-    Raises
-    ------
-    ValueError
-        Listing every problem found, one line each, naming file, row, line and column; the first
-        line is the first problem.
-    """
+    """Check the package in ``data_dir`` (default :data:`DATA_DIR`) completely: every table
+    against its Table Schema (``frictionless``, keys included), then
+    :func:`replicate.datacheck.project_problems`. Returns the number of data rows of each table;
+    ``ValueError`` lists every problem, one line each."""
     import frictionless
 
     ddir = folder(data_dir)
@@ -366,20 +323,9 @@ def _fmt(value) -> str:
 
 
 def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Tidy overview of the tables, for the book's data appendix (validates first).
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder to describe; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per table with columns ``name``, ``path``, ``title``, ``rows`` (data rows),
-        ``columns`` (number of columns in the CSV), ``description`` and ``sources`` (titles
-        joined by ``" | "``, with commit and sha256 where the descriptor gives them).
-    """
+    """The tables of ``data_dir`` (validated first), one row each: ``name``, ``path``, ``title``,
+    ``rows``, ``columns``, ``description`` and ``sources`` (titles with commit and sha256, joined
+    by ``" | "``)."""
     counts = validate(data_dir)
     desc = read_descriptor(data_dir)
     rows = []
@@ -398,22 +344,9 @@ def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
 
 
 def schema(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Field list of one table with units, for the book's data appendix.
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`TABLES`.
-    data_dir : str or Path, optional
-        Folder with ``datapackage.json``; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per CSV column: ``field`` (name in the CSV), ``loaded_as`` (name in the DataFrame
-        of :func:`load`), ``type``, ``unit`` (in the CSV), ``loaded_unit`` (SI), ``required``,
-        ``constraints`` (text) and ``description``.
-    """
+    """The fields of table ``name``, one row per CSV column: ``field``, ``loaded_as`` (its name
+    in :func:`load`), ``type``, ``unit``, ``loaded_unit`` (SI), ``required``, ``constraints``
+    (text) and ``description``."""
     rows = []
     for fld in resource(read_descriptor(data_dir), name)["schema"]["fields"]:
         cons = dict(fld.get("constraints", {}))

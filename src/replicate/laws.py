@@ -1,7 +1,4 @@
-"""Mass-loss laws and the abrasion velocity: the paper's Eqs. (1)-(7).
-
-The group ``Moh rho_t / (2 Y_p)`` (s^2/m^2) times ``Vs^2`` is the dimensionless argument of Eq. (2).
-"""
+"""Mass-loss laws and the abrasion velocity: the paper's Eqs. (1)-(7)."""
 
 from __future__ import annotations
 
@@ -36,10 +33,8 @@ def velocities(velocity, name: str = "velocity") -> np.ndarray:
     return v
 
 
-#: Largest p and q of Eq. (2) accepted (the paper: 0.0162 and 0.805), so that every product of
-#: the kernels stays finite in float64 at every accepted input: p = 1e308 or q = 100 overflowed
-#: them to NaN. p = 100 (6000 times the paper's) already exhausts the nose in a few steps; q = 2
-#: makes the wear rate grow as Vz^3.
+#: Largest p and q of Eq. (2) accepted, so that every product of the kernels stays finite in
+#: float64 (p = 100 exhausts the nose in a few steps; q = 2 makes the wear rate grow as Vz^3).
 P_MAX, Q_MAX = 100.0, 2.0
 
 
@@ -58,24 +53,8 @@ def hardness_group(projectile: Projectile, target: Target) -> float:
 def mass_loss_eq1(velocity, c0: float):
     """Silling and Forrestal's mass-loss law, Eq. (1): dm/m0 = c0 Vs^2 / 2.
 
-    Parameters
-    ----------
-    velocity : float or array
-        Striking velocity Vs in m/s.
-    c0 : float
-        Empirical constant in s^2/m^2 (the paper: 0.13 s^2/km^2 = 0.13e-6 s^2/m^2 for case 3,
-        0.067e-6 for case 5).
-
-    Returns
-    -------
-    float or ndarray
-        Mass loss as a fraction of the initial mass.
-
-    Notes
-    -----
-    Eq. (1) is a fit: it exceeds 1 (more than the whole mass) above Vs = sqrt(2 / c0), which is
-    3.92 km/s for c0 = 0.13e-6 s^2/m^2 and 5.46 km/s for 0.067e-6. Velocities above 5 km/s are
-    refused.
+    ``velocity`` Vs in m/s; ``c0`` in s^2/m^2 (the paper: 0.13e-6 for case 3, 0.067e-6 for
+    case 5). Returns the mass loss as a fraction; a fit, it exceeds 1 above Vs = sqrt(2 / c0).
     """
     v = velocities(velocity)
     c0 = check.finite("c0", c0, gt=0, unit="s^2/m^2")
@@ -87,26 +66,9 @@ def mass_loss_eq2(
 ):
     """The paper's dimensionless mass-loss law, Eq. (2): dm/m0 = p (Moh rho_t Vs^2 / (2 Y_p))^q.
 
-    Parameters
-    ----------
-    velocity : float or array
-        Striking velocity Vs in m/s.
-    projectile, target : Projectile, Target
-        Supply Y_p (Pa), rho_t (kg/m^3) and the aggregate's Mohs hardness.
-    p, q : float
-        Dimensionless constants (paper: 0.0162 and 0.805).
-
-    Returns
-    -------
-    float or ndarray
-        Mass loss as a fraction of the initial mass.
-
-    Notes
-    -----
-    Eq. (2) is a fit: it exceeds 1 where Moh rho_t Vs^2 / (2 Y_p) > p^(-1/q), that is above
-    Vs = sqrt(p^(-1/q) 2 Y_p / (Moh rho_t)): 5.55 km/s for the paper's case 3 and 8.44 km/s
-    for case 5 with the paper's p and q. :func:`mass_loss_exact` never exceeds 1. Velocities
-    above 5 km/s are refused.
+    ``velocity`` Vs in m/s; the projectile and target supply Y_p (Pa), rho_t (kg/m^3) and Moh;
+    ``p``, ``q`` dimensionless. Returns the mass loss as a fraction; a fit, it exceeds 1 where
+    the group exceeds p^(-1/q) (:func:`mass_loss_exact` never does).
     """
     v = velocities(velocity)
     p, q = check_pq(p, q)
@@ -127,10 +89,8 @@ def mass_loss_exact(
 def abrasion_coefficient(
     projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
 ) -> float:
-    """The factor (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in m^3/kg (s/m)^(2q).
-
-    Multiplied by Vz^(2q-1) sigma_n (sin theta + mu cos theta) it gives the abrasion velocity in m/s.
-    """
+    """The factor k = (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in
+    m^3/kg (s/m)^(2q): times Vz^(2q-1) sigma_n (sin theta + mu cos theta) the abrasion velocity."""
     p, q = check_pq(p, q)
     group = hardness_group(projectile, target)  # checks the types first
     return 2.0 * p * q / projectile.density * group**q
@@ -150,17 +110,9 @@ def abrasion_velocity(
     """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.surface_speed`
     (Eqs. (7)/(13)) with the coefficient of :func:`abrasion_coefficient`.
 
-    Parameters
-    ----------
-    vz : float or array
-        Projectile velocity Vz in m/s (>= 0).
-    sigma_n : float or array
-        Normal stress on the surface in Pa, 0 to :data:`replicate.forcing.STRESS_MAX` (Eq. (17)
-        gives no tension).
-    theta : float or array
-        Angle between the surface tangent and the axis in rad, 0 to pi/2.
-    friction : float
-        Friction coefficient mu, 0 <= mu <= 1.
+    ``vz`` Vz in m/s (>= 0), ``sigma_n`` in Pa (0 to :data:`replicate.forcing.STRESS_MAX`),
+    ``theta`` between the surface tangent and the axis in rad (0 to pi/2), scalars or arrays;
+    ``friction`` mu, 0 <= mu <= 1.
     """
     mu = check.friction(friction)
     vz, sigma_n, theta = (

@@ -30,9 +30,7 @@ REQUIRED = {
     "velocity_m_s": 1.0,
 }
 #: Optional numeric columns, their factor to SI and the value taken where one is missing (in the
-#: column's unit; None: see :data:`MOH_BAND`). Yield: the paper's 4340 Rc 45 steel (section 3;
-#: Y_p enters only Eq. (2), mass loss ~ Y_p^-q, so the rigid models do not depend on it); density:
-#: steel.
+#: column's unit): the paper's 4340 Rc 45 steel (Y_p enters only Eq. (2)); Moh: :data:`MOH_BAND`.
 OPTIONAL = {
     "depth_mm": (1e-3, None),
     "moh": (1.0, None),
@@ -44,13 +42,11 @@ _DEFAULTED = {"yield_MPa": "yield", "projectile_density_kg_m3": "density"}
 #: Mohs hardness band where ``moh`` is missing: limestone (3, the paper's case 5) to quartz (7,
 #: case 3); abrasion models then run at both ends (``<model>_depth_low_mm``/``_high_mm``).
 MOH_BAND = (3.0, 7.0)
-#: Compressive strengths in MPa of the targets S = 82.6 f_c^-0.544 is a curve through (the grouts
-#: and concretes of Forrestal et al. 1996, ref. [6], in data/shots.csv); outside, S extrapolates.
+#: Compressive strengths in MPa of the targets Forrestal's S was fitted to (ref. [6]).
 S_FIT_FC_MPA = (13.5, 62.8)
 #: Highest striking velocity in m/s of the tests the book compares with (data/shots.csv).
 V_TESTED_MAX = 1408.0
-#: Projectile mass in kg above which the book's validation finds the recipe fails: it predicts the
-#: series up to 1.62 kg and stops far short of the 13 kg series (its split, 5 kg, is a criterion).
+#: Projectile mass in kg above which the book's validation finds every model too shallow.
 MASS_TESTED_MAX = 5.0
 
 #: Models: name -> (description, abrasion model?). Closed forms use Forcing.forrestal's A = S f_c.
@@ -95,12 +91,9 @@ def predict(
     Parameters
     ----------
     shots : pandas.DataFrame
-        One shot per row. Required columns (:data:`REQUIRED`): ``mass_kg``, ``diameter_mm``,
-        ``length_mm``, ``crh``, ``fc_MPa``, ``target_density_kg_m3``, ``velocity_m_s``.
-        Optional (:data:`OPTIONAL`): ``id``, ``depth_mm`` (measured, for :func:`error_summary`),
-        ``moh`` (missing: the band :data:`MOH_BAND`), ``yield_MPa`` (missing: 1481 MPa, the
-        paper's 4340 Rc 45), ``projectile_density_kg_m3`` (missing: 7850, steel). Blank cells of an
-        optional column take its default. Other columns are carried through.
+        One shot per row: the columns :data:`REQUIRED`, optionally ``id`` and :data:`OPTIONAL`
+        (``depth_mm``, measured, for :func:`error_summary`; blank cells take the default). Other
+        columns are carried through.
     models : sequence of str
         Names of :data:`MODELS`; the preset's models are always run.
     preset : str or None
@@ -115,11 +108,8 @@ def predict(
         ``<model>_depth_low_mm``/``_high_mm`` (the Moh band's ends, both equal to the depth where
         Moh is known; ``<model>_depth_mm`` is NaN where it is not), ``<model>_valid`` and
         ``<model>_reason`` (a run that is not valid gives NaN, never a depth); then
-        ``recommended_depth_mm``, ``recommended_model`` and ``warnings`` (codes ``fc`` (f_c
-        outside :data:`S_FIT_FC_MPA`), ``moh`` (unknown), ``velocity`` (above
-        :data:`V_TESTED_MAX`), ``mass`` (above :data:`MASS_TESTED_MAX`), ``yield`` and
-        ``density`` (defaults taken), ';'-separated).
-        Each kind of warning is also issued once as a :class:`RangeWarning`.
+        ``recommended_depth_mm``, ``recommended_model`` and ``warnings`` (';'-separated codes
+        of ``_MESSAGES``, each also issued once as a :class:`RangeWarning`).
 
     Raises
     ------
@@ -129,13 +119,9 @@ def predict(
 
     Notes
     -----
-    The ``"design"`` preset is a choice, made from the book's verdict: the measured depths of the
-    paper's two test series do not pick one model (case 3 fits the blunting default scheme best,
-    case 5 the rigid projectile and Forrestal's formula with crater), so for a design depth it
-    takes the deepest of those credible models (``tunnel``, ``forrestal`` and ``abrasion`` at the
-    softer end of the Moh band): an under-predicted depth is the unsafe error. Li and Chen's
-    formula is reported but not part of it, as the book does not test it. The replication's own
-    defaults (:func:`replicate.simulate`) stay the paper's.
+    The ``"design"`` preset is a choice: the paper's two test series do not pick one model (the
+    book's verdict), so it takes the deepest of the credible ones (an under-predicted depth is
+    the unsafe error). Li and Chen's formula, which the book does not test, is not among them.
     """
     if not isinstance(shots, pd.DataFrame):
         raise TypeError(f"shots must be a pandas DataFrame, got {type(shots).__name__}")

@@ -6,9 +6,7 @@ from dataclasses import dataclass
 
 from . import _validate as check
 
-#: Accepted densities in kg/m^3 (outside, a unit slip is likelier than a material) and
-#: unconfined compressive strengths in Pa (1 MPa to 1 GPa spans grouts to ultra-high-performance
-#: concretes).
+#: Accepted densities in kg/m^3 and strengths in Pa (grouts to ultra-high-performance concrete).
 DENSITY_RANGE = (500.0, 30_000.0)
 STRENGTH_RANGE = (1e6, 1e9)
 
@@ -30,27 +28,10 @@ class Target:
 
     Notes
     -----
-    Mohs hardness is a property of minerals, and an aggregate rock takes that of the mineral that
-    makes most of it. The scale's own reference minerals and the hardness of common rock-forming
-    minerals (C. Klein and B. Dutrow, *Manual of Mineral Science*, 23rd ed., Wiley, 2007) give:
-
-    ====================================  =========  ==========================================
-    aggregate                             Mohs       dominant minerals
-    ====================================  =========  ==========================================
-    quartzite, quartz sand and gravel     7          quartz (reference mineral 7); the paper's
-                                                     case 3
-    granite, granitic gravel              6-7        quartz 7, feldspar 6 (orthoclase is
-                                                     reference mineral 6)
-    basalt, diabase                       about 6    plagioclase 6, pyroxene 5-6
-    dolomite                              3.5-4      dolomite 3.5-4
-    limestone, marble                     3          calcite (reference mineral 3); the paper's
-                                                     case 5
-    ====================================  =========  ==========================================
-
-    Test reports rarely state the aggregate's mineralogy. When it is unknown, do not pick one
-    value: run the model at Moh 3 and Moh 7 (limestone to quartz, the softest and the hardest of
-    the common aggregates) and report the band between the two depths, as the book's
-    beyond-validation chapter does; the band widens with the striking velocity.
+    An aggregate takes the Mohs hardness of its dominant mineral (Klein and Dutrow, *Manual of
+    Mineral Science*, 23rd ed., 2007): quartzite, quartz sand and gravel 7 (the paper's case 3);
+    granite 6-7; basalt about 6; dolomite 3.5-4; limestone and marble 3 (case 5). When it is
+    unknown, run Moh 3 and Moh 7 and report the band between the two depths.
     """
 
     density: float
