@@ -11,15 +11,6 @@ import pandas as pd
 from .geometry import Projectile
 from .target import Target
 
-__all__ = [
-    "DEPTH_FLAGS",
-    "PROJECTILE_KEYS",
-    "TARGET_KEYS",
-    "depth_flagged",
-    "shot_projectile",
-    "shot_target",
-]
-
 #: Columns of ``data/shots.csv`` that define a shot's projectile (SI units).
 PROJECTILE_KEYS = [
     "projectile_mass_kg",
@@ -29,6 +20,8 @@ PROJECTILE_KEYS = [
     "projectile_density_kg_m3",
     "projectile_yield_strength_Pa",
 ]
+#: The :class:`~replicate.Projectile` fields of :data:`PROJECTILE_KEYS`, in their order.
+PROJECTILE_FIELDS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
 #: Columns of ``data/shots.csv`` that define a shot's target (SI units).
 TARGET_KEYS = ["target_density_kg_m3", "target_strength_Pa"]
 #: Flags of ``data/shots.csv`` that question the measured depth itself (not only its source).
@@ -46,18 +39,10 @@ def shot_projectile(row) -> Projectile:
     :class:`~replicate.Projectile`) if the length is shorter than the nose or the mass is not
     larger than the solid nose of the given density.
     """
-    values = {k: row[k] for k in PROJECTILE_KEYS}
-    for k, v in values.items():
-        if _missing(v):
+    for k in PROJECTILE_KEYS:
+        if _missing(row[k]):
             raise ValueError(f"{k} is missing")
-    return Projectile(
-        mass=float(values["projectile_mass_kg"]),
-        diameter=float(values["projectile_diameter_m"]),
-        length=float(values["projectile_length_m"]),
-        crh=float(values["crh"]),
-        density=float(values["projectile_density_kg_m3"]),
-        yield_strength=float(values["projectile_yield_strength_Pa"]),
-    )
+    return Projectile(**{f: float(row[k]) for f, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)})
 
 
 def shot_target(row, mohs: float | None = None) -> Target:

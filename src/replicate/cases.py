@@ -26,20 +26,8 @@ from .target import Target
 class Case:
     """One of the paper's cases: the projectile, the target, the paper's forcing and its data.
 
-    Attributes
-    ----------
-    number : int
-        3 or 5.
-    label, aggregate : str
-    projectile : Projectile
-    target : Target
-    forcing : Forcing
-        The paper's rounded A, B, C (section 3).
-    c0 : float
-        The constant of Eq. (1) the paper uses for this case, in s^2/m^2.
-    shots_set : str
-        The ``set`` of ``data/shots.csv`` holding the case's test shots.
-    source : str
+    ``number`` 3 or 5; ``forcing`` the paper's rounded A, B, C; ``c0`` Eq. (1)'s constant in
+    s^2/m^2; ``shots_set`` the ``set`` of ``shots.csv`` holding the case's test shots.
     """
 
     number: int
@@ -61,23 +49,8 @@ class Case:
 def case(number: int, data_dir: str | Path | None = None) -> Case:
     """Return the paper's case ``number`` (3 or 5) from ``cases.csv``.
 
-    Parameters
-    ----------
-    number : int
-        3 or 5.
-    data_dir : str or Path, optional
-        Data folder; defaults to the package's data (:data:`replicate.data.DATA_DIR`).
-
-    Returns
-    -------
-    Case
-
-    Raises
-    ------
-    TypeError
-        If ``number`` is not an integer (``"3"``, ``[3]``, ``True``).
-    ValueError
-        If ``number`` is not a case of ``cases.csv``.
+    ``data_dir`` defaults to :data:`replicate.data.DATA_DIR`. ``TypeError`` if ``number`` is no
+    integer, ``ValueError`` if it is no case of ``cases.csv``.
     """
     table = data.load("cases", data_dir)
     if isinstance(number, bool) or not isinstance(number, Integral):
@@ -92,14 +65,9 @@ def case(number: int, data_dir: str | Path | None = None) -> Case:
         number=int(row["case"]),
         label=str(row["label"]),
         aggregate=str(row["aggregate"]),
-        # cases.csv names its columns like shots.csv: the same adapters build both
-        projectile=shot_projectile(row),
+        projectile=shot_projectile(row),  # cases.csv names its columns like shots.csv
         target=shot_target(row, mohs=float(row["mohs"])),
-        forcing=Forcing(
-            A=float(row["forcing_A_Pa"]),
-            B=float(row["forcing_B_Pa_s_m"]),
-            C=float(row["forcing_C_kg_m3"]),
-        ),
+        forcing=Forcing(*(float(row[f"forcing_{k}"]) for k in ("A_Pa", "B_Pa_s_m", "C_kg_m3"))),
         c0=float(row["c0_s2_m2"]),
         shots_set=str(row["shots_set"]),
         source=str(row["source"]),

@@ -10,7 +10,7 @@ import re
 
 import pandas as pd
 
-from .adapters import PROJECTILE_KEYS, shot_projectile
+from .adapters import PROJECTILE_FIELDS, PROJECTILE_KEYS, shot_projectile
 
 #: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
 KM_S_BELOW = 20.0
@@ -24,8 +24,6 @@ PAPER_UNITS = {
     "1": ("1", 1.0),
 }
 
-# Projectile's parameters, in the order of adapters.PROJECTILE_KEYS (their loaded columns).
-_PARAMETERS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
 
@@ -162,7 +160,7 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
 
     for name in ("shots", "cases"):
         csv_name = {_loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
-        columns = {p: csv_name[k] for p, k in zip(_PARAMETERS, PROJECTILE_KEYS)}
+        columns = {p: csv_name[k] for p, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)}
         for i, row in tables[name].iterrows():
             if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):
                 continue  # an incomplete projectile: the schema says which cells may be empty

@@ -11,12 +11,10 @@ from . import _validate as check
 from .geometry import Projectile
 from .target import STRENGTH_RANGE, Target
 
-#: Gauss-Legendre points per piece of the intact nose (ogive, cap) in :func:`intact_integrals`:
-#: the integrands are smooth in the surface angle, so 64 points reach rounding error.
+#: Gauss-Legendre points per piece of the intact nose (ogive, cap): rounding error (smooth).
 QUADRATURE_POINTS = 64
 
-#: Accepted static terms A in Pa: Forrestal's recipe gives 83 MPa to 1.9 GPa over the accepted
-#: strengths of 1 MPa to 1 GPa; the range leaves room for fits and studies around it.
+#: Accepted static terms A in Pa (Forrestal's recipe gives 83 MPa to 1.9 GPa).
 A_RANGE = (1e5, 1e12)
 #: Largest normal stress in Pa that the forcing may reach at 5 km/s (about 100 times that of
 #: any concrete); larger constants are unit slips and overflow the kernels' products.
@@ -27,10 +25,9 @@ STRESS_MAX = 1e14
 def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
     """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, with Vn = Vz sin(theta) (Eq. (11)).
 
-    The one definition of the forcing function; both schemes' kernels and :meth:`Forcing.stress`
-    call it. ``vz`` in m/s, ``sin_theta`` and its square ``sin2_theta`` (passed apart, so that
-    the default scheme, which holds sin^2(theta) = 1/(1 + f_r^2), squares no root), A in Pa, B
-    in Pa s/m, C in kg/m^3. Floats or arrays.
+    The one definition, called by both kernels and :meth:`Forcing.stress`. ``vz`` in m/s,
+    ``sin_theta`` and its square (passed apart: the default scheme squares no root), A in Pa,
+    B in Pa s/m, C in kg/m^3; floats or arrays.
     """
     return A + B * vz * sin_theta + C * vz * vz * sin2_theta
 
@@ -44,20 +41,9 @@ def intact_integrals(projectile: Projectile, friction: float = 0.0) -> tuple[flo
     A J0 + B V J1 + C V^2 J2 (with mu = 0, J0 = pi a^2 and J2 = pi a^2 N*), and
     int sigma_n cos theta dS = A K0 + B V K1 + C V^2 K2.
 
-    Parameters
-    ----------
-    projectile : Projectile
-        Sharp or rounded ogive (:attr:`Projectile.tip_radius`).
-    friction : float
-        Friction coefficient mu, 0 <= mu <= 1.
-
-    Notes
-    -----
-    On the ogive (radius s, centre at r = -(s - a)) a point at angle beta from the centre's
-    normal to the axis has r = s cos(beta) - (s - a), theta = beta and ds = s d(beta); on the
-    cap (radius b) a point at angle alpha from the axis has r = b sin(alpha),
-    theta = pi/2 - alpha and ds = b d(alpha). Each piece is integrated by Gauss-Legendre
-    quadrature (:data:`QUADRATURE_POINTS` points).
+    ``friction`` mu, 0 <= mu <= 1. The ogive (r = s cos(beta) - (s - a), theta = beta) and the
+    cap of a rounded tip (r = b sin(alpha), theta = pi/2 - alpha) are integrated by
+    Gauss-Legendre quadrature (:data:`QUADRATURE_POINTS` points).
     """
     check.instance("projectile", projectile, Projectile)
     mu = check.friction(friction)
@@ -90,14 +76,8 @@ def intact_force(forcing: Forcing, integrals: tuple[float, ...], velocity: float
 
 
 def forrestal_s(strength: float) -> float:
-    """Forrestal's empirical constant S = 82.6 (f_c / 1 MPa)^-0.544 (dimensionless), ref. [5].
-
-    Parameters
-    ----------
-    strength : float
-        Unconfined compressive strength f_c in Pa, within
-        :data:`replicate.target.STRENGTH_RANGE` (63 is refused: did you mean 6.3e+07?).
-    """
+    """Forrestal's empirical constant S = 82.6 (f_c / 1 MPa)^-0.544 (dimensionless), ref. [5], of
+    the strength f_c in Pa (within :data:`replicate.target.STRENGTH_RANGE`)."""
     fc = check.physical("strength", strength, *STRENGTH_RANGE, unit="Pa")
     return 82.6 * (fc / 1e6) ** -0.544
 

@@ -1,5 +1,4 @@
-"""Pieces shared by the schemes' time loops (:mod:`replicate.schemes`): the records of the model
-and of the step control, the history record and the stopping rules. Compiled with numba."""
+"""What the schemes' time loops share: model and control records, history, stopping rules."""
 
 from __future__ import annotations
 
@@ -30,21 +29,13 @@ MESSAGES = {
 
 
 class Model(NamedTuple):
-    """The model constants a kernel needs.
+    """The model constants a kernel needs (the defaults are the paper's model).
 
-    ``k``: the coefficient of Eqs. (7)/(13) (:func:`replicate.laws.abrasion_coefficient`,
-    m^3/kg (s/m)^(2q); 0 for the rigid projectile); ``q``: the exponent of Eq. (2); ``A`` (Pa),
-    ``B`` (Pa s/m), ``C`` (kg/m^3): Eq. (17); ``mu``: the friction coefficient.
-
-    Options (the defaults are the paper's model): ``law``: the wear law
-    (:data:`replicate.abrasion.PAPER` for Eq. (7), :data:`replicate.abrasion.SLIDING`);
-    ``sin_cap``: the largest sin(theta) at which Eq. (17) is evaluated (1: none; the false-nose
-    bound of ``load="false-nose"``, :func:`replicate.procedure.simulate`);
-    ``intact``: the six load integrals of the intact nose in m^2
-    (:func:`replicate.forcing.intact_integrals`, flattened), which the sliding law needs;
-    ``crater_depth`` (m, 0: no crater) and ``crater_slope`` (N/m): Forrestal's entry phase, a
-    resisting force ``crater_slope * z`` while the displacement z is below ``crater_depth``
-    (:func:`crater_factor`).
+    ``k``: Eqs. (7)/(13)'s coefficient, m^3/kg (s/m)^(2q), 0 for the rigid projectile; ``q``:
+    Eq. (2)'s exponent; ``A`` (Pa), ``B`` (Pa s/m), ``C`` (kg/m^3): Eq. (17); ``mu``: friction;
+    ``law``: :data:`replicate.abrasion.PAPER` or ``SLIDING``; ``sin_cap``: the largest sin(theta)
+    in Eq. (17) (1: none); ``intact``: :func:`replicate.forcing.intact_integrals` (m^2, for the
+    sliding law); ``crater_depth`` (m, 0: none) and ``crater_slope`` (N/m): Forrestal's crater.
     """
 
     k: float
@@ -61,12 +52,9 @@ class Model(NamedTuple):
 
 
 class Control(NamedTuple):
-    """How a kernel steps and when it stops.
-
-    ``dt``: largest step in s; ``t_max`` (s) and ``max_steps``: limits; ``record``: keep every
-    history row (False: the first and the last); ``mass_tolerance``: the mass gain in kg that
-    rounding may give within a step.
-    """
+    """How a kernel steps and stops: largest step ``dt`` (s), limits ``t_max`` (s) and
+    ``max_steps``, ``record`` every history row (else the first and last), the mass gain in kg
+    that rounding may give in a step (``mass_tolerance``)."""
 
     dt: float
     t_max: float
@@ -113,14 +101,9 @@ def stop_reason(v, exhausted, t, t_max, steps, max_steps):
 
 @njit(cache=True)
 def crater_factor(z, force, crater_depth, crater_slope):
-    """The factor that turns the tunnel load into the crater's: ``crater_slope * z / force``.
-
-    Forrestal's entry phase: while the displacement ``z`` (m) is below ``crater_depth`` (m) the
-    resisting force is ``crater_slope * z`` (N) instead of the tunnel force ``force`` (N) that
-    Eqs. (17), (19)-(20) give; the load on every point of the nose is scaled by the same factor,
-    so the abrasion (Eq. (7)) and Eq. (4) follow the crater's force. 1 outside the crater or
-    without one (``crater_depth`` 0).
-    """
+    """The factor ``crater_slope * z / force`` that scales every nose load to Forrestal's crater
+    force while the displacement ``z`` (m) is below ``crater_depth`` (m), so that the abrasion
+    follows it; ``force`` (N) is the tunnel force of Eqs. (17), (19)-(20). 1 outside."""
     if z >= crater_depth or force <= 0.0:
         return 1.0
     return crater_slope * z / force
@@ -133,15 +116,9 @@ CRATER_GAP = 1e-9
 
 @njit(cache=True)
 def crater_step(dt, z, v, acc, crater_depth):
-    """The step in s, shortened so that it ends where the displacement reaches ``crater_depth``.
-
-    The crater's force has a kink at its depth (linear growth, then the tunnel force); a step
-    that ends there keeps the integrators' order. The displacement over the step is
-    v dt + acc dt^2 / 2 (``v`` in m/s, ``acc`` in m/s^2, negative), as in the paper scheme's
-    Eqs. (8)-(9) and the midpoint rule's dt (v + acc dt / 2); pass ``acc`` = 0 for forward
-    Euler. ``dt`` is returned unchanged outside the crater, when the step ends before its depth
-    or when the projectile stops before reaching it.
-    """
+    """The step in s, shortened to end where the displacement reaches ``crater_depth`` (the
+    force's kink), so that the integrators keep their order: the displacement over the step is
+    v dt + acc dt^2 / 2 (``acc`` negative, 0 for forward Euler). Unchanged otherwise."""
     gap = crater_depth - z
     if gap <= CRATER_GAP * crater_depth or v * dt + 0.5 * acc * dt * dt <= gap:
         return dt

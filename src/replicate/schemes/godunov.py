@@ -60,8 +60,7 @@ class RadialGrid:
         Cell width in m.
     weights : ndarray, shape (N+1,)
         Weights w_k in m^2 with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
-        piecewise-linear interpolant of phi; so sum_k w_k (f_k - f0_k) is the exact volume
-        between two polyline profiles.
+        piecewise-linear interpolant of phi.
     f0 : ndarray, shape (N+1,)
         The intact ogive h = f0(r) in m.
     """
@@ -80,14 +79,9 @@ class RadialGrid:
 
 @njit(cache=True)
 def wear_load(s, v, A, B, C, mu, law, ratio, cap2=1.0):
-    """g(s, V) under wear law ``law`` in Pa, with s = |f_r| = cot(theta).
-
-    The recession speed (:func:`replicate.abrasion.wear_speed`) divided by k Vz^(2q-1)
-    sin(theta): the axial rate of the profile per unit of k Vz^(2q-1). Eq. (7):
-    sigma_n(V sin theta) (1 + mu s); sliding: ``ratio`` sigma_n(V sin theta) s, with ``ratio``
-    the factor c(V) of :func:`replicate.abrasion.sliding_ratio`. ``cap2`` < 1 bounds sin^2
-    theta in sigma_n (``load="false-nose"``). Scalars or arrays.
-    """
+    """g(s, V) in Pa under wear law ``law``, s = |f_r| = cot(theta): the axial rate of the
+    profile per unit of k Vz^(2q-1) (:func:`replicate.abrasion.wear_speed` with (1, s)); ``ratio``
+    is the sliding law's c(V), ``cap2`` < 1 bounds sin^2 theta (``load="false-nose"``)."""
     sin2 = 1.0 / (1.0 + s * s)
     if cap2 < 1.0:
         sin2 = np.minimum(sin2, cap2)
@@ -133,13 +127,9 @@ def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min, cap2=1.0):
     """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
 
     The maximum of g (:func:`wear_load`) over [p-, p+] where p- <= p+, the minimum over
-    [p+, p-] where p- > p+. Under Eq. (7) with mu = 0, g decreases in s = |p|. Otherwise g may
-    rise from s = 0 to a local maximum at ``s_max``, fall to a local minimum at ``s_min`` and
-    rise again (Eq. (7) with friction, which grows with s; the sliding law above
-    V = sqrt(8 A / C), below which it only rises), so the extremes over a range of |p| lie at
-    its ends or at ``s_max`` / ``s_min`` clipped to it (:func:`load_extrema` gives both, 0 where
-    g has no interior extremum). The false-nose bound ``cap2`` makes g flat below the cap's
-    slope, which keeps it non-increasing in the first case.
+    [p+, p-] otherwise. Under Eq. (7) with mu = 0 g decreases in s = |p|; otherwise the extremes
+    lie at the ends or at the interior extremes ``s_max`` / ``s_min`` (:func:`load_extrema`)
+    clipped to the range.
     """
     a, b = abs(pm), abs(pp)
     s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
@@ -172,11 +162,8 @@ def load_extrema(
 ):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
-    For 0 <= V <= v_max (m/s) and g of wear law ``law`` (:func:`wear_load`; the sliding law's
-    factor c(V) does not move its extremes). Found on a grid of ``resolution`` angles arctan(s)
-    in [0, pi/2) (g is flat at its extremes, so the grid error in g is second order). Where g
-    has no interior extremum both are 0; under Eq. (7) with no friction, g decreases and the
-    table is (0, inf). ``cap2``: the false-nose bound of :func:`wear_load`.
+    For 0 <= V <= v_max (m/s), g of :func:`wear_load`, found on ``resolution`` angles arctan(s)
+    in [0, pi/2); 0 where g has none, (0, inf) under Eq. (7) without friction (g decreases).
     """
     v = np.linspace(0.0, v_max, samples)
     if friction == 0 and law == PAPER:
@@ -196,12 +183,9 @@ def load_extrema(
 
 @njit(cache=True)
 def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
-    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition.
-
-    From max |d sin(theta)/ds| = 0.385, max |d sin^2(theta)/ds| = 0.650,
-    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5. For the sliding law,
-    g = ratio s sigma_n and |dg/ds| <= ratio (|sigma_n| + s |d sigma_n/ds|).
-    """
+    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition: from
+    max |d sin/ds| = 0.385, max |d sin^2/ds| = 0.650, max s |d sin/ds| = 0.385 and
+    max s |d sin^2/ds| = 0.5 (sliding: |dg/ds| <= ratio (|sigma_n| + s |d sigma_n/ds|))."""
     bv, cv2 = B * v, C * v * v
     if law == SLIDING:
         return ratio * (A + 1.385 * bv + 1.5 * cv2)
@@ -227,12 +211,9 @@ class Grid(NamedTuple):
 
 @njit(cache=True)
 def polyline_force(f, dr, v, A, B, C, mu, cap2=1.0):
-    """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N.
-
-    Each cell k has the constant slope s = |f_{k+1} - f_k| / dr, so its axial force is
-    pi (r_{k+1}^2 - r_k^2) sigma_n(V sin theta) (1 + mu s) exactly (``v`` in m/s, A in Pa, B in
-    Pa s/m, C in kg/m^3). The sliding law uses it: there the nodal load is not the force density.
-    """
+    """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N:
+    cell k, of constant slope s, carries pi (r_{k+1}^2 - r_k^2) sigma_n(V sin theta) (1 + mu s)
+    exactly (the sliding law's force, where the nodal load is not the force density)."""
     force = 0.0
     for j in range(f.size - 1):
         s = abs(f[j + 1] - f[j]) / dr
@@ -244,11 +225,9 @@ def polyline_force(f, dr, v, A, B, C, mu, cap2=1.0):
 def _rates(body, model, v, z, f, pm, pp, load):
     """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa).
 
-    Eqs. (19)-(20) and (18) on the radial grid: F = sum_k w_k g_k and m = m0 - rho sum_k w_k
-    (f_k - f0_k), exact for the piecewise-linear interpolants (so the mass obeys Eq. (4)).
-    Under the sliding law ``load`` holds its g, which is not the axial force density, and F is
-    :func:`polyline_force`. In Forrestal's crater (displacement ``z`` in
-    m below ``model.crater_depth``) F and the load are scaled by :func:`crater_factor`.
+    Eqs. (18)-(20) on the grid: F = sum_k w_k g_k (sliding law: :func:`polyline_force`) and
+    m = m0 - rho sum_k w_k (f_k - f0_k); in the crater (``z`` below ``model.crater_depth``) F and
+    the load are scaled by :func:`crater_factor`.
     """
     A, B, C, mu, w = model.A, model.B, model.C, model.mu, body.weights
     cap2 = model.sin_cap * model.sin_cap
@@ -284,9 +263,7 @@ def run(body, model, control, v0):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
 
     ``body`` is a :class:`Grid`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
-    :mod:`replicate.stepping`. With ``control.record`` False only the first and the last history
-    rows are kept.
+    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s.
     """
     k, q, dr = model.k, model.q, body.dr
     n = body.f0.size
