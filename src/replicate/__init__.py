@@ -1,15 +1,9 @@
 """replicate: an open replication of an abrasion model for ogive-nose projectiles in concrete.
 
-The paper's Eqs. (1)-(6) live in :mod:`replicate.laws`, the abrasion velocity Eqs. (7)/(13) in
-:mod:`replicate.abrasion`, the forcing function Eq. (17) in :mod:`replicate.forcing`, the
-projectile geometry in :mod:`replicate.geometry`, the nose contour with its mass and force
-(Eqs. (18)-(20)) and its diagnostics in :mod:`replicate.contour`, the numerical procedure
-Eqs. (8)-(22) in :mod:`replicate.procedure` (one module per scheme in :mod:`replicate.schemes`),
-closed-form depths (rigid, Forrestal, Li and Chen) in :mod:`replicate.closed_form`, depths for a
-table of the user's own shots in :mod:`replicate.predict`, a nose plot in :mod:`replicate.plot`,
-the paper's two cases in :mod:`replicate.cases` and the data tables in :mod:`replicate.data`. Everything is SI: m, kg, s,
-Pa. The book's own analyses and figures are not part of the package: they live beside the
-chapters, in ``book/analysis``.
+The reusable solver, SI throughout (m, kg, s, Pa): the model objects, the laws Eqs. (1)-(7),
+(13), (17), the closed forms, :func:`simulate` and :func:`sweep` (:mod:`replicate.procedure`,
+schemes in :mod:`replicate.schemes`), :func:`predict`, convergence, data and the command line.
+The book's own analyses live beside the chapters, in ``book/analysis``.
 """
 
 from .cases import case

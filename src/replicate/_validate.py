@@ -27,19 +27,8 @@ def finite(
     le: float | None = None,
     unit: str = "",
 ) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` naming the parameter and the allowed range.
-
-    Parameters
-    ----------
-    name : str
-        Parameter name used in the message.
-    value : real
-        The value to check.
-    gt, ge, le : float, optional
-        Strict lower, inclusive lower and inclusive upper bounds.
-    unit : str
-        Unit shown in the message (for example ``"m/s"``).
-    """
+    """Return ``value`` as a float, or raise naming the parameter ``name``, the value and the
+    allowed range: bounds ``gt`` (strict), ``ge``, ``le``, in ``unit`` (for the message)."""
     bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
     allowed = (
         "a finite number"
@@ -114,19 +103,14 @@ def instance(name: str, value, cls: type):
     return value
 
 
-#: Largest striking or projectile velocity the package accepts, in m/s (the paper's range ends
-#: at 1.6 km/s; beyond a few km/s penetration becomes hydrodynamic and none of its laws hold).
+#: Largest velocity the package accepts, in m/s (beyond a few km/s penetration is hydrodynamic).
 V_MAX = 5000.0
 
 
 def physical(name: str, value, lo: float, hi: float, unit: str) -> float:
-    """Return ``value`` as a float if it lies in [lo, hi] ``unit``, else raise ``ValueError``.
-
-    Values outside the range are taken for unit slips: the message names the parameter, the
-    value, the range, the unit the package works in and, where a power of 1000 would bring the
-    value into range, that value ("strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa;
-    did you mean 6.3e+07?").
-    """
+    """Return ``value`` as a float if it lies in [lo, hi] ``unit``, else raise ``ValueError``
+    taking it for a unit slip: "strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa; did
+    you mean 6.3e+07?" (the hint where a power of 1000 brings it into range)."""
     x = finite(name, value, unit=unit)
     if lo <= x <= hi:
         return x

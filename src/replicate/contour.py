@@ -1,12 +1,8 @@
 """The nose contour and its diagnostics: where a contour stops representing a solid nose.
 
-A contour is a polyline of radii ``r`` and axial positions ``h`` (m, ``h`` from the original tip
-towards the tail) from the tip (index 0) to the shank junction (last index). It represents a
-solid of revolution only if it is *unfolded*: ``h`` never decreases along it and no point lies
-off the body (r < 0 or r above the junction radius, which is the shank radius a). A folded
-contour has segments of negative frustum volume (Eq. (18) then counts negative mass) and of
-negative axial force (Eq. (19): thrust). :func:`folded` is what the paper scheme's kernel checks
-after every step; :class:`Nose` gives the same diagnostics point by point for tables and figures.
+A polyline of radii ``r`` and axial positions ``h`` (m, from the original tip towards the tail),
+tip first, junction last, is a solid of revolution only if unfolded: ``h`` never decreases and
+0 <= r <= the junction radius; otherwise Eq. (18) counts negative mass and Eq. (19) thrust.
 """
 
 from __future__ import annotations
@@ -32,9 +28,8 @@ def folded(r, h, radius):
 def volume_and_force(sigma, r, h, mu):
     """Eqs. (18)-(20) in one pass over the segments: volume of the frustums (m^3) and axial force (N).
 
-    Eq. (18) fixed: segment j holds (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j) of
-    volume (times rho_p, mass); Eq. (19): df_j = (pi/2)(sigma_{j+1} + sigma_j)(r_{j+1}^2 - r_j^2
-    + 2 mu r_j (h_{j+1} - h_j)), with the nodal normal stresses ``sigma`` in Pa and friction ``mu``.
+    Eq. (18) fixed: (pi/3)(r_j^2 + r_j r_{j+1} + r_{j+1}^2)(h_{j+1} - h_j); Eq. (19):
+    (pi/2)(sigma_{j+1} + sigma_j)(r_{j+1}^2 - r_j^2 + 2 mu r_j (h_{j+1} - h_j)), ``sigma`` in Pa.
     """
     volume, force = 0.0, 0.0
     for j in range(r.size - 1):
@@ -46,24 +41,17 @@ def volume_and_force(sigma, r, h, mu):
 
 @dataclass(frozen=True)
 class Nose:
-    """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m.
-
-    ``h`` is measured from the original tip towards the tail; the last point is the junction with
-    the shank (r = a, or less where the paper scheme's junction moves inward).
-    """
+    """A nose contour from the tip to the shank junction: radii ``r`` and axial positions ``h`` in m
+    (the module docstring's frame)."""
 
     r: np.ndarray
     h: np.ndarray
 
     @property
     def front(self) -> float:
-        """Axial position in m of the foremost point of nose material, measured like ``h``.
-
-        That is the last point on the axis before the first point off it (the tip, h = f(0), for
-        the default scheme). Nodes of the paper scheme that sit on the axis in front of it form a
-        zero-radius needle that holds no material, so they do not count; a contour with no point
-        off the axis has its front at the junction.
-        """
+        """Axial position in m of the foremost point of nose material: the last point on the axis
+        before the first one off it (a zero-radius needle in front holds no material); the
+        junction if no point is off the axis."""
         off_axis = np.flatnonzero(self.r > 0)
         return float(self.h[max(off_axis[0] - 1, 0)] if off_axis.size else self.h[-1])
 
@@ -74,8 +62,7 @@ class Nose:
 
     @property
     def volume(self) -> float:
-        """Volume in m^3 of the solid of revolution under the contour (Eq. (18), fixed, without
-        rho_p), from the tip to the junction."""
+        """Volume in m^3 of the solid under the contour (Eq. (18), fixed, without rho_p)."""
         r, h = np.asarray(self.r, float), np.asarray(self.h, float)
         return float(volume_and_force(np.zeros(r.size), r, h, 0.0)[0])
 
@@ -106,9 +93,7 @@ class Nose:
 
     def sawtooth(self, last: int = 20, order: int = 1) -> int:
         """Sign changes of the radius differences of ``order`` over the ``last`` segments before
-        the junction: 0 on a smooth nose, about ``last - order`` on an odd-even pattern (order 1:
-        the radius zigzags; order 2: it rises in a staircase of alternately long and short steps).
-        """
+        the junction: 0 on a smooth nose, about ``last - order`` on an odd-even pattern."""
         d = np.diff(np.asarray(self.r, float)[-last - 1 :], n=order)
         return int(np.count_nonzero(d[1:] * d[:-1] < 0.0))
 

@@ -8,18 +8,8 @@ import numpy as np
 def plot_nose(result, ax=None):
     """Draw the initial and final nose contours of ``result``, mirrored about the axis, in mm.
 
-    Parameters
-    ----------
-    result : Result
-        Of :func:`replicate.simulate`.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw on; by default a new figure's.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-        With the axial position h from the original tip (mm) on x and the radius (mm) on y, equal
-        scales, and a legend.
+    On ``ax`` (default: a new figure's), which it returns: h from the original tip on x, r on y,
+    equal scales, with a legend.
     """
     from .procedure import Result
 

@@ -57,10 +57,9 @@ class Numerics:
     Parameters
     ----------
     dt : float or None
-        Largest time step Delta t in s; None takes the scheme's default, :data:`DEFAULT_DT`,
-        capped at its ``dt_fraction`` of the rigid penetration time. A ``dt`` above that fraction
-        is refused. The default scheme also keeps the front's CFL number below its option
-        ``cfl``; the paper scheme uses ``dt`` throughout (Eq. (22)). No step ends past ``t_max``.
+        Largest time step Delta t in s, at most the scheme's ``dt_fraction`` of the rigid
+        penetration time; None: the scheme's default (:data:`DEFAULT_DT`) capped there. The
+        default scheme also keeps its CFL number below ``cfl``.
     nodes : int
         Number of cells on the nose (radial cells for ``godunov``, contour segments for
         ``paper``), 4 <= nodes <= :data:`MAX_NODES`.
@@ -264,20 +263,16 @@ def simulate(
     numerics : Numerics, optional
         Time step, cells, limits; the defaults if None.
     law : {"paper", "sliding"}
-        The local wear law (:data:`LAWS`): Eq. (7), or recession proportional to the sliding
-        work sigma_n Vt, with the intact nose losing mass at Eq. (4)'s rate.
+        The local wear law (:data:`LAWS`, :mod:`replicate.abrasion`).
     crater : bool
-        Forrestal's entry phase: while the displacement is below 4a the resisting force is
-        c z, c chosen so that it meets the intact rigid nose's tunnel force at z = 4a with the
-        velocity V1 there (:func:`crater_slope`); the nose load, and so the abrasion, is scaled
-        by the same factor. Its rigid limit is :func:`replicate.forrestal_depth`.
+        Forrestal's entry phase: the resisting force, and with it the nose load, grows as c z
+        over the first 4a (:func:`crater_slope`); its rigid limit is
+        :func:`replicate.forrestal_depth`.
     load : {"paper", "false-nose"}
         Eq. (17) as printed, or its false-nose bound (:data:`LOADS`, :func:`false_nose_sin`).
     **options
-        The scheme's own options (its ``options``): ``tip`` (paper: "mirror", "one-sided",
-        "remesh"), ``junction`` (paper: "printed", "pinned", "loaded"), ``integrator``
-        (godunov: "midpoint", "euler") and ``cfl`` (godunov, 0 < cfl <= 1). An option the
-        scheme does not declare is refused.
+        The scheme's own options: ``tip``, ``junction`` (paper), ``integrator``, ``cfl``
+        (godunov; :mod:`replicate.schemes`). An option the scheme does not declare is refused.
 
     Returns
     -------
@@ -477,10 +472,8 @@ def _batch(
 
 
 def _time_step(method, model, projectile, forcing, numerics, vs) -> float:
-    """The largest step in s of the run at ``vs`` m/s: ``numerics.dt`` checked (at most
-    ``method.dt_fraction`` of the rigid penetration time), or the default capped there. Refuses
-    a run whose estimated work (steps from dt, the CFL condition at Vs and the rigid
-    penetration time, times the nodes) exceeds :data:`MAX_WORK`."""
+    """The largest step in s at ``vs`` m/s: ``numerics.dt`` (at most ``method.dt_fraction`` of the
+    rigid penetration time) or the default capped there; refuses more work than :data:`MAX_WORK`."""
     duration = rigid_duration(projectile, forcing, vs)
     limit = method.dt_fraction * duration
     if numerics.dt is not None and numerics.dt > limit:

@@ -19,29 +19,11 @@ class Scheme:
     """Base class of the schemes of :data:`replicate.schemes.SCHEMES`.
 
     A subclass declares the class attributes below, prepares its kernel's body in ``__init__``
-    (after calling this one) and runs the kernel in :meth:`run`. :func:`replicate.simulate`
-    builds one instance per batch of striking velocities.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    nodes : int
-        Number of cells on the nose (:class:`replicate.Numerics`).
-    forcing : Forcing
-        Eq. (17) coefficients.
-    model : replicate.stepping.Model
-        The model constants (friction, wear law, load bound), already checked.
-    v_max : float
-        The largest striking velocity of the batch in m/s.
-    **options
-        The scheme's own options (:attr:`options`); one it does not declare is refused.
-
-    Attributes
-    ----------
-    settings : dict
-        The options after checking, with the defaults filled in.
-    nose_initial : Nose
-        The intact contour (set by the subclass).
+    (after calling this one) and runs the kernel in :meth:`run`; :func:`replicate.simulate`
+    builds one per batch of striking velocities (``v_max`` the largest, in m/s) with the checked
+    ``model`` (:class:`replicate.stepping.Model`) and the scheme's own ``options``, a name it
+    does not declare refused. It sets ``settings`` (the options checked, defaults filled in)
+    and ``nose_initial`` (the intact :class:`replicate.Nose`).
     """
 
     #: The name under which :func:`replicate.simulate` finds the scheme.

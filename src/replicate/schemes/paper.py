@@ -53,8 +53,8 @@ MIRROR, ONE_SIDED, REMESH = range(3)
 #: :data:`LOADED`; the first is the default.
 JUNCTIONS = ("printed", "pinned", "loaded")
 PRINTED, PINNED, LOADED = range(3)
-#: A run of the printed junction carries a warning when the exposed, unloaded annulus of the
-#: shank face exceeds this fraction of its area (about that fraction of the static load A pi a^2).
+#: A printed-junction run carries a warning when the exposed, unloaded shank face exceeds this
+#: fraction of its area.
 EXPOSED_FACE = 0.01
 #: A run carries a warning when the intact contour's discrete nose factor (Eq. (19)'s C V^2 part
 #: with the node angles of Eq. (11)) misses the exact N* by more than this fraction (the depth
@@ -67,21 +67,9 @@ REMESH_EVERY = 10
 
 
 class Contour:
-    """The initial node contour of the paper's scheme.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    nodes : int
-        Number of segments J; nodes j = 0 (tip) .. J (shank junction).
-
-    Attributes
-    ----------
-    r, h : ndarray, shape (J+1,)
-        Node radius and axial position in m.
-    shank_mass : float
-        m0 minus the frustum mass of the initial contour, in kg, so that Eq. (18) gives m0 at t = 0.
-    """
+    """The initial contour of ``nodes`` segments J: node radii ``r`` and axial positions ``h`` in m,
+    j = 0 (tip) .. J (junction), and ``shank_mass``, m0 minus the contour's frustum mass in kg (so
+    that Eq. (18) gives m0 at t = 0)."""
 
     def __init__(self, projectile: Projectile, nodes: int):
         self.h = np.linspace(0.0, projectile.nose_length, nodes + 1)
@@ -128,14 +116,10 @@ def node_angles(r, h, tip: int = MIRROR):
 
 @njit(cache=True)
 def tip_recession(kv_dt, sigma, sin_theta, cos_theta, mu, law, ratio):
-    """How far in m the tip node on the axis moves back in one step under the "remesh" rule.
-
-    The first segment, moved along its normal by v_a dt (:func:`replicate.abrasion.wear_speed`
-    at the tip's one-sided angle theta, load ``sigma`` in Pa, ``kv_dt`` = k Vz^(2q-1) dt), meets
-    the axis v_a dt / sin(theta) further back; that is the homogeneity of ``wear_speed`` with
-    (1, cot theta). A first segment along the axis (sin theta = 0) gives infinity, which the
-    kernel clips at the next node.
-    """
+    """How far in m the tip node moves back along the axis in one step under the "remesh" rule:
+    the first segment, moved along its normal by v_a dt (:func:`replicate.abrasion.wear_speed`,
+    ``kv_dt`` = k Vz^(2q-1) dt, ``sigma`` in Pa), meets the axis v_a dt / sin(theta) further back
+    (infinity for sin theta = 0, which the kernel clips at the next node)."""
     if sin_theta <= 0.0:
         return np.inf
     return wear_speed(kv_dt, sigma, 1.0, cos_theta / sin_theta, mu, law, ratio)
@@ -143,12 +127,8 @@ def tip_recession(kv_dt, sigma, sin_theta, cos_theta, mu, law, ratio):
 
 @njit(cache=True)
 def remesh(r, h, arc, target):
-    """Redistribute the nodes of the contour (``r``, ``h`` in m) evenly by arc length, in place.
-
-    The tip (first) and junction (last) nodes stay; every other node is put on the old polyline
-    at its share of the arc length, so the new contour is inscribed in the old one. ``arc`` and
-    ``target`` are work arrays of the same size.
-    """
+    """Redistribute the nodes of the contour (``r``, ``h`` in m) evenly by arc length along the old
+    polyline, in place; tip and junction stay. ``arc`` and ``target`` are work arrays."""
     n = r.size
     arc[0] = 0.0
     for j in range(1, n):
@@ -169,14 +149,10 @@ def frustum_volume(r, h) -> float:
 
 @njit(cache=True)
 def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
-    """The reason the paper scheme can no longer represent the penetration, or RUNNING.
-
-    After a step: the contour folded (:func:`replicate.contour.folded`, radii bounded by the
-    junction's, which is at most a), the resisting force not positive while the projectile
-    moves (thrust), the mass grown by more than ``mass_tolerance`` kg, or every node but the
-    junction within ``COLLAPSED`` of the axis while the projectile moves (the nose has
-    collapsed into a flat face). ``radius`` is the shank radius a in m.
-    """
+    """The reason the paper scheme can no longer represent the penetration, or RUNNING: after a
+    step, the contour folded (:func:`replicate.contour.folded`), thrust while moving, a mass gain
+    above ``mass_tolerance`` kg, or every node but the junction within :data:`COLLAPSED` of the
+    axis while moving. ``radius`` is the shank radius a in m."""
     if folded(r, h, min(r[-1], radius)):
         return FOLDED
     if v > 0.0 and force <= 0.0:
