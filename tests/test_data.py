@@ -313,7 +313,9 @@ def test_describe_and_schema():
         "mass_loss": 0,
     }
     assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
-    s = data.schema("shots").set_index("field")
+    from analysis.data_appendix import schema  # the data appendix's table
+
+    s = schema("shots").set_index("field")
     assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
     assert (
         s.loc["penetration_depth_mm", "unit"] == "mm"

@@ -171,7 +171,7 @@ def _check_unit(table: str, fld: dict) -> None:
         )
 
 
-def _loaded_name(fld: dict) -> str:
+def loaded_name(fld: dict) -> str:
     """The column's name once loaded: :data:`_RENAME`, or the unit suffix made SI."""
     name, unit = fld["name"], fld.get("unit", "1")
     if name in _RENAME or unit not in UNITS or UNITS[unit][1] == 1.0:
@@ -283,7 +283,7 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
             out[fld["name"]] = pd.Series(values, dtype="float64")
         else:
             out[fld["name"]] = pd.Series(["" if v is None else str(v) for v in cells], dtype=str)
-    frame = pd.DataFrame(out).rename(columns={f["name"]: _loaded_name(f) for f in fields})
+    frame = pd.DataFrame(out).rename(columns={f["name"]: loaded_name(f) for f in fields})
     if name == "shots" and set(_SHOTS_ORDER) - set(frame.columns):
         raise ValueError(
             f"{DESCRIPTOR} resource shots: no field loads as "
@@ -318,10 +318,6 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
     return {n: len(t) for n, t in tables.items()}
 
 
-def _fmt(value) -> str:
-    return format(value, ".12g") if isinstance(value, float) else str(value)
-
-
 def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
     """The tables of ``data_dir`` (validated first), one row each: ``name``, ``path``, ``title``,
     ``rows``, ``columns``, ``description`` and ``sources`` (titles with commit and sha256, joined
@@ -339,37 +335,5 @@ def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
             "name": n, "path": res["path"], "title": res.get("title", ""), "rows": counts[n],
             "columns": len(res["schema"]["fields"]), "description": res.get("description", ""),
             "sources": " | ".join(sources),
-        })  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-def schema(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
-    """The fields of table ``name``, one row per CSV column: ``field``, ``loaded_as`` (its name
-    in :func:`load`), ``type``, ``unit``, ``loaded_unit`` (SI), ``required``, ``constraints``
-    (text) and ``description``."""
-    rows = []
-    for fld in resource(read_descriptor(data_dir), name)["schema"]["fields"]:
-        cons = dict(fld.get("constraints", {}))
-        required = bool(cons.pop("required", False))
-        text = []
-        for k, v in cons.items():
-            if k == "enum":
-                shown = (
-                    ", ".join(map(_fmt, v))
-                    if len(v) <= 6
-                    else f"{len(v)} values (see datapackage.json)"
-                )
-                text.append(f"one of {shown}")
-            elif k == "unique":
-                text.append("unique")
-            elif k != "pattern" or "vocabulary" not in fld:  # such a pattern restates the tags
-                text.append(f"{k} {_fmt(v)}")
-        if "vocabulary" in fld:
-            text.append("tags: " + ", ".join(v["value"] for v in fld["vocabulary"]))
-        unit = fld.get("unit", "")
-        rows.append({
-            "field": fld["name"], "loaded_as": _loaded_name(fld), "type": fld["type"],
-            "unit": unit, "loaded_unit": UNITS.get(unit, (unit,))[0], "required": required,
-            "constraints": "; ".join(text), "description": fld.get("description", ""),
         })  # fmt: skip
     return pd.DataFrame(rows)

@@ -156,10 +156,10 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                 f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
-    from .data import _loaded_name  # data imports this module
+    from .data import loaded_name  # data imports this module
 
     for name in ("shots", "cases"):
-        csv_name = {_loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
+        csv_name = {loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
         columns = {p: csv_name[k] for p, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)}
         for i, row in tables[name].iterrows():
             if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):

@@ -1,10 +1,13 @@
-"""The appendix on data: the second transcription against the compilation, quantity by quantity."""
+"""The data appendix's tables: the schema of a table, and the second transcription against the
+compilation, quantity by quantity."""
 
 from __future__ import annotations
 
 import math
 
 import pandas as pd
+
+from replicate import data
 
 
 def compare_transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> pd.DataFrame:
@@ -56,4 +59,40 @@ def compare_transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> pd.DataFrame
                 "transcription": ", ".join(f"{v:.6g}" for v in sorted(set(a.round(9)))),
                 "compilation": ", ".join(f"{v:.6g}" for v in sorted(set(b.round(9)))),
             })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def _fmt(value) -> str:
+    return format(value, ".12g") if isinstance(value, float) else str(value)
+
+
+def schema(name: str, data_dir=None) -> pd.DataFrame:
+    """The fields of table ``name``, one row per CSV column: ``field``, ``loaded_as`` (its name
+    in :func:`replicate.data.load`), ``type``, ``unit``, ``loaded_unit`` (SI), ``required``, ``constraints``
+    (text) and ``description``."""
+    rows = []
+    for fld in data.resource(data.read_descriptor(data_dir), name)["schema"]["fields"]:
+        cons = dict(fld.get("constraints", {}))
+        required = bool(cons.pop("required", False))
+        text = []
+        for k, v in cons.items():
+            if k == "enum":
+                shown = (
+                    ", ".join(map(_fmt, v))
+                    if len(v) <= 6
+                    else f"{len(v)} values (see datapackage.json)"
+                )
+                text.append(f"one of {shown}")
+            elif k == "unique":
+                text.append("unique")
+            elif k != "pattern" or "vocabulary" not in fld:  # such a pattern restates the tags
+                text.append(f"{k} {_fmt(v)}")
+        if "vocabulary" in fld:
+            text.append("tags: " + ", ".join(v["value"] for v in fld["vocabulary"]))
+        unit = fld.get("unit", "")
+        rows.append({
+            "field": fld["name"], "loaded_as": data.loaded_name(fld), "type": fld["type"],
+            "unit": unit, "loaded_unit": data.UNITS.get(unit, (unit,))[0], "required": required,
+            "constraints": "; ".join(text), "description": fld.get("description", ""),
+        })  # fmt: skip
     return pd.DataFrame(rows)
