@@ -27,22 +27,10 @@ import pandas as pd
 
 from . import __version__, data
 from . import _validate as check
+from . import predict as pr
 from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
-from .predict import (
-    MASS_TESTED_MAX,
-    MODELS,
-    MOH_BAND,
-    OPTIONAL,
-    PRESETS,
-    REQUIRED,
-    S_FIT_FC_MPA,
-    V_TESTED_MAX,
-    RangeWarning,
-    error_summary,
-    predict,
-)
 from .procedure import LAWS, LOADS, MAX_RUNS, SCHEMES, Numerics, simulate, sweep
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes.base import Range
@@ -130,8 +118,8 @@ INPUTS = {
 }
 #: Values taken where a projectile input is not given (predict's defaults, in the options' units).
 DEFAULTS = {
-    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
-    "yield_mpa": OPTIONAL["yield_MPa"][1],
+    "projectile_density_kg_m3": pr.OPTIONAL["projectile_density_kg_m3"][1],
+    "yield_mpa": pr.OPTIONAL["yield_MPa"][1],
     "tip_radius_mm": 0.0,
 }
 #: Keyword options of replicate.simulate (its own defaults apply where one is not given).
@@ -313,13 +301,13 @@ def _predict(args: argparse.Namespace) -> int:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise ValueError(f"{str(path)!r} is not a readable CSV: {exc}") from None
-    default = inspect.signature(predict).parameters["models"].default
+    default = inspect.signature(pr.predict).parameters["models"].default
     models = [m.strip() for m in args.models.split(",")] if args.models else list(default)
-    if any(MODELS[m][1] for m in models if m in MODELS):
+    if any(pr.MODELS[m][1] for m in models if m in pr.MODELS):
         _announce_compile("godunov")
-    table = predict(shots, models, preset=None if args.preset == "none" else args.preset)
+    table = pr.predict(shots, models, preset=None if args.preset == "none" else args.preset)
     _write(table.to_csv(index=False), out, len(table))
-    summary = error_summary(table)
+    summary = pr.error_summary(table)
     stream = sys.stdout if out is not None else sys.stderr
     if len(summary):
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
@@ -354,15 +342,12 @@ def _data(args: argparse.Namespace) -> int:
 
 _PREDICT = (
     "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
-    f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}; "
-    "optional id, depth_mm (measured: prints the errors), moh (missing: the band "
-    f"{MOH_BAND[0]:g}-{MOH_BAND[1]:g}, both ends reported), yield_MPa (missing: "
-    f"{OPTIONAL['yield_MPa'][1]:g}, the paper's 4340 Rc 45), projectile_density_kg_m3 (missing: "
-    f"{OPTIONAL['projectile_density_kg_m3'][1]:g}, steel). Other columns are carried through. "
-    f"Warnings where f_c is outside {S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa (where "
-    f"Forrestal's S was fitted), Moh is unknown, the velocity is above {V_TESTED_MAX:g} m/s (the "
-    f"fastest test the book compares with) or the mass above {MASS_TESTED_MAX:g} kg (where the "
-    "book finds every model too shallow)."
+    f"same numbers from Python). Columns, units in their names: required {', '.join(pr.REQUIRED)}"
+    "; optional id, depth_mm (measured: prints the errors), moh (missing: the band "
+    f"{pr.MOH_BAND[0]:g}-{pr.MOH_BAND[1]:g}, both ends reported), yield_MPa (missing: "
+    f"{pr.OPTIONAL['yield_MPa'][1]:g}), projectile_density_kg_m3 (missing: "
+    f"{pr.OPTIONAL['projectile_density_kg_m3'][1]:g}). Other columns are carried through. "
+    "Warnings name the inputs outside the range where a model was fitted or tested."
 )
 
 
@@ -396,13 +381,13 @@ def build_parser() -> argparse.ArgumentParser:
     simulate_p.add_argument("--history", action="store_true", help="with --json: histories")
     sweep_p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list")
     sweep_p.add_argument("--out", help="file to write (default: standard output)")
-    models = ",".join(inspect.signature(predict).parameters["models"].default)
+    models = ",".join(inspect.signature(pr.predict).parameters["models"].default)
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
         description=textwrap.fill(_PREDICT, width=79),
         epilog="models:\n"
-        + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
+        + "".join(f"  {k:<16} {d}\n" for k, (d, _) in pr.MODELS.items())
         + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
         "--models forrestal,li_chen",
         **raw,
@@ -412,7 +397,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--models", help=f"comma-separated (default {models})")
     p.add_argument(
         "--preset",
-        choices=[*PRESETS, "none"],
+        choices=[*pr.PRESETS, "none"],
         default="design",
         help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
     )
@@ -447,7 +432,7 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in argv  # accepted anywhere on the line, not only before the subcommand
     try:
         with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", RangeWarning)
+            warnings.simplefilter("always", pr.RangeWarning)
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
             status = args.func(args)
         for w in caught:

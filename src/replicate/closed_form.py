@@ -114,27 +114,11 @@ def forrestal_depth(
 ):
     """Forrestal's closed-form depth (refs. [5], [6]): a crater of depth 4a, then a tunnel, in m.
 
-    P = m / (2 pi a^2 rho_t N*) ln(1 + N* rho_t V1^2 / (S f_c)) + 4a, with V1 the velocity at the
-    end of the crater (:func:`crater_exit_velocity`). It uses only m, a, N*, S f_c and rho_t:
-    give a :class:`Projectile` or its ``mass`` (kg), ``diameter`` (m) and ``crh``; a ``forcing``,
-    a :class:`Target` or its ``strength`` f_c (Pa) and ``density`` rho_t (kg/m^3).
-
-    Parameters
-    ----------
-    projectile, target : Projectile, Target, optional
-    velocity : float or array
-        Striking velocity in m/s.
-    forcing : Forcing, optional
-        Use its A for S f_c and its C for rho_t (for example the paper's rounded A = 540 MPa);
-        by default Forrestal's recipe (:meth:`Forcing.forrestal`: S = 82.6 (f_c/1 MPa)^-0.544).
-    **quantities
-        ``mass``, ``diameter``, ``crh``, ``strength``, ``density`` in place of ``projectile`` and
-        ``target``, in kg, m, -, Pa and kg/m^3.
-
-    Notes
-    -----
-    Below the velocity at which V1 = 0 the projectile stops in the crater, where the force grows
-    linearly with depth (F = c z, c = pi a S f_c / 4): there P = Vs sqrt(m / c) <= 4a.
+    P = m / (2 pi a^2 rho_t N*) ln(1 + N* rho_t V1^2 / (S f_c)) + 4a, V1 the velocity at the end
+    of the crater (:func:`crater_exit_velocity`); P = Vs sqrt(m / c) <= 4a, c = pi a S f_c / 4,
+    where the projectile stops in the crater. ``velocity`` in m/s; a :class:`Projectile` or its
+    ``mass`` (kg), ``diameter`` (m), ``crh``; ``forcing`` (A for S f_c, C for rho_t), else
+    Forrestal's recipe of a :class:`Target` or of its ``strength`` (Pa) and ``density`` (kg/m^3).
 
     Examples
     --------

@@ -212,27 +212,11 @@ def _message(fname: str, error) -> str:
 def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
     """Load one table in SI units.
 
-    Parameters
-    ----------
-    name : {"shots", "cases", "paper_constants", "second_transcription", "mass_loss"}
-        The table (the file stem of its CSV).
-    data_dir : str or Path, optional
-        Folder with ``datapackage.json`` and the CSV files; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per data row, in SI units, the unit the suffix of the column name. Numbers are
-        ``float64``, required integers ``int64``, optional ones ``Int64``, strings ``str`` (``""``
-        if empty; ``flags`` are ``;``-separated).
-
-    Raises
-    ------
-    TypeError
-        If ``data_dir`` is not a path.
-    ValueError
-        If the name is unknown, or the table cannot be read or breaks its Table Schema (keys and
-        the project's own checks: :func:`validate`).
+    ``name`` is one of :data:`TABLES`, ``data_dir`` defaults to :data:`DATA_DIR`. One row per
+    data row, in SI units, the unit the suffix of the column name: ``float64``, integers
+    ``int64`` (optional ones ``Int64``), strings ``str`` (``""`` if empty). ``TypeError`` for a
+    ``data_dir`` that is no path; ``ValueError`` for an unknown name, or a table that cannot be
+    read or breaks its Table Schema (keys and the project's checks: :func:`validate`).
 
     Examples
     --------

@@ -35,15 +35,10 @@ def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
 def intact_integrals(projectile: Projectile, friction: float = 0.0) -> tuple[float, ...]:
     """Load integrals over the intact nose surface, in m^2: (J0, J1, J2, K0, K1, K2).
 
-    J_n = int sin^n(theta) (sin theta + mu cos theta) dS and K_n = int sin^n(theta) cos theta dS,
-    theta the angle between the surface tangent and the axis, dS = 2 pi r ds. With Eq. (17)
-    the axial force of Eqs. (19)-(20) on the intact nose at velocity V is
-    A J0 + B V J1 + C V^2 J2 (with mu = 0, J0 = pi a^2 and J2 = pi a^2 N*), and
-    int sigma_n cos theta dS = A K0 + B V K1 + C V^2 K2.
-
-    ``friction`` mu, 0 <= mu <= 1. The ogive (r = s cos(beta) - (s - a), theta = beta) and the
-    cap of a rounded tip (r = b sin(alpha), theta = pi/2 - alpha) are integrated by
-    Gauss-Legendre quadrature (:data:`QUADRATURE_POINTS` points).
+    J_n = int sin^n(theta) (sin theta + mu cos theta) dS and K_n = int sin^n(theta) cos theta dS
+    (friction mu): with Eq. (17) the axial force of Eqs. (19)-(20) on the intact nose is
+    A J0 + B V J1 + C V^2 J2, and int sigma_n cos theta dS = A K0 + B V K1 + C V^2 K2.
+    Gauss-Legendre quadrature on the ogive and on a rounded tip's cap.
     """
     check.instance("projectile", projectile, Projectile)
     mu = check.friction(friction)
@@ -86,15 +81,8 @@ def forrestal_s(strength: float) -> float:
 class Forcing:
     """Normal stress on the nose as a polynomial of the normal velocity, Eq. (17).
 
-    Parameters
-    ----------
-    A : float
-        Static term in Pa, within :data:`A_RANGE` (> 0, so that the projectile stops).
-    B : float
-        Linear term in Pa s/m (>= 0).
-    C : float
-        Quadratic (inertial) term in kg/m^3 (>= 0). B and C must keep the stress at 5 km/s
-        below :data:`STRESS_MAX`.
+    ``A`` in Pa within :data:`A_RANGE`, ``B`` >= 0 in Pa s/m, ``C`` >= 0 in kg/m^3, keeping the
+    stress at 5 km/s below :data:`STRESS_MAX`.
     """
 
     A: float

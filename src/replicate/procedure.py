@@ -308,15 +308,8 @@ def sweep(
 ) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
-    Parameters are those of :func:`simulate` (``sweep(case, velocities)`` too, and the same
-    keywords), with ``velocities_m_s`` an array of at most :data:`MAX_RUNS` velocities in m/s.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``, ``tip_recession_m``,
-        ``mass_loss`` (fraction), ``final_mass_kg``, ``nose_length_m``, ``duration_s``, ``steps``,
-        ``reason``, ``valid`` (see :class:`Result`).
+    Parameters as :func:`simulate`'s, ``velocities_m_s`` at most :data:`MAX_RUNS` velocities in
+    m/s. The columns are :meth:`Result.summary`'s.
     """
     bound = inspect.signature(simulate).bind(projectile, target, velocities_m_s, **kwargs)
     bound.apply_defaults()

@@ -44,26 +44,9 @@ INTEGRATORS = ("midpoint", "euler")
 
 
 class RadialGrid:
-    """Nodes, quadrature weights and the intact profile of the default scheme.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    nodes : int
-        Number of cells N on the radius [0, a].
-
-    Attributes
-    ----------
-    r : ndarray, shape (N+1,)
-        Node radii in m.
-    dr : float
-        Cell width in m.
-    weights : ndarray, shape (N+1,)
-        Weights w_k in m^2 with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
-        piecewise-linear interpolant of phi.
-    f0 : ndarray, shape (N+1,)
-        The intact ogive h = f0(r) in m.
-    """
+    """The default scheme's grid of ``nodes`` cells on [0, a]: radii ``r`` and width ``dr`` (m),
+    ``weights`` w_k (m^2) with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
+    piecewise-linear phi, and the intact profile ``f0`` (m)."""
 
     def __init__(self, projectile: Projectile, nodes: int):
         a = projectile.radius
@@ -236,18 +219,12 @@ def _rates(body, model, v, z, f, pm, pp, load):
     s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
     s_min = np.interp(v, body.tab_v, body.tab_min) if tabulated else np.inf
     force, volume = 0.0, 0.0
-    if model.law == PAPER:
-        for j in range(f.size):
-            load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, PAPER, 1.0, s_max, s_min, cap2)
-            force += w[j] * load[j]
-            volume += w[j] * (f[j] - body.f0[j])
-    else:
-        ratio = sliding_ratio(v, A, B, C, model.intact)
-        for j in range(f.size):
-            load[j] = godunov_flux(
-                pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min, cap2
-            )
-            volume += w[j] * (f[j] - body.f0[j])
+    ratio = 1.0 if model.law == PAPER else sliding_ratio(v, A, B, C, model.intact)
+    for j in range(f.size):
+        load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min, cap2)
+        force += w[j] * load[j]
+        volume += w[j] * (f[j] - body.f0[j])
+    if model.law != PAPER:  # the sliding law's load is not the force density
         force = polyline_force(f, body.dr, v, A, B, C, mu, cap2)
     if model.crater_depth > 0.0:
         factor = crater_factor(z, force, model.crater_depth, model.crater_slope)
