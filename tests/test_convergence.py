@@ -158,6 +158,8 @@ def test_default_error_adds_both_parameters():
             for p, e, st in (("dt", 1e-4, "asymptotic"), ("nodes", 3e-4, "converged"))
         ]
     )
-    out = cv.default_error(summary)
+    from analysis.convergence_study import default_error  # the procedure chapter's
+
+    out = default_error(summary)
     assert out["rel_error_bound"].iloc[0] == pytest.approx(4e-4)
     assert bool(out["asymptotic"].iloc[0])
