@@ -1,10 +1,5 @@
-"""The paper's two comparison cases (section 3), read from the data package's ``cases.csv``.
-
-Case 3: quartz-aggregate concrete (rho_t 2300 kg/m^3, f_c 63 MPa, Moh 7; A 540 MPa, C 2300 kg/m^3).
-Case 5: limestone-aggregate concrete (2320 kg/m^3, 58.4 MPa, Moh 3; A 530 MPa, C 2320 kg/m^3).
-Both with the 0.478 kg, 20.3 mm, CRH 3, L/D 10 projectile of 4340 Rc 45 steel (Y_p 1481 MPa,
-rho_p 7810 kg/m^3).
-"""
+"""The paper's two comparison cases (section 3: case 3, quartz aggregate; case 5, limestone),
+read from the data package's ``cases.csv``."""
 
 from __future__ import annotations
 

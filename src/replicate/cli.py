@@ -132,13 +132,11 @@ _EXAMPLES = """examples:
   python -m replicate {cmd} --case 3 {v}
   python -m replicate {cmd} --mass-kg 0.9 --diameter-mm 26.9 --length-mm 242 --crh 2 \\
       --fc-mpa 40 --target-density-kg-m3 2370 --moh 5 --crater {v}
-  python -m replicate {cmd} --input shot.toml {v}
-    (shot.toml: mass_kg = 0.9, diameter_mm = 26.9, ... : keys are the options' names)
+  python -m replicate {cmd} --input shot.toml {v}   (keys: the options' names, mass_kg = 0.9)
 
-Each scheme's own options (--tip, --junction for paper; --integrator, --cfl for godunov) are
-refused by the other scheme. Defaults: --projectile-density-kg-m3 {rho:g}
-(steel), --yield-mpa {y:g} (the paper's 4340 Rc 45), forcing from Forrestal's recipe A = S f_c,
-B = 0, C = target density; the other options take replicate.simulate's defaults.
+A scheme's own options are refused by the other. Defaults: --projectile-density-kg-m3 {rho:g},
+--yield-mpa {y:g}, forcing A = S f_c, B = 0, C = target density (Forrestal's recipe), and
+replicate.simulate's.
 """
 
 

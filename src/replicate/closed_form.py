@@ -57,15 +57,10 @@ def rigid_duration(projectile: Projectile, forcing: Forcing, velocity):
 def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):
     """Velocity V1 in m/s at the end of Forrestal's crater (refs. [5], [6]).
 
-    Over the crater of depth D the force grows linearly, F = c z, and meets the tunnel force
-    F0(V1) = f0 + f1 V1 + f2 V1^2 there (c D = F0(V1)); the crater takes the kinetic energy
-    m (Vs^2 - V1^2) / 2 = c D^2 / 2, so (m + D f2) V1^2 + D f1 V1 + D f0 - m Vs^2 = 0. V1 is its
-    positive root, 0 where it has none (the projectile stops in the crater). With the rigid
-    sharp nose, f0 = pi a^2 S f_c, f1 = 0, f2 = pi a^2 N* rho_t and D = 4a, this is Forrestal's
-    V1^2 = (m Vs^2 - 4 pi a^3 S f_c) / (m + 4 pi a^3 N* rho_t).
-
-    ``mass`` in kg, ``crater_depth`` D in m, ``f0``, ``f1``, ``f2`` in N, N s/m, N s^2/m^2,
-    ``velocity`` Vs in m/s.
+    Over the crater of depth D (m) the force F = c z meets the tunnel force
+    F0(V1) = f0 + f1 V1 + f2 V1^2 (N, N s/m, N s^2/m^2) and takes the kinetic energy
+    m (Vs^2 - V1^2) / 2 = c D^2 / 2: V1 is the positive root of
+    (m + D f2) V1^2 + D f1 V1 + D f0 - m Vs^2 = 0, or 0 (the projectile stops in the crater).
     """
     v = np.asarray(velocity, dtype=float)
     quad, lin, const = mass + crater_depth * f2, crater_depth * f1, crater_depth * f0 - mass * v * v

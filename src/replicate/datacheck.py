@@ -54,18 +54,7 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     refuses); ``paper_constants``' value is its paper_value converted; agreement between the
     tables (one case and key per set, the sets of the schemas are those of ``shots.csv``, each
     case's shots, the cases' constants, the mass-loss points' cases, the second transcription).
-
-    Parameters
-    ----------
-    desc : dict
-        The descriptor (``replicate.data.read_descriptor``).
-    tables : dict of str to pandas.DataFrame
-        Every table as loaded by ``replicate.data.load`` (SI units).
-
-    Returns
-    -------
-    list of str
-        Every problem, one line each; empty if none.
+    ``desc`` is the descriptor, ``tables`` every table loaded (SI); returns every problem.
     """
     res = {r["name"]: r for r in desc["resources"]}
     return (

@@ -44,32 +44,14 @@ def _in_range(name: str, value: float, lo: float, hi: float, unit: str, scales, 
 class Projectile:
     """A rigid ogive-nose projectile; only its nose abrades.
 
-    Parameters
-    ----------
-    mass : float
-        Initial total mass m0 in kg: more than the solid nose's, at most :data:`SOLID_MASS_MAX`
-        times the solid body's.
-    diameter : float
-        Shank diameter d = 2a in m, at most :data:`DIAMETER_MAX`.
-    crh : float
-        Caliber radius head psi: ogive radius s = psi d. From 0.5 (a hemisphere) to
-        :data:`CRH_MAX`.
-    length : float
-        Overall length L in m (tip to tail); must exceed the nose length and be at most
-        :data:`CALIBERS_MAX` diameters.
-    density : float
-        Density of the projectile steel rho_p in kg/m^3, within :data:`DENSITY_RANGE`.
-    yield_strength : float
-        Yield strength Y_p in Pa (enters Eq. (2)), within :data:`YIELD_RANGE`.
-    tip_radius : float
-        Radius b in m of the spherical cap that rounds the tip, 0 <= b < a; 0 (the default) is the
-        sharp ogive of the paper. Must be 0 for CRH 0.5 (the hemisphere is round already).
-
-    Raises
-    ------
-    ValueError
-        For a value out of range, naming the parameter, the value, the range and the likely unit
-        slip (for example a yield strength given in MPa); ``TypeError`` for no real number.
+    ``mass`` m0 in kg (above the solid nose's, at most :data:`SOLID_MASS_MAX` times the solid
+    body's); shank ``diameter`` d = 2a in m (at most :data:`DIAMETER_MAX`); ``crh`` psi, the
+    ogive radius s = psi d over d, 0.5 (a hemisphere) to :data:`CRH_MAX`; overall ``length`` L in
+    m (above the nose length, at most :data:`CALIBERS_MAX` d); ``density`` rho_p in kg/m^3 and
+    ``yield_strength`` Y_p in Pa (Eq. (2)) within :data:`DENSITY_RANGE`, :data:`YIELD_RANGE`;
+    ``tip_radius`` b in m of a spherical tip cap, 0 <= b < a (0: the paper's sharp ogive; 0 for
+    CRH 0.5). ``ValueError`` names a value out of range and the likely unit slip (a yield
+    strength given in MPa); ``TypeError`` for no real number.
     """
 
     mass: float

@@ -88,18 +88,11 @@ def predict(
 ) -> pd.DataFrame:
     """Predict the depth of every shot of ``shots`` with each of ``models``; one row per shot.
 
-    Parameters
-    ----------
-    shots : pandas.DataFrame
-        One shot per row: the columns :data:`REQUIRED`, optionally ``id`` and :data:`OPTIONAL`
-        (``depth_mm``, measured, for :func:`error_summary`; blank cells take the default). Other
-        columns are carried through.
-    models : sequence of str
-        Names of :data:`MODELS`; the preset's models are always run.
-    preset : str or None
-        A name of :data:`PRESETS`, or None for no ``recommended_depth_mm``.
-    numerics : Numerics, optional
-        Passed to :func:`replicate.simulate`.
+    ``shots`` has the columns :data:`REQUIRED`, optionally ``id`` and :data:`OPTIONAL` (blank
+    cells take the default; ``depth_mm``, measured, for :func:`error_summary`) and any others,
+    carried through; ``models`` are names of :data:`MODELS` (the ``preset``'s, of
+    :data:`PRESETS`, always run; None: no recommendation); ``numerics`` go to
+    :func:`replicate.simulate`.
 
     Returns
     -------

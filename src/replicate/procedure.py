@@ -54,24 +54,12 @@ FIRST_ORDER_MIN_STEPS = 2000
 class Numerics:
     """Numerical parameters of the procedure, shared by the schemes.
 
-    Parameters
-    ----------
-    dt : float or None
-        Largest time step Delta t in s, at most the scheme's ``dt_fraction`` of the rigid
-        penetration time; None: the scheme's default (:data:`DEFAULT_DT`) capped there. The
-        default scheme also keeps its CFL number below ``cfl``.
-    nodes : int
-        Number of cells on the nose (radial cells for ``godunov``, contour segments for
-        ``paper``), 4 <= nodes <= :data:`MAX_NODES`.
-    t_max : float
-        Time limit in s.
-    max_steps : int
-        Step limit, 1 <= max_steps < 2**63.
-
-    Notes
-    -----
-    With the defaults the default scheme's depth and mass loss are within 0.1 % of the refined
-    solution over 200-1500 m/s for the paper's two cases (the book's convergence study).
+    ``dt``: largest time step in s, at most the scheme's ``dt_fraction`` of the rigid
+    penetration time (None: the scheme's :data:`DEFAULT_DT` capped there; the default scheme
+    also keeps its CFL number below ``cfl``); ``nodes``: cells on the nose (radial cells or
+    contour segments), 4 to :data:`MAX_NODES`; ``t_max``: time limit in s; ``max_steps``: step
+    limit, below 2**63. With the defaults the default scheme is within 0.1 % of the refined
+    solution for the paper's cases at 200-1500 m/s (the book's convergence study).
     """
 
     dt: float | None = None

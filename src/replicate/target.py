@@ -15,16 +15,9 @@ STRENGTH_RANGE = (1e6, 1e9)
 class Target:
     """A concrete (or grout) target.
 
-    Parameters
-    ----------
-    density : float
-        Target density rho_t in kg/m^3, within :data:`DENSITY_RANGE`.
-    strength : float
-        Unconfined compressive strength f_c (the paper's Y_t) in Pa, within
-        :data:`STRENGTH_RANGE`.
-    mohs : float or None
-        Mohs hardness of the aggregate (1 to 10). Required by the abrasion law, Eq. (2); may be
-        None for rigid-projectile runs.
+    ``density`` rho_t in kg/m^3 and unconfined compressive ``strength`` f_c in Pa within
+    :data:`DENSITY_RANGE` and :data:`STRENGTH_RANGE`; ``mohs``, the aggregate's Mohs hardness
+    (1 to 10), needed by Eq. (2), None for rigid runs.
 
     Notes
     -----
