@@ -27,10 +27,10 @@ import pandas as pd
 
 from . import __version__, data
 from . import _validate as check
-from . import predict as pr
 from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
+from .predict import MODELS, OPTIONAL, PRESETS, REQUIRED, RangeWarning, error_summary, predict
 from .procedure import LAWS, LOADS, MAX_RUNS, SCHEMES, Numerics, simulate, sweep
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes.base import Range
@@ -118,8 +118,8 @@ INPUTS = {
 }
 #: Values taken where a projectile input is not given (predict's defaults, in the options' units).
 DEFAULTS = {
-    "projectile_density_kg_m3": pr.OPTIONAL["projectile_density_kg_m3"][1],
-    "yield_mpa": pr.OPTIONAL["yield_MPa"][1],
+    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
+    "yield_mpa": OPTIONAL["yield_MPa"][1],
     "tip_radius_mm": 0.0,
 }
 #: Keyword options of replicate.simulate (its own defaults apply where one is not given).
@@ -299,13 +299,13 @@ def _predict(args: argparse.Namespace) -> int:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise ValueError(f"{str(path)!r} is not a readable CSV: {exc}") from None
-    default = inspect.signature(pr.predict).parameters["models"].default
+    default = inspect.signature(predict).parameters["models"].default
     models = [m.strip() for m in args.models.split(",")] if args.models else list(default)
-    if any(pr.MODELS[m][1] for m in models if m in pr.MODELS):
+    if any(MODELS[m][1] for m in models if m in MODELS):
         _announce_compile("godunov")
-    table = pr.predict(shots, models, preset=None if args.preset == "none" else args.preset)
+    table = predict(shots, models, preset=None if args.preset == "none" else args.preset)
     _write(table.to_csv(index=False), out, len(table))
-    summary = pr.error_summary(table)
+    summary = error_summary(table)
     stream = sys.stdout if out is not None else sys.stderr
     if len(summary):
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
@@ -340,12 +340,10 @@ def _data(args: argparse.Namespace) -> int:
 
 _PREDICT = (
     "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
-    f"same numbers from Python). Columns, units in their names: required {', '.join(pr.REQUIRED)}"
-    "; optional id, depth_mm (measured: prints the errors), moh (missing: the band "
-    f"{pr.MOH_BAND[0]:g}-{pr.MOH_BAND[1]:g}, both ends reported), yield_MPa (missing: "
-    f"{pr.OPTIONAL['yield_MPa'][1]:g}), projectile_density_kg_m3 (missing: "
-    f"{pr.OPTIONAL['projectile_density_kg_m3'][1]:g}). Other columns are carried through. "
-    "Warnings name the inputs outside the range where a model was fitted or tested."
+    f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}"
+    "; optional id, depth_mm (measured: prints the errors), moh (missing: both ends of a band "
+    f"reported), {', '.join(k for k, v in OPTIONAL.items() if v[1])} (missing: the paper's "
+    "steel). Others are carried through. Warnings name inputs outside the tested ranges."
 )
 
 
@@ -379,13 +377,13 @@ def build_parser() -> argparse.ArgumentParser:
     simulate_p.add_argument("--history", action="store_true", help="with --json: histories")
     sweep_p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list")
     sweep_p.add_argument("--out", help="file to write (default: standard output)")
-    models = ",".join(inspect.signature(pr.predict).parameters["models"].default)
+    models = ",".join(inspect.signature(predict).parameters["models"].default)
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
         description=textwrap.fill(_PREDICT, width=79),
         epilog="models:\n"
-        + "".join(f"  {k:<16} {d}\n" for k, (d, _) in pr.MODELS.items())
+        + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
         + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
         "--models forrestal,li_chen",
         **raw,
@@ -395,7 +393,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--models", help=f"comma-separated (default {models})")
     p.add_argument(
         "--preset",
-        choices=[*pr.PRESETS, "none"],
+        choices=[*PRESETS, "none"],
         default="design",
         help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
     )
@@ -430,7 +428,7 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in argv  # accepted anywhere on the line, not only before the subcommand
     try:
         with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", pr.RangeWarning)
+            warnings.simplefilter("always", RangeWarning)
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
             status = args.func(args)
         for w in caught:
