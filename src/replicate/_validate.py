@@ -1,8 +1,6 @@
 """Input checks shared by every public function: a ``TypeError`` for a wrong type (booleans,
-bytes and strings are no numbers), a ``ValueError`` for a wrong value.
-
-Every message names the parameter, the value it got and what is allowed, for example
-``velocity must be a finite number > 0 m/s, got -5``.
+bytes and strings are no numbers), a ``ValueError`` for a wrong value, each naming the parameter,
+the value and what is allowed (``velocity must be a finite number > 0 m/s, got -5``).
 """
 
 from __future__ import annotations

@@ -1,15 +1,11 @@
 """The project's data tables, loaded in SI units from the data package shipped with the package.
 
-A Frictionless Data Package (provenance in ``data/README.md``): ``datapackage.json`` and the
-tables :data:`TABLES`, each with an inline Table Schema, in ``replicate/datapackage`` (found with
-:mod:`importlib.resources`, so a wheel carries it; in the repository a link to ``data/``).
-``frictionless`` checks types, required cells, ranges, enums, patterns, header and cell counts;
-this module adds what the standard cannot say (UTF-8 without BOM or NUL, five files of the
-folder itself, every numeric field's unit the one its name ends in, which :func:`load` converts
-from) and :func:`validate` runs :mod:`replicate.datacheck`. Every problem is a ``ValueError``
-naming the file, the data row (1-based, header not counted), its line, the column, the value
-and what is allowed, e.g. ``shots.csv row 12 (line 13), column striking_velocity_m_s: '-850':
-constraint error (constraint "minimum" is "0")``.
+A Frictionless Data Package (provenance in ``data/README.md``) in ``replicate/datapackage``,
+which a wheel carries (in the repository a link to ``data/``). ``frictionless`` checks what a
+Table Schema says; this module adds what it cannot (UTF-8 without BOM or NUL, files of the
+folder itself, units that the field names end in) and :func:`validate` runs
+:mod:`replicate.datacheck`. A problem is a ``ValueError`` naming file, data row (1-based), line,
+column, value and what is allowed.
 """
 
 from __future__ import annotations

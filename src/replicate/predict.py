@@ -243,15 +243,9 @@ def _warn(flags) -> None:
 
 
 def error_summary(predictions: pd.DataFrame) -> pd.DataFrame:
-    """Errors of every depth column of :func:`predict`'s output against the measured ``depth_mm``.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per depth column with a prediction and a measured depth: ``column``, ``n`` (shots
-        compared), ``mean_abs_error_pct`` and ``bias_pct`` (mean of 100 (predicted - measured) /
-        measured). Empty if there is no ``depth_mm`` column.
-    """
+    """Errors of every depth column of :func:`predict`'s output against the measured ``depth_mm``:
+    one row per column, ``column``, ``n`` (shots compared), ``mean_abs_error_pct`` and ``bias_pct``
+    (of 100 (predicted - measured) / measured); empty without ``depth_mm``."""
     rows = []
     if "depth_mm" in predictions.columns:
         measured = pd.to_numeric(predictions["depth_mm"], errors="coerce")

@@ -100,11 +100,10 @@ class Result:
         Why the run ended, one of :data:`REASONS` (messages in
         :data:`replicate.stepping.MESSAGES`); only "stopped" (Vz reached 0) can be valid.
     valid : bool
-        True only if the run ended with ``reason == "stopped"`` and its history is physical:
-        velocity and mass never increase (mass up to a rounding tolerance of
-        :data:`MASS_ROUNDING` m0), the final nose is valid (:attr:`Nose.valid`) and the depth is
-        finite. An invalid run's numbers are not a result. With ``record=False`` (:func:`sweep`)
-        only the first and last rows are checked.
+        True only if the run "stopped" with a physical history: velocity and mass never rise
+        (mass within :data:`MASS_ROUNDING` m0), the final nose is valid (:attr:`Nose.valid`), the
+        depth finite (:func:`sweep` checks the first and last rows). Else its numbers are no
+        result.
     tip_depth : float
         Final position in m of the foremost point of nose material, from the target surface:
         ``depth - tip_recession``, what a depth measured to the crater bottom compares with.

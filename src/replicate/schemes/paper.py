@@ -16,8 +16,7 @@ no load (:meth:`Scheme.warnings`); "pinned" keeps r_J = a, the junction sliding 
 "loaded" moves it as printed and loads the exposed annulus with sigma_n(Vn = Vz). With "pinned"
 and "loaded" the shank starts at the junction and loses pi a^2 rho_p (h_J - h_J0).
 
-After every step :func:`breakdown` ends a run the scheme can no longer represent (folded contour,
-thrust, mass gain, collapse onto the axis while moving); otherwise the scheme is kept literal.
+:func:`breakdown` ends a run the scheme can no longer represent; otherwise it is kept literal.
 """
 
 from __future__ import annotations
