@@ -225,7 +225,10 @@ def test_version_without_installed_metadata():
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"], "nodes must be at most"),
+        (
+            ["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"],
+            "nodes must be at most",
+        ),
         (["sweep", "--case", "3", "--velocities-m-s", "100:1e308:1e-300"], "infinitely many"),
         (["simulate", *OWN[2:], "--velocity-m-s", "800"], "--mass-kg is required"),
         (["simulate", "--case", "3"], "--velocity-m-s is required"),
