@@ -313,7 +313,9 @@ def test_describe_and_schema():
         "mass_loss": 0,
     }
     assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
-    s = data.schema("shots").set_index("field")
+    from analysis.data_appendix import schema  # the data appendix's table
+
+    s = schema("shots").set_index("field")
     assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
     assert (
         s.loc["penetration_depth_mm", "unit"] == "mm"
@@ -329,8 +331,9 @@ def test_unknown_table():
 
 
 def test_project_does_not_read_shared():
-    for mod in ("data.py", "datacheck.py", "digitize.py"):
-        assert "shared" not in (Path(data.__file__).parent / mod).read_text(encoding="utf-8")
+    root = Path(__file__).parents[1]
+    for mod in ("src/replicate/data.py", "src/replicate/datacheck.py", "scripts/digitize.py"):
+        assert "shared" not in (root / mod).read_text(encoding="utf-8")
 
 
 # --------------------------------------------------------------------------------------------

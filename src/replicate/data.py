@@ -1,25 +1,11 @@
 """The project's data tables, loaded in SI units from the data package shipped with the package.
 
-The data package is a Frictionless Data Package: ``datapackage.json`` and five tidy CSV tables,
-each a ``tabular-data-resource`` with a Table Schema (provenance in ``data/README.md``):
-``shots`` (96 depth-of-penetration shots, verbatim from a secondary compilation in its units, with
-the project's columns), ``cases`` (the paper's cases 3 and 5, SI), ``paper_constants`` (in SI and
-as printed), ``second_transcription`` (18 shots from the original articles' tables) and
-``mass_loss`` (empty: no source could be reached; rows come only from
-:func:`replicate.digitize.import_wpd`). The folder is ``replicate/datapackage`` (found with
-:mod:`importlib.resources`, so a wheel carries it); in the repository a link to ``data/``.
-
-``frictionless`` reads the tables: the Table Schema's types, required cells, ranges, enums and
-patterns, the header and the cell counts. This module adds what the standard cannot say, before
-frictionless sees anything: files are UTF-8 without BOM or NUL bytes, the descriptor names five
-files of its own folder with inline schemas (nothing is fetched or opened elsewhere), and every
-numeric field's unit is the one its name ends in (``_mm``: ``mm``), the unit :func:`load`
-converts from. :func:`validate` also checks keys and runs :mod:`replicate.datacheck`. Every
-problem is a :class:`ValueError` naming the file, the data row (1-based, header not counted) and
-its line, the column, the bad value and what is allowed, e.g.::
-
-    shots.csv row 12 (line 13), column striking_velocity_m_s: '-850': constraint error
-    (constraint "minimum" is "0")
+A Frictionless Data Package (provenance in ``data/README.md``) in ``replicate/datapackage``,
+which a wheel carries (in the repository a link to ``data/``). ``frictionless`` checks what a
+Table Schema says; this module adds what it cannot (UTF-8 without BOM or NUL, files of the
+folder itself, units that the field names end in) and :func:`validate` runs
+:mod:`replicate.datacheck`. A problem is a ``ValueError`` naming file, data row (1-based), line,
+column, value and what is allowed.
 """
 
 from __future__ import annotations
@@ -35,20 +21,6 @@ import pandas as pd
 
 from . import _validate as check
 from . import datacheck
-
-__all__ = [
-    "DATA_DIR",
-    "DESCRIPTOR",
-    "TABLES",
-    "UNITS",
-    "describe",
-    "folder",
-    "load",
-    "read_descriptor",
-    "resource",
-    "schema",
-    "validate",
-]
 
 #: The data package shipped inside the package (in the repository: a link to ``data/``).
 DATA_DIR = Path(str(resources.files("replicate") / "datapackage"))
@@ -129,26 +101,10 @@ def read_text(path: Path) -> str:
 
 
 def read_descriptor(data_dir: str | Path | None = None) -> dict:
-    """Read ``datapackage.json`` and check what the loader relies on; return it as a dict.
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder holding the descriptor and the CSV files; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    dict
-        The parsed descriptor.
-
-    Raises
-    ------
-    ValueError
-        If the descriptor is missing or not valid JSON; if it lacks one of :data:`TABLES`; if a
-        resource's path is not a file name of the folder, or its schema, dialect or profile is
-        given by reference (a URL or a file); if a numeric field's unit is not in :data:`UNITS`
-        or not the one its name ends in.
-    """
+    """The descriptor of ``data_dir`` (default :data:`DATA_DIR`) as a dict, checked for what the
+    loader relies on: valid JSON, exactly :data:`TABLES`, paths that are file names of the
+    folder, inline schemas, dialects and profiles, numeric units of :data:`UNITS` that the field
+    names end in (``ValueError`` otherwise)."""
     text = read_text(folder(data_dir) / DESCRIPTOR)
     try:
         desc = json.loads(text)
@@ -211,7 +167,7 @@ def _check_unit(table: str, fld: dict) -> None:
         )
 
 
-def _loaded_name(fld: dict) -> str:
+def loaded_name(fld: dict) -> str:
     """The column's name once loaded: :data:`_RENAME`, or the unit suffix made SI."""
     name, unit = fld["name"], fld.get("unit", "1")
     if name in _RENAME or unit not in UNITS or UNITS[unit][1] == 1.0:
@@ -252,35 +208,11 @@ def _message(fname: str, error) -> str:
 def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
     """Load one table in SI units.
 
-    Parameters
-    ----------
-    name : {"shots", "cases", "paper_constants", "second_transcription", "mass_loss"}
-        The table (the file stem of its CSV).
-    data_dir : str or Path, optional
-        Folder with ``datapackage.json`` and the CSV files; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per data row of the CSV. Lengths in m, stresses in Pa, masses in kg, densities in
-        kg/m^3, velocities in m/s, areas in m^2, ``c0`` in s^2/m^2; the unit is the suffix of the
-        column name. Numbers are ``float64``, required integers ``int64``, optional integers
-        nullable ``Int64``, strings ``str`` with ``""`` for an empty cell. For ``shots`` the
-        columns are ``shot_id, compilation_row, set, paper_case, flags`` (``;``-separated, ``""``
-        if none), ``projectile_material, projectile_uts_Pa, projectile_yield_strength_Pa,
-        projectile_mass_kg, projectile_diameter_m, projectile_length_m, crh,
-        projectile_density_kg_m3, target_label, target_density_kg_m3, target_strength_Pa,
-        target_thickness_m, target_face_area_m2, striking_velocity_m_s, depth_m, cited_article,
-        reference_key, compilation_author_label, original_shot, original_table``.
-
-    Raises
-    ------
-    TypeError
-        If ``data_dir`` is not a path.
-    ValueError
-        If the name is unknown, or the descriptor or the table cannot be read or breaks its
-        Table Schema (one line naming the file, row, line, column, value and what is allowed).
-        Keys and the project's own checks are made by :func:`validate`.
+    ``name`` is one of :data:`TABLES`, ``data_dir`` defaults to :data:`DATA_DIR`. One row per
+    data row, in SI units, the unit the suffix of the column name: ``float64``, integers
+    ``int64`` (optional ones ``Int64``), strings ``str`` (``""`` if empty). ``TypeError`` for a
+    ``data_dir`` that is no path; ``ValueError`` for an unknown name, or a table that cannot be
+    read or breaks its Table Schema (keys and the project's checks: :func:`validate`).
 
     Examples
     --------
@@ -331,7 +263,7 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
             out[fld["name"]] = pd.Series(values, dtype="float64")
         else:
             out[fld["name"]] = pd.Series(["" if v is None else str(v) for v in cells], dtype=str)
-    frame = pd.DataFrame(out).rename(columns={f["name"]: _loaded_name(f) for f in fields})
+    frame = pd.DataFrame(out).rename(columns={f["name"]: loaded_name(f) for f in fields})
     if name == "shots" and set(_SHOTS_ORDER) - set(frame.columns):
         raise ValueError(
             f"{DESCRIPTOR} resource shots: no field loads as "
@@ -341,29 +273,10 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
 
 
 def validate(data_dir: str | Path | None = None) -> dict[str, int]:
-    """Check the data package completely: Table Schema, then the project's own checks.
-
-    First ``frictionless`` validates every table against its Table Schema (types, required
-    cells, ranges, enums, patterns, unique and primary keys), reporting every error. Then
-    :mod:`replicate.datacheck` checks what the standard cannot say (sources, flags, physical
-    plausibility, agreement between tables) on the loaded tables.
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder to check; defaults to :data:`DATA_DIR`. Any folder name is accepted.
-
-    Returns
-    -------
-    dict of str to int
-        Number of data rows of each table.
-
-    Raises
-    ------
-    ValueError
-        Listing every problem found, one line each, naming file, row, line and column; the first
-        line is the first problem.
-    """
+    """Check the package in ``data_dir`` (default :data:`DATA_DIR`) completely: every table
+    against its Table Schema (``frictionless``, keys included), then
+    :func:`replicate.datacheck.project_problems`. Returns the number of data rows of each table;
+    ``ValueError`` lists every problem, one line each."""
     import frictionless
 
     ddir = folder(data_dir)
@@ -385,25 +298,10 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
     return {n: len(t) for n, t in tables.items()}
 
 
-def _fmt(value) -> str:
-    return format(value, ".12g") if isinstance(value, float) else str(value)
-
-
 def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Tidy overview of the tables, for the book's data appendix (validates first).
-
-    Parameters
-    ----------
-    data_dir : str or Path, optional
-        Folder to describe; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per table with columns ``name``, ``path``, ``title``, ``rows`` (data rows),
-        ``columns`` (number of columns in the CSV), ``description`` and ``sources`` (titles
-        joined by ``" | "``, with commit and sha256 where the descriptor gives them).
-    """
+    """The tables of ``data_dir`` (validated first), one row each: ``name``, ``path``, ``title``,
+    ``rows``, ``columns``, ``description`` and ``sources`` (titles with commit and sha256, joined
+    by ``" | "``)."""
     counts = validate(data_dir)
     desc = read_descriptor(data_dir)
     rows = []
@@ -417,50 +315,5 @@ def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
             "name": n, "path": res["path"], "title": res.get("title", ""), "rows": counts[n],
             "columns": len(res["schema"]["fields"]), "description": res.get("description", ""),
             "sources": " | ".join(sources),
-        })  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-def schema(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Field list of one table with units, for the book's data appendix.
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`TABLES`.
-    data_dir : str or Path, optional
-        Folder with ``datapackage.json``; defaults to :data:`DATA_DIR`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per CSV column: ``field`` (name in the CSV), ``loaded_as`` (name in the DataFrame
-        of :func:`load`), ``type``, ``unit`` (in the CSV), ``loaded_unit`` (SI), ``required``,
-        ``constraints`` (text) and ``description``.
-    """
-    rows = []
-    for fld in resource(read_descriptor(data_dir), name)["schema"]["fields"]:
-        cons = dict(fld.get("constraints", {}))
-        required = bool(cons.pop("required", False))
-        text = []
-        for k, v in cons.items():
-            if k == "enum":
-                shown = (
-                    ", ".join(map(_fmt, v))
-                    if len(v) <= 6
-                    else f"{len(v)} values (see datapackage.json)"
-                )
-                text.append(f"one of {shown}")
-            elif k == "unique":
-                text.append("unique")
-            elif k != "pattern" or "vocabulary" not in fld:  # such a pattern restates the tags
-                text.append(f"{k} {_fmt(v)}")
-        if "vocabulary" in fld:
-            text.append("tags: " + ", ".join(v["value"] for v in fld["vocabulary"]))
-        unit = fld.get("unit", "")
-        rows.append({
-            "field": fld["name"], "loaded_as": _loaded_name(fld), "type": fld["type"],
-            "unit": unit, "loaded_unit": UNITS.get(unit, (unit,))[0], "required": required,
-            "constraints": "; ".join(text), "description": fld.get("description", ""),
         })  # fmt: skip
     return pd.DataFrame(rows)

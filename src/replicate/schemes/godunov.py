@@ -1,37 +1,19 @@
 """The default scheme (``scheme="godunov"``): the eroding nose as a Hamilton-Jacobi front.
 
-Each point of the nose surface moves along its inward normal at the abrasion velocity v_a of
-Eq. (7). Written for the profile h = f(r, t) (axial position of the surface at radius r, measured
-from the original tip), that motion is the Hamilton-Jacobi equation
+Each point of the surface moves along its inward normal at the abrasion velocity of Eq. (7);
+for the profile h = f(r, t) (axial position at radius r, from the original tip) that is
 
-    f_t = v_a sqrt(1 + f_r^2) = k Vz^(2q-1) g(|f_r|, Vz),
-    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
+    f_t = k Vz^(2q-1) g(|f_r|, Vz),    g(s, Vz) = sigma_n(Vz / sqrt(1 + s^2)) (1 + mu s),
 
-since sin(theta) = 1/sqrt(1 + f_r^2) and cos(theta) = f_r/sqrt(1 + f_r^2), theta being the angle
-between the tangent and the axis as in the paper, and k the coefficient of Eq. (13). The axial
-force is the integral of the same g, F = int_0^a 2 pi r g(|f_r|) dr (Eqs. (19)-(20)), so the
-discrete mass loss obeys Eq. (4) exactly, including the material that the receding surface
-removes behind the nose-shank junction plane.
+with sin(theta) = 1/sqrt(1 + f_r^2) and k of Eq. (13). The axial force is int_0^a 2 pi r g dr
+(Eqs. (19)-(20)), so the discrete mass loss obeys Eq. (4) exactly. At the tip, a kink, Godunov's
+numerical Hamiltonian picks the viscosity solution, which blunts it. Under ``law="sliding"``
+g = c(Vz) sigma_n s (:mod:`replicate.abrasion`) and the force is :func:`polyline_force`.
 
-The tip is a kink of the profile. Godunov's numerical Hamiltonian picks the viscosity solution
-there: the orientation that abrades fastest (a face normal to the axis) appears at the tip and
-blunts it, instead of the needle that the paper's node scheme grows.
-
-Under the sliding law (``law="sliding"``, :mod:`replicate.abrasion`) only g changes:
-g = c(Vz) sigma_n(Vz / sqrt(1 + s^2)) s, which rises with s below Vz = sqrt(8 A / C) (B = 0), so the
-same flux keeps the tip sharp (the maximum over the tip's slopes is at its own slope), and has
-an interior maximum above, which the flux takes from the :func:`load_extrema` table as with
-friction. The axial force is then not the sum of g; it is :func:`polyline_force`.
-
-Grid: nodes r_k = k a / N, k = 0..N on [0, a]. Slopes: second-order ENO with mirror symmetry at
-the axis. Beyond the shank junction r = a the ghost values continue the profile as a face normal to
-the axis (f = f(a)): the eroding nose meets the unloaded shank there in a corner, and Godunov's
-minimum over the slopes of that corner lets it recede along the shank no faster than such a face.
-Without friction this is the same as extrapolating the slope (g falls with the slope, and the
-information travels outwards, away from the axis); with friction, where the load grows with the
-slope, it is what keeps the junction from receding at a rate set by the last cell, so that the
-friction runs converge under refinement. Time: explicit midpoint (second
-order) or forward Euler, with the front's CFL number kept below ``cfl``; the last step ends
+Grid: r_k = k a / N, k = 0..N; second-order ENO slopes, mirrored at the axis; beyond r = a the
+ghost values continue the profile as a face normal to the axis, so that the junction recedes
+along the shank no faster than such a face (this keeps the friction runs convergent). Time:
+explicit midpoint or forward Euler, the front's CFL number below ``cfl``; the last step ends
 where Vz = 0.
 """
 
@@ -57,33 +39,14 @@ from ..stepping import (
 from .base import Range
 from .base import Scheme as Base
 
-#: Time integrators (``integrator``), the default first: explicit midpoint (second order) or
-#: forward Euler.
+#: Time integrators (``integrator``), the default first.
 INTEGRATORS = ("midpoint", "euler")
 
 
 class RadialGrid:
-    """Nodes, quadrature weights and the intact profile of the default scheme.
-
-    Parameters
-    ----------
-    projectile : Projectile
-    nodes : int
-        Number of cells N on the radius [0, a].
-
-    Attributes
-    ----------
-    r : ndarray, shape (N+1,)
-        Node radii in m.
-    dr : float
-        Cell width in m.
-    weights : ndarray, shape (N+1,)
-        Weights w_k in m^2 with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
-        piecewise-linear interpolant of phi; so sum_k w_k (f_k - f0_k) is the exact volume
-        between two polyline profiles.
-    f0 : ndarray, shape (N+1,)
-        The intact ogive h = f0(r) in m.
-    """
+    """The default scheme's grid of ``nodes`` cells on [0, a]: radii ``r`` and width ``dr`` (m),
+    ``weights`` w_k (m^2) with sum_k w_k phi_k = int_0^a 2 pi r phi(r) dr exactly for the
+    piecewise-linear phi, and the intact profile ``f0`` (m)."""
 
     def __init__(self, projectile: Projectile, nodes: int):
         a = projectile.radius
@@ -99,14 +62,9 @@ class RadialGrid:
 
 @njit(cache=True)
 def wear_load(s, v, A, B, C, mu, law, ratio, cap2=1.0):
-    """g(s, V) under wear law ``law`` in Pa, with s = |f_r| = cot(theta).
-
-    The recession speed (:func:`replicate.abrasion.wear_speed`) divided by k Vz^(2q-1)
-    sin(theta): the axial rate of the profile per unit of k Vz^(2q-1). Eq. (7):
-    sigma_n(V sin theta) (1 + mu s); sliding: ``ratio`` sigma_n(V sin theta) s, with ``ratio``
-    the factor c(V) of :func:`replicate.abrasion.sliding_ratio`. ``cap2`` < 1 bounds sin^2
-    theta in sigma_n (``load="false-nose"``). Scalars or arrays.
-    """
+    """g(s, V) in Pa under wear law ``law``, s = |f_r| = cot(theta): the axial rate of the
+    profile per unit of k Vz^(2q-1) (:func:`replicate.abrasion.wear_speed` with (1, s)); ``ratio``
+    is the sliding law's c(V), ``cap2`` < 1 bounds sin^2 theta (``load="false-nose"``)."""
     sin2 = 1.0 / (1.0 + s * s)
     if cap2 < 1.0:
         sin2 = np.minimum(sin2, cap2)
@@ -152,13 +110,9 @@ def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min, cap2=1.0):
     """Godunov's numerical Hamiltonian of f_t = k V^(2q-1) g(|f_r|): its g part at one node, in Pa.
 
     The maximum of g (:func:`wear_load`) over [p-, p+] where p- <= p+, the minimum over
-    [p+, p-] where p- > p+. Under Eq. (7) with mu = 0, g decreases in s = |p|. Otherwise g may
-    rise from s = 0 to a local maximum at ``s_max``, fall to a local minimum at ``s_min`` and
-    rise again (Eq. (7) with friction, which grows with s; the sliding law above
-    V = sqrt(8 A / C), below which it only rises), so the extremes over a range of |p| lie at
-    its ends or at ``s_max`` / ``s_min`` clipped to it (:func:`load_extrema` gives both, 0 where
-    g has no interior extremum). The false-nose bound ``cap2`` makes g flat below the cap's
-    slope, which keeps it non-increasing in the first case.
+    [p+, p-] otherwise. Under Eq. (7) with mu = 0 g decreases in s = |p|; otherwise the extremes
+    lie at the ends or at the interior extremes ``s_max`` / ``s_min`` (:func:`load_extrema`)
+    clipped to the range.
     """
     a, b = abs(pm), abs(pp)
     s_lo = 0.0 if pm * pp < 0.0 else min(a, b)
@@ -191,11 +145,8 @@ def load_extrema(
 ):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
-    For 0 <= V <= v_max (m/s) and g of wear law ``law`` (:func:`wear_load`; the sliding law's
-    factor c(V) does not move its extremes). Found on a grid of ``resolution`` angles arctan(s)
-    in [0, pi/2) (g is flat at its extremes, so the grid error in g is second order). Where g
-    has no interior extremum both are 0; under Eq. (7) with no friction, g decreases and the
-    table is (0, inf). ``cap2``: the false-nose bound of :func:`wear_load`.
+    For 0 <= V <= v_max (m/s), g of :func:`wear_load`, found on ``resolution`` angles arctan(s)
+    in [0, pi/2); 0 where g has none, (0, inf) under Eq. (7) without friction (g decreases).
     """
     v = np.linspace(0.0, v_max, samples)
     if friction == 0 and law == PAPER:
@@ -215,12 +166,9 @@ def load_extrema(
 
 @njit(cache=True)
 def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
-    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition.
-
-    From max |d sin(theta)/ds| = 0.385, max |d sin^2(theta)/ds| = 0.650,
-    max s |d sin(theta)/ds| = 0.385 and max s |d sin^2(theta)/ds| = 0.5. For the sliding law,
-    g = ratio s sigma_n and |dg/ds| <= ratio (|sigma_n| + s |d sigma_n/ds|).
-    """
+    """An upper bound of |dg/ds| over s >= 0 in Pa, for the front's CFL condition: from
+    max |d sin/ds| = 0.385, max |d sin^2/ds| = 0.650, max s |d sin/ds| = 0.385 and
+    max s |d sin^2/ds| = 0.5 (sliding: |dg/ds| <= ratio (|sigma_n| + s |d sigma_n/ds|))."""
     bv, cv2 = B * v, C * v * v
     if law == SLIDING:
         return ratio * (A + 1.385 * bv + 1.5 * cv2)
@@ -228,14 +176,8 @@ def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
 
 
 class Grid(NamedTuple):
-    """The default scheme's body for its kernel: the radial grid and what the mass needs.
-
-    ``f0`` (m): the intact profile; ``weights`` (m^2) and ``dr`` (m): of :class:`RadialGrid`;
-    ``m0`` (kg): the initial mass; ``rho`` (kg/m^3): the projectile density; ``length`` (m): the
-    overall length L; ``tab_v`` (m/s), ``tab_max``, ``tab_min``: the table of
-    :func:`load_extrema`; ``cfl``: the largest Courant number of the front; ``midpoint``: the
-    integrator (False: forward Euler).
-    """
+    """The kernel's body: :class:`RadialGrid`'s f0 (m), weights (m^2), dr (m); m0 (kg), rho_p
+    (kg/m^3), L (m); the :func:`load_extrema` table; ``cfl``; ``midpoint`` (else Euler)."""
 
     f0: np.ndarray
     weights: np.ndarray
@@ -252,12 +194,9 @@ class Grid(NamedTuple):
 
 @njit(cache=True)
 def polyline_force(f, dr, v, A, B, C, mu, cap2=1.0):
-    """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N.
-
-    Each cell k has the constant slope s = |f_{k+1} - f_k| / dr, so its axial force is
-    pi (r_{k+1}^2 - r_k^2) sigma_n(V sin theta) (1 + mu s) exactly (``v`` in m/s, A in Pa, B in
-    Pa s/m, C in kg/m^3). The sliding law uses it: there the nodal load is not the force density.
-    """
+    """Eqs. (19)-(20) on the piecewise-linear profile ``f`` (m, cells of width ``dr`` m), in N:
+    cell k, of constant slope s, carries pi (r_{k+1}^2 - r_k^2) sigma_n(V sin theta) (1 + mu s)
+    exactly (the sliding law's force, where the nodal load is not the force density)."""
     force = 0.0
     for j in range(f.size - 1):
         s = abs(f[j + 1] - f[j]) / dr
@@ -269,11 +208,9 @@ def polyline_force(f, dr, v, A, B, C, mu, cap2=1.0):
 def _rates(body, model, v, z, f, pm, pp, load):
     """Deceleration dV/dt (m/s^2, negative) and mass (kg); fills ``load`` with g at the nodes (Pa).
 
-    Eqs. (19)-(20) and (18) on the radial grid: F = sum_k w_k g_k and m = m0 - rho sum_k w_k
-    (f_k - f0_k), exact for the piecewise-linear interpolants (so the mass obeys Eq. (4)).
-    Under the sliding law ``load`` holds its g, which is not the axial force density, and F is
-    :func:`polyline_force`. In Forrestal's crater (displacement ``z`` in
-    m below ``model.crater_depth``) F and the load are scaled by :func:`crater_factor`.
+    Eqs. (18)-(20) on the grid: F = sum_k w_k g_k (sliding law: :func:`polyline_force`) and
+    m = m0 - rho sum_k w_k (f_k - f0_k); in the crater (``z`` below ``model.crater_depth``) F and
+    the load are scaled by :func:`crater_factor`.
     """
     A, B, C, mu, w = model.A, model.B, model.C, model.mu, body.weights
     cap2 = model.sin_cap * model.sin_cap
@@ -282,18 +219,12 @@ def _rates(body, model, v, z, f, pm, pp, load):
     s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
     s_min = np.interp(v, body.tab_v, body.tab_min) if tabulated else np.inf
     force, volume = 0.0, 0.0
-    if model.law == PAPER:
-        for j in range(f.size):
-            load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, PAPER, 1.0, s_max, s_min, cap2)
-            force += w[j] * load[j]
-            volume += w[j] * (f[j] - body.f0[j])
-    else:
-        ratio = sliding_ratio(v, A, B, C, model.intact)
-        for j in range(f.size):
-            load[j] = godunov_flux(
-                pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min, cap2
-            )
-            volume += w[j] * (f[j] - body.f0[j])
+    ratio = 1.0 if model.law == PAPER else sliding_ratio(v, A, B, C, model.intact)
+    for j in range(f.size):
+        load[j] = godunov_flux(pm[j], pp[j], v, A, B, C, mu, model.law, ratio, s_max, s_min, cap2)
+        force += w[j] * load[j]
+        volume += w[j] * (f[j] - body.f0[j])
+    if model.law != PAPER:  # the sliding law's load is not the force density
         force = polyline_force(f, body.dr, v, A, B, C, mu, cap2)
     if model.crater_depth > 0.0:
         factor = crater_factor(z, force, model.crater_depth, model.crater_slope)
@@ -309,9 +240,7 @@ def run(body, model, control, v0):
     """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
 
     ``body`` is a :class:`Grid`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s. ``reason`` is a code of
-    :mod:`replicate.stepping`. With ``control.record`` False only the first and the last history
-    rows are kept.
+    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s.
     """
     k, q, dr = model.k, model.q, body.dr
     n = body.f0.size
