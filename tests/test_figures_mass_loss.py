@@ -4,7 +4,9 @@ of data/, never on data/)."""
 
 from __future__ import annotations
 
+import importlib.util
 import shutil
+from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -14,7 +16,13 @@ from analysis.figures import mass_loss as fm
 from analysis.figures._common import CASE_MARKER
 
 import replicate as rp
-from replicate import data, digitize
+from replicate import data
+
+_SPEC = importlib.util.spec_from_file_location(
+    "digitize", Path(__file__).parents[1] / "scripts" / "digitize.py"
+)
+digitize = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(digitize)
 from replicate.cases import case
 
 # Synthetic points (never real data): (set, case, [(Vs m/s, dm/m0 %)])

@@ -228,12 +228,11 @@ def test_nose_shapes_draw_given_data():
 
 @pytest.fixture(scope="module")
 def studies():
+    from analysis.convergence_study import study
     from analysis.studies import artefact, calibration, friction, peer_laws, sensitivity, validation
 
-    from replicate import convergence
-
     return {
-        "study": convergence.study(case_numbers=(3, 5), velocities_m_s=(500.0, 1500.0)),
+        "study": study(case_numbers=(3, 5), velocities_m_s=(500.0, 1500.0)),
         "variants": artefact.variant_runs(),
         "rounded": artefact.rounded_tip_runs(),
         "rnoses": artefact.rounded_tip_noses(3),
