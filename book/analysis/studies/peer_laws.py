@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 
 from replicate.cases import case
 from replicate.geometry import Projectile
-from replicate.laws import P_PAPER, Q_PAPER, hardness_group
+from replicate.laws import P_PAPER, Q_PAPER, hardness_group, mass_loss_eq2, mass_loss_exact
 from replicate.procedure import Numerics, simulate, sweep
 from replicate.target import Target
 
@@ -91,10 +91,9 @@ def peer_mass_loss(
     frames = []
     for number in case_numbers:
         c = case(number)
-        g = hardness_group(c.projectile, c.target)
         for label, p, q in _laws(number):
             r = sweep(c.projectile, c.target, v, forcing=c.forcing, p=p, q=q, numerics=numerics)
-            first = p * (g * v**2) ** q
+            first = mass_loss_eq2(v, c.projectile, c.target, p=p, q=q)
             frames.append(
                 pd.DataFrame(
                     {
@@ -104,7 +103,7 @@ def peer_mass_loss(
                         "q": q,
                         "striking_velocity_m_s": v,
                         "mass_loss": r["mass_loss"].to_numpy(),
-                        "mass_loss_exact": -np.expm1(-first),
+                        "mass_loss_exact": mass_loss_exact(v, c.projectile, c.target, p=p, q=q),
                         "mass_loss_first_order": first,
                         "depth_m": r["depth_m"].to_numpy(),
                     }

@@ -5,6 +5,7 @@ SI units; mass losses are fractions.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pandas as pd
@@ -12,7 +13,7 @@ import pandas as pd
 from replicate.cases import case
 from replicate.forcing import Forcing
 from replicate.geometry import Projectile
-from replicate.laws import P_PAPER, Q_PAPER
+from replicate.laws import P_PAPER, Q_PAPER, hardness_group
 from replicate.procedure import Numerics, sweep
 from replicate.target import Target
 
@@ -87,7 +88,8 @@ def mass_loss_elasticity_exact(
     """
     c = case(number)
     values = base_inputs(number) if values is None else values
-    x = values["Moh"] * c.target.density * velocity**2 / (2.0 * c.projectile.yield_strength)
+    target = dataclasses.replace(c.target, mohs=values["Moh"])
+    x = hardness_group(c.projectile, target) * velocity**2  # Eq. (2)'s group X
     u = values["p"] * x ** values["q"]
     e_p = u / math.expm1(u)
     return {"p": e_p, "Moh": values["q"] * e_p, "q": values["q"] * math.log(x) * e_p}.get(name, 0.0)
