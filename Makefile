@@ -49,10 +49,10 @@ test: lint check-notebooks
 # The committed notebooks must be the executor's own output: re-executing them (in a scratch copy)
 # must reproduce every committed cell, so that `make notebooks` leaves `git status` clean.
 check-notebooks: $(STAMP)
-	$(PY) scripts/execute_notebooks.py --check book
+	$(PY) scripts/execute_notebooks.py --jobs 2 --check book
 
 notebooks: $(STAMP)
-	$(PY) scripts/execute_notebooks.py book
+	$(PY) scripts/execute_notebooks.py --jobs 2 book
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench.py
