@@ -32,8 +32,10 @@ $(STAMP): requirements.txt pyproject.toml
 	  echo "error: installing the replicate package failed (see pip's message above)"; exit 1; }
 	@touch $(STAMP)
 
+# Executes every chapter in place (as `make notebooks`), then renders the HTML.
 book: $(STAMP)
 	@start=$$(date +%s); \
+	  $(PY) scripts/execute_notebooks.py --jobs 2 book || exit 1; \
 	  $(VENV)/bin/jupyter-book build . -W -n --keep-going || exit 1; \
 	  echo "Book built in $$(( $$(date +%s) - start )) s: open $(CURDIR)/_build/html/index.html"
 

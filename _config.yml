@@ -5,8 +5,11 @@ copyright: "2026"
 only_build_toc_files: true
 exclude_patterns: [_build, .venv, "**.ipynb_checkpoints", .pytest_cache, .hypothesis, README.md, data, tests, benchmarks, scripts, src, .ci, .github]
 
+# The chapters are executed by `make notebooks` (scripts/execute_notebooks.py, over both cores),
+# which `make book` runs first; the build renders their outputs. `make test` re-executes every
+# chapter and requires the committed outputs (nbval, and --check field by field).
 execute:
-  execute_notebooks: force
+  execute_notebooks: "off"
   timeout: 300
   allow_errors: false
   raise_on_error: true
