@@ -41,7 +41,7 @@ def test_variants_follow_what_the_solver_offers():
 def test_variant_runs_are_the_solver_runs(variants):
     runs = variants["runs"]
     assert len(runs) == 3 * len(art.variants())
-    default = runs[(runs["variant"] == "Godunov, Eq. (7)") & (runs["nodes"] == 64)].iloc[0]
+    default = runs[(runs["variant"] == "default, Eq. (7)") & (runs["nodes"] == 64)].iloc[0]
     c = case(3)
     res = procedure.simulate(
         c.projectile, c.target, 1024.0, forcing=c.forcing, numerics=procedure.Numerics(nodes=64)
@@ -52,7 +52,7 @@ def test_variant_runs_are_the_solver_runs(variants):
     assert default["mass_loss"] == pytest.approx(default["mass_loss_exact"], rel=1e-3)
     assert default["nose_factor"] > 0.3 and default["tip_recession_m"] > 0.01
     noses = variants["noses"]
-    sel = noses[(noses["variant"] == "Godunov, Eq. (7)") & (noses["nodes"] == 64)]
+    sel = noses[(noses["variant"] == "default, Eq. (7)") & (noses["nodes"] == 64)]
     assert np.array_equal(sel["h_m"].to_numpy(), res.nose.h)
 
 
@@ -76,8 +76,8 @@ def test_summary_and_verdict(variants):
     s = art.summarize_refinement(variants["runs"], ["case", "variant"])
     assert len(s) == len(art.variants()) and s["converged"].dtype == bool
     # the reference is the extrapolation of the depths over the node counts
-    g = variants["runs"][variants["runs"]["variant"] == "Godunov, Eq. (7)"].sort_values("nodes")
-    row = s[s["variant"] == "Godunov, Eq. (7)"].iloc[0]
+    g = variants["runs"][variants["runs"]["variant"] == "default, Eq. (7)"].sort_values("nodes")
+    row = s[s["variant"] == "default, Eq. (7)"].iloc[0]
     assert row["depth_reference_m"] == pytest.approx(art.extrapolate(g["depth_m"].to_numpy()).value)
     assert row["effect_reference"] == pytest.approx(
         1 - row["depth_reference_m"] / row["rigid_depth_m"]

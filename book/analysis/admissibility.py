@@ -347,7 +347,11 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
 
     From m dVz/dt = -pi a^2 (A + N C Vz^2) (frictionless, B = 0):
     N = (m |dVz/dt| / (pi a^2) - A) / (C Vz^2). Columns ``t_s``, ``depth_m``, ``velocity_m_s``,
-    ``nose_factor``. Needs a recorded history (:func:`replicate.simulate`).
+    ``nose_factor``. Needs a recorded history (:func:`replicate.simulate`). The static term
+    A pi a^2 holds where the load reaches the shank radius a: the default scheme, and the paper
+    scheme with ``junction="pinned"`` or ``"loaded"``. The printed junction's static load is
+    A pi r_J(t)^2 with a junction radius r_J that moves during the run and is not recorded, so
+    such a run is refused rather than given a biased N.
     """
     check.instance("result", result, Result)
     forcing = result.inputs["forcing"]
@@ -355,6 +359,11 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
         raise ValueError(
             "result must be frictionless with B = 0, got friction "
             f"{result.inputs['friction']:g} and B {forcing.B:g} Pa s/m"
+        )
+    if result.inputs.get("junction") == "printed":
+        raise ValueError(
+            "result must load the shank radius (junction 'pinned' or 'loaded'), got junction "
+            "'printed', whose static load A pi r_J^2 moves with the junction radius"
         )
     a = result.inputs["projectile"].radius
     moving = result.v > 0.0

@@ -32,7 +32,7 @@ from analysis.headline import abrasion_effect, fastest_shot
 from replicate import procedure
 from replicate.cases import case
 from replicate.closed_form import rigid_depth
-from replicate.convergence import extrapolate, refined_numerics
+from replicate.convergence import converged, extrapolate, refined_numerics
 from replicate.laws import mass_loss_exact
 from replicate.procedure import Numerics, simulate, sweep
 
@@ -43,8 +43,8 @@ NODES = (64, 128, 256)
 VARIANT_NODES = (64, 128, 256, 512)
 #: Tip radii of the rounded-tip study, in m.
 TIP_RADII = (0.0, 1e-4, 5e-4, 1e-3, 2e-3)
-#: Largest relative error of the default numerics (against the refined reference) for a
-#: velocity to count as converged in :func:`convergence_map`; a chosen criterion.
+#: Largest relative change between the two finest levels for a velocity to count as converged
+#: in :func:`convergence_map` (:func:`replicate.convergence.converged`); a chosen criterion.
 TOLERANCE = 0.01
 #: A sequence whose values change by less than this (relative) from level to level has
 #: converged even if its tiny changes have no trend (extrapolate calls it "erratic"); a chosen
@@ -58,14 +58,15 @@ FEW_PERCENT = 0.10
 
 
 def variants() -> pd.DataFrame:
-    """The variants to compare: the Godunov scheme under each wear law, the paper's scheme under
-    each tip rule (Eq. (7)'s law). Columns ``variant`` (a label), ``scheme``, ``tip``, ``law``."""
-    rows = [{"scheme": "godunov", "tip": "mirror", "law": law} for law in procedure.LAWS]
+    """The variants to compare: the Godunov scheme under each wear law, the paper's scheme (its
+    printed junction) under each tip rule (Eq. (7)'s law). Columns ``variant`` (a label),
+    ``scheme``, ``tip`` (the paper scheme's tip rule; "" for the Godunov scheme), ``law``."""
+    rows = [{"scheme": "godunov", "tip": "", "law": law} for law in procedure.LAWS]
     rows += [{"scheme": "paper", "tip": rule, "law": "paper"} for rule in procedure.TIP_RULES]
     for row in rows:
         law = "Eq. (7)" if row["law"] == "paper" else f"{row['law']} law"
         row["variant"] = (
-            f"Godunov, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
+            f"default, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
         )
     return pd.DataFrame(rows, columns=["variant", "scheme", "tip", "law"])
 
@@ -89,7 +90,10 @@ def _row(res, rigid: float) -> dict:
         "mass_loss_exact": exact,
         "tip_recession_m": res.tip_recession,
         "nose_factor": scheme_nose_factor(res),
-        "mean_nose_factor": mean_nose_factor(res),
+        # the printed junction's static load moves with r_J (not recorded): no mean N
+        "mean_nose_factor": np.nan
+        if res.inputs.get("junction") == "printed"
+        else mean_nose_factor(res),
         "valid": res.valid,
         "reason": res.reason,
     }
@@ -126,8 +130,8 @@ def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataF
                     forcing=c.forcing,
                     scheme=var.scheme,
                     numerics=Numerics(nodes=count),
-                    tip=var.tip,
                     law=var.law,
+                    **({"tip": var.tip} if var.scheme == "paper" else {}),
                 )
                 key = {"case": n, "variant": var.variant, "nodes": count}
                 rows.append(
@@ -292,10 +296,12 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
 
     The nodes and (separately) the time step are refined by 2 per level from the defaults
     (:func:`replicate.convergence.refined_numerics`, ``levels`` levels each). A velocity counts
-    as converged if every run is valid, every sequence of the depth and the mass loss converges
-    (:func:`sequence_converges`) and the defaults are within :data:`TOLERANCE` of both
-    references (:func:`replicate.convergence.extrapolate`). Default velocities: 200-1000 m/s by
-    200 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown begins.
+    as converged by the book's rule, :func:`replicate.convergence.converged`: every run of both
+    refinements is valid, up to the finest level, and the last two levels of the depth and of
+    the mass loss agree within :data:`TOLERANCE`. The error of the defaults is their distance
+    from the references (:func:`replicate.convergence.extrapolate`). Default velocities:
+    200-1000 m/s by 200 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown
+    begins.
 
     Returns
     -------
@@ -314,18 +320,21 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
         exact = mass_loss_exact(v, c.projectile, c.target)
         for scheme in procedure.SCHEMES:
 
-            def run(numerics, scheme=scheme, c=c):
+            def run(parameter, level, scheme=scheme, c=c):
+                numerics, options = refined_numerics(parameter, level, scheme=scheme)
                 return sweep(
-                    c.projectile, c.target, v, forcing=c.forcing, scheme=scheme, numerics=numerics
+                    c.projectile,
+                    c.target,
+                    v,
+                    forcing=c.forcing,
+                    scheme=scheme,
+                    numerics=numerics,
+                    **options,
                 )
 
-            base = run(refined_numerics("nodes", 0, scheme=scheme))  # level 0 of both
+            base = run("nodes", 0)  # level 0 of both
             runs = {
-                parameter: [base]
-                + [
-                    run(refined_numerics(parameter, level, scheme=scheme))
-                    for level in range(1, levels)
-                ]
+                parameter: [base] + [run(parameter, level) for level in range(1, levels)]
                 for parameter in ("nodes", "dt")
             }
             for i, vs in enumerate(v):
@@ -333,9 +342,10 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
                 errors = {"depth_m": [], "mass_loss": []}
                 ok = valid
                 for seq in runs.values():
+                    flags = [bool(r["valid"].iloc[i]) for r in seq]
                     for quantity, found in errors.items():
                         values = [float(r[quantity].iloc[i]) for r in seq]
-                        ok = ok and sequence_converges(values)
+                        ok = ok and converged(values, flags, TOLERANCE)
                         found.append(abs(values[0] / extrapolate(values).value - 1.0))
                 finest = [
                     float(seq[-1]["mass_loss"].iloc[i]) / exact[i] - 1.0 for seq in runs.values()
@@ -350,7 +360,7 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
                         "depth_error": depth_err if ok else np.nan,
                         "mass_loss_error": loss_err if ok else np.nan,
                         "mass_loss_exact_error": max(finest, key=abs),
-                        "converged": bool(ok and max(depth_err, loss_err) <= TOLERANCE),
+                        "converged": ok,
                     }
                 )
     return pd.DataFrame(rows)
