@@ -106,15 +106,25 @@ def test_effective_nose_factor_of_simple_shapes():
         ad.effective_nose_factor([0.0, 1.0], [0.0, 1.0], -1.0)
 
 
-@pytest.mark.parametrize("scheme", ["godunov", "paper"])
-def test_nose_factor_of_the_schemes(scheme):
+@pytest.mark.parametrize(
+    ("scheme", "options"),
+    [("godunov", {}), ("paper", {}), ("paper", {"junction": "pinned"})],
+    ids=["godunov", "paper", "paper-pinned"],
+)
+def test_nose_factor_of_the_schemes(scheme, options):
     c = C3
     rigid = rp.simulate(
-        c.projectile, c.target, 1000.0, forcing=c.forcing, abrasion=False, scheme=scheme
+        c.projectile, c.target, 1000.0, forcing=c.forcing, abrasion=False, scheme=scheme, **options
     )
     assert ad.scheme_nose_factor(rigid) == pytest.approx(c.projectile.nose_factor, rel=2e-3)
     assert ad.mean_nose_factor(rigid) == pytest.approx(c.projectile.nose_factor, rel=2e-3)
-    worn = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme=scheme)
+    worn = rp.simulate(c.projectile, c.target, 1000.0, forcing=c.forcing, scheme=scheme, **options)
+    if worn.inputs.get("junction") == "printed":
+        # the printed junction moves in: its static load A pi r_J(t)^2 is not recorded
+        assert worn.nose.r[-1] < c.projectile.radius
+        with pytest.raises(ValueError, match="junction 'printed'"):
+            ad.nose_factor_history(worn)
+        return
     hist = ad.nose_factor_history(worn)
     # the deceleration's N at the last moving instant is the scheme's own N of the final nose
     assert hist["nose_factor"].iloc[-1] == pytest.approx(ad.scheme_nose_factor(worn), rel=1e-4)

@@ -131,11 +131,14 @@ def test_table_has_one_row_per_model_and_one_column_per_case_and_subset(result):
 
 
 def test_variants_are_solver_options():
-    import inspect
-
-    accepted = set(inspect.signature(rp.sweep).parameters)
-    for options in vd.VARIANTS.values():
-        assert set(options) <= accepted
+    # sweep takes each scheme's options as keywords: a tiny sweep per variant proves each is
+    # accepted (an unknown option is refused with a TypeError) and gives a valid run
+    c = case(3)
+    for label, options in {**vd.MODELS, **vd.VARIANTS}.items():
+        if options is None:
+            continue
+        runs = rp.sweep(c.projectile, c.target, [300.0], forcing=c.forcing, **options)
+        assert runs["valid"].all(), label
 
 
 def test_best_models_and_the_glance_table():

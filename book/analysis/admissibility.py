@@ -351,7 +351,7 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
     A pi a^2 holds where the load reaches the shank radius a: the default scheme, and the paper
     scheme with ``junction="pinned"`` or ``"loaded"``. The printed junction's static load is
     A pi r_J(t)^2 with a junction radius r_J that moves during the run and is not recorded, so
-    such a run is refused rather than given a biased N.
+    such a run (with abrasion) is refused rather than given a biased N.
     """
     check.instance("result", result, Result)
     forcing = result.inputs["forcing"]
@@ -360,7 +360,7 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
             "result must be frictionless with B = 0, got friction "
             f"{result.inputs['friction']:g} and B {forcing.B:g} Pa s/m"
         )
-    if result.inputs.get("junction") == "printed":
+    if result.abrasion and result.inputs.get("junction") == "printed":
         raise ValueError(
             "result must load the shank radius (junction 'pinned' or 'loaded'), got junction "
             "'printed', whose static load A pi r_J^2 moves with the junction radius"

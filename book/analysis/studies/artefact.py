@@ -92,7 +92,7 @@ def _row(res, rigid: float) -> dict:
         "nose_factor": scheme_nose_factor(res),
         # the printed junction's static load moves with r_J (not recorded): no mean N
         "mean_nose_factor": np.nan
-        if res.inputs.get("junction") == "printed"
+        if res.abrasion and res.inputs.get("junction") == "printed"
         else mean_nose_factor(res),
         "valid": res.valid,
         "reason": res.reason,

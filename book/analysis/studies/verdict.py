@@ -53,6 +53,7 @@ MODELS: dict[str, dict | None] = {
 #: :data:`replicate.procedure.TIP_RULES`, :data:`replicate.procedure.LAWS`, ``crater=True``),
 #: compared like :data:`MODELS`.
 VARIANTS: dict[str, dict] = {
+    "paper scheme, pinned junction": {"scheme": "paper", "junction": "pinned"},
     "paper scheme, one-sided tip": {"scheme": "paper", "tip": "one-sided"},
     "paper scheme, remeshed tip": {"scheme": "paper", "tip": "remesh"},
     "paper scheme, sliding law": {"scheme": "paper", "law": "sliding"},
