@@ -56,7 +56,13 @@ VARIANTS: dict[str, dict] = {
     "paper scheme, pinned junction": {"scheme": "paper", "junction": "pinned"},
     "paper scheme, one-sided tip": {"scheme": "paper", "tip": "one-sided"},
     "paper scheme, remeshed tip": {"scheme": "paper", "tip": "remesh"},
-    "paper scheme, sliding law": {"scheme": "paper", "law": "sliding"},
+    # as printed, the sliding law moves the junction far in (about 56 % of the shank face unloaded
+    # at case 3's fastest shot, a depth a third beyond the rigid one): the loaded junction closes it
+    "paper scheme, sliding law, loaded junction": {
+        "scheme": "paper",
+        "law": "sliding",
+        "junction": "loaded",
+    },
     "default scheme, sliding law": {"scheme": "godunov", "law": "sliding"},
     "rigid, crater": {"abrasion": False, "crater": True},
     "paper scheme, crater": {"scheme": "paper", "crater": True},
