@@ -92,9 +92,9 @@ def test_tables_and_figures_show_the_results():
     verdicts = perf.targets(RESULTS)
     assert verdicts["verdict"].iloc[2] == ("met" if speedup >= perf.TARGET_SPEEDUP else "missed")
     shown = perf.speed_table(RESULTS).set_index("what")["speed-up"]
-    assert float(shown["paper scheme (scheme='paper')"].replace(",", "")) == pytest.approx(
-        speedup, 5e-3
-    )
+    assert float(
+        shown[f"{perf._NAME['paper']} (scheme='paper')"].replace(",", "")
+    ) == pytest.approx(speedup, 5e-3)
     assert len(perf.order_table(RESULTS)) == len(RESULTS["work_precision"]) + 1
     assert len(perf.scaling_table(RESULTS)) == len(RESULTS["scaling"])
     fig, data = perf.fig_work_precision(RESULTS)
