@@ -26,7 +26,11 @@ _TARGETS = [
     "the default scheme's runs behind Figs. 4 and 5",
     "speed-up of the paper scheme over the plain-Python baseline, same numerics",
 ]
-_NAME = {"paper": "paper's scheme", "godunov": "Godunov scheme", "baseline": "plain-Python baseline"}
+_NAME = {
+    "paper": "paper's scheme",
+    "godunov": "Godunov scheme",
+    "baseline": "plain-Python baseline",
+}
 
 
 def _sig(x: float, n: int = 2) -> str:
