@@ -149,10 +149,10 @@ def test_selfcheck_figure_code_patterns():
 # Reader-facing hygiene: every chapter can install its package, code is shown by one rule, results
 # are tables or sentences (no printed dumps), and the prose speaks of the work, not of its history.
 # The code is the point of these chapters (book/appendix_rerun.md states the rule).
-CODE_OPEN = {"rederivation.ipynb"}
-# Printed output is allowed where the code is the point (its checks print their result) and in the
-# environment listing; the performance appendix's grid summary is still a printout (its owner's).
-PRINTS_ALLOWED = CODE_OPEN | {"appendix_environment.ipynb", "appendix_performance.ipynb"}
+# Code is open where it is the point: the symbolic checks, and the tutorial (the reader's own code).
+CODE_OPEN = {"rederivation.ipynb", "tutorial_predict.ipynb"}
+# Printed output is allowed only there (the checks and the tutorial print their result).
+PRINTS_ALLOWED = CODE_OPEN
 CHATTER = re.compile(
     r"\(issue \d+\)|\bissue \d+\b|earlier version|Every planned|not yet in the solver",
     re.IGNORECASE,

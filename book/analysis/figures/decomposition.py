@@ -55,12 +55,14 @@ def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
             hatch = "//" if row.role == "bound" else None
             ax.barh(y, end - start, left=start, height=0.6, color=STYLES[key]["color"], hatch=hatch,
                     edgecolor="black", lw=0.6, gid=key)  # fmt: skip
-            ax.text(min(start, end) - 0.4, y, f"{end:+.1f} %", va="center", ha="right")
+            right = end >= start  # the label at the bar's end, outside the bar
+            ax.text(end + (0.4 if right else -0.4), y, f"{end:.1f} %", va="center",
+                    ha="left" if right else "right")  # fmt: skip
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_yticks(range(len(g)), g["label"])
         ax.set_ylim(len(g) - 0.4, -0.6)
         ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
-        ax.set_xlim(-30.0, 1.0)
+        ax.set_xlim(-6.0, 30.0)  # effects are positive (shallower than rigid); room for labels
     axes[-1, 0].set_xlabel("depth shallower than rigid (%)")
     return fig, pd.DataFrame(drawn)
 
