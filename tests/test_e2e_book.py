@@ -463,8 +463,9 @@ def test_selfcheck_layout_problems_are_reported(browser_context, phone_context, 
 def test_selfcheck_wide_output_small_figure_and_long_page_are_reported(
     browser_context, phone_context, broken
 ):
-    """A printed output line wider than the column, a figure whose text is below 10 px on a phone
-    (7 in at 200 dpi), and a page of 30 screens are reported; the control page is not."""
+    """A printed output line wider than the column (one whose style keeps it from wrapping: the
+    book's CSS wraps the others), a figure whose text is below 10 px on a phone (7 in at 200 dpi),
+    and a page of 30 screens are reported; the control page is not."""
     rel = _first_page(broken)
     assert h.page_height(browser_context, broken, rel) > 0
     depth = "../" * (len(Path(rel).parts) - 1)
@@ -472,13 +473,16 @@ def test_selfcheck_wide_output_small_figure_and_long_page_are_reported(
     _png(broken / "_images" / "selfcheck_7in.png", 1400, 200)
     h.insert_into_article(
         broken / rel,
-        '<div class="cell_output"><pre>' + "x" * 400 + "</pre></div>"
+        # the book's CSS wraps printed text; an output whose own style forbids it must be caught
+        '<div class="cell_output"><pre>' + "y" * 400 + "</pre></div>"
+        '<div class="cell_output"><pre style="white-space: pre">' + "x" * 400 + "</pre></div>"
         f'<div class="cell_output"><img src="{depth}_images/selfcheck_7in.png" alt="wide"></div>'
         f'<div style="height: {30 * h.SCREEN_PX}px"></div>',
     )
     for context, phone in ((phone_context, True), (browser_context, False)):
         found = h.check_layout(context, broken, rel, MIN_FONT_PT, phone=phone)
         assert any("printed output" in p and "xxxx" in p for p in found), found
+        assert not any("yyyy" in p for p in found), found  # wrapped by the book's CSS
     phone = h.check_layout(phone_context, broken, rel, MIN_FONT_PT, phone=True)
     assert any("selfcheck_7in.png at the phone width: smallest text" in p for p in phone), phone
     assert h.page_height(browser_context, broken, rel) > 30 * h.SCREEN_PX
