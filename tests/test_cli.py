@@ -331,3 +331,22 @@ def test_bad_input_files_exit_2(tmp_path, table, message):
     assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], proc.stderr
+
+
+def test_a_runs_warnings_reach_stderr_and_json(capsys):
+    argv = [
+        "simulate",
+        "--case",
+        "3",
+        "--velocity-m-s",
+        "1024",
+        "--scheme",
+        "paper",
+        "--nodes",
+        "32",
+    ]
+    assert main([*argv, "--json"]) == 0
+    captured = capsys.readouterr()
+    warned = json.loads(captured.out)["warnings"]
+    assert any("junction='printed'" in w for w in warned)  # the unloaded shank face
+    assert all(f"replicate: warning: {w}" in captured.err for w in warned)

@@ -240,6 +240,8 @@ def _simulate(args: argparse.Namespace) -> int:
         raise ValueError("--velocity-m-s is required (striking velocity in m/s)")
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
     res = simulate(projectile, target, args.velocity_m_s, **kwargs)
+    for text in res.warnings:  # a valid run the numerics or the scheme may misrepresent
+        print(f"replicate: warning: {text}", file=sys.stderr)
     if args.json:
         out = {"case": args.case} if args.case is not None else {}
         print(json.dumps(out | res.to_dict(history=args.history)))

@@ -176,9 +176,9 @@ class Result:
     def to_dict(self, history: bool = False) -> dict:
         """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
 
-        Keys: those of :meth:`summary`, ``scheme``, ``abrasion``, ``inputs`` (projectile, target
-        and forcing as dicts of their fields, and every other option of the run) and
-        ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2, m_kg) and
+        Keys: those of :meth:`summary`, ``scheme``, ``abrasion``, ``warnings``, ``inputs``
+        (projectile, target and forcing as dicts of their fields, and every other option of the
+        run) and ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2, m_kg) and
         the contours ``nose`` and ``nose_initial`` (r_m, h_m).
         """
 
@@ -191,6 +191,7 @@ class Result:
             return value.item() if isinstance(value, np.generic) else value
 
         out = self.summary() | {"scheme": self.scheme, "abrasion": self.abrasion}
+        out["warnings"] = list(self.warnings)
         out["inputs"] = {k: plain(v) for k, v in self.inputs.items()}
         out["numerics"] = plain(self.numerics)
         if history:
