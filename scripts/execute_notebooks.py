@@ -50,26 +50,19 @@ KEPT_METADATA = ("replicate",)
 INSTALL_TAG = "install-package"
 IGNORE_OUTPUT_TAG = "nbval-ignore-output"
 INSTALL_CELL = """\
-# Where the book's package is missing (Binder, Colab), install it; elsewhere this does nothing.
-import os
-import subprocess
-import sys
-from pathlib import Path
-
+# Where the book's code is missing (Binder, Colab), install it; elsewhere this does nothing.
 REPOSITORY, BRANCH = {url}, {branch}  # _config.yml's repository, set by `make notebooks`
 try:
-    import analysis  # noqa: F401 (the chapters' own code, in book/analysis)
-    import replicate.procedure  # noqa: F401 (the book's package, not a namesake on PyPI)
+    import analysis, replicate.procedure  # noqa: F401 (book/analysis; the book's package)
 except ImportError:
-    book = Path.cwd()  # Binder: the repository, with the chapters in book/
-    if not (book.parent / "pyproject.toml").is_file():  # Colab: only this notebook is here
+    import os, subprocess, sys
+    if not os.path.isfile("../pyproject.toml"):  # Colab: only this notebook is here
         if not REPOSITORY:
             raise RuntimeError("_config.yml names no repository (repository: url:) to install from")
         subprocess.run(["git", "clone", "-q", "-b", BRANCH, REPOSITORY, "repo"], check=True)
-        book = Path("repo", "book").resolve()
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", str(book.parent)], check=True)
-    sys.path.insert(0, str(book))
-    os.chdir(book)  # as in the book build: book/matplotlibrc and book/figures"""
+        os.chdir("repo/book")  # as in the book build: book/matplotlibrc and book/figures
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", ".."], check=True)
+    sys.path.insert(0, os.getcwd())"""
 
 
 def install_cell_source(config: Path = ROOT / "_config.yml") -> str:
