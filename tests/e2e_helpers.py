@@ -11,6 +11,7 @@ is recorded and aborted.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -562,8 +563,10 @@ MAX_PAGE_SCREENS = 12
 SCREEN_PX = 720
 
 
-def page_height(context, html_root: Path, rel: str) -> float:
-    """Height (CSS px) of a page at the context's viewport, its images loaded and math typeset."""
+@contextlib.contextmanager
+def offline_page(context, html_root: Path, rel: str):
+    """The page `rel` opened offline (only local files load), its images loaded and math typeset;
+    closed on exit."""
     page_file = html_root / rel
     page = context.new_page()
     page.route(
@@ -584,9 +587,15 @@ def page_height(context, html_root: Path, rel: str) -> float:
             except PlaywrightError:
                 pass  # reported by the math check of check_page
         page.evaluate(_IMAGES_JS)
-        return float(page.evaluate("() => document.documentElement.scrollHeight"))
+        yield page
     finally:
         page.close()
+
+
+def page_height(context, html_root: Path, rel: str) -> float:
+    """Height (CSS px) of a page at the context's viewport, its images loaded and math typeset."""
+    with offline_page(context, html_root, rel) as page:
+        return float(page.evaluate("() => document.documentElement.scrollHeight"))
 
 
 def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: bool) -> list[str]:
@@ -612,30 +621,9 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
     - figures (PNG with a recorded dpi): the smallest rc font size, scaled by the dpi and the shown
       over the natural width, is at least the body text at 1280 px and PHONE_MIN_FONT_PX at 390 px.
     """
-    page_file = html_root / rel
-    page = context.new_page()
-    page.route(
-        "**/*",
-        lambda route, request: (
-            route.continue_() if scheme(request.url) in LOCAL_SCHEMES else route.abort()
-        ),
-    )
-    try:
-        page.goto(page_file.resolve().as_uri(), wait_until="load", timeout=30000)
-        if static_math_count(page_file):
-            try:
-                page.wait_for_function(
-                    "() => window.MathJax && MathJax.startup && MathJax.startup.promise",
-                    timeout=15000,
-                )
-                page.evaluate("() => MathJax.startup.promise.then(() => true)")
-            except PlaywrightError:
-                pass  # reported by the math check of check_page
-        page.evaluate(_IMAGES_JS)
+    with offline_page(context, html_root, rel) as page:
         data = page.evaluate(_LAYOUT_JS, phone)
         width = page.viewport_size["width"] if page.viewport_size else "?"
-    finally:
-        page.close()
     problems = [f"overflow at {width} px: {o}" for o in data["overflow"]]
     problems += [f"raw Markdown in the page: {line!r}" for line in data["raw_markdown"]]
     body = data["body_px"] or 16.0
@@ -643,7 +631,7 @@ def check_layout(context, html_root: Path, rel: str, min_font_pt: float, phone: 
         src = img["src"] or ""
         if not src.lower().endswith(".png") or scheme(src) or img["rendered"] <= 0:
             continue  # not a local PNG, or not shown (inside a collapsed toggle)
-        f = (page_file.parent / unquote(src)).resolve()
+        f = ((html_root / rel).parent / unquote(src)).resolve()
         dpi = png_dpi(f) if f.is_file() else None
         if dpi is None:
             continue  # not a Matplotlib figure (no resolution recorded)
