@@ -36,7 +36,8 @@ def test_frictionless_paper_law_opens_the_tip_into_a_fan(c):
 def test_characteristic_speed_is_the_derivative_of_the_hamiltonian():
     c, v = C3, 800.0
     s0 = ad.tip_slope(c.projectile)
-    left, right = ad.characteristic_speeds(s0, v, c.projectile, c.target, c.forcing)
+    t = ad.tip_admissibility(c.projectile, c.target, c.forcing, [v]).iloc[0]
+    left, right = t["speed_left_m_s"], t["speed_right_m_s"]
     # H = k V^(2q-1) (A + C V^2 / (1 + s^2)) with B = 0: dH/ds in closed form
     k = rp.abrasion_coefficient(c.projectile, c.target)
     dh = k * v ** (2 * 0.805 - 1) * c.forcing.C * v**2 * (-2 * s0) / (1 + s0**2) ** 2
@@ -75,7 +76,7 @@ def test_sliding_law_keeps_the_tip_and_eq7_blunts_it(c):
 
 
 @pytest.mark.parametrize("v", [300.0, 1000.0])
-def test_sliding_coefficient_gives_eq4_rate_on_the_intact_nose(v):
+def test_sliding_law_gives_eq4_rate_on_the_intact_nose(v):
     c = C3
     r = np.linspace(0.0, c.projectile.radius, 8193)
     s = np.abs(np.gradient(c.projectile.nose_height(r), r))

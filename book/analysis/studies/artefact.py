@@ -1,21 +1,12 @@
 """Is the paper's small abrasion effect an artefact of its node scheme?
 
-Four studies on each case's fastest shot (:func:`analysis.headline.fastest_shot`; the paper's
-forcing, mu = 0):
-
-* :func:`variant_runs`: the same shot under each scheme, tip rule and local wear law that
-  :func:`replicate.simulate` offers (:func:`variants`), at three node counts: depth, mass loss,
-  tip recession, validity, the nose factor its own scheme sees, and the final nose.
-* :func:`rounded_tip_runs`: continuity in the initial data: both schemes started from noses whose
-  tip is rounded with radius 0.1-2 mm (:class:`replicate.Projectile` ``tip_radius``), at three
-  node counts.
-* :func:`convergence_map`: for which striking velocities each scheme converges (every level
-  valid, no erratic sequence, the default numerics within :data:`TOLERANCE` of the reference),
-  refining the nodes and the time step with :mod:`replicate.convergence`.
-* :func:`verdict`: the sentence that the tables support about "within a few percent".
-
-Tip rules and wear laws are ``replicate.procedure.TIP_RULES`` and ``replicate.procedure.LAWS``.
-The abrasion effect is :func:`analysis.headline.abrasion_effect` (positive: shallower).
+Studies on each case's fastest shot (:func:`analysis.headline.fastest_shot`; the paper's forcing,
+mu = 0): :func:`variant_runs` (each scheme, tip rule and wear law of :func:`replicate.simulate`,
+:func:`variants`), :func:`rounded_tip_runs` (noses whose tip is rounded with radius 0.1-2 mm:
+continuity in the initial data), :func:`convergence_map` (for which striking velocities each
+scheme converges, with :mod:`replicate.convergence`) and :func:`verdict` (the sentence that the
+tables support about "within a few percent"). The abrasion effect is
+:func:`analysis.headline.abrasion_effect` (positive: shallower).
 
 Everything is SI: m, m/s; mass loss, abrasion effect and errors are fractions.
 """
@@ -55,121 +46,128 @@ NOISE = 1e-4
 #: schemes' effects at the fastest test shots, so that the verdict does not hinge on where a reader
 #: puts "a few". The landing page's verdict (:mod:`analysis.summary`) uses the same value.
 FEW_PERCENT = 0.10
+#: The columns of a run that :func:`summarize_refinement` gives at the default node count.
+_AT_DEFAULT = ("depth_m", "tip_depth_m", "abrasion_effect", "mass_loss", "tip_recession_m",
+               "nose_factor", "mean_nose_factor", "valid", "rigid_depth_m")  # fmt: skip
 
 
 def variants() -> pd.DataFrame:
-    """The variants to compare: the Godunov scheme under each wear law, the paper's scheme (its
-    printed junction) under each tip rule (Eq. (7)'s law). Columns ``variant`` (a label),
-    ``scheme``, ``tip`` (the paper scheme's tip rule; "" for the Godunov scheme), ``law``."""
-    rows = [{"scheme": "godunov", "tip": "", "law": law} for law in procedure.LAWS]
-    rows += [{"scheme": "paper", "tip": rule, "law": "paper"} for rule in procedure.TIP_RULES]
-    for row in rows:
-        law = "Eq. (7)" if row["law"] == "paper" else f"{row['law']} law"
-        row["variant"] = (
-            f"default, {law}" if row["scheme"] == "godunov" else f"paper, {row['tip']} tip"
-        )
+    """The Godunov scheme under each wear law, the paper's scheme (its printed junction) under
+    each tip rule (Eq. (7)'s law): ``variant`` (a label), ``scheme``, ``tip`` ("" for Godunov),
+    ``law``."""
+    rows = [(f"default, {'Eq. (7)' if law == 'paper' else law + ' law'}", "godunov", "", law)
+            for law in procedure.LAWS]  # fmt: skip
+    rows += [(f"paper, {rule} tip", "paper", rule, "paper") for rule in procedure.TIP_RULES]
     return pd.DataFrame(rows, columns=["variant", "scheme", "tip", "law"])
 
 
-def _row(res, rigid: float) -> dict:
-    exact = float(
-        mass_loss_exact(
-            res.velocity,
-            res.inputs["projectile"],
-            res.inputs["target"],
-            p=res.inputs["p"],
-            q=res.inputs["q"],
-        )
-    )
-    return {
-        "depth_m": res.depth,
-        "tip_depth_m": res.tip_depth,
-        "rigid_depth_m": rigid,
-        "abrasion_effect": float(abrasion_effect(res.depth, rigid)),
-        "mass_loss": res.mass_loss,
-        "mass_loss_exact": exact,
-        "tip_recession_m": res.tip_recession,
-        "nose_factor": scheme_nose_factor(res),
-        # the printed junction's static load moves with r_J (not recorded): no mean N
-        "mean_nose_factor": np.nan
-        if res.abrasion and res.inputs.get("junction") == "printed"
-        else mean_nose_factor(res),
-        "valid": res.valid,
-        "reason": res.reason,
-    }
+def _runs(case_numbers, settings, nodes) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Each case's fastest shot under each of ``settings`` (``(keys, info, tip_radius_m, scheme,
+    options of simulate)``) at each node count: the runs (keys, ``nodes``, info, the velocity,
+    the results; the rigid depth is the exact one of the projectile as started,
+    :func:`replicate.rigid_depth`) and the final noses (keys, ``nodes``, ``valid``, ``r_m``,
+    ``h_m``)."""
+    rows, noses = [], []
+    for n in case_numbers:
+        c, v = case(n), fastest_shot(n)
+        for keys, info, radius, scheme, options in settings:
+            p = replace(c.projectile, tip_radius=radius)
+            rigid = float(rigid_depth(p, c.forcing, v))
+            for count in nodes:
+                numerics = Numerics(nodes=count)
+                res = simulate(
+                    p, c.target, v, forcing=c.forcing, scheme=scheme, numerics=numerics, **options
+                )
+                key = {"case": n, **keys, "nodes": count}
+                exact = mass_loss_exact(v, p, c.target, p=res.inputs["p"], q=res.inputs["q"])
+                rows.append(
+                    key
+                    | info
+                    | {
+                        "striking_velocity_m_s": v,
+                        "depth_m": res.depth,
+                        "tip_depth_m": res.tip_depth,
+                        "rigid_depth_m": rigid,
+                        "abrasion_effect": float(abrasion_effect(res.depth, rigid)),
+                        "mass_loss": res.mass_loss,
+                        "mass_loss_exact": float(exact),
+                        "tip_recession_m": res.tip_recession,
+                        "nose_factor": scheme_nose_factor(res),
+                        # the printed junction's static load moves with r_J (not recorded): no mean N
+                        "mean_nose_factor": np.nan
+                        if res.abrasion and res.inputs.get("junction") == "printed"
+                        else mean_nose_factor(res),
+                        "valid": res.valid,
+                        "reason": res.reason,
+                    }
+                )
+                nose = {"valid": res.valid, "r_m": res.nose.r, "h_m": res.nose.h}
+                noses.append(pd.DataFrame(key | nose))
+    return pd.DataFrame(rows), pd.concat(noses, ignore_index=True)
 
 
 def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataFrame]:
-    """Every variant (:func:`variants`) on each case's test shot (:data:`SHOTS`) at each node count.
+    """Every variant (:func:`variants`) on each case's fastest shot at each node count.
 
-    Returns
-    -------
-    dict of pandas.DataFrame
-        ``"runs"``: one row per case, variant and node count with ``case``, ``variant``,
-        ``scheme``, ``tip``, ``law``, ``nodes``, ``striking_velocity_m_s``, ``depth_m``,
-        ``tip_depth_m``, ``rigid_depth_m`` (exact, :func:`replicate.rigid_depth`),
-        ``abrasion_effect`` (:func:`analysis.headline.abrasion_effect`), ``mass_loss``, ``mass_loss_exact``
-        (Eq. (4)), ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
-        :func:`analysis.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
-        mean N over the run, :func:`analysis.admissibility.mean_nose_factor`), ``valid``,
-        ``reason``.
-        ``"noses"``: the final contours, one row per point: ``case``, ``variant``, ``nodes``,
-        ``r_m``, ``h_m``.
+    ``"runs"``: one row per case, variant and node count: ``case``, ``variant``, ``nodes``,
+    ``scheme``, ``tip``, ``law``, ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``,
+    ``rigid_depth_m``, ``abrasion_effect``, ``mass_loss``, ``mass_loss_exact`` (Eq. (4)),
+    ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
+    :func:`analysis.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
+    mean N over the run, :func:`analysis.admissibility.mean_nose_factor`), ``valid``,
+    ``reason``. ``"noses"``: the final contours, ``case``, ``variant``, ``nodes``, ``r_m``,
+    ``h_m``.
     """
-    rows, noses = [], []
-    for n in case_numbers:
-        c = case(n)
-        v = fastest_shot(n)
-        rigid = float(rigid_depth(c.projectile, c.forcing, v))
-        for var in variants().itertuples(index=False):
-            for count in nodes:
-                res = simulate(
-                    c.projectile,
-                    c.target,
-                    v,
-                    forcing=c.forcing,
-                    scheme=var.scheme,
-                    numerics=Numerics(nodes=count),
-                    law=var.law,
-                    **({"tip": var.tip} if var.scheme == "paper" else {}),
-                )
-                key = {"case": n, "variant": var.variant, "nodes": count}
-                rows.append(
-                    {
-                        **key,
-                        "scheme": var.scheme,
-                        "tip": var.tip,
-                        "law": var.law,
-                        "striking_velocity_m_s": v,
-                        **_row(res, rigid),
-                    }
-                )
-                noses.append(pd.DataFrame({**key, "r_m": res.nose.r, "h_m": res.nose.h}))
-    return {"runs": pd.DataFrame(rows), "noses": pd.concat(noses, ignore_index=True)}
+    settings = []
+    for var in variants().itertuples(index=False):
+        info = {"scheme": var.scheme, "tip": var.tip, "law": var.law}
+        options = {"law": var.law} | ({"tip": var.tip} if var.tip else {})
+        settings.append(({"variant": var.variant}, info, 0.0, var.scheme, options))
+    runs, noses = _runs(case_numbers, settings, nodes)
+    return {"runs": runs, "noses": noses.drop(columns="valid")}
 
 
-def sequence_converges(values) -> bool:
-    """True if a refinement sequence (coarsest first) converges: it is not erratic
-    (:func:`replicate.convergence.extrapolate`), or all its level-to-level changes are below
-    :data:`NOISE` (relative)."""
-    values = np.asarray(values, dtype=float)
-    if extrapolate(values).status != "erratic":
-        return True
-    return bool(np.all(np.abs(np.diff(values) / values[1:]) <= NOISE))
+def _rounded(case_numbers, radii, nodes):
+    """:func:`_runs` of both schemes (today's tip rule, Eq. (7)) from noses rounded with each
+    tip radius."""
+    settings = [
+        ({"scheme": s, "tip_radius_m": b}, {}, b, s, {}) for b in radii for s in procedure.SCHEMES
+    ]
+    return _runs(case_numbers, settings, nodes)
+
+
+def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.DataFrame:
+    """One row per case, scheme, tip radius and node count: ``case``, ``scheme``,
+    ``tip_radius_m``, ``nodes`` and the columns of :func:`variant_runs` from
+    ``striking_velocity_m_s`` on (the rigid depth is that of the rounded projectile, whose nose
+    factor is larger)."""
+    return _rounded(case_numbers, radii, nodes)[0]
+
+
+def rounded_tip_noses(
+    case_number: int = 3, radii=(0.0, 5e-4, 2e-3), nodes: int = 128
+) -> pd.DataFrame:
+    """Final noses of :func:`rounded_tip_runs`' runs of case ``case_number`` at ``nodes``, one
+    row per contour point: ``case``, ``scheme``, ``tip_radius_m``, ``valid``, ``r_m``, ``h_m``
+    (``h`` from the tip of the rounded nose)."""
+    return _rounded((case_number,), radii, (nodes,))[1].drop(columns="nodes")
 
 
 def refinement_status(values, valid) -> str:
-    """ "invalid" if a level is not valid, else "converged" if :func:`sequence_converges`, else
-    "erratic"."""
+    """ "invalid" if a level is not valid, else "converged" if the sequence (coarsest first) is
+    not erratic (:func:`replicate.convergence.extrapolate`) or all its level-to-level changes
+    are below :data:`NOISE` (relative), else "erratic"."""
     if not np.all(valid):
         return "invalid"
-    return "converged" if sequence_converges(values) else "erratic"
+    values = np.asarray(values, dtype=float)
+    if extrapolate(values).status != "erratic":
+        return "converged"
+    return "converged" if np.all(np.abs(np.diff(values) / values[1:]) <= NOISE) else "erratic"
 
 
 def settled(values, status: str) -> bool:
-    """True if a sequence (coarsest first) counts as converged for the verdict: its status
-    (:func:`refinement_status`) is "converged", or it is "erratic" but its last change is within
-    :data:`TOLERANCE` (relative)."""
+    """True if a sequence counts as converged for the verdict: its :func:`refinement_status` is
+    "converged", or "erratic" with its last change within :data:`TOLERANCE` (relative)."""
     if status == "converged":
         return True
     values = np.asarray(values, dtype=float)
@@ -179,14 +177,13 @@ def settled(values, status: str) -> bool:
 def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     """One row per group of ``keys``: the values at 128 nodes, the refined reference and the status.
 
-    Columns: ``keys``, then ``depth_m``, ``tip_depth_m``, ``abrasion_effect``, ``mass_loss``,
-    ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid``, ``rigid_depth_m`` (at
-    the default 128 nodes); ``depth_status`` and ``mass_loss_status`` (:func:`refinement_status`
-    over the node counts); ``depth_reference_m`` (the depth extrapolated over the node counts,
-    :func:`replicate.convergence.extrapolate`, NaN if a run is invalid), ``effect_reference``
-    (:func:`analysis.headline.abrasion_effect` of it), ``depth_error`` (|depth(128) / reference - 1|),
-    ``last_change`` (|depth(finest) / depth(next coarser) - 1|) and ``converged`` (both
-    sequences :func:`settled`).
+    Columns: ``keys``, the runs' ``depth_m``, ``tip_depth_m``, ``abrasion_effect``,
+    ``mass_loss``, ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid`` and
+    ``rigid_depth_m`` at 128 nodes; ``depth_status`` and ``mass_loss_status``
+    (:func:`refinement_status`); ``depth_reference_m`` (the depth extrapolated over the node
+    counts, NaN if a run is invalid) and its ``effect_reference``; ``depth_error``
+    (|depth(128) / reference - 1|), ``last_change`` (|depth(finest) / depth(next coarser) - 1|)
+    and ``converged`` (both sequences :func:`settled`).
     """
     out = []
     for key, g in runs.sort_values("nodes", kind="stable").groupby(list(keys), sort=False):
@@ -195,21 +192,10 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
         loss = refinement_status(g["mass_loss"], g["valid"])
         values = g["depth_m"].to_numpy()
         reference = extrapolate(values).value if depth != "invalid" else np.nan
-        columns = (
-            "depth_m",
-            "tip_depth_m",
-            "abrasion_effect",
-            "mass_loss",
-            "tip_recession_m",
-            "nose_factor",
-            "mean_nose_factor",
-            "valid",
-            "rigid_depth_m",
-        )
         out.append(
-            {
-                **dict(zip(keys, key if isinstance(key, tuple) else (key,))),
-                **{c: base[c] for c in columns},
+            dict(zip(keys, key))
+            | {c: base[c] for c in _AT_DEFAULT}
+            | {
                 "depth_status": depth,
                 "mass_loss_status": loss,
                 "depth_reference_m": reference,
@@ -222,94 +208,21 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.DataFrame:
-    """Both schemes (today's tip rule, Eq. (7)) from noses rounded with each tip radius.
-
-    One row per case, scheme, tip radius and node count: ``case``, ``scheme``, ``tip_radius_m``,
-    ``nodes``, ``striking_velocity_m_s`` and the columns of :func:`variant_runs` (the rigid
-    depth is that of the rounded projectile, whose nose factor is larger).
-    """
-    rows = []
-    for n in case_numbers:
-        c = case(n)
-        v = fastest_shot(n)
-        for b in radii:
-            p = replace(c.projectile, tip_radius=b)
-            rigid = float(rigid_depth(p, c.forcing, v))
-            for scheme in procedure.SCHEMES:
-                for count in nodes:
-                    res = simulate(
-                        p,
-                        c.target,
-                        v,
-                        forcing=c.forcing,
-                        scheme=scheme,
-                        numerics=Numerics(nodes=count),
-                    )
-                    rows.append(
-                        {
-                            "case": n,
-                            "scheme": scheme,
-                            "tip_radius_m": b,
-                            "nodes": count,
-                            "striking_velocity_m_s": v,
-                            **_row(res, rigid),
-                        }
-                    )
-    return pd.DataFrame(rows)
-
-
-def rounded_tip_noses(
-    case_number: int = 3, radii=(0.0, 5e-4, 2e-3), nodes: int = 128
-) -> pd.DataFrame:
-    """Final noses of both schemes (today's tip rule, Eq. (7)) started from rounded tips.
-
-    One row per contour point: ``case``, ``scheme``, ``tip_radius_m``, ``valid``, ``r_m``,
-    ``h_m`` (``h`` from the tip of the rounded nose), for case ``case_number``'s test shot.
-    """
-    c = case(case_number)
-    v = fastest_shot(case_number)
-    frames = []
-    for b in radii:
-        p = replace(c.projectile, tip_radius=b)
-        for scheme in procedure.SCHEMES:
-            res = simulate(
-                p, c.target, v, forcing=c.forcing, scheme=scheme, numerics=Numerics(nodes=nodes)
-            )
-            frames.append(
-                pd.DataFrame(
-                    {
-                        "case": case_number,
-                        "scheme": scheme,
-                        "tip_radius_m": b,
-                        "valid": res.valid,
-                        "r_m": res.nose.r,
-                        "h_m": res.nose.h,
-                    }
-                )
-            )
-    return pd.concat(frames, ignore_index=True)
-
-
 def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -> pd.DataFrame:
     """For each scheme, case and striking velocity: does the default-numerics result converge?
 
     The nodes and (separately) the time step are refined by 2 per level from the defaults
-    (:func:`replicate.convergence.refined_numerics`, ``levels`` levels each). A velocity counts
-    as converged by the book's rule, :func:`replicate.convergence.converged`: every run of both
-    refinements is valid, up to the finest level, and the last two levels of the depth and of
-    the mass loss agree within :data:`TOLERANCE`. The error of the defaults is their distance
-    from the references (:func:`replicate.convergence.extrapolate`). Default velocities:
-    200-1000 m/s by 200 m/s, then by 50 m/s to 1500 m/s, where the paper scheme's breakdown
-    begins.
+    (:func:`replicate.convergence.refined_numerics`, ``levels`` levels each). A velocity
+    converges if every run of both refinements is valid and the last two levels of the depth
+    and of the mass loss agree within :data:`TOLERANCE`
+    (:func:`replicate.convergence.converged`). Default velocities: 200-1000 m/s by 200 m/s, then
+    by 50 m/s to 1500 m/s, where the paper scheme's breakdown begins.
 
-    Returns
-    -------
-    pandas.DataFrame
-        ``case``, ``scheme``, ``striking_velocity_m_s``, ``all_valid``, ``depth_error`` and
-        ``mass_loss_error`` (largest relative error of the defaults over both parameters; NaN
-        where a sequence is erratic or invalid), ``mass_loss_exact_error`` (finest level against
-        Eq. (4), relative, signed; the two refinements' largest magnitude), ``converged``.
+    Columns: ``case``, ``scheme``, ``striking_velocity_m_s``, ``all_valid``, ``depth_error`` and
+    ``mass_loss_error`` (largest relative error of the defaults against the extrapolated
+    references over both parameters; NaN unless converged), ``mass_loss_exact_error`` (finest
+    level against Eq. (4), relative, signed; the two refinements' largest magnitude),
+    ``converged``.
     """
     if velocities_m_s is None:
         velocities_m_s = np.r_[np.arange(200.0, 1000.0, 200.0), np.arange(1000.0, 1501.0, 50.0)]
@@ -333,32 +246,25 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
                 )
 
             base = run("nodes", 0)  # level 0 of both
-            runs = {
-                parameter: [base] + [run(parameter, level) for level in range(1, levels)]
-                for parameter in ("nodes", "dt")
-            }
+            runs = [[base] + [run(p, level) for level in range(1, levels)] for p in ("nodes", "dt")]
             for i, vs in enumerate(v):
-                valid = all(bool(r["valid"].iloc[i]) for seq in runs.values() for r in seq)
+                flags = [[bool(r["valid"].iloc[i]) for r in seq] for seq in runs]
+                valid = ok = all(map(all, flags))
                 errors = {"depth_m": [], "mass_loss": []}
-                ok = valid
-                for seq in runs.values():
-                    flags = [bool(r["valid"].iloc[i]) for r in seq]
+                for seq, flag in zip(runs, flags):
                     for quantity, found in errors.items():
                         values = [float(r[quantity].iloc[i]) for r in seq]
-                        ok = ok and converged(values, flags, TOLERANCE)
+                        ok = ok and converged(values, flag, TOLERANCE)
                         found.append(abs(values[0] / extrapolate(values).value - 1.0))
-                finest = [
-                    float(seq[-1]["mass_loss"].iloc[i]) / exact[i] - 1.0 for seq in runs.values()
-                ]
-                depth_err, loss_err = max(errors["depth_m"]), max(errors["mass_loss"])
+                finest = [float(seq[-1]["mass_loss"].iloc[i]) / exact[i] - 1.0 for seq in runs]
                 rows.append(
                     {
                         "case": n,
                         "scheme": scheme,
                         "striking_velocity_m_s": float(vs),
                         "all_valid": valid,
-                        "depth_error": depth_err if ok else np.nan,
-                        "mass_loss_error": loss_err if ok else np.nan,
+                        "depth_error": max(errors["depth_m"]) if ok else np.nan,
+                        "mass_loss_error": max(errors["mass_loss"]) if ok else np.nan,
                         "mass_loss_exact_error": max(finest, key=abs),
                         "converged": ok,
                     }
@@ -370,17 +276,15 @@ def verdict(summary: pd.DataFrame) -> str:
     """The sentence the variant table supports about the paper's "within a few percent".
 
     ``summary`` is :func:`summarize_refinement` of :func:`variant_runs` by case and variant.
-    "A few percent" is read as an abrasion effect (of the refined depth,
-    ``effect_reference``) of at most :data:`FEW_PERCENT` in magnitude; only converged variants
-    count.
+    "A few percent": an abrasion effect of the refined depth (``effect_reference``) of at most
+    :data:`FEW_PERCENT` in magnitude; only converged variants count.
     """
-    ok = summary[summary["converged"]]
+    ok, not_ok = summary[summary["converged"]], summary[~summary["converged"]]
     small = ok[ok["effect_reference"].abs() <= FEW_PERCENT]
     lines = []
     for n, g in ok.groupby("case", sort=True):
         parts = ", ".join(f"{r.variant} {100 * r.effect_reference:+.1f} %" for r in g.itertuples())
         lines.append(f"case {n}: {parts}")
-    not_ok = summary[~summary["converged"]]
     head = (
         f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
         f"depth: {len(small)} of {len(ok)}"
@@ -389,11 +293,6 @@ def verdict(summary: pd.DataFrame) -> str:
         head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
     head += ". Converged abrasion effects (refined): " + "; ".join(lines) + "."
     if len(not_ok):
-        head += (
-            " Not converged under refinement (not counted): "
-            + "; ".join(
-                f"case {r.case}, {r.variant} ({r.depth_status})" for r in not_ok.itertuples()
-            )
-            + "."
-        )
+        parts = (f"case {r.case}, {r.variant} ({r.depth_status})" for r in not_ok.itertuples())
+        head += " Not converged under refinement (not counted): " + "; ".join(parts) + "."
     return head
