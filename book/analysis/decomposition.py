@@ -1,24 +1,16 @@
 """From the paper's "few percent" to the admissible solution, step by step (issue 18).
 
-At the fastest test shot of each paper case (:func:`fastest_shot`, from the data) the abrasion
-effect on depth is computed for each step of :data:`STEPS`: the paper's scheme as printed
-(``scheme="paper"`` with no options), each repair of its junction, each tip rule (on the loaded
-junction, and on the printed one as a check), the admissible (Godunov) scheme, the sliding wear
-law on it, and, as a bound rather than a step, the false-nose load on the admissible solution.
-
-* The abrasion effect is the book's :func:`analysis.headline.abrasion_effect`: 1 - depth with
-  abrasion / rigid depth (positive: shallower), the depth being the body's displacement
-  (``Result.depth``), with the rigid depth computed by the same scheme, options
-  and numerics (``abrasion=False``). The same ratio of tip depths (``Result.tip_depth``, what a
-  depth measured to the crater bottom compares with) is given beside it.
-* Each step is run at :data:`LEVELS` numerics levels (:func:`level_numerics`) and quoted at the
-  finest, only if every level (with abrasion and rigid) is valid and the last two agree within
-  :data:`RTOL` in both depths (:func:`replicate.convergence.converged`); otherwise it is marked
-  "not valid" or "not converged" and its effect is not quoted (:func:`status`).
-* Its share (:func:`shares`) is the fraction of the way from the printed scheme's effect to the
-  admissible one that the step's effect reaches; increments are shares minus the share of the
-  step it modifies (:data:`STEPS`' parent). Shares outside [0, 1] are kept as they are (never
-  clipped) and named in ``overshoot``, so the increments along the ladder still add up to 1.
+At the fastest test shot of each paper case the abrasion effect on depth
+(:func:`analysis.headline.abrasion_effect`: 1 - depth with abrasion / rigid depth, positive:
+shallower; the rigid depth by the same scheme, options and numerics with ``abrasion=False``; the
+same ratio of tip depths beside it) is computed for each step of :data:`STEPS`: the paper's scheme
+as printed, each repair of its junction, each tip rule (on the loaded junction, and on the printed
+one as a check), the admissible (Godunov) scheme, the sliding wear law on it, and, as a bound
+rather than a step, the false-nose load. Each step runs at :data:`LEVELS` numerics levels and is
+quoted at the finest only if every level is valid and the last two agree within :data:`RTOL`
+(:func:`status`). Its share (:func:`shares`) is the fraction of the way from the printed scheme's
+effect to the admissible one that it reaches; shares outside [0, 1] are kept (never clipped), so
+the increments along the ladder still add up to 1.
 
 Everything is SI (m, s, m/s); effects, shares and load fractions are fractions.
 """
@@ -32,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 from analysis.headline import abrasion_effect as effect
-from analysis.headline import stable
+from analysis.headline import fastest_shot, stable
 
 from replicate.cases import case
 from replicate.contour import Nose, volume_and_force
@@ -90,11 +82,6 @@ V_UPPER, V_TOL = 5000.0, 10.0
 WORKERS = 2
 
 
-def fastest_shot(case_number: int) -> float:
-    """The largest striking velocity in m/s among the case's test shots (from the data)."""
-    return float(case(case_number).shots()["striking_velocity_m_s"].max())
-
-
 def level_numerics(scheme: str, level: int):
     """``(Numerics, options)`` of numerics ``level``: cells doubled per level from 128
     (:func:`replicate.convergence.refined_numerics`) and the step halved with them. The paper
@@ -107,21 +94,21 @@ def level_numerics(scheme: str, level: int):
     return num, opts
 
 
-def odd_even_load(nose: Nose, last: int = SAWTOOTH_WINDOW) -> float:
+def odd_even_load(nose: Nose) -> float:
     """What the odd-even pattern next to the junction does to the dynamic load on ``nose``.
 
     The static part of Eq. (17), A, gives the axial force A pi (r_J^2 - r_0^2) whatever the
     radii between (Eq. (19) telescopes), so a sawtooth cannot change it. The dynamic part,
     C Vz^2 sin^2(phi) at the scheme's node angles (Eqs. (11), (19)), depends on them: returned is
     its relative change, that force summed over the final nose as it is, over the same with the
-    period-2 mode removed from the ``last`` nodes before the junction (radii replaced by
+    period-2 mode removed from the :data:`SAWTOOTH_WINDOW` nodes before the junction (radii replaced by
     (r_{j-1} + 2 r_j + r_{j+1}) / 4, which removes (-1)^j exactly and keeps a linear trend). The
     node next to the junction keeps its radius: averaging it with the junction's would also
     remove the step at the junction, which is not the odd-even pattern.
     """
     r, h = np.asarray(nose.r, float), np.asarray(nose.h, float)
     smooth = r.copy()
-    j = np.arange(max(r.size - 1 - last, 1), r.size - 2)
+    j = np.arange(max(r.size - 1 - SAWTOOTH_WINDOW, 1), r.size - 2)
     smooth[j] = (r[j - 1] + 2.0 * r[j] + r[j + 1]) / 4.0
 
     def dynamic(radii):
@@ -184,49 +171,48 @@ def breakdown_velocity(task) -> dict:
     return out | {"invalid_from_m_s": hi, "reason": reason}
 
 
-def compute(cases=CASES, levels=LEVELS, workers=WORKERS) -> dict[str, pd.DataFrame]:
+def compute() -> dict[str, pd.DataFrame]:
     """Every step at every level for each case, and the printed scheme's breakdown velocity at
-    the finest level, over ``workers`` processes (independent runs): ``"runs"`` (one row per case,
-    step and level, :func:`run_step`) and ``"breakdown"`` (per case, :func:`breakdown_velocity`).
+    the finest level, over :data:`WORKERS` processes (independent runs): ``"runs"`` (one row per
+    case, step and level, :func:`run_step`) and ``"breakdown"`` (per case,
+    :func:`breakdown_velocity`).
     """
-    levels_down = reversed(range(levels))
-    tasks = [(n, fastest_shot(n), s.key, k) for k in levels_down for n in cases for s in STEPS]
-    cuts = [(n, levels - 1) for n in cases]
-    if workers > 1:
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-            cut_jobs = [pool.submit(breakdown_velocity, c) for c in cuts]  # longest first
-            rows = list(pool.map(run_step, tasks))
-            cut_rows = [job.result() for job in cut_jobs]
-    else:
-        rows, cut_rows = [run_step(t) for t in tasks], [breakdown_velocity(c) for c in cuts]
+    levels_down = reversed(range(LEVELS))
+    tasks = [(n, fastest_shot(n), s.key, k) for k in levels_down for n in CASES for s in STEPS]
+    with ProcessPoolExecutor(WORKERS, mp_context=multiprocessing.get_context("fork")) as pool:
+        # the bisections, the longest jobs, first
+        cut_jobs = [pool.submit(breakdown_velocity, (n, LEVELS - 1)) for n in CASES]
+        rows = list(pool.map(run_step, tasks))
+        cut_rows = [job.result() for job in cut_jobs]
     runs = pd.DataFrame(rows).sort_values(["case", "step", "level"], ignore_index=True)
     return {"runs": runs, "breakdown": pd.DataFrame(cut_rows)}
 
 
-def status(depths, rigid, valid, rtol: float = RTOL) -> str:
+def status(depths, rigid, valid) -> str:
     """ "not valid" if a level is not valid, else "not converged" unless both the depths and the
     rigid depths (coarsest first) are :func:`replicate.convergence.converged`, else "converged"."""
     if not np.all(valid):
         return "not valid"
-    ok = converged(depths, valid, rtol) and converged(rigid, valid, rtol)
+    ok = converged(depths, valid, RTOL) and converged(rigid, valid, RTOL)
     return "converged" if ok else "not converged"
 
 
-def shares(table: pd.DataFrame, start: str = "printed", end: str = "admissible") -> pd.DataFrame:
+def shares(table: pd.DataFrame) -> pd.DataFrame:
     """Add ``share``, ``increment`` and ``overshoot`` to a table of steps.
 
     ``table`` has one row per step of one case with ``step``, ``parent`` and ``effect`` (NaN
-    where the step is not quoted). ``share`` = (effect - effect[start]) / (effect[end] -
-    effect[start]); ``increment`` = share - share[parent] (NaN for the start or where either is
-    NaN); ``overshoot`` is "beyond" for a share above 1, "backwards" below 0, else "". All NaN
-    if ``start`` or ``end`` is not quoted or they are equal.
+    where the step is not quoted). ``share`` = (effect - effect[printed]) / (effect[admissible] -
+    effect[printed]); ``increment`` = share - share[parent] (NaN for the printed scheme or where
+    either is NaN); ``overshoot`` is "beyond" for a share above 1, "backwards" below 0, else "".
+    All NaN if either end is not quoted or they are equal.
     """
     out = table.copy()
     e = out.set_index("step")["effect"]
-    span = e.get(end, np.nan) - e.get(start, np.nan)
+    start = e.get("printed", np.nan)
+    span = e.get("admissible", np.nan) - start
     if not np.isfinite(span) or span == 0.0:
         span = np.nan
-    out["share"] = (out["effect"] - e.get(start, np.nan)) / span + 0.0  # no -0.0 at the start
+    out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
     by_step = out.set_index("step")["share"]
     out["increment"] = out["share"] - out["parent"].map(by_step).astype(float)
     out["overshoot"] = np.select(
@@ -235,7 +221,7 @@ def shares(table: pd.DataFrame, start: str = "printed", end: str = "admissible")
     return out
 
 
-def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
+def steps_table(runs: pd.DataFrame) -> pd.DataFrame:
     """One row per case and step at the finest level: the numbers quoted, their :func:`status`,
     ``last_change`` (|depth finest / next coarser - 1|), :func:`effect` of the depths and of the tip
     depths (NaN unless converged), the junction radius (m) and (r_J / a)^2, :func:`shares` (per
@@ -247,7 +233,7 @@ def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
         for s in STEPS:
             lv = g[g["step"] == s.key].sort_values("level")
             fin = lv.iloc[-1]
-            st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"], rtol)
+            st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"])
             ok = st == "converged"
             row = {"case": n, "step": s.key, "label": s.label, "role": s.role, "parent": s.parent}
             row |= {"scheme": s.scheme} | fin[["striking_velocity_m_s", "nodes", "dt_s"]].to_dict()
@@ -255,13 +241,10 @@ def steps_table(runs: pd.DataFrame, rtol: float = RTOL) -> pd.DataFrame:
                 "status": st,
                 "last_change": abs(lv["depth_m"].iloc[-1] / lv["depth_m"].iloc[-2] - 1),
             }
-            pairs = {
-                "effect": ("depth_m", "rigid_depth_m"),
-                "tip_effect": ("tip_depth_m", "rigid_tip_depth_m"),
-            }
-            row |= {
-                k: float(effect(fin[a], fin[b])) if ok else np.nan for k, (a, b) in pairs.items()
-            }
+            row["effect"] = float(effect(fin["depth_m"], fin["rigid_depth_m"])) if ok else np.nan
+            row["tip_effect"] = (
+                float(effect(fin["tip_depth_m"], fin["rigid_tip_depth_m"])) if ok else np.nan
+            )
             row["mass_loss"] = fin["mass_loss"] if ok else np.nan
             rows.append(row | fin[["junction_radius_m", "static_load_fraction"]].to_dict())
         t = shares(pd.DataFrame(rows))
@@ -327,10 +310,9 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
             out[f"{c}_breakdown_{row.nodes}_reason"] = row.reason
         s = saw[saw["case"] == n]
         for j, gj in s.groupby("junction"):
-            out[f"{c}_{j}_sawtooth_min"] = int(gj["sawtooth"].min())
-            out[f"{c}_{j}_sawtooth_max"] = int(gj["sawtooth"].max())
-            out[f"{c}_{j}_staircase_min"] = int(gj["staircase"].min())
-            out[f"{c}_{j}_staircase_max"] = int(gj["staircase"].max())
+            for col in ("sawtooth", "staircase"):
+                out[f"{c}_{j}_{col}_min"] = int(gj[col].min())
+                out[f"{c}_{j}_{col}_max"] = int(gj[col].max())
             fine = gj.sort_values("nodes").iloc[-1]
             out[f"{c}_{j}_odd_even_load_pct"] = -100 * fine["odd_even_load"]
     # velocities and the shank radius (inputs and bisection ends) keep 4 digits, the rest 3
