@@ -14,6 +14,7 @@ from analysis.admissibility import LOCAL_LAWS, hamiltonian, tip_slope
 from matplotlib.patches import Patch
 
 from replicate.cases import case
+from replicate.procedure import SCHEMES as _SCHEMES
 
 from ._common import _MM, STYLES, figure, handle, legend_below, shades, st
 
@@ -34,13 +35,11 @@ _VARIANT_LABEL = {
     "paper_one_sided": "paper's, one-sided tip",
     "paper_remesh": "paper's, remeshed tip",
 }
-_SCHEMES = ("godunov", "paper")
 
 
 def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
-    """``table`` as an HTML table without its index, each column formatted by ``formats``
-    (a format string such as ``"{:.3f}"`` per column name; others as ``str``), so that the
-    output is stable text (nbval compares it)."""
+    """``table`` as an HTML table without its index, each column formatted by its format string
+    in ``formats`` (others as ``str``): stable text, which nbval compares."""
     formats = formats or {}
     formatters = {c: (formats[c].format if c in formats else str) for c in table.columns}
     return table.to_html(

@@ -27,14 +27,14 @@ STEP_KEYS = {
 _PCT = 100.0
 
 
-def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
-    """The steps of :func:`analysis.decomposition.steps_table` with a role in ``roles``.
+def ladder_figure(table: pd.DataFrame):
+    """The steps of :func:`analysis.decomposition.steps_table` on the ladder and the bound.
 
     Each row is a bar from the parent step's effect (0, the rigid depth, for the printed scheme)
     to the step's effect in percent; the false-nose bound is hatched. A step that is not
     converged or not valid has no bar, only its status. Data: the drawn rows, effects in %.
     """
-    sel = table[table["role"].isin(roles)]
+    sel = table[table["role"].isin(("ladder", "bound"))]
     cases = sorted(sel["case"].unique())
     rows_per = sel.groupby("case").size().max()
     fig, axes = figure(len(cases), 1, height=len(cases) * (0.42 * rows_per + 1.0), sharex=True)
@@ -68,8 +68,7 @@ def ladder_figure(table: pd.DataFrame, roles=("ladder", "bound")):
 
 
 def _cells(values, spec: str) -> list[str]:
-    """``values`` formatted by ``spec``, blank where NaN (a step not quoted, a column not
-    applicable)."""
+    """``values`` formatted by ``spec``, blank where NaN (not quoted, not applicable)."""
     return ["" if not np.isfinite(x) else spec.format(x) for x in np.asarray(values, float)]
 
 
