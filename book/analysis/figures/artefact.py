@@ -20,20 +20,13 @@ from ._common import _MM, STYLES, figure, handle, legend_below, shades, st
 
 _NODE_MARKERS = {64: "o", 128: "s", 256: "^"}
 _SHANK_MM = 8.0  # shank drawn behind each nose, mm
-#: Style key (:data:`analysis.figures._common.STYLES`) of each variant of the study.
-VARIANT_KEYS = {
-    "default, Eq. (7)": "godunov",
-    "default, sliding law": "sliding",
-    "paper, mirror tip": "paper",
-    "paper, one-sided tip": "paper_one_sided",
-    "paper, remesh tip": "paper_remesh",
-}
-_VARIANT_LABEL = {
-    "godunov": "Godunov, Eq. (7)",
-    "sliding": "Godunov, sliding law",
-    "paper": "paper's, as printed",
-    "paper_one_sided": "paper's, one-sided tip",
-    "paper_remesh": "paper's, remeshed tip",
+#: Style key (:data:`analysis.figures._common.STYLES`) and legend label of each variant.
+_VARIANTS = {
+    "default, Eq. (7)": ("godunov", "Godunov, Eq. (7)"),
+    "default, sliding law": ("sliding", "Godunov, sliding law"),
+    "paper, mirror tip": ("paper", "paper's, as printed"),
+    "paper, one-sided tip": ("paper_one_sided", "paper's, one-sided tip"),
+    "paper, remesh tip": ("paper_remesh", "paper's, remeshed tip"),
 }
 
 
@@ -62,7 +55,7 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     """Final noses of :func:`analysis.studies.artefact.variant_runs` at ``nodes``, one row per case.
 
     The intact ogive comes first with the rigid depth; each variant (its colour from
-    :data:`VARIANT_KEYS`, named in the legend) is labelled with its depth (m) and its abrasion
+    :data:`_VARIANTS`, named in the legend) is labelled with its depth (m) and its abrasion
     effect (depth / rigid depth - 1). Invalid runs are hatched in grey. Data: the drawn rows of
     ``runs``.
     """
@@ -84,7 +77,7 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
         for i, row in enumerate(g.itertuples(), start=1):
             mask = (noses["case"] == n) & (noses["variant"] == row.variant)
             nose = noses[mask & (noses["nodes"] == nodes)]
-            key = VARIANT_KEYS[row.variant]
+            key = _VARIANTS[row.variant][0]
             bottom = f"{row.depth_m:.2f} m\n{100 * row.abrasion_effect:+.1f} %"
             fill = {"facecolor": STYLES[key]["color"], "gid": key}
             if not row.valid:
@@ -96,10 +89,10 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
         ax.set_xlim(-0.5 * spacing, (width - 0.5) * spacing)
         ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 38.0, 14.0)
         ax.axis("off")
-    keys = [VARIANT_KEYS[v] for v in dict.fromkeys(sel["variant"])]
+    variants = [_VARIANTS[v] for v in dict.fromkeys(sel["variant"])]
     handles = [
-        Patch(facecolor=STYLES[k]["color"], label=f"({i}) {_VARIANT_LABEL[k]}", gid=k)
-        for i, k in enumerate(keys, start=1)
+        Patch(facecolor=STYLES[k]["color"], label=f"({i}) {label}", gid=k)
+        for i, (k, label) in enumerate(variants, start=1)
     ]
     legend_below(fig, handles, ncols=2, handlelength=1.2)
     return fig, sel

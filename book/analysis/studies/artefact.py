@@ -160,9 +160,8 @@ def refinement_status(values, valid) -> str:
     if not np.all(valid):
         return "invalid"
     values = np.asarray(values, dtype=float)
-    if extrapolate(values).status != "erratic":
-        return "converged"
-    return "converged" if np.all(np.abs(np.diff(values) / values[1:]) <= NOISE) else "erratic"
+    tiny = np.all(np.abs(np.diff(values) / values[1:]) <= NOISE)
+    return "converged" if extrapolate(values).status != "erratic" or tiny else "erratic"
 
 
 def settled(values, status: str) -> bool:
@@ -177,13 +176,11 @@ def settled(values, status: str) -> bool:
 def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     """One row per group of ``keys``: the values at 128 nodes, the refined reference and the status.
 
-    Columns: ``keys``, the runs' ``depth_m``, ``tip_depth_m``, ``abrasion_effect``,
-    ``mass_loss``, ``tip_recession_m``, ``nose_factor``, ``mean_nose_factor``, ``valid`` and
-    ``rigid_depth_m`` at 128 nodes; ``depth_status`` and ``mass_loss_status``
-    (:func:`refinement_status`); ``depth_reference_m`` (the depth extrapolated over the node
-    counts, NaN if a run is invalid) and its ``effect_reference``; ``depth_error``
-    (|depth(128) / reference - 1|), ``last_change`` (|depth(finest) / depth(next coarser) - 1|)
-    and ``converged`` (both sequences :func:`settled`).
+    Columns: ``keys``, the runs' columns :data:`_AT_DEFAULT` at 128 nodes; ``depth_status`` and
+    ``mass_loss_status`` (:func:`refinement_status`); ``depth_reference_m`` (the depth
+    extrapolated over the node counts, NaN if a run is invalid) and its ``effect_reference``;
+    ``depth_error`` (|depth(128) / reference - 1|), ``last_change`` (|depth(finest) /
+    depth(next coarser) - 1|) and ``converged`` (both sequences :func:`settled`).
     """
     out = []
     for key, g in runs.sort_values("nodes", kind="stable").groupby(list(keys), sort=False):
