@@ -8,6 +8,7 @@ and the interval and ratio against hand computations.
 from __future__ import annotations
 
 import dataclasses
+from concurrent.futures import ProcessPoolExecutor
 
 import matplotlib
 
@@ -31,7 +32,7 @@ def synthetic():
     """Case 5's projectile and target with depths the model gives at (1.0 A, kappa = 1)."""
     s = cal.series("case 5")
     a0 = s.forcing.A
-    tip, valid = cal._predict(s, a0, 1.0, cal.NUMERICS)
+    tip, valid = (x[0] for x in cal._row(s, a0, [1.0], cal.NUMERICS))
     assert valid.all()
     proj, v, _ = s.groups[0]
     # a scatter of +-0.5 %, small against what a 10 % step of A or a step of kappa changes
@@ -41,9 +42,10 @@ def synthetic():
 
 @pytest.fixture(scope="module")
 def grid(synthetic):
-    return cal.likelihood_grid(
-        synthetic, A_GRID * synthetic.forcing.A, K_GRID, numerics=cal.NUMERICS, workers=2
-    )
+    with ProcessPoolExecutor(2) as pool:
+        return cal.likelihood_grid(
+            synthetic, A_GRID * synthetic.forcing.A, K_GRID, numerics=cal.NUMERICS, pool=pool
+        )
 
 
 def test_series_are_the_described_shots():
@@ -83,7 +85,7 @@ def test_kappa_zero_is_the_rigid_projectile(grid):
 
 def test_pool_equals_serial(synthetic, grid):
     serial = cal.likelihood_grid(
-        synthetic, A_GRID * synthetic.forcing.A, K_GRID, numerics=cal.NUMERICS, workers=1
+        synthetic, A_GRID * synthetic.forcing.A, K_GRID, numerics=cal.NUMERICS
     )
     assert np.array_equal(serial.tip_depth_m, grid.tip_depth_m)
     assert np.array_equal(serial.valid, grid.valid)
@@ -119,11 +121,10 @@ def test_grid_numerics_within_a_tenth_of_a_percent():
     [
         ({"A_values_Pa": [-1.0]}, "A_values_Pa"),
         ({"kappas": [-0.5]}, "kappas"),
-        ({"workers": 0}, "workers"),
     ],
 )
 def test_bad_input(kw, match):
-    args = {"A_values_Pa": [5e8], "kappas": [0.0], "workers": 1} | kw
+    args = {"A_values_Pa": [5e8], "kappas": [0.0]} | kw
     with pytest.raises(ValueError, match=match):
         cal.likelihood_grid("case 5", **args)
 

@@ -1,7 +1,5 @@
-"""Figures of the calibration chapter (:mod:`analysis.studies.calibration`): each returns ``(fig, data)``.
-
-They only draw the grids they are given (:class:`~analysis.studies.calibration.LikelihoodGrid`).
-"""
+"""Figures of the calibration chapter: each draws the grids it is given
+(:class:`~analysis.studies.calibration.LikelihoodGrid`) and returns ``(fig, data)``."""
 
 from __future__ import annotations
 
@@ -15,41 +13,36 @@ from ._common import SERIES_COLOURS, figure, legend_below, st
 LEVELS = (np.exp(-4.5), np.exp(-2.0), np.exp(-0.5))
 
 
-def _long(grid) -> pd.DataFrame:
-    rel = np.exp(grid.log_likelihood - np.max(grid.log_likelihood))
-    A, k = np.meshgrid(grid.A_Pa, grid.kappa, indexing="ij")
-    out = {"series": grid.series.label, "A_Pa": A.ravel(), "kappa": k.ravel()}
-    out |= {"relative_likelihood": rel.ravel(), "all_valid": grid.valid.all(axis=-1).ravel()}
-    return pd.DataFrame(out)
-
-
-def fig_likelihood(grids, reference_A_Pa: dict | None = None):
+def fig_likelihood(grids):
     """Relative likelihood L / L_max of (kappa, A) for each series, two panels per row.
 
     Filled contours at :data:`LEVELS`, kappa = 0 (rigid) and kappa = 1 (the paper's law) as
     vertical lines, the maximum as a cross and the series' reference A (the paper's, Eq. (17)) as
-    a dotted horizontal line (``reference_A_Pa``: series label -> A in Pa; default each series'
-    reference forcing). Grid points with an invalid run (no likelihood) are drawn as grey x. Data:
-    one row per grid point.
+    a dotted horizontal line. Grid points with an invalid run (no likelihood) are drawn as grey x.
+    Data: one row per grid point.
     """
-    data = pd.concat([_long(g) for g in grids], ignore_index=True)
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
     fig, axes = figure(nrows, ncols, 2.9 * nrows, sharex=True)
     colours = ["#fee6ce", "#fdae6b", "#e6550d"]
+    frames = []
     for ax, g in zip(axes.flat, grids):
+        A, k = np.meshgrid(g.A_Pa, g.kappa, indexing="ij")
         rel = np.exp(g.log_likelihood - np.max(g.log_likelihood))
+        frame = {"series": g.series.label, "A_Pa": A.ravel(), "kappa": k.ravel()}
+        frame |= {"relative_likelihood": rel.ravel(), "all_valid": g.valid.all(axis=-1).ravel()}
+        frames.append(pd.DataFrame(frame))
         ax.contourf(g.kappa, g.A_Pa / 1e6, rel, levels=[*LEVELS, 1.0001], colors=colours)
         ax.contour(g.kappa, g.A_Pa / 1e6, rel, levels=LEVELS, colors="k", linewidths=0.6)
         i, j = np.unravel_index(np.argmax(g.log_likelihood), rel.shape)
         ax.plot(g.kappa[j], g.A_Pa[i] / 1e6, "+", color="k", ms=12, mew=2, label="maximum")
         bad = ~g.valid.all(axis=-1)
         if bad.any():
-            A, k = np.meshgrid(g.A_Pa, g.kappa, indexing="ij")
             ax.plot(k[bad], A[bad] / 1e6, **st("invalid", ls="none", marker="x", ms=4))
         _kappa_lines(ax)
-        ref = g.series.forcing.A if reference_A_Pa is None else reference_A_Pa[g.series.label]
-        ax.axhline(ref / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$")
+        ax.axhline(
+            g.series.forcing.A / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$"
+        )
         ax.set_title(g.series.label)
         ax.set_ylabel("$A$ (MPa)")
     for ax in axes.flat:
@@ -63,7 +56,7 @@ def fig_likelihood(grids, reference_A_Pa: dict | None = None):
         spare[0].legend(handles=handles, loc="center")
     else:
         legend_below(fig, handles, ncols=2)
-    return fig, data
+    return fig, pd.concat(frames, ignore_index=True)
 
 
 def _kappa_lines(ax):
@@ -73,8 +66,7 @@ def _kappa_lines(ax):
 
 
 def fig_kappa(grids):
-    """Marginal posterior density of kappa (per unit kappa) for each series, flat priors over the
-    grid."""
+    """Marginal posterior density of kappa (per unit kappa) for each series, flat priors."""
     frames = []
     fig, axes = figure(height=4.6)
     ax = axes[0, 0]

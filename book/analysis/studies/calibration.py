@@ -13,17 +13,16 @@ the same likelihood ratios and, with flat priors on A and kappa over the grid, t
 A grid point where any run is not valid (:attr:`replicate.Result.valid`) gets no likelihood
 (log L = -inf) and is counted.
 
-Series (:data:`SERIES`): case 3 (all shots, and without the two whose depth is flagged), case 5, the 1.62 kg 4340 shots into the 58.7 MPa concrete (the
-compilation's strength; the paper gives 58.4 MPa for case 5's concrete) and the AerMet 100 shots
-(0.478 kg and 1.62 kg) into the same concrete. The last two use case 5's target (density, Moh 3)
-and forcing as the reference; A is free anyway.
-
-The grid runs on a process pool (:func:`likelihood_grid`, ``workers``), one task per row of A.
+Series (:data:`SERIES`): case 3 (all shots, and without the two whose depth is flagged), case 5,
+the 1.62 kg 4340 shots into the 58.7 MPa concrete (the compilation's strength; the paper gives
+58.4 MPa for case 5's concrete) and the AerMet 100 shots (0.478 kg and 1.62 kg) into the same
+concrete. The last two use case 5's target (density, Moh 3) and forcing as the reference; A is
+free anyway.
 """
 
 from __future__ import annotations
 
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,21 +35,6 @@ from replicate.forcing import Forcing
 from replicate.laws import P_PAPER
 from replicate.procedure import Numerics, sweep
 from replicate.target import Target
-
-__all__ = [
-    "A_FACTORS",
-    "KAPPAS",
-    "NUMERICS",
-    "SERIES",
-    "LikelihoodGrid",
-    "Series",
-    "calibrate",
-    "credible_interval",
-    "likelihood_grid",
-    "numerics_check",
-    "series",
-    "summary",
-]
 
 #: Series of the calibration: label -> (paper case whose target and forcing are the reference,
 #: ``set`` values of ``data/shots.csv`` or None for the case's own shots, whether shots with a
@@ -77,27 +61,17 @@ NUMERICS = Numerics(nodes=64, dt=2e-5)
 
 @dataclass(frozen=True)
 class Series:
-    """Shots of one calibration series: a target, a reference forcing and groups of shots.
+    """Shots of one calibration series.
 
-    Attributes
-    ----------
-    label : str
-    target : Target
-        With the aggregate's Mohs hardness (Eq. (2)).
-    forcing : Forcing
-        Reference forcing (Eq. (17)): A is scaled on the grid, B and C are kept.
-    groups : tuple of (Projectile, ndarray, ndarray)
-        One entry per projectile: the projectile, striking velocities (m/s), measured depths (m).
-    shots : pandas.DataFrame
-        The shots, in the order of the groups (``shot_id``, ``striking_velocity_m_s``,
-        ``depth_m``, ``projectile_mass_kg``, ``projectile_yield_strength_Pa``).
+    ``target`` has the aggregate's Mohs hardness (Eq. (2)); ``forcing`` is the reference of
+    Eq. (17) (A is scaled on the grid, B and C are kept); ``groups`` has one entry per projectile:
+    (projectile, striking velocities in m/s, measured depths in m).
     """
 
     label: str
     target: Target
     forcing: Forcing
     groups: tuple
-    shots: pd.DataFrame
 
     @property
     def depths(self) -> np.ndarray:
@@ -114,57 +88,45 @@ def series(label: str) -> Series:
     if sets is None:
         shots = c.shots()
     else:
-        all_shots = data.load("shots")
-        shots = all_shots[all_shots["set"].isin(sets)]
+        shots = data.load("shots")
+        shots = shots[shots["set"].isin(sets)]
     if unflagged:
         shots = shots[~depth_flagged(shots).to_numpy()]
-    shots = shots.sort_values(PROJECTILE_KEYS + ["striking_velocity_m_s"]).reset_index(drop=True)
-    groups = []
-    for _, g in shots.groupby(PROJECTILE_KEYS, sort=False):
-        proj = c.projectile if sets is None else shot_projectile(g.iloc[0])
-        groups.append(
-            (proj, g["striking_velocity_m_s"].to_numpy(float), g["depth_m"].to_numpy(float))
+    shots = shots.sort_values(PROJECTILE_KEYS + ["striking_velocity_m_s"])
+    groups = tuple(
+        (
+            c.projectile if sets is None else shot_projectile(g.iloc[0]),
+            g["striking_velocity_m_s"].to_numpy(float),
+            g["depth_m"].to_numpy(float),
         )
-    cols = ["shot_id", "striking_velocity_m_s", "depth_m", "projectile_mass_kg"]
-    cols.append("projectile_yield_strength_Pa")
-    return Series(label, c.target, c.forcing, tuple(groups), shots[cols])
+        for _, g in shots.groupby(PROJECTILE_KEYS, sort=False)
+    )
+    return Series(label, c.target, c.forcing, groups)
 
 
-def _predict(s: Series, A: float, kappa: float, numerics: Numerics | None):
-    """Tip depths (m) and validity of the series' shots at one grid point."""
+def _row(s: Series, A: float, kappas, numerics: Numerics | None):
+    """Tip depths (m) and validity of the series' shots at A (Pa) and each of ``kappas``: arrays
+    of shape (len(kappas), shots)."""
     forcing = Forcing(A=A, B=s.forcing.B, C=s.forcing.C)
     tip, valid = [], []
-    for proj, v, _ in s.groups:
-        kw = {"abrasion": False} if kappa == 0 else {"p": kappa * P_PAPER}
-        runs = sweep(proj, s.target, v, forcing=forcing, numerics=numerics, **kw)
+    for k in map(float, kappas):
+        kw = {"abrasion": False} if k == 0 else {"p": k * P_PAPER}
+        runs = pd.concat(
+            [
+                sweep(p, s.target, v, forcing=forcing, numerics=numerics, **kw)
+                for p, v, _ in s.groups
+            ]
+        )
         tip.append(runs["tip_depth_m"].to_numpy())
         valid.append(runs["valid"].to_numpy())
-    return np.concatenate(tip), np.concatenate(valid)
-
-
-def _row(s: Series, A: float, kappas: np.ndarray, numerics: Numerics | None):
-    """One row of the grid (one A, every kappa): arrays of shape (len(kappas), shots)."""
-    out = [_predict(s, A, float(k), numerics) for k in kappas]
-    return np.array([o[0] for o in out]), np.array([o[1] for o in out])
+    return np.array(tip), np.array(valid)
 
 
 @dataclass(frozen=True)
 class LikelihoodGrid:
-    """Result of :func:`likelihood_grid`.
-
-    Attributes
-    ----------
-    series : Series
-    A_Pa : ndarray, shape (nA,)
-        Forcing constants in Pa.
-    kappa : ndarray, shape (nk,)
-        Abrasion multipliers (dimensionless).
-    tip_depth_m : ndarray, shape (nA, nk, shots)
-        Predicted tip depths in m.
-    valid : ndarray of bool, shape (nA, nk, shots)
-    log_likelihood : ndarray, shape (nA, nk)
-        log L = -(n/2) ln S up to a constant, -inf where a run is not valid.
-    """
+    """Result of :func:`likelihood_grid`: A in Pa (shape (nA,)), kappa (nk,), the predicted tip
+    depths in m and their validity (nA, nk, shots), and log L = -(n/2) ln S up to a constant,
+    -inf where a run is not valid (nA, nk)."""
 
     series: Series
     A_Pa: np.ndarray
@@ -179,40 +141,18 @@ class LikelihoodGrid:
         w = np.exp(self.log_likelihood - np.max(self.log_likelihood))
         return w / w.sum()
 
-    def profile(self) -> np.ndarray:
-        """Profile log-likelihood of kappa (maximum over A), shape (nk,)."""
-        return np.max(self.log_likelihood, axis=0)
-
     def marginal_kappa(self) -> np.ndarray:
         """Marginal posterior of kappa on the grid (summed over A), shape (nk,)."""
         return self.posterior.sum(axis=0)
 
 
 def likelihood_grid(
-    s: Series | str,
-    A_values_Pa,
-    kappas,
-    *,
-    numerics: Numerics | None = None,
-    workers: int = 2,
-    executor: Executor | None = None,
+    s: Series | str, A_values_Pa, kappas, *, numerics: Numerics | None = None, pool=None
 ) -> LikelihoodGrid:
-    """Predicted tip depths and log-likelihood of one series on an (A, kappa) grid.
-
-    Parameters
-    ----------
-    s : Series or str
-        A :class:`Series` or a key of :data:`SERIES`.
-    A_values_Pa : array
-        Forcing constants A of Eq. (17) in Pa (> 0).
-    kappas : array
-        Abrasion multipliers (>= 0): Eq. (2)'s p = kappa P_PAPER; 0 runs the rigid projectile.
-    numerics : Numerics, optional
-        Passed to :func:`replicate.sweep`.
-    workers : int
-        Processes of the pool that runs the rows of A (1: run in this process).
-    executor : concurrent.futures.Executor, optional
-        An existing pool to use instead (``workers`` is then ignored).
+    """Predicted tip depths and log-likelihood of one series (or a key of :data:`SERIES`) on an
+    (A, kappa) grid: A of Eq. (17) in Pa (> 0), kappa >= 0 (Eq. (2)'s p = kappa P_PAPER; 0 runs
+    the rigid projectile). The rows of A run on ``pool`` (a :class:`concurrent.futures.Executor`),
+    or in this process without one.
     """
     s = series(s) if isinstance(s, str) else s
     A = np.asarray(A_values_Pa, dtype=float).ravel()
@@ -221,15 +161,11 @@ def likelihood_grid(
         raise ValueError(f"A_values_Pa must be finite numbers > 0 Pa, got {A_values_Pa!r}")
     if k.size == 0 or not np.all(np.isfinite(k) & (k >= 0)):
         raise ValueError(f"kappas must be finite numbers >= 0, got {kappas!r}")
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-    if executor is None and workers == 1:
-        rows = [_row(s, a, k, numerics) for a in A]
-    elif executor is None:
-        with ProcessPoolExecutor(workers) as pool:
-            rows = list(pool.map(_row, [s] * A.size, A, [k] * A.size, [numerics] * A.size))
-    else:
-        rows = list(executor.map(_row, [s] * A.size, A, [k] * A.size, [numerics] * A.size))
+    rows = list(
+        (map if pool is None else pool.map)(
+            _row, [s] * A.size, A, [k] * A.size, [numerics] * A.size
+        )
+    )
     tip = np.array([r[0] for r in rows])
     valid = np.array([r[1] for r in rows])
     sq = np.sum((tip / s.depths - 1.0) ** 2, axis=-1)
@@ -254,36 +190,32 @@ def credible_interval(kappa: np.ndarray, weights: np.ndarray, level: float = 0.9
     return float(np.interp(tail, cdf, edges)), float(np.interp(1.0 - tail, cdf, edges))
 
 
-def summary(grids: list[LikelihoodGrid], level: float = 0.95) -> pd.DataFrame:
-    """How strongly each series constrains kappa.
+def summary(grids: list[LikelihoodGrid]) -> pd.DataFrame:
+    """How strongly each series constrains kappa (kappa = 0 and 1 must be on the grid).
 
-    Returns
-    -------
-    pandas.DataFrame
-        One row per series: ``series``, ``shots``, ``A_best_Pa``, ``kappa_best`` (maximum
-        likelihood on the grid), ``rms_rel_err_best`` (root-mean-square relative residual
-        there, a fraction), ``lr_1_vs_0`` (profile likelihood ratio max_A L(kappa=1) / max_A
-        L(kappa=0)), ``kappa_lo``, ``kappa_hi`` (equal-tailed ``level`` credible interval of the
-        marginal posterior), ``p_kappa_below_half`` (posterior probability of kappa < 0.5),
-        ``invalid_points`` (grid points left out). kappa = 0 and 1 must be on the grid.
+    One row per series: ``series``, ``shots``, ``A_best_Pa``, ``kappa_best`` (maximum likelihood
+    on the grid), ``rms_rel_err_best`` (root-mean-square relative residual there, a fraction),
+    ``lr_1_vs_0`` (profile likelihood ratio max_A L(kappa=1) / max_A L(kappa=0)), ``kappa_lo``,
+    ``kappa_hi`` (95 % equal-tailed credible interval of the marginal posterior),
+    ``p_kappa_below_half`` (posterior probability of kappa < 0.5), ``invalid_points`` (grid points
+    left out).
     """
     rows = []
     for g in grids:
         k = g.kappa
         if not (np.any(k == 0) and np.any(k == 1)):
             raise ValueError("the kappa grid must contain 0 and 1")
-        prof = g.profile()
+        prof = np.max(g.log_likelihood, axis=0)
         i, j = np.unravel_index(np.argmax(g.log_likelihood), g.log_likelihood.shape)
         n = g.series.depths.size
-        rms = np.sqrt(np.exp(-2.0 * g.log_likelihood[i, j] / n) / n)
-        lo, hi = credible_interval(k, g.marginal_kappa(), level)
+        lo, hi = credible_interval(k, g.marginal_kappa())
         rows.append(
             {
                 "series": g.series.label,
                 "shots": n,
                 "A_best_Pa": float(g.A_Pa[i]),
                 "kappa_best": float(k[j]),
-                "rms_rel_err_best": float(rms),
+                "rms_rel_err_best": float(np.sqrt(np.exp(-2.0 * g.log_likelihood[i, j] / n) / n)),
                 "lr_1_vs_0": float(np.exp(prof[k == 1][0] - prof[k == 0][0])),
                 "kappa_lo": lo,
                 "kappa_hi": hi,
@@ -295,36 +227,18 @@ def summary(grids: list[LikelihoodGrid], level: float = 0.95) -> pd.DataFrame:
 
 
 def numerics_check(s: Series | str, numerics: Numerics, A: float | None = None, kappas=(0, 1, 3)):
-    """Largest relative change of the series' tip depths with ``numerics`` against the defaults.
-
-    At the reference A (or ``A``, Pa) and each of ``kappas``; a fraction.
-    """
+    """Largest relative change (a fraction) of the series' tip depths with ``numerics`` against
+    the defaults, at the reference A (or ``A``, Pa) and each of ``kappas``."""
     s = series(s) if isinstance(s, str) else s
     a = s.forcing.A if A is None else A
-    worst = 0.0
-    for k in kappas:
-        chosen, _ = _predict(s, a, float(k), numerics)
-        default, _ = _predict(s, a, float(k), None)
-        worst = max(worst, float(np.max(np.abs(chosen / default - 1.0))))
-    return worst
+    return float(np.max(np.abs(_row(s, a, kappas, numerics)[0] / _row(s, a, kappas, None)[0] - 1)))
 
 
-def calibrate(
-    labels=tuple(SERIES),
-    A_factors=A_FACTORS,
-    kappas=KAPPAS,
-    *,
-    numerics: Numerics | None = NUMERICS,
-    workers: int = 2,
-) -> list[LikelihoodGrid]:
-    """:func:`likelihood_grid` of each series in ``labels``, on one process pool of ``workers``.
-
-    ``A_factors`` multiply each series' reference A (:attr:`Series.forcing`).
-    """
-    chosen = [series(label) for label in labels]
-    factors = np.asarray(A_factors, dtype=float)
-    with ProcessPoolExecutor(workers) as pool:
+def calibrate() -> list[LikelihoodGrid]:
+    """:func:`likelihood_grid` of each series at :data:`A_FACTORS` times its reference A,
+    :data:`KAPPAS` and :data:`NUMERICS`, on one pool of two processes."""
+    with ProcessPoolExecutor(2) as pool:
         return [
-            likelihood_grid(s, factors * s.forcing.A, kappas, numerics=numerics, executor=pool)
-            for s in chosen
+            likelihood_grid(s, A_FACTORS * s.forcing.A, KAPPAS, numerics=NUMERICS, pool=pool)
+            for s in map(series, SERIES)
         ]
