@@ -141,15 +141,31 @@ def test_variants_are_solver_options():
         assert runs["valid"].all(), label
 
 
+def synthetic_summary(best: dict) -> pd.DataFrame:
+    """A verdict summary (the columns :func:`vd.verdict` gives) with made-up errors: in each case,
+    forcing and subset the model ``best[case]`` has the smallest error of the runs that are
+    valid, and a model without a valid run (n = 0) the smallest of all."""
+    rows = []
+    for n in (3, 5):
+        for forcing in vd.FORCINGS:
+            for subset in vd.SUBSETS:
+                for i, model in enumerate([*vd.MODELS, "no valid run"]):
+                    err = 1.0 if model == best[n] else 0.5 if model == "no valid run" else 5.0 + i
+                    valid = 0 if model == "no valid run" else 3
+                    rows.append(
+                        {"case": n, "forcing": forcing, "model": model, "A_Pa": 5e8}
+                        | {"subset": subset, "n_invalid": 3 - valid, "n": valid}
+                        | {"mean_abs_err_pct": err, "bias_pct": -err}
+                    )
+    return pd.DataFrame(rows)
+
+
 def test_best_models_and_the_glance_table():
     from analysis import summary as sm
 
-    res = vd.verdict()
-    best = sm.best_models(res["summary"], vd.FORCINGS[0])
-    s = res["summary"]
-    for n in best.index:
-        sel = s[(s["case"] == n) & (s["forcing"] == vd.FORCINGS[0]) & (s["subset"] == "all shots")]
-        assert sel.set_index("model")["mean_abs_err_pct"].idxmin() == best[n]
+    s = synthetic_summary({3: "paper scheme", 5: "rigid"})
+    best = sm.best_models(s, vd.FORCINGS[0])
+    assert best.to_dict() == {3: "paper scheme", 5: "rigid"}
     # a convergence map in which the paper scheme does not converge above 800 m/s for case 3
     v = np.array([200.0, 500.0, 800.0, 1100.0])
     cmap = pd.DataFrame(
@@ -166,7 +182,7 @@ def test_best_models_and_the_glance_table():
         ]
     )
     numbers = {c.number: sm.case_numbers(c, cmap) for c in all_cases()}
-    glance = sm.at_a_glance(res["summary"], cmap, numbers)
+    glance = sm.at_a_glance(s, numbers)
     assert list(glance["key"]) == list(sm.CLAIMS)
     assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
     row = glance.set_index("key")
@@ -174,9 +190,14 @@ def test_best_models_and_the_glance_table():
     assert "(to 800 m/s)" in row.loc["mass_law", "replicated"].split("case 5")[0]
     assert "(to " not in row.loc["mass_law", "replicated"].split("case 5")[1]
     assert row.loc["eq2_data", "verdict"] == "not testable"
-    fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
-    one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
-    assert row.loc["one_model", "verdict"] == one
+    assert row.loc["one_model", "verdict"] == "does not hold"
+    assert "case 3: paper's scheme (1 %); case 5: rigid (1 %)" in row.loc["one_model", "replicated"]
+    same = synthetic_summary({3: "rigid", 5: "rigid"})
+    assert sm.at_a_glance(same, numbers).set_index("key").loc["one_model", "verdict"] == "holds"
+    # "good agreement": the paper scheme's mean |error| within the criterion in both cases
+    assert row.loc["depth", "verdict"] == "holds"  # case 5: 7 %
+    far = s.assign(mean_abs_err_pct=s["mean_abs_err_pct"] + sm.GOOD_AGREEMENT)
+    assert sm.at_a_glance(far, numbers).set_index("key").loc["depth", "verdict"] == "does not hold"
     # "a few percent": the verdict follows the criterion, scheme by scheme
     for paper, default, expected in (
         (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper's scheme only"),
@@ -186,7 +207,7 @@ def test_best_models_and_the_glance_table():
     ):
         for v in numbers.values():
             v["abrasion_effect"] = {"paper": paper, "godunov": default}
-        row = sm.at_a_glance(res["summary"], cmap, numbers).set_index("key")
+        row = sm.at_a_glance(s, numbers).set_index("key")
         assert row.loc["abrasion_effect", "verdict"] == expected, (paper, default)
 
 

@@ -35,21 +35,6 @@ from replicate.closed_form import rigid_depth
 from replicate.laws import mass_loss_exact
 from replicate.procedure import SCHEMES, Numerics, simulate, sweep
 
-__all__ = [
-    "NAMES",
-    "UNITS",
-    "abrasion_effect",
-    "converged_range",
-    "effect_at",
-    "exact_gap",
-    "fastest_shot",
-    "glue_headline",
-    "run_at",
-    "stable",
-    "valid_tip_depth",
-    "yield_strength",
-]
-
 #: The schemes' names in the book's prose and tables.
 NAMES = {"paper": "the paper's scheme", "godunov": "the Godunov scheme"}
 #: Display unit of each headline key, by prefix (for the test that no chapter types one).
@@ -79,11 +64,6 @@ def fastest_shot(case_number: int) -> float:
     return float(case(case_number).shots()["striking_velocity_m_s"].max())
 
 
-def yield_strength(case_number: int) -> float:
-    """The projectile yield strength of a case as the paper gives it, in Pa."""
-    return float(case(case_number).projectile.yield_strength)
-
-
 def abrasion_effect(depth_m, rigid_depth_m):
     """The abrasion effect on depth, ``1 - depth / rigid depth`` (fraction; positive: shallower)."""
     return 1.0 - np.asarray(depth_m, dtype=float) / np.asarray(rigid_depth_m, dtype=float)
@@ -95,21 +75,18 @@ def valid_tip_depth(runs: pd.DataFrame) -> pd.Series:
     return runs["tip_depth_m"].where(runs["valid"])
 
 
-def run_at(case_number: int, scheme: str, velocity_m_s: float | None = None, **options):
-    """One run at the default numerics and the closed-form rigid depth in m: ``(result, rigid)``.
-
-    ``velocity_m_s`` defaults to the case's :func:`fastest_shot`; ``options`` go to
-    :func:`replicate.simulate` (a variant: its own glue key).
-    """
+def run_at(case_number: int, scheme: str, velocity_m_s: float | None = None):
+    """One run at the default numerics and the closed-form rigid depth in m, ``(result, rigid)``,
+    at ``velocity_m_s`` (default: the case's :func:`fastest_shot`)."""
     c = case(case_number)
     v = fastest_shot(case_number) if velocity_m_s is None else float(velocity_m_s)
-    run = simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme, **options)
+    run = simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)
     return run, float(rigid_depth(c.projectile, c.forcing, v))
 
 
-def effect_at(case_number: int, scheme: str, velocity_m_s: float | None = None, **options) -> float:
+def effect_at(case_number: int, scheme: str) -> float:
     """The abrasion effect on depth of :func:`run_at` (NaN if the run is not valid)."""
-    run, rigid = run_at(case_number, scheme, velocity_m_s, **options)
+    run, rigid = run_at(case_number, scheme)
     return float(abrasion_effect(run.depth, rigid)) if run.valid else float("nan")
 
 
@@ -123,19 +100,13 @@ def converged_range(cmap: pd.DataFrame) -> pd.DataFrame:
     """
     out = []
     for (n, scheme), g in cmap.sort_values("striking_velocity_m_s").groupby(["case", "scheme"]):
-        v, ok = g["striking_velocity_m_s"].to_numpy(), g["converged"].to_numpy()
-        bad = np.flatnonzero(~ok)
+        v, bad = g["striking_velocity_m_s"].to_numpy(), np.flatnonzero(~g["converged"].to_numpy())
         first = bad[0] if bad.size else v.size
-        out.append(
-            {
-                "case": n,
-                "scheme": scheme,
-                "from_m_s": float(v[0]),
-                "converged_to_m_s": float(v[first - 1]) if first > 0 else np.nan,
-                "first_failure_m_s": float(v[first]) if bad.size else np.nan,
-            }
-        )
-    return pd.DataFrame(out)
+        top = float(v[first - 1]) if first > 0 else np.nan
+        failure = float(v[first]) if bad.size else np.nan
+        out.append((n, scheme, float(v[0]), top, failure))
+    columns = ["case", "scheme", "from_m_s", "converged_to_m_s", "first_failure_m_s"]
+    return pd.DataFrame(out, columns=columns)
 
 
 def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
@@ -150,7 +121,7 @@ def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
     return float(np.max(np.abs(loss.to_numpy() / mass_loss_exact(v, c.projectile, c.target) - 1)))
 
 
-def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True, case_numbers=(3, 5)):
+def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
     """Glue the headline quantities (display units, :data:`UNITS`).
 
     ``glue`` is :func:`myst_nb.glue`. Always glued: the fastest shots, the yield strengths and the
@@ -163,9 +134,9 @@ def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True, cas
     """
     values = {"h_nodes_default": Numerics().nodes}
     ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
-    for n in case_numbers:
+    for n in (3, 5):
         values[f"h_v_fastest_{n}"] = fastest_shot(n)
-        values[f"h_yield_{n}"] = yield_strength(n) / 1e6
+        values[f"h_yield_{n}"] = case(n).projectile.yield_strength / 1e6
         for s in SCHEMES:
             if runs:
                 values[f"h_effect_{s}_{n}"] = 100 * effect_at(n, s)

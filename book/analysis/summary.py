@@ -16,28 +16,29 @@ from analysis import headline
 from analysis.studies import artefact
 from analysis.studies import verdict as depth_verdict
 
-from replicate.cases import all_cases
 from replicate.closed_form import rigid_depth
 from replicate.laws import mass_loss_eq2
 from replicate.procedure import SCHEMES, sweep
-
-__all__ = ["CLAIMS", "SHORT", "at_a_glance", "best_models", "case_numbers", "label"]
 
 #: Short names of the schemes in the table's cells.
 SHORT = {"godunov": "Godunov scheme", "paper": "paper's scheme"}
 #: Shorter still, where a cell lists both schemes per case.
 CELL = {"godunov": "Godunov", "paper": "paper's scheme"}
-#: Keys of the claims of :func:`at_a_glance`, in the order of the table.
-CLAIMS = (
-    "mass_law",
-    "exact_law",
-    "eq2_data",
-    "depth",
-    "one_model",
-    "abrasion_effect",
-    "rigid",
-    "nose_shapes",
-)
+#: The claims of :func:`at_a_glance`, in the order of the table: key -> (the claim, the paper's
+#: statement).
+CLAIMS = {
+    "mass_law": ("Numerical mass loss follows Eq. (2)", "almost identical (Fig. 4)"),
+    "exact_law": ("Numerical mass loss vs the exact integral of Eq. (4)", "not stated"),
+    "eq2_data": ("Eq. (2) fits measured mass loss better than Eq. (1)", "yes (Figs. 1, 2, 4)"),
+    "depth": ("Depth agrees with the tests (paper's scheme, tip depth)", "good agreement (Fig. 5)"),
+    "one_model": ("One abrasion model fits both series", "implied (Fig. 5)"),
+    "abrasion_effect": (
+        "Abrasion changes depth by a few percent at the fastest test",
+        "within a few percent",
+    ),
+    "rigid": ("Rigid projectile vs the closed form", "not stated"),
+    "nose_shapes": ("Predicted vs observed nose shapes", "some differences (Figs. 6, 7)"),
+}
 #: Criteria of the verdicts (chosen): "almost identical" mass loss within 10 %, "good
 #: agreement" of depth a mean absolute error within 10 % in both cases, the rigid limit within
 #: 0.1 %; "within a few percent" is :data:`analysis.studies.artefact.FEW_PERCENT`.
@@ -48,36 +49,28 @@ FEW_PERCENT = artefact.FEW_PERCENT
 def case_numbers(case, convergence: pd.DataFrame) -> dict:
     """Headline numbers of one paper case (fractions, not percent), from converged runs only.
 
-    Parameters
-    ----------
-    case : replicate.cases.Case
-    convergence : DataFrame
-        :func:`analysis.studies.artefact.convergence_map` (its velocities are used here).
-
-    Returns
-    -------
-    dict
-        ``converged_to`` per scheme (m/s, :func:`analysis.headline.converged_range`) and
-        ``not_converged`` (velocities above it that do not); ``eq2_gap`` per scheme: the largest
-        |numerical/Eq. (2) - 1| over that range; ``exact_gap`` per scheme
-        (:func:`analysis.headline.exact_gap`); ``rigid_gap``: the largest |rigid depth/closed
-        form - 1| over the map's velocities; ``abrasion_effect`` per scheme at the fastest shot
-        (:func:`analysis.headline.effect_at`, NaN if not valid or above the converged range);
-        ``v_max`` (m/s, :func:`analysis.headline.fastest_shot`), ``shots``.
+    Over the velocities of ``convergence`` (:func:`analysis.studies.artefact.convergence_map`):
+    ``converged_to`` per scheme (m/s, :func:`analysis.headline.converged_range`) and
+    ``not_converged`` (velocities above it that do not); ``eq2_gap`` per scheme: the largest
+    |numerical/Eq. (2) - 1| over that range; ``exact_gap`` per scheme
+    (:func:`analysis.headline.exact_gap`); ``rigid_gap``: the largest |rigid depth/closed form -
+    1| over the map's velocities; ``abrasion_effect`` per scheme at the fastest shot
+    (:func:`analysis.headline.effect_at`, NaN if not valid or above the converged range);
+    ``v_max`` (m/s, :func:`analysis.headline.fastest_shot`).
     """
     proj, targ, forcing, n = case.projectile, case.target, case.forcing, case.number
     v_max = headline.fastest_shot(n)
     cmap = convergence[convergence["case"] == n]
     ranges = headline.converged_range(cmap).set_index("scheme")
     v = np.sort(cmap["striking_velocity_m_s"].unique())
-    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)
+    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)["depth_m"]
     out = {
-        "shots": len(case.shots()),
         "v_max": v_max,
-        "rigid_gap": float(np.max(np.abs(rigid["depth_m"] / rigid_depth(proj, forcing, v) - 1))),
+        "rigid_gap": float(np.max(np.abs(rigid / rigid_depth(proj, forcing, v) - 1))),
     }
-    for key in ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect"):
-        out[key] = {}
+    out |= {
+        k: {} for k in ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect")
+    }
     for scheme in SCHEMES:
         top = float(ranges.loc[scheme, "converged_to_m_s"])
         ok = v <= top
@@ -86,8 +79,7 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
         worn = sweep(proj, targ, v[ok], forcing=forcing, scheme=scheme)["mass_loss"].to_numpy()
         out["eq2_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_eq2(v[ok], proj, targ) - 1)))
         out["exact_gap"][scheme] = headline.exact_gap(n, scheme, cmap)
-        effect = headline.effect_at(n, scheme)
-        out["abrasion_effect"][scheme] = effect if v_max <= top else np.nan
+        out["abrasion_effect"][scheme] = headline.effect_at(n, scheme) if v_max <= top else np.nan
     return out
 
 
@@ -112,146 +104,85 @@ def _pct(x: float) -> str:
     return "n/a" if np.isnan(x) else f"{100 * x:.2g} %"
 
 
-def at_a_glance(
-    verdict_summary: pd.DataFrame | None = None,
-    convergence: pd.DataFrame | None = None,
-    numbers: dict | None = None,
-) -> pd.DataFrame:
+def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
     """One row per claim of the paper: the claim, the paper's statement, the replication, a verdict.
 
-    Parameters
-    ----------
-    verdict_summary : DataFrame, optional
-        ``verdict()["summary"]`` of :mod:`analysis.studies.verdict` (computed if not given).
-    convergence : DataFrame, optional
-        :func:`analysis.studies.artefact.convergence_map` (computed if not given).
-    numbers : dict, optional
-        Case number -> :func:`case_numbers` of that case (computed from ``convergence`` if not
-        given).
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``key`` (one of :data:`CLAIMS`), ``claim``, ``paper``, ``replicated``,
-        ``verdict`` ("holds", "does not hold" or "not testable", with a short qualifier where it
-        holds only in part). Percentages have two significant digits; the criteria of the
-        verdicts are :data:`ALMOST_IDENTICAL`, :data:`GOOD_AGREEMENT`, :data:`FEW_PERCENT` and
-        :data:`RIGID_TOLERANCE`.
+    From ``vs``, ``verdict()["summary"]`` of :mod:`analysis.studies.verdict`, and ``n``, case
+    number -> :func:`case_numbers`. Columns ``key`` (one of :data:`CLAIMS`), ``claim``, ``paper``,
+    ``replicated``, ``verdict`` ("holds", "does not hold" or "not testable", with a short
+    qualifier where it holds only in part). Percentages have two significant digits; the
+    criteria of the verdicts are :data:`ALMOST_IDENTICAL`, :data:`GOOD_AGREEMENT`,
+    :data:`FEW_PERCENT` and :data:`RIGID_TOLERANCE`.
     """
-    vs = depth_verdict.verdict()["summary"] if verdict_summary is None else verdict_summary
-    cmap = artefact.convergence_map() if convergence is None else convergence
-    n = {c.number: case_numbers(c, cmap) for c in all_cases()} if numbers is None else numbers
 
     def both(fmt):
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
 
-    def upto(v, scheme):
-        """Where a scheme stops converging, for the cells (nothing if it converges everywhere)."""
-        top = v["converged_to"][scheme]
-        return "" if v["not_converged"][scheme].size == 0 else f" (to {top:.0f} m/s)"
+    def per_scheme(key):
+        """Each scheme's gap, and where it stops converging (nothing if it converges everywhere)."""
+
+        def cell(v, s):
+            top = "" if v["not_converged"][s].size == 0 else f" (to {v['converged_to'][s]:.0f} m/s)"
+            return f"{CELL[s]} {_pct(v[key][s])}{top}"
+
+        return both(lambda v: ", ".join(cell(v, s) for s in SCHEMES))
 
     paper_a = depth_verdict.FORCINGS[0]
     mae = vs[(vs["forcing"] == paper_a) & (vs["subset"] == "all shots")].set_index(
         ["case", "model"]
-    )
+    )["mean_abs_err_pct"]
     best = best_models(vs, paper_a)
     best_refit = best_models(vs, depth_verdict.FORCINGS[1], depth_verdict.SUBSETS[2])
 
     def err(k, model):
-        return f"{mae.loc[(k, model), 'mean_abs_err_pct']:.2g} %"
+        return f"{mae[(k, model)]:.2g} %"
 
     worst_eq2 = max(v["eq2_gap"][s] for v in n.values() for s in SCHEMES)
-    paper_depth = max(mae.loc[(k, "paper scheme"), "mean_abs_err_pct"] for k in n)
+    paper_depth = max(mae[(k, "paper scheme")] for k in n)
     effects = [v["abrasion_effect"][s] for v in n.values() for s in SCHEMES]
-    paper_small = all(abs(v["abrasion_effect"]["paper"]) <= FEW_PERCENT for v in n.values())
-    default_small = all(abs(v["abrasion_effect"]["godunov"]) <= FEW_PERCENT for v in n.values())
-    rows = [
-        (
-            "mass_law",
-            "Numerical mass loss follows Eq. (2)",
-            "almost identical (Fig. 4)",
-            both(
-                lambda v: ", ".join(
-                    f"{CELL[s]} {_pct(v['eq2_gap'][s])}{upto(v, s)}" for s in SCHEMES
-                )
-            ),
-            "holds" if worst_eq2 <= ALMOST_IDENTICAL else "does not hold",
-        ),
-        (
-            "exact_law",
-            "Numerical mass loss vs the exact integral of Eq. (4)",
-            "not stated",
-            both(
-                lambda v: ", ".join(
-                    f"{CELL[s]} {_pct(v['exact_gap'][s])}{upto(v, s)}" for s in SCHEMES
-                )
-            ),
-            "verification",
-        ),
-        (
-            "eq2_data",
-            "Eq. (2) fits measured mass loss better than Eq. (1)",
-            "yes (Figs. 1, 2, 4)",
-            "per-shot mass-loss data not available",
-            "not testable",
-        ),
-        (
-            "depth",
-            "Depth agrees with the tests (paper's scheme, tip depth)",
-            "good agreement (Fig. 5)",
-            "mean |error| "
-            + "; ".join(
-                f"case {k}: {err(k, 'paper scheme')} (rigid {err(k, 'rigid')}, "
-                f"Forrestal {err(k, 'Forrestal (crater)')})"
-                for k in n
-            ),
-            "holds" if paper_depth <= GOOD_AGREEMENT else "does not hold",
-        ),
-        (
-            "one_model",
-            "One abrasion model fits both series",
-            "implied (Fig. 5)",
-            "best fit "
-            + "; ".join(f"case {k}: {label(best[k])} ({err(k, best[k])})" for k in n)
-            + f"; {depth_verdict.SUBSETS[2]} with A refitted: "
-            + ", ".join(f"case {k} {label(best_refit[k])}" for k in n),
-            "does not hold" if best.nunique() > 1 or best_refit.nunique() > 1 else "holds",
-        ),
-        (
-            "abrasion_effect",
-            "Abrasion changes depth by a few percent at the fastest test",
-            "within a few percent",
-            both(
-                lambda v: (
-                    ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
-                    + f" at {v['v_max']:.0f} m/s (body depth)"
-                )
-            ),
-            "not testable"
-            if any(np.isnan(effects))
-            else (
-                "holds"
-                if paper_small and default_small
-                else "holds for the paper's scheme only"
-                if paper_small
-                else "does not hold"
-            ),
-        ),
-        (
-            "rigid",
-            "Rigid projectile vs the closed form",
-            "not stated",
-            both(lambda v: f"within {_pct(v['rigid_gap'])}"),
-            "verification"
-            if max(v["rigid_gap"] for v in n.values()) <= RIGID_TOLERANCE
-            else "verification fails",
-        ),
-        (
-            "nose_shapes",
-            "Predicted vs observed nose shapes",
-            "some differences (Figs. 6, 7)",
-            "observed silhouettes not available",
-            "not testable",
-        ),
-    ]
+    small = {
+        s: all(abs(v["abrasion_effect"][s]) <= FEW_PERCENT for v in n.values()) for s in SCHEMES
+    }
+    if any(np.isnan(effects)):
+        effect_verdict = "not testable"
+    elif small["paper"]:
+        effect_verdict = "holds" if small["godunov"] else "holds for the paper's scheme only"
+    else:
+        effect_verdict = "does not hold"
+    depths = "; ".join(
+        f"case {k}: {err(k, 'paper scheme')} (rigid {err(k, 'rigid')}, "
+        f"Forrestal {err(k, 'Forrestal (crater)')})"
+        for k in n
+    )
+    fits = "; ".join(f"case {k}: {label(best[k])} ({err(k, best[k])})" for k in n)
+    fits += f"; {depth_verdict.SUBSETS[2]} with A refitted: "
+    fits += ", ".join(f"case {k} {label(best_refit[k])}" for k in n)
+    effect = both(
+        lambda v: (
+            ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
+            + f" at {v['v_max']:.0f} m/s (body depth)"
+        )
+    )
+    rigid_ok = max(v["rigid_gap"] for v in n.values()) <= RIGID_TOLERANCE
+    replicated = {
+        "mass_law": per_scheme("eq2_gap"),
+        "exact_law": per_scheme("exact_gap"),
+        "eq2_data": "per-shot mass-loss data not available",
+        "depth": "mean |error| " + depths,
+        "one_model": "best fit " + fits,
+        "abrasion_effect": effect,
+        "rigid": both(lambda v: f"within {_pct(v['rigid_gap'])}"),
+        "nose_shapes": "observed silhouettes not available",
+    }
+    verdicts = {
+        "mass_law": "holds" if worst_eq2 <= ALMOST_IDENTICAL else "does not hold",
+        "exact_law": "verification",
+        "eq2_data": "not testable",
+        "depth": "holds" if paper_depth <= GOOD_AGREEMENT else "does not hold",
+        "one_model": "does not hold" if best.nunique() > 1 or best_refit.nunique() > 1 else "holds",
+        "abrasion_effect": effect_verdict,
+        "rigid": "verification" if rigid_ok else "verification fails",
+        "nose_shapes": "not testable",
+    }
+    rows = [(k, *CLAIMS[k], replicated[k], verdicts[k]) for k in CLAIMS]
     return pd.DataFrame(rows, columns=["key", "claim", "paper", "replicated", "verdict"])

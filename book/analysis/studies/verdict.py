@@ -28,19 +28,6 @@ from replicate.geometry import Projectile
 from replicate.procedure import Numerics, sweep
 from replicate.target import Target
 
-__all__ = [
-    "FAST",
-    "FIT_MAX_VELOCITY",
-    "FORCINGS",
-    "MODELS",
-    "SUBSETS",
-    "VARIANTS",
-    "fit_A",
-    "predict",
-    "table",
-    "verdict",
-]
-
 #: Models compared: display label -> keyword arguments of :func:`replicate.sweep` (None:
 #: Forrestal's closed form, :func:`replicate.forrestal_depth`). A new model is one entry here.
 MODELS: dict[str, dict | None] = {
@@ -88,12 +75,8 @@ def predict(
     forcing: Forcing,
     numerics: Numerics | None = None,
 ) -> pd.DataFrame:
-    """Predicted tip depths of one model (an entry of :data:`MODELS`) at the given velocities.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``tip_depth_m`` (m) and ``valid`` (closed-form depths are always valid), one row per velocity.
+    """Predicted tip depths of one model (an entry of :data:`MODELS`) at the given velocities:
+    ``tip_depth_m`` (m) and ``valid`` (closed-form depths are always valid), one row per velocity.
     """
     v = np.atleast_1d(np.asarray(velocities_m_s, dtype=float))
     if model is None:
@@ -103,22 +86,8 @@ def predict(
     return runs[["tip_depth_m", "valid"]]
 
 
-def _squared_error(model, projectile, target, v, depth, forcing, numerics) -> float:
-    pred = predict(model, projectile, target, v, forcing, numerics)
-    ok = pred["valid"].to_numpy()
-    if not ok.any():
-        return np.inf
-    return float(np.sum((pred["tip_depth_m"].to_numpy()[ok] / depth[ok] - 1.0) ** 2))
-
-
 def fit_A(
-    model: dict | None,
-    projectile: Projectile,
-    target: Target,
-    velocities_m_s,
-    depths_m,
-    forcing: Forcing,
-    numerics: Numerics | None = None,
+    model: dict | None, projectile: Projectile, target: Target, velocities_m_s, depths_m, forcing
 ) -> float:
     """The forcing constant A in Pa (Eq. (17)) that fits the model to the measured depths.
 
@@ -135,34 +104,21 @@ def fit_A(
 
     def cost(log_a):
         trial = Forcing(A=float(np.exp(log_a)), B=forcing.B, C=forcing.C)
-        return _squared_error(model, projectile, target, v, depth, trial, numerics)
+        pred = predict(model, projectile, target, v, trial)
+        ok = pred["valid"].to_numpy()
+        residual = pred["tip_depth_m"].to_numpy()[ok] / depth[ok] - 1.0
+        return float(np.sum(residual**2)) if ok.any() else np.inf
 
     lo, hi = (np.log(forcing.A * f) for f in _A_BOUNDS)
     best = minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-4})
     return float(np.exp(best.x))
 
 
-def _stats(err: pd.Series) -> dict:
-    return {
-        "n": int(err.notna().sum()),
-        "mean_abs_err_pct": float(err.abs().mean()),
-        "bias_pct": float(err.mean()),
-    }
-
-
-def verdict(
-    case_numbers=(3, 5), models: dict | None = None, numerics: Numerics | None = None
-) -> dict[str, pd.DataFrame]:
-    """Errors of each model's tip depth against the measured depths of the paper's cases.
-
-    Parameters
-    ----------
-    case_numbers : sequence of int
-        Paper cases (:func:`replicate.cases.case`), with their projectile, target and forcing.
-    models : dict, optional
-        Label -> :func:`predict` model; default :data:`MODELS` and :data:`VARIANTS`.
-    numerics : Numerics, optional
-        Passed to the solver (default: each scheme's defaults).
+def verdict(case_numbers=(3, 5), models: dict | None = None) -> dict[str, pd.DataFrame]:
+    """Errors of each model's tip depth against the measured depths of the paper's cases
+    (:func:`replicate.cases.case`, with their projectile, target and forcing), each scheme at its
+    default numerics; ``models``: label -> :func:`predict` model, default :data:`MODELS` and
+    :data:`VARIANTS`.
 
     Returns
     -------
@@ -181,40 +137,33 @@ def verdict(
         shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
         v = shots["striking_velocity_m_s"].to_numpy(float)
         depth = shots["depth_m"].to_numpy(float)
+        flagged = depth_flagged(shots).to_numpy()
         slow = v <= FIT_MAX_VELOCITY
-        subsets = dict(zip(SUBSETS, (np.ones(v.size, bool), ~depth_flagged(shots), v > FAST)))
+        subsets = dict(zip(SUBSETS, (np.ones(v.size, bool), ~flagged, v > FAST)))
         for label, model in models.items():
-            refit = fit_A(model, c.projectile, c.target, v[slow], depth[slow], c.forcing, numerics)
+            refit = fit_A(model, c.projectile, c.target, v[slow], depth[slow], c.forcing)
             for forcing_label, a in zip(FORCINGS, (c.forcing.A, refit)):
                 forcing = Forcing(A=a, B=c.forcing.B, C=c.forcing.C)
-                pred = predict(model, c.projectile, c.target, v, forcing, numerics)
+                pred = predict(model, c.projectile, c.target, v, forcing)
                 valid = pred["valid"].to_numpy()
                 tip = pred["tip_depth_m"].to_numpy()
                 err = pd.Series(np.where(valid, 100.0 * (tip / depth - 1.0), np.nan))
                 keys = {"case": number, "forcing": forcing_label, "model": label, "A_Pa": a}
                 rows.append(
                     pd.DataFrame(
-                        {
-                            **keys,
-                            "shot_id": shots["shot_id"],
-                            "striking_velocity_m_s": v,
-                            "depth_m": depth,
-                            "flagged": depth_flagged(shots).to_numpy(),
-                            "tip_depth_m": tip,
-                            "valid": valid,
-                            "err_pct": err,
-                        }
+                        keys
+                        | {"shot_id": shots["shot_id"], "striking_velocity_m_s": v}
+                        | {"depth_m": depth, "flagged": flagged, "tip_depth_m": tip}
+                        | {"valid": valid, "err_pct": err}
                     )
                 )
                 for subset, mask in subsets.items():
-                    mask = np.asarray(mask, bool)
+                    e = err[mask]
                     summary.append(
-                        {
-                            **keys,
-                            "subset": subset,
-                            "n_invalid": int((mask & ~valid).sum()),
-                            **_stats(err[mask]),
-                        }
+                        keys
+                        | {"subset": subset, "n_invalid": int((mask & ~valid).sum())}
+                        | {"n": int(e.notna().sum()), "mean_abs_err_pct": float(e.abs().mean())}
+                        | {"bias_pct": float(e.mean())}
                     )
     return {"shots": pd.concat(rows, ignore_index=True), "summary": pd.DataFrame(summary)}
 
@@ -228,20 +177,15 @@ def table(summary: pd.DataFrame, forcing: str = FORCINGS[0]) -> pd.DataFrame:
     Columns are named "case N: <subset> (shots)".
     """
     sel = summary[summary["forcing"] == forcing]
-    columns = {}
+    columns, every = {}, {}
     for (number, subset), g in sel.groupby(["case", "subset"], sort=False):
         shots = int((g["n"] + g["n_invalid"]).max())
-        every = sel[(sel["case"] == number) & (sel["subset"] == SUBSETS[0])]
-        if subset != SUBSETS[0] and shots == int((every["n"] + every["n_invalid"]).max()):
-            continue
+        if every.setdefault(number, shots) == shots and subset != SUBSETS[0]:
+            continue  # the subsets come in the order of SUBSETS: the first is all shots
         cells = {}
-        for _, r in g.iterrows():
-            cell = (
-                f"{r['mean_abs_err_pct']:.1f} / {r['bias_pct']:+.1f}" if r["n"] else "no valid run"
-            )
-            if r["n_invalid"]:
-                cell += f" ({r['n']} of {shots})"
-            cells[r["model"]] = cell
+        for r in g.itertuples():
+            cell = f"{r.mean_abs_err_pct:.1f} / {r.bias_pct:+.1f}" if r.n else "no valid run"
+            cells[r.model] = cell + (f" ({r.n} of {shots})" if r.n_invalid else "")
         label = subset.replace(" shots", "").replace("Vs > ", "> ")
         columns[f"case {number}: {label} ({shots})"] = cells
     return pd.DataFrame(columns)
