@@ -1,14 +1,12 @@
 """``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
 
-What the performance appendix reports, for case 3 at 1000 m/s with abrasion unless said otherwise,
-through the public API with every scheme's default options: the cold start (fresh processes, empty
-then filled numba cache); one run of each scheme, the paper scheme against the plain-Python
-baseline (``benchmarks/baseline.py``) at the same dt and nodes; the sweeps behind Figs. 4 and 5;
-work-precision over dt; the default run's error at the check points; the cost's growth in nodes
-and steps. Run times are CPU seconds (``time.process_time``, :class:`timeit.Timer`, gc off),
-medians of repeats, the package and the baseline timed in turn and compared as a ratio; cold
-starts are wall times. ``results.json`` records the commit and a hash of the timed code
-(:func:`provenance`); ``tests/test_benchmarks.py`` fails when it changed since.
+What the performance appendix reports (case 3 at 1000 m/s with abrasion unless said otherwise,
+every scheme at its defaults, through the public API): the cold start, one run of each scheme and
+of the plain-Python baseline (``benchmarks/baseline.py``) at the paper scheme's dt and nodes, the
+sweeps behind Figs. 4 and 5, work-precision over dt, the default run's error at the check points,
+the cost's growth in nodes and steps. Run times are medians of repeats of CPU seconds
+(:class:`timeit.Timer` on ``time.process_time``), what is compared timed in turn and reported as a
+ratio; cold starts are wall times. :func:`provenance` records what was timed.
 """
 
 from __future__ import annotations

@@ -21,11 +21,11 @@ from ._common import FIG_WIDTH_IN, STYLES
 #: The performance targets (chosen criteria): one converged run of the default scheme, the
 #: default scheme's runs behind Figs. 4 and 5, and the speed-up over the plain-Python baseline.
 TARGET_RUN_S, TARGET_SWEEP_S, TARGET_SPEEDUP, TOL = 0.050, 3.0, 100.0, 1e-3
-_TARGETS = [
+_TARGETS = (
     "one converged run (0.1 % in depth and mass loss), default scheme",
     "the default scheme's runs behind Figs. 4 and 5",
     "speed-up of the paper scheme over the plain-Python baseline, same numerics",
-]
+)
 _NAME = {
     "paper": "paper's scheme",
     "godunov": "Godunov scheme",
@@ -58,17 +58,12 @@ def targets(results: dict) -> pd.DataFrame:
     run, speedup, sweep = cpu["godunov"], cpu["baseline"] / cpu["paper"], sweep["cpu_s"]["godunov"]
     converged = err["valid"] and max(err["depth_m"], err["mass_loss"]) <= TOL
     rows = [
-        (_TARGETS[0], f"<= {_t(TARGET_RUN_S)}", _t(run), converged and run <= TARGET_RUN_S),
-        (_TARGETS[1], f"<= {_t(TARGET_SWEEP_S)}", _t(sweep), sweep <= TARGET_SWEEP_S),
-        (
-            _TARGETS[2],
-            f">= {TARGET_SPEEDUP:.0f}x",
-            f"{_sig(speedup, 3)}x",
-            speedup >= TARGET_SPEEDUP,
-        ),
+        (f"<= {_t(TARGET_RUN_S)}", _t(run), converged and run <= TARGET_RUN_S),
+        (f"<= {_t(TARGET_SWEEP_S)}", _t(sweep), sweep <= TARGET_SWEEP_S),
+        (f">= {TARGET_SPEEDUP:.0f}x", f"{_sig(speedup, 3)}x", speedup >= TARGET_SPEEDUP),
     ]
-    table = pd.DataFrame(rows, columns=["target", "limit", "measured", "verdict"])
-    return table.assign(verdict=table["verdict"].map({True: "met", False: "missed"}))
+    rows = [(what, *r[:2], "met" if r[2] else "missed") for what, r in zip(_TARGETS, rows)]
+    return pd.DataFrame(rows, columns=["target", "limit", "measured", "verdict"])
 
 
 def speed_table(results: dict) -> pd.DataFrame:
@@ -88,15 +83,14 @@ def speed_table(results: dict) -> pd.DataFrame:
 def cold_start_table(results: dict) -> pd.DataFrame:
     """Times of a fresh process: importing the package, and the first call of each scheme with an
     empty numba cache (wall and CPU time), with the cache that process filled, and the second."""
-    columns = ["scheme", "import", "first call, empty cache", "its CPU time"]
-    columns += ["cache filled", "second"]
+    columns = ["scheme", "import", "first call, empty cache", "its CPU time", "cache filled"]
     rows = []
     for k, c in results["cold_start"].items():
         empty, filled = c["empty_cache"], c["filled_cache"]
-        times = empty["import_s"], empty["first_call_s"], empty["first_call_cpu_s"]
-        times += filled["first_call_s"], empty["second_call_s"]
+        times = (empty["import_s"], empty["first_call_s"], empty["first_call_cpu_s"])
+        times += (filled["first_call_s"], empty["second_call_s"])
         rows.append((_NAME[k], *map(_t, times)))
-    return pd.DataFrame(rows, columns=columns)
+    return pd.DataFrame(rows, columns=[*columns, "second"])
 
 
 def spatial_point(results: dict) -> dict:
@@ -156,12 +150,14 @@ def fig_spatial(results: dict):
     point = spatial_point(results)
     data = pd.DataFrame(point["rows"])
     data["mass_loss_error_vs_exact"] = (data["mass_loss"] / point["mass_loss_exact"] - 1).abs()
-    for q in ("depth_m_error", "mass_loss_error", "mass_loss_error_vs_exact"):
+    drawn = ("depth_m_error", "mass_loss_error", "mass_loss_error_vs_exact")
+    for q in drawn:
         data[q] = _drawn(data, q)
     fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 4.3))
-    ax.loglog(data["nodes"], data["depth_m_error"], "o-", label="depth")
-    ax.loglog(data["nodes"], data["mass_loss_error"], "s-", label="mass loss")
-    ax.loglog(data["nodes"], data["mass_loss_error_vs_exact"], "v:", label="mass loss vs Eq. (4)")
+    for q, fmt, label in zip(
+        drawn, ("o-", "s-", "v:"), ("depth", "mass loss", "mass loss vs Eq. (4)")
+    ):
+        ax.loglog(data["nodes"], data[q], fmt, label=label)
     ax.axhline(TOL, color="k", ls="--", lw=1, label="0.1 %")
     ax.set_xscale("log", base=2)
     ax.set(xlabel="radial cells (nodes)", ylabel="relative error")
