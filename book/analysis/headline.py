@@ -122,15 +122,13 @@ def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
 
 
 def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
-    """Glue the headline quantities (display units, :data:`UNITS`).
-
-    ``glue`` is :func:`myst_nb.glue`. Always glued: the fastest shots, the yield strengths and the
-    default node count; with ``runs`` the abrasion effects (:func:`effect_at`, one solver run per
-    case and scheme); with ``cmap`` (:func:`analysis.studies.artefact.convergence_map`) where each
-    scheme converges and its mass loss against the exact law. A chapter that quotes a headline
-    number calls this once and uses its keys. Where a scheme converges at every velocity of the
-    map, ``h_converged_to_*`` and ``h_first_failure_*`` are not glued (there is no breakdown to
-    quote), nor is a NaN (a run that is not valid).
+    """Glue the headline quantities with ``glue`` (:func:`myst_nb.glue`) in display units
+    (:data:`UNITS`): the fastest shots, the yield strengths and the default node count; with
+    ``runs`` the abrasion effects (:func:`effect_at`, a run per case and scheme); with ``cmap``
+    (:func:`analysis.studies.artefact.convergence_map`) each scheme's mass loss against the exact
+    law and, where it stops converging within the map, where (else there is no breakdown to quote
+    and no key). A NaN (a run that is not valid) is not glued. A chapter that quotes a headline
+    number calls this once and uses its keys.
     """
     values = {"h_nodes_default": Numerics().nodes}
     ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
