@@ -60,41 +60,39 @@ def test_fit_A_rejects_mismatched_data():
         vd.fit_A(None, c.projectile, c.target, [400.0, 500.0], [0.3], c.forcing)
 
 
-def test_summary_is_the_statistics_of_the_shot_errors(result):
-    shots, summary = result["shots"], result["summary"]
-    c = case(3).shots()
-    flagged = depth_flagged(c)
-    expected_n = {
-        "all shots": len(c),
-        "unflagged shots": int((~flagged).sum()),
-        f"Vs > {vd.FAST:.0f} m/s": int((c["striking_velocity_m_s"] > vd.FAST).sum()),
+def test_summary_is_the_statistics_of_the_errors(result):
+    c = case(3)
+    shots = c.shots()
+    v, depth = shots["striking_velocity_m_s"].to_numpy(), shots["depth_m"].to_numpy()
+    masks = {
+        "all shots": np.ones(len(shots), bool),
+        "unflagged shots": ~depth_flagged(shots).to_numpy(),
+        f"Vs > {vd.FAST:.0f} m/s": v > vd.FAST,
     }
-    assert set(summary["model"]) == set(CLOSED) and set(summary["forcing"]) == set(vd.FORCINGS)
-    for _, row in summary.iterrows():
-        sel = shots[(shots["model"] == row["model"]) & (shots["forcing"] == row["forcing"])]
-        if row["subset"] == "unflagged shots":
-            sel = sel[~sel["flagged"]]
-        elif row["subset"].startswith("Vs >"):
-            sel = sel[sel["striking_velocity_m_s"] > vd.FAST]
-        err = 100 * (sel["tip_depth_m"] / sel["depth_m"] - 1)
-        assert row["n"] == expected_n[row["subset"]] and row["n_invalid"] == 0
-        assert row["mean_abs_err_pct"] == pytest.approx(err.abs().mean(), rel=1e-12)
+    assert set(result["model"]) == set(CLOSED) and set(result["forcing"]) == set(vd.FORCINGS)
+    assert set(result["subset"]) == set(masks) == set(vd.SUBSETS)
+    for _, row in result.iterrows():
+        forcing = rp.Forcing(A=row["A_Pa"], B=c.forcing.B, C=c.forcing.C)
+        pred = vd.predict(CLOSED[row["model"]], c.projectile, c.target, v, forcing)
+        err = 100 * (pred["tip_depth_m"].to_numpy() / depth - 1)[masks[row["subset"]]]
+        assert row["n"] == err.size and row["n_invalid"] == 0
+        assert row["mean_abs_err_pct"] == pytest.approx(np.abs(err).mean(), rel=1e-12)
         assert row["bias_pct"] == pytest.approx(err.mean(), rel=1e-12)
 
 
 def test_refit_improves_the_fit_on_the_slow_shots(result):
-    shots = result["shots"]
-    slow = shots[shots["striking_velocity_m_s"] <= vd.FIT_MAX_VELOCITY]
-    for model in CLOSED:
-        sq = {
-            f: float(
-                (slow[(slow["model"] == model) & (slow["forcing"] == f)]["err_pct"] ** 2).sum()
-            )
-            for f in vd.FORCINGS
-        }
+    c = case(3)
+    slow = c.shots()[c.shots()["striking_velocity_m_s"] <= vd.FIT_MAX_VELOCITY]
+    v, depth = slow["striking_velocity_m_s"].to_numpy(), slow["depth_m"].to_numpy()
+    for model, options in CLOSED.items():
+        a = result[result["model"] == model].groupby("forcing")["A_Pa"].unique()
+        assert a[vd.FORCINGS[0]][0] == c.forcing.A
+        sq = {}
+        for f in vd.FORCINGS:
+            forcing = rp.Forcing(A=a[f][0], B=c.forcing.B, C=c.forcing.C)
+            tip = vd.predict(options, c.projectile, c.target, v, forcing)["tip_depth_m"]
+            sq[f] = float(np.sum((tip.to_numpy() / depth - 1) ** 2))
         assert sq[vd.FORCINGS[1]] <= sq[vd.FORCINGS[0]]
-        a = shots[(shots["model"] == model)].groupby("forcing")["A_Pa"].unique()
-        assert a[vd.FORCINGS[0]][0] == case(3).forcing.A
 
 
 def test_invalid_runs_are_left_out(monkeypatch):
@@ -107,26 +105,23 @@ def test_invalid_runs_are_left_out(monkeypatch):
 
     monkeypatch.setattr(vd, "predict", one_invalid)
     res = vd.verdict((3,), models={"rigid": {"abrasion": False}})
-    assert res["shots"].groupby("forcing")["err_pct"].apply(lambda e: e.isna().sum()).eq(1).all()
-    allrow = res["summary"][res["summary"]["subset"] == "all shots"]
+    allrow = res[res["subset"] == "all shots"]
     assert (allrow["n"] == len(case(3).shots()) - 1).all() and (allrow["n_invalid"] == 1).all()
     assert (
-        vd.table(res["summary"])
-        .iloc[0, 0]
-        .endswith(f"({len(case(3).shots()) - 1} of {len(case(3).shots())})")
+        vd.table(res).iloc[0, 0].endswith(f"({len(case(3).shots()) - 1} of {len(case(3).shots())})")
     )
 
 
 def test_table_has_one_row_per_model_and_one_column_per_case_and_subset(result):
-    t = vd.table(result["summary"])
+    t = vd.table(result)
     assert list(t.index) == list(CLOSED)
     assert len(t.columns) == len(vd.SUBSETS)  # case 3 has flagged shots: no subset is dropped
-    s = result["summary"]
+    s = result
     row = s[
         (s["subset"] == "all shots") & (s["forcing"] == vd.FORCINGS[0]) & (s["model"] == "rigid")
     ]
     assert t.iloc[0, 0] == f"{row['mean_abs_err_pct'].iloc[0]:.1f} / {row['bias_pct'].iloc[0]:+.1f}"
-    five = vd.table(vd.verdict((5,), models={"rigid": {"abrasion": False}})["summary"])
+    five = vd.table(vd.verdict((5,), models={"rigid": {"abrasion": False}}))
     assert len(five.columns) == len(vd.SUBSETS) - 1  # case 5 has no flagged shot
 
 

@@ -107,7 +107,7 @@ def _pct(x: float) -> str:
 def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
     """One row per claim of the paper: the claim, the paper's statement, the replication, a verdict.
 
-    From ``vs``, ``verdict()["summary"]`` of :mod:`analysis.studies.verdict`, and ``n``, case
+    From ``vs``, :func:`analysis.studies.verdict.verdict`, and ``n``, case
     number -> :func:`case_numbers`. Columns ``key`` (one of :data:`CLAIMS`), ``claim``, ``paper``,
     ``replicated``, ``verdict`` ("holds", "does not hold" or "not testable", with a short
     qualifier where it holds only in part). Percentages have two significant digits; the

@@ -114,32 +114,27 @@ def fit_A(
     return float(np.exp(best.x))
 
 
-def verdict(case_numbers=(3, 5), models: dict | None = None) -> dict[str, pd.DataFrame]:
+def verdict(case_numbers=(3, 5), models: dict | None = None) -> pd.DataFrame:
     """Errors of each model's tip depth against the measured depths of the paper's cases
     (:func:`replicate.cases.case`, with their projectile, target and forcing), each scheme at its
     default numerics; ``models``: label -> :func:`predict` model, default :data:`MODELS` and
     :data:`VARIANTS`.
 
-    Returns
-    -------
-    dict of DataFrames
-        ``"shots"``: one row per case, forcing (:data:`FORCINGS`), model and shot: ``case``,
-        ``forcing``, ``model``, ``A_Pa``, ``shot_id``, ``striking_velocity_m_s``, ``depth_m``
-        (measured), ``flagged`` (measured depth flagged), ``tip_depth_m`` (predicted),
-        ``valid``, ``err_pct`` (100 (predicted/measured - 1), NaN for invalid runs).
-        ``"summary"``: ``case``, ``forcing``, ``model``, ``A_Pa``, ``subset``
-        (:data:`SUBSETS`), ``n`` (valid runs), ``n_invalid``, ``mean_abs_err_pct``, ``bias_pct``.
+    One row per case, forcing (:data:`FORCINGS`), model and subset of shots (:data:`SUBSETS`):
+    ``case``, ``forcing``, ``model``, ``A_Pa``, ``subset``, ``n`` (valid runs), ``n_invalid``,
+    ``mean_abs_err_pct`` and ``bias_pct`` of the errors 100 (predicted/measured - 1).
     """
     models = {**MODELS, **VARIANTS} if models is None else models
-    rows, summary = [], []
+    summary = []
     for number in case_numbers:
         c = case(number)
-        shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
+        shots = c.shots().sort_values("striking_velocity_m_s")
         v = shots["striking_velocity_m_s"].to_numpy(float)
         depth = shots["depth_m"].to_numpy(float)
-        flagged = depth_flagged(shots).to_numpy()
         slow = v <= FIT_MAX_VELOCITY
-        subsets = dict(zip(SUBSETS, (np.ones(v.size, bool), ~flagged, v > FAST)))
+        subsets = dict(
+            zip(SUBSETS, (np.ones(v.size, bool), ~depth_flagged(shots).to_numpy(), v > FAST))
+        )
         for label, model in models.items():
             refit = fit_A(model, c.projectile, c.target, v[slow], depth[slow], c.forcing)
             for forcing_label, a in zip(FORCINGS, (c.forcing.A, refit)):
@@ -149,14 +144,6 @@ def verdict(case_numbers=(3, 5), models: dict | None = None) -> dict[str, pd.Dat
                 tip = pred["tip_depth_m"].to_numpy()
                 err = pd.Series(np.where(valid, 100.0 * (tip / depth - 1.0), np.nan))
                 keys = {"case": number, "forcing": forcing_label, "model": label, "A_Pa": a}
-                rows.append(
-                    pd.DataFrame(
-                        keys
-                        | {"shot_id": shots["shot_id"], "striking_velocity_m_s": v}
-                        | {"depth_m": depth, "flagged": flagged, "tip_depth_m": tip}
-                        | {"valid": valid, "err_pct": err}
-                    )
-                )
                 for subset, mask in subsets.items():
                     e = err[mask]
                     summary.append(
@@ -165,7 +152,7 @@ def verdict(case_numbers=(3, 5), models: dict | None = None) -> dict[str, pd.Dat
                         | {"n": int(e.notna().sum()), "mean_abs_err_pct": float(e.abs().mean())}
                         | {"bias_pct": float(e.mean())}
                     )
-    return {"shots": pd.concat(rows, ignore_index=True), "summary": pd.DataFrame(summary)}
+    return pd.DataFrame(summary)
 
 
 def table(summary: pd.DataFrame, forcing: str = FORCINGS[0]) -> pd.DataFrame:
