@@ -85,9 +85,7 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
 
 def best_models(summary: pd.DataFrame, forcing: str, subset: str = "all shots") -> pd.Series:
     """Per case, the model of the depth verdict with the smallest mean absolute error."""
-    sel = summary[
-        (summary["forcing"] == forcing) & (summary["subset"] == subset) & (summary["n"] > 0)
-    ]
+    sel = summary.query("forcing == @forcing and subset == @subset and n > 0")
     return sel.loc[sel.groupby("case")["mean_abs_err_pct"].idxmin()].set_index("case")["model"]
 
 
