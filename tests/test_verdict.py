@@ -60,41 +60,39 @@ def test_fit_A_rejects_mismatched_data():
         vd.fit_A(None, c.projectile, c.target, [400.0, 500.0], [0.3], c.forcing)
 
 
-def test_summary_is_the_statistics_of_the_shot_errors(result):
-    shots, summary = result["shots"], result["summary"]
-    c = case(3).shots()
-    flagged = depth_flagged(c)
-    expected_n = {
-        "all shots": len(c),
-        "unflagged shots": int((~flagged).sum()),
-        f"Vs > {vd.FAST:.0f} m/s": int((c["striking_velocity_m_s"] > vd.FAST).sum()),
+def test_summary_is_the_statistics_of_the_errors(result):
+    c = case(3)
+    shots = c.shots()
+    v, depth = shots["striking_velocity_m_s"].to_numpy(), shots["depth_m"].to_numpy()
+    masks = {
+        "all shots": np.ones(len(shots), bool),
+        "unflagged shots": ~depth_flagged(shots).to_numpy(),
+        f"Vs > {vd.FAST:.0f} m/s": v > vd.FAST,
     }
-    assert set(summary["model"]) == set(CLOSED) and set(summary["forcing"]) == set(vd.FORCINGS)
-    for _, row in summary.iterrows():
-        sel = shots[(shots["model"] == row["model"]) & (shots["forcing"] == row["forcing"])]
-        if row["subset"] == "unflagged shots":
-            sel = sel[~sel["flagged"]]
-        elif row["subset"].startswith("Vs >"):
-            sel = sel[sel["striking_velocity_m_s"] > vd.FAST]
-        err = 100 * (sel["tip_depth_m"] / sel["depth_m"] - 1)
-        assert row["n"] == expected_n[row["subset"]] and row["n_invalid"] == 0
-        assert row["mean_abs_err_pct"] == pytest.approx(err.abs().mean(), rel=1e-12)
+    assert set(result["model"]) == set(CLOSED) and set(result["forcing"]) == set(vd.FORCINGS)
+    assert set(result["subset"]) == set(masks) == set(vd.SUBSETS)
+    for _, row in result.iterrows():
+        forcing = rp.Forcing(A=row["A_Pa"], B=c.forcing.B, C=c.forcing.C)
+        pred = vd.predict(CLOSED[row["model"]], c.projectile, c.target, v, forcing)
+        err = 100 * (pred["tip_depth_m"].to_numpy() / depth - 1)[masks[row["subset"]]]
+        assert row["n"] == err.size and row["n_invalid"] == 0
+        assert row["mean_abs_err_pct"] == pytest.approx(np.abs(err).mean(), rel=1e-12)
         assert row["bias_pct"] == pytest.approx(err.mean(), rel=1e-12)
 
 
 def test_refit_improves_the_fit_on_the_slow_shots(result):
-    shots = result["shots"]
-    slow = shots[shots["striking_velocity_m_s"] <= vd.FIT_MAX_VELOCITY]
-    for model in CLOSED:
-        sq = {
-            f: float(
-                (slow[(slow["model"] == model) & (slow["forcing"] == f)]["err_pct"] ** 2).sum()
-            )
-            for f in vd.FORCINGS
-        }
+    c = case(3)
+    slow = c.shots()[c.shots()["striking_velocity_m_s"] <= vd.FIT_MAX_VELOCITY]
+    v, depth = slow["striking_velocity_m_s"].to_numpy(), slow["depth_m"].to_numpy()
+    for model, options in CLOSED.items():
+        a = result[result["model"] == model].groupby("forcing")["A_Pa"].unique()
+        assert a[vd.FORCINGS[0]][0] == c.forcing.A
+        sq = {}
+        for f in vd.FORCINGS:
+            forcing = rp.Forcing(A=a[f][0], B=c.forcing.B, C=c.forcing.C)
+            tip = vd.predict(options, c.projectile, c.target, v, forcing)["tip_depth_m"]
+            sq[f] = float(np.sum((tip.to_numpy() / depth - 1) ** 2))
         assert sq[vd.FORCINGS[1]] <= sq[vd.FORCINGS[0]]
-        a = shots[(shots["model"] == model)].groupby("forcing")["A_Pa"].unique()
-        assert a[vd.FORCINGS[0]][0] == case(3).forcing.A
 
 
 def test_invalid_runs_are_left_out(monkeypatch):
@@ -107,26 +105,23 @@ def test_invalid_runs_are_left_out(monkeypatch):
 
     monkeypatch.setattr(vd, "predict", one_invalid)
     res = vd.verdict((3,), models={"rigid": {"abrasion": False}})
-    assert res["shots"].groupby("forcing")["err_pct"].apply(lambda e: e.isna().sum()).eq(1).all()
-    allrow = res["summary"][res["summary"]["subset"] == "all shots"]
+    allrow = res[res["subset"] == "all shots"]
     assert (allrow["n"] == len(case(3).shots()) - 1).all() and (allrow["n_invalid"] == 1).all()
     assert (
-        vd.table(res["summary"])
-        .iloc[0, 0]
-        .endswith(f"({len(case(3).shots()) - 1} of {len(case(3).shots())})")
+        vd.table(res).iloc[0, 0].endswith(f"({len(case(3).shots()) - 1} of {len(case(3).shots())})")
     )
 
 
 def test_table_has_one_row_per_model_and_one_column_per_case_and_subset(result):
-    t = vd.table(result["summary"])
+    t = vd.table(result)
     assert list(t.index) == list(CLOSED)
     assert len(t.columns) == len(vd.SUBSETS)  # case 3 has flagged shots: no subset is dropped
-    s = result["summary"]
+    s = result
     row = s[
         (s["subset"] == "all shots") & (s["forcing"] == vd.FORCINGS[0]) & (s["model"] == "rigid")
     ]
     assert t.iloc[0, 0] == f"{row['mean_abs_err_pct'].iloc[0]:.1f} / {row['bias_pct'].iloc[0]:+.1f}"
-    five = vd.table(vd.verdict((5,), models={"rigid": {"abrasion": False}})["summary"])
+    five = vd.table(vd.verdict((5,), models={"rigid": {"abrasion": False}}))
     assert len(five.columns) == len(vd.SUBSETS) - 1  # case 5 has no flagged shot
 
 
@@ -141,15 +136,31 @@ def test_variants_are_solver_options():
         assert runs["valid"].all(), label
 
 
+def synthetic_summary(best: dict) -> pd.DataFrame:
+    """A verdict summary (the columns :func:`vd.verdict` gives) with made-up errors: in each case,
+    forcing and subset the model ``best[case]`` has the smallest error of the runs that are
+    valid, and a model without a valid run (n = 0) the smallest of all."""
+    rows = []
+    for n in (3, 5):
+        for forcing in vd.FORCINGS:
+            for subset in vd.SUBSETS:
+                for i, model in enumerate([*vd.MODELS, "no valid run"]):
+                    err = 1.0 if model == best[n] else 0.5 if model == "no valid run" else 5.0 + i
+                    valid = 0 if model == "no valid run" else 3
+                    rows.append(
+                        {"case": n, "forcing": forcing, "model": model, "A_Pa": 5e8}
+                        | {"subset": subset, "n_invalid": 3 - valid, "n": valid}
+                        | {"mean_abs_err_pct": err, "bias_pct": -err}
+                    )
+    return pd.DataFrame(rows)
+
+
 def test_best_models_and_the_glance_table():
     from analysis import summary as sm
 
-    res = vd.verdict()
-    best = sm.best_models(res["summary"], vd.FORCINGS[0])
-    s = res["summary"]
-    for n in best.index:
-        sel = s[(s["case"] == n) & (s["forcing"] == vd.FORCINGS[0]) & (s["subset"] == "all shots")]
-        assert sel.set_index("model")["mean_abs_err_pct"].idxmin() == best[n]
+    s = synthetic_summary({3: "paper scheme", 5: "rigid"})
+    best = sm.best_models(s, vd.FORCINGS[0])
+    assert best.to_dict() == {3: "paper scheme", 5: "rigid"}
     # a convergence map in which the paper scheme does not converge above 800 m/s for case 3
     v = np.array([200.0, 500.0, 800.0, 1100.0])
     cmap = pd.DataFrame(
@@ -166,7 +177,7 @@ def test_best_models_and_the_glance_table():
         ]
     )
     numbers = {c.number: sm.case_numbers(c, cmap) for c in all_cases()}
-    glance = sm.at_a_glance(res["summary"], cmap, numbers)
+    glance = sm.at_a_glance(s, numbers)
     assert list(glance["key"]) == list(sm.CLAIMS)
     assert list(glance.columns) == ["key", "claim", "paper", "replicated", "verdict"]
     row = glance.set_index("key")
@@ -174,9 +185,14 @@ def test_best_models_and_the_glance_table():
     assert "(to 800 m/s)" in row.loc["mass_law", "replicated"].split("case 5")[0]
     assert "(to " not in row.loc["mass_law", "replicated"].split("case 5")[1]
     assert row.loc["eq2_data", "verdict"] == "not testable"
-    fast = sm.best_models(res["summary"], vd.FORCINGS[1], vd.SUBSETS[2])
-    one = "holds" if best.nunique() == 1 and fast.nunique() == 1 else "does not hold"
-    assert row.loc["one_model", "verdict"] == one
+    assert row.loc["one_model", "verdict"] == "does not hold"
+    assert "case 3: paper's scheme (1 %); case 5: rigid (1 %)" in row.loc["one_model", "replicated"]
+    same = synthetic_summary({3: "rigid", 5: "rigid"})
+    assert sm.at_a_glance(same, numbers).set_index("key").loc["one_model", "verdict"] == "holds"
+    # "good agreement": the paper scheme's mean |error| within the criterion in both cases
+    assert row.loc["depth", "verdict"] == "holds"  # case 5: 7 %
+    far = s.assign(mean_abs_err_pct=s["mean_abs_err_pct"] + sm.GOOD_AGREEMENT)
+    assert sm.at_a_glance(far, numbers).set_index("key").loc["depth", "verdict"] == "does not hold"
     # "a few percent": the verdict follows the criterion, scheme by scheme
     for paper, default, expected in (
         (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper's scheme only"),
@@ -186,7 +202,7 @@ def test_best_models_and_the_glance_table():
     ):
         for v in numbers.values():
             v["abrasion_effect"] = {"paper": paper, "godunov": default}
-        row = sm.at_a_glance(res["summary"], cmap, numbers).set_index("key")
+        row = sm.at_a_glance(s, numbers).set_index("key")
         assert row.loc["abrasion_effect", "verdict"] == expected, (paper, default)
 
 
