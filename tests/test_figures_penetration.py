@@ -237,6 +237,7 @@ def studies():
         "rounded": artefact.rounded_tip_runs(),
         "rnoses": artefact.rounded_tip_noses(3),
         "pred": validation.predict_shots(),
+        "curves": validation.velocity_curves(),
         "peer": peer_laws.peer_mass_loss(),
         "pnoses": peer_laws.equal_mass_loss_noses(),
         "fric": friction.friction_study(),
@@ -270,7 +271,7 @@ FIGURES = {
     "hamiltonian": (lambda d: figart.hamiltonian_figure(3), {"eq7", "sliding"}),
     "parity": (lambda d: figbey.fig_parity(d["pred"]), {"flagged"}),
     "depth_curves": (
-        lambda d: figbey.fig_depth_curves(d["pred"]),
+        lambda d: figbey.fig_depth_curves(d["pred"], d["curves"]),
         {"rigid", "forrestal", "measured", "flagged", *S},
     ),
     "peer_laws": (lambda d: figbey.fig_peer_laws(d["peer"], d["pnoses"]), {"eq1", "eq2", "rigid"}),

@@ -352,9 +352,10 @@ def test_parity_figure_data(pred):
 
 def test_depth_curves_figure_data(pred):
     name = "forrestal1996_62.8MPa_0.478kg"
-    fig, fdata = beyond.fig_depth_curves(pred, sets={name: (400.0, 1000.0)}, points=3)
+    curves = validation.velocity_curves({name: (400.0, 1000.0)}, points=3)
+    fig, fdata = beyond.fig_depth_curves(pred, curves)
     plt.close(fig)
-    curves = fdata["curves"]
+    assert fdata["curves"] is curves
     row = data.load("shots").set_index("set").loc[name].iloc[0]
     proj, targ, forcing = _solver_inputs(row, 7.0)
     v = np.linspace(400.0, 1000.0, 3)
@@ -366,8 +367,5 @@ def test_depth_curves_figure_data(pred):
     assert np.allclose(paper["depth_m"], ref["tip_depth_m"].where(ref["valid"]), equal_nan=True)
     assert len(fdata["shots"]) == (pred["set"] == name).sum()
     # the book's four sets, drawn from these curves (only the layout is checked here)
-    sets = dict.fromkeys(beyond.CURVE_SETS, (400.0, 1000.0))
-    more = pd.concat([curves.assign(set=s) for s in sets], ignore_index=True)
-    assert (
-        book_png_width(lambda: beyond.fig_depth_curves(pred, sets=sets, curves=more)) <= MAX_PNG_PX
-    )
+    more = pd.concat([curves.assign(set=s) for s in validation.CURVE_SETS], ignore_index=True)
+    assert book_png_width(lambda: beyond.fig_depth_curves(pred, more)) <= MAX_PNG_PX

@@ -30,27 +30,23 @@ from ._common import (
     st,
 )
 
-_SERIES_MARKER = dict(
-    zip(("forrestal1994", "forrestal1996", "forrestal2003", "frew1998", "frew2006"), "so^Dv")
-)
+_SERIES_MARKER = dict(zip(val.SERIES, "so^Dv"))
 _SERIES_COLOUR = dict(zip(_SERIES_MARKER, SERIES_COLOURS))
 _VS = "striking velocity (m/s)"
 
 
 def fig_parity(pred: pd.DataFrame):
-    """Predicted against measured depth for every shot (three panels), by series, log axes.
+    """Predicted against measured depth of every shot of ``pred`` (:func:`~analysis.studies.
+    validation.predict_shots`), by series, log axes, three panels.
 
     (a) the procedure without abrasion, (b) with abrasion: a marker at the known Moh, a vertical
     bar over Moh 3-7 where the aggregate is unknown, (c) Forrestal's closed form. 1:1 and +-20 %
-    lines; shots with a flagged measured depth are circled (named in the legend, not on the
-    panels, where the names hid points).
-
-    ``pred``: :func:`analysis.studies.validation.predict_shots`. Data: one row per shot and panel,
-    the measured and predicted depths in m (a band's ends where Moh is unknown), ``marked``.
+    lines; flagged measured depths circled (named in the legend: on the panels they hid points).
+    Data: one row per shot and panel, the measured and predicted depths in m (a band's ends where
+    Moh is unknown), ``marked``.
     """
     # at most two panels side by side; (c) centred below them, the legend under all three
     fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(FIG_WIDTH_IN, 9.4))
-    axes = [mosaic[k] for k in "abc"]
     lo, hi = 0.05, 4.0
     panels = [
         ("(a) no abrasion", "depth_rigid_m"),
@@ -59,7 +55,7 @@ def fig_parity(pred: pd.DataFrame):
     ]
     rows = []
     flagged = pred[pred["mark"] == "*"]
-    for ax, (title, col) in zip(axes, panels):
+    for ax, (title, col) in zip([mosaic[k] for k in "abc"], panels):
         x = np.array([lo, hi])
         ax.plot(x, x, color="black", lw=1.0, label="1:1")
         ax.plot(x, 1.2 * x, color="grey", lw=0.8, ls="--", label=r"$\pm$20 %")
@@ -68,24 +64,20 @@ def fig_parity(pred: pd.DataFrame):
         ax.set_title(title)
         for key, marker in _SERIES_MARKER.items():
             sub = pred[pred["reference_key"] == key]
-            if sub.empty:
-                continue
-            colour, meas = _SERIES_COLOUR[key], sub["depth_m"].to_numpy()
+            colour, meas, y = _SERIES_COLOUR[key], sub["depth_m"].to_numpy(), sub[col].to_numpy()
             known = sub["mohs"].notna().to_numpy() | (col != "depth_known_m")
-            y = sub[col].to_numpy()
             label = f"{val.SERIES[key]} ({len(sub)})"
             ax.plot(meas[known], y[known], marker, color=colour, ms=5, ls="none", label=label,
                     zorder=3)  # fmt: skip
+            lo_b, hi_b = (np.where(known, np.nan, sub[c]) for c in ("band_low_m", "band_high_m"))
             if not known.all():
-                lo_b, hi_b = sub["band_low_m"].values[~known], sub["band_high_m"].values[~known]
-                mid = np.sqrt(lo_b * hi_b)
-                ax.errorbar(meas[~known], mid, yerr=[mid - lo_b, hi_b - mid], fmt=marker, ms=4.5,
-                            mfc="none", mec=colour, ecolor=colour, elinewidth=1.2, capsize=1.5, zorder=3)  # fmt: skip
-            band = ~known
+                mid = np.sqrt(lo_b * hi_b)[~known]
+                ax.errorbar(meas[~known], mid, yerr=[mid - lo_b[~known], hi_b[~known] - mid],
+                            fmt=marker, ms=4.5, mfc="none", mec=colour, ecolor=colour,
+                            elinewidth=1.2, capsize=1.5, zorder=3)  # fmt: skip
             row = {"shot_id": sub["shot_id"].to_numpy(), "reference_key": key, "panel": title}
-            row |= {"measured_depth_m": meas, "predicted_depth_m": np.where(band, np.nan, y)}
-            row |= {"band_low_m": np.where(band, sub["band_low_m"], np.nan)}
-            row |= {"band_high_m": np.where(band, sub["band_high_m"], np.nan)}
+            row |= {"measured_depth_m": meas, "predicted_depth_m": np.where(known, y, np.nan)}
+            row |= {"band_low_m": lo_b, "band_high_m": hi_b}
             rows.append(pd.DataFrame(row | {"marked": (sub["mark"] == "*").to_numpy()}))
         y = flagged[col]
         if col == "depth_known_m":
@@ -95,7 +87,7 @@ def fig_parity(pred: pd.DataFrame):
         ax.set_ylabel("predicted depth (m)")
         ax.set_xlabel("measured depth (m)")
     # what filled and open markers mean in (b), in the legend (as text in (b) it hid points)
-    handles = axes[0].get_legend_handles_labels()[0] + [
+    handles = mosaic["a"].get_legend_handles_labels()[0] + [
         Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
         Line2D([], [], color="0.4", ls="none", marker="o", mfc="none", label="(b) open: Moh 3-7"),
     ]
@@ -103,36 +95,15 @@ def fig_parity(pred: pd.DataFrame):
     return fig, pd.concat(rows, ignore_index=True)
 
 
-#: Sets shown by :func:`fig_depth_curves`, with their velocity ranges in m/s.
-CURVE_SETS = {
-    "forrestal1996_62.8MPa_0.478kg": (300.0, 1150.0),
-    "frew1998_58.7MPa_0.478kg": (300.0, 1250.0),
-    "forrestal1996_51.0MPa_1.6kg": (300.0, 1250.0),
-    "frew2006_23MPa_13kg": (100.0, 400.0),
-}
+def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
+    """Depth against striking velocity for the sets of ``curves``: models and measured shots.
 
-
-def depth_curve_data(sets=None, points: int = 16) -> pd.DataFrame:
-    """:func:`analysis.studies.validation.velocity_curves` of each set of ``sets`` (default
-    :data:`CURVE_SETS`: set -> velocity range in m/s), ``points`` velocities each."""
-    sets = CURVE_SETS if sets is None else sets
-    return pd.concat(
-        [val.velocity_curves(name, np.linspace(v0, v1, points)) for name, (v0, v1) in sets.items()],
-        ignore_index=True,
-    )
-
-
-def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=None):
-    """Depth against striking velocity for a few sets: the models and the measured shots.
-
-    Per set (:data:`CURVE_SETS`): rigid procedure, the procedure with abrasion (Godunov scheme) at
-    Moh 3 and 7 (band shaded; the known Moh drawn bold), the paper's scheme at the known Moh,
-    Forrestal's closed form, and the set's measured depths (flagged ones circled). Draws ``curves``
-    (:func:`depth_curve_data`, computed from ``sets`` and ``points`` if not given). Data:
-    ``"curves"`` and ``"shots"`` (the measured depths drawn, m).
+    ``curves``: :func:`analysis.studies.validation.velocity_curves`. Per set: rigid procedure,
+    the procedure with abrasion (Godunov scheme) at Moh 3 and 7 (band shaded; the known Moh
+    bold), the paper's scheme at the known Moh, Forrestal's closed form, and the set's measured
+    depths of ``pred`` (flagged ones circled). Data: ``"curves"`` and ``"shots"`` (the measured
+    depths drawn, m).
     """
-    sets = CURVE_SETS if sets is None else sets
-    curves = depth_curve_data(sets, points) if curves is None else curves
     fig, axes = figure(2, 2, 7.4)
     red = STYLES["godunov"]["color"]
     styles = {
@@ -146,7 +117,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         "flagged": mk("flagged"),
     }
     shots = []
-    for ax, name in zip(axes.ravel(), sets):
+    for ax, name in zip(axes.ravel(), curves["set"].unique()):
         c = curves[curves["set"] == name]
         sub = pred[pred["set"] == name]
         moh = sub["mohs"].iloc[0]
@@ -182,14 +153,13 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
 
 
 def fig_peer_laws(peer: pd.DataFrame, noses: dict):
-    """Eq. (2) against Silling and Forrestal's Eq. (1) on the same solver.
+    """Eq. (2) against Silling and Forrestal's Eq. (1) on the same solver: ``peer`` and ``noses``
+    of :func:`analysis.studies.peer_laws.peer_mass_loss` and ``equal_mass_loss_noses``.
 
-    (a) Mass loss against striking velocity for cases 3 and 5: the procedure (markers: the case)
-    and the exact integral 1 - exp(-p X^q) of each law (lines in the law's style); (b), (c) final
-    noses at equal mass loss, case 3 and 5 (thin: the smaller, thick: the larger mass loss).
-    ``peer``, ``noses``: :func:`analysis.studies.peer_laws.peer_mass_loss` and
-    :func:`~analysis.studies.peer_laws.equal_mass_loss_noses`. Data: ``"mass_loss"`` (fractions)
-    and ``"profiles"`` (r, h in m) as plotted.
+    (a) Mass loss against striking velocity, cases 3 and 5: the procedure (markers: the case) and
+    the exact integral 1 - exp(-p X^q) of each law (lines); (b), (c) final noses at equal mass
+    loss, case 3 and 5 (thin: the smaller, thick: the larger mass loss). Data: ``"mass_loss"``
+    (fractions) and ``"profiles"`` (r, h in m) as plotted.
     """
     fig, axes = figure(3, 1, 9.0)
     ax = axes[0, 0]
@@ -231,17 +201,15 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
 
 
 def fig_friction(study: dict, convergence: pd.DataFrame):
-    """Friction: depth ratio, mass loss, noses and the grid check (2 x 2 panels).
+    """Friction: ``study`` and ``convergence`` of :func:`analysis.studies.friction.friction_study`
+    and ``friction_convergence``, 2 x 2 panels.
 
     (a) depth with friction over the depth without, against velocity (paper's scheme; markers:
     the case; thin grey: rigid projectile); (b) mass loss against velocity (every mu; the Godunov
     scheme) on the exact integral; (c) final noses at the nose velocity, case 3, both schemes;
-    (d) depth against the number of nodes for each mu and scheme
-    (:func:`replicate.validation.friction_convergence`). Shades of a scheme's colour: mu, light
-    to dark as it grows; one legend below the panels (in the panels they hid curves). ``study``,
-    ``convergence``: :func:`analysis.studies.friction.friction_study` and
-    :func:`~analysis.studies.friction.friction_convergence`. Data: ``"summary"``, ``"profiles"``
-    (case 3) and ``"convergence"`` as plotted.
+    (d) depth against the number of nodes for each mu and scheme. Shades of a scheme's colour:
+    mu, light to dark as it grows; one legend below the panels (in them it hid curves). Data:
+    ``"summary"``, ``"profiles"`` (case 3) and ``"convergence"`` as plotted.
     """
     fig, axes = figure(2, 2, 7.4)
     summ, prof = study["summary"], study["profiles"]
@@ -297,12 +265,11 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
 
 
 def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
-    """Ranked elasticities of depth (a) and mass loss (b) at one velocity, both cases and schemes.
+    """Ranked elasticities ``el`` (:func:`analysis.studies.sensitivity.elasticities`, at the
+    relative ``step``) of depth (a) and mass loss (b), both cases and schemes, stacked panels.
 
-    Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute
-    elasticity of the panel; the panels are stacked. ``el``:
-    :func:`analysis.studies.sensitivity.elasticities`, drawn at the relative ``step``. Data: the
-    plotted elasticities in rank order within a panel.
+    Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute elasticity
+    of the panel. Data: the plotted elasticities in rank order within a panel.
     """
     sub = el[np.isclose(el["step"], step)]
     fig, axes = figure(2, 1, 9.0)
