@@ -12,9 +12,7 @@ from replicate.cases import case
 from replicate.laws import mass_loss_exact
 from replicate.procedure import Numerics, simulate, sweep
 
-from .peer_laws import nose_metrics
-
-__all__ = ["friction_convergence", "friction_study"]
+from .peer_laws import nose_frame, nose_metrics
 
 
 def friction_study(
@@ -22,13 +20,10 @@ def friction_study(
     frictions=(0.0, 0.05, 0.1, 0.2),
     velocities_m_s=(400.0, 700.0, 1000.0, 1300.0),
     nose_velocity: float = 1000.0,
-    *,
-    schemes=("godunov", "paper"),
-    numerics: Numerics | None = None,
 ) -> dict[str, pd.DataFrame]:
     """Effect of the friction coefficient mu on depth, mass loss and nose shape (Eqs. (5), (13), (19)).
 
-    The paper's cases and forcing, Eq. (2) constants; each scheme with abrasion and without
+    The paper's cases and forcing, Eq. (2) constants; both schemes, with abrasion and without
     (rigid, same scheme). mu enters the axial force (Eq. (19)) and the abrasion velocity (Eq. (13)).
 
     Returns
@@ -39,77 +34,35 @@ def friction_study(
         depend on mu), ``nose_length_m``, ``depth_ratio`` and ``depth_rigid_ratio`` (depth over
         the mu = 0 depth of the same scheme, case, velocity and model), ``abrasion_depth_ratio``
         (depth with abrasion over the rigid depth, same mu).
-        ``"noses"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s``, ``depth_m``,
-        ``mass_loss``, ``nose_length_m``, ``tip_recession_m``, ``junction_recession_m`` at
-        ``nose_velocity``.
+        ``"noses"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s`` and
+        :func:`~analysis.studies.peer_laws.nose_metrics` at ``nose_velocity``.
         ``"profiles"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s``, ``r_m``,
         ``h_m``: the final noses at ``nose_velocity`` and the intact nose (friction NaN).
     """
     v = np.asarray(velocities_m_s, dtype=float)
     rows, noses, profiles = [], [], []
-    for scheme in schemes:
+    for scheme in ("godunov", "paper"):
         for number in case_numbers:
             c = case(number)
             exact = mass_loss_exact(v, c.projectile, c.target)
             base = None
             for mu in frictions:
-                kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme, "numerics": numerics}
+                kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme}
                 ab = sweep(c.projectile, c.target, v, **kw)
                 rg = sweep(c.projectile, c.target, v, abrasion=False, **kw)
                 d, d_rigid = ab["depth_m"].to_numpy(), rg["depth_m"].to_numpy()
                 base = (d, d_rigid) if base is None else base
-                rows.append(
-                    pd.DataFrame(
-                        {
-                            "scheme": scheme,
-                            "case": number,
-                            "friction": mu,
-                            "striking_velocity_m_s": v,
-                            "depth_m": d,
-                            "depth_rigid_m": d_rigid,
-                            "mass_loss": ab["mass_loss"].to_numpy(),
-                            "mass_loss_exact": exact,
-                            "nose_length_m": ab["nose_length_m"].to_numpy(),
-                            "depth_ratio": d / base[0],
-                            "depth_rigid_ratio": d_rigid / base[1],
-                            "abrasion_depth_ratio": d / d_rigid,
-                        }
-                    )
-                )
+                labels = {"scheme": scheme, "case": number, "friction": mu}
+                row = labels | {"striking_velocity_m_s": v, "depth_m": d, "depth_rigid_m": d_rigid}
+                row |= {"mass_loss": ab["mass_loss"].to_numpy(), "mass_loss_exact": exact}
+                row |= {"nose_length_m": ab["nose_length_m"].to_numpy()}
+                row |= {"depth_ratio": d / base[0], "depth_rigid_ratio": d_rigid / base[1]}
+                rows.append(pd.DataFrame(row | {"abrasion_depth_ratio": d / d_rigid}))
+                labels["striking_velocity_m_s"] = nose_velocity
                 res = simulate(c.projectile, c.target, nose_velocity, **kw)
-                noses.append(
-                    dict(
-                        scheme=scheme,
-                        case=number,
-                        friction=mu,
-                        striking_velocity_m_s=nose_velocity,
-                        **nose_metrics(res, c.projectile),
-                    )
-                )
-                profiles.append(
-                    pd.DataFrame(
-                        {
-                            "scheme": scheme,
-                            "case": number,
-                            "friction": mu,
-                            "striking_velocity_m_s": nose_velocity,
-                            "r_m": res.nose.r,
-                            "h_m": res.nose.h,
-                        }
-                    )
-                )
-            profiles.append(
-                pd.DataFrame(
-                    {
-                        "scheme": scheme,
-                        "case": number,
-                        "friction": np.nan,
-                        "striking_velocity_m_s": nose_velocity,
-                        "r_m": res.nose_initial.r,
-                        "h_m": res.nose_initial.h,
-                    }
-                )
-            )
+                noses.append(labels | nose_metrics(res, c.projectile))
+                profiles.append(nose_frame(res.nose, **labels))
+            profiles.append(nose_frame(res.nose_initial, **labels | {"friction": np.nan}))
     return {
         "summary": pd.concat(rows, ignore_index=True),
         "noses": pd.DataFrame(noses),
@@ -127,42 +80,20 @@ def friction_convergence(
     """Grid check of the friction runs: depth, mass loss and nose at several node counts.
 
     Case ``number`` at ``velocity`` (m/s), the paper's forcing and Eq. (2) constants, default
-    time steps; :class:`~replicate.Numerics` ``nodes`` varied.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``case``, ``striking_velocity_m_s``, ``scheme``, ``friction``, ``nodes``,
-        ``depth_m``, ``mass_loss``, ``nose_length_m``, ``tip_recession_m``,
-        ``junction_recession_m``.
+    time steps, :class:`~replicate.Numerics` ``nodes`` varied. Columns ``case``,
+    ``striking_velocity_m_s``, ``scheme``, ``friction``, ``nodes`` and
+    :func:`~analysis.studies.peer_laws.nose_metrics`.
     """
     c = case(number)
     rows = []
     for scheme in schemes:
         for mu in frictions:
             for n in nodes:
-                res = simulate(
-                    c.projectile,
-                    c.target,
-                    velocity,
-                    forcing=c.forcing,
-                    friction=mu,
-                    scheme=scheme,
-                    numerics=Numerics(nodes=n),
-                )
-                m = nose_metrics(res, c.projectile)
+                kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme}
+                res = simulate(c.projectile, c.target, velocity, numerics=Numerics(nodes=n), **kw)
                 rows.append(
-                    {
-                        "case": number,
-                        "striking_velocity_m_s": velocity,
-                        "scheme": scheme,
-                        "friction": mu,
-                        "nodes": n,
-                        "depth_m": m["depth_m"],
-                        "mass_loss": m["mass_loss"],
-                        "nose_length_m": m["nose_length_m"],
-                        "tip_recession_m": m["tip_recession_m"],
-                        "junction_recession_m": m["junction_recession_m"],
-                    }
+                    {"case": number, "striking_velocity_m_s": velocity, "scheme": scheme}
+                    | {"friction": mu, "nodes": n}
+                    | nose_metrics(res, c.projectile)
                 )
     return pd.DataFrame(rows)
