@@ -215,29 +215,25 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     summ, prof = study["summary"], study["profiles"]
     mus = sorted(summ["friction"].unique())
     shade = {s: dict(zip(mus, shades(s, len(mus)))) for s in ("godunov", "paper", "rigid")}
-
-    def of(frame, **kw):
-        sel = np.ones(len(frame), bool)
-        for k, x in kw.items():
-            sel &= (frame[k] == x).to_numpy()
-        return frame[sel]
+    runs = dict(list(summ.groupby(["scheme", "case", "friction"])))
+    cases = sorted(summ["case"].unique())
 
     ax = axes[0, 0]
-    for number in (3, 5):
+    for number in cases:
         for mu in mus[1:]:
-            s = of(summ, scheme="paper", case=number, friction=mu)
+            s = runs[("paper", number, mu)]
             v = s["striking_velocity_m_s"]
             kw = st("paper", color=shade["paper"][mu], marker=CASE_MARKER[number], ms=4)
             ax.plot(v, s["depth_ratio"], **kw)
             ax.plot(v, s["depth_rigid_ratio"], **st("rigid", color=shade["rigid"][mu], lw=0.7))
     ax.set(xlabel=_VS, ylabel=r"depth / depth at $\mu = 0$", title="(a) paper's scheme")
     ax = axes[0, 1]
-    for number in (3, 5):
+    for number in cases:
         for mu in mus:
-            s = of(summ, scheme="godunov", case=number, friction=mu)
+            s = runs[("godunov", number, mu)]
             kw = mk("godunov", color=shade["godunov"][mu], marker=CASE_MARKER[number], mfc="none")
             ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss"], ms=8 - 15 * mu, **kw)
-        s = of(summ, scheme="godunov", case=number, friction=0)
+        s = runs[("godunov", number, 0.0)]
         ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss_exact"], **st("exact", lw=0.8))
     ax.set(xlabel=_VS, ylabel="mass loss (%)", title="(b) Godunov scheme")
     ax = axes[1, 0]
@@ -246,7 +242,7 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0))
     for scheme in ("godunov", "paper"):
         for mu in mus:
-            s = of(p3, scheme=scheme, friction=mu)
+            s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
             ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set(xlabel="$h$ from the tip (mm)", ylabel="$r$ (mm)", title=f"(c) case 3, {v_nose:.0f} m/s")

@@ -26,18 +26,14 @@ def friction_study(
     The paper's cases and forcing, Eq. (2) constants; both schemes, with abrasion and without
     (rigid, same scheme). mu enters the axial force (Eq. (19)) and the abrasion velocity (Eq. (13)).
 
-    Returns
-    -------
-    dict of DataFrames
-        ``"summary"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s``, ``depth_m``,
-        ``depth_rigid_m``, ``mass_loss``, ``mass_loss_exact`` (1 - exp(-p X^q), which does not
-        depend on mu), ``nose_length_m``, ``depth_ratio`` and ``depth_rigid_ratio`` (depth over
-        the mu = 0 depth of the same scheme, case, velocity and model), ``abrasion_depth_ratio``
-        (depth with abrasion over the rigid depth, same mu).
-        ``"noses"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s`` and
-        :func:`~analysis.studies.peer_laws.nose_metrics` at ``nose_velocity``.
-        ``"profiles"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s``, ``r_m``,
-        ``h_m``: the final noses at ``nose_velocity`` and the intact nose (friction NaN).
+    ``"summary"``: ``scheme``, ``case``, ``friction``, ``striking_velocity_m_s``, ``depth_m``,
+    ``depth_rigid_m``, ``mass_loss``, ``mass_loss_exact`` (1 - exp(-p X^q), which does not depend
+    on mu), ``nose_length_m``, ``depth_ratio`` and ``depth_rigid_ratio`` (depth over the mu = 0
+    depth of the same scheme, case, velocity and model), ``abrasion_depth_ratio`` (depth with
+    abrasion over the rigid depth, same mu). ``"noses"``: ``scheme``, ``case``, ``friction``,
+    ``striking_velocity_m_s`` and :func:`~analysis.studies.peer_laws.nose_metrics` at
+    ``nose_velocity``; ``"profiles"``: the same labels, ``r_m``, ``h_m``: the final noses there
+    and the intact nose (friction NaN).
     """
     v = np.asarray(velocities_m_s, dtype=float)
     rows, noses, profiles = [], [], []

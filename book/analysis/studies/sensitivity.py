@@ -36,22 +36,14 @@ def base_inputs(number: int) -> dict:
     return model | {"mu": 0.0, "CRH": pr.crh, "d": pr.diameter, "m": pr.mass}
 
 
-def _evaluate(number: int, velocity: float, values: dict, scheme: str) -> tuple[float, float]:
-    """Depth (m) and mass loss of case ``number`` with the inputs ``values`` (:func:`base_inputs`)."""
+def _evaluate(number: int, velocity: float, x: dict, scheme: str) -> tuple[float, float]:
+    """Depth (m) and mass loss of case ``number`` with the inputs ``x`` (:func:`base_inputs`)."""
     c = case(number)
-    proj = dataclasses.replace(
-        c.projectile, mass=values["m"], diameter=values["d"], crh=values["CRH"]
-    )
-    res = sweep(
-        proj,
-        dataclasses.replace(c.target, mohs=values["Moh"]),
-        [velocity],
-        forcing=dataclasses.replace(c.forcing, A=values["A"], C=values["C"]),
-        p=values["p"],
-        q=values["q"],
-        friction=values["mu"],
-        scheme=scheme,
-    )
+    proj = dataclasses.replace(c.projectile, mass=x["m"], diameter=x["d"], crh=x["CRH"])
+    targ = dataclasses.replace(c.target, mohs=x["Moh"])
+    forcing = dataclasses.replace(c.forcing, A=x["A"], C=x["C"])
+    laws = {"p": x["p"], "q": x["q"], "friction": x["mu"], "scheme": scheme}
+    res = sweep(proj, targ, [velocity], forcing=forcing, **laws)
     return float(res["depth_m"].iloc[0]), float(res["mass_loss"].iloc[0])
 
 
@@ -84,14 +76,10 @@ def elasticities(
     ``steps`` (the step-size check). Inputs: :data:`SENSITIVITY_INPUTS`, at the paper's values
     (:func:`base_inputs`, mu = 0), the paper's forcing, for each scheme. mu = 0 has no elasticity
     (x = 0), so the mu row is taken at mu = 0.1 with the other inputs unchanged. Changing d, CRH
-    or m keeps the other two and the length fixed (m changes the shank).
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``scheme``, ``case``, ``input``, ``description``, ``base_value``, ``unit``,
-        ``step``, ``elasticity_depth``, ``elasticity_mass_loss``, ``elasticity_mass_loss_exact``
-        (analytic, :func:`mass_loss_elasticity_exact`), ``depth_base_m``, ``mass_loss_base``.
+    or m keeps the other two and the length fixed (m changes the shank). Columns ``scheme``,
+    ``case``, ``input``, ``description``, ``base_value``, ``unit``, ``step``, ``elasticity_depth``,
+    ``elasticity_mass_loss``, ``elasticity_mass_loss_exact`` (:func:`mass_loss_elasticity_exact`),
+    ``depth_base_m``, ``mass_loss_base``.
     """
     rows = []
     for scheme in schemes:

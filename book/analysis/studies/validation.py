@@ -122,24 +122,13 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
     predictions are NaN).
     """
     shots = (data.load("shots") if shots is None else shots).reset_index(drop=True)
-    flags = shots["flags"].fillna("")
-    out = pd.DataFrame(
-        {
-            "shot_id": shots["shot_id"],
-            "series": shots["reference_key"].map(SERIES),
-            "reference_key": shots["reference_key"],
-            "set": shots["set"],
-            "paper_case": shots["paper_case"],
-            "flags": flags,
-            "flag_codes": flags.map(lambda fl: "".join(FLAG_CODES[f] for f in fl.split(";") if f)),
-            "mark": depth_flagged(shots).map({True: "*", False: ""}),
-            "projectile_mass_kg": shots["projectile_mass_kg"].astype(float),
-            "striking_velocity_m_s": shots["striking_velocity_m_s"].astype(float),
-            "depth_m": shots["depth_m"].astype(float),
-            **known_mohs(shots),
-            "model_input": "ok",
-        }
-    )
+    keep = ["shot_id", "reference_key", "set", "paper_case", "projectile_mass_kg"]
+    out = shots[keep + ["striking_velocity_m_s", "depth_m"]].join(known_mohs(shots))
+    out["series"] = shots["reference_key"].map(SERIES)
+    codes = shots["flags"].fillna("").str.split(";")
+    out["flag_codes"] = codes.map(lambda flags: "".join(FLAG_CODES[f] for f in flags if f))
+    out["mark"] = depth_flagged(shots).map({True: "*", False: ""})
+    out["model_input"] = "ok"
     ml = ["mass_loss_moh3", "mass_loss_moh7", "mass_loss_known", "A_needed_over_recipe"]
     out[[f"depth_{m}_m" for m in MODELS if m != "band"] + ml] = np.nan
     out["invalid_runs"] = 0
@@ -254,37 +243,34 @@ def shot_table(pred: pd.DataFrame) -> pd.DataFrame:
     of :data:`FLAG_CODES`, ``*`` a flagged measured depth. Missing values print as "n/a".
     """
 
-    def mm(x):
-        return "n/a" if pd.isna(x) else f"{1e3 * x:.0f}"
+    def mm(col):
+        return pred[col].map(lambda x: "n/a" if pd.isna(x) else f"{1e3 * x:.0f}")
 
-    def pct(x):
-        return "n/a" if pd.isna(x) else f"{x:+.1f}"
+    def pct(col):
+        return pred[col].map(lambda x: "n/a" if pd.isna(x) else f"{x:+.1f}")
 
-    rows = []
-    for _, r in pred.iterrows():
-        known = not pd.isna(r["mohs"])
-        band = "in band" if r["in_band"] else pct(r["err_band_pct"])
-        rows.append(
-            {
-                "shot": r["shot_id"],
-                "set": r["set"],
-                "Vs m/s": f"{r['striking_velocity_m_s']:.0f}",
-                "measured mm": mm(r["depth_m"]),
-                "rigid mm": mm(r["depth_rigid_m"]),
-                "abrasion mm": mm(r["depth_known_m"])
-                if known
-                else f"{mm(r['band_low_m'])}-{mm(r['band_high_m'])}",
-                "paper sch. mm": mm(r["depth_paper_scheme_m"]),
-                "Forrestal mm": mm(r["depth_forrestal_m"]),
-                "err rigid %": pct(r["err_rigid_pct"]),
-                "err abr. %": pct(r["err_known_pct"]) if known else band,
-                "err Forr. %": pct(r["err_forrestal_pct"]),
-                "Moh": f"{r['mohs']:.0f}" if known else "3-7",
-                "flags": r["flag_codes"],
-                "*": r["mark"],
-            }
-        )
-    return pd.DataFrame(rows)
+    known = pred["mohs"].notna()
+    band = pct("err_band_pct").where(~pred["in_band"], "in band")
+    return pd.DataFrame(
+        {
+            "shot": pred["shot_id"],
+            "set": pred["set"],
+            "Vs m/s": pred["striking_velocity_m_s"].map("{:.0f}".format),
+            "measured mm": mm("depth_m"),
+            "rigid mm": mm("depth_rigid_m"),
+            "abrasion mm": mm("depth_known_m").where(
+                known, mm("band_low_m") + "-" + mm("band_high_m")
+            ),
+            "paper sch. mm": mm("depth_paper_scheme_m"),
+            "Forrestal mm": mm("depth_forrestal_m"),
+            "err rigid %": pct("err_rigid_pct"),
+            "err abr. %": pct("err_known_pct").where(known, band),
+            "err Forr. %": pct("err_forrestal_pct"),
+            "Moh": pred["mohs"].map(lambda x: "3-7" if pd.isna(x) else f"{x:.0f}"),
+            "flags": pred["flag_codes"],
+            "*": pred["mark"],
+        }
+    )
 
 
 def velocity_curves(sets=None, points: int = 16) -> pd.DataFrame:
@@ -319,16 +305,6 @@ def velocity_curves(sets=None, points: int = 16) -> pd.DataFrame:
             (MODELS["forrestal"], np.nan, np.atleast_1d(forrestal_depth(proj, targ, v)), 0.0)
         )
         for model, m, depth, ml in runs:
-            frames.append(
-                pd.DataFrame(
-                    {
-                        "set": name,
-                        "model": model,
-                        "mohs": m,
-                        "striking_velocity_m_s": v,
-                        "depth_m": depth,
-                        "mass_loss": ml,
-                    }
-                )
-            )
+            labels = {"set": name, "model": model, "mohs": m, "striking_velocity_m_s": v}
+            frames.append(pd.DataFrame(labels | {"depth_m": depth, "mass_loss": ml}))
     return pd.concat(frames, ignore_index=True)
