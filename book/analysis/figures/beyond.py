@@ -15,23 +15,11 @@ from analysis.studies import validation as val
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ._common import (
-    _MM,
-    CASE_MARKER,
-    FIG_WIDTH_IN,
-    SERIES_COLOURS,
-    STYLES,
-    case_handles,
-    figure,
-    handle,
-    legend_below,
-    mk,
-    shades,
-    st,
-)
+from . import _common
+from ._common import CASE_MARKER, STYLES, case_handles, figure, handle, legend_below, mk, shades, st
 
 _SERIES_MARKER = dict(zip(val.SERIES, "so^Dv"))
-_SERIES_COLOUR = dict(zip(_SERIES_MARKER, SERIES_COLOURS))
+_SERIES_COLOUR = dict(zip(_SERIES_MARKER, _common.SERIES_COLOURS))
 _VS = "striking velocity (m/s)"
 
 
@@ -46,7 +34,7 @@ def fig_parity(pred: pd.DataFrame):
     Moh is unknown), ``marked``.
     """
     # at most two panels side by side; (c) centred below them, the legend under all three
-    fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(FIG_WIDTH_IN, 9.4))
+    fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(_common.FIG_WIDTH_IN, 9.4))
     lo, hi = 0.05, 4.0
     panels = [
         ("(a) no abrasion", "depth_rigid_m"),
@@ -60,8 +48,9 @@ def fig_parity(pred: pd.DataFrame):
         ax.plot(x, x, color="black", lw=1.0, label="1:1")
         ax.plot(x, 1.2 * x, color="grey", lw=0.8, ls="--", label=r"$\pm$20 %")
         ax.plot(x, 0.8 * x, color="grey", lw=0.8, ls="--")
-        ax.set(xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi), aspect="equal")
-        ax.set_title(title)
+        ax.set(
+            xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi), aspect="equal", title=title
+        )
         for key, marker in _SERIES_MARKER.items():
             sub = pred[pred["reference_key"] == key]
             colour, meas, y = _SERIES_COLOUR[key], sub["depth_m"].to_numpy(), sub[col].to_numpy()
@@ -84,8 +73,7 @@ def fig_parity(pred: pd.DataFrame):
             y = y.fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"]))
         names = ", ".join(flagged["shot_id"].str.replace("shot-", ""))
         ax.plot(flagged["depth_m"], y, zorder=4, **mk("flagged", label=f"flagged depth: {names}"))
-        ax.set_ylabel("predicted depth (m)")
-        ax.set_xlabel("measured depth (m)")
+        ax.set(xlabel="measured depth (m)", ylabel="predicted depth (m)")
     # what filled and open markers mean in (b), in the legend (as text in (b) it hid points)
     handles = mosaic["a"].get_legend_handles_labels()[0] + [
         Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
@@ -105,9 +93,9 @@ def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
     depths drawn, m).
     """
     fig, axes = figure(2, 2, 7.4)
-    red = STYLES["godunov"]["color"]
+    band = {"color": STYLES["godunov"]["color"], "alpha": 0.18, "lw": 0}
     styles = {
-        "band": {"color": red, "alpha": 0.18, "lw": 0, "label": "Godunov, Moh 3-7"},
+        "band": band | {"label": "Godunov, Moh 3-7"},
         "known": st("godunov", lw=2.2, label="Godunov, known Moh"),
         "bound": st("godunov", lw=0.8, label="Godunov, Moh 3 or 7"),
         "rigid": st("rigid", lw=1.2),
@@ -141,15 +129,12 @@ def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
         head, *rest = name.split("_")
         known = "unknown" if np.isnan(moh) else f"{moh:.0f}"
         rest = ", ".join(r.replace("MPa", " MPa").replace("kg", " kg") for r in rest)
-        ax.set_title(f"{head}, Moh {known}\n{rest}")
-        ax.set_xlabel(_VS)
-        ax.set_ylabel("depth (m)")
-        drawn = sub[["shot_id", "striking_velocity_m_s", "depth_m"]]
-        shots.append(drawn.assign(set=name, marked=sub["mark"] == "*"))
+        ax.set(title=f"{head}, Moh {known}\n{rest}", xlabel=_VS, ylabel="depth (m)")
+        drawn = sub[["set", "shot_id", "striking_velocity_m_s", "depth_m"]]
+        shots.append(drawn.assign(marked=sub["mark"] == "*"))
     handles = [Patch(**styles["band"])] + [Line2D([], [], **s) for s in list(styles.values())[1:]]
     legend_below(fig, handles, ncols=2)
-    cols = ["set", "shot_id", "striking_velocity_m_s", "depth_m", "marked"]
-    return fig, {"curves": curves, "shots": pd.concat(shots, ignore_index=True)[cols]}
+    return fig, {"curves": curves, "shots": pd.concat(shots, ignore_index=True)}
 
 
 def fig_peer_laws(peer: pd.DataFrame, noses: dict):
@@ -172,21 +157,18 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ax.plot(v, 100 * sub["mass_loss_exact"], **st(key(law), lw=1.0, label="_"))
         kw = mk(key(law), marker=CASE_MARKER[number], mfc="none", ms=5, label="_")
         ax.plot(v, 100 * sub["mass_loss"], **kw)
-    ax.set_xlabel(_VS)
-    ax.set_ylabel("mass loss (%)")
-    ax.set_title(r"(a) mass loss; lines: $1 - \exp(-p X^q)$")
+    ax.set(xlabel=_VS, ylabel="mass loss (%)", title=r"(a) mass loss; lines: $1 - \exp(-p X^q)$")
     prof = noses["profiles"]
     targets = sorted(prof["target_mass_loss"].unique())
     width = dict(zip(targets, (1.0, 2.2, 3.2)))
     for ax, number, tag in ((axes[1, 0], 3, "(b)"), (axes[2, 0], 5, "(c)")):
         sub = prof[prof["case"] == number]
         intact = sub[sub["law"] == "intact"].drop_duplicates("r_m")
-        ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0, label="intact"))
+        ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], **st("rigid", lw=1.0, label="intact"))
         worn = sub[sub["law"] != "intact"]
         for (ml, law), s in worn.groupby(["target_mass_loss", "law"], sort=False):
-            ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(key(law), lw=width[ml]))
-        ax.set_xlabel("$h$ from the original tip (mm)")
-        ax.set_ylabel("$r$ (mm)")
+            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(key(law), lw=width[ml]))
+        ax.set(xlabel="$h$ from the original tip (mm)", ylabel="$r$ (mm)")
         ax.set_title(f"{tag} case {number}, equal mass loss")
     handles = [handle("eq1", label="Eq. (1), $q$ = 1"), handle("eq2", label="Eq. (2)")]
     handles += case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose")]
@@ -239,11 +221,11 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     ax = axes[1, 0]
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
-    ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0))
+    ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], **st("rigid", lw=1.0))
     for scheme in ("godunov", "paper"):
         for mu in mus:
             s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
-            ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
+            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set(xlabel="$h$ from the tip (mm)", ylabel="$r$ (mm)", title=f"(c) case 3, {v_nose:.0f} m/s")
     ax = axes[1, 1]
@@ -288,7 +270,6 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
             rows.append(pd.DataFrame(row | {"elasticity": s[col].to_numpy()}))
         ax.set_yticks(np.arange(len(order)), [{"mu": r"$\mu$"}.get(x, x) for x in order])
         ax.axvline(0.0, color="black", lw=0.8)
-        ax.set_xlabel(r"elasticity $\partial \ln y / \partial \ln x$")
-        ax.set_title(title)
+        ax.set(xlabel=r"elasticity $\partial \ln y / \partial \ln x$", title=title)
     legend_below(fig)
     return fig, pd.concat(rows, ignore_index=True)

@@ -87,9 +87,6 @@ def friction_convergence(
             for n in nodes:
                 kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme}
                 res = simulate(c.projectile, c.target, velocity, numerics=Numerics(nodes=n), **kw)
-                rows.append(
-                    {"case": number, "striking_velocity_m_s": velocity, "scheme": scheme}
-                    | {"friction": mu, "nodes": n}
-                    | nose_metrics(res, c.projectile)
-                )
+                row = {"case": number, "striking_velocity_m_s": velocity, "scheme": scheme}
+                rows.append(row | {"friction": mu, "nodes": n} | nose_metrics(res, c.projectile))
     return pd.DataFrame(rows)

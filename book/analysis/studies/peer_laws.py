@@ -39,14 +39,9 @@ def law_crossing_velocity(number: int) -> float:
 def _laws(number: int):
     """The two laws of the peer comparison for case ``number``: (label, p, q) triples."""
     c = case(number)
-    return [
-        (f"Eq. (2): p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}", laws.P_PAPER, laws.Q_PAPER),
-        (
-            f"Eq. (1): c0 = {c.c0 * 1e6:g} s^2/km^2 (q = 1)",
-            eq1_p(c.c0, c.projectile, c.target),
-            1.0,
-        ),
-    ]
+    eq2 = f"Eq. (2): p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}"
+    eq1 = f"Eq. (1): c0 = {c.c0 * 1e6:g} s^2/km^2 (q = 1)"
+    return [(eq2, laws.P_PAPER, laws.Q_PAPER), (eq1, eq1_p(c.c0, c.projectile, c.target), 1.0)]
 
 
 def peer_mass_loss(case_numbers=(3, 5), velocities_m_s=None) -> pd.DataFrame:
@@ -128,9 +123,8 @@ def equal_mass_loss_noses(case_numbers=(3, 5), mass_losses=(0.02, 0.05)) -> dict
                 res = simulate(c.projectile, c.target, vs, forcing=c.forcing, p=p, q=q)
                 noses.append(res.nose.h)
                 labels = {"case": number, "target_mass_loss": target, "law": label}
-                summary.append(
-                    labels | {"striking_velocity_m_s": vs} | nose_metrics(res, c.projectile)
-                )
+                run = labels | {"striking_velocity_m_s": vs}
+                summary.append(run | nose_metrics(res, c.projectile))
                 profiles.append(nose_frame(res.nose, **labels))
             for row in summary[-2:]:
                 row["max_profile_gap_m"] = float(np.max(np.abs(noses[0] - noses[1])))

@@ -14,22 +14,13 @@ import numpy as np
 import pandas as pd
 from analysis.headline import valid_tip_depth
 
-from replicate import data
-from replicate.adapters import (
-    PROJECTILE_KEYS,
-    TARGET_KEYS,
-    depth_flagged,
-    shot_projectile,
-    shot_target,
-)
+from replicate import adapters, data
+from replicate.adapters import TARGET_KEYS, shot_projectile, shot_target
 from replicate.cases import case
 from replicate.closed_form import forrestal_depth
 from replicate.forcing import Forcing
+from replicate.predict import MOH_BAND
 from replicate.procedure import sweep
-
-#: Mohs hardness band where a shot's aggregate is not known: limestone (3, the paper's case 5) to
-#: quartz (7, case 3).
-MOH_BAND = (3.0, 7.0)
 
 #: The five test series (``reference_key`` of ``data/shots.csv``) and their display labels.
 SERIES = {
@@ -100,26 +91,21 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
 
     One row per shot, none dropped; shots with identical projectile and target run in one
     :func:`replicate.sweep` (default scheme). Depths in m, the procedure's are tip depths:
-
-    ``depth_rigid_m``
-        Without abrasion (equals :func:`replicate.rigid_depth`).
-    ``depth_moh3_m``, ``depth_moh7_m``, ``mass_loss_moh3``, ``mass_loss_moh7``
-        With abrasion (p = 0.0162, q = 0.805) at the ends of :data:`MOH_BAND`; ``band_low_m`` /
-        ``band_high_m`` are their minimum / maximum.
-    ``depth_known_m``, ``mass_loss_known``
-        At the known Moh (:func:`known_mohs`), NaN where it is unknown.
-    ``depth_paper_scheme_m``
-        Known Moh with ``scheme="paper"``, if ``paper_scheme`` (slower).
-    ``depth_forrestal_m``
-        Forrestal's closed form (:func:`replicate.forrestal_depth`), crater included.
+    ``depth_rigid_m`` without abrasion (equals :func:`replicate.rigid_depth`); ``depth_moh3_m``,
+    ``depth_moh7_m``, ``mass_loss_moh3``, ``mass_loss_moh7`` with abrasion (p = 0.0162,
+    q = 0.805) at the ends of :data:`replicate.predict.MOH_BAND`, ``band_low_m`` /
+    ``band_high_m`` their minimum / maximum; ``depth_known_m``, ``mass_loss_known`` at the known
+    Moh (:func:`known_mohs`), NaN where it is unknown; ``depth_paper_scheme_m`` the known Moh with
+    ``scheme="paper"``, if ``paper_scheme`` (slower); ``depth_forrestal_m`` Forrestal's closed
+    form (:func:`replicate.forrestal_depth`), crater included.
 
     ``err_<model>_pct`` is 100 (predicted - measured) / measured; ``err_band_pct`` that of the
     nearest end of the band (0 if the measured depth lies inside: ``in_band``).
     ``A_needed_over_recipe`` is the A with which the rigid procedure reaches the measured depth,
     over the recipe's S f_c (> 1: the target resisted more than the recipe says). ``mark`` is
-    "*" for a flagged measured depth (:data:`replicate.adapters.DEPTH_FLAGS`), ``flag_codes`` lists every flag
-    (:data:`FLAG_CODES`); ``model_input`` is "ok" or why no projectile could be built (then the
-    predictions are NaN).
+    "*" for a flagged measured depth (:data:`replicate.adapters.DEPTH_FLAGS`), ``flag_codes``
+    lists every flag (:data:`FLAG_CODES`); ``model_input`` is "ok" or why no projectile could be
+    built (then the predictions are NaN).
     """
     shots = (data.load("shots") if shots is None else shots).reset_index(drop=True)
     keep = ["shot_id", "reference_key", "set", "paper_case", "projectile_mass_kg"]
@@ -127,7 +113,7 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
     out["series"] = shots["reference_key"].map(SERIES)
     codes = shots["flags"].fillna("").str.split(";")
     out["flag_codes"] = codes.map(lambda flags: "".join(FLAG_CODES[f] for f in flags if f))
-    out["mark"] = depth_flagged(shots).map({True: "*", False: ""})
+    out["mark"] = adapters.depth_flagged(shots).map({True: "*", False: ""})
     out["model_input"] = "ok"
     ml = ["mass_loss_moh3", "mass_loss_moh7", "mass_loss_known", "A_needed_over_recipe"]
     out[[f"depth_{m}_m" for m in MODELS if m != "band"] + ml] = np.nan
@@ -139,14 +125,14 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
         if f"mass_loss_{tag}" in out:
             out.loc[index, f"mass_loss_{tag}"] = res["mass_loss"].to_numpy()
 
-    ok = np.ones(len(shots), dtype=bool)
     for i, row in shots.iterrows():
         try:
             shot_projectile(row), shot_target(row)
         except ValueError as exc:
             out.loc[i, "model_input"] = str(exc)
-            ok[i] = False
-    for _, group in shots[ok].groupby(PROJECTILE_KEYS + TARGET_KEYS, sort=True):
+    for _, group in shots[out["model_input"] == "ok"].groupby(
+        adapters.PROJECTILE_KEYS + TARGET_KEYS, sort=True
+    ):
         idx, first = group.index.to_numpy(), group.iloc[0]
         proj, targ = shot_projectile(first), shot_target(first)
         forcing = Forcing.forrestal(targ)
