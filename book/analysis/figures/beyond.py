@@ -24,14 +24,14 @@ _VS = "striking velocity (m/s)"
 
 
 def fig_parity(pred: pd.DataFrame):
-    """Predicted against measured depth of every shot of ``pred`` (:func:`~analysis.studies.
-    validation.predict_shots`), by series, log axes, three panels.
+    """Predicted against measured depth of every shot, by series, log axes, three panels.
 
-    (a) the procedure without abrasion, (b) with abrasion: a marker at the known Moh, a vertical
-    bar over Moh 3-7 where the aggregate is unknown, (c) Forrestal's closed form. 1:1 and +-20 %
-    lines; flagged measured depths circled (named in the legend: on the panels they hid points).
-    Data: one row per shot and panel, the measured and predicted depths in m (a band's ends where
-    Moh is unknown), ``marked``.
+    ``pred``: :func:`analysis.studies.validation.predict_shots`. (a) the procedure without
+    abrasion, (b) with abrasion: a marker at the known Moh, a vertical bar over Moh 3-7 where the
+    aggregate is unknown, (c) Forrestal's closed form. 1:1 and +-20 % lines; flagged measured
+    depths circled (named in the legend: on the panels they hid points). Data: one row per shot
+    and panel, the measured and predicted depths in m (a band's ends where Moh is unknown),
+    ``marked``.
     """
     # at most two panels side by side; (c) centred below them, the legend under all three
     fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(_common.FIG_WIDTH_IN, 9.4))
@@ -48,9 +48,7 @@ def fig_parity(pred: pd.DataFrame):
         ax.plot(x, x, color="black", lw=1.0, label="1:1")
         ax.plot(x, 1.2 * x, color="grey", lw=0.8, ls="--", label=r"$\pm$20 %")
         ax.plot(x, 0.8 * x, color="grey", lw=0.8, ls="--")
-        ax.set(
-            xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi), aspect="equal", title=title
-        )
+        ax.set(xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi), aspect="equal")
         for key, marker in _SERIES_MARKER.items():
             sub = pred[pred["reference_key"] == key]
             colour, meas, y = _SERIES_COLOUR[key], sub["depth_m"].to_numpy(), sub[col].to_numpy()
@@ -73,7 +71,7 @@ def fig_parity(pred: pd.DataFrame):
             y = y.fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"]))
         names = ", ".join(flagged["shot_id"].str.replace("shot-", ""))
         ax.plot(flagged["depth_m"], y, zorder=4, **mk("flagged", label=f"flagged depth: {names}"))
-        ax.set(xlabel="measured depth (m)", ylabel="predicted depth (m)")
+        ax.set(title=title, xlabel="measured depth (m)", ylabel="predicted depth (m)")
     # what filled and open markers mean in (b), in the legend (as text in (b) it hid points)
     handles = mosaic["a"].get_legend_handles_labels()[0] + [
         Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
@@ -93,9 +91,9 @@ def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
     depths drawn, m).
     """
     fig, axes = figure(2, 2, 7.4)
-    band = {"color": STYLES["godunov"]["color"], "alpha": 0.18, "lw": 0}
+    red = STYLES["godunov"]["color"]
     styles = {
-        "band": band | {"label": "Godunov, Moh 3-7"},
+        "band": {"color": red, "alpha": 0.18, "lw": 0, "label": "Godunov, Moh 3-7"},
         "known": st("godunov", lw=2.2, label="Godunov, known Moh"),
         "bound": st("godunov", lw=0.8, label="Godunov, Moh 3 or 7"),
         "rigid": st("rigid", lw=1.2),

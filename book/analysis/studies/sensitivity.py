@@ -90,11 +90,9 @@ def elasticities(
                 if values["mu"] not in bases:
                     bases[values["mu"]] = _evaluate(number, velocity, values, scheme)
                 for h in steps:
-                    up = _evaluate(
-                        number, velocity, values | {name: values[name] * (1 + h)}, scheme
-                    )
-                    dn = _evaluate(
-                        number, velocity, values | {name: values[name] * (1 - h)}, scheme
+                    up, dn = (
+                        _evaluate(number, velocity, values | {name: values[name] * f}, scheme)
+                        for f in (1.0 + h, 1.0 - h)
                     )
                     span = math.log1p(h) - math.log1p(-h)
                     e_depth, e_ml = ((math.log(a) - math.log(b)) / span for a, b in zip(up, dn))

@@ -130,9 +130,8 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
             shot_projectile(row), shot_target(row)
         except ValueError as exc:
             out.loc[i, "model_input"] = str(exc)
-    for _, group in shots[out["model_input"] == "ok"].groupby(
-        adapters.PROJECTILE_KEYS + TARGET_KEYS, sort=True
-    ):
+    keys = adapters.PROJECTILE_KEYS + TARGET_KEYS
+    for _, group in shots[out["model_input"] == "ok"].groupby(keys, sort=True):
         idx, first = group.index.to_numpy(), group.iloc[0]
         proj, targ = shot_projectile(first), shot_target(first)
         forcing = Forcing.forrestal(targ)
@@ -159,6 +158,7 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
     out["band_low_m"] = out[["depth_moh3_m", "depth_moh7_m"]].min(axis=1, skipna=False)
     out["band_high_m"] = out[["depth_moh3_m", "depth_moh7_m"]].max(axis=1, skipna=False)
     out["in_band"] = out["depth_m"].between(out["band_low_m"], out["band_high_m"])
+    # the band's "depth" is its end nearest to the measured depth (the measured depth inside it)
     nearest = out["depth_m"].clip(lower=out["band_low_m"], upper=out["band_high_m"])
     out["depth_band_m"] = nearest.where(out["band_low_m"].notna())
     for model in MODELS:
