@@ -78,7 +78,7 @@ def equal_mass_loss_velocity(number: int, p: float, q: float, mass_loss: float) 
     coarse = sweep(c.projectile, c.target, grid, **kw)["mass_loss"].to_numpy() - mass_loss
     change = np.flatnonzero(np.diff(np.sign(coarse)))
     if change.size == 0:
-        raise ValueError(f"mass loss {mass_loss:g} is not reached below 3000 m/s for case {number}")
+        raise ValueError(f"mass loss {mass_loss:g} is not reached in 50-3000 m/s for case {number}")
 
     def excess(v):
         return simulate(c.projectile, c.target, v, **kw).mass_loss - mass_loss
