@@ -15,42 +15,26 @@ from analysis.studies import validation as val
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from ._common import (
-    _MM,
-    CASE_MARKER,
-    FIG_WIDTH_IN,
-    SERIES_COLOURS,
-    STYLES,
-    case_handles,
-    figure,
-    handle,
-    legend_below,
-    mk,
-    shades,
-    st,
-)
+from . import _common
+from ._common import CASE_MARKER, STYLES, case_handles, figure, handle, legend_below, mk, shades, st
 
-_SERIES_MARKER = dict(
-    zip(("forrestal1994", "forrestal1996", "forrestal2003", "frew1998", "frew2006"), "so^Dv")
-)
-_SERIES_COLOUR = dict(zip(_SERIES_MARKER, SERIES_COLOURS))
+_SERIES_MARKER = dict(zip(val.SERIES, "so^Dv"))
+_SERIES_COLOUR = dict(zip(_SERIES_MARKER, _common.SERIES_COLOURS))
 _VS = "striking velocity (m/s)"
 
 
 def fig_parity(pred: pd.DataFrame):
-    """Predicted against measured depth for every shot (three panels), by series, log axes.
+    """Predicted against measured depth of every shot, by series, log axes, three panels.
 
-    (a) the procedure without abrasion, (b) with abrasion: a marker at the known Moh, a vertical
-    bar over Moh 3-7 where the aggregate is unknown, (c) Forrestal's closed form. 1:1 and +-20 %
-    lines; shots with a flagged measured depth are circled (named in the legend, not on the
-    panels, where the names hid points).
-
-    ``pred``: :func:`analysis.studies.validation.predict_shots`. Data: one row per shot and panel,
-    the measured and predicted depths in m (a band's ends where Moh is unknown), ``marked``.
+    ``pred``: :func:`analysis.studies.validation.predict_shots`. (a) the procedure without
+    abrasion, (b) with abrasion: a marker at the known Moh, a vertical bar over Moh 3-7 where the
+    aggregate is unknown, (c) Forrestal's closed form. 1:1 and +-20 % lines; flagged measured
+    depths circled (named in the legend: on the panels they hid points). Data: one row per shot
+    and panel, the measured and predicted depths in m (a band's ends where Moh is unknown),
+    ``marked``.
     """
     # at most two panels side by side; (c) centred below them, the legend under all three
-    fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(FIG_WIDTH_IN, 9.4))
-    axes = [mosaic[k] for k in "abc"]
+    fig, mosaic = plt.subplot_mosaic([["a", "b"], ["c", "c"]], figsize=(_common.FIG_WIDTH_IN, 9.4))
     lo, hi = 0.05, 4.0
     panels = [
         ("(a) no abrasion", "depth_rigid_m"),
@@ -59,43 +43,37 @@ def fig_parity(pred: pd.DataFrame):
     ]
     rows = []
     flagged = pred[pred["mark"] == "*"]
-    for ax, (title, col) in zip(axes, panels):
+    for ax, (title, col) in zip([mosaic[k] for k in "abc"], panels):
         x = np.array([lo, hi])
         ax.plot(x, x, color="black", lw=1.0, label="1:1")
         ax.plot(x, 1.2 * x, color="grey", lw=0.8, ls="--", label=r"$\pm$20 %")
         ax.plot(x, 0.8 * x, color="grey", lw=0.8, ls="--")
         ax.set(xscale="log", yscale="log", xlim=(lo, hi), ylim=(lo, hi), aspect="equal")
-        ax.set_title(title)
         for key, marker in _SERIES_MARKER.items():
             sub = pred[pred["reference_key"] == key]
-            if sub.empty:
-                continue
-            colour, meas = _SERIES_COLOUR[key], sub["depth_m"].to_numpy()
+            colour, meas, y = _SERIES_COLOUR[key], sub["depth_m"].to_numpy(), sub[col].to_numpy()
             known = sub["mohs"].notna().to_numpy() | (col != "depth_known_m")
-            y = sub[col].to_numpy()
             label = f"{val.SERIES[key]} ({len(sub)})"
             ax.plot(meas[known], y[known], marker, color=colour, ms=5, ls="none", label=label,
                     zorder=3)  # fmt: skip
+            lo_b, hi_b = (np.where(known, np.nan, sub[c]) for c in ("band_low_m", "band_high_m"))
             if not known.all():
-                lo_b, hi_b = sub["band_low_m"].values[~known], sub["band_high_m"].values[~known]
-                mid = np.sqrt(lo_b * hi_b)
-                ax.errorbar(meas[~known], mid, yerr=[mid - lo_b, hi_b - mid], fmt=marker, ms=4.5,
-                            mfc="none", mec=colour, ecolor=colour, elinewidth=1.2, capsize=1.5, zorder=3)  # fmt: skip
-            band = ~known
+                mid = np.sqrt(lo_b * hi_b)[~known]
+                ax.errorbar(meas[~known], mid, yerr=[mid - lo_b[~known], hi_b[~known] - mid],
+                            fmt=marker, ms=4.5, mfc="none", mec=colour, ecolor=colour,
+                            elinewidth=1.2, capsize=1.5, zorder=3)  # fmt: skip
             row = {"shot_id": sub["shot_id"].to_numpy(), "reference_key": key, "panel": title}
-            row |= {"measured_depth_m": meas, "predicted_depth_m": np.where(band, np.nan, y)}
-            row |= {"band_low_m": np.where(band, sub["band_low_m"], np.nan)}
-            row |= {"band_high_m": np.where(band, sub["band_high_m"], np.nan)}
+            row |= {"measured_depth_m": meas, "predicted_depth_m": np.where(known, y, np.nan)}
+            row |= {"band_low_m": lo_b, "band_high_m": hi_b}
             rows.append(pd.DataFrame(row | {"marked": (sub["mark"] == "*").to_numpy()}))
         y = flagged[col]
         if col == "depth_known_m":
             y = y.fillna(np.sqrt(flagged["band_low_m"] * flagged["band_high_m"]))
         names = ", ".join(flagged["shot_id"].str.replace("shot-", ""))
         ax.plot(flagged["depth_m"], y, zorder=4, **mk("flagged", label=f"flagged depth: {names}"))
-        ax.set_ylabel("predicted depth (m)")
-        ax.set_xlabel("measured depth (m)")
+        ax.set(title=title, xlabel="measured depth (m)", ylabel="predicted depth (m)")
     # what filled and open markers mean in (b), in the legend (as text in (b) it hid points)
-    handles = axes[0].get_legend_handles_labels()[0] + [
+    handles = mosaic["a"].get_legend_handles_labels()[0] + [
         Line2D([], [], color="0.4", ls="none", marker="o", label="(b) filled: known Moh"),
         Line2D([], [], color="0.4", ls="none", marker="o", mfc="none", label="(b) open: Moh 3-7"),
     ]
@@ -103,36 +81,15 @@ def fig_parity(pred: pd.DataFrame):
     return fig, pd.concat(rows, ignore_index=True)
 
 
-#: Sets shown by :func:`fig_depth_curves`, with their velocity ranges in m/s.
-CURVE_SETS = {
-    "forrestal1996_62.8MPa_0.478kg": (300.0, 1150.0),
-    "frew1998_58.7MPa_0.478kg": (300.0, 1250.0),
-    "forrestal1996_51.0MPa_1.6kg": (300.0, 1250.0),
-    "frew2006_23MPa_13kg": (100.0, 400.0),
-}
+def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
+    """Depth against striking velocity for the sets of ``curves``: models and measured shots.
 
-
-def depth_curve_data(sets=None, points: int = 16) -> pd.DataFrame:
-    """:func:`analysis.studies.validation.velocity_curves` of each set of ``sets`` (default
-    :data:`CURVE_SETS`: set -> velocity range in m/s), ``points`` velocities each."""
-    sets = CURVE_SETS if sets is None else sets
-    return pd.concat(
-        [val.velocity_curves(name, np.linspace(v0, v1, points)) for name, (v0, v1) in sets.items()],
-        ignore_index=True,
-    )
-
-
-def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=None):
-    """Depth against striking velocity for a few sets: the models and the measured shots.
-
-    Per set (:data:`CURVE_SETS`): rigid procedure, the procedure with abrasion (Godunov scheme) at
-    Moh 3 and 7 (band shaded; the known Moh drawn bold), the paper's scheme at the known Moh,
-    Forrestal's closed form, and the set's measured depths (flagged ones circled). Draws ``curves``
-    (:func:`depth_curve_data`, computed from ``sets`` and ``points`` if not given). Data:
-    ``"curves"`` and ``"shots"`` (the measured depths drawn, m).
+    ``curves``: :func:`analysis.studies.validation.velocity_curves`. Per set: rigid procedure,
+    the procedure with abrasion (Godunov scheme) at Moh 3 and 7 (band shaded; the known Moh
+    bold), the paper's scheme at the known Moh, Forrestal's closed form, and the set's measured
+    depths of ``pred`` (flagged ones circled). Data: ``"curves"`` and ``"shots"`` (the measured
+    depths drawn, m).
     """
-    sets = CURVE_SETS if sets is None else sets
-    curves = depth_curve_data(sets, points) if curves is None else curves
     fig, axes = figure(2, 2, 7.4)
     red = STYLES["godunov"]["color"]
     styles = {
@@ -146,7 +103,7 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         "flagged": mk("flagged"),
     }
     shots = []
-    for ax, name in zip(axes.ravel(), sets):
+    for ax, name in zip(axes.ravel(), curves["set"].unique()):
         c = curves[curves["set"] == name]
         sub = pred[pred["set"] == name]
         moh = sub["mohs"].iloc[0]
@@ -170,26 +127,22 @@ def fig_depth_curves(pred: pd.DataFrame, sets=None, points: int = 16, curves=Non
         head, *rest = name.split("_")
         known = "unknown" if np.isnan(moh) else f"{moh:.0f}"
         rest = ", ".join(r.replace("MPa", " MPa").replace("kg", " kg") for r in rest)
-        ax.set_title(f"{head}, Moh {known}\n{rest}")
-        ax.set_xlabel(_VS)
-        ax.set_ylabel("depth (m)")
-        drawn = sub[["shot_id", "striking_velocity_m_s", "depth_m"]]
-        shots.append(drawn.assign(set=name, marked=sub["mark"] == "*"))
+        ax.set(title=f"{head}, Moh {known}\n{rest}", xlabel=_VS, ylabel="depth (m)")
+        drawn = sub[["set", "shot_id", "striking_velocity_m_s", "depth_m"]]
+        shots.append(drawn.assign(marked=sub["mark"] == "*"))
     handles = [Patch(**styles["band"])] + [Line2D([], [], **s) for s in list(styles.values())[1:]]
     legend_below(fig, handles, ncols=2)
-    cols = ["set", "shot_id", "striking_velocity_m_s", "depth_m", "marked"]
-    return fig, {"curves": curves, "shots": pd.concat(shots, ignore_index=True)[cols]}
+    return fig, {"curves": curves, "shots": pd.concat(shots, ignore_index=True)}
 
 
 def fig_peer_laws(peer: pd.DataFrame, noses: dict):
-    """Eq. (2) against Silling and Forrestal's Eq. (1) on the same solver.
+    """Eq. (2) against Silling and Forrestal's Eq. (1) on the same solver: ``peer`` and ``noses``
+    of :func:`analysis.studies.peer_laws.peer_mass_loss` and ``equal_mass_loss_noses``.
 
-    (a) Mass loss against striking velocity for cases 3 and 5: the procedure (markers: the case)
-    and the exact integral 1 - exp(-p X^q) of each law (lines in the law's style); (b), (c) final
-    noses at equal mass loss, case 3 and 5 (thin: the smaller, thick: the larger mass loss).
-    ``peer``, ``noses``: :func:`analysis.studies.peer_laws.peer_mass_loss` and
-    :func:`~analysis.studies.peer_laws.equal_mass_loss_noses`. Data: ``"mass_loss"`` (fractions)
-    and ``"profiles"`` (r, h in m) as plotted.
+    (a) Mass loss against striking velocity, cases 3 and 5: the procedure (markers: the case) and
+    the exact integral 1 - exp(-p X^q) of each law (lines); (b), (c) final noses at equal mass
+    loss, case 3 and 5 (thin: the smaller, thick: the larger mass loss). Data: ``"mass_loss"``
+    (fractions) and ``"profiles"`` (r, h in m) as plotted.
     """
     fig, axes = figure(3, 1, 9.0)
     ax = axes[0, 0]
@@ -202,21 +155,18 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         ax.plot(v, 100 * sub["mass_loss_exact"], **st(key(law), lw=1.0, label="_"))
         kw = mk(key(law), marker=CASE_MARKER[number], mfc="none", ms=5, label="_")
         ax.plot(v, 100 * sub["mass_loss"], **kw)
-    ax.set_xlabel(_VS)
-    ax.set_ylabel("mass loss (%)")
-    ax.set_title(r"(a) mass loss; lines: $1 - \exp(-p X^q)$")
+    ax.set(xlabel=_VS, ylabel="mass loss (%)", title=r"(a) mass loss; lines: $1 - \exp(-p X^q)$")
     prof = noses["profiles"]
     targets = sorted(prof["target_mass_loss"].unique())
     width = dict(zip(targets, (1.0, 2.2, 3.2)))
     for ax, number, tag in ((axes[1, 0], 3, "(b)"), (axes[2, 0], 5, "(c)")):
         sub = prof[prof["case"] == number]
         intact = sub[sub["law"] == "intact"].drop_duplicates("r_m")
-        ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0, label="intact"))
+        ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], **st("rigid", lw=1.0, label="intact"))
         worn = sub[sub["law"] != "intact"]
         for (ml, law), s in worn.groupby(["target_mass_loss", "law"], sort=False):
-            ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(key(law), lw=width[ml]))
-        ax.set_xlabel("$h$ from the original tip (mm)")
-        ax.set_ylabel("$r$ (mm)")
+            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(key(law), lw=width[ml]))
+        ax.set(xlabel="$h$ from the original tip (mm)", ylabel="$r$ (mm)")
         ax.set_title(f"{tag} case {number}, equal mass loss")
     handles = [handle("eq1", label="Eq. (1), $q$ = 1"), handle("eq2", label="Eq. (2)")]
     handles += case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose")]
@@ -231,55 +181,49 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
 
 
 def fig_friction(study: dict, convergence: pd.DataFrame):
-    """Friction: depth ratio, mass loss, noses and the grid check (2 x 2 panels).
+    """Friction: ``study`` and ``convergence`` of :func:`analysis.studies.friction.friction_study`
+    and ``friction_convergence``, 2 x 2 panels.
 
     (a) depth with friction over the depth without, against velocity (paper's scheme; markers:
     the case; thin grey: rigid projectile); (b) mass loss against velocity (every mu; the Godunov
     scheme) on the exact integral; (c) final noses at the nose velocity, case 3, both schemes;
-    (d) depth against the number of nodes for each mu and scheme
-    (:func:`replicate.validation.friction_convergence`). Shades of a scheme's colour: mu, light
-    to dark as it grows; one legend below the panels (in the panels they hid curves). ``study``,
-    ``convergence``: :func:`analysis.studies.friction.friction_study` and
-    :func:`~analysis.studies.friction.friction_convergence`. Data: ``"summary"``, ``"profiles"``
-    (case 3) and ``"convergence"`` as plotted.
+    (d) depth against the number of nodes for each mu and scheme. Shades of a scheme's colour:
+    mu, light to dark as it grows; one legend below the panels (in them it hid curves). Data:
+    ``"summary"``, ``"profiles"`` (case 3) and ``"convergence"`` as plotted.
     """
     fig, axes = figure(2, 2, 7.4)
     summ, prof = study["summary"], study["profiles"]
     mus = sorted(summ["friction"].unique())
     shade = {s: dict(zip(mus, shades(s, len(mus)))) for s in ("godunov", "paper", "rigid")}
-
-    def of(frame, **kw):
-        sel = np.ones(len(frame), bool)
-        for k, x in kw.items():
-            sel &= (frame[k] == x).to_numpy()
-        return frame[sel]
+    runs = dict(list(summ.groupby(["scheme", "case", "friction"])))
+    cases = sorted(summ["case"].unique())
 
     ax = axes[0, 0]
-    for number in (3, 5):
+    for number in cases:
         for mu in mus[1:]:
-            s = of(summ, scheme="paper", case=number, friction=mu)
+            s = runs[("paper", number, mu)]
             v = s["striking_velocity_m_s"]
             kw = st("paper", color=shade["paper"][mu], marker=CASE_MARKER[number], ms=4)
             ax.plot(v, s["depth_ratio"], **kw)
             ax.plot(v, s["depth_rigid_ratio"], **st("rigid", color=shade["rigid"][mu], lw=0.7))
     ax.set(xlabel=_VS, ylabel=r"depth / depth at $\mu = 0$", title="(a) paper's scheme")
     ax = axes[0, 1]
-    for number in (3, 5):
+    for number in cases:
         for mu in mus:
-            s = of(summ, scheme="godunov", case=number, friction=mu)
+            s = runs[("godunov", number, mu)]
             kw = mk("godunov", color=shade["godunov"][mu], marker=CASE_MARKER[number], mfc="none")
             ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss"], ms=8 - 15 * mu, **kw)
-        s = of(summ, scheme="godunov", case=number, friction=0)
+        s = runs[("godunov", number, 0.0)]
         ax.plot(s["striking_velocity_m_s"], 100 * s["mass_loss_exact"], **st("exact", lw=0.8))
     ax.set(xlabel=_VS, ylabel="mass loss (%)", title="(b) Godunov scheme")
     ax = axes[1, 0]
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
-    ax.plot(_MM * intact["h_m"], _MM * intact["r_m"], **st("rigid", lw=1.0))
+    ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], **st("rigid", lw=1.0))
     for scheme in ("godunov", "paper"):
         for mu in mus:
-            s = of(p3, scheme=scheme, friction=mu)
-            ax.plot(_MM * s["h_m"], _MM * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
+            s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
+            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set(xlabel="$h$ from the tip (mm)", ylabel="$r$ (mm)", title=f"(c) case 3, {v_nose:.0f} m/s")
     ax = axes[1, 1]
@@ -297,12 +241,11 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
 
 
 def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
-    """Ranked elasticities of depth (a) and mass loss (b) at one velocity, both cases and schemes.
+    """Ranked elasticities ``el`` (:func:`analysis.studies.sensitivity.elasticities`, at the
+    relative ``step``) of depth (a) and mass loss (b), both cases and schemes, stacked panels.
 
-    Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute
-    elasticity of the panel; the panels are stacked. ``el``:
-    :func:`analysis.studies.sensitivity.elasticities`, drawn at the relative ``step``. Data: the
-    plotted elasticities in rank order within a panel.
+    Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute elasticity
+    of the panel. Data: the plotted elasticities in rank order within a panel.
     """
     sub = el[np.isclose(el["step"], step)]
     fig, axes = figure(2, 1, 9.0)
@@ -325,7 +268,6 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
             rows.append(pd.DataFrame(row | {"elasticity": s[col].to_numpy()}))
         ax.set_yticks(np.arange(len(order)), [{"mu": r"$\mu$"}.get(x, x) for x in order])
         ax.axvline(0.0, color="black", lw=0.8)
-        ax.set_xlabel(r"elasticity $\partial \ln y / \partial \ln x$")
-        ax.set_title(title)
+        ax.set(xlabel=r"elasticity $\partial \ln y / \partial \ln x$", title=title)
     legend_below(fig)
     return fig, pd.concat(rows, ignore_index=True)
