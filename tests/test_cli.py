@@ -1,4 +1,8 @@
-"""The command line: results on standard output, exit status 2 and one line on bad input."""
+"""The command line: results on standard output, exit status 2 and one line on bad input.
+
+Behaviour is tested in-process through ``replicate.cli.main`` (the same code ``python -m
+replicate`` runs); a few subprocess tests check the real entry point, exit status and stderr.
+"""
 
 import json
 import re
@@ -7,112 +11,121 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import replicate as rp
+from replicate import cli
 from replicate.cases import case
 from replicate.cli import main
 from replicate.predict import RangeWarning
 
-
-def test_simulate_json_matches_the_package(capsys):
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--json"]) == 0
-    out = json.loads(capsys.readouterr().out)
-    c = case(3)
-    assert out["depth_m"] == pytest.approx(
-        rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing).depth
-    )
+SHOTS = Path(__file__).parent / "fixtures" / "own_shots.csv"
+OWN = ["--mass-kg", "0.9", "--diameter-mm", "26.9", "--length-mm", "242", "--crh", "2"]
+OWN += ["--fc-mpa", "40", "--target-density-kg-m3", "2370", "--moh", "5"]
+#: The same as input-file keys.
+OWN_FILE = dict(zip([a[2:].replace("-", "_") for a in OWN[::2]], map(float, OWN[1::2])))
+CASE3 = ["--case", "3", "--velocity-m-s", "800"]
 
 
-def test_sweep_writes_csv(tmp_path, capsys):
-    out = tmp_path / "sweep.csv"
-    assert (
-        main(
-            [
-                "sweep",
-                "--case",
-                "5",
-                "--velocities-m-s",
-                "400:1200:200",
-                "--out",
-                str(out),
-                "--no-abrasion",
-            ]
-        )
-        == 0
-    )
-    assert len(out.read_text().splitlines()) == 1 + 5
-
-
-@pytest.mark.parametrize(
-    "argv",
-    [
-        ["simulate", "--case", "4", "--velocity-m-s", "800"],
-        ["simulate", "--case", "3", "--velocity-m-s", "-800"],
-        ["simulate", "--case", "3"],
-        ["sweep", "--case", "3", "--velocities-m-s", "1200:400:50"],
-        ["sweep", "--case", "3", "--velocities-m-s", "fast"],
-        ["simulate", "--case", "3", "--velocity-m-s", "800", "--dt-s", "0"],
-        ["nonsense"],
-        [],
-    ],
-)
-def test_bad_arguments_exit_2_with_one_line(argv):
-    proc = subprocess.run(
+def run(*argv):
+    """``python -m replicate`` in a separate process."""
+    return subprocess.run(
         [sys.executable, "-m", "replicate", *argv], capture_output=True, text=True, check=False
     )
-    assert proc.returncode == 2
-    assert proc.stdout == ""
+
+
+def own_projectile_and_target():
+    projectile = rp.Projectile(0.9, 0.0269, 2.0, 0.242, 7850.0, 1481e6)  # the stated defaults
+    return projectile, rp.Target(2370.0, 40e6, 5.0)
+
+
+# --- the real entry point -----------------------------------------------------------------------
+
+
+def test_version_without_installed_metadata():
+    proc = run("--version")
+    assert proc.returncode == 0 and proc.stdout.strip() == f"replicate {rp.__version__}"
+
+
+def test_bad_input_in_a_process_exits_2_with_one_line_and_no_traceback():
+    proc = run("sweep", "--case", "3", "--velocities-m-s", "fast")
+    assert proc.returncode == 2 and proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("replicate: error: "), proc.stderr
+    assert len(lines) == 1 and lines[0].startswith("replicate: error: --velocities-m-s must be")
 
 
-def run(*argv, cwd=None):
-    return subprocess.run(
-        [sys.executable, "-m", "replicate", *argv],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        check=False,
-    )
+def test_simulate_in_a_process_prints_one_line_with_valid_and_reason():
+    proc = run("simulate", *CASE3)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("case 3, Vs = 800.0 m/s, scheme godunov, abrasion on: depth ")
+    assert proc.stdout.rstrip().endswith("stopped after 1.876 ms (232 steps), valid")
 
 
-def test_simulate_shows_valid_and_reason(capsys):
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800", "--json"]) == 0
+# --- in-process ---------------------------------------------------------------------------------
+
+
+def test_simulate_json_matches_the_package_with_valid_and_reason(capsys):
+    assert main(["simulate", *CASE3, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["valid"] is True and out["reason"] == "stopped"
+    c = case(3)
+    res = rp.simulate(c.projectile, c.target, 800.0, forcing=c.forcing)
+    assert out["depth_m"] == pytest.approx(res.depth)
+    assert out["case"] == 3 and out["valid"] is True and out["reason"] == "stopped"
     assert out["tip_depth_m"] <= out["depth_m"]
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 0
-    assert capsys.readouterr().out.rstrip().endswith("stopped after 1.876 ms (232 steps), valid")
 
 
-def test_sweep_carries_valid_and_reason(tmp_path):
+def test_sweep_writes_csv_with_valid_and_reason(tmp_path, capsys):
     out = tmp_path / "sweep.csv"
-    assert main(["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", str(out)]) == 0
-    header = out.read_text().splitlines()[0].split(",")
-    assert {"valid", "reason", "tip_depth_m"} <= set(header)
+    argv = ["sweep", "--case", "5", "--velocities-m-s", "400:1200:200", "--out", str(out)]
+    assert main([*argv, "--no-abrasion"]) == 0
+    assert capsys.readouterr().out == f"wrote 5 rows to {out}\n"
+    lines = out.read_text().splitlines()
+    assert len(lines) == 1 + 5
+    assert {"case", "valid", "reason", "tip_depth_m"} <= set(lines[0].split(","))
 
 
 @pytest.mark.parametrize(
-    "velocities, message",
+    "argv, message",
     [
+        (["simulate", "--case", "4", "--velocity-m-s", "800"], ""),
+        (["simulate", "--case", "3", "--velocity-m-s", "-800"], "velocity"),
+        (["simulate", "--case", "3"], "--velocity-m-s is required"),
+        (["simulate", *CASE3, "--dt-s", "0"], "dt"),
+        (["simulate", *CASE3, "--nodes", "10000000000"], "nodes must be at most"),
+        (["simulate", *OWN[2:], "--velocity-m-s", "800"], "--mass-kg is required"),
+        (["simulate", *CASE3, "--bogus", "1"], "--bogus"),
+        (["simulate", *CASE3, "--input", "/nonexistent.toml"], "--input"),
+        (["data", "--bogus"], "unrecognized arguments: --bogus"),
+        (["nonsense"], "invalid choice"),
+        ([], "required"),
+        (["predict", "/nonexistent.csv"], "no such file"),
+        # sweep's velocities, refused before any run
+        (["sweep", "--case", "3"], "--velocities-m-s is required"),
+        (["sweep", "--case", "3", "--velocities-m-s", "fast"], "START:STOP:STEP"),
         (
-            "400:1200:1e-9",
-            r"asks for 800,000,000,001 runs, more than the 10,000 allowed",
+            ["sweep", "--case", "3", "--velocities-m-s", "400:1200:1e-9"],
+            "asks for 800,000,000,001 runs, more than the 10,000 allowed",
         ),  # was: 5.8 TiB, traceback
-        ("400:1200:0", r"STEP > 0"),
-        ("400:1200:-50", r"STEP > 0"),
-        ("1200:400:50", r"STOP >= START"),
-        ("400:1200", r"START:STOP:STEP"),
-        ("400:inf:50", r"START:STOP:STEP"),
-        (",".join(["500"] * 10_001), r"lists 10,001 values, more than 10,000"),
+        (["sweep", "--case", "3", "--velocities-m-s", "100:1e308:1e-300"], "infinitely many"),
+        (["sweep", "--case", "3", "--velocities-m-s", "400:1200:0"], "STEP > 0"),
+        (["sweep", "--case", "3", "--velocities-m-s", "400:1200:-50"], "STEP > 0"),
+        (["sweep", "--case", "3", "--velocities-m-s", "1200:400:50"], "STOP >= START"),
+        (["sweep", "--case", "3", "--velocities-m-s", "400:1200"], "START:STOP:STEP"),
+        (["sweep", "--case", "3", "--velocities-m-s", "400:inf:50"], "START:STOP:STEP"),
+        (
+            ["sweep", "--case", "3", "--velocities-m-s", ",".join(["500"] * 10_001)],
+            "lists 10,001 values, more than 10,000",
+        ),
     ],
 )
-def test_sweep_refuses_bad_ranges_before_running(velocities, message):
-    proc = run("sweep", "--case", "3", "--velocities-m-s", velocities)
-    assert proc.returncode == 2 and proc.stdout == ""
-    assert len(proc.stderr.strip().splitlines()) == 1
-    assert re.search(message, proc.stderr), proc.stderr
+def test_every_bad_input_exits_2_with_one_line(capsys, argv, message):
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("replicate: error: "), captured.err
+    assert message in lines[0]
 
 
 @pytest.mark.parametrize(
@@ -122,51 +135,65 @@ def test_sweep_refuses_bad_ranges_before_running(velocities, message):
         (lambda d: d, r"is a directory; give a file name"),
     ],
 )
-def test_sweep_refuses_unwritable_out(tmp_path, make, message):
-    proc = run("sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", str(make(tmp_path)))
-    assert proc.returncode == 2 and proc.stdout == ""
-    assert proc.stderr.startswith(f"replicate: error: --out '{make(tmp_path)}'"), proc.stderr
-    assert re.search(message, proc.stderr), proc.stderr
+def test_sweep_refuses_unwritable_out(tmp_path, capsys, make, message):
+    argv = ["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", str(make(tmp_path))]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and len(captured.err.strip().splitlines()) == 1
+    assert captured.err.startswith(f"replicate: error: --out '{make(tmp_path)}'"), captured.err
+    assert re.search(message, captured.err), captured.err
+
+
+@pytest.mark.skipif(not Path("/sys").is_dir(), reason="needs a read-only /sys")
+def test_out_is_checked_by_opening_it_before_any_run(monkeypatch, capsys):
+    monkeypatch.setattr(cli, "sweep", lambda *a, **k: pytest.fail("ran before checking --out"))
+    argv = ["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", "/sys/x.csv"]
+    assert main(argv) == 2
+    assert "--out '/sys/x.csv' cannot be written" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "table, message",
+    [
+        ({"case": 3, "mass_kg": "abc"}, "mass_kg must be a finite number, got 'abc'"),
+        ({"case": 3, "nodes": 1.5}, "nodes must be an integer >= 4, got 1.5"),
+        ({"case": 3, "crater": "yes"}, "crater must be True or False"),
+        ({"case": 3, "bogus_key": 1}, "unknown key 'bogus_key'"),
+        ({**OWN_FILE, "forcing_b_pa_s_m": 3}, "--forcing-a-mpa is required"),
+        ([3], "must be a .toml or .json table"),
+    ],
+)
+def test_bad_input_files_exit_2(tmp_path, capsys, table, message):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(table))
+    assert main(["simulate", "--input", str(path), "--velocity-m-s", "800"]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert captured.out == "" and len(lines) == 1 and message in lines[0], captured.err
 
 
 def test_internal_errors_are_one_line_with_a_debug_hint(monkeypatch, capsys):
-    from replicate import cli
-
     def broken(*_args, **_kwargs):
         return {}["no such key"]  # a bug, not an input error
 
     monkeypatch.setattr(cli, "simulate", broken)
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 1
+    assert main(["simulate", *CASE3]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert err[0].startswith("replicate: internal error: KeyError at test_cli.py:")
     assert err[0].endswith("(rerun with --debug for the traceback)")
     with pytest.raises(KeyError):
-        main(["simulate", "--case", "3", "--velocity-m-s", "800", "--debug"])
+        main(["simulate", *CASE3, "--debug"])
 
 
 def test_value_error_not_from_the_package_is_internal(monkeypatch, capsys):
     """Only the package's own input checks give exit 2; a ValueError from a library is a bug."""
-    import numpy as np
-
-    from replicate import cli
-
     monkeypatch.setattr(cli, "simulate", lambda *a, **k: np.array([1.0, 2.0]).reshape(3))
-    assert main(["simulate", "--case", "3", "--velocity-m-s", "800"]) == 1
+    assert main(["simulate", *CASE3]) == 1
     assert "internal error: ValueError" in capsys.readouterr().err
 
 
-# --- any projectile and target, input files, passthrough, --json, --version ---------------------
-
-OWN = ["--mass-kg", "0.9", "--diameter-mm", "26.9", "--length-mm", "242", "--crh", "2"]
-OWN += ["--fc-mpa", "40", "--target-density-kg-m3", "2370", "--moh", "5"]
-#: The same as input-file keys.
-OWN_FILE = dict(zip([a[2:].replace("-", "_") for a in OWN[::2]], map(float, OWN[1::2])))
-
-
-def own_projectile_and_target():
-    projectile = rp.Projectile(0.9, 0.0269, 2.0, 0.242, 7850.0, 1481e6)  # the stated defaults
-    return projectile, rp.Target(2370.0, 40e6, 5.0)
+# --- any projectile and target, input files, scheme options, --json -----------------------------
 
 
 def test_simulate_any_projectile_with_options_equals_python(capsys):
@@ -198,7 +225,7 @@ def test_input_file_equals_the_command_line(tmp_path, capsys, suffix):
 
 
 def test_scheme_options_reach_the_scheme_and_the_other_scheme_refuses_them(capsys):
-    argv = ["simulate", "--case", "3", "--velocity-m-s", "800", "--scheme", "paper"]
+    argv = ["simulate", *CASE3, "--scheme", "paper"]
     assert main([*argv, "--junction", "pinned", "--nodes", "16", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["inputs"]["junction"] == "pinned"
     assert main([*argv, "--junction", "0.5"]) == 2
@@ -217,50 +244,16 @@ def test_sweep_json_round_trip(capsys):
     assert out["inputs"]["mass_kg"] == 0.9 and out["inputs"]["abrasion"] is False
 
 
-def test_version_without_installed_metadata():
-    proc = run("--version")
-    assert proc.returncode == 0 and proc.stdout.strip() == f"replicate {rp.__version__}"
-
-
-@pytest.mark.parametrize(
-    "argv, message",
-    [
-        (
-            ["simulate", "--case", "3", "--velocity-m-s", "800", "--nodes", "10000000000"],
-            "nodes must be at most",
-        ),
-        (["sweep", "--case", "3", "--velocities-m-s", "100:1e308:1e-300"], "infinitely many"),
-        (["simulate", *OWN[2:], "--velocity-m-s", "800"], "--mass-kg is required"),
-        (["simulate", "--case", "3"], "--velocity-m-s is required"),
-        (["simulate", "--case", "3", "--velocity-m-s", "800", "--bogus", "1"], "--bogus"),
-        (["data", "--bogus"], "unrecognized arguments: --bogus"),
-        (
-            ["simulate", "--case", "3", "--velocity-m-s", "8", "--input", "/nonexistent.toml"],
-            "--input",
-        ),
-        (["predict", "/nonexistent.csv"], "no such file"),
-    ],
-)
-def test_every_bad_input_exits_2_with_one_line(argv, message):
-    proc = run(*argv)
-    assert proc.returncode == 2 and proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("replicate: error: ") and message in lines[0]
-
-
-@pytest.mark.skipif(not Path("/sys").is_dir(), reason="needs a read-only /sys")
-def test_out_is_checked_by_opening_it_before_any_run(monkeypatch, capsys):
-    from replicate import cli
-
-    monkeypatch.setattr(cli, "sweep", lambda *a, **k: pytest.fail("ran before checking --out"))
-    argv = ["sweep", "--case", "3", "--velocities-m-s", "400,800", "--out", "/sys/x.csv"]
-    assert main(argv) == 2
-    assert "--out '/sys/x.csv' cannot be written" in capsys.readouterr().err
+def test_a_runs_warnings_reach_stderr_and_json(capsys):
+    argv = ["simulate", "--case", "3", "--velocity-m-s", "1024", "--scheme", "paper"]
+    assert main([*argv, "--nodes", "32", "--json"]) == 0
+    captured = capsys.readouterr()
+    warned = json.loads(captured.out)["warnings"]
+    assert any("junction='printed'" in w for w in warned)  # the unloaded shank face
+    assert all(f"replicate: warning: {w}" in captured.err for w in warned)
 
 
 def test_compiling_is_announced_only_without_cached_kernels(tmp_path, monkeypatch, capsys):
-    from replicate import cli
-
     monkeypatch.setenv("HOME", str(tmp_path))
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     monkeypatch.setattr(cli, "_PACKAGE_DIR", tmp_path)
@@ -275,18 +268,14 @@ def test_compiling_is_announced_only_without_cached_kernels(tmp_path, monkeypatc
 
 # --- predict ------------------------------------------------------------------------------------
 
-SHOTS = Path(__file__).parent / "fixtures" / "own_shots.csv"
 
-
-def test_predict_cli_equals_python_and_prints_errors_and_warnings(tmp_path):
-    import pandas as pd
-
+def test_predict_cli_equals_python_and_prints_errors_and_warnings(tmp_path, capsys):
     out = tmp_path / "pred.csv"
-    proc = run("predict", str(SHOTS), "--out", str(out), "--models", "forrestal,li_chen")
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith(f"wrote 3 rows to {out}\nerrors against depth_mm")
-    assert re.search(r"li_chen_depth_mm +n = 2 +mean \|error\| +\d+\.\d %", proc.stdout)
-    warned = [line for line in proc.stderr.splitlines() if line.startswith("replicate: warning:")]
+    assert main(["predict", str(SHOTS), "--out", str(out), "--models", "forrestal,li_chen"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.startswith(f"wrote 3 rows to {out}\nerrors against depth_mm")
+    assert re.search(r"li_chen_depth_mm +n = 2 +mean \|error\| +\d+\.\d %", captured.out)
+    warned = [line for line in captured.err.splitlines() if line.startswith("replicate: warning:")]
     assert len(warned) == 5 and sum("f_c outside" in w for w in warned) == 1
     shots = pd.read_csv(SHOTS, dtype=str, keep_default_na=False)
     with pytest.warns(RangeWarning):
@@ -304,49 +293,10 @@ def test_predict_cli_equals_python_and_prints_errors_and_warnings(tmp_path):
         (lambda text: text.replace("A2,1.2,", "A2,heavy,"), "column mass_kg, row 2: 'heavy'"),
     ],
 )
-def test_predict_cli_bad_table_exits_2(tmp_path, edit, message):
+def test_predict_cli_bad_table_exits_2(tmp_path, capsys, edit, message):
     bad = tmp_path / "bad.csv"
     bad.write_text(edit(SHOTS.read_text()))
-    proc = run("predict", str(bad))
-    assert proc.returncode == 2 and proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], proc.stderr
-
-
-@pytest.mark.parametrize(
-    "table, message",
-    [
-        ({"case": 3, "mass_kg": "abc"}, "mass_kg must be a finite number, got 'abc'"),
-        ({"case": 3, "nodes": 1.5}, "nodes must be an integer >= 4, got 1.5"),
-        ({"case": 3, "crater": "yes"}, "crater must be True or False"),
-        ({"case": 3, "bogus_key": 1}, "unknown key 'bogus_key'"),
-        ({**OWN_FILE, "forcing_b_pa_s_m": 3}, "--forcing-a-mpa is required"),
-        ([3], "must be a .toml or .json table"),
-    ],
-)
-def test_bad_input_files_exit_2(tmp_path, table, message):
-    path = tmp_path / "bad.json"
-    path.write_text(json.dumps(table))
-    proc = run("simulate", "--input", str(path), "--velocity-m-s", "800")
-    assert proc.returncode == 2 and proc.stdout == ""
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], proc.stderr
-
-
-def test_a_runs_warnings_reach_stderr_and_json(capsys):
-    argv = [
-        "simulate",
-        "--case",
-        "3",
-        "--velocity-m-s",
-        "1024",
-        "--scheme",
-        "paper",
-        "--nodes",
-        "32",
-    ]
-    assert main([*argv, "--json"]) == 0
+    assert main(["predict", str(bad)]) == 2
     captured = capsys.readouterr()
-    warned = json.loads(captured.out)["warnings"]
-    assert any("junction='printed'" in w for w in warned)  # the unloaded shank face
-    assert all(f"replicate: warning: {w}" in captured.err for w in warned)
+    lines = captured.err.strip().splitlines()
+    assert captured.out == "" and len(lines) == 1 and message in lines[0], captured.err

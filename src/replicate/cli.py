@@ -41,34 +41,34 @@ _PACKAGE_DIR = Path(__file__).resolve().parent
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line, no usage dump
-        raise SystemExit(_fail(message))
+        raise SystemExit(_say(message))
 
 
-def _fail(message: str, kind: str = "error") -> int:
+def _say(message: str, kind: str = "error") -> int:
+    """Print one line ``replicate: kind: message`` on stderr; return the exit status of ``kind``."""
     print(f"replicate: {kind}: {message}", file=sys.stderr)
-    return 2 if kind == "error" else 1
+    return {"error": 2, "internal error": 1}.get(kind, 0)
 
 
 def parse_velocities(text: str) -> np.ndarray:
-    """Velocities in m/s from ``START:STOP:STEP`` (STOP included) or a comma-separated list.
-
-    ``ValueError`` if the text is neither, STEP is not > 0, STOP < START, or there are more than
-    :data:`replicate.procedure.MAX_RUNS` velocities (checked before anything is allocated).
-    """
-    form = "START:STOP:STEP with STEP > 0 and STOP >= START, or a comma-separated list of m/s"
-    bad = ValueError(f"--velocities-m-s must be {form}, got {text!r}")
+    """Velocities in m/s from ``START:STOP:STEP`` (STOP included) or a comma-separated list, at
+    most :data:`replicate.procedure.MAX_RUNS` of them (counted before anything is allocated)."""
+    ranged = ":" in text
     try:
-        parts = [float(x) for x in text.split(":" if ":" in text else ",")]
+        parts = [float(x) for x in text.split(":" if ranged else ",")]
     except ValueError:
-        raise bad from None
-    if ":" not in text:
+        parts = []
+    if parts and not ranged:
         if len(parts) > MAX_RUNS:
             raise ValueError(
                 f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}"
             )
         return np.array(parts)
     if len(parts) != 3 or not all(np.isfinite(parts)) or not parts[2] > 0 or parts[1] < parts[0]:
-        raise bad
+        raise ValueError(
+            "--velocities-m-s must be START:STOP:STEP with STEP > 0 and STOP >= START, or a "
+            f"comma-separated list of m/s, got {text!r}"
+        )
     start, stop, step = parts
     count = (stop - start) / step + 1.5  # inf for 1e308/1e-300: compare before int()
     if not count <= MAX_RUNS + 1:
@@ -86,18 +86,26 @@ def _writable(path: str | None) -> Path | None:
     if path is None:
         return None
     path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
+    name = f"--out {str(path)!r}"
     if path.is_dir():
-        raise ValueError(f"--out {str(path)!r} is a directory; give a file name")
-    if not parent.is_dir():
-        raise ValueError(f"--out {str(path)!r}: the folder {str(parent)!r} does not exist")
+        raise ValueError(f"{name} is a directory; give a file name")
+    if not path.parent.is_dir():
+        raise ValueError(f"{name}: the folder {str(path.parent)!r} does not exist")
     try:
-        path.open("ab").close() if path.exists() else tempfile.TemporaryFile(dir=parent).close()
+        path.open("ab").close() if path.exists() else tempfile.TemporaryFile(
+            dir=path.parent
+        ).close()
     except OSError as exc:
-        raise ValueError(f"--out {str(path)!r} cannot be written ({exc.strerror})") from None
+        raise ValueError(f"{name} cannot be written ({exc.strerror})") from None
     return path
 
 
+#: Values taken where a projectile input is not given (predict's defaults, in the options' units).
+DEFAULTS = {
+    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
+    "yield_mpa": OPTIONAL["yield_MPa"][1],
+    "tip_radius_mm": 0.0,
+}
 #: Model inputs given as options or input-file keys: key -> (object, field, factor to SI, help).
 INPUTS = {
     "mass_kg": ("projectile", "mass", 1.0, "projectile mass in kg"),
@@ -106,7 +114,7 @@ INPUTS = {
     "crh": ("projectile", "crh", 1.0, "caliber radius head of the ogive (>= 0.5)"),
     "projectile_density_kg_m3": ("projectile", "density", 1.0, "steel density in kg/m^3"),
     "yield_mpa": ("projectile", "yield_strength", 1e6, "projectile yield strength in MPa"),
-    "tip_radius_mm": ("projectile", "tip_radius", 1e-3, "rounded-tip radius in mm (default 0)"),
+    "tip_radius_mm": ("projectile", "tip_radius", 1e-3, "rounded-tip radius in mm"),
     "fc_mpa": ("target", "strength", 1e6, "unconfined compressive strength f_c in MPa"),
     "target_density_kg_m3": ("target", "density", 1.0, "target density in kg/m^3"),
     "moh": ("target", "mohs", 1.0, "Mohs hardness of the aggregate, 1-10 (3 limestone, 7 quartz)"),
@@ -116,27 +124,22 @@ INPUTS = {
     "dt_s": ("numerics", "dt", 1.0, "largest time step in s (default: the scheme's)"),
     "t_max_s": ("numerics", "t_max", 1.0, f"time limit in s (default {Numerics().t_max:g})"),
 }
-#: Values taken where a projectile input is not given (predict's defaults, in the options' units).
-DEFAULTS = {
-    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
-    "yield_mpa": OPTIONAL["yield_MPa"][1],
-    "tip_radius_mm": 0.0,
-}
 #: Keyword options of replicate.simulate (its own defaults apply where one is not given).
 _OPTIONS = {
     n: p for n, p in inspect.signature(simulate).parameters.items() if p.kind == p.KEYWORD_ONLY
 }
 #: Every scheme's own options (simulate refuses one that the chosen scheme does not declare).
 _SCHEME_OPTIONS = {n: s for method in SCHEME_CLASSES.values() for n, s in method.options.items()}
+#: simulate's and sweep's velocity options: command -> (key, example, help).
+_VELOCITY = {
+    "simulate": ("velocity_m_s", "800", "striking velocity in m/s"),
+    "sweep": ("velocities_m_s", "400:1200:50", "START:STOP:STEP or a list, in m/s"),
+}
 _EXAMPLES = """examples:
   python -m replicate {cmd} --case 3 {v}
   python -m replicate {cmd} --mass-kg 0.9 --diameter-mm 26.9 --length-mm 242 --crh 2 \\
       --fc-mpa 40 --target-density-kg-m3 2370 --moh 5 --crater {v}
   python -m replicate {cmd} --input shot.toml {v}   (keys: the options' names, mass_kg = 0.9)
-
-A scheme's own options are refused by the other. Defaults: --projectile-density-kg-m3 {rho:g},
---yield-mpa {y:g}, forcing A = S f_c, B = 0, C = target density (Forrestal's recipe), and
-replicate.simulate's.
 """
 
 
@@ -146,6 +149,7 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
     add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
     add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
     for key, (*_, text) in INPUTS.items():
+        text += f" (default {DEFAULTS[key]:g})" if key in DEFAULTS else ""
         add("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
     add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
     add("--crater", action="store_const", const=True, help="Forrestal's crater")
@@ -176,38 +180,33 @@ def _read_input(path: Path) -> dict:
 
 
 def _setup(args: argparse.Namespace) -> tuple:
-    """(label, projectile, target, keyword arguments of simulate, inputs in the options' units).
-
-    Values come from the command line, else the input file, else the case, else the defaults.
-    """
+    """(projectile, target, keyword arguments of simulate, inputs in the options' units, velocity):
+    from the command line, else the input file, else the case, else the defaults."""
     given = _read_input(args.input) if args.input else {}
-    for other in {"velocity_m_s", "velocities_m_s"} - set(vars(args)):
-        given.pop(other, None)  # one input file serves simulate and sweep alike
+    for key, *_ in _VELOCITY.values():
+        if key not in vars(args):
+            given.pop(key, None)  # one input file serves simulate and sweep alike
     unknown = [k for k in given if k not in vars(args)]
     if unknown:
         raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
     for key, value in given.items():
         if getattr(args, key) is None:
             setattr(args, key, value)
-    values, label = dict(DEFAULTS), ""
+    values = dict(DEFAULTS)
     if args.case is not None:
         c = case(args.case)
-        label = f"case {c.number}, "
         for key, (obj, field, factor, _) in INPUTS.items():
             source = getattr(c, obj, None)
             if source is not None and getattr(source, field) is not None:
                 values[key] = getattr(source, field) / factor
     values.update({k: getattr(args, k) for k in INPUTS if getattr(args, k) is not None})
-    parts = {"projectile": {}, "target": {}, "forcing": {}, "numerics": {}}
+    for key in [c.lower() for c in REQUIRED if c != "velocity_m_s"]:
+        if key not in values:
+            raise ValueError(f"--{key.replace('_', '-')} is required (or --case, --input)")
+    parts = {obj: {} for obj, *_ in INPUTS.values()}
     for key, value in values.items():
         obj, field, factor, _ = INPUTS[key]
         parts[obj][field] = check.finite(key, value) * factor
-    required = {("projectile", f) for f in ("mass", "diameter", "length", "crh")}
-    for key, (obj, field, *_) in INPUTS.items():
-        if (obj, field) in required | {("target", "strength"), ("target", "density")} and (
-            field not in parts[obj]
-        ):
-            raise ValueError(f"--{key.replace('_', '-')} is required (or --case, --input)")
     projectile, target = Projectile(**parts["projectile"]), Target(**parts["target"])
     names = [*_OPTIONS, *_SCHEME_OPTIONS]
     kwargs = {k: getattr(args, k) for k in names if getattr(args, k, None) is not None}
@@ -218,16 +217,18 @@ def _setup(args: argparse.Namespace) -> tuple:
     numerics = {k: getattr(args, k) for k in ("nodes", "max_steps")} | parts["numerics"]
     kwargs["numerics"] = Numerics(**{k: v for k, v in numerics.items() if v is not None})
     inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
-    return label, projectile, target, kwargs, inputs
+    key, _, text = _VELOCITY[args.command]
+    if getattr(args, key) is None:
+        raise ValueError(f"--{key.replace('_', '-')} is required ({text})")
+    return projectile, target, kwargs, inputs, getattr(args, key)
 
 
 def _announce_compile(scheme: str) -> None:
-    """Say once on stderr that numba is compiling, when no cached kernel of ``scheme`` exists."""
-    if scheme not in SCHEMES:
-        return  # simulate refuses it, before any compiling
+    """Say on stderr that numba is compiling, when no cached kernel of ``scheme`` exists."""
     roots = [_PACKAGE_DIR / "schemes" / "__pycache__", Path.home() / ".cache" / "numba"]
     roots += [Path(os.environ["NUMBA_CACHE_DIR"])] if os.environ.get("NUMBA_CACHE_DIR") else []
-    if not any(next(root.rglob(f"{scheme}.*.nbi"), None) for root in roots if root.is_dir()):
+    cached = any(next(root.rglob(f"{scheme}.*.nbi"), None) for root in roots if root.is_dir())
+    if scheme in SCHEMES and not cached:  # an unknown scheme is refused before any compiling
         print(
             "replicate: compiling the numerical kernels (first run only, a few seconds) ...",
             file=sys.stderr,
@@ -235,19 +236,18 @@ def _announce_compile(scheme: str) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    label, projectile, target, kwargs, _ = _setup(args)
-    if args.velocity_m_s is None:
-        raise ValueError("--velocity-m-s is required (striking velocity in m/s)")
+    projectile, target, kwargs, _, velocity = _setup(args)
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
-    res = simulate(projectile, target, args.velocity_m_s, **kwargs)
+    res = simulate(projectile, target, velocity, **kwargs)
     for text in res.warnings:  # a valid run the numerics or the scheme may misrepresent
-        print(f"replicate: warning: {text}", file=sys.stderr)
+        _say(text, "warning")
     if args.json:
         out = {"case": args.case} if args.case is not None else {}
         print(json.dumps(out | res.to_dict(history=args.history)))
         return 0
     print(
-        f"{label}Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
+        ("" if args.case is None else f"case {args.case}, ")
+        + f"Vs = {res.velocity:.1f} m/s, scheme {res.scheme}, "
         f"abrasion {'on' if res.abrasion else 'off'}: depth {res.depth:.4f} m "
         f"(tip {res.tip_depth:.4f} m), mass loss {100 * res.mass_loss:.3f} %, "
         f"nose length {1e3 * res.nose.length:.2f} mm, {res.reason} after "
@@ -258,10 +258,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    _, projectile, target, kwargs, inputs = _setup(args)
-    if args.velocities_m_s is None:
-        raise ValueError("--velocities-m-s is required (START:STOP:STEP or a list, in m/s)")
-    text = args.velocities_m_s
+    projectile, target, kwargs, inputs, text = _setup(args)
     velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else str(text))
     out = _writable(args.out)
     _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
@@ -270,17 +267,12 @@ def _sweep(args: argparse.Namespace) -> int:
         table.insert(0, "case", args.case)
     if args.json:
         runs = json.loads(table.to_json(orient="records"))
-        text = json.dumps({"inputs": inputs, "runs": runs}) + "\n"
+        _write(json.dumps({"inputs": inputs, "runs": runs}) + "\n", out, len(table))
     else:
-        text = table.to_csv(index=False)
-    _write(text, out, len(table))
+        _write(table.to_csv(index=False), out, len(table))
     invalid = int((~table["valid"]).sum())
     if invalid:
-        print(
-            f"replicate: warning: {invalid} of {len(table)} runs are not valid (column valid, "
-            "reason)",
-            file=sys.stderr,
-        )
+        _say(f"{invalid} of {len(table)} runs are not valid (column valid, reason)", "warning")
     return 0
 
 
@@ -301,11 +293,11 @@ def _predict(args: argparse.Namespace) -> int:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise ValueError(f"{str(path)!r} is not a readable CSV: {exc}") from None
-    default = inspect.signature(predict).parameters["models"].default
-    models = [m.strip() for m in args.models.split(",")] if args.models else list(default)
-    if any(MODELS[m][1] for m in models if m in MODELS):
+    models = [m.strip() for m in args.models.split(",")]
+    preset = None if args.preset == "none" else args.preset
+    if any(MODELS[m][1] for m in [*models, *PRESETS.get(preset, ())] if m in MODELS):
         _announce_compile("godunov")
-    table = predict(shots, models, preset=None if args.preset == "none" else args.preset)
+    table = predict(shots, models, preset=preset)
     _write(table.to_csv(index=False), out, len(table))
     summary = error_summary(table)
     stream = sys.stdout if out is not None else sys.stderr
@@ -333,7 +325,7 @@ def _data(args: argparse.Namespace) -> int:
     except ValueError as exc:
         problems = str(exc).splitlines()
         for line in [*problems, f"{len(problems)} problem(s) in {ddir}"]:
-            print(f"replicate: data: {line}", file=sys.stderr)
+            _say(line, "data")
         return 1
     rows = ", ".join(f"{n} {k} rows" for n, k in counts.items())
     print(f"data OK: {data.DESCRIPTOR} and {len(counts)} tables in {ddir} are valid ({rows})")
@@ -361,25 +353,21 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     raw = {"formatter_class": argparse.RawDescriptionHelpFormatter, "allow_abbrev": False}
-    rho, y = DEFAULTS["projectile_density_kg_m3"], DEFAULTS["yield_mpa"]
-    for cmd, what, v, func in (
-        ("simulate", "one penetration of any projectile and target (or a paper case)",
-         "--velocity-m-s 800", _simulate),
-        ("sweep", "penetrations over a range of striking velocities",
-         "--velocities-m-s 400:1200:50", _sweep),
-    ):  # fmt: skip
-        epilog = _EXAMPLES.format(cmd=cmd, v=v, rho=rho, y=y)
+    for cmd, what, func in (
+        ("simulate", "one penetration of any projectile and target (or a paper case)", _simulate),
+        ("sweep", "penetrations over a range of striking velocities", _sweep),
+    ):
+        key, example, text = _VELOCITY[cmd]
+        flag = "--" + key.replace("_", "-")
+        epilog = _EXAMPLES.format(cmd=cmd, v=f"{flag} {example}")
         p = sub.add_parser(cmd, help=what, epilog=epilog, **raw)
         _model_args(p)
+        p.add_argument(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
         p.set_defaults(func=func)
-    simulate_p, sweep_p = sub.choices["simulate"], sub.choices["sweep"]
-    simulate_p.add_argument(
-        "--velocity-m-s", type=float, metavar="V", help="striking velocity in m/s"
+    sub.choices["simulate"].add_argument(
+        "--history", action="store_true", help="with --json: histories"
     )
-    simulate_p.add_argument("--history", action="store_true", help="with --json: histories")
-    sweep_p.add_argument("--velocities-m-s", help="START:STOP:STEP or a comma-separated list")
-    sweep_p.add_argument("--out", help="file to write (default: standard output)")
-    models = ",".join(inspect.signature(predict).parameters["models"].default)
+    sub.choices["sweep"].add_argument("--out", help="file to write (default: standard output)")
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
@@ -392,7 +380,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("shots", type=Path, help="CSV file of shots")
     p.add_argument("--out", help="CSV file to write (default: standard output)")
-    p.add_argument("--models", help=f"comma-separated (default {models})")
+    models = ",".join(inspect.signature(predict).parameters["models"].default)
+    p.add_argument("--models", default=models, help="comma-separated (default %(default)s)")
     p.add_argument(
         "--preset",
         choices=[*PRESETS, "none"],
@@ -413,16 +402,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _raised_by_package(exc: BaseException) -> bool:
-    """True if the innermost frame that raised ``exc`` is code of this package (an input check)."""
-    tb = exc.__traceback__
-    while tb is not None and tb.tb_next is not None:
-        tb = tb.tb_next
-    return tb is not None and Path(tb.tb_frame.f_code.co_filename).resolve().is_relative_to(
-        _PACKAGE_DIR
-    )
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status: 0 on
     success, 2 on bad input, 1 on an internal error or an invalid data package."""
@@ -434,24 +413,24 @@ def main(argv: list[str] | None = None) -> int:
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
             status = args.func(args)
         for w in caught:
-            print(f"replicate: warning: {w.message}", file=sys.stderr)
+            _say(w.message, "warning")
         return status
     except SystemExit as exc:
-        return exc.code if isinstance(exc.code, int) else _fail(str(exc.code))
+        return exc.code if isinstance(exc.code, int) else _say(str(exc.code))
+    except MemoryError as exc:  # sizes (nodes, runs) this machine cannot hold
+        return _say(
+            f"not enough memory for the sizes asked for ({exc}); reduce --nodes or the runs"
+        )
     except Exception as exc:  # one line instead of a traceback, unless --debug
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        if isinstance(exc, MemoryError):  # sizes (nodes, runs) this machine cannot hold
-            return _fail(
-                f"not enough memory for the sizes asked for ({exc}); reduce --nodes or the runs"
-            )
-        if isinstance(exc, (ValueError, TypeError)) and _raised_by_package(exc) and not debug:
-            return _fail(first)
+        first = str(exc).splitlines()[0] if str(exc) else ""
+        where = traceback.extract_tb(exc.__traceback__)[-1]  # the innermost frame
+        ours = Path(where.filename).resolve().is_relative_to(_PACKAGE_DIR)  # an input check
+        if isinstance(exc, (ValueError, TypeError)) and ours and not debug:
+            return _say(first or type(exc).__name__)
         if debug:
             raise
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        at = f" at {Path(where.filename).name}:{where.lineno}"
-        first = str(exc).splitlines()[0] if str(exc) else ""
-        return _fail(
-            f"{type(exc).__name__}{at}: {first} (rerun with --debug for the traceback)",
+        return _say(
+            f"{type(exc).__name__} at {Path(where.filename).name}:{where.lineno}: {first} "
+            "(rerun with --debug for the traceback)",
             kind="internal error",
         )

@@ -1,13 +1,13 @@
 """Depths of penetration for a table of the user's own shots, in the user's units: :func:`predict`.
 
 The table's columns carry their units in their names (:data:`REQUIRED`, :data:`OPTIONAL`); values
-are converted to SI here, once, and every model runs in SI. Columns the table has beyond these
-are carried through unchanged.
+are converted to SI here, once, and every model runs in SI. Other columns are carried through.
 """
 
 from __future__ import annotations
 
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -29,16 +29,24 @@ REQUIRED = {
     "target_density_kg_m3": 1.0,
     "velocity_m_s": 1.0,
 }
-#: Optional numeric columns, their factor to SI and the value taken where one is missing (in the
-#: column's unit): the paper's 4340 Rc 45 steel (Y_p enters only Eq. (2)); Moh: :data:`MOH_BAND`.
+#: Optional numeric columns: factor to SI, the value taken where one is missing (in the column's
+#: unit: the paper's 4340 Rc 45 steel, Y_p enters only Eq. (2); Moh: :data:`MOH_BAND`) and the
+#: code that ``warnings`` then carries.
 OPTIONAL = {
     "depth_mm": (1e-3, None),
     "moh": (1.0, None),
-    "yield_MPa": (1e6, 1481.0),
-    "projectile_density_kg_m3": (1.0, 7850.0),
+    "yield_MPa": (1e6, 1481.0, "yield"),
+    "projectile_density_kg_m3": (1.0, 7850.0, "density"),
 }
-#: Warning codes of the columns with a default.
-_DEFAULTED = {"yield_MPa": "yield", "projectile_density_kg_m3": "density"}
+#: The columns of a Projectile's positional arguments.
+_PROJECTILE = (
+    "mass_kg",
+    "diameter_mm",
+    "crh",
+    "length_mm",
+    "projectile_density_kg_m3",
+    "yield_MPa",
+)
 #: Mohs hardness band where ``moh`` is missing: limestone (3, the paper's case 5) to quartz (7,
 #: case 3); abrasion models then run at both ends (``<model>_depth_low_mm``/``_high_mm``).
 MOH_BAND = (3.0, 7.0)
@@ -57,9 +65,28 @@ MODELS = {
     "abrasion": ("default scheme with abrasion, the paper's model (simulate), tip depth", True),
     "abrasion_crater": ("default scheme with abrasion and Forrestal's crater, tip depth", True),
 }
+_CLOSED_FORMS = {
+    "tunnel": lambda p, t, v: rigid_depth(p, Forcing.forrestal(t), v),
+    "forrestal": forrestal_depth,
+    "li_chen": li_chen_depth,
+}
 #: Named recommendations: the deepest valid depth of these models (an abrasion model's deeper
 #: end where Moh is unknown) is ``recommended_depth_mm``. See :func:`predict`.
 PRESETS = {"design": ("tunnel", "forrestal", "abrasion")}
+#: The warnings, by the code they leave in the column ``warnings``.
+_MESSAGES = {
+    "fc": f"f_c outside {S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa, where Forrestal's "
+    "S = 82.6 f_c^-0.544 was fitted: A = S f_c is extrapolated",
+    "moh": f"Mohs hardness unknown: abrasion models give the band Moh {MOH_BAND[0]:g}-"
+    f"{MOH_BAND[1]:g} (<model>_depth_low_mm/_high_mm)",
+    "velocity": f"striking velocity above {V_TESTED_MAX:g} m/s, the fastest test shot the book "
+    "compares with",
+    "mass": f"projectile mass above {MASS_TESTED_MAX:g} kg: the book finds every model stops far "
+    "short of its 13 kg test series (an under-predicted depth is the unsafe error)",
+    "yield": f"yield_MPa missing: {OPTIONAL['yield_MPa'][1]:g} MPa assumed (the paper's 4340 Rc 45)",
+    "density": "projectile_density_kg_m3 missing: "
+    f"{OPTIONAL['projectile_density_kg_m3'][1]:g} kg/m^3 assumed (steel)",
+}
 
 
 class RangeWarning(UserWarning):
@@ -135,54 +162,58 @@ def predict(
         )
     si = {c: _numbers(shots, c, True) * f for c, f in REQUIRED.items()}
     flags = [[] for _ in range(len(shots))]
-    for c, (factor, default) in OPTIONAL.items():
+    for c, (factor, default, *code) in OPTIONAL.items():
         values = _numbers(shots, c, False) if c in shots.columns else np.full(len(shots), np.nan)
-        if default is not None and np.isnan(values).any():
+        if default is not None:
             for i in np.flatnonzero(np.isnan(values)):
-                flags[i].append(_DEFAULTED[c])
+                flags[i] += code
             values = np.where(np.isnan(values), default, values)
         si[c] = values * factor
     rows = []
-    for i in range(len(shots)):
+    for i, v in enumerate(si["velocity_m_s"]):
         try:
-            projectile = Projectile(
-                mass=si["mass_kg"][i],
-                diameter=si["diameter_mm"][i],
-                crh=si["crh"][i],
-                length=si["length_mm"][i],
-                density=si["projectile_density_kg_m3"][i],
-                yield_strength=si["yield_MPa"][i],
-            )
+            projectile = Projectile(*(si[c][i] for c in _PROJECTILE))
             mohs = None if np.isnan(si["moh"][i]) else si["moh"][i]
             target = Target(si["target_density_kg_m3"][i], si["fc_MPa"][i], mohs)
-            if si["velocity_m_s"][i] > V_MAX:
-                raise ValueError(f"velocity_m_s {si['velocity_m_s'][i]:g} is above {V_MAX:g}")
+            if v > V_MAX:
+                raise ValueError(f"velocity_m_s {v:g} is above {V_MAX:g}")
         except ValueError as exc:
             raise ValueError(f"row {i + 1}: {exc}") from None
         outside = {
             "fc": not S_FIT_FC_MPA[0] <= target.strength / 1e6 <= S_FIT_FC_MPA[1],
             "moh": mohs is None and any(MODELS[m][1] for m in wanted),
-            "velocity": si["velocity_m_s"][i] > V_TESTED_MAX,
+            "velocity": v > V_TESTED_MAX,
             "mass": projectile.mass > MASS_TESTED_MAX,
         }
         flags[i] += [code for code, out in outside.items() if out]
-        rows.append((projectile, target))
+        rows.append((projectile, target, float(v)))
     out = shots.copy()
     for name in wanted:
-        depths = []
-        for i, ((p, t), v) in enumerate(zip(rows, si["velocity_m_s"])):
+        closed, crater, results = _CLOSED_FORMS.get(name), name == "abrasion_crater", []
+        for i, (p, t, v) in enumerate(rows):
+            mohs = (t.mohs,) if t.mohs is not None else MOH_BAND  # unknown: both ends of the band
             try:
-                depths.append(_model(name, p, t, v, numerics))
+                results.append(
+                    closed(p, t, v)
+                    if closed
+                    else [
+                        simulate(p, replace(t, mohs=m), v, numerics=numerics, crater=crater)
+                        for m in mohs
+                    ]
+                )
             except ValueError as exc:  # e.g. a Numerics dt too large for this shot
                 raise ValueError(f"row {i + 1}, model {name}: {exc}") from None
-        if not MODELS[name][1]:
-            out[f"{name}_depth_mm"] = [1e3 * d[0] for d in depths]
+        if closed:
+            out[f"{name}_depth_mm"] = [1e3 * d for d in results]
             continue
-        low, high, valid, reason = zip(*depths)
-        known = ~np.isnan(si["moh"])
-        out[f"{name}_depth_mm"] = np.where(known, 1e3 * np.array(low), np.nan)
-        out[f"{name}_depth_low_mm"], out[f"{name}_depth_high_mm"] = np.array([low, high]) * 1e3
-        out[f"{name}_valid"], out[f"{name}_reason"] = list(valid), list(reason)
+        depths = [[r.tip_depth if r.valid else np.nan for r in runs] for runs in results]
+        low, high = 1e3 * np.array([[min(d), max(d)] for d in depths]).T
+        out[f"{name}_depth_mm"] = np.where(np.isnan(si["moh"]), np.nan, low)
+        out[f"{name}_depth_low_mm"], out[f"{name}_depth_high_mm"] = low, high
+        out[f"{name}_valid"] = [all(r.valid for r in runs) for runs in results]
+        out[f"{name}_reason"] = [
+            "; ".join(dict.fromkeys(r.reason for r in runs)) for runs in results
+        ]
     if preset:
         cols = [f"{m}_depth_high_mm" if MODELS[m][1] else f"{m}_depth_mm" for m in PRESETS[preset]]
         table = np.nan_to_num(out[cols].to_numpy(dtype=float), nan=-np.inf)
@@ -191,55 +222,12 @@ def predict(
         names = np.array(PRESETS[preset])[table.argmax(axis=1)]
         out["recommended_model"] = np.where(found, names, "")
     out["warnings"] = [";".join(f) for f in flags]
-    _warn(flags)
-    return out
-
-
-def _model(name, projectile, target, velocity, numerics):
-    """Depth of one shot in m by one model: (depth,) for a closed form, or (low, high, valid,
-    reason) for an abrasion model run at the known Moh or at both ends of :data:`MOH_BAND`."""
-    if name == "tunnel":
-        return (rigid_depth(projectile, Forcing.forrestal(target), velocity),)
-    if name == "forrestal":
-        return (forrestal_depth(projectile, target, velocity),)
-    if name == "li_chen":
-        return (li_chen_depth(projectile, target, velocity),)
-    runs = [
-        simulate(
-            projectile,
-            Target(target.density, target.strength, moh),
-            float(velocity),
-            numerics=numerics,
-            crater=name == "abrasion_crater",
-        )
-        for moh in ((target.mohs,) if target.mohs is not None else MOH_BAND)
-    ]
-    depths = [r.tip_depth if r.valid else np.nan for r in runs]
-    reasons = "; ".join(dict.fromkeys(r.reason for r in runs))
-    return min(depths), max(depths), all(r.valid for r in runs), reasons
-
-
-_MESSAGES = {
-    "fc": f"f_c outside {S_FIT_FC_MPA[0]:g}-{S_FIT_FC_MPA[1]:g} MPa, where Forrestal's "
-    "S = 82.6 f_c^-0.544 was fitted: A = S f_c is extrapolated",
-    "moh": f"Mohs hardness unknown: abrasion models give the band Moh {MOH_BAND[0]:g}-"
-    f"{MOH_BAND[1]:g} (<model>_depth_low_mm/_high_mm)",
-    "velocity": f"striking velocity above {V_TESTED_MAX:g} m/s, the fastest test shot the book "
-    "compares with",
-    "mass": f"projectile mass above {MASS_TESTED_MAX:g} kg: the book finds every model stops far "
-    "short of its 13 kg test series (an under-predicted depth is the unsafe error)",
-    "yield": f"yield_MPa missing: {OPTIONAL['yield_MPa'][1]:g} MPa assumed (the paper's 4340 Rc 45)",
-    "density": "projectile_density_kg_m3 missing: "
-    f"{OPTIONAL['projectile_density_kg_m3'][1]:g} kg/m^3 assumed (steel)",
-}
-
-
-def _warn(flags) -> None:
     for code, message in _MESSAGES.items():
-        rows = [str(i + 1) for i, f in enumerate(flags) if code in f]
-        if rows:
-            shown = ", ".join(rows[:5]) + (", ..." if len(rows) > 5 else "")
-            warnings.warn(f"{message} (rows {shown})", RangeWarning, stacklevel=3)
+        where = [str(i + 1) for i, f in enumerate(flags) if code in f]
+        if where:
+            shown = ", ".join(where[:5]) + (", ..." if len(where) > 5 else "")
+            warnings.warn(f"{message} (rows {shown})", RangeWarning, stacklevel=2)
+    return out
 
 
 def error_summary(predictions: pd.DataFrame) -> pd.DataFrame:
