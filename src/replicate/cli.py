@@ -183,9 +183,8 @@ def _setup(args: argparse.Namespace) -> tuple:
     """(projectile, target, keyword arguments of simulate, inputs in the options' units, velocity):
     from the command line, else the input file, else the case, else the defaults."""
     given = _read_input(args.input) if args.input else {}
-    for key, *_ in _VELOCITY.values():
-        if key not in vars(args):
-            given.pop(key, None)  # one input file serves simulate and sweep alike
+    for other in {key for key, *_ in _VELOCITY.values()} - set(vars(args)):
+        given.pop(other, None)  # one input file serves simulate and sweep alike
     unknown = [k for k in given if k not in vars(args)]
     if unknown:
         raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
@@ -403,8 +402,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status: 0 on
-    success, 2 on bad input, 1 on an internal error or an invalid data package."""
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in argv  # accepted anywhere on the line, not only before the subcommand
     try:
