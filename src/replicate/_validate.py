@@ -28,11 +28,7 @@ def finite(
     """Return ``value`` as a float, or raise naming the parameter ``name``, the value and the
     allowed range: bounds ``gt`` (strict), ``ge``, ``le``, in ``unit`` (for the message)."""
     bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
-    allowed = (
-        "a finite number"
-        + (" " + " and ".join(bounds) if bounds else "")
-        + (f" {unit}" if unit else "")
-    )
+    allowed = " ".join(x for x in ("a finite number", " and ".join(bounds), unit) if x)
     if isinstance(value, bool) or not isinstance(value, Real):
         raise InputTypeError(f"{name} must be {allowed}, got {value!r}")
     x = float(value)
@@ -83,12 +79,11 @@ def integer(name: str, value, *, ge: int, le: int | None = None) -> int:
 def choice(name: str, value, allowed: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``allowed``: :class:`InputTypeError` if it is no string,
     ``ValueError`` listing them if it is another one."""
+    listed = ", ".join(map(repr, allowed))
     if not isinstance(value, str):
-        raise InputTypeError(
-            f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r:.60}"
-        )
+        raise InputTypeError(f"{name} must be one of {listed}, got {value!r:.60}")
     if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+        raise ValueError(f"{name} must be one of {listed}, got {value!r}")
     return value
 
 

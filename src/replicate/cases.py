@@ -48,12 +48,11 @@ def case(number: int, data_dir: str | Path | None = None) -> Case:
     integer, ``ValueError`` if it is no case of ``cases.csv``.
     """
     table = data.load("cases", data_dir)
+    allowed = ", ".join(str(n) for n in table["case"])
     if isinstance(number, bool) or not isinstance(number, Integral):
-        allowed = ", ".join(str(n) for n in table["case"])
         raise check.InputTypeError(f"case must be an integer, one of {allowed}, got {number!r:.60}")
     rows = table[table["case"] == number]
     if rows.empty:
-        allowed = ", ".join(str(n) for n in table["case"])
         raise ValueError(f"case must be one of {allowed}, got {number!r}")
     row = rows.iloc[0]
     return Case(

@@ -25,9 +25,8 @@ STRESS_MAX = 1e14
 def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
     """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, with Vn = Vz sin(theta) (Eq. (11)).
 
-    The one definition, called by both kernels and :meth:`Forcing.stress`. ``vz`` in m/s,
-    ``sin_theta`` and its square (passed apart: the default scheme squares no root), A in Pa,
-    B in Pa s/m, C in kg/m^3; floats or arrays.
+    The one definition, called by both kernels. ``vz`` in m/s, ``sin_theta`` and its square
+    (passed apart: the default scheme squares no root), A in Pa, B in Pa s/m, C in kg/m^3.
     """
     return A + B * vz * sin_theta + C * vz * vz * sin2_theta
 
@@ -62,10 +61,8 @@ def intact_integrals(projectile: Projectile, friction: float = 0.0) -> tuple[flo
 
 
 def intact_force(forcing: Forcing, integrals: tuple[float, ...], velocity: float) -> float:
-    """Axial force in N of Eq. (17) on the intact nose at ``velocity`` (m/s): A J0 + B V J1 + C V^2 J2.
-
-    ``integrals`` from :func:`intact_integrals`.
-    """
+    """Axial force in N of Eq. (17) on the intact nose at ``velocity`` (m/s): A J0 + B V J1 + C V^2 J2,
+    ``integrals`` of :func:`intact_integrals`."""
     j0, j1, j2 = integrals[:3]
     return forcing.A * j0 + forcing.B * velocity * j1 + forcing.C * velocity**2 * j2
 
@@ -110,8 +107,3 @@ class Forcing:
         """
         check.instance("target", target, Target)
         return cls(A=forrestal_s(target.strength) * target.strength, B=0.0, C=target.density)
-
-    def stress(self, vn):
-        """Normal stress sigma_n in Pa at normal velocity ``vn`` in m/s (:func:`normal_stress`)."""
-        vn = np.asarray(vn, dtype=float)
-        return normal_stress(vn, 1.0, 1.0, self.A, self.B, self.C)

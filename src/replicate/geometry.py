@@ -100,10 +100,10 @@ class Projectile:
         solid = SOLID_MASS_MAX * self.density * (self.nose_volume + shank)
         why = f" ({SOLID_MASS_MAX:g} times the solid body of this shape and density)"
         _in_range("mass", self.mass, 0.0, solid, "kg", ((1e-3, "g"),), why)
-        if not self.nose_mass < self.mass:
+        if not self.density * self.nose_volume < self.mass:
             raise ValueError(
-                f"mass must exceed the mass of the solid nose, {self.nose_mass:.6g} kg, "
-                f"got {self.mass:g}"
+                "mass must exceed the mass of the solid nose, "
+                f"{self.density * self.nose_volume:.6g} kg, got {self.mass:g}"
             )
 
     @property
@@ -175,11 +175,6 @@ class Projectile:
         )
         height = h_t - (h_c - self.tip_radius)
         return float(ogive + np.pi * height**2 * (3.0 * self.tip_radius - height) / 3.0)
-
-    @property
-    def nose_mass(self) -> float:
-        """Mass of the solid nose in kg."""
-        return self.density * self.nose_volume
 
     def nose_radius(self, h):
         """Radius r(h) in m of the intact nose, 0 <= h <= :attr:`nose_length`: the ogive

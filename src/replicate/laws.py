@@ -47,7 +47,11 @@ def hardness_group(projectile: Projectile, target: Target) -> float:
     """The coefficient Moh rho_t / (2 Y_p) of Eq. (2), in s^2/m^2."""
     check.instance("projectile", projectile, Projectile)
     check.instance("target", target, Target)
-    return target.require_mohs() * target.density / (2.0 * projectile.yield_strength)
+    if target.mohs is None:
+        raise ValueError(
+            "target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None"
+        )
+    return target.mohs * target.density / (2.0 * projectile.yield_strength)
 
 
 def mass_loss_eq1(velocity, c0: float):
@@ -123,8 +127,9 @@ def abrasion_velocity(
         ("sigma_n", sigma_n, STRESS_MAX, "Pa"),
         ("theta", theta, 0.5 * np.pi, "rad"),
     ):
-        if not np.all(np.isfinite(x) & (x >= 0) & (x <= hi)):
-            bad = x[~(np.isfinite(x) & (x >= 0) & (x <= hi))].ravel()[0]
+        ok = np.isfinite(x) & (x >= 0) & (x <= hi)
+        if not np.all(ok):
+            bad = x[~ok].ravel()[0]
             raise ValueError(
                 f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad:g}"
             )

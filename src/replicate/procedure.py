@@ -136,7 +136,6 @@ class Result:
     mass_loss: float
     reason: str
     valid: bool
-    tip_depth: float
     tip_recession: float
     t: np.ndarray
     z: np.ndarray
@@ -151,6 +150,11 @@ class Result:
     numerics: Numerics
     inputs: dict = field(repr=False)
     warnings: tuple = ()
+
+    @property
+    def tip_depth(self) -> float:
+        """``depth - tip_recession`` in m (see the class docstring)."""
+        return self.depth - self.tip_recession
 
     @property
     def duration(self) -> float:
@@ -318,11 +322,7 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
     vs = float(velocities(velocity, "velocity"))
-    return _crater_slope(projectile, forcing, vs, check.friction(friction))
-
-
-def _crater_slope(projectile, forcing, vs, friction):
-    j = intact_integrals(projectile, friction)[:3]
+    j = intact_integrals(projectile, friction)[:3]  # checks friction
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
     # D times each coefficient, then a crater of unit depth: the same equation
     coefficients = (depth * forcing.A * j[0], depth * forcing.B * j[1], depth * forcing.C * j[2])
@@ -381,43 +381,34 @@ def _batch(
     for name, flag in (("abrasion", abrasion), ("crater", crater)):
         if not isinstance(flag, bool):
             raise check.InputTypeError(f"{name} must be True or False, got {flag!r}")
-    model = Model(
-        abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0,
-        q,
-        forcing.A,
-        forcing.B,
-        forcing.C,
-        mu,
-        law=LAWS.index(check.choice("law", law, LAWS)),
-        sin_cap=false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0,
-        intact=intact_integrals(projectile, mu)
-        if law != "paper"
-        else Model._field_defaults["intact"],
-    )
+    k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
+    law_code = LAWS.index(check.choice("law", law, LAWS))
+    cap = false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0
+    intact = intact_integrals(projectile, mu) if law_code else Model._field_defaults["intact"]
+    model = Model(k, q, forcing.A, forcing.B, forcing.C, mu, law_code, cap, intact)
     method = scheme(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
     inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
     inputs.update(friction=mu, law=law, crater=crater, load=load, **method.settings)
     steps = [_time_step(method, model, projectile, forcing, numerics, float(vs)) for vs in v0]
     first_order = method.name == "paper" or method.settings.get("integrator") == "euler"
-    results = []
+    fixed = {"nose_initial": method.nose_initial, "scheme": method.name, "abrasion": abrasion}
+    fixed.update(numerics=numerics, inputs=inputs)
+    tolerance, results = MASS_ROUNDING * projectile.mass, []
     for vs, dt in zip(v0.tolist(), steps):
         if crater:
-            slope = _crater_slope(projectile, forcing, vs, mu)[0]
+            slope = crater_slope(projectile, forcing, vs, mu)[0]
             model = model._replace(
                 crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
             )
-        control = Control(
-            dt, numerics.t_max, numerics.max_steps, record, MASS_ROUNDING * projectile.mass
-        )
+        control = Control(dt, numerics.t_max, numerics.max_steps, record, tolerance)
         hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
-        recession = nose.front - method.nose_initial.front
         valid = bool(
             REASONS[reason] == "stopped"
             and nose.valid
             and np.isfinite(z[-1])
             and np.all(np.diff(v) <= 0.0)
-            and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
+            and np.all(np.diff(m) <= tolerance)
         )
         warnings = method.warnings(nose)
         if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
@@ -432,21 +423,16 @@ def _batch(
                 mass_loss=float(1.0 - m[-1] / projectile.mass),
                 reason=REASONS[reason],
                 valid=valid,
-                tip_depth=float(z[-1] - recession),
-                tip_recession=float(recession),
+                tip_recession=nose.front - method.nose_initial.front,
                 t=t,
                 z=z,
                 v=v,
                 a=a,
                 m=m,
                 nose=nose,
-                nose_initial=method.nose_initial,
-                scheme=method.name,
-                abrasion=abrasion,
                 steps=int(n),
-                numerics=numerics,
-                inputs=inputs,
                 warnings=warnings,
+                **fixed,
             )
         )
     return results

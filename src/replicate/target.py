@@ -38,11 +38,3 @@ class Target:
         object.__setattr__(self, "strength", strength)
         if self.mohs is not None:
             object.__setattr__(self, "mohs", check.finite("mohs", self.mohs, ge=1, le=10))
-
-    def require_mohs(self) -> float:
-        """Return the Mohs hardness, or raise ``ValueError`` if the target has none."""
-        if self.mohs is None:
-            raise ValueError(
-                "target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None"
-            )
-        return self.mohs

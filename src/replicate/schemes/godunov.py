@@ -135,13 +135,7 @@ def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
 
 
 def load_extrema(
-    v_max: float,
-    forcing: Forcing,
-    friction: float,
-    samples: int = 129,
-    resolution: int = 4096,
-    law: int = PAPER,
-    cap2: float = 1.0,
+    v_max, forcing: Forcing, friction, samples=129, resolution=4096, law=PAPER, cap2=1.0
 ):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
@@ -262,24 +256,19 @@ def run(body, model, control, v0):
         final = v + acc * dt <= 0.0
         if final:
             dt = v / -acc
+        v_rate, acc_rate, rate = v, acc, load  # forward Euler, or the midpoint's half step
         if body.midpoint:
-            v_half = v + 0.5 * dt * acc
             c = 0.5 * dt * k * velocity_power(v, q)
             for j in range(n):
                 f_half[j] = f[j] + c * load[j]
-            z_half = z + 0.5 * dt * v
-            acc_half, _ = _rates(body, model, v_half, z_half, f_half, pm, pp, load_half)
-            z += dt * v_half
-            v_new = v + dt * acc_half
-            c = dt * k * velocity_power(v_half, q)
-            for j in range(n):
-                f[j] += c * load_half[j]
-        else:
-            z += dt * v
-            v_new = v + dt * acc
-            c = dt * k * velocity_power(v, q)
-            for j in range(n):
-                f[j] += c * load[j]
+            v_rate = v + 0.5 * dt * acc
+            acc_rate = _rates(body, model, v_rate, z + 0.5 * dt * v, f_half, pm, pp, load_half)[0]
+            rate = load_half
+        z += dt * v_rate
+        v_new = v + dt * acc_rate
+        c = dt * k * velocity_power(v_rate, q)
+        for j in range(n):
+            f[j] += c * rate[j]
         v = 0.0 if (final or v_new < 0.0) else v_new
         t = min(t + dt, control.t_max)
         steps += 1
@@ -302,21 +291,11 @@ class Scheme(Base):
 
     def __init__(self, projectile: Projectile, nodes, forcing: Forcing, model, v_max, **options):
         super().__init__(projectile, nodes, forcing, model, v_max, **options)
-        grid = RadialGrid(projectile, nodes)
-        cap2 = model.sin_cap**2
-        table = load_extrema(v_max, forcing, model.mu, law=model.law, cap2=cap2)
-        self.r = grid.r
-        self.body = Grid(
-            grid.f0,
-            grid.weights,
-            grid.dr,
-            projectile.mass,
-            projectile.density,
-            projectile.length,
-            *table,
-            self.settings["cfl"],
-            self.settings["integrator"] == "midpoint",
-        )
+        grid, p = RadialGrid(projectile, nodes), projectile
+        table = load_extrema(v_max, forcing, model.mu, law=model.law, cap2=model.sin_cap**2)
+        midpoint = self.settings["integrator"] == "midpoint"
+        body = (grid.f0, grid.weights, grid.dr, p.mass, p.density, p.length, *table)
+        self.r, self.body = grid.r, Grid(*body, self.settings["cfl"], midpoint)
         self.nose_initial = Nose(grid.r.copy(), grid.f0.copy())
 
     def run(self, model, control, v0: float):

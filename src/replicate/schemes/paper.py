@@ -74,7 +74,7 @@ class Contour:
         self.h = np.linspace(0.0, projectile.nose_length, nodes + 1)
         self.r = projectile.nose_radius(self.h)
         self.r[-1] = projectile.radius
-        self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
+        self.shank_mass = projectile.mass - projectile.density * Nose(self.r, self.h).volume
 
 
 @njit(cache=True)
@@ -138,12 +138,6 @@ def remesh(r, h, arc, target):
     new_r, new_h = np.interp(target, arc, r), np.interp(target, arc, h)
     for j in range(1, n - 1):
         r[j], h[j] = new_r[j], new_h[j]
-
-
-def frustum_volume(r, h) -> float:
-    """Eq. (18) (fixed) without rho_p: the sum of frustum volumes between nodes, in m^3."""
-    r, h = np.asarray(r, float), np.asarray(h, float)
-    return volume_and_force(np.zeros(r.size), r, h, 0.0)[0]
 
 
 @njit(cache=True)
@@ -261,34 +255,27 @@ class Scheme(Base):
 
     def __init__(self, projectile: Projectile, nodes, forcing, model, v_max, **options):
         super().__init__(projectile, nodes, forcing, model, v_max, **options)
-        contour = Contour(projectile, nodes)
-        self.body = Nodes(
-            contour.r,
-            contour.h,
-            contour.shank_mass,
-            projectile.density,
-            projectile.length,
-            TIP_RULES.index(self.settings["tip"]),
-            JUNCTIONS.index(self.settings["junction"]),
-        )
+        contour, p = Contour(projectile, nodes), projectile
+        codes = TIP_RULES.index(self.settings["tip"]), JUNCTIONS.index(self.settings["junction"])
+        self.body = Nodes(contour.r, contour.h, contour.shank_mass, p.density, p.length, *codes)
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
         sin2 = np.sin(node_angles(contour.r, contour.h, self.body.tip)) ** 2
         n_star = np.sum((sin2[1:] + sin2[:-1]) * np.diff(contour.r**2)) / (2 * contour.r[-1] ** 2)
         self.nose_factor_error = n_star / projectile.nose_factor - 1.0
 
     def warnings(self, nose) -> tuple[str, ...]:
-        out = ()
+        out = []
         if abs(self.nose_factor_error) > RESOLUTION:
             error = f"{100 * self.nose_factor_error:+.2f} %"
-            out += (f"the intact contour's nose factor is {error} off the exact N*: raise nodes",)
+            out.append(f"the intact contour's nose factor is {error} off the exact N*: raise nodes")
         exposed = 1.0 - (nose.r[-1] / self.body.r0[-1]) ** 2
         if self.body.junction == PRINTED and exposed > EXPOSED_FACE:
-            message = (
-                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
+            out.append(
+                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm and "
+                f"the exposed {100 * exposed:.1f} % of the shank face carries no load (Eqs. "
+                "(19)-(20) sum over the contour only; 'loaded' loads it)"
             )
-            message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
-            out += (message + " (Eqs. (19)-(20) sum over the contour only; 'loaded' loads it)",)
-        return out
+        return tuple(out)
 
     def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
