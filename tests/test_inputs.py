@@ -2,6 +2,7 @@
 names the parameter, the value, the range and the likely slip; wrong types are TypeErrors."""
 
 import math
+import re
 
 import pytest
 
@@ -17,22 +18,25 @@ P, T, F = C3.projectile, C3.target, C3.forcing
     [
         (
             {"density": 2300.0, "strength": 63.0},
-            "strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa; did you mean 6.3e+07?",
+            "strength 63 Pa: values are in Pa, allowed 1e+06 to 1e+09 Pa; did you mean 63e6 (MPa)?",
         ),
-        ({"density": 2300.0, "strength": 5e5}, "strength 500000 Pa is outside"),
-        ({"density": 2300.0, "strength": 2e9}, "strength 2e+09 Pa is outside"),
+        ({"density": 2300.0, "strength": 5e5}, "strength 500000 Pa: values are in Pa, allowed"),
+        ({"density": 2300.0, "strength": 2e9}, "strength 2e+09 Pa: values are in Pa, allowed"),
         (
             {"density": 2.3, "strength": 63e6},
             (
-                "density 2.3 kg/m^3 is outside 500-30000 kg/m^3: "
-                "values are in kg/m^3; did you mean 2300?"
+                "density 2.3 kg/m^3: values are in kg/m^3, allowed 500 to 30000 kg/m^3; "
+                "did you mean 2.3e3 (g/cm^3)?"
             ),
         ),
-        ({"density": 40_000.0, "strength": 63e6}, "density 40000 kg/m^3 is outside"),
+        (
+            {"density": 40_000.0, "strength": 63e6},
+            "density 40000 kg/m^3: values are in kg/m^3, allowed",
+        ),
     ],
 )
 def test_target_unit_slips(kwargs, message):
-    with pytest.raises(ValueError, match=message.replace("+", r"\+").replace("^", r"\^")):
+    with pytest.raises(ValueError, match=re.escape(message)):
         rp.Target(**kwargs)
 
 
@@ -85,7 +89,9 @@ def test_friction_above_1_is_refused(call):
 
 
 def test_forcing_unit_slips_and_overflow():
-    with pytest.raises(ValueError, match="A 540 Pa is outside .* did you mean 5.4e\\+08"):
+    with pytest.raises(
+        ValueError, match=r"A 540 Pa: values are in Pa, .* did you mean 540e6 \(MPa\)"
+    ):
         rp.Forcing(A=540.0)
     with pytest.raises(ValueError, match="stress of .* Pa at 5000 m/s"):
         rp.Forcing(A=5e8, C=2.3e9)
@@ -207,7 +213,9 @@ def test_abrasion_velocity_refuses_nan_and_tension(sigma_n, theta, message):
 
 
 def test_forrestal_s_names_a_strength_in_mpa():
-    with pytest.raises(ValueError, match=r"^strength 63 Pa is outside .* did you mean 6.3e\+07\?$"):
+    with pytest.raises(
+        ValueError, match=r"^strength 63 Pa: values are in Pa, .* did you mean 63e6 \(MPa\)\?$"
+    ):
         rp.forrestal_s(63)
     assert rp.forrestal_s(63e6) == pytest.approx(82.6 * 63**-0.544)
 

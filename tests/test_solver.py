@@ -312,7 +312,7 @@ def test_wrong_types_are_type_errors():
 
 
 def test_other_bad_inputs():
-    with pytest.raises(ValueError, match="A 0 Pa is outside"):
+    with pytest.raises(ValueError, match="A 0 Pa: values are in Pa, allowed"):
         rp.Forcing(A=0.0)
     with pytest.raises(ValueError, match="C must be"):
         rp.Forcing(A=1e8, C=-1.0)

@@ -96,22 +96,32 @@ def instance(name: str, value, cls: type):
     return value
 
 
+#: The unit slips that a value in each SI unit most likely is, as (factor, unit): the hints of
+#: :func:`physical`.
+SLIPS = {
+    "Pa": ((1e6, "MPa"), (1e9, "GPa")),
+    "kg/m^3": ((1e3, "g/cm^3"),),
+    "m": ((1e-3, "mm"),),
+    "kg": ((1e-3, "g"),),
+}
 #: Largest velocity the package accepts, in m/s (beyond a few km/s penetration is hydrodynamic).
 V_MAX = 5000.0
 
 
-def physical(name: str, value, lo: float, hi: float, unit: str) -> float:
+def physical(name: str, value, lo: float, hi: float, unit: str, why: str = "") -> float:
     """Return ``value`` as a float if it lies in [lo, hi] ``unit``, else raise ``ValueError``
-    taking it for a unit slip: "strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa; did
-    you mean 6.3e+07?" (the hint where a power of 1000 brings it into range)."""
+    taking it for a unit slip: "strength 63 Pa: values are in Pa, allowed 1e+06 to 1e+09 Pa; did
+    you mean 63e6 (MPa)?", the first slip of :data:`SLIPS` that brings it into range; ``why``
+    (appended to the range) says where the range comes from."""
     x = finite(name, value, unit=unit)
     if lo <= x <= hi:
         return x
-    hint = next((x * f for f in (1e6, 1e3, 1e9, 1e-3, 1e-6, 1e-9) if lo <= x * f <= hi), None)
-    raise ValueError(
-        f"{name} {x:g} {unit} is outside {lo:g}-{hi:g} {unit}: values are in {unit}"
-        + (f"; did you mean {hint:g}?" if hint is not None else "")
-    )
+    message = f"{name} {x:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}{why}"
+    for factor, label in SLIPS.get(unit, ()):
+        if lo <= x * factor <= hi:
+            message += f"; did you mean {x:g}e{round(math.log10(factor))} ({label})?"
+            break
+    raise ValueError(message)
 
 
 def friction(value) -> float:

@@ -25,17 +25,12 @@ def rigid_depth(projectile: Projectile, forcing: Forcing, velocity):
     """Exact depth in m of the rigid projectile under sigma_n = A + C Vn^2 (``forcing.B`` = 0),
     no friction, striking ``velocity`` in m/s: m dV/dt = -pi a^2 (A + N C V^2) integrates to
     P = m / (2 pi a^2 C N) ln(1 + N C Vs^2 / A), the limit of ``simulate(abrasion=False)``."""
-    check.instance("projectile", projectile, Projectile)
-    check.instance("forcing", forcing, Forcing)
+    v, m, area, n = _rigid(projectile, forcing, velocity)
     if forcing.B != 0:
         raise ValueError(f"forcing.B must be 0 for the closed form, got {forcing.B:g}")
-    v = velocities(velocity)
-    m, a, n = projectile.mass, projectile.radius, projectile.nose_factor
     if forcing.C == 0:
-        return _scalar(m * v**2 / (2 * np.pi * a**2 * forcing.A))
-    return _scalar(
-        m / (2 * np.pi * a**2 * forcing.C * n) * np.log1p(n * forcing.C * v**2 / forcing.A)
-    )
+        return _scalar(m * v**2 / (2 * area * forcing.A))
+    return _scalar(m / (2 * area * forcing.C * n) * np.log1p(n * forcing.C * v**2 / forcing.A))
 
 
 def rigid_duration(projectile: Projectile, forcing: Forcing, velocity):
@@ -43,15 +38,19 @@ def rigid_duration(projectile: Projectile, forcing: Forcing, velocity):
     friction: t = m / (pi a^2 sqrt(A N C)) arctan(Vs sqrt(N C / A)). B and friction only add
     resistance, so this bounds the rigid penetration time (the procedure's step scales with it).
     """
-    check.instance("projectile", projectile, Projectile)
-    check.instance("forcing", forcing, Forcing)
-    v = velocities(velocity)
-    m, a, n = projectile.mass, projectile.radius, projectile.nose_factor
-    area = np.pi * a**2
+    v, m, area, n = _rigid(projectile, forcing, velocity)
     if forcing.C == 0:
         return _scalar(m * v / (area * forcing.A))
     nc = n * forcing.C
     return _scalar(m / (area * np.sqrt(forcing.A * nc)) * np.arctan(v * np.sqrt(nc / forcing.A)))
+
+
+def _rigid(projectile, forcing, velocity):
+    """The checked velocities (m/s) and m (kg), pi a^2 (m^2), N* of the rigid closed forms."""
+    check.instance("projectile", projectile, Projectile)
+    check.instance("forcing", forcing, Forcing)
+    v, a = velocities(velocity), projectile.radius
+    return v, projectile.mass, np.pi * a**2, projectile.nose_factor
 
 
 def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):

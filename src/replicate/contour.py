@@ -72,6 +72,11 @@ class Nose:
         return not folded(self.r, self.h, float(self.r[-1]))
 
     @property
+    def on_axis(self) -> np.ndarray:
+        """Per point: True where r = 0 behind the first point (the paper scheme's needle)."""
+        return np.r_[False, self.r[1:] == 0.0]
+
+    @property
     def needle_length(self) -> float:
         """Length in m of the zero-radius needle in front of :attr:`front` (0 if there is none)."""
         return float(self.front - self.h[0])

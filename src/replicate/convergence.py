@@ -83,15 +83,7 @@ def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7)
     return Extrapolation(richardson(f[-2], f[-1], ratio, p), p, "asymptotic")
 
 
-def refined_numerics(
-    parameter: str,
-    level: int,
-    *,
-    scheme: str = "godunov",
-    ratio: float = 2.0,
-    base: Numerics | None = None,
-    options: dict | None = None,
-) -> tuple[Numerics, dict]:
+def refined_numerics(parameter, level, *, scheme="godunov", ratio=2.0, base=None, options=None):
     """``(numerics, options)`` of refinement ``level`` (0: ``base``, ``options``) for
     ``sweep(..., numerics=numerics, **options)``: "dt" divides the time step (and a ``cfl``
     option) by ``ratio**level``, "nodes" multiplies the cells by it."""
@@ -106,11 +98,8 @@ def refined_numerics(
     if "cfl" in method.options:
         options["cfl"] = options.get("cfl", method.options["cfl"].default) / factor
     dt = method.default_dt if base.dt is None else base.dt
-    return replace(
-        base,
-        dt=dt / factor,
-        max_steps=min(max(base.max_steps, int(base.max_steps * factor)), 2**62),
-    ), options
+    max_steps = min(max(base.max_steps, int(base.max_steps * factor)), 2**62)
+    return replace(base, dt=dt / factor, max_steps=max_steps), options
 
 
 def converged(values: Sequence[float], valid: Sequence[bool], rtol: float = 1e-3) -> bool:

@@ -70,7 +70,7 @@ def intact_force(forcing: Forcing, integrals: tuple[float, ...], velocity: float
 def forrestal_s(strength: float) -> float:
     """Forrestal's empirical constant S = 82.6 (f_c / 1 MPa)^-0.544 (dimensionless), ref. [5], of
     the strength f_c in Pa (within :data:`replicate.target.STRENGTH_RANGE`)."""
-    fc = check.physical("strength", strength, *STRENGTH_RANGE, unit="Pa")
+    fc = check.physical("strength", strength, *STRENGTH_RANGE, "Pa")
     return 82.6 * (fc / 1e6) ** -0.544
 
 
@@ -87,7 +87,7 @@ class Forcing:
     C: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "A", check.physical("A", self.A, *A_RANGE, unit="Pa"))
+        object.__setattr__(self, "A", check.physical("A", self.A, *A_RANGE, "Pa"))
         object.__setattr__(self, "B", check.finite("B", self.B, ge=0, unit="Pa s/m"))
         object.__setattr__(self, "C", check.finite("C", self.C, ge=0, unit="kg/m^3"))
         top = self.A + self.B * check.V_MAX + self.C * check.V_MAX**2

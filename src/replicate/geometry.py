@@ -28,18 +28,6 @@ SOLID_MASS_MAX = 100.0
 CRH_MAX = 100.0
 
 
-def _in_range(name: str, value: float, lo: float, hi: float, unit: str, scales, why="") -> float:
-    """Refuse ``value`` outside [lo, hi], suggesting the scale (of ``scales``) that brings it in."""
-    if lo <= value <= hi:
-        return value
-    message = f"{name} {value:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}{why}"
-    for factor, label in scales:
-        if lo <= value * factor <= hi:
-            message += f"; did you mean {value:g}e{round(np.log10(factor))} ({label})?"
-            break
-    raise ValueError(message)
-
-
 @dataclass(frozen=True)
 class Projectile:
     """A rigid ogive-nose projectile; only its nose abrades.
@@ -74,11 +62,9 @@ class Projectile:
         object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5, le=CRH_MAX))
         tip = check.finite("tip_radius", self.tip_radius, ge=0, unit="m")
         object.__setattr__(self, "tip_radius", tip)
-        _in_range("diameter", self.diameter, 0.0, DIAMETER_MAX, "m", ((1e-3, "mm"),))
-        _in_range("density", self.density, *DENSITY_RANGE, "kg/m^3", ((1e3, "g/cm^3"),))
-        _in_range(
-            "yield_strength", self.yield_strength, *YIELD_RANGE, "Pa", ((1e6, "MPa"), (1e9, "GPa"))
-        )
+        check.physical("diameter", self.diameter, 0.0, DIAMETER_MAX, "m")
+        check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
+        check.physical("yield_strength", self.yield_strength, *YIELD_RANGE, "Pa")
         if tip >= self.radius:
             raise ValueError(
                 f"tip_radius must be >= 0 m and below the shank radius {self.radius:g} m, "
@@ -90,7 +76,7 @@ class Projectile:
                 f"got {tip:g}"
             )
         why = f" ({CALIBERS_MAX:g} diameters)"
-        _in_range("length", self.length, 0, CALIBERS_MAX * self.diameter, "m", ((1e-3, "mm"),), why)
+        check.physical("length", self.length, 0, CALIBERS_MAX * self.diameter, "m", why)
         if self.nose_length > self.length:
             raise ValueError(
                 f"length must be at least the nose length {self.nose_length:.6g} m "
@@ -99,7 +85,7 @@ class Projectile:
         shank = np.pi * self.radius**2 * (self.length - self.nose_length)
         solid = SOLID_MASS_MAX * self.density * (self.nose_volume + shank)
         why = f" ({SOLID_MASS_MAX:g} times the solid body of this shape and density)"
-        _in_range("mass", self.mass, 0.0, solid, "kg", ((1e-3, "g"),), why)
+        check.physical("mass", self.mass, 0.0, solid, "kg", why)
         if not self.density * self.nose_volume < self.mass:
             raise ValueError(
                 "mass must exceed the mass of the solid nose, "

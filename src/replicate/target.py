@@ -32,8 +32,8 @@ class Target:
     mohs: float | None = None
 
     def __post_init__(self):
-        density = check.physical("density", self.density, *DENSITY_RANGE, unit="kg/m^3")
-        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, unit="Pa")
+        density = check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
+        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, "Pa")
         object.__setattr__(self, "density", density)
         object.__setattr__(self, "strength", strength)
         if self.mohs is not None:
