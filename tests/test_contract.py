@@ -98,7 +98,9 @@ def test_a_sweep_of_too_many_runs_is_refused_before_running():
 
 
 def test_max_steps_beyond_int64_is_refused():
-    with pytest.raises(ValueError, match=r"max_steps must be below 2\*\*63"):
+    with pytest.raises(
+        ValueError, match=r"max_steps must be an integer >= 1 and <= 9,223,372,036,854,775,807, got"
+    ):
         rp.Numerics(max_steps=2**63)
     rp.Numerics(max_steps=2**63 - 1)
 

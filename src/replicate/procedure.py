@@ -77,9 +77,8 @@ class Numerics:
                 f"(about {(self.nodes / 128) ** 2:.3g} times the default run)"
             )
         object.__setattr__(self, "t_max", check.finite("t_max", self.t_max, gt=0, unit="s"))
-        object.__setattr__(self, "max_steps", check.integer("max_steps", self.max_steps, ge=1))
-        if self.max_steps >= 2**63:
-            raise ValueError(f"max_steps must be below 2**63, got {self.max_steps}")
+        steps = check.integer("max_steps", self.max_steps, ge=1, le=2**63 - 1)  # an int64
+        object.__setattr__(self, "max_steps", steps)
 
 
 @dataclass(frozen=True)
@@ -308,9 +307,6 @@ def sweep(
     return pd.DataFrame([r.summary() for r in _batch(False, **bound.arguments)])
 
 
-# --------------------------------------------------------------------------------------------
-
-
 def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, friction: float = 0.0):
     """Forrestal's crater: the slope c in N/m of its force F = c z and the velocity V1 in m/s at 4a.
 
@@ -333,11 +329,9 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
 def false_nose_sin(projectile: Projectile) -> float:
     """The bound on sin(theta) of ``load="false-nose"``: l / s of the sharp ogive (dimensionless).
 
-    A blunt nose pushes a false nose of comminuted target ahead of it; the bound assumes it is no
-    blunter than the intact ogive at its point, so Eq. (17) is evaluated at no larger Vn than
-    V sin(theta_0), theta_0 = arcsin(l / s) (33.6 degrees at CRH 3): no element of a worn nose
-    is loaded more than the most loaded point of the intact one. An assumption, not a measured
-    value; 1 (no bound) for CRH 0.5.
+    A blunt nose pushes a false nose of comminuted target ahead of it, assumed no blunter than the
+    intact ogive at its point: Eq. (17) at Vn <= V sin(theta_0), theta_0 = arcsin(l / s) (33.6
+    degrees at CRH 3). An assumption, not a measured value; 1 (no bound) for CRH 0.5.
     """
     return float(projectile.sharp_nose_length / projectile.ogive_radius)
 

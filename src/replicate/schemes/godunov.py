@@ -134,9 +134,7 @@ def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
     return godunov_flux(pm, pp, v, A, B, C, mu, PAPER, 1.0, s_max, s_min)
 
 
-def load_extrema(
-    v_max, forcing: Forcing, friction, samples=129, resolution=4096, law=PAPER, cap2=1.0
-):
+def load_extrema(v_max, forcing, friction, samples=129, resolution=4096, law=PAPER, cap2=1.0):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
     For 0 <= V <= v_max (m/s), g of :func:`wear_load`, found on ``resolution`` angles arctan(s)
