@@ -16,15 +16,7 @@ class InputTypeError(TypeError, ValueError):
     input errors as ``ValueError`` (the command line) catches it too."""
 
 
-def finite(
-    name: str,
-    value,
-    *,
-    gt: float | None = None,
-    ge: float | None = None,
-    le: float | None = None,
-    unit: str = "",
-) -> float:
+def finite(name: str, value, *, gt=None, ge=None, le=None, unit: str = "") -> float:
     """Return ``value`` as a float, or raise naming the parameter ``name``, the value and the
     allowed range: bounds ``gt`` (strict), ``ge``, ``le``, in ``unit`` (for the message)."""
     bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
@@ -32,13 +24,8 @@ def finite(
     if isinstance(value, bool) or not isinstance(value, Real):
         raise InputTypeError(f"{name} must be {allowed}, got {value!r}")
     x = float(value)
-    ok = (
-        math.isfinite(x)
-        and (gt is None or x > gt)
-        and (ge is None or x >= ge)
-        and (le is None or x <= le)
-    )
-    if not ok:
+    inside = (gt is None or x > gt) and (ge is None or x >= ge) and (le is None or x <= le)
+    if not (math.isfinite(x) and inside):
         raise ValueError(f"{name} must be {allowed}, got {x:g}")
     return x
 

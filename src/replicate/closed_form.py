@@ -82,13 +82,8 @@ def _rigid_inputs(
     else:
         if not (mass is None and diameter is None and crh is None):
             raise ValueError("give the projectile either as a Projectile or as mass, diameter, crh")
-        check.instance("projectile", projectile, Projectile)
-        m, d, n, length = (
-            projectile.mass,
-            projectile.diameter,
-            projectile.nose_factor,
-            projectile.nose_length,
-        )
+        p = check.instance("projectile", projectile, Projectile)
+        m, d, n, length = p.mass, p.diameter, p.nose_factor, p.nose_length
     if forcing is None:
         if target is None:
             target = Target(density=density, strength=strength)

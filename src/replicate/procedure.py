@@ -388,12 +388,11 @@ def _batch(
     fixed = {"nose_initial": method.nose_initial, "scheme": method.name, "abrasion": abrasion}
     fixed.update(numerics=numerics, inputs=inputs)
     tolerance, results = MASS_ROUNDING * projectile.mass, []
+    crater_depth = CRATER_RADII * projectile.radius
     for vs, dt in zip(v0.tolist(), steps):
         if crater:
             slope = crater_slope(projectile, forcing, vs, mu)[0]
-            model = model._replace(
-                crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
-            )
+            model = model._replace(crater_depth=crater_depth, crater_slope=slope)
         control = Control(dt, numerics.t_max, numerics.max_steps, record, tolerance)
         hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()

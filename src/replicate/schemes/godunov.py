@@ -28,14 +28,7 @@ from ..abrasion import PAPER, SLIDING, sliding_ratio, velocity_power, wear_speed
 from ..contour import Nose
 from ..forcing import Forcing, normal_stress
 from ..geometry import Projectile
-from ..stepping import (
-    RUNNING,
-    add_row,
-    crater_factor,
-    crater_step,
-    new_history,
-    stop_reason,
-)
+from ..stepping import RUNNING, add_row, crater_factor, crater_step, new_history, stop_reason
 from .base import Range
 from .base import Scheme as Base
 
