@@ -26,22 +26,12 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 from numba import njit
 
+from .. import stepping
 from ..abrasion import PAPER, sliding_ratio, velocity_power, wear_speed
 from ..contour import Nose, folded, volume_and_force
 from ..forcing import normal_stress
 from ..geometry import Projectile
-from ..stepping import (
-    COLLAPSED_MOVING,
-    FOLDED,
-    MASS_GAIN,
-    RUNNING,
-    THRUST,
-    add_row,
-    crater_factor,
-    crater_step,
-    new_history,
-    stop_reason,
-)
+from ..stepping import RUNNING, add_row, crater_factor, crater_step, new_history, stop_reason
 from .base import Scheme as Base
 
 #: Tip rules (``tip``), indexed by the kernel's codes :data:`MIRROR`, :data:`ONE_SIDED`,
@@ -153,13 +143,13 @@ def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
     above ``mass_tolerance`` kg, or every node but the junction within :data:`COLLAPSED` of the
     axis while moving. ``radius`` is the shank radius a in m."""
     if folded(r, h, min(r[-1], radius)):
-        return FOLDED
+        return stepping.FOLDED
     if v > 0.0 and force <= 0.0:
-        return THRUST
+        return stepping.THRUST
     if mass > mass_before + mass_tolerance:
-        return MASS_GAIN
+        return stepping.MASS_GAIN
     if v > 0.0 and r[:-1].max() < COLLAPSED * radius:
-        return COLLAPSED_MOVING
+        return stepping.COLLAPSED_MOVING
     return RUNNING
 
 
