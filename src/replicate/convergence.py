@@ -2,9 +2,8 @@
 
 A study refines one numerical parameter of :class:`replicate.Numerics` (the time step, with the
 default scheme's ``cfl`` divided alike, or the number of cells) by a ratio r per level, the other
-at its default, and estimates from the three finest levels the observed order
-p = ln((f1 - f2) / (f2 - f3)) / ln r and the extrapolated f* = f3 + (f3 - f2) / (r^p - 1); the
-error of the default numerics (level 0) is |f0 - f*| / |f*|. SI units; mass loss a fraction.
+at its default, and extrapolates from the three finest levels (:func:`extrapolate`); the error
+of the default numerics (level 0) is |f0 - f*| / |f*|. SI units; mass loss a fraction.
 """
 
 from __future__ import annotations

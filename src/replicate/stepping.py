@@ -73,10 +73,8 @@ def new_history(record, t, z, v, deceleration, mass):
 
 @njit(cache=True)
 def add_row(hist, rows, record, t, z, v, deceleration, mass):
-    """Append a row (growing the array as needed); with ``record`` False keep only the latest.
-
-    Returns the (possibly new) array and the number of rows in use.
-    """
+    """Append a row (growing the array as needed; with ``record`` False keep only the latest):
+    returns the (possibly new) array and the number of rows in use."""
     if record and rows == hist.shape[0]:
         grown = np.empty((2 * rows, 5))
         grown[:rows] = hist

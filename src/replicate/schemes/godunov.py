@@ -43,13 +43,10 @@ class RadialGrid:
 
     def __init__(self, projectile: Projectile, nodes: int):
         a = projectile.radius
-        self.r = np.linspace(0.0, a, nodes + 1)
-        self.dr = a / nodes
-        rk, dr = self.r[:-1], self.dr
-        w = np.zeros(nodes + 1)
-        w[:-1] += 2 * np.pi * (rk * dr / 2 + dr**2 / 6)
-        w[1:] += 2 * np.pi * (rk * dr / 2 + dr**2 / 3)
-        self.weights = w
+        self.r, dr = np.linspace(0.0, a, nodes + 1), a / nodes
+        rk, self.dr, self.weights = self.r[:-1], dr, np.zeros(nodes + 1)
+        self.weights[:-1] += 2 * np.pi * (rk * dr / 2 + dr**2 / 6)
+        self.weights[1:] += 2 * np.pi * (rk * dr / 2 + dr**2 / 3)
         self.f0 = projectile.nose_height(self.r)
 
 
