@@ -296,7 +296,10 @@ def test_bad_simulate_arguments(kwargs, words):
         ({"nodes": 2}, "nodes"),
         ({"nodes": 10.5}, "nodes"),
         ({"nodes": 10**12}, "nodes must be at most 4096"),
-        ({"max_steps": 2**63}, "max_steps must be an integer >= 1 and <= 9,223,372,036,854,775,807"),
+        (
+            {"max_steps": 2**63},
+            "max_steps must be an integer >= 1 and <= 9,223,372,036,854,775,807",
+        ),
     ],
 )
 def test_bad_numerics(kwargs, words):
