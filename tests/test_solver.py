@@ -296,7 +296,10 @@ def test_bad_simulate_arguments(kwargs, words):
         ({"nodes": 2}, "nodes"),
         ({"nodes": 10.5}, "nodes"),
         ({"nodes": 10**12}, "nodes must be at most 4096"),
-        ({"max_steps": 2**63}, "max_steps must be below 2\\*\\*63"),
+        (
+            {"max_steps": 2**63},
+            "max_steps must be an integer >= 1 and <= 9,223,372,036,854,775,807",
+        ),
     ],
 )
 def test_bad_numerics(kwargs, words):
@@ -312,7 +315,7 @@ def test_wrong_types_are_type_errors():
 
 
 def test_other_bad_inputs():
-    with pytest.raises(ValueError, match="A 0 Pa is outside"):
+    with pytest.raises(ValueError, match="A 0 Pa: values are in Pa, allowed"):
         rp.Forcing(A=0.0)
     with pytest.raises(ValueError, match="C must be"):
         rp.Forcing(A=1e8, C=-1.0)

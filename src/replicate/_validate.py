@@ -16,33 +16,16 @@ class InputTypeError(TypeError, ValueError):
     input errors as ``ValueError`` (the command line) catches it too."""
 
 
-def finite(
-    name: str,
-    value,
-    *,
-    gt: float | None = None,
-    ge: float | None = None,
-    le: float | None = None,
-    unit: str = "",
-) -> float:
+def finite(name: str, value, *, gt=None, ge=None, le=None, unit: str = "") -> float:
     """Return ``value`` as a float, or raise naming the parameter ``name``, the value and the
     allowed range: bounds ``gt`` (strict), ``ge``, ``le``, in ``unit`` (for the message)."""
     bounds = [f"{op} {b:g}" for op, b in ((">", gt), (">=", ge), ("<=", le)) if b is not None]
-    allowed = (
-        "a finite number"
-        + (" " + " and ".join(bounds) if bounds else "")
-        + (f" {unit}" if unit else "")
-    )
+    allowed = " ".join(x for x in ("a finite number", " and ".join(bounds), unit) if x)
     if isinstance(value, bool) or not isinstance(value, Real):
         raise InputTypeError(f"{name} must be {allowed}, got {value!r}")
     x = float(value)
-    ok = (
-        math.isfinite(x)
-        and (gt is None or x > gt)
-        and (ge is None or x >= ge)
-        and (le is None or x <= le)
-    )
-    if not ok:
+    inside = (gt is None or x > gt) and (ge is None or x >= ge) and (le is None or x <= le)
+    if not (math.isfinite(x) and inside):
         raise ValueError(f"{name} must be {allowed}, got {x:g}")
     return x
 
@@ -83,12 +66,11 @@ def integer(name: str, value, *, ge: int, le: int | None = None) -> int:
 def choice(name: str, value, allowed: tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``allowed``: :class:`InputTypeError` if it is no string,
     ``ValueError`` listing them if it is another one."""
+    listed = ", ".join(map(repr, allowed))
     if not isinstance(value, str):
-        raise InputTypeError(
-            f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r:.60}"
-        )
+        raise InputTypeError(f"{name} must be one of {listed}, got {value!r:.60}")
     if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+        raise ValueError(f"{name} must be one of {listed}, got {value!r}")
     return value
 
 
@@ -101,22 +83,32 @@ def instance(name: str, value, cls: type):
     return value
 
 
+#: The unit slips that a value in each SI unit most likely is, as (factor, unit): the hints of
+#: :func:`physical`.
+SLIPS = {
+    "Pa": ((1e6, "MPa"), (1e9, "GPa")),
+    "kg/m^3": ((1e3, "g/cm^3"),),
+    "m": ((1e-3, "mm"),),
+    "kg": ((1e-3, "g"),),
+}
 #: Largest velocity the package accepts, in m/s (beyond a few km/s penetration is hydrodynamic).
 V_MAX = 5000.0
 
 
-def physical(name: str, value, lo: float, hi: float, unit: str) -> float:
+def physical(name: str, value, lo: float, hi: float, unit: str, why: str = "") -> float:
     """Return ``value`` as a float if it lies in [lo, hi] ``unit``, else raise ``ValueError``
-    taking it for a unit slip: "strength 63 Pa is outside 1e+06-1e+09 Pa: values are in Pa; did
-    you mean 6.3e+07?" (the hint where a power of 1000 brings it into range)."""
+    taking it for a unit slip: "strength 63 Pa: values are in Pa, allowed 1e+06 to 1e+09 Pa; did
+    you mean 63e6 (MPa)?", the first slip of :data:`SLIPS` that brings it into range; ``why``
+    (appended to the range) says where the range comes from."""
     x = finite(name, value, unit=unit)
     if lo <= x <= hi:
         return x
-    hint = next((x * f for f in (1e6, 1e3, 1e9, 1e-3, 1e-6, 1e-9) if lo <= x * f <= hi), None)
-    raise ValueError(
-        f"{name} {x:g} {unit} is outside {lo:g}-{hi:g} {unit}: values are in {unit}"
-        + (f"; did you mean {hint:g}?" if hint is not None else "")
-    )
+    message = f"{name} {x:g} {unit}: values are in {unit}, allowed {lo:g} to {hi:g} {unit}{why}"
+    for factor, label in SLIPS.get(unit, ()):
+        if lo <= x * factor <= hi:
+            message += f"; did you mean {x:g}e{round(math.log10(factor))} ({label})?"
+            break
+    raise ValueError(message)
 
 
 def friction(value) -> float:

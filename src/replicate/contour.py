@@ -77,16 +77,6 @@ class Nose:
         return np.r_[False, self.r[1:] == 0.0]
 
     @property
-    def backward(self) -> np.ndarray:
-        """Per point: True where r decreases into this point (the contour turns back to the axis)."""
-        return np.r_[False, np.diff(self.r) < 0.0]
-
-    @property
-    def folds(self) -> np.ndarray:
-        """Per point: True where h decreases into this point (the contour folds over itself)."""
-        return np.r_[False, np.diff(self.h) < 0.0]
-
-    @property
     def needle_length(self) -> float:
         """Length in m of the zero-radius needle in front of :attr:`front` (0 if there is none)."""
         return float(self.front - self.h[0])

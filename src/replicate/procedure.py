@@ -77,9 +77,8 @@ class Numerics:
                 f"(about {(self.nodes / 128) ** 2:.3g} times the default run)"
             )
         object.__setattr__(self, "t_max", check.finite("t_max", self.t_max, gt=0, unit="s"))
-        object.__setattr__(self, "max_steps", check.integer("max_steps", self.max_steps, ge=1))
-        if self.max_steps >= 2**63:
-            raise ValueError(f"max_steps must be below 2**63, got {self.max_steps}")
+        steps = check.integer("max_steps", self.max_steps, ge=1, le=2**63 - 1)  # an int64
+        object.__setattr__(self, "max_steps", steps)
 
 
 @dataclass(frozen=True)
@@ -136,7 +135,6 @@ class Result:
     mass_loss: float
     reason: str
     valid: bool
-    tip_depth: float
     tip_recession: float
     t: np.ndarray
     z: np.ndarray
@@ -151,6 +149,11 @@ class Result:
     numerics: Numerics
     inputs: dict = field(repr=False)
     warnings: tuple = ()
+
+    @property
+    def tip_depth(self) -> float:
+        """``depth - tip_recession`` in m (see the class docstring)."""
+        return self.depth - self.tip_recession
 
     @property
     def duration(self) -> float:
@@ -304,9 +307,6 @@ def sweep(
     return pd.DataFrame([r.summary() for r in _batch(False, **bound.arguments)])
 
 
-# --------------------------------------------------------------------------------------------
-
-
 def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, friction: float = 0.0):
     """Forrestal's crater: the slope c in N/m of its force F = c z and the velocity V1 in m/s at 4a.
 
@@ -318,11 +318,7 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     check.instance("projectile", projectile, Projectile)
     check.instance("forcing", forcing, Forcing)
     vs = float(velocities(velocity, "velocity"))
-    return _crater_slope(projectile, forcing, vs, check.friction(friction))
-
-
-def _crater_slope(projectile, forcing, vs, friction):
-    j = intact_integrals(projectile, friction)[:3]
+    j = intact_integrals(projectile, friction)[:3]  # checks friction
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
     # D times each coefficient, then a crater of unit depth: the same equation
     coefficients = (depth * forcing.A * j[0], depth * forcing.B * j[1], depth * forcing.C * j[2])
@@ -333,11 +329,9 @@ def _crater_slope(projectile, forcing, vs, friction):
 def false_nose_sin(projectile: Projectile) -> float:
     """The bound on sin(theta) of ``load="false-nose"``: l / s of the sharp ogive (dimensionless).
 
-    A blunt nose pushes a false nose of comminuted target ahead of it; the bound assumes it is no
-    blunter than the intact ogive at its point, so Eq. (17) is evaluated at no larger Vn than
-    V sin(theta_0), theta_0 = arcsin(l / s) (33.6 degrees at CRH 3): no element of a worn nose
-    is loaded more than the most loaded point of the intact one. An assumption, not a measured
-    value; 1 (no bound) for CRH 0.5.
+    A blunt nose pushes a false nose of comminuted target ahead of it, assumed no blunter than the
+    intact ogive at its point: Eq. (17) at Vn <= V sin(theta_0), theta_0 = arcsin(l / s) (33.6
+    degrees at CRH 3). An assumption, not a measured value; 1 (no bound) for CRH 0.5.
     """
     return float(projectile.sharp_nose_length / projectile.ogive_radius)
 
@@ -381,43 +375,33 @@ def _batch(
     for name, flag in (("abrasion", abrasion), ("crater", crater)):
         if not isinstance(flag, bool):
             raise check.InputTypeError(f"{name} must be True or False, got {flag!r}")
-    model = Model(
-        abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0,
-        q,
-        forcing.A,
-        forcing.B,
-        forcing.C,
-        mu,
-        law=LAWS.index(check.choice("law", law, LAWS)),
-        sin_cap=false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0,
-        intact=intact_integrals(projectile, mu)
-        if law != "paper"
-        else Model._field_defaults["intact"],
-    )
+    k = abrasion_coefficient(projectile, target, p=p, q=q) if abrasion else 0.0
+    law_code = LAWS.index(check.choice("law", law, LAWS))
+    cap = false_nose_sin(projectile) if check.choice("load", load, LOADS) != "paper" else 1.0
+    intact = intact_integrals(projectile, mu) if law_code else Model._field_defaults["intact"]
+    model = Model(k, q, forcing.A, forcing.B, forcing.C, mu, law_code, cap, intact)
     method = scheme(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
     inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
     inputs.update(friction=mu, law=law, crater=crater, load=load, **method.settings)
     steps = [_time_step(method, model, projectile, forcing, numerics, float(vs)) for vs in v0]
     first_order = method.name == "paper" or method.settings.get("integrator") == "euler"
-    results = []
+    fixed = {"nose_initial": method.nose_initial, "scheme": method.name, "abrasion": abrasion}
+    fixed.update(numerics=numerics, inputs=inputs)
+    tolerance, results = MASS_ROUNDING * projectile.mass, []
+    crater_depth = CRATER_RADII * projectile.radius
     for vs, dt in zip(v0.tolist(), steps):
         if crater:
-            slope = _crater_slope(projectile, forcing, vs, mu)[0]
-            model = model._replace(
-                crater_depth=CRATER_RADII * projectile.radius, crater_slope=slope
-            )
-        control = Control(
-            dt, numerics.t_max, numerics.max_steps, record, MASS_ROUNDING * projectile.mass
-        )
+            slope = crater_slope(projectile, forcing, vs, mu)[0]
+            model = model._replace(crater_depth=crater_depth, crater_slope=slope)
+        control = Control(dt, numerics.t_max, numerics.max_steps, record, tolerance)
         hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
-        recession = nose.front - method.nose_initial.front
         valid = bool(
             REASONS[reason] == "stopped"
             and nose.valid
             and np.isfinite(z[-1])
             and np.all(np.diff(v) <= 0.0)
-            and np.all(np.diff(m) <= MASS_ROUNDING * projectile.mass)
+            and np.all(np.diff(m) <= tolerance)
         )
         warnings = method.warnings(nose)
         if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
@@ -432,21 +416,16 @@ def _batch(
                 mass_loss=float(1.0 - m[-1] / projectile.mass),
                 reason=REASONS[reason],
                 valid=valid,
-                tip_depth=float(z[-1] - recession),
-                tip_recession=float(recession),
+                tip_recession=nose.front - method.nose_initial.front,
                 t=t,
                 z=z,
                 v=v,
                 a=a,
                 m=m,
                 nose=nose,
-                nose_initial=method.nose_initial,
-                scheme=method.name,
-                abrasion=abrasion,
                 steps=int(n),
-                numerics=numerics,
-                inputs=inputs,
                 warnings=warnings,
+                **fixed,
             )
         )
     return results

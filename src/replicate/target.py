@@ -32,17 +32,9 @@ class Target:
     mohs: float | None = None
 
     def __post_init__(self):
-        density = check.physical("density", self.density, *DENSITY_RANGE, unit="kg/m^3")
-        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, unit="Pa")
+        density = check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
+        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, "Pa")
         object.__setattr__(self, "density", density)
         object.__setattr__(self, "strength", strength)
         if self.mohs is not None:
             object.__setattr__(self, "mohs", check.finite("mohs", self.mohs, ge=1, le=10))
-
-    def require_mohs(self) -> float:
-        """Return the Mohs hardness, or raise ``ValueError`` if the target has none."""
-        if self.mohs is None:
-            raise ValueError(
-                "target.mohs must be a number from 1 to 10 for the abrasion law (Eq. (2)), got None"
-            )
-        return self.mohs

@@ -26,22 +26,12 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 from numba import njit
 
+from .. import stepping
 from ..abrasion import PAPER, sliding_ratio, velocity_power, wear_speed
 from ..contour import Nose, folded, volume_and_force
 from ..forcing import normal_stress
 from ..geometry import Projectile
-from ..stepping import (
-    COLLAPSED_MOVING,
-    FOLDED,
-    MASS_GAIN,
-    RUNNING,
-    THRUST,
-    add_row,
-    crater_factor,
-    crater_step,
-    new_history,
-    stop_reason,
-)
+from ..stepping import RUNNING, add_row, crater_factor, crater_step, new_history, stop_reason
 from .base import Scheme as Base
 
 #: Tip rules (``tip``), indexed by the kernel's codes :data:`MIRROR`, :data:`ONE_SIDED`,
@@ -153,13 +143,13 @@ def breakdown(r, h, radius, v, force, mass, mass_before, mass_tolerance):
     above ``mass_tolerance`` kg, or every node but the junction within :data:`COLLAPSED` of the
     axis while moving. ``radius`` is the shank radius a in m."""
     if folded(r, h, min(r[-1], radius)):
-        return FOLDED
+        return stepping.FOLDED
     if v > 0.0 and force <= 0.0:
-        return THRUST
+        return stepping.THRUST
     if mass > mass_before + mass_tolerance:
-        return MASS_GAIN
+        return stepping.MASS_GAIN
     if v > 0.0 and r[:-1].max() < COLLAPSED * radius:
-        return COLLAPSED_MOVING
+        return stepping.COLLAPSED_MOVING
     return RUNNING
 
 
@@ -261,34 +251,27 @@ class Scheme(Base):
 
     def __init__(self, projectile: Projectile, nodes, forcing, model, v_max, **options):
         super().__init__(projectile, nodes, forcing, model, v_max, **options)
-        contour = Contour(projectile, nodes)
-        self.body = Nodes(
-            contour.r,
-            contour.h,
-            contour.shank_mass,
-            projectile.density,
-            projectile.length,
-            TIP_RULES.index(self.settings["tip"]),
-            JUNCTIONS.index(self.settings["junction"]),
-        )
+        contour, p = Contour(projectile, nodes), projectile
+        codes = TIP_RULES.index(self.settings["tip"]), JUNCTIONS.index(self.settings["junction"])
+        self.body = Nodes(contour.r, contour.h, contour.shank_mass, p.density, p.length, *codes)
         self.nose_initial = Nose(contour.r.copy(), contour.h.copy())
         sin2 = np.sin(node_angles(contour.r, contour.h, self.body.tip)) ** 2
         n_star = np.sum((sin2[1:] + sin2[:-1]) * np.diff(contour.r**2)) / (2 * contour.r[-1] ** 2)
         self.nose_factor_error = n_star / projectile.nose_factor - 1.0
 
     def warnings(self, nose) -> tuple[str, ...]:
-        out = ()
+        out = []
         if abs(self.nose_factor_error) > RESOLUTION:
             error = f"{100 * self.nose_factor_error:+.2f} %"
-            out += (f"the intact contour's nose factor is {error} off the exact N*: raise nodes",)
+            out.append(f"the intact contour's nose factor is {error} off the exact N*: raise nodes")
         exposed = 1.0 - (nose.r[-1] / self.body.r0[-1]) ** 2
         if self.body.junction == PRINTED and exposed > EXPOSED_FACE:
-            message = (
-                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm"
+            out.append(
+                f"junction='printed': the junction moved in to r_J = {1e3 * nose.r[-1]:.2f} mm and "
+                f"the exposed {100 * exposed:.1f} % of the shank face carries no load (Eqs. "
+                "(19)-(20) sum over the contour only; 'loaded' loads it)"
             )
-            message += f" and the exposed {100 * exposed:.1f} % of the shank face carries no load"
-            out += (message + " (Eqs. (19)-(20) sum over the contour only; 'loaded' loads it)",)
-        return out
+        return tuple(out)
 
     def run(self, model, control, v0: float):
         hist, steps, reason, r, h = run(self.body, model, control, v0)
