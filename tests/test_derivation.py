@@ -35,12 +35,12 @@ def test_every_step_holds(step):
 
 def test_a_wrong_step_is_caught():
     first, _ = dv.eq4_steps()
-    wrong = dv.Step("wrong Eq. (4)", first.derived, first.paper.subs(2 * S.q, S.q), "dropped 2")
+    wrong = dv.Step("wrong Eq. (4)", first.derived, first.paper.subs(2 * S.q, S.q))
     assert not wrong.holds
     assert not wrong.report().endswith("simplifies to 0")
     # Eq. (13) with the exponent of Eq. (7) is not Eq. (13)
     e13 = dv.eq13_step()
-    assert not dv.Step("x", e13.derived, e13.paper * S.V_z, "").holds
+    assert not dv.Step("x", e13.derived, e13.paper * S.V_z).holds
 
 
 def test_ogive_identity_for_any_crh():
