@@ -19,7 +19,7 @@ import pandas as pd
 from replicate import data as _data
 from replicate import laws
 from replicate.cases import case as _case
-from replicate.procedure import SCHEMES, Numerics
+from replicate.procedure import SCHEMES
 
 from ._common import (
     CASE_MARKER,
@@ -44,8 +44,6 @@ FIG4_VELOCITIES = np.linspace(200.0, 1500.0, 27)
 
 _CASES = (3, 5)
 _MARKERS = ("o", "s", "^", "v", "D", "P", "X", "<", ">")
-_COLUMNS = ["series", "kind", "case", "scheme", "set", "striking_velocity_m_s", "mass_loss"]
-_COLUMNS += ["mass_loss_percent", "valid"]
 _YLABEL = r"$\Delta m / m_0$ (%)"
 _VS = r"striking velocity $V_s$ (m/s)"
 _V = "striking_velocity_m_s"
@@ -73,57 +71,33 @@ def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **ext
     return pd.DataFrame(frame | {k: np.asarray(x, dtype=float) for k, x in extra.items()})
 
 
-def _concat(frames, extra=()) -> pd.DataFrame:
-    cols = _COLUMNS + list(extra)
-    frames = [f for f in frames if len(f)]
-    return pd.concat(frames, ignore_index=True)[cols] if frames else pd.DataFrame(columns=cols)
-
-
-def _case_of(row) -> int | None:
-    """The paper case of a mass-loss row (every row of a set has its set's case), or None."""
-    c = row["paper_case"]
-    return None if pd.isna(c) else int(c)
-
-
-def _test_label(set_name: str, table: pd.DataFrame) -> str:
-    key = table.loc[table["set"] == set_name, "reference_key"] if "reference_key" in table else None
-    return f"test: {set_name}" + (f" ({key.iloc[0]})" if key is not None and len(key) else "")
-
-
 def _law_line(ax, law, n, x, loss, label):
     """A law's line for case n: the law's style, the case's marker every 15 points."""
     kw = st(law, label=label, marker=CASE_MARKER[n], markevery=15, ms=5, mfc="none")
-    ax.plot(x, 100 * np.atleast_1d(loss), **kw)
+    ax.plot(x, 100 * loss, **kw)
 
 
-def _tests(ax, table, x_of, extra):
-    """The measured points of each set (x from ``x_of(rows)``, None to skip a row): frames."""
+def _tests(ax, table, x_of, extra=None):
+    """The measured points of each set (x from ``x_of(row)``, None to skip a row), labelled with
+    the set's reference: their frames (the abscissa in column ``extra``), the points skipped."""
     frames, unplaced = [], 0
     for k, (set_name, rows) in enumerate(table.groupby("set", sort=True)):
+        label = f"test: {set_name}"
+        if "reference_key" in rows:
+            label += f" ({rows['reference_key'].iloc[0]})"
         x = np.array([x_of(r) for _, r in rows.iterrows()], dtype=object)
         keep = np.array([xi is not None for xi in x], dtype=bool)
         unplaced += int((~keep).sum())
         if not keep.any():
             continue
         rows, x = rows[keep], x[keep].astype(float)
-        vs, loss = rows["striking_velocity_m_s"].to_numpy(float), rows["mass_loss"].to_numpy(float)
-        label = _test_label(set_name, table)
+        vs, loss = rows[_V].to_numpy(float), rows["mass_loss"].to_numpy(float)
         ax.plot(x, 100 * loss, **mk("measured", marker=_MARKERS[k % 9], mfc="none", label=label))
-        case = _case_of(rows.iloc[0])
-        frames.append(_rows(label, "test", case, vs, loss, set_name=set_name, **{extra: x}))
+        c = rows["paper_case"].iloc[0]  # every row of a set has its set's case
+        case = None if pd.isna(c) else int(c)
+        abscissa = {extra: x} if extra else {}
+        frames.append(_rows(label, "test", case, vs, loss, set_name=set_name, **abscissa))
     return frames, unplaced
-
-
-def _finish(ax, xlabel, table, unplaced=0):
-    if table.empty:
-        note(ax, NO_DATA_NOTE)
-    elif unplaced:
-        note(ax, f"{unplaced} measured point(s) of no paper case\nnot shown (Moh unknown)")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(_YLABEL)
-    ax.set_xlim(left=0)
-    ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.15)  # room for the note
-    legend_below(ax.figure, ax.get_legend_handles_labels()[0])
 
 
 def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
@@ -135,8 +109,10 @@ def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
     def x_of(n, vs):
         if not hardness:
             return (vs / 1e3) ** 2
-        c = None if n is None else _case(n, data_dir)
-        return None if c is None else laws.hardness_group(c.projectile, c.target) * vs**2
+        if pd.isna(n):  # a set of no paper case: its Moh, rho_t and Y_p are unknown
+            return None
+        c = _case(int(n), data_dir)
+        return laws.hardness_group(c.projectile, c.target) * vs**2
 
     frames, pq = [], f"p = {laws.P_PAPER:g}, q = {laws.Q_PAPER:g}"
     for n in _CASES:
@@ -152,10 +128,17 @@ def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
             _law_line(ax, law, n, x_of(n, v), loss, f"{series[:7]}, case {n}: {label}")
             frames.append(_rows(series, "law", n, v, loss, **{column: x_of(n, v)}))
     table = _mass_loss_table(mass_loss, data_dir)
-    tests, unplaced = _tests(ax, table, lambda r: x_of(_case_of(r), r[_V]), column)
-    xlabel = r"Moh $\rho_t V_s^2 / (2 Y_p)$" if hardness else r"$V_s^2$ (km$^2$/s$^2$)"
-    _finish(ax, xlabel, table, unplaced)
-    return fig, _concat(frames + tests, [column])
+    tests, unplaced = _tests(ax, table, lambda r: x_of(r["paper_case"], r[_V]), column)
+    if table.empty:
+        note(ax, NO_DATA_NOTE)
+    elif unplaced:
+        note(ax, f"{unplaced} measured point(s) of no paper case\nnot shown (Moh unknown)")
+    ax.set_xlabel(r"Moh $\rho_t V_s^2 / (2 Y_p)$" if hardness else r"$V_s^2$ (km$^2$/s$^2$)")
+    ax.set_ylabel(_YLABEL)
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.15)  # room for the note
+    legend_below(fig, ax.get_legend_handles_labels()[0])
+    return fig, pd.concat(frames + tests, ignore_index=True)
 
 
 def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
@@ -181,22 +164,15 @@ def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None =
 
 
 def fig4(
-    case_number: int,
-    ax=None,
-    velocities=None,
-    mass_loss=None,
-    data_dir: str | Path | None = None,
-    schemes=("godunov", "paper"),
-    numerics: Numerics | None = None,
-    legend: bool = True,
+    case_number: int, ax=None, velocities=None, mass_loss=None, data_dir=None, schemes=SCHEMES
 ):
     """One panel of the paper's Fig. 4: dm/m0 against Vs for case 3 (panel a) or case 5 (panel b).
 
     Lines: Eq. (1) with the case's c0, Eq. (2), the exact integral of Eq. (4), and the numerical
     procedure (:func:`replicate.sweep`, ``abrasion=True``, the paper's forcing of the case) under
     each scheme of ``schemes``; markers: the case's test points (or a note that there are none).
-    ``velocities`` in m/s (default :data:`FIG4_VELOCITIES`); ``legend``: below the panel on a new
-    figure, in the panel on given axes (:func:`fig4_panels` draws one for both panels).
+    ``velocities`` in m/s (default :data:`FIG4_VELOCITIES`). A new figure has its legend below
+    the panel; on given axes the caller draws one (:func:`fig4_panels`, for both panels).
     """
     c = _case(case_number, data_dir)
     own = ax is None
@@ -208,25 +184,21 @@ def fig4(
         ("eq2", "Eq. (2)", laws.mass_loss_eq2(v, c.projectile, c.target)),
         ("exact", "exact integral of Eq. (4)", laws.mass_loss_exact(v, c.projectile, c.target)),
     ):
-        loss = np.atleast_1d(loss)
         ax.plot(v, 100 * loss, **st(key, lw=1.2))
         frames.append(_rows(series, "law", c.number, v, loss))
     for scheme in schemes:
-        if scheme not in SCHEMES:
-            raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, got {scheme!r}")
-        res = _sweep(c.number, v, scheme, True, numerics)
+        res = _sweep(c.number, v, scheme, True)
         loss, ok = res["mass_loss"].to_numpy(float), res["valid"].to_numpy(bool)
-        series = f"numerical, scheme {scheme}"
-        kw = mk(scheme, ms=6, mfc="none", label=f"numerical, {STYLES[scheme]['label']}")
-        ax.plot(v[ok], 100 * loss[ok], **kw)
+        label = STYLES[scheme]["label"]
+        ax.plot(v[ok], 100 * loss[ok], **mk(scheme, ms=6, mfc="none", label=f"numerical, {label}"))
         if not ok.all():
-            lab = f"numerical, {STYLES[scheme]['label'].split(' ')[0]}: invalid run"
+            lab = f"numerical, {label.split(' ')[0]}: invalid run"
             ax.plot(v[~ok], 100 * loss[~ok], **mk("invalid", ms=6, label=lab))
+        series = f"numerical, scheme {scheme}"
         frames.append(_rows(series, "procedure", c.number, v, loss, scheme=scheme, valid=ok))
     table = _mass_loss_table(mass_loss, data_dir)
     mine = table[(table["paper_case"] == c.number).fillna(False)]
-    frames += _tests(ax, mine, lambda r: float(r["striking_velocity_m_s"]), "_x")[0]
-    frames = [f.drop(columns="_x", errors="ignore") for f in frames]
+    frames += _tests(ax, mine, lambda r: float(r[_V]))[0]
     if mine.empty:
         note(ax, f"no measured mass-loss points for case {c.number}:\nsee data appendix")
     title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, Moh {c.target.mohs:g}"
@@ -234,22 +206,19 @@ def fig4(
     ax.set_xlabel(_VS)
     ax.set_ylabel(_YLABEL)
     ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.2)  # room for the note
-    if legend and own:
+    if own:
         legend_below(fig, ax.get_legend_handles_labels()[0])
-    elif legend:  # on the caller's axes, under the note (the curves rise on the right)
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, 0.8))
-    return fig, _concat(frames)
+    return fig, pd.concat(frames, ignore_index=True)
 
 
-def fig4_panels(case_numbers=(3, 5), **kwargs):
-    """The paper's Fig. 4 as the book shows it: :func:`fig4` of each case stacked, one legend.
+def fig4_panels(**kwargs):
+    """The paper's Fig. 4 as the book shows it: :func:`fig4` of cases 3 and 5 stacked, one legend.
 
     ``kwargs`` go to :func:`fig4`. Returns the figure and the panels' data concatenated.
     """
-    fig, axes = figure(len(case_numbers), 1, 4.0 * len(case_numbers) + 1.4, sharex=True)
-    data = [fig4(n, ax=ax, legend=False, **kwargs)[1] for n, ax in zip(case_numbers, axes[:, 0])]
-    for ax in axes[:-1, 0]:
-        ax.set_xlabel("")
+    fig, axes = figure(len(_CASES), 1, 4.0 * len(_CASES) + 1.4, sharex=True)
+    data = [fig4(n, ax=ax, **kwargs)[1] for n, ax in zip(_CASES, axes[:, 0])]
+    axes[0, 0].set_xlabel("")
     legend_below(fig, axes[0, 0].get_legend_handles_labels()[0])
     return fig, pd.concat(data, ignore_index=True)
 
@@ -264,9 +233,8 @@ def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
     wide.columns.name = None
     picked = []
     for n in pd.unique(wide["case"]):
-        of_case = wide[wide["case"] == n]
         for v in at:
-            hit = of_case[np.isclose(of_case["striking_velocity_m_s"], v, rtol=0, atol=1e-9)]
+            hit = wide[(wide["case"] == n) & np.isclose(wide[_V], v, rtol=0, atol=1e-9)]
             if hit.empty:
                 raise ValueError(f"{v:g} m/s is not a plotted velocity of case {n}")
             picked.append(hit)
@@ -281,9 +249,7 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for n in pd.unique(data["case"].dropna()):
         d = data[data["case"] == n]
-
         laws_of_case = d[d["kind"] == "law"].set_index(["series", "striking_velocity_m_s"])
-
         for scheme in pd.unique(d.loc[d["kind"] == "procedure", "scheme"]):
             runs = d[(d["kind"] == "procedure") & (d["scheme"] == scheme)]
             num = runs[runs["valid"].astype(bool)].set_index("striking_velocity_m_s")["mass_loss"]
@@ -297,20 +263,17 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=cols + ["at_exact_m_s", "invalid_runs"])
 
 
-def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=None):
+def eq2_vs_exact(velocities=None):
     """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper).
 
     Top: dm/m0 of both laws against Vs; bottom: Eq. (2)/exact - 1 in %. Data:
     :func:`eq2_vs_exact_table`.
     """
-    v = _velocity_array(velocities, LINE_VELOCITIES)
-    frame = eq2_vs_exact_table(v, data_dir)
+    frame = eq2_vs_exact_table(velocities)
     fig, axes = figure(2, 1, 6.4, sharex=True)
-    if figsize is not None:
-        fig.set_size_inches(figsize)
     top, bottom = axes[:, 0]
     for n, d in frame.groupby("case", sort=True):
-        vs = d["striking_velocity_m_s"]
+        vs = d[_V]
         _law_line(top, "eq2", n, vs, d["eq2"], f"Eq. (2), case {n}")
         _law_line(top, "exact", n, vs, d["exact"], f"exact, case {n}")
         _law_line(bottom, "eq2", n, vs, d["departure_percent"] / 100, f"case {n}")
@@ -318,20 +281,20 @@ def eq2_vs_exact(velocities=None, data_dir: str | Path | None = None, figsize=No
     bottom.set_ylabel("Eq. (2) / exact $-$ 1 (%)")
     bottom.set_xlabel(_VS)
     for a in (top, bottom):
-        a.set_xlim(0, v.max())
+        a.set_xlim(0, frame[_V].max())
         a.set_ylim(bottom=0)
         a.legend(loc="upper left")
     return fig, frame
 
 
-def eq2_vs_exact_table(velocities, data_dir: str | Path | None = None) -> pd.DataFrame:
+def eq2_vs_exact_table(velocities=None) -> pd.DataFrame:
     """Eq. (2) and the exact law at ``velocities`` (m/s), cases 3 and 5 (see ``eq2_vs_exact``)."""
     v = _velocity_array(velocities, LINE_VELOCITIES)
     frames = []
     for n in _CASES:
-        c = _case(n, data_dir)
-        eq2 = np.atleast_1d(laws.mass_loss_eq2(v, c.projectile, c.target))
-        exact = np.atleast_1d(laws.mass_loss_exact(v, c.projectile, c.target))
+        c = _case(n)
+        eq2 = laws.mass_loss_eq2(v, c.projectile, c.target)
+        exact = laws.mass_loss_exact(v, c.projectile, c.target)
         frame = {"case": n, "striking_velocity_m_s": v, "eq2": eq2, "exact": exact}
         frame |= {"eq2_percent": 100 * eq2, "exact_percent": 100 * exact}
         frames.append(pd.DataFrame(frame | {"departure_percent": 100 * (eq2 / exact - 1.0)}))
