@@ -9,6 +9,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 import pytest
 from analysis.figures import artefact as figart
 from analysis.figures import beyond as figbey
@@ -39,11 +40,25 @@ def _close():
     plt.close("all")
 
 
+@pytest.fixture(scope="module")
+def curves():
+    """Fig. 5's curves of both cases at three velocities (the book's grid has 57)."""
+    return {n: figdepth.depth_curves(n, [400.0, 800.0, 1500.0]) for n in (3, 5)}
+
+
 @pytest.fixture(scope="module", params=[3, 5])
-def fig5_data(request):
-    fig, data = figdepth.fig5(request.param)
+def fig5_data(request, curves):
+    fig, data = figdepth.fig5(request.param, curves[request.param])
     plt.close(fig)
     return request.param, data
+
+
+@pytest.fixture(scope="module")
+def nose_figures():
+    """Figs. 6 and 7 as the book computes them: {case: (fig, data)}."""
+    out = {3: fignoses.fig6(), 5: fignoses.fig7()}
+    plt.close("all")
+    return out
 
 
 def test_fig3_geometry_is_the_projectile():
@@ -105,11 +120,11 @@ def test_fig5_curve_at_800_m_s_is_the_solver(fig5_data):
     )
 
 
-def test_fig5_draws_given_curves_and_leaves_invalid_runs_out():
-    curves = figdepth.depth_curves(3, [600.0, 1000.0])
-    curves.loc[1, "tip_depth_paper_m"] = np.nan  # as an invalid run would be
-    fig, data = figdepth.fig5(3, curves=curves)
-    assert data["curves"] is curves
+def test_fig5_draws_given_curves_and_leaves_invalid_runs_out(curves):
+    given = curves[3].copy()
+    given.loc[1, "tip_depth_paper_m"] = np.nan  # as an invalid run would be
+    fig, data = figdepth.fig5(3, given)
+    assert data["curves"] is given
     paper = [ln for ln in fig.axes[0].lines if ln.get_gid() == "paper"]
     assert len(paper) == 1 and np.isnan(paper[0].get_ydata()[1])
 
@@ -133,7 +148,7 @@ def test_fig5_marks_the_saturation_shots_of_case_3():
     assert (figdepth.marked_flags(case(5).shots()) == "").all()
 
 
-def test_depth_comparison_and_abrasion_effect_are_the_solver():
+def test_depth_comparison_is_the_solver():
     c = case(5)
     table = figdepth.depth_comparison(5)
     assert list(table["striking_velocity_m_s"]) == sorted(c.shots()["striking_velocity_m_s"])
@@ -142,16 +157,12 @@ def test_depth_comparison_and_abrasion_effect_are_the_solver():
     # measured depths are compared with the tip depth
     assert res.valid and last["depth_paper_m"] == pytest.approx(res.tip_depth, rel=1e-12)
     assert last["error_paper_percent"] == pytest.approx(100 * (res.tip_depth / last["depth_m"] - 1))
-    effect = figdepth.abrasion_effect(5, [900.0])
-    rigid = rp.simulate(c, 900.0, abrasion=False).depth
-    godunov = rp.simulate(c, 900.0).depth
-    assert effect["effect_godunov_percent"].iloc[0] == pytest.approx(100 * (godunov / rigid - 1))
 
 
-@pytest.mark.parametrize("number, func", [(3, fignoses.fig6), (5, fignoses.fig7)])
-def test_nose_contours_are_the_solver_noses(number, func):
+@pytest.mark.parametrize("number", [3, 5])
+def test_nose_contours_are_the_solver_noses(number, nose_figures):
     c = case(number)
-    fig, data = func()
+    fig, data = nose_figures[number]
     contours, summary = data["contours"], data["summary"]
     shots = c.shots()
     assert set(summary["shot_id"]) == set(shots["shot_id"])
@@ -219,48 +230,76 @@ def test_convergence_figure_errors_are_against_the_reference():
     assert np.allclose(d["rel_error"], np.abs(d["value"] / ref - 1))
 
 
-def test_nose_shapes_draw_given_data():
-    data = fignoses.nose_data(5)
+def test_nose_shapes_draw_given_data(nose_figures):
+    data = nose_figures[5][1]
     fig, out = fignoses.fig7(data=data)
     assert out is data
     assert len([ax for ax in fig.axes if ax.has_data()]) == len(case(5).shots())
 
 
 @pytest.fixture(scope="module")
-def studies():
+def studies(curves, nose_figures):
+    """Cheap inputs of every figure: what each draws is checked, not its numbers (one case, few
+    velocities, nodes or grid points; synthetic elasticities)."""
     from analysis.convergence_study import study
-    from analysis.studies import artefact, calibration, friction, peer_laws, sensitivity, validation
+    from analysis.studies import artefact, calibration, friction, peer_laws, validation
+    from analysis.studies.sensitivity import SENSITIVITY_INPUTS
 
+    from replicate import data
+
+    shots = data.load("shots")
+    el = pd.DataFrame(
+        [
+            {"scheme": s, "case": n, "input": x, "step": 0.01}
+            | {"elasticity_depth": (k - 4) / 5, "elasticity_mass_loss": (k - n) / 7}
+            for s in S
+            for n in (3, 5)
+            for k, x in enumerate(SENSITIVITY_INPUTS)
+        ]
+    )
+    grids = [
+        calibration.likelihood_grid(
+            name, A * calibration.series(name).forcing.A, [0.0, 1.0, 2.5], workers=1
+        )
+        for name, A in (("case 3", np.array([0.8, 1.0, 1.2])), ("case 5", np.array([0.9, 1.1])))
+    ]
     return {
-        "study": study(case_numbers=(3, 5), velocities_m_s=(500.0, 1500.0)),
-        "variants": artefact.variant_runs(),
-        "rounded": artefact.rounded_tip_runs(),
-        "rnoses": artefact.rounded_tip_noses(3),
-        "pred": validation.predict_shots(),
-        "peer": peer_laws.peer_mass_loss(),
-        "pnoses": peer_laws.equal_mass_loss_noses(),
-        "fric": friction.friction_study(),
-        "conv": friction.friction_convergence(),
-        "el": sensitivity.elasticities(),
-        "grids": calibration.calibrate(),
+        "curves": curves,
+        "noses": {n: data for n, (_fig, data) in nose_figures.items()},
+        "study": study(case_numbers=(3,), velocities_m_s=(500.0,)),
+        "variants": artefact.variant_runs(case_numbers=(3,), nodes=(64,)),
+        "rounded": artefact.rounded_tip_runs(case_numbers=(3,), radii=(0.0, 1e-3), nodes=(64,)),
+        "rnoses": artefact.rounded_tip_noses(3, radii=(0.0, 1e-3), nodes=64),
+        "pred": validation.predict_shots(shots[shots["set"].isin(figbey.CURVE_SETS)]),
+        "peer": peer_laws.peer_mass_loss((3,), [400.0, 1000.0]),
+        "pnoses": peer_laws.equal_mass_loss_noses((3,), (0.02,)),
+        "fric": friction.friction_study((3,), (0.0, 0.1), (500.0, 1000.0), 1000.0),
+        "conv": friction.friction_convergence(3, 1000.0, (0.0, 0.1), (64, 128)),
+        "el": el,
+        "grids": grids,
     }
 
 
-# Every figure function of the book (as the chapters call it) and the style keys it must draw.
+# Every figure function of the book (as the chapters call it, on the cheap inputs above) and the
+# style keys it must draw.
 S = ("godunov", "paper")
+V = [800.0, 1500.0]  # the paper's scheme breaks down on case 3 at 1500 m/s
 FIGURES = {
     "fig1": (lambda d: fm.fig1(), {"eq1", "eq2"}),
     "fig2": (lambda d: fm.fig2(), {"eq1", "eq2"}),
     "fig3": (lambda d: figproc.fig3(3, nodes=6, node=2), {"paper"}),
-    "fig4": (lambda d: fm.fig4_panels(), {"eq1", "eq2", "exact", *S, "invalid"}),
-    "fig5a": (lambda d: figdepth.fig5(3), {"rigid", "forrestal", "measured", "flagged", *S}),
-    "fig5b": (lambda d: figdepth.fig5(5), {"rigid", "forrestal", "measured", *S}),
-    "fig6": (lambda d: fignoses.fig6(), {"rigid", *S}),
-    "fig7": (lambda d: fignoses.fig7(), {"rigid", *S}),
+    "fig4": (lambda d: fm.fig4_panels(velocities=V), {"eq1", "eq2", "exact", *S, "invalid"}),
+    "fig5a": (
+        lambda d: figdepth.fig5(3, d["curves"][3]),
+        {"rigid", "forrestal", "measured", "flagged", *S},
+    ),
+    "fig5b": (lambda d: figdepth.fig5(5, d["curves"][5]), {"rigid", "forrestal", "measured", *S}),
+    "fig6": (lambda d: fignoses.fig6(d["noses"][3]), {"rigid", *S}),
+    "fig7": (lambda d: fignoses.fig7(d["noses"][5]), {"rigid", *S}),
     "eq2_vs_exact": (lambda d: fm.eq2_vs_exact(), {"eq2", "exact"}),
-    "verification": (lambda d: figproc.verification_figure(), set(S)),
+    "verification": (lambda d: figproc.verification_figure(V), set(S)),
     "convergence": (lambda d: figproc.convergence_figure(d["study"]), set(S)),
-    "tip": (lambda d: figproc.tip_figure((1000.0, 1400.0, 1500.0)), {"rigid", *S}),
+    "tip": (lambda d: figproc.tip_figure(V[1:], case_numbers=(3,)), {"rigid", *S}),
     "artefact_noses": (
         lambda d: figart.noses_figure(d["variants"]["runs"], d["variants"]["noses"], 64),
         {"godunov", "sliding", "paper", "paper_one_sided", "paper_remesh"},
@@ -270,7 +309,7 @@ FIGURES = {
     "hamiltonian": (lambda d: figart.hamiltonian_figure(3), {"eq7", "sliding"}),
     "parity": (lambda d: figbey.fig_parity(d["pred"]), {"flagged"}),
     "depth_curves": (
-        lambda d: figbey.fig_depth_curves(d["pred"]),
+        lambda d: figbey.fig_depth_curves(d["pred"], points=3),
         {"rigid", "forrestal", "measured", "flagged", *S},
     ),
     "peer_laws": (lambda d: figbey.fig_peer_laws(d["peer"], d["pnoses"]), {"eq1", "eq2", "rigid"}),

@@ -1,9 +1,9 @@
 """Figures and tables of the depth chapter: the paper's Fig. 5 (depth of penetration against
-striking velocity, panel (a) case 3, (b) case 5) and the measured-against-predicted tables.
+striking velocity, panel (a) case 3, (b) case 5) and the measured-against-predicted table.
 
-:func:`depth_curves` computes, :func:`fig5` draws what it is given; :func:`depth_comparison` and
-:func:`abrasion_effect` tabulate; :func:`marked_flags` names the shots the figure marks. Every
-comparison with a measured depth uses the tip depth (:attr:`replicate.Result.tip_depth`).
+:func:`depth_curves` computes, :func:`fig5` draws what it is given; :func:`depth_comparison`
+tabulates; :func:`marked_flags` names the shots the figure marks. Every comparison with a measured
+depth uses the tip depth (:attr:`replicate.Result.tip_depth`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from analysis.studies import verdict as depth_verdict
 
 from replicate.cases import case as _case
 from replicate.closed_form import forrestal_depth
-from replicate.procedure import SCHEMES, Numerics
+from replicate.procedure import SCHEMES
 
 from ._common import STYLES, _axes, _panel, _sweep, _tip, _velocity_array, legend_below, mk, st
 
@@ -45,9 +45,7 @@ def _shot_table(shots: pd.DataFrame) -> pd.DataFrame:
     return table.assign(marked_flags=marked_flags(shots).to_numpy())
 
 
-def depth_curves(
-    case_number: int, velocities=None, numerics: Numerics | None = None
-) -> pd.DataFrame:
+def depth_curves(case_number: int, velocities=None) -> pd.DataFrame:
     """The model curves of Fig. 5: depth against striking velocity for one paper case.
 
     Without abrasion (rigid nose), with abrasion under each scheme (:func:`replicate.sweep` with
@@ -58,46 +56,35 @@ def depth_curves(
     """
     c = _case(case_number)
     v = _velocity_array(velocities, FIG5_VELOCITIES)
-    rigid = _sweep(c.number, v, "godunov", False, numerics)["depth_m"].to_numpy()
+    rigid = _sweep(c.number, v, "godunov", False)["depth_m"].to_numpy()
     curves = pd.DataFrame({"striking_velocity_m_s": v, "depth_rigid_m": rigid})
     for scheme in SCHEMES:
-        runs = _sweep(c.number, v, scheme, True, numerics)
+        runs = _sweep(c.number, v, scheme, True)
         curves[f"depth_{scheme}_m"] = runs["depth_m"].to_numpy()
         curves[f"tip_depth_{scheme}_m"] = _tip(runs)
         curves[f"valid_{scheme}"] = runs["valid"].to_numpy()
         curves[f"reason_{scheme}"] = runs["reason"].to_numpy()
-    forrestal = forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
-    curves["depth_forrestal_m"] = np.atleast_1d(forrestal)
+    curves["depth_forrestal_m"] = forrestal_depth(c.projectile, c.target, v, forcing=c.forcing)
     return curves
 
 
-def fig5(
-    case_number: int,
-    ax=None,
-    velocities=None,
-    numerics: Numerics | None = None,
-    curves: pd.DataFrame | None = None,
-):
+def fig5(case_number: int, curves: pd.DataFrame, ax=None):
     """One panel of the paper's Fig. 5: depth of penetration against striking velocity.
 
-    Draws :func:`depth_curves` (computed here unless ``curves`` is given): the rigid depth,
-    each scheme's tip depth (invalid runs left out of the line) and Forrestal's closed form.
-    Markers: the case's test shots (:meth:`replicate.cases.Case.shots`); shots with a flag of
-    their own (:func:`marked_flags`, e.g. ``depth_saturation``) are circled and labelled.
-    ``case_number`` 3 is panel (a), 5 panel (b); ``velocities`` and ``numerics`` go to
-    :func:`depth_curves` when ``curves`` is not given. Data: ``"curves"`` and ``"shots"``.
+    Draws ``curves`` (:func:`depth_curves`): the rigid depth, each scheme's tip depth (invalid
+    runs left out of the line) and Forrestal's closed form. Markers: the case's test shots
+    (:meth:`replicate.cases.Case.shots`); shots with a flag of their own (:func:`marked_flags`,
+    e.g. ``depth_saturation``) are circled and labelled. ``case_number`` 3 is panel (a), 5 panel
+    (b). Data: ``"curves"`` and ``"shots"``.
     """
     c = _case(case_number)
-    curves = depth_curves(case_number, velocities, numerics) if curves is None else curves
     v = curves["striking_velocity_m_s"].to_numpy()
     shots = c.shots()
     table = _shot_table(shots)
     table["marked"] = table["marked_flags"] != ""
-
     fig, ax = _axes(ax, 6.2)
-    ax.plot(
-        v, curves["depth_rigid_m"], **st("rigid", lw=1.3, label="rigid projectile (no abrasion)")
-    )
+    label = "rigid projectile (no abrasion)"
+    ax.plot(v, curves["depth_rigid_m"], **st("rigid", lw=1.3, label=label))
     for scheme in SCHEMES:
         label = f"{STYLES[scheme]['label']}, tip depth"
         ax.plot(v, curves[f"tip_depth_{scheme}_m"], **st(scheme, lw=1.6, label=label))
@@ -121,7 +108,7 @@ def fig5(
     return fig, {"curves": curves, "shots": table}
 
 
-def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.DataFrame:
+def depth_comparison(case_number: int) -> pd.DataFrame:
     """Measured against predicted tip depth (m, :func:`analysis.studies.verdict.predict`, NaN for
     an invalid run) for each test shot of the case, with ``error_<model>_percent`` = 100
     (predicted/measured - 1)."""
@@ -130,39 +117,9 @@ def depth_comparison(case_number: int, numerics: Numerics | None = None) -> pd.D
     v = shots["striking_velocity_m_s"].to_numpy(float)
     out = _shot_table(shots)
     for key, label in _VERDICT_MODELS.items():
-        pred = depth_verdict.predict(
-            depth_verdict.MODELS[label], c.projectile, c.target, v, c.forcing, numerics
-        )
+        model = depth_verdict.MODELS[label]
+        pred = depth_verdict.predict(model, c.projectile, c.target, v, c.forcing)
         out[f"depth_{key}_m"] = pred["tip_depth_m"].where(pred["valid"]).to_numpy()
     for model in _VERDICT_MODELS:
         out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
     return out
-
-
-def abrasion_effect(
-    case_number: int, velocities=None, numerics: Numerics | None = None
-) -> pd.DataFrame:
-    """How much abrasion reduces the depth, under each scheme, at ``velocities`` in m/s (default the
-    highest test shot of the case and 1500 m/s): depths in m (the body's displacement, the paper's
-    quantity), ``effect_<scheme>_percent`` = 100 (depth/rigid - 1), the same for the tip depth,
-    and the mass losses (fractions). Invalid runs give NaN."""
-    c = _case(case_number)
-    if velocities is None:
-        velocities = [float(c.shots()["striking_velocity_m_s"].max()), 1500.0]
-    v = _velocity_array(velocities, None)
-    rigid = _sweep(c.number, v, "godunov", False, numerics)
-    out = pd.DataFrame({"striking_velocity_m_s": v, "depth_rigid_m": rigid["depth_m"].to_numpy()})
-    for scheme in SCHEMES:
-        res = _sweep(c.number, v, scheme, True, numerics)
-        out[f"depth_{scheme}_m"] = res["depth_m"].where(res["valid"]).to_numpy()
-        out[f"tip_depth_{scheme}_m"] = _tip(res)
-        out[f"mass_loss_{scheme}"] = res["mass_loss"].where(res["valid"]).to_numpy()
-    for k in ("", "tip_"):
-        for s in SCHEMES:
-            out[f"{k}effect_{s}_percent"] = 100.0 * (
-                out[f"{k}depth_{s}_m"] / out["depth_rigid_m"] - 1
-            )
-    effects = [f"{k}effect_{s}_percent" for k in ("", "tip_") for s in SCHEMES]
-    depths = [f"depth_{s}_m" for s in SCHEMES]
-    losses = [f"mass_loss_{s}" for s in SCHEMES]
-    return out[["striking_velocity_m_s", "depth_rigid_m", *depths, *effects, *losses]]

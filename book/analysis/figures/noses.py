@@ -13,23 +13,18 @@ import pandas as pd
 from matplotlib.lines import Line2D
 
 from replicate.cases import case as _case
-from replicate.procedure import SCHEMES, Numerics, simulate
+from replicate.procedure import SCHEMES, simulate
 
 from ._common import _MM, STYLES, figure, legend_below, st
 
 #: Written on Figs. 6 and 7.
 NO_SILHOUETTES_NOTE = "experimental nose silhouettes\n(the paper's photographs) not available"
+_SHANK_TO_M = 0.05  # the shank is drawn up to h = 5 cm
 
 
-def _contour_rows(nose, **labels) -> pd.DataFrame:
-    return pd.DataFrame(
-        {**labels, "part": "nose", "point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
-    )
-
-
-def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: float = 0.05) -> dict:
+def nose_data(case_number: int) -> dict:
     """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the
-    case; the shank is given up to ``shank_to_m`` (m). See :func:`nose_shapes` for the data."""
+    case. See :func:`nose_shapes` for the data."""
     c = _case(case_number)
     shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
     a = c.projectile.radius
@@ -37,11 +32,12 @@ def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: fl
     for _, shot in shots.iterrows():
         vs = float(shot["striking_velocity_m_s"])
         labels = {"shot_id": shot["shot_id"], "striking_velocity_m_s": vs}
-        res = {s: simulate(c, vs, scheme=s, numerics=numerics) for s in SCHEMES}
+        res = {s: simulate(c, vs, scheme=s) for s in SCHEMES}
         curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
         for name, nose in curves.items():
-            frames.append(_contour_rows(nose, **labels, curve=name))
-            h = [float(nose.h[-1]), max(shank_to_m, float(nose.h[-1]))]
+            points = {"point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
+            frames.append(pd.DataFrame(labels | {"curve": name, "part": "nose"} | points))
+            h = [float(nose.h[-1]), max(_SHANK_TO_M, float(nose.h[-1]))]
             shank = {"curve": name, "part": "shank", "point": [0, 1], "h_m": h, "r_m": [a, a]}
             frames.append(pd.DataFrame(labels | shank))
         row = labels | {"depth_measured_m": float(shot["depth_m"])}
@@ -50,38 +46,26 @@ def nose_data(case_number: int, numerics: Numerics | None = None, shank_to_m: fl
         row |= {f"body_front_{s}_m": float(res[s].nose.h[-1]) - res[s].nose.length for s in SCHEMES}
         row |= {f"mass_loss_{s}": res[s].mass_loss for s in SCHEMES}
         summary.append(row | {f"depth_{s}_m": res[s].depth for s in SCHEMES})
-    contours = pd.concat(frames, ignore_index=True)
-    return {"contours": contours, "summary": pd.DataFrame(summary)}
+    return {"contours": pd.concat(frames, ignore_index=True), "summary": pd.DataFrame(summary)}
 
 
-def nose_shapes(
-    case_number: int,
-    figure_number: int | None = None,
-    numerics: Numerics | None = None,
-    shank_to_m: float = 0.05,
-    data: dict | None = None,
-):
+def nose_shapes(case_number: int, data: dict | None = None):
     """Original and predicted nose shapes at the striking velocities of the case's test shots.
 
     One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
     the paper's scheme and of the default scheme (styles of :data:`analysis.figures._common.STYLES`),
-    each mirrored about the axis
-    and continued by the shank (r = a) to h = ``shank_to_m``. The experimental silhouettes are
-    not available; the figure says so. ``case_number`` 3 is the paper's Fig. 6, 5 its Fig. 7
-    (``figure_number``, shown in the title). ``data``: :func:`nose_data` (computed here with
-    ``numerics`` and ``shank_to_m`` if not given), returned as it is: ``"contours"`` (the upper
-    half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`, and of the two points
-    of its shank) and ``"summary"`` per shot (nose lengths, :attr:`replicate.Nose.length`, and the
-    body's front from the original tip, m; mass losses; depths, m).
+    each mirrored about the axis and continued by the shank (r = a) to h = 5 cm. The experimental
+    silhouettes are not available; the figure says so. ``case_number`` 3 is the paper's Fig. 6, 5
+    its Fig. 7. ``data``: :func:`nose_data` (computed here if not given), returned as it is:
+    ``"contours"`` (the upper half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`,
+    and of the two points of its shank) and ``"summary"`` per shot (nose lengths,
+    :attr:`replicate.Nose.length`, and the body's front from the original tip, m; mass losses;
+    depths, m).
     """
     c = _case(case_number)
-    number = figure_number if figure_number is not None else {3: 6, 5: 7}.get(c.number)
-    data = nose_data(case_number, numerics, shank_to_m) if data is None else data
+    data = nose_data(case_number) if data is None else data
     contours, summary = data["contours"], data["summary"]
-    shots = summary[["shot_id"]]
-    a = c.projectile.radius
-
-    n, ncols = len(shots), 2
+    a, n, ncols = c.projectile.radius, len(summary), 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = figure(nrows, ncols, 1.95 * nrows + 1.9, sharex=True, sharey=True)
     styles = {
@@ -93,18 +77,18 @@ def nose_shapes(
         if k >= n:
             ax.set_axis_off()
             continue
-        d = contours[contours["shot_id"] == shots.loc[k, "shot_id"]]
+        row = summary.iloc[k]
+        d = contours[contours["shot_id"] == row["shot_id"]]
         for name, style in styles.items():
             for part in ("nose", "shank"):
                 e = d[(d["curve"] == name) & (d["part"] == part)]
                 for side in (1, -1):
                     ax.plot(e["h_m"] * _MM, side * e["r_m"] * _MM, **style)
-        row = summary.iloc[k]
         # two lines: one is wider than a panel
         ax.set_title(f"{row['shot_id']}, {row['striking_velocity_m_s']:.0f} m/s\n"
                      f"measured depth {row['depth_measured_m']:.2f} m")  # fmt: skip
         ax.set_aspect("equal")
-        ax.set_xlim(-2.0, shank_to_m * _MM)
+        ax.set_xlim(-2.0, _SHANK_TO_M * _MM)
         ax.set_ylim(-1.25 * a * _MM, 1.25 * a * _MM)
         if k % ncols == 0:
             ax.set_ylabel("$r$ (mm)")
@@ -112,15 +96,16 @@ def nose_shapes(
             ax.set_xlabel("$h$ from the tip (mm)")
             ax.xaxis.set_tick_params(labelbottom=True)
     legend_below(fig, [Line2D([], [], **s) for s in styles.values()])
+    number = {3: 6, 5: 7}[c.number]
     fig.suptitle(f"Paper Fig. {number}: case {c.number} ({c.aggregate})\n{NO_SILHOUETTES_NOTE}")
     return fig, data
 
 
-def fig6(numerics: Numerics | None = None, data: dict | None = None):
-    """The paper's Fig. 6 (called Fig. 7 in its section 3.3): nose shapes of case 3, see :func:`nose_shapes`."""
-    return nose_shapes(3, 6, numerics, data=data)
+def fig6(data: dict | None = None):
+    """The paper's Fig. 6 (called Fig. 7 in its section 3.3): :func:`nose_shapes` of case 3."""
+    return nose_shapes(3, data)
 
 
-def fig7(numerics: Numerics | None = None, data: dict | None = None):
-    """The paper's Fig. 7 (called Fig. 8 in its section 3.3): nose shapes of case 5, see :func:`nose_shapes`."""
-    return nose_shapes(5, 7, numerics, data=data)
+def fig7(data: dict | None = None):
+    """The paper's Fig. 7 (called Fig. 8 in its section 3.3): :func:`nose_shapes` of case 5."""
+    return nose_shapes(5, data)

@@ -15,7 +15,7 @@ from matplotlib.patches import Arc
 from replicate.cases import case as _case
 from replicate.closed_form import rigid_depth
 from replicate.laws import mass_loss_exact
-from replicate.procedure import SCHEMES, Numerics, simulate
+from replicate.procedure import SCHEMES, simulate
 from replicate.schemes import paper as _lg
 
 from ._common import (
@@ -39,7 +39,7 @@ _VS = r"striking velocity $V_s$ (m/s)"
 _SHORT = {"godunov": "Godunov", "paper": "paper"}
 
 
-def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
+def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     """The paper's Fig. 3: global (X, Z) and local (r, h) coordinates of the CRH-3 ogive nose.
 
     Draws the projectile of the case (nose and the front of the shank) at the moment its tip has
@@ -61,25 +61,20 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2, ax=None):
     h_nose = np.linspace(0.0, l, 201)
     r_nose = proj.nose_radius(h_nose)
     r_nose[-1] = a
-    parts = (("nose", h_nose, r_nose), ("shank", np.array([l, l + shank]), np.array([a, a])))
-    contour = pd.concat(
-        [
-            pd.DataFrame(
-                {"part": part, "side": side, "h_m": hh, "r_m": rr, "Z_m": z_tip - hh}
-            ).assign(X_m=side * rr)
-            for part, hh, rr in parts
-            for side in (1, -1)
-        ],
-        ignore_index=True,
-    )
+    frames = []
+    for part, hh, rr in (("nose", h_nose, r_nose), ("shank", np.r_[l, l + shank], np.r_[a, a])):
+        for side in (1, -1):
+            frame = {"part": part, "side": side, "h_m": hh, "r_m": rr, "Z_m": z_tip - hh}
+            frames.append(pd.DataFrame(frame).assign(X_m=side * rr))
+    contour = pd.concat(frames, ignore_index=True)
     cont = _lg.Contour(proj, nodes)
-    rn, hn = cont.r.copy(), cont.h.copy()
+    rn, hn = cont.r, cont.h
     phi = _lg.node_angles(rn, hn)
     theta = np.append(np.arctan2(np.diff(rn), np.diff(hn)), np.nan)
     node_table = pd.DataFrame({"node": np.arange(rn.size), "h_m": hn, "r_m": rn, "Z_m": z_tip - hn})
     node_table = node_table.assign(X_m=rn, segment_angle_rad=theta, node_angle_rad=phi)
 
-    fig, ax = _axes(ax, 4.4)
+    fig, ax = _axes(None, 4.4)
     mm, blue = _MM, STYLES["paper"]["color"]
     zmax = (z_tip + 0.3 * l) * mm
     ax.axvspan(0.0, zmax, color="0.9", zorder=0)
@@ -161,23 +156,21 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
     frames = []
     for n in case_numbers:
         c = _case(n)
-        exact_depth = np.atleast_1d(rigid_depth(c.projectile, c.forcing, v))
-        exact_loss = np.atleast_1d(mass_loss_exact(v, c.projectile, c.target))
-        for scheme in SCHEMES:
+        exact_depth = rigid_depth(c.projectile, c.forcing, v)
+        exact_loss = mass_loss_exact(v, c.projectile, c.target)
+        runs = {scheme: _sweep(n, v, scheme, True) for scheme in SCHEMES}
+        default = runs["godunov"]["depth_m"].to_numpy()
+        for scheme, abr in runs.items():
             rigid = _sweep(n, v, scheme, False)["depth_m"].to_numpy()
-            abr = _sweep(n, v, scheme, True)
-            loss = abr["mass_loss"].to_numpy()
+            loss, depth = abr["mass_loss"].to_numpy(), abr["depth_m"].to_numpy()
             frame = {"case": n, "scheme": scheme, "striking_velocity_m_s": v}
             frame |= {"depth_no_abrasion_m": rigid, "rigid_depth_exact_m": exact_depth}
-            frame |= {"rigid_rel_error": rigid / exact_depth - 1, "depth_m": abr["depth_m"].values}
+            frame |= {"rigid_rel_error": rigid / exact_depth - 1, "depth_m": depth}
             frame |= {"mass_loss": loss, "mass_loss_exact": exact_loss}
             frame |= {"mass_loss_rel_error": loss / exact_loss - 1, "reason": abr["reason"].values}
+            frame["depth_vs_default_percent"] = 100.0 * (depth / default - 1.0)
             frames.append(pd.DataFrame(frame))
     data = pd.concat(frames, ignore_index=True)
-    keys = ["case", "striking_velocity_m_s"]
-    default = data[data["scheme"] == "godunov"].set_index(keys)["depth_m"]
-    ref = default.reindex(pd.MultiIndex.from_frame(data[keys])).to_numpy()
-    data["depth_vs_default_percent"] = 100.0 * (data["depth_m"].to_numpy() / ref - 1.0)
 
     fig, axes = figure(3, 1, 8.6, sharex=True)
     axes = axes[:, 0]
@@ -227,42 +220,33 @@ def convergence_figure(study: dict):
     scheme (its colour; shades: striking velocity, light to dark; markers: case)."""
     runs, summary = study["runs"], study["summary"]
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
-    long = runs.melt(
-        id_vars=keys + ["level", "dt_s", "cfl", "nodes"],
-        value_vars=["depth_m", "mass_loss"],
-        var_name="quantity",
-        value_name="value",
-    )
+    ids = keys + ["level", "dt_s", "cfl", "nodes"]
+    long = runs.melt(ids, ["depth_m", "mass_loss"], var_name="quantity", value_name="value")
     data = long.merge(summary[keys + ["quantity", "reference_value"]], on=keys + ["quantity"])
     data["rel_error"] = (data["value"] / data["reference_value"] - 1.0).abs()
     data = data.sort_values(keys + ["quantity", "level"]).reset_index(drop=True)
-
+    panels = dict(list(data.groupby(["parameter", "quantity", "scheme"])))  # a study may lack some
     rows = [(p, q) for p in ("dt", "nodes") for q in ("depth_m", "mass_loss")]
     speeds = sorted(pd.unique(data["striking_velocity_m_s"]))
     colour = {s: dict(zip(speeds, shades(s, len(speeds)))) for s in SCHEMES}
     fig, axes = figure(len(rows), len(SCHEMES), 10.4, sharey="row")
     for i, (parameter, quantity) in enumerate(rows):
+        dt = parameter == "dt"
         for j, scheme in enumerate(SCHEMES):
-            ax = axes[i, j]
-            sel = data.query(
-                "scheme == @scheme and parameter == @parameter and quantity == @quantity"
-            )
+            ax, sel = axes[i, j], panels.get((parameter, quantity, scheme), data[:0])
             for (n, v), d in sel.groupby(["case", "striking_velocity_m_s"], sort=True):
-                x = d["dt_s"] * 1e6 if parameter == "dt" else d["nodes"]
                 y = (100 * d["rel_error"]).where(d["rel_error"] > 0)
                 kw = st(scheme, color=colour[scheme][v], marker=CASE_MARKER[n], ms=4, lw=1.0)
-                ax.plot(x, y, **kw)
+                ax.plot(d["dt_s"] * 1e6 if dt else d["nodes"], y, **kw)
             ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ticks = sorted(pd.unique(sel["dt_s"] * 1e6 if parameter == "dt" else sel["nodes"]))
+            ticks = sorted(pd.unique(sel["dt_s"] * 1e6 if dt else sel["nodes"]))
             ax.set_xticks(ticks[::2], [f"{x:g}" for x in ticks[::2]])
             ax.xaxis.set_minor_locator(plt.NullLocator())
             what = "depth" if quantity == "depth_m" else "mass loss"
             ax.set_title(f"{_SHORT[scheme]}: {what}")
-            ax.set_xlabel(
-                r"largest $\Delta t$ ($\mu$s)" if parameter == "dt" else "cells on the nose"
-            )
+            ax.set_xlabel(r"largest $\Delta t$ ($\mu$s)" if dt else "cells on the nose")
         axes[i, 0].set_ylabel("$|f/f^* - 1|$ (%)")
     handles = [tuple(handle(s, color=colour[s][v]) for s in SCHEMES) for v in speeds]
     cases = case_handles(sorted(pd.unique(data["case"])))
@@ -278,7 +262,7 @@ _FLAGS = {
 }
 
 
-def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numerics | None = None):
+def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
     """The tip under the two schemes: final nose contours, one panel per case and striking velocity.
 
     The paper's scheme leaves its tip node in place (with mu = 0 the averaged angle there is 0)
@@ -299,7 +283,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5), numerics: Numer
         c = _case(n)
         for vs in v:
             labels = {"case": n, "striking_velocity_m_s": float(vs)}
-            res = {s: simulate(c, float(vs), scheme=s, numerics=numerics) for s in SCHEMES}
+            res = {s: simulate(c, float(vs), scheme=s) for s in SCHEMES}
             curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
             for name, nose in curves.items():
                 flags = {
