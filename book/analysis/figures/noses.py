@@ -52,15 +52,12 @@ def nose_data(case_number: int) -> dict:
 def nose_shapes(case_number: int, data: dict | None = None):
     """Original and predicted nose shapes at the striking velocities of the case's test shots.
 
-    One panel per shot (in order of velocity): the original ogive (dashed), the final contour of
-    the paper's scheme and of the default scheme (styles of :data:`analysis.figures._common.STYLES`),
-    each mirrored about the axis and continued by the shank (r = a) to h = 5 cm. The experimental
-    silhouettes are not available; the figure says so. ``case_number`` 3 is the paper's Fig. 6, 5
-    its Fig. 7. ``data``: :func:`nose_data` (computed here if not given), returned as it is:
-    ``"contours"`` (the upper half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`,
-    and of the two points of its shank) and ``"summary"`` per shot (nose lengths,
-    :attr:`replicate.Nose.length`, and the body's front from the original tip, m; mass losses;
-    depths, m).
+    One panel per shot (in order of velocity): the original ogive, the final contour of each
+    scheme, mirrored about the axis and continued by the shank (r = a) to h = 5 cm. ``data``:
+    :func:`nose_data` (computed here if not given), returned as it is: ``"contours"`` (the upper
+    half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`, and of the two points
+    of its shank) and ``"summary"`` per shot (nose lengths, :attr:`replicate.Nose.length`, and the
+    body's front from the original tip, m; mass losses; depths, m).
     """
     c = _case(case_number)
     data = nose_data(case_number) if data is None else data

@@ -132,9 +132,8 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     ax.set_aspect("equal")
     ax.set_xlabel("$Z$ (mm), depth below the target face")
     ax.set_ylabel("$X$ (mm)")
-    ax.set_title(
-        f"CRH-{proj.crh:g} ogive, $d$ = {proj.diameter * mm:.1f} mm, $l$ = {l * mm:.1f} mm"
-    )
+    title = f"CRH-{proj.crh:g} ogive, $d$ = {proj.diameter * mm:.1f} mm, $l$ = {l * mm:.1f} mm"
+    ax.set_title(title)
     legend_below(fig, ax.get_legend_handles_labels()[0])
     vec = pd.DataFrame([v[:5] for v in vectors], columns=["name", "Z_m", "X_m", "dZ_m", "dX_m"])
     return fig, {"contour": contour, "nodes": node_table, "vectors": vec}
