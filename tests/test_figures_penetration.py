@@ -265,7 +265,7 @@ def studies(curves, nose_figures):
     ]
     return {
         "curves": curves,
-        "noses": {n: data for n, (_fig, data) in nose_figures.items()},
+        "noses": {n: fig_data[1] for n, fig_data in nose_figures.items()},
         "study": study(case_numbers=(3,), velocities_m_s=(500.0,)),
         "variants": artefact.variant_runs(case_numbers=(3,), nodes=(64,)),
         "rounded": artefact.rounded_tip_runs(case_numbers=(3,), radii=(0.0, 1e-3), nodes=(64,)),

@@ -201,12 +201,10 @@ def scheme_differences(verification: pd.DataFrame) -> pd.DataFrame:
     """Depth (m) and mass loss of the two schemes side by side per case and velocity, with their
     differences in percent (100 (paper/godunov - 1)), from :func:`verification_figure`'s data."""
     keys = ["case", "striking_velocity_m_s"]
-    g = verification[verification["scheme"] == "godunov"].set_index(keys)
-    p = verification[verification["scheme"] == "paper"].set_index(keys)
+    g, p = (verification[verification["scheme"] == s].set_index(keys) for s in SCHEMES)
     out = pd.DataFrame({"depth_godunov_m": g["depth_m"], "depth_paper_m": p["depth_m"]})
     out["depth_diff_percent"] = 100.0 * (out["depth_paper_m"] / out["depth_godunov_m"] - 1.0)
-    out["mass_loss_godunov"] = g["mass_loss"]
-    out["mass_loss_paper"] = p["mass_loss"]
+    out["mass_loss_godunov"], out["mass_loss_paper"] = g["mass_loss"], p["mass_loss"]
     out["mass_loss_diff_percent"] = 100.0 * (out["mass_loss_paper"] / out["mass_loss_godunov"] - 1)
     out["depth_rigid_m"] = g["rigid_depth_exact_m"]
     return out.reset_index()
