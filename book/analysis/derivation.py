@@ -204,12 +204,10 @@ def units_check(
     ``velocity`` Vs in m/s, ``mohs`` the aggregate's Mohs hardness, ``target_density`` rho_t in
     kg/m^3, ``projectile_yield`` Y_p in Pa.
 
-    Returns ``c0_dimension`` (text, from dm/m0 = c0 Vs^2/2 being dimensionless: length^-2 time^2),
-    ``group_dimension`` (text, ``"1"``), ``group_dimensionless`` (bool), ``c0_si`` (c0 converted
-    to s^2/m^2), ``eq1`` (c0 Vs^2/2 with the converted units, a pure number), ``eq1_misread`` (the
-    same with c0 taken as s^2/m^2, what a reading without unit gives), ``group`` (Moh rho_t
-    Vs^2/(2 Y_p), a pure number) and ``leftover_units`` (the units left in the two numbers after
-    conversion to kg, m, s: ``"none"``).
+    Returns the dimensions (text) of c0 (from dm/m0 = c0 Vs^2/2 being a number) and of the group,
+    ``group_dimensionless``, ``c0_si`` (c0 in s^2/m^2), ``eq1`` (c0 Vs^2/2, a pure number),
+    ``eq1_misread`` (the same with c0 taken as s^2/m^2, as a reading without unit gives), ``group``
+    (Moh rho_t Vs^2/(2 Y_p)) and ``leftover_units`` (units left after conversion to kg, m, s).
     """
     group_dim = mass / length**3 * _velocity**2 / pressure  # rho_t Vs^2 / Y_p
 

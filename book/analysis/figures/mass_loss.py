@@ -212,10 +212,8 @@ def fig4(
 
 
 def fig4_panels(**kwargs):
-    """The paper's Fig. 4 as the book shows it: :func:`fig4` of cases 3 and 5 stacked, one legend.
-
-    ``kwargs`` go to :func:`fig4`. Returns the figure and the panels' data concatenated.
-    """
+    """The paper's Fig. 4 as the book shows it: :func:`fig4` (``kwargs``) of cases 3 and 5
+    stacked, one legend; the panels' data concatenated."""
     fig, axes = figure(len(_CASES), 1, 4.0 * len(_CASES) + 1.4, sharex=True)
     data = [fig4(n, ax=ax, **kwargs)[1] for n, ax in zip(_CASES, axes[:, 0])]
     axes[0, 0].set_xlabel("")
