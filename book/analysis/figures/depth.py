@@ -119,7 +119,7 @@ def depth_comparison(case_number: int) -> pd.DataFrame:
     for key, label in _VERDICT_MODELS.items():
         model = depth_verdict.MODELS[label]
         pred = depth_verdict.predict(model, c.projectile, c.target, v, c.forcing)
-        out[f"depth_{key}_m"] = pred["tip_depth_m"].where(pred["valid"]).to_numpy()
+        out[f"depth_{key}_m"] = _tip(pred)
     for model in _VERDICT_MODELS:
         out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
     return out
