@@ -6,15 +6,13 @@ calibrated plot of dm/m0 against Vs (or Vs^2) with WebPlotDigitizer and importin
 here, which records where every point came from (``source``, ``digitized_from``, the file name
 and sha256, the line, the raw x and y and their units).
 
-An import cannot lose rows: it holds an exclusive lock (``fcntl.flock`` on :data:`LOCK_NAME` in
-the data folder) from reading the package to replacing ``mass_loss.csv``, so a concurrent import
-waits and then sees the first one's rows. Under the lock the new rows are appended to a copy of
-the package in a temporary folder, the copy is validated (:func:`replicate.data.validate`), and
-only then is ``mass_loss.csv`` replaced atomically (a temporary file renamed over it). The
-temporary folder is removed on every exit; one left by a killed run (its name holds the process
-id) is removed by the next import. A point is refused if its set, or the same file, holds one
-within :data:`TOLERANCE` in both striking velocity and mass loss, whatever the file's line
-endings, header or units.
+An import cannot lose rows: it holds an exclusive lock (``flock`` on :data:`LOCK_NAME` in the
+data folder) from reading the package to replacing ``mass_loss.csv``, so a concurrent import
+waits and then sees the first one's rows. The new rows are validated in a copy of the package
+(:func:`replicate.data.validate`, in a temporary folder named with the process id, so that the
+next import removes one a killed run left), and only then is ``mass_loss.csv`` replaced
+atomically. A point is refused if its set, or the same file, holds one within :data:`TOLERANCE`
+in both striking velocity and mass loss, whatever the file's line endings, header or units.
 
 Project tooling, not part of the package. Example::
 
@@ -56,7 +54,6 @@ MAX_INPUT_BYTES = 1_000_000
 #: Lock file in the data folder, held for the whole read-validate-write of an import.
 LOCK_NAME = ".replicate-digitize.lock"
 _TMP_PREFIX = "replicate-digitize-"
-
 #: Digitized x quantity -> {unit: function giving the striking velocity in m/s}.
 X_UNITS = {
     "velocity": {"m/s": lambda v: v, "km/s": lambda v: v * 1e3},
@@ -64,44 +61,20 @@ X_UNITS = {
 }
 #: Digitized y unit -> factor giving dm/m0 as a fraction.
 Y_UNITS = {"fraction": 1.0, "percent": 0.01}
-
-_NUMBER_RE = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-_NONFINITE = {"nan", "inf", "infinity"}
-
-
-def _path(name: str, value) -> Path:
-    if not isinstance(value, (str, os.PathLike)):
-        raise check.InputTypeError(f"{name} must be a file path (str or Path), got {value!r:.60}")
-    return Path(value)
+# a decimal number, or nan and inf in any case (read, then refused as not finite)
+_NUMBER = re.compile(
+    r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|[+-]?(?i:nan|inf|infinity)"
+)
 
 
-def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
-    """Read a WebPlotDigitizer CSV export.
+def read_wpd(path: Path) -> list[tuple[int, str, str, float, float]]:
+    """A WebPlotDigitizer CSV export as (line, x and y as written, x and y in the plot's units).
 
-    Accepted: at most :data:`MAX_INPUT_BYTES` of UTF-8 text (a byte-order mark is skipped: a
-    foreign export, unlike the package's own files), LF or CRLF line endings, ``x,y`` per line,
-    with no header or WebPlotDigitizer's (``X,Y``, optionally after a line naming the data set).
-    Blank lines are ignored.
-
-    Parameters
-    ----------
-    path : str or Path
-        The exported file.
-
-    Returns
-    -------
-    list of (int, str, str, float, float)
-        For every point: line number in the file, x and y as written (stripped), x and y as
-        numbers (in the plot's units).
-
-    Raises
-    ------
-    ValueError
-        If the file does not exist, is a directory, is larger than :data:`MAX_INPUT_BYTES`, is
-        empty, not UTF-8, holds a NUL byte, has a line without exactly two cells, a
-        non-numeric, non-finite or negative cell, or no data line.
+    At most :data:`MAX_INPUT_BYTES` of UTF-8 text (a byte-order mark is skipped: a foreign
+    export, unlike the package's own files), LF or CRLF, ``x,y`` per line, with no header or
+    WebPlotDigitizer's (``X,Y``, optionally after a line naming the data set); blank lines are
+    ignored. ``ValueError`` for anything else, or a cell that is no finite number >= 0.
     """
-    path = _path("path", path)
     if path.is_dir():
         raise ValueError(f"{path}: is a directory (expected a WebPlotDigitizer CSV export)")
     if not path.is_file():
@@ -111,13 +84,7 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
             f"{path}: {path.stat().st_size:,} bytes, more than the {MAX_INPUT_BYTES:,} a "
             "WebPlotDigitizer export of one plot needs (not an export?)"
         )
-    raw = path.read_bytes()
-    if b"\x00" in raw:
-        raise ValueError(f"{path}: holds a NUL byte; expected a text export 'x,y' per line")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    text = data.read_text(path, bom=True)
     lines = [
         (k, [c.strip() for c in cells])
         for k, cells in enumerate(csv.reader(text.splitlines()), 1)
@@ -127,40 +94,29 @@ def read_wpd(path: str | Path) -> list[tuple[int, str, str, float, float]]:
         raise ValueError(
             f"{path} line 1: the file is empty (expected lines 'x,y' from WebPlotDigitizer)"
         )
-
-    def is_xy(k: int) -> bool:
-        return len(lines) > k and [c.lower() for c in lines[k][1]] == ["x", "y"]
-
     # WebPlotDigitizer's header: "X,Y", or a data-set name line (not numbers) followed by "X,Y".
-    first = lines[0][1]
-    if is_xy(0):
-        lines = lines[1:]
-    elif len(first) <= 2 and not all(_NUMBER_RE.fullmatch(c) for c in first) and is_xy(1):
-        lines = lines[2:]
+    xy = [k for k, (_, cells) in enumerate(lines[:2]) if [c.lower() for c in cells] == ["x", "y"]]
+    named = len(lines[0][1]) <= 2 and not all(_NUMBER.fullmatch(c) for c in lines[0][1])
+    if xy[:1] == [0] or (xy == [1] and named):
+        lines = lines[xy[0] + 1 :]
     if not lines:
         raise ValueError(f"{path}: no data line after the header (expected lines 'x,y')")
     points = []
     for line, cells in lines:
         if len(cells) != 2:
             raise ValueError(f"{path} line {line}: {len(cells)} columns, expected 2 (x, y)")
-        values = []
         for col, cell in zip(("1 (x)", "2 (y)"), cells):
             where = f"{path} line {line}, column {col}"
-            finite = bool(_NUMBER_RE.fullmatch(cell)) and math.isfinite(float(cell))
-            if not finite and (
-                cell.lower().lstrip("+-") in _NONFINITE or _NUMBER_RE.fullmatch(cell)
-            ):
-                raise ValueError(f"{where}: {cell!r} is not a finite number")
-            if not finite:
+            if not _NUMBER.fullmatch(cell):
                 raise ValueError(f"{where}: {cell!r} is not a number")
-            v = float(cell)
-            if v < 0:
+            if not math.isfinite(float(cell)):
+                raise ValueError(f"{where}: {cell!r} is not a finite number")
+            if float(cell) < 0:
                 raise ValueError(
                     f"{where}: {cell} is negative; velocities and mass losses cannot be "
                     "(re-digitize the point)"
                 )
-            values.append(v)
-        points.append((line, cells[0], cells[1], values[0], values[1]))
+        points.append((line, *cells, float(cells[0]), float(cells[1])))
     return points
 
 
@@ -189,22 +145,18 @@ def _duplicates(path: Path, set_name: str, new: list[tuple], existing: pd.DataFr
     old = list(zip(old.index + 1, zip(old["striking_velocity_m_s"], old["mass_loss"])))
     found, inside = [], []
     for k, (line, point) in enumerate(new):
-        row = next((i for i, p in old if _same(point, p)), None)
-        if row is not None:
-            found.append(f"line {line} = mass_loss.csv row {row}")
-        twin = next((ln for ln, p in new[:k] if _same(point, p)), None)
-        if twin is not None:
-            inside.append(f"line {line} = line {twin}")
+        found += [f"line {line} = mass_loss.csv row {i}" for i, p in old if _same(point, p)][:1]
+        inside += [f"line {line} = line {ln}" for ln, p in new[:k] if _same(point, p)][:1]
+    same = f"(same velocity and mass loss within {TOLERANCE:.0e}): "
     if inside:
         raise ValueError(
-            f"{path}: {len(inside)} points repeat an earlier point of the file (same velocity "
-            f"and mass loss within {TOLERANCE:.0e}): " + ", ".join(inside)
+            f"{path}: {len(inside)} points repeat an earlier point of the file {same}"
+            + ", ".join(inside)
         )
     if found:
         raise ValueError(
             f"{path}: {len(found)} of {len(new)} points are already in mass_loss.csv for set "
-            f"{set_name!r} (same velocity and mass loss within {TOLERANCE:.0e}): "
-            + ", ".join(found)
+            f"{set_name!r} {same}" + ", ".join(found)
         )
 
 
@@ -223,33 +175,6 @@ def _locked(ddir: Path):
         yield
 
 
-def _remove_stale(ddir: Path, table: str) -> None:
-    """Remove what a killed import left: its temporary table (only a lock holder writes one) and
-    its trial folders (named with the process id, removed once that process is gone)."""
-    for tmp in ddir.glob(f".{table}.*.tmp"):
-        tmp.unlink(missing_ok=True)
-    for folder in Path(tempfile.gettempdir()).glob(f"{_TMP_PREFIX}*-*"):
-        pid = folder.name[len(_TMP_PREFIX) :].split("-", 1)[0]
-        try:
-            os.kill(int(pid), 0)
-        except ProcessLookupError:
-            shutil.rmtree(folder, ignore_errors=True)
-        except (ValueError, OSError):  # not ours, or another user's process (alive)
-            continue
-
-
-def _write_atomically(target: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        shutil.copymode(target, tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def import_wpd(
     path: str | Path,
     set_name: str,
@@ -263,54 +188,24 @@ def import_wpd(
     dry_run: bool = False,
     figure: str | None = None,
 ) -> pd.DataFrame:
-    """Import a WebPlotDigitizer export of dm/m0 against Vs or Vs^2 into ``mass_loss.csv``.
+    """Import a WebPlotDigitizer export (:func:`read_wpd`) of dm/m0 against Vs or Vs^2 into
+    ``mass_loss.csv``; returns the new rows as :func:`replicate.data.load` gives them.
 
-    Parameters
-    ----------
-    path : str or Path
-        WebPlotDigitizer CSV export (see :func:`read_wpd`).
-    set_name : str
-        The set of ``shots.csv`` the points belong to (e.g. ``"forrestal1996_62.8MPa_0.478kg"``).
-    source : str
-        One line of text: where the numbers were digitized from (figure, article, who, which tool).
-    x : {"velocity", "velocity_squared"}
-        What the plot's x axis is: striking velocity Vs or Vs^2.
-    x_unit : str
-        Unit of x: ``"m/s"`` or ``"km/s"`` for velocity, ``"m^2/s^2"`` or ``"km^2/s^2"`` for
-        velocity_squared.
-    y_unit : {"fraction", "percent"}
-        Unit of the mass loss dm/m0 on the y axis.
-    paper_case : int, optional
-        The paper's case (3 or 5); defaults to the set's ``paper_case`` and must agree with it.
-    reference_key : str, optional
-        BibTeX key of the tests' article; defaults to the set's ``reference_key``.
-    data_dir : str or Path, optional
-        Data folder to append to; defaults to the package's data (:data:`replicate.data.DATA_DIR`).
-    dry_run : bool
-        Check and return the rows without writing anything (and without taking the lock).
-    figure : str, optional
-        Figure the points were digitized from (column ``digitized_from``), e.g. ``"paper Fig. 4(a)"``.
+    ``set_name`` is a set of ``shots.csv``; ``source`` one line saying where the numbers were
+    digitized from (figure, article, who, which tool); ``x`` the plot's x axis (``"velocity"``
+    in ``"m/s"`` or ``"km/s"``, ``"velocity_squared"`` in ``"m^2/s^2"`` or ``"km^2/s^2"``);
+    ``y_unit`` that of dm/m0 (``"fraction"`` or ``"percent"``); ``paper_case`` and
+    ``reference_key`` default to the set's; ``data_dir`` to :data:`replicate.data.DATA_DIR`;
+    ``figure`` fills ``digitized_from``. ``dry_run`` checks without writing or locking.
 
-    Returns
-    -------
-    pandas.DataFrame
-        The new rows as :func:`replicate.data.load` returns them (velocity in m/s, mass loss
-        as a fraction).
-
-    Raises
-    ------
-    TypeError
-        If ``path``, ``data_dir``, ``source``, ``figure`` or ``paper_case`` is not of the type
-        given above.
-    ValueError
-        On malformed input (see :func:`read_wpd`), an unknown set, quantity or unit, a mass loss
-        above 1, a velocity beyond the schema's range, a case or key that contradicts the set,
-        points the set already holds or the file repeats (see :data:`TOLERANCE`), or any problem
-        that :func:`replicate.data.validate` finds in the data package with the new rows.
-        Nothing is written then.
+    ``TypeError`` for a path, text or case of the wrong type; ``ValueError`` for malformed input,
+    an unknown set, quantity or unit, a mass loss above 1 or a velocity above the schema's
+    maximum, points the set already holds or the file repeats (:data:`TOLERANCE`), or any
+    problem :func:`replicate.data.validate` finds with the new rows. Nothing is written then.
     """
-    path = _path("path", path)
-    ddir = data.folder(data_dir)
+    if not isinstance(path, (str, os.PathLike)):
+        raise check.InputTypeError(f"path must be a file path (str or Path), got {path!r:.60}")
+    path, ddir = Path(path), data.folder(data_dir)
     source, figure = _text(path, "source", source, True), _text(path, "figure", figure, False)
     if x not in X_UNITS:
         raise ValueError(f"{path}: unknown x quantity {x!r} (allowed: {', '.join(X_UNITS)})")
@@ -333,81 +228,72 @@ def import_wpd(
                 f"{path}: cannot write {target} (permission denied); import into a writable "
                 "copy of the data folder with --data-dir"
             )
-        if not dry_run:
-            _remove_stale(ddir, target.name)
-        rows = _rows(path, ddir, res, points, digest, set_name, source, figure, x, x_unit,
-                     y_unit, paper_case, reference_key)  # fmt: skip
+        # what a killed import left: its temporary table (only a lock holder writes one) and its
+        # trial folders (named with its process id: removed once that process is gone)
+        for part in ddir.glob(f".{target.name}.*.tmp") if not dry_run else ():
+            part.unlink(missing_ok=True)
+        for folder in Path(tempfile.gettempdir()).glob(f"{_TMP_PREFIX}*-*") if not dry_run else ():
+            try:
+                os.kill(int(folder.name[len(_TMP_PREFIX) :].split("-", 1)[0]), 0)
+            except ProcessLookupError:
+                shutil.rmtree(folder, ignore_errors=True)
+            except (ValueError, OSError):  # not ours, or another user's process (alive)
+                continue
+        shots = data.load("shots", ddir)
+        of_set = shots[shots["set"] == set_name]
+        if of_set.empty:
+            known = ", ".join(sorted(shots["set"].unique()))
+            raise ValueError(f"{path}: unknown set {set_name!r} (known sets: {known})")
+        if paper_case is None and not pd.isna(of_set["paper_case"].iloc[0]):
+            paper_case = int(of_set["paper_case"].iloc[0])
+        if reference_key is None:
+            reference_key = str(of_set["reference_key"].iloc[0])
+        vmax = data.field(res, "striking_velocity_m_s")["constraints"].get("maximum", math.inf)
+        buffer, new = io.StringIO(), []
+        for line, raw_x, raw_y, xv, yv in points:
+            velocity, loss = X_UNITS[x][x_unit](xv), yv * Y_UNITS[y_unit]
+            if loss > 1:  # said here, with the input line and a hint, not by the schema
+                raise ValueError(
+                    f"{path} line {line}, column 2 (y): mass loss {raw_y} {y_unit} is above 1 "
+                    f"(100 %)" + " (wrong --y-unit? use percent)" * (y_unit == "fraction")
+                )
+            if velocity > vmax:
+                raise ValueError(
+                    f"{path} line {line}, column 1 (x): {raw_x} {x_unit} gives a velocity of "
+                    f"{velocity:.6g} m/s, above the maximum {vmax:g} m/s (wrong --x or --x-unit?)"
+                )
+            new.append((line, (velocity, loss)))
+            csv.writer(buffer, lineterminator="\n").writerow(
+                [f"{set_name}/{digest[:12]}/{line}", set_name, paper_case, repr(velocity),
+                 repr(loss), reference_key, source, "digitized", figure, path.name, digest, line,
+                 raw_x, x, x_unit, raw_y, y_unit]
+            )  # fmt: skip
+        _duplicates(path, set_name, new, data.load("mass_loss", ddir))
         text = data.read_text(target)
-        buffer = io.StringIO()
-        csv.writer(buffer, lineterminator="\n").writerows(rows)
         text += ("\n" if text and not text.endswith("\n") else "") + buffer.getvalue()
         with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
-            trial = Path(tmp)
-            for name in data.TABLES:
-                shutil.copy2(ddir / data.resource(desc, name)["path"], trial)
-            shutil.copy2(ddir / data.DESCRIPTOR, trial)
-            (trial / target.name).write_text(text, encoding="utf-8", newline="")
+            for name in (*(data.resource(desc, n)["path"] for n in data.TABLES), data.DESCRIPTOR):
+                shutil.copy2(ddir / name, tmp)
+            (Path(tmp) / target.name).write_text(text, encoding="utf-8", newline="")
             try:
-                data.validate(trial)
+                data.validate(tmp)
             except ValueError as exc:
                 raise ValueError(
                     f"{path}: the data package with the new rows is not valid, nothing written: "
                     f"{str(exc).splitlines()[0]}"
                 ) from None
-            frame = data.load("mass_loss", trial).tail(len(rows)).reset_index(drop=True)
-        if not dry_run:
-            _write_atomically(target, text)
+            frame = data.load("mass_loss", tmp).tail(len(new)).reset_index(drop=True)
+        if not dry_run:  # atomic: a temporary file renamed over the table
+            fd, part = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=ddir)
+            try:
+                with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+                    fh.write(text)
+                shutil.copymode(target, part)
+                os.replace(part, target)
+            except BaseException:
+                Path(part).unlink(missing_ok=True)
+                raise
     return frame
-
-
-def _rows(path, ddir, res, points, digest, set_name, source, figure, x, x_unit, y_unit, paper_case,
-          reference_key) -> list[list[str]]:  # fmt: skip
-    """The new rows of ``mass_loss.csv``, checked against the set and the table (under the lock)."""
-    known_sets = data.field(res, "set")["constraints"]["enum"]
-    if set_name not in known_sets:
-        raise ValueError(f"{path}: unknown set {set_name!r} (known sets: {', '.join(known_sets)})")
-    shots = data.load("shots", ddir)
-    of_set = shots[shots["set"] == set_name]
-    if of_set.empty:
-        raise ValueError(f"{path}: set {set_name!r} has no shots in shots.csv")
-    set_case = None if pd.isna(of_set["paper_case"].iloc[0]) else int(of_set["paper_case"].iloc[0])
-    if paper_case is None:
-        paper_case = set_case
-    elif paper_case != set_case:
-        raise ValueError(
-            f"{path}: case {paper_case} contradicts set {set_name!r}, whose shots have "
-            f"paper_case {'empty' if set_case is None else set_case}"
-        )
-    keys = data.field(res, "reference_key")["constraints"]["enum"]
-    if reference_key is None:
-        reference_key = str(of_set["reference_key"].iloc[0])
-    elif reference_key not in keys:
-        raise ValueError(
-            f"{path}: unknown reference key {reference_key!r} (allowed: {', '.join(keys)})"
-        )
-    vmax = data.field(res, "striking_velocity_m_s")["constraints"].get("maximum", math.inf)
-    rows, new = [], []
-    for line, raw_x, raw_y, xv, yv in points:
-        velocity, loss = X_UNITS[x][x_unit](xv), yv * Y_UNITS[y_unit]
-        if loss > 1:
-            hint = " (wrong --y-unit? use percent)" if y_unit == "fraction" else ""
-            raise ValueError(
-                f"{path} line {line}, column 2 (y): mass loss {raw_y} {y_unit} is above 1 "
-                f"(100 %){hint}"
-            )
-        if velocity > vmax:
-            raise ValueError(
-                f"{path} line {line}, column 1 (x): {raw_x} {x_unit} gives a velocity of "
-                f"{velocity:.6g} m/s, above the maximum {vmax:g} m/s (wrong --x or --x-unit?)"
-            )
-        new.append((line, (velocity, loss)))
-        rows.append(
-            [f"{set_name}/{digest[:12]}/{line}", set_name, "" if paper_case is None else str(paper_case),
-             repr(velocity), repr(loss), reference_key, source, "digitized", figure, path.name,
-             digest, str(line), raw_x, x, x_unit, raw_y, y_unit]
-        )  # fmt: skip
-    _duplicates(path, set_name, new, data.load("mass_loss", ddir))
-    return rows
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -430,7 +316,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--dry-run", action="store_true", help="check only, write nothing")
     p.add_argument("--data-dir", type=Path, metavar="DIR", help="default: the package's data")
     args = vars(p.parse_args(argv))
-    path, dry_run = args.pop("file"), args["dry_run"]
+    path = args.pop("file")
     try:
         rows = import_wpd(path, **args)
     except (ValueError, TypeError) as exc:
@@ -440,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  line {r.input_line}: Vs = {r.striking_velocity_m_s:.6g} m/s, "
               f"dm/m0 = {r.mass_loss:.6g}")  # fmt: skip
     target = Path(args["data_dir"] or data.DATA_DIR) / "mass_loss.csv"
-    if dry_run:
+    if args["dry_run"]:
         print(f"dry run: {len(rows)} rows from {path} are valid; {target} not changed")
     else:
         print(f"appended {len(rows)} rows from {path} (set {args['set_name']}) to {target}")

@@ -163,7 +163,7 @@ def test_write_is_atomic(copy, monkeypatch):
 def test_nul_byte_in_input_is_refused(tmp_path, copy):
     f = tmp_path / "synthetic_nul.csv"
     f.write_bytes(b"500,0.01\x00\n")
-    with pytest.raises(ValueError, match=r"synthetic_nul.csv: holds a NUL byte"):
+    with pytest.raises(ValueError, match=r"synthetic_nul.csv line 1: holds a NUL byte"):
         digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
 
 
@@ -226,9 +226,13 @@ def test_header_only(tmp_path, copy):
         ({"y_unit": "permille"}, r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
         (
             {"paper_case": 5},
-            r"case 5 contradicts set 'forrestal1996_62.8MPa_0.478kg', whose shots have paper_case 3",
+            r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: 5 but "
+            r"the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3$",
         ),
-        ({"reference_key": "nobody2020"}, r"unknown reference key 'nobody2020'"),
+        (
+            {"reference_key": "nobody2020"},
+            r"column reference_key: 'nobody2020': constraint error \(constraint \"enum\"",
+        ),
         ({"source": "  "}, r"source must be one non-empty line"),
         (
             {"x_unit": "km/s"},

@@ -2,8 +2,8 @@
 
 A Frictionless Data Package (provenance in ``data/README.md``) in ``replicate/datapackage``,
 which a wheel carries (in the repository a link to ``data/``). ``frictionless`` checks what a
-Table Schema says; this module adds what it cannot (UTF-8 without BOM or NUL, files of the
-folder itself, units that the field names end in) and :func:`validate` runs
+Table Schema says; this module adds what it cannot (no BOM or NUL byte, files of the folder
+itself, units that the field names end in, finite numbers) and :func:`validate` runs
 :mod:`replicate.datacheck`. A problem is a ``ValueError`` naming file, data row (1-based), line,
 column, value and what is allowed.
 """
@@ -20,7 +20,6 @@ from pathlib import Path
 import pandas as pd
 
 from . import _validate as check
-from . import datacheck
 
 #: The data package shipped inside the package (in the repository: a link to ``data/``).
 DATA_DIR = Path(str(resources.files("replicate") / "datapackage"))
@@ -33,8 +32,6 @@ TABLES = ("shots", "cases", "paper_constants", "second_transcription", "mass_los
 UNITS = {"mm": ("m", 1e-3), "MPa": ("Pa", 1e6)} | {
     u: (u, 1.0) for u in ("1", "m", "m^2", "kg", "kg/m^3", "Pa", "Pa s/m", "m/s", "s^2/m^2")
 }
-# paper_constants' value and paper_value: the unit of each row is in another column.
-_PER_ROW = "per row: see field "
 # Columns whose loaded name is not the CSV name with its unit suffix made SI.
 _RENAME = {
     "projectile_yield_MPa": "projectile_yield_strength_Pa",
@@ -54,8 +51,6 @@ _SHOTS_ORDER = [
     "compilation_author_label", "original_shot", "original_table",
 ]
 # fmt: on
-_PROFILES = ("tabular-data-package", "tabular-data-resource")
-_CELL_COUNT = ("missing-cell", "extra-cell")
 
 
 def _suffix(unit: str) -> str:
@@ -63,29 +58,27 @@ def _suffix(unit: str) -> str:
 
 
 def folder(data_dir: str | Path | None) -> Path:
-    """The data folder ``data_dir`` as a Path (:data:`DATA_DIR` if None).
-
-    Raises :class:`TypeError` if it is not a str or path, ``ValueError`` if it is no folder.
-    """
+    """The data folder ``data_dir`` as a Path (:data:`DATA_DIR` if None); ``TypeError`` if it is
+    not a str or path, ``ValueError`` if it is no folder."""
     if data_dir is None:
         return DATA_DIR
     if not isinstance(data_dir, (str, os.PathLike)):
         raise check.InputTypeError(
             f"data_dir must be a folder path (str or Path), got {data_dir!r:.60}"
         )
-    path = Path(data_dir)
-    if not path.is_dir():
-        raise ValueError(f"data_dir {str(path)!r} is not a folder")
-    return path
+    if not Path(data_dir).is_dir():
+        raise ValueError(f"data_dir {str(data_dir)!r} is not a folder")
+    return Path(data_dir)
 
 
-def read_text(path: Path) -> str:
-    """Read a file of the data package as UTF-8 text (line endings as in the file); ``ValueError``
-    naming the file and line if it is missing, not UTF-8, or holds a BOM or a NUL byte."""
+def read_text(path: Path, bom: bool = False) -> str:
+    """A file of the data package as UTF-8 text (line endings kept); ``ValueError`` naming the
+    file and line if it is missing, not UTF-8, or holds a NUL byte or (unless ``bom``, then it is
+    skipped) a byte-order mark: frictionless accepts both."""
     if not path.is_file():
         raise ValueError(f"{path.name}: file not found in {path.parent}")
     raw = path.read_bytes()
-    if raw.startswith(b"\xef\xbb\xbf"):
+    if raw.startswith(b"\xef\xbb\xbf") and not bom:
         raise ValueError(
             f"{path.name} line 1: starts with a UTF-8 byte-order mark; save it without one"
         )
@@ -93,7 +86,7 @@ def read_text(path: Path) -> str:
         line = raw[: raw.index(b"\x00")].count(b"\n") + 1
         raise ValueError(f"{path.name} line {line}: holds a NUL byte (a binary or damaged file?)")
     try:
-        return raw.decode("utf-8")
+        return raw.decode("utf-8-sig" if bom else "utf-8")
     except UnicodeDecodeError as exc:
         raise ValueError(
             f"{path.name}: not valid UTF-8 text ({exc.reason} at byte {exc.start})"
@@ -102,12 +95,11 @@ def read_text(path: Path) -> str:
 
 def read_descriptor(data_dir: str | Path | None = None) -> dict:
     """The descriptor of ``data_dir`` (default :data:`DATA_DIR`) as a dict, checked for what the
-    loader relies on: valid JSON, exactly :data:`TABLES`, paths that are file names of the
-    folder, inline schemas, dialects and profiles, numeric units of :data:`UNITS` that the field
-    names end in (``ValueError`` otherwise)."""
-    text = read_text(folder(data_dir) / DESCRIPTOR)
+    loader relies on and frictionless would read elsewhere: exactly :data:`TABLES`, paths that are
+    file names of the folder, inline schemas, dialects and profiles (never fetched), numeric
+    units of :data:`UNITS` that the field names end in (``ValueError`` otherwise)."""
     try:
-        desc = json.loads(text)
+        desc = json.loads(read_text(folder(data_dir) / DESCRIPTOR))
     except json.JSONDecodeError as exc:
         raise ValueError(
             f"{DESCRIPTOR} line {exc.lineno}, column {exc.colno}: invalid JSON: {exc.msg}"
@@ -115,46 +107,44 @@ def read_descriptor(data_dir: str | Path | None = None) -> dict:
     # a malformed file, not a wrong argument: ValueError like every other data problem
     if not isinstance(desc, dict) or not isinstance(desc.get("resources"), list):
         raise ValueError(f"{DESCRIPTOR}: needs a JSON object with a list of 'resources'")  # noqa: TRY004
-    _profile(DESCRIPTOR, desc, _PROFILES[0])
+    if desc.get("profile", "tabular-data-package") != "tabular-data-package":
+        raise ValueError(
+            f"{DESCRIPTOR}: profile must be 'tabular-data-package', got {desc['profile']!r:.80}"
+        )
     names = [r.get("name") if isinstance(r, dict) else None for r in desc["resources"]]
     if sorted(map(str, names)) != sorted(TABLES):
         raise ValueError(f"{DESCRIPTOR}: resources are {names}, expected exactly {list(TABLES)}")
     for res in desc["resources"]:
-        where = f"{DESCRIPTOR} resource {res['name']}"
         path, sch = res.get("path"), res.get("schema")
-        if not isinstance(path, str) or Path(path).name != path or path.startswith("."):
-            raise ValueError(
-                f"{where}: path must be the name of a file in the data folder, got {path!r:.80}"
-            )
-        _profile(where, res, _PROFILES[1])
-        if not isinstance(res.get("dialect", {}), dict):
-            raise ValueError(f"{where}: dialect must be an object, got {res['dialect']!r:.80}")  # noqa: TRY004
         fields = sch.get("fields") if isinstance(sch, dict) else None
-        if not isinstance(fields, list) or not all(
+        if not isinstance(path, str) or Path(path).name != path or path.startswith("."):
+            wrong = f"path must be the name of a file in the data folder, got {path!r:.80}"
+        elif res.get("profile", "tabular-data-resource") != "tabular-data-resource":
+            wrong = f"profile must be 'tabular-data-resource', got {res['profile']!r:.80}"
+        elif not isinstance(res.get("dialect", {}), dict):
+            wrong = f"dialect must be an object, got {res['dialect']!r:.80}"
+        elif not isinstance(fields, list) or not all(
             isinstance(f, dict) and isinstance(f.get("name"), str) for f in fields
         ):
-            raise ValueError(
-                f"{where}: schema must be an object with a list of named 'fields', got {sch!r:.80}"
-            )
+            wrong = f"schema must be an object with a list of named 'fields', got {sch!r:.80}"
+        else:
+            wrong = None
+        if wrong:
+            raise ValueError(f"{DESCRIPTOR} resource {res['name']}: {wrong}")
         for fld in fields:
             _check_unit(res["name"], fld)
     return desc
 
 
-def _profile(where: str, obj: dict, allowed: str) -> None:
-    if obj.get("profile", allowed) != allowed:
-        raise ValueError(f"{where}: profile must be {allowed!r}, got {obj['profile']!r:.80}")
-
-
 def _check_unit(table: str, fld: dict) -> None:
     where = f"{DESCRIPTOR} resource {table}, field {fld['name']}"
+    unit = fld.get("unit")
     if fld.get("type") not in ("integer", "number"):
         return
-    unit = fld.get("unit")
     if not isinstance(unit, str) or not unit.strip():
         raise ValueError(f"{where}: numeric field without a 'unit'")
-    if table == "paper_constants" and unit.startswith(_PER_ROW):
-        return
+    if table == "paper_constants" and unit.startswith("per row: see field "):
+        return  # paper_constants' value and paper_value: each row's unit is in another column
     if unit not in UNITS:
         raise ValueError(f"{where}: unit {unit!r} is not one of {', '.join(UNITS)}")
     named = max(
@@ -176,43 +166,44 @@ def loaded_name(fld: dict) -> str:
 
 
 def resource(desc: dict, name: str) -> dict:
-    """The resource (table) ``name`` (one of :data:`TABLES`) of a descriptor, with its ``schema``;
-    ``ValueError`` for another name."""
+    """The resource ``name`` (one of :data:`TABLES`) of a descriptor; ``ValueError`` otherwise."""
     if name not in TABLES:
         raise ValueError(f"unknown table {name!r} (tables: {', '.join(TABLES)})")
     return next(r for r in desc["resources"] if r["name"] == name)
 
 
 def field(res: dict, name: str) -> dict:
-    """The field ``name`` of a resource's schema (a dict with ``type``, ``constraints``, ...);
-    ``ValueError`` if the schema has none."""
-    found = [f for f in res["schema"]["fields"] if f["name"] == name]
-    if not found:
-        raise ValueError(f"{DESCRIPTOR} resource {res['name']}: no field {name!r} in the schema")
-    return found[0]
+    """The field ``name`` of a resource's schema; ``ValueError`` if the schema has none."""
+    for fld in res["schema"]["fields"]:
+        if fld["name"] == name:
+            return fld
+    raise ValueError(f"{DESCRIPTOR} resource {res['name']}: no field {name!r} in the schema")
+
+
+def where(fname: str, line: int, column: str) -> str:
+    """``"file row R (line L), column C"`` for the data row on ``line`` (the header is line 1)."""
+    return f"{fname} row {line - 1} (line {line}), column {column}"
 
 
 def _message(fname: str, error) -> str:
     """One line for a frictionless error: file, data row (and line), column, cell, what is wrong."""
     row, label = getattr(error, "row_number", None), getattr(error, "label", None)
     col = getattr(error, "field_name", None) or label
-    where = f"{fname} row {row - 1} (line {row})" if row else fname
-    where += " line 1 (header)" if col and not row else ""
-    where += f", column {col}" if col else ""
+    place = f"{fname} row {row - 1} (line {row})" if row else fname
+    place += (" line 1 (header)" if col and not row else "") + (f", column {col}" if col else "")
     cell = getattr(error, "cell", None)
     cell = None if error.type == "constraint-error" and cell == "None" else cell  # an empty cell
     shown = f"{cell!r}: " if cell else (f"header {label!r}: " if label and not row else "")
-    return f"{where}: {shown}{error.title.lower()}" + (f" ({error.note})" if error.note else "")
+    return f"{place}: {shown}{error.title.lower()}" + (f" ({error.note})" if error.note else "")
 
 
 def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Load one table in SI units.
+    """Load one table (``name`` one of :data:`TABLES`) of ``data_dir`` (default :data:`DATA_DIR`).
 
-    ``name`` is one of :data:`TABLES`, ``data_dir`` defaults to :data:`DATA_DIR`. One row per
-    data row, in SI units, the unit the suffix of the column name: ``float64``, integers
-    ``int64`` (optional ones ``Int64``), strings ``str`` (``""`` if empty). ``TypeError`` for a
-    ``data_dir`` that is no path; ``ValueError`` for an unknown name, or a table that cannot be
-    read or breaks its Table Schema (keys and the project's checks: :func:`validate`).
+    One row per data row, in SI units, the unit the suffix of the column name: ``float64``,
+    integers ``int64`` (optional ones ``Int64``), strings ``str`` (``""`` if empty). ``TypeError``
+    for a ``data_dir`` that is no path; ``ValueError`` for an unknown name, or a table that cannot
+    be read or breaks its Table Schema (keys and the project's checks: :func:`validate`).
 
     Examples
     --------
@@ -224,52 +215,51 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
     ddir = folder(data_dir)
     res = resource(read_descriptor(ddir), name)
     fname, fields = res["path"], res["schema"]["fields"]
-    if not read_text(ddir / fname).strip():
-        header = ",".join(f["name"] for f in fields)
-        raise ValueError(f"{fname} line 1: the file is empty; expected the header {header}")
+    read_text(ddir / fname)
+    numbers = [k for k, f in enumerate(fields) if f["type"] == "number"]
     rows = []
     try:  # the descriptor as a dict and the folder as basepath: no path is read as URL or glob
         with frictionless.Resource(copy.deepcopy(res), basepath=str(ddir)) as table:
             errors = list(table.header.errors)
             for row in [] if errors else table.row_stream:
                 # a row with too few or too many cells: say that before its cells' errors
-                errors += sorted(row.errors, key=lambda e: e.type not in _CELL_COUNT)
+                errors = sorted(
+                    row.errors, key=lambda e: e.type not in ("missing-cell", "extra-cell")
+                )
                 if errors:
                     break
-                rows.append((row.to_list(), row.cells))
+                values = row.to_list()
+                for k in numbers:  # frictionless reads nan, inf and 1e999 as numbers
+                    if values[k] is not None and not math.isfinite(values[k]):
+                        raise ValueError(
+                            f"{where(fname, row.row_number, fields[k]['name'])}: "
+                            f"{row.cells[k]!r} is not a finite number"
+                        )
+                rows.append(values)
     except frictionless.FrictionlessException as exc:
         raise ValueError(f"{fname}: {exc.error.message}") from None
     if errors:
         raise ValueError(_message(fname, errors[0]))
     out = {}
-    for k, fld in enumerate(fields):
-        cells = [r[0][k] for r in rows]
+    for fld, cells in zip(fields, zip(*rows) if rows else [()] * len(fields)):
         if fld["type"] == "integer":
             required = fld.get("constraints", {}).get("required", False)
-            dtype = "int64" if required and None not in cells else "Int64"
-            out[fld["name"]] = pd.Series([pd.NA if v is None else v for v in cells], dtype=dtype)
+            out[fld["name"]] = pd.Series(
+                cells, dtype="int64" if required and None not in cells else "Int64"
+            )
         elif fld["type"] == "number":
             factor = UNITS.get(fld["unit"], ("", 1.0))[1]
-            values = [math.nan if v is None else float(v) * factor for v in cells]
-            bad = next(
-                (i for i, v in enumerate(values) if cells[i] is not None and not math.isfinite(v)),
-                None,
+            out[fld["name"]] = pd.Series(
+                [math.nan if v is None else float(v) * factor for v in cells], dtype="float64"
             )
-            if bad is not None:
-                raise ValueError(
-                    f"{fname} row {bad + 1} (line {bad + 2}), column {fld['name']}: "
-                    f"{rows[bad][1][k]!r} is not a finite number"
-                )
-            out[fld["name"]] = pd.Series(values, dtype="float64")
         else:
             out[fld["name"]] = pd.Series(["" if v is None else str(v) for v in cells], dtype=str)
     frame = pd.DataFrame(out).rename(columns={f["name"]: loaded_name(f) for f in fields})
-    if name == "shots" and set(_SHOTS_ORDER) - set(frame.columns):
-        raise ValueError(
-            f"{DESCRIPTOR} resource shots: no field loads as "
-            f"{', '.join(sorted(set(_SHOTS_ORDER) - set(frame.columns)))}"
-        )
-    return frame[_SHOTS_ORDER] if name == "shots" else frame
+    if name != "shots":
+        return frame
+    if missing := sorted(set(_SHOTS_ORDER) - set(frame.columns)):
+        raise ValueError(f"{DESCRIPTOR} resource shots: no field loads as {', '.join(missing)}")
+    return frame[_SHOTS_ORDER]
 
 
 def validate(data_dir: str | Path | None = None) -> dict[str, int]:
@@ -278,6 +268,8 @@ def validate(data_dir: str | Path | None = None) -> dict[str, int]:
     :func:`replicate.datacheck.project_problems`. Returns the number of data rows of each table;
     ``ValueError`` lists every problem, one line each."""
     import frictionless
+
+    from . import datacheck  # it imports this module
 
     ddir = folder(data_dir)
     desc = read_descriptor(ddir)
@@ -303,17 +295,15 @@ def describe(data_dir: str | Path | None = None) -> pd.DataFrame:
     ``rows``, ``columns``, ``description`` and ``sources`` (titles with commit and sha256, joined
     by ``" | "``)."""
     counts = validate(data_dir)
-    desc = read_descriptor(data_dir)
-    rows = []
-    for n in TABLES:
-        res = resource(desc, n)
-        extra = [[f"{k} {s[k]}" for k in ("commit", "sha256") if k in s] for s in res["sources"]]
-        sources = [
-            s["title"] + (f" ({', '.join(e)})" if e else "") for s, e in zip(res["sources"], extra)
-        ]
+    desc, rows = read_descriptor(data_dir), []
+    for res in (resource(desc, n) for n in TABLES):
+        sources = []
+        for s in res["sources"]:
+            extra = ", ".join(f"{k} {s[k]}" for k in ("commit", "sha256") if k in s)
+            sources.append(s["title"] + (f" ({extra})" if extra else ""))
         rows.append({
-            "name": n, "path": res["path"], "title": res.get("title", ""), "rows": counts[n],
-            "columns": len(res["schema"]["fields"]), "description": res.get("description", ""),
-            "sources": " | ".join(sources),
+            "name": res["name"], "path": res["path"], "title": res.get("title", ""),
+            "rows": counts[res["name"]], "columns": len(res["schema"]["fields"]),
+            "description": res.get("description", ""), "sources": " | ".join(sources),
         })  # fmt: skip
     return pd.DataFrame(rows)

@@ -11,6 +11,7 @@ import re
 import pandas as pd
 
 from .adapters import PROJECTILE_FIELDS, PROJECTILE_KEYS, shot_projectile
+from .data import field, loaded_name, where
 
 #: A striking velocity below this (m/s) is a velocity written in km/s: real shots are 100-2000 m/s.
 KM_S_BELOW = 20.0
@@ -23,25 +24,20 @@ PAPER_UNITS = {
     "kg/m^3": ("kg/m^3", 1.0),
     "1": ("1", 1.0),
 }
-
-_HEX40 = re.compile(r"[0-9a-f]{40}")
-_HEX64 = re.compile(r"[0-9a-f]{64}")
-
-
-def _field(res: dict, name: str) -> dict:
-    """The field ``name`` of a resource; KeyError (reported by the caller) if it has none."""
-    for f in res["schema"]["fields"]:
-        if f["name"] == name:
-            return f
-    raise KeyError(name)
+_HEX = {"commit": (re.compile(r"[0-9a-f]{40}"), "a 40-digit hash"),
+        "sha256": (re.compile(r"[0-9a-f]{64}"), "64 hex digits")}  # fmt: skip
 
 
-def _where(fname: str, index: int, column: str) -> str:
-    return f"{fname} row {index + 1} (line {index + 2}), column {column}"
+def _at(fname: str, index: int, column: str) -> str:
+    return where(fname, int(index) + 2, column)  # index: the row's 0-based position in its table
 
 
 def _fmt(value: float) -> str:
     return format(value, ".12g")
+
+
+def _close(a: float, b: float) -> bool:
+    return math.isclose(a, b, rel_tol=1e-12, abs_tol=0.0)
 
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
@@ -57,10 +53,11 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     ``desc`` is the descriptor, ``tables`` every table loaded (SI); returns every problem.
     """
     res = {r["name"]: r for r in desc["resources"]}
+    out = _descriptor(desc) + _vocabulary(res["shots"], tables["shots"])
+    for name, r in res.items():
+        out += _repeated_rows(r, tables[name])
     return (
-        _descriptor(desc)
-        + _vocabulary(res["shots"], tables["shots"])
-        + [p for name in res for p in _repeated_rows(res[name], tables[name], res[name]["path"])]
+        out
         + _plausibility(res, tables)
         + _paper_constants(tables["paper_constants"])
         + _cross_tables(res, tables)
@@ -71,55 +68,51 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
 def _descriptor(desc: dict) -> list[str]:
     out = []
     for r in desc["resources"]:
-        where = f"datapackage.json resource {r['name']}"
+        place = f"datapackage.json resource {r['name']}"
         if not r.get("schema", {}).get("primaryKey"):
-            out.append(f"{where}: schema has no primaryKey")
-        sources = r.get("sources")
-        if not isinstance(sources, list) or not sources:
-            out.append(f"{where}: 'sources' is missing or empty (every resource needs a source)")
+            out.append(f"{place}: schema has no primaryKey")
+        if not isinstance(r.get("sources"), list) or not r["sources"]:
+            out.append(f"{place}: 'sources' is missing or empty (every resource needs a source)")
             continue
-        for k, src in enumerate(sources, 1):
+        for k, src in enumerate(r["sources"], 1):
             title = src.get("title") if isinstance(src, dict) else None
             if not isinstance(title, str) or not title.strip():
-                out.append(f"{where}, source {k}: needs a non-empty 'title'")
-            elif "commit" in src and not _HEX40.fullmatch(str(src["commit"])):
-                out.append(f"{where}, source {k}: commit {src['commit']!r} is not a 40-digit hash")
-            elif "sha256" in src and not _HEX64.fullmatch(str(src["sha256"])):
-                out.append(f"{where}, source {k}: sha256 {src['sha256']!r} is not 64 hex digits")
+                out.append(f"{place}, source {k}: needs a non-empty 'title'")
+                continue
+            for key, (pattern, shape) in _HEX.items():
+                if key in src and not pattern.fullmatch(str(src[key])):
+                    out.append(f"{place}, source {k}: {key} {src[key]!r} is not {shape}")
     return out
 
 
 def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
     """The flags' pattern (checked by frictionless) admits exactly the vocabulary's tags; no tag
     is given twice."""
-    fld = _field(res, "flags")
+    fld = field(res, "flags")
     sep, tags = fld.get("separator", ";"), "|".join(v["value"] for v in fld["vocabulary"])
     out = []
     if fld.get("constraints", {}).get("pattern") != f"({tags})({sep}({tags}))*":
         out.append("datapackage.json resource shots, field flags: the pattern is not the tags of "
                    f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
-    return out + [
-        f"{_where('shots.csv', i, 'flags')}: {tag!r} appears more than once"
-        for i, text in enumerate(shots["flags"])
-        for tag in dict.fromkeys(text.split(sep) if text else [])
-        if text.split(sep).count(tag) > 1
-    ]
+    for i, text in shots["flags"].items():
+        tags = text.split(sep) if text else []
+        out += [f"{_at('shots.csv', i, 'flags')}: {t!r} appears more than once"
+                for t in dict.fromkeys(tags) if tags.count(t) > 1]  # fmt: skip
+    return out
 
 
-def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
+def _repeated_rows(res: dict, table: pd.DataFrame) -> list[str]:
     """Rows equal in every column but the primary key: a row pasted twice under a new key."""
     pk = res["schema"].get("primaryKey", [])
     pk = [pk] if isinstance(pk, str) else list(pk)
-    names = {f["name"] for f in res["schema"]["fields"]}
-    loaded_pk = [c for c in table.columns if c in set(pk) & names]
-    body = table.drop(columns=loaded_pk).astype(str).apply(tuple, axis=1)
     first: dict[tuple, int] = {}
     out = []
-    for i, cells in body.items():
-        j = first.setdefault(cells, int(i))
-        if j != i:
+    for i, cells in (
+        table.drop(columns=pk, errors="ignore").astype(str).apply(tuple, axis=1).items()
+    ):
+        if (j := first.setdefault(cells, i)) != i:
             out.append(
-                f"{_where(fname, int(i), ','.join(pk))}: the row repeats row {j + 1} in every "
+                f"{_at(res['path'], i, ','.join(pk))}: the row repeats row {j + 1} in every "
                 "column but the primary key (a duplicated row)"
             )
     return out
@@ -127,37 +120,31 @@ def _repeated_rows(res: dict, table: pd.DataFrame, fname: str) -> list[str]:
 
 def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     out = []
-    for name, vcol, fname in (
-        ("shots", "striking_velocity_m_s", "shots.csv"),
-        ("mass_loss", "striking_velocity_m_s", "mass_loss.csv"),
-    ):
-        for i, v in tables[name][vcol].items():
+    for name in ("shots", "mass_loss"):
+        for i, v in tables[name]["striking_velocity_m_s"].items():
+            place = _at(f"{name}.csv", i, "striking_velocity_m_s")
             if v == 0:
-                out.append(f"{_where(fname, i, vcol)}: 0 m/s; a shot needs a striking velocity > 0")
+                out.append(f"{place}: 0 m/s; a shot needs a striking velocity > 0")
             elif v < KM_S_BELOW:
-                out.append(
-                    f"{_where(fname, i, vcol)}: {_fmt(v)} m/s looks like km/s (values are "
-                    f"in m/s; did you mean {_fmt(v * 1e3)}?)"
-                )
+                out.append(f"{place}: {_fmt(v)} m/s looks like km/s (values are in m/s; did you "
+                           f"mean {_fmt(v * 1e3)}?)")  # fmt: skip
     for i, d in tables["shots"]["depth_m"].items():
         if d * 1e3 < M_IN_MM_BELOW:
             out.append(
-                f"{_where('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
+                f"{_at('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
-    from .data import loaded_name  # data imports this module
-
     for name in ("shots", "cases"):
         csv_name = {loaded_name(f): f["name"] for f in res[name]["schema"]["fields"]}
-        columns = {p: csv_name[k] for p, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)}
+        column = {p: csv_name[k] for p, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)}
         for i, row in tables[name].iterrows():
-            if any(pd.isna(row[k]) for k in PROJECTILE_KEYS):
+            if row[PROJECTILE_KEYS].isna().any():
                 continue  # an incomplete projectile: the schema says which cells may be empty
             try:
                 shot_projectile(row)
             except ValueError as exc:
-                column = columns[str(exc).split(" ", 1)[0]]
-                out.append(f"{_where(f'{name}.csv', int(i), column)}: {exc} (the row in SI units)")
+                place = _at(f"{name}.csv", i, column[str(exc).split(" ", 1)[0]])
+                out.append(f"{place}: {exc} (the row in SI units)")
     return out
 
 
@@ -167,17 +154,17 @@ def _paper_constants(pc: pd.DataFrame) -> list[str]:
         si_unit, factor = PAPER_UNITS.get(r.paper_unit, (r.unit, 1.0))
         if r.paper_unit and r.paper_unit not in PAPER_UNITS:
             out.append(
-                f"{_where('paper_constants.csv', i, 'paper_unit')}: {r.paper_unit!r} is not a "
+                f"{_at('paper_constants.csv', i, 'paper_unit')}: {r.paper_unit!r} is not a "
                 f"known paper unit ({', '.join(PAPER_UNITS)}, or empty)"
             )
         elif si_unit != r.unit:
             out.append(
-                f"{_where('paper_constants.csv', i, 'unit')}: {r.unit!r} does not match "
+                f"{_at('paper_constants.csv', i, 'unit')}: {r.unit!r} does not match "
                 f"paper_unit {r.paper_unit!r} (expected {si_unit!r})"
             )
-        elif not math.isclose(r.value, r.paper_value * factor, rel_tol=1e-12, abs_tol=0.0):
+        elif not _close(r.value, r.paper_value * factor):
             out.append(
-                f"{_where('paper_constants.csv', i, 'value')}: {_fmt(r.value)} is not "
+                f"{_at('paper_constants.csv', i, 'value')}: {_fmt(r.value)} is not "
                 f"paper_value {_fmt(r.paper_value)} {r.paper_unit} in {r.unit} "
                 f"({_fmt(r.paper_value * factor)})"
             )
@@ -185,23 +172,20 @@ def _paper_constants(pc: pd.DataFrame) -> list[str]:
 
 
 def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
-    shots, cases, consts, ml = (
-        tables[n] for n in ("shots", "cases", "paper_constants", "mass_loss")
-    )
+    shots, cases, ml = tables["shots"], tables["cases"], tables["mass_loss"]
     out = []
     for key in ("paper_case", "reference_key"):
         for set_name, grp in shots.groupby("set", sort=False):
             vals = grp[key].astype(object).where(grp[key].notna(), "")
             if vals.nunique() > 1:
-                i = int(vals.index[vals != vals.iloc[0]][0])
                 out.append(
-                    f"{_where('shots.csv', i, key)}: set {set_name!r} mixes values "
-                    f"{', '.join(map(str, vals.unique()))}; one value per set"
+                    f"{_at('shots.csv', vals.index[vals != vals.iloc[0]][0], key)}: set "
+                    f"{set_name!r} mixes values {', '.join(map(str, vals.unique()))}; one value "
+                    "per set"
                 )
     present = sorted(shots["set"].unique())
     for name, fld in (("shots", "set"), ("cases", "shots_set"), ("mass_loss", "set")):
-        f = _field(res[name], fld)
-        enum = sorted(f.get("constraints", {}).get("enum", []))
+        enum = sorted(field(res[name], fld).get("constraints", {}).get("enum", []))
         if enum != present:
             out.append(
                 f"datapackage.json resource {name}, field {fld}: enum {enum} differs from "
@@ -210,41 +194,36 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     for i, c in cases.iterrows():
         if not (shots.loc[shots["set"] == c.shots_set, "paper_case"] == c.case).all():
             out.append(
-                f"{_where('cases.csv', i, 'shots_set')}: the shots of set {c.shots_set!r} "
+                f"{_at('cases.csv', i, 'shots_set')}: the shots of set {c.shots_set!r} "
                 f"do not all have paper_case {c.case} in shots.csv"
             )
     stray = shots[shots["paper_case"].notna() & ~shots["set"].isin(cases["shots_set"])]
     for i, r in stray.iterrows():
         out.append(
-            f"{_where('shots.csv', i, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
+            f"{_at('shots.csv', i, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
             "no case's shots_set in cases.csv"
         )
-    by_name = dict(zip(consts["name"], consts["value"]))
+    by_name = dict(zip(tables["paper_constants"]["name"], tables["paper_constants"]["value"]))
     for i, c in cases.iterrows():
-        for col, const in (
-            ("forcing_A_Pa", "A"),
-            ("forcing_B_Pa_s_m", "B"),
-            ("forcing_C_kg_m3", "C"),
-            ("c0_s2_m2", "c0"),
-        ):
+        for col, const in (("forcing_A_Pa", "A"), ("forcing_B_Pa_s_m", "B"),
+                           ("forcing_C_kg_m3", "C"), ("c0_s2_m2", "c0")):  # fmt: skip
             key = f"{const}_case{c.case}"
             if key not in by_name:
                 out.append(
                     f"paper_constants.csv: no row named {key!r} (needed by cases.csv row {i + 1})"
                 )
-            elif not math.isclose(c[col], by_name[key], rel_tol=1e-12, abs_tol=0.0):
+            elif not _close(c[col], by_name[key]):
                 out.append(
-                    f"{_where('cases.csv', i, col)}: {_fmt(c[col])} differs from {key} = "
+                    f"{_at('cases.csv', i, col)}: {_fmt(c[col])} differs from {key} = "
                     f"{_fmt(by_name[key])} in paper_constants.csv"
                 )
     set_case = shots.groupby("set")["paper_case"].first()
     for i, p in ml.iterrows():
         expected = set_case.get(p.set)
         if not pd.isna(p.paper_case) and (pd.isna(expected) or int(p.paper_case) != int(expected)):
-            shown = "empty" if pd.isna(expected) else int(expected)
             out.append(
-                f"{_where('mass_loss.csv', i, 'paper_case')}: {p.paper_case} but the shots "
-                f"of set {p.set!r} have paper_case {shown}"
+                f"{_at('mass_loss.csv', i, 'paper_case')}: {p.paper_case} but the shots of set "
+                f"{p.set!r} have paper_case {'empty' if pd.isna(expected) else int(expected)}"
             )
     return out
 
@@ -253,17 +232,17 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
     out = []
     by_row = shots.set_index("compilation_row")
     for i, t in tr.iterrows():
-        where = _where("second_transcription.csv", i, "compilation_row")
+        place = _at("second_transcription.csv", i, "compilation_row")
         if t.compilation_row not in by_row.index:
-            out.append(f"{where}: {t.compilation_row} is no compilation_row of shots.csv")
+            out.append(f"{place}: {t.compilation_row} is no compilation_row of shots.csv")
             continue
         s = by_row.loc[t.compilation_row]
-        same = math.isclose(
-            s.striking_velocity_m_s, t.striking_velocity_m_s, rel_tol=1e-12
-        ) and math.isclose(s.depth_m, t.depth_m, rel_tol=1e-12)
-        if not same:
+        if not (
+            _close(s.striking_velocity_m_s, t.striking_velocity_m_s)
+            and _close(s.depth_m, t.depth_m)
+        ):
             out.append(
-                f"{where}: shot {t.shot} ({_fmt(t.striking_velocity_m_s)} m/s, "
+                f"{place}: shot {t.shot} ({_fmt(t.striking_velocity_m_s)} m/s, "
                 f"{_fmt(t.depth_m)} m) does not match shots.csv row {t.compilation_row} "
                 f"({_fmt(s.striking_velocity_m_s)} m/s, {_fmt(s.depth_m)} m)"
             )
@@ -277,7 +256,7 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
     for i, s in shots[shots["original_shot"].ne("") | shots["original_table"].ne("")].iterrows():
         if s.compilation_row not in listed:
             out.append(
-                f"{_where('shots.csv', int(i), 'original_shot')}: {s.original_shot!r} but "
+                f"{_at('shots.csv', i, 'original_shot')}: {s.original_shot!r} but "
                 "second_transcription.csv has no row for this shot"
             )
     return out
