@@ -313,16 +313,12 @@ def test_describe_and_schema():
         "mass_loss": 0,
     }
     assert "3463a15d33f619fd3677e362c449ff1576b4b937" in d.loc[0, "sources"]
-    from analysis.data_appendix import schema  # the data appendix's table
-
-    s = schema("shots").set_index("field")
-    assert s.loc["penetration_depth_mm", "loaded_as"] == "depth_m"
-    assert (
-        s.loc["penetration_depth_mm", "unit"] == "mm"
-        and s.loc["penetration_depth_mm", "loaded_unit"] == "m"
-    )
-    assert s.loc["target_fc_MPa", "loaded_as"] == "target_strength_Pa"
-    assert "minimum 0" in s.loc["striking_velocity_m_s", "constraints"]
+    fields = data.resource(data.read_descriptor(), "shots")["schema"]["fields"]
+    loaded = {
+        f["name"]: (data.loaded_name(f), data.UNITS[f["unit"]][0]) for f in fields if "unit" in f
+    }
+    assert loaded["penetration_depth_mm"] == ("depth_m", "m")
+    assert loaded["target_fc_MPa"] == ("target_strength_Pa", "Pa")
 
 
 def test_unknown_table():

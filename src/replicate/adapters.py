@@ -4,8 +4,6 @@ row, shared by :mod:`replicate.cases` and every study."""
 
 from __future__ import annotations
 
-import math
-
 import pandas as pd
 
 from .geometry import Projectile
@@ -28,10 +26,6 @@ TARGET_KEYS = ["target_density_kg_m3", "target_strength_Pa"]
 DEPTH_FLAGS = ("suspicious", "depth_saturation")
 
 
-def _missing(value) -> bool:
-    return value is None or value is pd.NA or (isinstance(value, float) and math.isnan(value))
-
-
 def shot_projectile(row) -> Projectile:
     """The :class:`~replicate.Projectile` of one shot (a row of ``data.load("shots")``).
 
@@ -40,7 +34,7 @@ def shot_projectile(row) -> Projectile:
     larger than the solid nose of the given density.
     """
     for k in PROJECTILE_KEYS:
-        if _missing(row[k]):
+        if pd.isna(row[k]):
             raise ValueError(f"{k} is missing")
     return Projectile(**{f: float(row[k]) for f, k in zip(PROJECTILE_FIELDS, PROJECTILE_KEYS)})
 
