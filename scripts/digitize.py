@@ -1,20 +1,13 @@
 """Import WebPlotDigitizer exports of mass-loss plots into the data package's ``mass_loss.csv``.
 
 The per-shot mass loss of the paper's Figs. 1, 2 and 4 (refs. [6], [7], [13]) is in no reachable
-source, so ``data/mass_loss.csv`` ships with no rows. Rows are added only by digitizing a
-calibrated plot of dm/m0 against Vs (or Vs^2) with WebPlotDigitizer and importing its CSV export
-here, which records where every point came from (``source``, ``digitized_from``, the file name
-and sha256, the line, the raw x and y and their units).
-
-An import cannot lose rows: it holds an exclusive lock (``flock`` on :data:`LOCK_NAME` in the
-data folder) from reading the package to replacing ``mass_loss.csv``, so a concurrent import
-waits and then sees the first one's rows. The new rows are validated in a copy of the package
-(:func:`replicate.data.validate`, in a temporary folder named with the process id, so that the
-next import removes one a killed run left), and only then is ``mass_loss.csv`` replaced
-atomically. A point is refused if its set, or the same file, holds one within :data:`TOLERANCE`
-in both striking velocity and mass loss, whatever the file's line endings, header or units.
-
-Project tooling, not part of the package. Example::
+source, so ``data/mass_loss.csv`` ships with no rows. Rows are added only by importing here the
+CSV export of a calibrated plot of dm/m0 against Vs (or Vs^2), digitized with WebPlotDigitizer;
+every point keeps where it came from (``source``, ``digitized_from``, the file's name and
+sha256, the line, the raw x and y and their units). An import holds a lock on the data folder
+from reading the package to replacing ``mass_loss.csv`` (a concurrent import waits and then
+sees the first one's rows), validates the package with the new rows in a temporary copy, and
+replaces the table atomically. Project tooling, not part of the package. Example::
 
     python scripts/digitize.py fig4a.csv --set forrestal1996_62.8MPa_0.478kg \\
         --source "paper Fig. 4(a), digitized with WebPlotDigitizer 4.6 by J. Doe" \\
@@ -160,21 +153,6 @@ def _duplicates(path: Path, set_name: str, new: list[tuple], existing: pd.DataFr
         )
 
 
-@contextlib.contextmanager
-def _locked(ddir: Path):
-    """Hold an exclusive lock on the data folder: ``flock`` on :data:`LOCK_NAME` inside it."""
-    try:
-        fh = open(ddir / LOCK_NAME, "a")  # noqa: SIM115 (closed below, after the yield)
-    except OSError as exc:
-        raise ValueError(
-            f"cannot lock {ddir / LOCK_NAME} ({exc.strerror}); import into a writable copy of "
-            "the data folder with --data-dir"
-        ) from None
-    with fh:
-        fcntl.flock(fh, fcntl.LOCK_EX)  # released when the file is closed, or the process dies
-        yield
-
-
 def import_wpd(
     path: str | Path,
     set_name: str,
@@ -199,9 +177,10 @@ def import_wpd(
     ``figure`` fills ``digitized_from``. ``dry_run`` checks without writing or locking.
 
     ``TypeError`` for a path, text or case of the wrong type; ``ValueError`` for malformed input,
-    an unknown set, quantity or unit, a mass loss above 1 or a velocity above the schema's
-    maximum, points the set already holds or the file repeats (:data:`TOLERANCE`), or any
-    problem :func:`replicate.data.validate` finds with the new rows. Nothing is written then.
+    an unknown set, quantity or unit, points the set already holds or the file repeats
+    (:data:`TOLERANCE`), or any problem :func:`replicate.data.validate` finds with the new rows
+    (a mass loss above 1, a velocity above the schema's maximum, a case that contradicts the
+    set, ...: the message names the point's input line). Nothing is written then.
     """
     if not isinstance(path, (str, os.PathLike)):
         raise check.InputTypeError(f"path must be a file path (str or Path), got {path!r:.60}")
@@ -219,27 +198,35 @@ def import_wpd(
         raise check.InputTypeError(f"paper_case must be an integer or None, got {paper_case!r:.60}")
     points = read_wpd(path)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    with contextlib.nullcontext() if dry_run else _locked(ddir):
-        desc = data.read_descriptor(ddir)
-        res = data.resource(desc, "mass_loss")
-        target = ddir / res["path"]
-        if not dry_run and not (os.access(target, os.W_OK) and os.access(ddir, os.W_OK)):
-            raise ValueError(
-                f"{path}: cannot write {target} (permission denied); import into a writable "
-                "copy of the data folder with --data-dir"
-            )
-        # what a killed import left: its temporary table (only a lock holder writes one) and its
-        # trial folders (named with its process id: removed once that process is gone)
-        for part in ddir.glob(f".{target.name}.*.tmp") if not dry_run else ():
-            part.unlink(missing_ok=True)
-        for folder in Path(tempfile.gettempdir()).glob(f"{_TMP_PREFIX}*-*") if not dry_run else ():
+    with contextlib.ExitStack() as lock:
+        if not dry_run:  # the lock (flock, released when closed or the process dies)
             try:
-                os.kill(int(folder.name[len(_TMP_PREFIX) :].split("-", 1)[0]), 0)
-            except ProcessLookupError:
-                shutil.rmtree(folder, ignore_errors=True)
-            except (ValueError, OSError):  # not ours, or another user's process (alive)
-                continue
-        shots = data.load("shots", ddir)
+                fcntl.flock(lock.enter_context(open(ddir / LOCK_NAME, "a")), fcntl.LOCK_EX)
+            except OSError as exc:
+                raise ValueError(
+                    f"cannot lock {ddir / LOCK_NAME} ({exc.strerror}); import into a writable "
+                    "copy of the data folder with --data-dir"
+                ) from None
+        desc = data.read_descriptor(ddir)
+        target = ddir / data.resource(desc, "mass_loss")["path"]
+        if not dry_run:
+            if not (os.access(target, os.W_OK) and os.access(ddir, os.W_OK)):
+                raise ValueError(
+                    f"{path}: cannot write {target} (permission denied); import into a writable "
+                    "copy of the data folder with --data-dir"
+                )
+            # what a killed import left: its temporary table (only a lock holder writes one) and
+            # its trial folders (named with its process id: removed once that process is gone)
+            for part in ddir.glob(f".{target.name}.*.tmp"):
+                part.unlink(missing_ok=True)
+            for folder in Path(tempfile.gettempdir()).glob(f"{_TMP_PREFIX}*-*"):
+                try:
+                    os.kill(int(folder.name[len(_TMP_PREFIX) :].split("-", 1)[0]), 0)
+                except ProcessLookupError:
+                    shutil.rmtree(folder, ignore_errors=True)
+                except (ValueError, OSError):  # not ours, or another user's process (alive)
+                    continue
+        shots, old = data.load("shots", ddir), data.load("mass_loss", ddir)
         of_set = shots[shots["set"] == set_name]
         if of_set.empty:
             known = ", ".join(sorted(shots["set"].unique()))
@@ -248,27 +235,16 @@ def import_wpd(
             paper_case = int(of_set["paper_case"].iloc[0])
         if reference_key is None:
             reference_key = str(of_set["reference_key"].iloc[0])
-        vmax = data.field(res, "striking_velocity_m_s")["constraints"].get("maximum", math.inf)
         buffer, new = io.StringIO(), []
         for line, raw_x, raw_y, xv, yv in points:
             velocity, loss = X_UNITS[x][x_unit](xv), yv * Y_UNITS[y_unit]
-            if loss > 1:  # said here, with the input line and a hint, not by the schema
-                raise ValueError(
-                    f"{path} line {line}, column 2 (y): mass loss {raw_y} {y_unit} is above 1 "
-                    f"(100 %)" + " (wrong --y-unit? use percent)" * (y_unit == "fraction")
-                )
-            if velocity > vmax:
-                raise ValueError(
-                    f"{path} line {line}, column 1 (x): {raw_x} {x_unit} gives a velocity of "
-                    f"{velocity:.6g} m/s, above the maximum {vmax:g} m/s (wrong --x or --x-unit?)"
-                )
             new.append((line, (velocity, loss)))
             csv.writer(buffer, lineterminator="\n").writerow(
                 [f"{set_name}/{digest[:12]}/{line}", set_name, paper_case, repr(velocity),
                  repr(loss), reference_key, source, "digitized", figure, path.name, digest, line,
                  raw_x, x, x_unit, raw_y, y_unit]
             )  # fmt: skip
-        _duplicates(path, set_name, new, data.load("mass_loss", ddir))
+        _duplicates(path, set_name, new, old)
         text = data.read_text(target)
         text += ("\n" if text and not text.endswith("\n") else "") + buffer.getvalue()
         with tempfile.TemporaryDirectory(prefix=f"{_TMP_PREFIX}{os.getpid()}-") as tmp:
@@ -278,9 +254,13 @@ def import_wpd(
             try:
                 data.validate(tmp)
             except ValueError as exc:
+                first = str(exc).splitlines()[0]
+                row = re.match(rf"{target.name} row (\d+) ", first)
+                k = int(row[1]) - len(old) - 1 if row else -1
                 raise ValueError(
                     f"{path}: the data package with the new rows is not valid, nothing written: "
-                    f"{str(exc).splitlines()[0]}"
+                    f"{first}"
+                    + (f" (the point of line {points[k][0]})" if 0 <= k < len(points) else "")
                 ) from None
             frame = data.load("mass_loss", tmp).tail(len(new)).reset_index(drop=True)
         if not dry_run:  # atomic: a temporary file renamed over the table
