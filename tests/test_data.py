@@ -8,6 +8,7 @@ Broken copies of the data are written to tmp_path only; the real data are never 
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -16,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from replicate import data
+from replicate import cli, data, datacheck
 
 REAL = data.DATA_DIR
 
@@ -46,6 +47,19 @@ def edit_csv(path: Path, line: int, column: str, value: str) -> None:
     rows[line - 1][rows[0].index(column)] = value
     with path.open("w", encoding="utf-8", newline="") as fh:
         csv.writer(fh, lineterminator="\n").writerows(rows)
+
+
+@pytest.fixture(scope="module")
+def package() -> tuple[dict, dict[str, pd.DataFrame]]:
+    return data.read_descriptor(), {n: data.load(n) for n in data.TABLES}
+
+
+def problems(package, edit) -> list[str]:
+    """The project's checks (datacheck) on the real package changed in memory by
+    ``edit(desc, tables)`` (SI units): what data.validate reports once the schema is met."""
+    desc, tables = json.loads(json.dumps(package[0])), {n: t.copy() for n, t in package[1].items()}
+    edit(desc, tables)
+    return datacheck.project_problems(desc, tables)
 
 
 # --------------------------------------------------------------------------------------------
@@ -378,28 +392,24 @@ def test_second_transcription_matches_the_compilation(shots):
     ).all()
 
 
-def test_transcription_mismatch_is_reported(copy):
-    edit_csv(copy / "second_transcription.csv", 2, "penetration_depth_m", "0.288")
-    with pytest.raises(
-        ValueError,
-        match=r"^second_transcription.csv row 1 \(line 2\), column "
-        r"compilation_row: shot 1-0354 \(442 m/s, 0.288 m\) does not match shots.csv "
-        r"row 76 \(442 m/s, 0.287 m\)$",
-    ):
-        data.validate(copy)
+def test_transcription_mismatch_is_reported(package):
+    def edit(_desc, t):
+        t["second_transcription"].loc[0, "depth_m"] = 0.288
+
+    assert problems(package, edit) == [
+        (
+            "second_transcription.csv row 1 (line 2), column compilation_row: shot 1-0354 "
+            "(442 m/s, 0.288 m) does not match shots.csv row 76 (442 m/s, 0.287 m)"
+        )
+    ]
 
 
-def test_original_shot_must_agree_with_transcription(copy):
-    line = next(
-        k
-        for k, ln in enumerate((copy / "shots.csv").read_text().splitlines(), 1)
-        if ln.startswith("shot-076,")
-    )
-    edit_csv(copy / "shots.csv", line, "original_shot", "1-0359")
-    with pytest.raises(
-        ValueError, match=r"shots.csv compilation_row 76, column original_shot: '1-0359'"
-    ):
-        data.validate(copy)
+def test_original_shot_must_agree_with_transcription(package):
+    def edit(_desc, t):
+        t["shots"].loc[t["shots"]["shot_id"] == "shot-076", "original_shot"] = "1-0359"
+
+    found = "\n".join(problems(package, edit))
+    assert "shots.csv compilation_row 76, column original_shot: '1-0359'" in found
 
 
 # --------------------------------------------------------------------------------------------
@@ -469,25 +479,28 @@ def test_duplicated_shot(copy):
     )
 
 
-def test_identical_row_except_primary_key(copy):
-    path = copy / "paper_constants.csv"
-    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    path.write_text("".join(lines + [lines[3].replace("p,p,", "p_again,p,", 1)]), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
-        data.validate(copy)
-    assert str(err.value) == (
-        "paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
-        "column but the primary key (a duplicated row)"
-    )
+def test_identical_row_except_primary_key(package):
+    def edit(_desc, t):
+        pc = t["paper_constants"]
+        t["paper_constants"] = pd.concat(
+            [pc, pc.iloc[[2]].assign(name="p_again")], ignore_index=True
+        )
+
+    assert problems(package, edit) == [
+        (
+            "paper_constants.csv row 12 (line 13), column name: the row repeats row 3 in every "
+            "column but the primary key (a duplicated row)"
+        )
+    ]
 
 
-def test_enum_and_flag_vocabulary(copy):
-    edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;secondary_source")
-    with pytest.raises(
-        ValueError,
-        match=r"^shots.csv row 2 \(line 3\), column flags: 'secondary_source' appears more than once$",
-    ):
-        data.validate(copy)
+def test_enum_and_flag_vocabulary(copy, package):
+    def edit(_desc, t):
+        t["shots"].loc[1, "flags"] = "secondary_source;secondary_source"
+
+    assert problems(package, edit) == [
+        "shots.csv row 2 (line 3), column flags: 'secondary_source' appears more than once"
+    ]
     edit_csv(copy / "shots.csv", 3, "flags", "secondary_source;made_up")
     with pytest.raises(
         ValueError,
@@ -529,40 +542,32 @@ def test_wrong_column_order(copy):
 # broken copies: what the standard cannot say
 
 
-def test_flag_vocabulary_and_pattern_must_agree(copy):
-    path = copy / "datapackage.json"
-    desc = json.loads(path.read_text(encoding="utf-8"))
-    data.field(desc["resources"][0], "flags")["vocabulary"].append(
-        {"value": "new_tag", "description": "added to the vocabulary, not to the pattern"}
+def test_flag_vocabulary_and_pattern_must_agree(package):
+    def edit(desc, _t):
+        data.field(desc["resources"][0], "flags")["vocabulary"].append(
+            {"value": "new_tag", "description": "added to the vocabulary, not to the pattern"}
+        )
+
+    assert problems(package, edit)[0].startswith(
+        "datapackage.json resource shots, field flags: the pattern is not"
     )
-    path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(
-        ValueError, match=r"^datapackage.json resource shots, field flags: the pattern is not"
-    ):
-        data.validate(copy)
 
 
-def test_missing_source_in_descriptor(copy):
-    path = copy / "datapackage.json"
-    desc = json.loads(path.read_text(encoding="utf-8"))
-    del desc["resources"][2]["sources"]
-    path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(
-        ValueError,
-        match=r"^datapackage.json resource paper_constants: 'sources' is missing or empty",
-    ):
-        data.validate(copy)
+def test_missing_source_in_descriptor(package):
+    def edit(desc, _t):
+        del desc["resources"][2]["sources"]
+
+    assert problems(package, edit)[0].startswith(
+        "datapackage.json resource paper_constants: 'sources' is missing or empty"
+    )
 
 
-def test_source_without_title_or_bad_commit(copy):
-    path = copy / "datapackage.json"
-    desc = json.loads(path.read_text(encoding="utf-8"))
-    desc["resources"][0]["sources"][1]["title"] = " "
-    desc["resources"][0]["sources"][0]["commit"] = "3463a15"
-    path.write_text(json.dumps(desc), encoding="utf-8")
-    with pytest.raises(ValueError) as err:
-        data.validate(copy)
-    assert str(err.value).splitlines() == [
+def test_source_without_title_or_bad_commit(package):
+    def edit(desc, _t):
+        desc["resources"][0]["sources"][1]["title"] = " "
+        desc["resources"][0]["sources"][0]["commit"] = "3463a15"
+
+    assert problems(package, edit) == [
         "datapackage.json resource shots, source 1: commit '3463a15' is not a 40-digit hash",
         "datapackage.json resource shots, source 2: needs a non-empty 'title'",
     ]
@@ -609,29 +614,32 @@ def test_invalid_json(copy):
         ),
     ],
 )
-def test_velocity_zero_or_in_km_s(copy, value, message):
-    edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", value)
-    with pytest.raises(ValueError, match=r"^shots.csv row 12 \(line 13\), " + message):
-        data.validate(copy)
+def test_velocity_zero_or_in_km_s(package, value, message):
+    def edit(_desc, t):
+        t["shots"].loc[11, "striking_velocity_m_s"] = float(value)
+
+    assert re.search(r"^shots.csv row 12 \(line 13\), " + message, problems(package, edit)[0])
 
 
-def test_depth_in_m_in_a_mm_column(copy):
-    edit_csv(copy / "shots.csv", 13, "penetration_depth_mm", "0.45")
-    with pytest.raises(
-        ValueError,
-        match=r"^shots.csv row 12 \(line 13\), column penetration_depth_mm: 0.45 mm looks like metres \(values are in mm; did you mean 450\?\)$",
-    ):
-        data.validate(copy)
+def test_depth_in_m_in_a_mm_column(package):
+    def edit(_desc, t):
+        t["shots"].loc[11, "depth_m"] = 0.45 * 1e-3  # 0.45 in the mm column
+
+    assert problems(package, edit)[0] == (
+        "shots.csv row 12 (line 13), column penetration_depth_mm: 0.45 mm looks like metres "
+        "(values are in mm; did you mean 450?)"
+    )
 
 
-def test_case_shorter_than_its_nose(copy):
-    edit_csv(copy / "cases.csv", 2, "projectile_length_m", "0.03")
-    with pytest.raises(
-        ValueError,
-        match=r"^cases.csv row 1 \(line 2\), column projectile_length_m: length must be at least "
+def test_case_shorter_than_its_nose(package):
+    def edit(_desc, t):
+        t["cases"].loc[0, "projectile_length_m"] = 0.03
+
+    assert re.search(
+        r"^cases.csv row 1 \(line 2\), column projectile_length_m: length must be at least "
         r"the nose length 0.0336\d* m \(crh 3, diameter 0.0203 m\), got 0.03 \(the row in SI",
-    ):
-        data.validate(copy)
+        problems(package, edit)[0],
+    )
 
 
 @pytest.mark.parametrize(
@@ -649,59 +657,60 @@ def test_bom_and_nul_bytes_are_refused(copy, damage, message):
             check("cases", copy)
 
 
-def test_cross_check_cases_against_constants(copy):
+def test_cross_check_cases_against_constants(copy, package):
     edit_csv(copy / "cases.csv", 3, "forcing_A_Pa", "531e6")
-    data.load("cases", copy)  # the table alone loads
-    with pytest.raises(
-        ValueError,
-        match=r"^cases.csv row 2 \(line 3\), column forcing_A_Pa: 531000000 differs from A_case5",
-    ):
-        data.validate(copy)
+    data.load("cases", copy)  # the table alone loads: the check is the package's
+
+    def edit(_desc, t):
+        t["cases"].loc[1, "forcing_A_Pa"] = 531e6
+
+    assert problems(package, edit)[0].startswith(
+        "cases.csv row 2 (line 3), column forcing_A_Pa: 531000000 differs from A_case5"
+    )
 
 
-def test_cross_check_paper_constants_units(copy):
-    edit_csv(copy / "paper_constants.csv", 2, "value", "0.13")
-    with pytest.raises(
-        ValueError,
-        match=r"^paper_constants.csv row 1 \(line 2\), column value: 0.13 is not paper_value 0.13 s\^2/km\^2 in s\^2/m\^2",
-    ):
-        data.validate(copy)
+def test_cross_check_paper_constants_units(package):
+    def edit(_desc, t):
+        t["paper_constants"].loc[0, "value"] = 0.13
+
+    assert problems(package, edit)[0].startswith(
+        "paper_constants.csv row 1 (line 2), column value: 0.13 is not paper_value 0.13 "
+        "s^2/km^2 in s^2/m^2"
+    )
 
 
-def test_cross_check_stray_paper_case(copy):
-    edit_csv(copy / "shots.csv", 2, "paper_case", "3")
-    with pytest.raises(
-        ValueError, match=r"column paper_case: set 'forrestal2003_32-40MPa_0.9kg' mixes values"
-    ):
-        data.validate(copy)
+def test_cross_check_stray_paper_case(package):
+    def edit(_desc, t):
+        t["shots"].loc[0, "paper_case"] = 3
+
+    found = "\n".join(problems(package, edit))
+    assert "column paper_case: set 'forrestal2003_32-40MPa_0.9kg' mixes values" in found
 
 
 # --------------------------------------------------------------------------------------------
 # command line (all of it in replicate.cli)
 
 
-def run_cli(*argv, cwd=None):
-    return subprocess.run(
-        [sys.executable, "-m", "replicate", *argv],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        check=False,
-    )
+def test_cli_lists_tables_and_checks(copy, capsys, monkeypatch):
+    monkeypatch.chdir(copy.parent)  # the package's data, wherever the command runs
+    assert cli.main(["data"]) == 0
+    out = capsys.readouterr().out
+    assert "shots                    96 rows" in out
+    assert "3463a15d33f619fd3677e362c449ff1576b4b937" in out
+    assert cli.main(["data", "--check", "--data-dir", str(copy)]) == 0
+    assert capsys.readouterr().out.startswith("data OK")
 
 
-def test_cli_lists_tables_and_checks(copy, tmp_path):
-    proc = run_cli("data", cwd=tmp_path)
-    assert proc.returncode == 0
-    assert (
-        "shots                    96 rows" in proc.stdout
-        and "3463a15d33f619fd3677e362c449ff1576b4b937" in proc.stdout
-    )
-    proc = run_cli("data", "--check", "--data-dir", str(copy))
-    assert proc.returncode == 0 and proc.stdout.startswith("data OK")
+def test_cli_check_lists_every_problem_without_traceback(copy):
+    """A real process: exit status 1 and one line per problem on stderr, nothing on stdout."""
     edit_csv(copy / "shots.csv", 13, "striking_velocity_m_s", "-850")
     edit_csv(copy / "shots.csv", 14, "striking_velocity_m_s", "-851")
-    proc = run_cli("data", "--check", "--data-dir", str(copy))
+    proc = subprocess.run(
+        [sys.executable, "-m", "replicate", "data", "--check", "--data-dir", str(copy)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert proc.returncode == 1 and proc.stdout == ""
     lines = proc.stderr.splitlines()
     assert len(lines) == 3 and "row 12 (line 13)" in lines[0] and "row 13 (line 14)" in lines[1]
@@ -785,30 +794,25 @@ def test_data_dir_that_is_no_folder(tmp_path):
         data.validate(tmp_path / "nowhere")
 
 
-@pytest.mark.parametrize("name", ["what?", "hash#tag", "star*", "list[1]", "with spaces"])
-def test_any_folder_name_validates(tmp_path, name):
-    """frictionless read some of these as URLs or globs ('path ... is not safe', "'resources'
+def test_any_folder_name_validates(tmp_path, capsys):
+    """frictionless read names like these as URLs or globs ('path ... is not safe', "'resources'
     is a required property"): it gets the descriptor as a dict and the folder as basepath."""
-    dst = tmp_path / name / "data"
+    dst = tmp_path / "what? hash#tag star* list[1]" / "data"
     shutil.copytree(REAL, dst)
-    assert data.validate(dst)["shots"] == 96
+    assert cli.main(["data", "--check", "--data-dir", str(dst)]) == 0
+    assert capsys.readouterr().out.startswith("data OK")
+    assert len(data.load("shots", dst)) == 96
 
 
-def test_cli_check_in_a_folder_with_glob_characters(tmp_path):
-    dst = tmp_path / "a?b#c*[1] d"
-    shutil.copytree(REAL, dst)
-    proc = run_cli("data", "--check", "--data-dir", str(dst))
-    assert proc.returncode == 0 and proc.stdout.startswith("data OK"), proc.stderr
+def test_mass_in_grams_in_a_shot_row_is_named(package):
+    def edit(_desc, t):
+        t["shots"].loc[11, "projectile_mass_kg"] = 904.0
 
-
-def test_mass_in_grams_in_a_shot_row_is_named(copy):
-    edit_csv(copy / "shots.csv", 13, "projectile_mass_kg", "904")
-    with pytest.raises(ValueError) as err:
-        data.validate(copy)
-    assert str(err.value).startswith(
+    found = problems(package, edit)[0]
+    assert found.startswith(
         "shots.csv row 12 (line 13), column projectile_mass_kg: mass 904 kg: values are in kg"
     )
-    assert "did you mean 904e-3 (g)?" in str(err.value)
+    assert "did you mean 904e-3 (g)?" in found
 
 
 @pytest.mark.parametrize(("table", "column"), [("shots", "cited_article"), ("cases", "shots_set")])

@@ -11,6 +11,7 @@ import multiprocessing
 import os
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -37,6 +38,22 @@ TRIALS = int(os.environ.get("REPLICATE_LOCK_TRIALS", "3"))
 def copy(tmp_path: Path) -> Path:
     dst = tmp_path / "data"
     shutil.copytree(data.DATA_DIR, dst)
+    return dst
+
+
+@pytest.fixture(scope="module")
+def imported_once(tmp_path_factory) -> Path:
+    dst = tmp_path_factory.mktemp("imported") / "data"
+    shutil.copytree(data.DATA_DIR, dst)
+    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=dst)
+    return dst
+
+
+@pytest.fixture
+def imported(imported_once, tmp_path) -> Path:
+    """A copy of data/ into which synthetic_wpd_velocity.csv was imported (3 rows)."""
+    dst = tmp_path / "imported"
+    shutil.copytree(imported_once, dst)
     return dst
 
 
@@ -86,24 +103,16 @@ def test_import_header_velocity_squared_percent(copy):
     assert len(more) == 3 and len(data.load("mass_loss", copy)) == 5
 
 
-def test_dry_run_writes_nothing(copy):
-    before = (copy / "mass_loss.csv").read_bytes()
-    rows = digitize.import_wpd(
-        FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True
-    )
-    assert len(rows) == 3
-    assert (copy / "mass_loss.csv").read_bytes() == before
-
-
-def test_same_file_twice_is_refused(copy):
-    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+def test_same_file_twice_is_refused(imported):
     with pytest.raises(
         ValueError,
         match=r"synthetic_wpd_velocity.csv: 3 of 3 points are already in "
         r"mass_loss.csv for set 'forrestal1996_62.8MPa_0.478kg'",
     ):
-        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    assert len(data.load("mass_loss", copy)) == 3
+        digitize.import_wpd(
+            FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=imported
+        )
+    assert len(data.load("mass_loss", imported)) == 3
 
 
 @pytest.mark.parametrize(
@@ -115,16 +124,15 @@ def test_same_file_twice_is_refused(copy):
         ("\ufeff500,0.010000001\n", "fraction"),  # BOM, one point within the tolerance
     ],
 )
-def test_same_points_in_another_file_are_refused(tmp_path, copy, text, y_unit):
-    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+def test_same_points_in_another_file_are_refused(tmp_path, imported, text, y_unit):
     f = tmp_path / "synthetic_again.csv"
     f.write_bytes(text.encode("utf-8"))
-    before = (copy / "mass_loss.csv").read_bytes()
+    before = (imported / "mass_loss.csv").read_bytes()
     with pytest.raises(
         ValueError, match=r"synthetic_again.csv: \d of \d points are already in mass_loss.csv"
     ):
-        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy, y_unit=y_unit)
-    assert (copy / "mass_loss.csv").read_bytes() == before
+        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=imported, y_unit=y_unit)
+    assert (imported / "mass_loss.csv").read_bytes() == before
 
 
 def test_failed_validation_writes_nothing_and_retry_works(copy):
@@ -189,9 +197,11 @@ def test_nul_byte_in_input_is_refused(tmp_path, copy):
         ),
         (
             "synthetic_bad_above_one.csv",
-            r"synthetic_bad_above_one.csv: the data package with the new rows is not valid, nothing "
-            r"written: mass_loss.csv row 2 \(line 3\), column mass_loss: '1.5': constraint error "
-            r"\(constraint \"maximum\" is \"1\".* \(the point of line 2\)$",
+            (
+                r"synthetic_bad_above_one.csv: the data package with the new rows is not valid, nothing "
+                r"written: mass_loss.csv row 2 \(line 3\), column mass_loss: '1.5': constraint error "
+                r"\(constraint \"maximum\" is \"1\".* \(the point of line 2\)$"
+            ),
         ),
     ],
 )
@@ -228,9 +238,11 @@ def test_header_only(tmp_path, copy):
         ({"y_unit": "permille"}, r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
         (
             {"paper_case": 5},
-            r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: 5 but "
-            r"the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3 \(the point of "
-            r"line 1\)$",
+            (
+                r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: 5 but "
+                r"the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3 \(the point of "
+                r"line 1\)$"
+            ),
         ),
         (
             {"reference_key": "nobody2020"},
@@ -239,8 +251,10 @@ def test_header_only(tmp_path, copy):
         ({"source": "  "}, r"source must be one non-empty line"),
         (
             {"x_unit": "km/s"},
-            r"column striking_velocity_m_s: '500000.0': constraint error \(constraint \"maximum\" "
-            r"is \"3000\".* \(the point of line 1\)$",
+            (
+                r"column striking_velocity_m_s: '500000.0': constraint error \(constraint \"maximum\" "
+                r"is \"3000\".* \(the point of line 1\)$"
+            ),
         ),
     ],
 )
@@ -271,25 +285,36 @@ def test_cli_digitize(copy, capsys):
         "--data-dir",
         str(copy),
     ]
+    before = (copy / "mass_loss.csv").read_bytes()
     assert main(argv + ["--dry-run"]) == 0
     assert "dry run: 2 rows" in capsys.readouterr().out
-    assert len(data.load("mass_loss", copy)) == 0
+    assert (copy / "mass_loss.csv").read_bytes() == before  # a dry run writes nothing
     assert main(argv) == 0
     assert "appended 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 2
+
+
+def test_cli_bad_input_exits_2_with_one_line(copy):
+    """A real process: exit status 2 and one line on stderr, no traceback."""
+    script = Path(__file__).parents[1] / "scripts" / "digitize.py"
     bad = [
         str(FIX / "synthetic_bad_text.csv"),
         "--set",
         SET3,
         "--source",
-        "SYNTHETIC",
+        "S",
         "--data-dir",
         str(copy),
     ]
-    assert main(bad) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("digitize: error: ") and "synthetic_bad_text.csv line 2" in err
-    assert len(err.strip().splitlines()) == 1
+    proc = subprocess.run(
+        [sys.executable, str(script), *bad], capture_output=True, text=True, check=False
+    )
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert (
+        proc.stderr.startswith("digitize: error: ")
+        and "synthetic_bad_text.csv line 2" in proc.stderr
+    )
+    assert len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_missing_input_file_is_an_input_error(tmp_path, copy, capsys):
