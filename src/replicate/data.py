@@ -1,11 +1,9 @@
-"""The project's data tables, loaded in SI units from the data package shipped with the package.
-
-A Frictionless Data Package (provenance in ``data/README.md``) in ``replicate/datapackage``,
-which a wheel carries (in the repository a link to ``data/``). ``frictionless`` checks what a
-Table Schema says; this module adds what it cannot (no BOM or NUL byte, files of the folder
-itself, units that the field names end in, finite numbers) and :func:`validate` runs
-:mod:`replicate.datacheck`. A problem is a ``ValueError`` naming file, data row (1-based), line,
-column, value and what is allowed.
+"""The project's data tables in SI units, from the Frictionless Data Package that the package
+ships (``replicate/datapackage``, in the repository a link to ``data/``; provenance in
+``data/README.md``). ``frictionless`` checks what a Table Schema says; this module what it cannot
+(no BOM or NUL byte, files of the folder itself, units that the field names end in, finite
+numbers), and :func:`validate` runs :mod:`replicate.datacheck`. A problem is a ``ValueError``
+naming file, data row (1-based), line, column, value and what is allowed.
 """
 
 from __future__ import annotations
@@ -198,12 +196,10 @@ def _message(fname: str, error) -> str:
 
 
 def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
-    """Load one table (``name`` one of :data:`TABLES`) of ``data_dir`` (default :data:`DATA_DIR`).
-
-    One row per data row, in SI units, the unit the suffix of the column name: ``float64``,
-    integers ``int64`` (optional ones ``Int64``), strings ``str`` (``""`` if empty). ``TypeError``
-    for a ``data_dir`` that is no path; ``ValueError`` for an unknown name, or a table that cannot
-    be read or breaks its Table Schema (keys and the project's checks: :func:`validate`).
+    """Table ``name`` (one of :data:`TABLES`) of ``data_dir`` (default :data:`DATA_DIR`) in SI
+    units, the unit the suffix of the column name: ``float64``, integers ``int64`` (optional ones
+    ``Int64``), strings ``str`` (``""`` if empty). ``ValueError`` for an unknown name or a table
+    that breaks its Table Schema (keys and the project's checks: :func:`validate`).
 
     Examples
     --------
@@ -240,21 +236,17 @@ def load(name: str, data_dir: str | Path | None = None) -> pd.DataFrame:
         raise ValueError(f"{fname}: {exc.error.message}") from None
     if errors:
         raise ValueError(_message(fname, errors[0]))
-    out = {}
-    for fld, cells in zip(fields, zip(*rows) if rows else [()] * len(fields)):
+    frame = pd.DataFrame(rows, columns=[f["name"] for f in fields], dtype=object)
+    for fld in fields:
+        col = frame[fld["name"]]
         if fld["type"] == "integer":
             required = fld.get("constraints", {}).get("required", False)
-            out[fld["name"]] = pd.Series(
-                cells, dtype="int64" if required and None not in cells else "Int64"
-            )
+            frame[fld["name"]] = col.astype("int64" if required and col.notna().all() else "Int64")
         elif fld["type"] == "number":
-            factor = UNITS.get(fld["unit"], ("", 1.0))[1]
-            out[fld["name"]] = pd.Series(
-                [math.nan if v is None else float(v) * factor for v in cells], dtype="float64"
-            )
+            frame[fld["name"]] = col.astype("float64") * UNITS.get(fld["unit"], ("", 1.0))[1]
         else:
-            out[fld["name"]] = pd.Series(["" if v is None else str(v) for v in cells], dtype=str)
-    frame = pd.DataFrame(out).rename(columns={f["name"]: loaded_name(f) for f in fields})
+            frame[fld["name"]] = col.fillna("").astype(str)
+    frame = frame.rename(columns={f["name"]: loaded_name(f) for f in fields})
     if name != "shots":
         return frame
     if missing := sorted(set(_SHOTS_ORDER) - set(frame.columns)):

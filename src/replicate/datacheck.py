@@ -41,23 +41,19 @@ def _close(a: float, b: float) -> bool:
 
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
-    """The project's checks on a package that passed its Table Schema (``replicate.data.validate``).
-
-    Descriptor: primary keys, sources with a title, well-formed ``commit`` and ``sha256``; the
-    flags' pattern is the vocabulary and no tag is repeated; no row repeats another but for its
-    key; unit slips a range cannot catch (a velocity of 0 or below :data:`KM_S_BELOW` m/s, a
-    depth below :data:`M_IN_MM_BELOW` mm, a projectile row that :class:`replicate.Projectile`
-    refuses); ``paper_constants``' value is its paper_value converted; agreement between the
-    tables (one case and key per set, the sets of the schemas are those of ``shots.csv``, each
-    case's shots, the cases' constants, the mass-loss points' cases, the second transcription).
-    ``desc`` is the descriptor, ``tables`` every table loaded (SI); returns every problem.
-    """
+    """Every problem of a package (descriptor ``desc``, ``tables`` loaded in SI) that passed its
+    Table Schema: primary keys, sources with a title, well-formed ``commit`` and ``sha256``; the
+    flags' pattern is the vocabulary, no tag repeated; no row repeats another but for its key;
+    unit slips a range cannot catch (a velocity of 0 or below :data:`KM_S_BELOW` m/s, a depth
+    below :data:`M_IN_MM_BELOW` mm, a projectile that :class:`replicate.Projectile` refuses);
+    ``paper_constants``' value is its paper_value converted; the tables agree (one case and key
+    per set, the schemas' sets, each case's shots and constants, the mass-loss points' cases, the
+    second transcription)."""
     res = {r["name"]: r for r in desc["resources"]}
-    out = _descriptor(desc) + _vocabulary(res["shots"], tables["shots"])
-    for name, r in res.items():
-        out += _repeated_rows(r, tables[name])
     return (
-        out
+        _descriptor(desc)
+        + _vocabulary(res["shots"], tables["shots"])
+        + [p for name, r in res.items() for p in _repeated_rows(r, tables[name])]
         + _plausibility(res, tables)
         + _paper_constants(tables["paper_constants"])
         + _cross_tables(res, tables)
