@@ -133,7 +133,7 @@ def _same(a: tuple[float, float], b: tuple[float, float]) -> bool:
 
 
 def _duplicates(path: Path, set_name: str, new: list[tuple], existing: pd.DataFrame) -> None:
-    """Refuse points that the set already holds, or that the file gives twice (:data:`TOLERANCE`)."""
+    """Refuse points the set already holds or the file gives twice (:data:`TOLERANCE`)."""
     old = existing[existing["set"] == set_name]
     old = list(zip(old.index + 1, zip(old["striking_velocity_m_s"], old["mass_loss"])))
     found, inside = [], []
@@ -186,14 +186,15 @@ def import_wpd(
         raise check.InputTypeError(f"path must be a file path (str or Path), got {path!r:.60}")
     path, ddir = Path(path), data.folder(data_dir)
     source, figure = _text(path, "source", source, True), _text(path, "figure", figure, False)
-    if x not in X_UNITS:
-        raise ValueError(f"{path}: unknown x quantity {x!r} (allowed: {', '.join(X_UNITS)})")
-    if x_unit not in X_UNITS[x]:
-        raise ValueError(
-            f"{path}: unknown unit {x_unit!r} for x = {x} (allowed: {', '.join(X_UNITS[x])})"
-        )
-    if y_unit not in Y_UNITS:
-        raise ValueError(f"{path}: unknown y unit {y_unit!r} (allowed: {', '.join(Y_UNITS)})")
+    for what, value, allowed in (
+        ("x quantity {!r}", x, X_UNITS),
+        (f"unit {{!r}} for x = {x}", x_unit, X_UNITS.get(x, {})),
+        ("y unit {!r}", y_unit, Y_UNITS),
+    ):
+        if value not in allowed:
+            raise ValueError(
+                f"{path}: unknown {what.format(value)} (allowed: {', '.join(allowed)})"
+            )
     if paper_case is not None and (isinstance(paper_case, bool) or not isinstance(paper_case, int)):
         raise check.InputTypeError(f"paper_case must be an integer or None, got {paper_case!r:.60}")
     points = read_wpd(path)

@@ -198,9 +198,9 @@ def test_nul_byte_in_input_is_refused(tmp_path, copy):
         (
             "synthetic_bad_above_one.csv",
             (
-                r"synthetic_bad_above_one.csv: the data package with the new rows is not valid, nothing "
-                r"written: mass_loss.csv row 2 \(line 3\), column mass_loss: '1.5': constraint error "
-                r"\(constraint \"maximum\" is \"1\".* \(the point of line 2\)$"
+                r"synthetic_bad_above_one.csv: the data package with the new rows is not valid, "
+                r"nothing written: mass_loss.csv row 2 \(line 3\), column mass_loss: '1.5': "
+                r"constraint error \(constraint \"maximum\" is \"1\".* \(the point of line 2\)$"
             ),
         ),
     ],
@@ -239,9 +239,9 @@ def test_header_only(tmp_path, copy):
         (
             {"paper_case": 5},
             (
-                r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: 5 but "
-                r"the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3 \(the point of "
-                r"line 1\)$"
+                r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: "
+                r"5 but the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3 \(the "
+                r"point of line 1\)$"
             ),
         ),
         (
@@ -252,8 +252,8 @@ def test_header_only(tmp_path, copy):
         (
             {"x_unit": "km/s"},
             (
-                r"column striking_velocity_m_s: '500000.0': constraint error \(constraint \"maximum\" "
-                r"is \"3000\".* \(the point of line 1\)$"
+                r"column striking_velocity_m_s: '500000.0': constraint error "
+                r"\(constraint \"maximum\" is \"3000\".* \(the point of line 1\)$"
             ),
         ),
     ],

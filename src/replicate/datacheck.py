@@ -28,10 +28,6 @@ _HEX = {"commit": (re.compile(r"[0-9a-f]{40}"), "a 40-digit hash"),
         "sha256": (re.compile(r"[0-9a-f]{64}"), "64 hex digits")}  # fmt: skip
 
 
-def _at(fname: str, index: int, column: str) -> str:
-    return where(fname, int(index) + 2, column)  # index: the row's 0-based position in its table
-
-
 def _fmt(value: float) -> str:
     return format(value, ".12g")
 
@@ -92,7 +88,7 @@ def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
                    f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
     for i, text in shots["flags"].items():
         tags = text.split(sep) if text else []
-        out += [f"{_at('shots.csv', i, 'flags')}: {t!r} appears more than once"
+        out += [f"{where('shots.csv', i + 2, 'flags')}: {t!r} appears more than once"
                 for t in dict.fromkeys(tags) if tags.count(t) > 1]  # fmt: skip
     return out
 
@@ -108,7 +104,7 @@ def _repeated_rows(res: dict, table: pd.DataFrame) -> list[str]:
     ):
         if (j := first.setdefault(cells, i)) != i:
             out.append(
-                f"{_at(res['path'], i, ','.join(pk))}: the row repeats row {j + 1} in every "
+                f"{where(res['path'], i + 2, ','.join(pk))}: the row repeats row {j + 1} in every "
                 "column but the primary key (a duplicated row)"
             )
     return out
@@ -118,7 +114,7 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     out = []
     for name in ("shots", "mass_loss"):
         for i, v in tables[name]["striking_velocity_m_s"].items():
-            place = _at(f"{name}.csv", i, "striking_velocity_m_s")
+            place = where(f"{name}.csv", i + 2, "striking_velocity_m_s")
             if v == 0:
                 out.append(f"{place}: 0 m/s; a shot needs a striking velocity > 0")
             elif v < KM_S_BELOW:
@@ -127,7 +123,7 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     for i, d in tables["shots"]["depth_m"].items():
         if d * 1e3 < M_IN_MM_BELOW:
             out.append(
-                f"{_at('shots.csv', i, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
+                f"{where('shots.csv', i + 2, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
     for name in ("shots", "cases"):
@@ -139,7 +135,7 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
             try:
                 shot_projectile(row)
             except ValueError as exc:
-                place = _at(f"{name}.csv", i, column[str(exc).split(" ", 1)[0]])
+                place = where(f"{name}.csv", i + 2, column[str(exc).split(" ", 1)[0]])
                 out.append(f"{place}: {exc} (the row in SI units)")
     return out
 
@@ -150,17 +146,17 @@ def _paper_constants(pc: pd.DataFrame) -> list[str]:
         si_unit, factor = PAPER_UNITS.get(r.paper_unit, (r.unit, 1.0))
         if r.paper_unit and r.paper_unit not in PAPER_UNITS:
             out.append(
-                f"{_at('paper_constants.csv', i, 'paper_unit')}: {r.paper_unit!r} is not a "
+                f"{where('paper_constants.csv', i + 2, 'paper_unit')}: {r.paper_unit!r} is not a "
                 f"known paper unit ({', '.join(PAPER_UNITS)}, or empty)"
             )
         elif si_unit != r.unit:
             out.append(
-                f"{_at('paper_constants.csv', i, 'unit')}: {r.unit!r} does not match "
+                f"{where('paper_constants.csv', i + 2, 'unit')}: {r.unit!r} does not match "
                 f"paper_unit {r.paper_unit!r} (expected {si_unit!r})"
             )
         elif not _close(r.value, r.paper_value * factor):
             out.append(
-                f"{_at('paper_constants.csv', i, 'value')}: {_fmt(r.value)} is not "
+                f"{where('paper_constants.csv', i + 2, 'value')}: {_fmt(r.value)} is not "
                 f"paper_value {_fmt(r.paper_value)} {r.paper_unit} in {r.unit} "
                 f"({_fmt(r.paper_value * factor)})"
             )
@@ -175,7 +171,7 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
             vals = grp[key].astype(object).where(grp[key].notna(), "")
             if vals.nunique() > 1:
                 out.append(
-                    f"{_at('shots.csv', vals.index[vals != vals.iloc[0]][0], key)}: set "
+                    f"{where('shots.csv', vals.index[vals != vals.iloc[0]][0] + 2, key)}: set "
                     f"{set_name!r} mixes values {', '.join(map(str, vals.unique()))}; one value "
                     "per set"
                 )
@@ -190,13 +186,13 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     for i, c in cases.iterrows():
         if not (shots.loc[shots["set"] == c.shots_set, "paper_case"] == c.case).all():
             out.append(
-                f"{_at('cases.csv', i, 'shots_set')}: the shots of set {c.shots_set!r} "
+                f"{where('cases.csv', i + 2, 'shots_set')}: the shots of set {c.shots_set!r} "
                 f"do not all have paper_case {c.case} in shots.csv"
             )
     stray = shots[shots["paper_case"].notna() & ~shots["set"].isin(cases["shots_set"])]
     for i, r in stray.iterrows():
         out.append(
-            f"{_at('shots.csv', i, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
+            f"{where('shots.csv', i + 2, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
             "no case's shots_set in cases.csv"
         )
     by_name = dict(zip(tables["paper_constants"]["name"], tables["paper_constants"]["value"]))
@@ -210,7 +206,7 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                 )
             elif not _close(c[col], by_name[key]):
                 out.append(
-                    f"{_at('cases.csv', i, col)}: {_fmt(c[col])} differs from {key} = "
+                    f"{where('cases.csv', i + 2, col)}: {_fmt(c[col])} differs from {key} = "
                     f"{_fmt(by_name[key])} in paper_constants.csv"
                 )
     set_case = shots.groupby("set")["paper_case"].first()
@@ -218,8 +214,8 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
         expected = set_case.get(p.set)
         if not pd.isna(p.paper_case) and (pd.isna(expected) or int(p.paper_case) != int(expected)):
             out.append(
-                f"{_at('mass_loss.csv', i, 'paper_case')}: {p.paper_case} but the shots of set "
-                f"{p.set!r} have paper_case {'empty' if pd.isna(expected) else int(expected)}"
+                f"{where('mass_loss.csv', i + 2, 'paper_case')}: {p.paper_case} but the shots of "
+                f"set {p.set!r} have paper_case {'empty' if pd.isna(expected) else int(expected)}"
             )
     return out
 
@@ -228,7 +224,7 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
     out = []
     by_row = shots.set_index("compilation_row")
     for i, t in tr.iterrows():
-        place = _at("second_transcription.csv", i, "compilation_row")
+        place = where("second_transcription.csv", i + 2, "compilation_row")
         if t.compilation_row not in by_row.index:
             out.append(f"{place}: {t.compilation_row} is no compilation_row of shots.csv")
             continue
@@ -252,7 +248,7 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
     for i, s in shots[shots["original_shot"].ne("") | shots["original_table"].ne("")].iterrows():
         if s.compilation_row not in listed:
             out.append(
-                f"{_at('shots.csv', i, 'original_shot')}: {s.original_shot!r} but "
+                f"{where('shots.csv', i + 2, 'original_shot')}: {s.original_shot!r} but "
                 "second_transcription.csv has no row for this shot"
             )
     return out
