@@ -83,7 +83,7 @@ def test_import_velocity_fraction(copy):
     assert (data.DATA_DIR / "mass_loss.csv").read_bytes() == before  # the real table is untouched
 
 
-def test_import_header_velocity_squared_percent(copy):
+def test_import_header_velocity_squared_percent(imported):
     rows = digitize.import_wpd(
         FIX / "synthetic_wpd_header.csv",
         "frew1998_58.7MPa_0.478kg",
@@ -92,15 +92,14 @@ def test_import_header_velocity_squared_percent(copy):
         x_unit="km^2/s^2",
         y_unit="percent",
         paper_case=5,
-        data_dir=copy,
+        data_dir=imported,
     )
     assert list(rows["striking_velocity_m_s"]) == pytest.approx([500.0, 800.0], rel=1e-12)
     assert list(rows["mass_loss"]) == pytest.approx([0.01, 0.02], rel=1e-12)
     assert list(rows["input_line"]) == [3, 4]
     assert set(rows["paper_case"]) == {5} and set(rows["reference_key"]) == {"frew1998"}
-    # a second file appends after the first
-    more = digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    assert len(more) == 3 and len(data.load("mass_loss", copy)) == 5
+    # appended after the 3 rows of the first file
+    assert list(data.load("mass_loss", imported)["input_line"]) == [1, 2, 3, 3, 4]
 
 
 def test_same_file_twice_is_refused(imported):
