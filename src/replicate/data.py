@@ -129,30 +129,27 @@ def read_descriptor(data_dir: str | Path | None = None) -> dict:
             wrong = None
         if wrong:
             raise ValueError(f"{DESCRIPTOR} resource {res['name']}: {wrong}")
-        for fld in fields:
-            _check_unit(res["name"], fld)
+        for fld in fields:  # numeric: a unit of UNITS, the one its name ends in
+            unit, place = (
+                fld.get("unit"),
+                f"{DESCRIPTOR} resource {res['name']}, field {fld['name']}",
+            )
+            if fld.get("type") not in ("integer", "number"):
+                continue
+            if not isinstance(unit, str) or not unit.strip():
+                raise ValueError(f"{place}: numeric field without a 'unit'")
+            if res["name"] == "paper_constants" and unit.startswith("per row: see field "):
+                continue  # paper_constants' value and paper_value: the unit is in another column
+            if unit not in UNITS:
+                raise ValueError(f"{place}: unit {unit!r} is not one of {', '.join(UNITS)}")
+            named = max((u for u in UNITS if u != "1" and fld["name"].endswith(_suffix(u))),
+                        key=len, default="1")  # fmt: skip
+            if unit != named:
+                raise ValueError(
+                    f"{place}: unit {unit!r} is not the expected {named!r} (the unit the column's "
+                    "name ends in, which the loader converts from)"
+                )
     return desc
-
-
-def _check_unit(table: str, fld: dict) -> None:
-    where = f"{DESCRIPTOR} resource {table}, field {fld['name']}"
-    unit = fld.get("unit")
-    if fld.get("type") not in ("integer", "number"):
-        return
-    if not isinstance(unit, str) or not unit.strip():
-        raise ValueError(f"{where}: numeric field without a 'unit'")
-    if table == "paper_constants" and unit.startswith("per row: see field "):
-        return  # paper_constants' value and paper_value: each row's unit is in another column
-    if unit not in UNITS:
-        raise ValueError(f"{where}: unit {unit!r} is not one of {', '.join(UNITS)}")
-    named = max(
-        (u for u in UNITS if u != "1" and fld["name"].endswith(_suffix(u))), key=len, default="1"
-    )
-    if unit != named:
-        raise ValueError(
-            f"{where}: unit {unit!r} is not the expected {named!r} (the unit the column's name "
-            f"ends in, which the loader converts from)"
-        )
 
 
 def loaded_name(fld: dict) -> str:
