@@ -186,17 +186,11 @@ def import_wpd(
         raise check.InputTypeError(f"path must be a file path (str or Path), got {path!r:.60}")
     path, ddir = Path(path), data.folder(data_dir)
     source, figure = _text(path, "source", source, True), _text(path, "figure", figure, False)
-    for what, value, allowed in (
-        ("x quantity {!r}", x, X_UNITS),
-        (f"unit {{!r}} for x = {x}", x_unit, X_UNITS.get(x, {})),
-        ("y unit {!r}", y_unit, Y_UNITS),
-    ):
-        if value not in allowed:
-            raise ValueError(
-                f"{path}: unknown {what.format(value)} (allowed: {', '.join(allowed)})"
-            )
-    if paper_case is not None and (isinstance(paper_case, bool) or not isinstance(paper_case, int)):
-        raise check.InputTypeError(f"paper_case must be an integer or None, got {paper_case!r:.60}")
+    check.choice("x", x, tuple(X_UNITS))
+    check.choice("x_unit", x_unit, tuple(X_UNITS[x]))
+    check.choice("y_unit", y_unit, tuple(Y_UNITS))
+    if paper_case is not None:
+        check.integer("paper_case", paper_case, ge=1)
     points = read_wpd(path)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     with contextlib.ExitStack() as lock:

@@ -228,13 +228,6 @@ def test_header_only(tmp_path, copy):
             {"set_name": "no_such_set"},
             r"unknown set 'no_such_set' \(known sets: forrestal1994_23MPa_13kg_crh3",
         ),
-        ({"x_unit": "ft/s"}, r"unknown unit 'ft/s' for x = velocity \(allowed: m/s, km/s\)"),
-        (
-            {"x": "velocity_squared"},
-            r"unknown unit 'm/s' for x = velocity_squared \(allowed: m\^2/s\^2, km\^2/s\^2\)",
-        ),
-        ({"x": "speed"}, r"unknown x quantity 'speed'"),
-        ({"y_unit": "permille"}, r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
         (
             {"paper_case": 5},
             (
@@ -262,6 +255,21 @@ def test_bad_arguments_are_refused(copy, kwargs, message):
     with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv(:| line)") as err:
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", **args)
     assert re.search(message, str(err.value)), str(err.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"x_unit": "ft/s"}, "x_unit must be one of 'm/s', 'km/s', got 'ft/s'"),
+        ({"x": "velocity_squared"}, "x_unit must be one of 'm^2/s^2', 'km^2/s^2', got 'm/s'"),
+        ({"x": "speed"}, "x must be one of 'velocity', 'velocity_squared', got 'speed'"),
+        ({"y_unit": "permille"}, "y_unit must be one of 'fraction', 'percent', got 'permille'"),
+    ],
+)
+def test_unknown_quantity_or_unit_is_refused(copy, kwargs, message):
+    with pytest.raises(ValueError) as err:
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "S", data_dir=copy, **kwargs)
+    assert str(err.value) == message
 
 
 def test_cli_digitize(copy, capsys):
