@@ -11,6 +11,7 @@ import multiprocessing
 import os
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -40,6 +41,22 @@ def copy(tmp_path: Path) -> Path:
     return dst
 
 
+@pytest.fixture(scope="module")
+def imported_once(tmp_path_factory) -> Path:
+    dst = tmp_path_factory.mktemp("imported") / "data"
+    shutil.copytree(data.DATA_DIR, dst)
+    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=dst)
+    return dst
+
+
+@pytest.fixture
+def imported(imported_once, tmp_path) -> Path:
+    """A copy of data/ into which synthetic_wpd_velocity.csv was imported (3 rows)."""
+    dst = tmp_path / "imported"
+    shutil.copytree(imported_once, dst)
+    return dst
+
+
 def test_import_velocity_fraction(copy):
     before = (data.DATA_DIR / "mass_loss.csv").read_bytes()
     rows = digitize.import_wpd(
@@ -66,7 +83,7 @@ def test_import_velocity_fraction(copy):
     assert (data.DATA_DIR / "mass_loss.csv").read_bytes() == before  # the real table is untouched
 
 
-def test_import_header_velocity_squared_percent(copy):
+def test_import_header_velocity_squared_percent(imported):
     rows = digitize.import_wpd(
         FIX / "synthetic_wpd_header.csv",
         "frew1998_58.7MPa_0.478kg",
@@ -75,35 +92,26 @@ def test_import_header_velocity_squared_percent(copy):
         x_unit="km^2/s^2",
         y_unit="percent",
         paper_case=5,
-        data_dir=copy,
+        data_dir=imported,
     )
     assert list(rows["striking_velocity_m_s"]) == pytest.approx([500.0, 800.0], rel=1e-12)
     assert list(rows["mass_loss"]) == pytest.approx([0.01, 0.02], rel=1e-12)
     assert list(rows["input_line"]) == [3, 4]
     assert set(rows["paper_case"]) == {5} and set(rows["reference_key"]) == {"frew1998"}
-    # a second file appends after the first
-    more = digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    assert len(more) == 3 and len(data.load("mass_loss", copy)) == 5
+    # appended after the 3 rows of the first file
+    assert list(data.load("mass_loss", imported)["input_line"]) == [1, 2, 3, 3, 4]
 
 
-def test_dry_run_writes_nothing(copy):
-    before = (copy / "mass_loss.csv").read_bytes()
-    rows = digitize.import_wpd(
-        FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy, dry_run=True
-    )
-    assert len(rows) == 3
-    assert (copy / "mass_loss.csv").read_bytes() == before
-
-
-def test_same_file_twice_is_refused(copy):
-    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+def test_same_file_twice_is_refused(imported):
     with pytest.raises(
         ValueError,
         match=r"synthetic_wpd_velocity.csv: 3 of 3 points are already in "
         r"mass_loss.csv for set 'forrestal1996_62.8MPa_0.478kg'",
     ):
-        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
-    assert len(data.load("mass_loss", copy)) == 3
+        digitize.import_wpd(
+            FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=imported
+        )
+    assert len(data.load("mass_loss", imported)) == 3
 
 
 @pytest.mark.parametrize(
@@ -115,16 +123,15 @@ def test_same_file_twice_is_refused(copy):
         ("\ufeff500,0.010000001\n", "fraction"),  # BOM, one point within the tolerance
     ],
 )
-def test_same_points_in_another_file_are_refused(tmp_path, copy, text, y_unit):
-    digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "SYNTHETIC", data_dir=copy)
+def test_same_points_in_another_file_are_refused(tmp_path, imported, text, y_unit):
     f = tmp_path / "synthetic_again.csv"
     f.write_bytes(text.encode("utf-8"))
-    before = (copy / "mass_loss.csv").read_bytes()
+    before = (imported / "mass_loss.csv").read_bytes()
     with pytest.raises(
         ValueError, match=r"synthetic_again.csv: \d of \d points are already in mass_loss.csv"
     ):
-        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy, y_unit=y_unit)
-    assert (copy / "mass_loss.csv").read_bytes() == before
+        digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=imported, y_unit=y_unit)
+    assert (imported / "mass_loss.csv").read_bytes() == before
 
 
 def test_failed_validation_writes_nothing_and_retry_works(copy):
@@ -163,7 +170,7 @@ def test_write_is_atomic(copy, monkeypatch):
 def test_nul_byte_in_input_is_refused(tmp_path, copy):
     f = tmp_path / "synthetic_nul.csv"
     f.write_bytes(b"500,0.01\x00\n")
-    with pytest.raises(ValueError, match=r"synthetic_nul.csv: holds a NUL byte"):
+    with pytest.raises(ValueError, match=r"synthetic_nul.csv line 1: holds a NUL byte"):
         digitize.import_wpd(f, SET3, "SYNTHETIC", data_dir=copy)
 
 
@@ -189,7 +196,11 @@ def test_nul_byte_in_input_is_refused(tmp_path, copy):
         ),
         (
             "synthetic_bad_above_one.csv",
-            r"synthetic_bad_above_one.csv line 2, column 2 \(y\): mass loss 1.5 fraction is above 1",
+            (
+                r"synthetic_bad_above_one.csv: the data package with the new rows is not valid, "
+                r"nothing written: mass_loss.csv row 2 \(line 3\), column mass_loss: '1.5': "
+                r"constraint error \(constraint \"maximum\" is \"1\".* \(the point of line 2\)$"
+            ),
         ),
     ],
 )
@@ -217,22 +228,25 @@ def test_header_only(tmp_path, copy):
             {"set_name": "no_such_set"},
             r"unknown set 'no_such_set' \(known sets: forrestal1994_23MPa_13kg_crh3",
         ),
-        ({"x_unit": "ft/s"}, r"unknown unit 'ft/s' for x = velocity \(allowed: m/s, km/s\)"),
-        (
-            {"x": "velocity_squared"},
-            r"unknown unit 'm/s' for x = velocity_squared \(allowed: m\^2/s\^2, km\^2/s\^2\)",
-        ),
-        ({"x": "speed"}, r"unknown x quantity 'speed'"),
-        ({"y_unit": "permille"}, r"unknown y unit 'permille' \(allowed: fraction, percent\)"),
         (
             {"paper_case": 5},
-            r"case 5 contradicts set 'forrestal1996_62.8MPa_0.478kg', whose shots have paper_case 3",
+            (
+                r"not valid, nothing written: mass_loss.csv row 1 \(line 2\), column paper_case: "
+                r"5 but the shots of set 'forrestal1996_62.8MPa_0.478kg' have paper_case 3 \(the "
+                r"point of line 1\)$"
+            ),
         ),
-        ({"reference_key": "nobody2020"}, r"unknown reference key 'nobody2020'"),
+        (
+            {"reference_key": "nobody2020"},
+            r"column reference_key: 'nobody2020': constraint error \(constraint \"enum\"",
+        ),
         ({"source": "  "}, r"source must be one non-empty line"),
         (
             {"x_unit": "km/s"},
-            r"line 1, column 1 \(x\): 500 km/s gives a velocity of 500000 m/s, above the maximum 3000",
+            (
+                r"column striking_velocity_m_s: '500000.0': constraint error "
+                r"\(constraint \"maximum\" is \"3000\".* \(the point of line 1\)$"
+            ),
         ),
     ],
 )
@@ -241,6 +255,21 @@ def test_bad_arguments_are_refused(copy, kwargs, message):
     with pytest.raises(ValueError, match=r"synthetic_wpd_velocity.csv(:| line)") as err:
         digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", **args)
     assert re.search(message, str(err.value)), str(err.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"x_unit": "ft/s"}, "x_unit must be one of 'm/s', 'km/s', got 'ft/s'"),
+        ({"x": "velocity_squared"}, "x_unit must be one of 'm^2/s^2', 'km^2/s^2', got 'm/s'"),
+        ({"x": "speed"}, "x must be one of 'velocity', 'velocity_squared', got 'speed'"),
+        ({"y_unit": "permille"}, "y_unit must be one of 'fraction', 'percent', got 'permille'"),
+    ],
+)
+def test_unknown_quantity_or_unit_is_refused(copy, kwargs, message):
+    with pytest.raises(ValueError) as err:
+        digitize.import_wpd(FIX / "synthetic_wpd_velocity.csv", SET3, "S", data_dir=copy, **kwargs)
+    assert str(err.value) == message
 
 
 def test_cli_digitize(copy, capsys):
@@ -263,25 +292,36 @@ def test_cli_digitize(copy, capsys):
         "--data-dir",
         str(copy),
     ]
+    before = (copy / "mass_loss.csv").read_bytes()
     assert main(argv + ["--dry-run"]) == 0
     assert "dry run: 2 rows" in capsys.readouterr().out
-    assert len(data.load("mass_loss", copy)) == 0
+    assert (copy / "mass_loss.csv").read_bytes() == before  # a dry run writes nothing
     assert main(argv) == 0
     assert "appended 2 rows" in capsys.readouterr().out
     assert len(data.load("mass_loss", copy)) == 2
+
+
+def test_cli_bad_input_exits_2_with_one_line(copy):
+    """A real process: exit status 2 and one line on stderr, no traceback."""
+    script = Path(__file__).parents[1] / "scripts" / "digitize.py"
     bad = [
         str(FIX / "synthetic_bad_text.csv"),
         "--set",
         SET3,
         "--source",
-        "SYNTHETIC",
+        "S",
         "--data-dir",
         str(copy),
     ]
-    assert main(bad) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("digitize: error: ") and "synthetic_bad_text.csv line 2" in err
-    assert len(err.strip().splitlines()) == 1
+    proc = subprocess.run(
+        [sys.executable, str(script), *bad], capture_output=True, text=True, check=False
+    )
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert (
+        proc.stderr.startswith("digitize: error: ")
+        and "synthetic_bad_text.csv line 2" in proc.stderr
+    )
+    assert len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_missing_input_file_is_an_input_error(tmp_path, copy, capsys):
