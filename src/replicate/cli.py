@@ -30,7 +30,7 @@ from . import _validate as check
 from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
-from .predict import MODELS, OPTIONAL, PRESETS, REQUIRED, RangeWarning, error_summary, predict
+from .predict import COLUMNS, MODELS, PRESETS, REQUIRED, RangeWarning, error_summary, predict
 from .procedure import LAWS, LOADS, MAX_RUNS, SCHEMES, Numerics, simulate, sweep
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes.base import Range
@@ -101,11 +101,7 @@ def _writable(path: str | None) -> Path | None:
 
 
 #: Values taken where a projectile input is not given (predict's defaults, in the options' units).
-DEFAULTS = {
-    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
-    "yield_mpa": OPTIONAL["yield_MPa"][1],
-    "tip_radius_mm": 0.0,
-}
+DEFAULTS = {c.lower(): spec[3] for c, spec in COLUMNS.items() if spec[4:]} | {"tip_radius_mm": 0.0}
 #: Model inputs given as options or input-file keys: key -> (object, field, factor to SI, help).
 INPUTS = {
     "mass_kg": ("projectile", "mass", 1.0, "projectile mass in kg"),
@@ -335,7 +331,7 @@ _PREDICT = (
     "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
     f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}"
     "; optional id, depth_mm (measured: prints the errors), moh (missing: both ends of a band "
-    f"reported), {', '.join(k for k, v in OPTIONAL.items() if v[1])} (missing: the paper's "
+    f"reported), {', '.join(c for c, spec in COLUMNS.items() if spec[4:])} (missing: the paper's "
     "steel). Others are carried through. Warnings name inputs outside the tested ranges."
 )
 

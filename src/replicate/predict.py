@@ -1,7 +1,7 @@
 """Depths of penetration for a table of the user's own shots, in the user's units: :func:`predict`.
 
-The table's columns carry their units in their names (:data:`REQUIRED`, :data:`OPTIONAL`); values
-are converted to SI here, once, and every model runs in SI. Other columns are carried through.
+The table's columns carry their units in their names (:data:`COLUMNS`); values are converted to
+SI here, once, and every model runs in SI. Other columns are carried through.
 """
 
 from __future__ import annotations
@@ -19,34 +19,24 @@ from .geometry import Projectile
 from .procedure import Numerics, simulate
 from .target import Target
 
-#: Required columns and the factor that turns each into SI.
-REQUIRED = {
-    "mass_kg": 1.0,
-    "diameter_mm": 1e-3,
-    "length_mm": 1e-3,
-    "crh": 1.0,
-    "fc_MPa": 1e6,
-    "target_density_kg_m3": 1.0,
-    "velocity_m_s": 1.0,
+#: A shot's columns, units in their names: column -> (model object, its field, factor to SI,
+#: the value taken where the column is blank or absent, in its unit: None, required; NaN, none;
+#: else the paper's 4340 Rc 45 steel, Y_p entering only Eq. (2), with the code that ``warnings``
+#: then carries). Moh where missing: :data:`MOH_BAND`.
+COLUMNS = {
+    "mass_kg": ("projectile", "mass", 1.0, None),
+    "diameter_mm": ("projectile", "diameter", 1e-3, None),
+    "length_mm": ("projectile", "length", 1e-3, None),
+    "crh": ("projectile", "crh", 1.0, None),
+    "fc_MPa": ("target", "strength", 1e6, None),
+    "target_density_kg_m3": ("target", "density", 1.0, None),
+    "velocity_m_s": ("shot", "velocity", 1.0, None),
+    "depth_mm": ("shot", "depth", 1e-3, np.nan),
+    "moh": ("target", "mohs", 1.0, np.nan),
+    "yield_MPa": ("projectile", "yield_strength", 1e6, 1481.0, "yield"),
+    "projectile_density_kg_m3": ("projectile", "density", 1.0, 7850.0, "density"),
 }
-#: Optional numeric columns: factor to SI, the value taken where one is missing (in the column's
-#: unit: the paper's 4340 Rc 45 steel, Y_p enters only Eq. (2); Moh: :data:`MOH_BAND`) and the
-#: code that ``warnings`` then carries.
-OPTIONAL = {
-    "depth_mm": (1e-3, None),
-    "moh": (1.0, None),
-    "yield_MPa": (1e6, 1481.0, "yield"),
-    "projectile_density_kg_m3": (1.0, 7850.0, "density"),
-}
-#: The columns of a Projectile's positional arguments.
-_PROJECTILE = (
-    "mass_kg",
-    "diameter_mm",
-    "crh",
-    "length_mm",
-    "projectile_density_kg_m3",
-    "yield_MPa",
-)
+REQUIRED = [c for c, spec in COLUMNS.items() if spec[3] is None]
 #: Mohs hardness band where ``moh`` is missing: limestone (3, the paper's case 5) to quartz (7,
 #: case 3); abrasion models then run at both ends (``<model>_depth_low_mm``/``_high_mm``).
 MOH_BAND = (3.0, 7.0)
@@ -83,9 +73,9 @@ _MESSAGES = {
     "compares with",
     "mass": f"projectile mass above {MASS_TESTED_MAX:g} kg: the book finds every model stops far "
     "short of its 13 kg test series (an under-predicted depth is the unsafe error)",
-    "yield": f"yield_MPa missing: {OPTIONAL['yield_MPa'][1]:g} MPa assumed (the paper's 4340 Rc 45)",
+    "yield": f"yield_MPa missing: {COLUMNS['yield_MPa'][3]:g} MPa assumed (the paper's 4340 Rc 45)",
     "density": "projectile_density_kg_m3 missing: "
-    f"{OPTIONAL['projectile_density_kg_m3'][1]:g} kg/m^3 assumed (steel)",
+    f"{COLUMNS['projectile_density_kg_m3'][3]:g} kg/m^3 assumed (steel)",
 }
 
 
@@ -94,8 +84,9 @@ class RangeWarning(UserWarning):
 
 
 def _numbers(df: pd.DataFrame, column: str, required: bool) -> np.ndarray:
-    """The column as floats (NaN where blank); ValueError naming column and row for a bad value."""
-    raw = df[column]
+    """The column as floats (NaN where blank or absent); ValueError naming column and row for a bad
+    value."""
+    raw = df.get(column, pd.Series("", index=df.index))
     values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
     blank = raw.isna().to_numpy() | raw.astype(str).str.strip().eq("").to_numpy()
     bad = ~blank & ~(np.isfinite(values) & (values > 0)) | (blank & required)
@@ -115,9 +106,9 @@ def predict(
 ) -> pd.DataFrame:
     """Predict the depth of every shot of ``shots`` with each of ``models``; one row per shot.
 
-    ``shots`` has the columns :data:`REQUIRED`, optionally ``id`` and :data:`OPTIONAL` (blank
-    cells take the default; ``depth_mm``, measured, for :func:`error_summary`) and any others,
-    carried through; ``models`` are names of :data:`MODELS` (the ``preset``'s, of
+    ``shots`` has the columns :data:`REQUIRED`, optionally ``id`` and the rest of :data:`COLUMNS`
+    (blank cells take the default; ``depth_mm``, measured, for :func:`error_summary`) and any
+    others, carried through; ``models`` are names of :data:`MODELS` (the ``preset``'s, of
     :data:`PRESETS`, always run; None: no recommendation); ``numerics`` go to
     :func:`replicate.simulate`.
 
@@ -160,11 +151,10 @@ def predict(
         raise ValueError(
             f"missing required column(s) {', '.join(missing)} (required: {', '.join(REQUIRED)})"
         )
-    si = {c: _numbers(shots, c, True) * f for c, f in REQUIRED.items()}
-    flags = [[] for _ in range(len(shots))]
-    for c, (factor, default, *code) in OPTIONAL.items():
-        values = _numbers(shots, c, False) if c in shots.columns else np.full(len(shots), np.nan)
-        if default is not None:
+    si, flags = {}, [[] for _ in range(len(shots))]
+    for c, (_, _, factor, default, *code) in COLUMNS.items():
+        values = _numbers(shots, c, default is None)
+        if code:  # the paper's steel where blank, flagged
             for i in np.flatnonzero(np.isnan(values)):
                 flags[i] += code
             values = np.where(np.isnan(values), default, values)
@@ -172,7 +162,8 @@ def predict(
     rows = []
     for i, v in enumerate(si["velocity_m_s"]):
         try:
-            projectile = Projectile(*(si[c][i] for c in _PROJECTILE))
+            steel = {f: si[c][i] for c, (obj, f, *_) in COLUMNS.items() if obj == "projectile"}
+            projectile = Projectile(**steel)
             mohs = None if np.isnan(si["moh"][i]) else si["moh"][i]
             target = Target(si["target_density_kg_m3"][i], si["fc_MPa"][i], mohs)
             if v > V_MAX:
