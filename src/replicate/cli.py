@@ -58,11 +58,9 @@ def parse_velocities(text: str) -> np.ndarray:
         parts = [float(x) for x in text.split(":" if ranged else ",")]
     except ValueError:
         parts = []
+    if parts and not ranged and len(parts) > MAX_RUNS:
+        raise ValueError(f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}")
     if parts and not ranged:
-        if len(parts) > MAX_RUNS:
-            raise ValueError(
-                f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}"
-            )
         return np.array(parts)
     if len(parts) != 3 or not all(np.isfinite(parts)) or not parts[2] > 0 or parts[1] < parts[0]:
         raise ValueError(
@@ -80,11 +78,9 @@ def parse_velocities(text: str) -> np.ndarray:
     return np.arange(int(count)) * step + start
 
 
-def _writable(path: str | None) -> Path | None:
+def _writable(path: str) -> Path:
     """Refuse an output path that cannot be written, before any run, by opening it (an existing
     file for appending, else a temporary file beside it): ``os.access`` says yes to root."""
-    if path is None:
-        return None
     path = Path(path)
     name = f"--out {str(path)!r}"
     if path.is_dir():
@@ -92,9 +88,8 @@ def _writable(path: str | None) -> Path | None:
     if not path.parent.is_dir():
         raise ValueError(f"{name}: the folder {str(path.parent)!r} does not exist")
     try:
-        path.open("ab").close() if path.exists() else tempfile.TemporaryFile(
-            dir=path.parent
-        ).close()
+        with path.open("ab") if path.exists() else tempfile.TemporaryFile(dir=path.parent):
+            pass
     except OSError as exc:
         raise ValueError(f"{name} cannot be written ({exc.strerror})") from None
     return path
@@ -178,22 +173,19 @@ def _read_input(path: Path) -> dict:
 def _setup(args: argparse.Namespace) -> tuple:
     """(projectile, target, keyword arguments of simulate, inputs in the options' units, velocity):
     from the command line, else the input file, else the case, else the defaults."""
-    given = _read_input(args.input) if args.input else {}
-    for other in {key for key, *_ in _VELOCITY.values()} - set(vars(args)):
-        given.pop(other, None)  # one input file serves simulate and sweep alike
-    unknown = [k for k in given if k not in vars(args)]
-    if unknown:
-        raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
-    for key, value in given.items():
-        if getattr(args, key) is None:
+    velocities = {key for key, *_ in _VELOCITY.values()}  # one input file serves both commands
+    for key, value in (_read_input(args.input) if args.input else {}).items():
+        if key not in vars(args) and key not in velocities:
+            raise ValueError(f"--input: unknown key {key!r} (see --help for the keys)")
+        if getattr(args, key, 0) is None:  # the command line wins
             setattr(args, key, value)
     values = dict(DEFAULTS)
     if args.case is not None:
         c = case(args.case)
         for key, (obj, field, factor, _) in INPUTS.items():
-            source = getattr(c, obj, None)
-            if source is not None and getattr(source, field) is not None:
-                values[key] = getattr(source, field) / factor
+            value = getattr(getattr(c, obj, None), field, None)  # a Case has no numerics
+            if value is not None:
+                values[key] = value / factor
     values.update({k: getattr(args, k) for k in INPUTS if getattr(args, k) is not None})
     for key in [c.lower() for c in REQUIRED if c != "velocity_m_s"]:
         if key not in values:
@@ -213,9 +205,13 @@ def _setup(args: argparse.Namespace) -> tuple:
     kwargs["numerics"] = Numerics(**{k: v for k, v in numerics.items() if v is not None})
     inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
     key, _, text = _VELOCITY[args.command]
-    if getattr(args, key) is None:
+    velocity = getattr(args, key)
+    if velocity is None:
         raise ValueError(f"--{key.replace('_', '-')} is required ({text})")
-    return projectile, target, kwargs, inputs, getattr(args, key)
+    if args.command == "sweep":  # text, or a number or list from an input file
+        velocity = parse_velocities(",".join(map(str, np.atleast_1d(velocity))))
+    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    return projectile, target, kwargs, inputs, velocity
 
 
 def _announce_compile(scheme: str) -> None:
@@ -232,7 +228,6 @@ def _announce_compile(scheme: str) -> None:
 
 def _simulate(args: argparse.Namespace) -> int:
     projectile, target, kwargs, _, velocity = _setup(args)
-    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
     res = simulate(projectile, target, velocity, **kwargs)
     for text in res.warnings:  # a valid run the numerics or the scheme may misrepresent
         _say(text, "warning")
@@ -253,18 +248,15 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    projectile, target, kwargs, inputs, text = _setup(args)
-    velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else str(text))
-    out = _writable(args.out)
-    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    projectile, target, kwargs, inputs, velocities = _setup(args)
     table = sweep(projectile, target, velocities, **kwargs)
     if args.case is not None:
         table.insert(0, "case", args.case)
+    text = table.to_csv(index=False)
     if args.json:
         runs = json.loads(table.to_json(orient="records"))
-        _write(json.dumps({"inputs": inputs, "runs": runs}) + "\n", out, len(table))
-    else:
-        _write(table.to_csv(index=False), out, len(table))
+        text = json.dumps({"inputs": inputs, "runs": runs}) + "\n"
+    _write(text, args.out, len(table))
     invalid = int((~table["valid"]).sum())
     if invalid:
         _say(f"{invalid} of {len(table)} runs are not valid (column valid, reason)", "warning")
@@ -283,7 +275,6 @@ def _predict(args: argparse.Namespace) -> int:
     path = args.shots
     if not path.is_file():
         raise ValueError(f"{str(path)!r}: {'is a directory' if path.is_dir() else 'no such file'}")
-    out = _writable(args.out)
     try:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
@@ -293,9 +284,9 @@ def _predict(args: argparse.Namespace) -> int:
     if any(MODELS[m][1] for m in [*models, *PRESETS.get(preset, ())] if m in MODELS):
         _announce_compile("godunov")
     table = predict(shots, models, preset=preset)
-    _write(table.to_csv(index=False), out, len(table))
+    _write(table.to_csv(index=False), args.out, len(table))
     summary = error_summary(table)
-    stream = sys.stdout if out is not None else sys.stderr
+    stream = sys.stdout if args.out is not None else sys.stderr
     if len(summary):
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
     for r in summary.itertuples(index=False):
@@ -405,6 +396,8 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", RangeWarning)
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
+            if getattr(args, "out", None) is not None:  # before any run
+                args.out = _writable(args.out)
             status = args.func(args)
         for w in caught:
             _say(w.message, "warning")
