@@ -119,8 +119,8 @@ INPUTS = {
 _OPTIONS = {
     n: p for n, p in inspect.signature(simulate).parameters.items() if p.kind == p.KEYWORD_ONLY
 }
-#: Every scheme's own options (simulate refuses one that the chosen scheme does not declare).
-_SCHEME_OPTIONS = {n: s for method in SCHEME_CLASSES.values() for n, s in method.options.items()}
+#: Every scheme's own options: name -> (scheme, spec); simulate refuses those of another scheme.
+_SCHEME_OPTIONS = {n: (s, spec) for s, m in SCHEME_CLASSES.items() for n, spec in m.options.items()}
 #: simulate's and sweep's velocity options: command -> (key, example, help).
 _VELOCITY = {
     "simulate": ("velocity_m_s", "800", "striking velocity in m/s"),
@@ -149,8 +149,7 @@ def _model_args(parser: argparse.ArgumentParser) -> None:
         add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
     for name, text in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
         add(f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})")
-    for name, spec in _SCHEME_OPTIONS.items():
-        scheme = next(s for s, m in SCHEME_CLASSES.items() if name in m.options)
+    for name, (scheme, spec) in _SCHEME_OPTIONS.items():
         kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
         add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
     for name in ("nodes", "max_steps"):
@@ -339,9 +338,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     raw = {"formatter_class": argparse.RawDescriptionHelpFormatter, "allow_abbrev": False}
-    for cmd, what, func in (
-        ("simulate", "one penetration of any projectile and target (or a paper case)", _simulate),
-        ("sweep", "penetrations over a range of striking velocities", _sweep),
+    for cmd, what in (
+        ("simulate", "one penetration of any projectile and target (or a paper case)"),
+        ("sweep", "penetrations over a range of striking velocities"),
     ):
         key, example, text = _VELOCITY[cmd]
         flag = "--" + key.replace("_", "-")
@@ -349,7 +348,6 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(cmd, help=what, epilog=epilog, **raw)
         _model_args(p)
         p.add_argument(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
-        p.set_defaults(func=func)
     sub.choices["simulate"].add_argument(
         "--history", action="store_true", help="with --json: histories"
     )
@@ -374,7 +372,6 @@ def build_parser() -> argparse.ArgumentParser:
         default="design",
         help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
     )
-    p.set_defaults(func=_predict)
     p = sub.add_parser(
         "data",
         help="list the data tables (rows, sources) or check them",
@@ -384,7 +381,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--check", action="store_true", help="validate; exit status 1 on any problem")
     p.add_argument("--data-dir", type=Path, metavar="DIR", help="default: the package's data")
-    p.set_defaults(func=_data)
     return parser
 
 
@@ -398,7 +394,7 @@ def main(argv: list[str] | None = None) -> int:
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
             if getattr(args, "out", None) is not None:  # before any run
                 args.out = _writable(args.out)
-            status = args.func(args)
+            status = globals()[f"_{args.command}"](args)  # _simulate, _sweep, _predict, _data
         for w in caught:
             _say(w.message, "warning")
         return status
