@@ -134,46 +134,21 @@ _EXAMPLES = """examples:
 """
 
 
-def _model_args(parser: argparse.ArgumentParser) -> None:
-    """The options of simulate and sweep, generated from :data:`INPUTS` and simulate's signature."""
-    add = parser.add_argument
-    add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
-    add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
-    for key, (*_, text) in INPUTS.items():
-        text += f" (default {DEFAULTS[key]:g})" if key in DEFAULTS else ""
-        add("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
-    add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
-    add("--crater", action="store_const", const=True, help="Forrestal's crater")
-    default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
-    for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
-        add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
-    for name, text in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
-        add(f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})")
-    for name, (scheme, spec) in _SCHEME_OPTIONS.items():
-        kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
-        add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
-    for name in ("nodes", "max_steps"):
-        add("--" + name.replace("_", "-"), type=int, metavar="N", help=f"(default {default[name]})")
-    add("--json", action="store_true", help="print JSON")
-
-
-def _read_input(path: Path) -> dict:
-    """The flat table of an input file (.toml or .json), keys normalised like option names."""
-    try:
-        text = path.read_text(encoding="utf-8")
-        table = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"--input {str(path)!r}: {exc}") from None
-    if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
-        raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
-    return {k.lower().replace("-", "_"): v for k, v in table.items()}
-
-
 def _setup(args: argparse.Namespace) -> tuple:
     """(projectile, target, keyword arguments of simulate, inputs in the options' units, velocity):
     from the command line, else the input file, else the case, else the defaults."""
+    table, path = {}, args.input
+    if path:  # a flat table (.toml or .json), keys normalised like option names
+        try:
+            text = path.read_text(encoding="utf-8")
+            table = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"--input {str(path)!r}: {exc}") from None
+        if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
+            raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
     velocities = {key for key, *_ in _VELOCITY.values()}  # one input file serves both commands
-    for key, value in (_read_input(args.input) if args.input else {}).items():
+    for key, value in table.items():
+        key = key.lower().replace("-", "_")
         if key not in vars(args) and key not in velocities:
             raise ValueError(f"--input: unknown key {key!r} (see --help for the keys)")
         if getattr(args, key, 0) is None:  # the command line wins
@@ -317,15 +292,6 @@ def _data(args: argparse.Namespace) -> int:
     return 0
 
 
-_PREDICT = (
-    "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
-    f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}"
-    "; optional id, depth_mm (measured: prints the errors), moh (missing: both ends of a band "
-    f"reported), {', '.join(c for c, spec in COLUMNS.items() if spec[4:])} (missing: the paper's "
-    "steel). Others are carried through. Warnings name inputs outside the tested ranges."
-)
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m replicate`` with its four subcommands."""
     parser = _Parser(
@@ -346,8 +312,26 @@ def build_parser() -> argparse.ArgumentParser:
         flag = "--" + key.replace("_", "-")
         epilog = _EXAMPLES.format(cmd=cmd, v=f"{flag} {example}")
         p = sub.add_parser(cmd, help=what, epilog=epilog, **raw)
-        _model_args(p)
-        p.add_argument(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
+        add = p.add_argument  # the options from INPUTS and simulate's signature
+        add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
+        add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
+        for name, (*_, info) in INPUTS.items():
+            info += f" (default {DEFAULTS[name]:g})" if name in DEFAULTS else ""
+            add("--" + name.replace("_", "-"), type=float, metavar="X", help=info)
+        add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
+        add("--crater", action="store_const", const=True, help="Forrestal's crater")
+        default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
+        for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
+            add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
+        for name, info in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
+            add(f"--{name}", type=float, metavar="X", help=f"{info} (default {default[name]:g})")
+        for name, (scheme, spec) in _SCHEME_OPTIONS.items():
+            kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
+            add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
+        for n in ("nodes", "max_steps"):
+            add(f"--{n}".replace("_", "-"), type=int, metavar="N", help=f"(default {default[n]})")
+        add("--json", action="store_true", help="print JSON")
+        add(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
     sub.choices["simulate"].add_argument(
         "--history", action="store_true", help="with --json: histories"
     )
@@ -355,7 +339,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
-        description=textwrap.fill(_PREDICT, width=79),
+        description=textwrap.fill(
+            "Predict the depth of every shot of a CSV file with several models (replicate.predict: "
+            "the same numbers from Python). Columns, units in their names: required "
+            f"{', '.join(REQUIRED)}; optional id, depth_mm (measured: prints the errors), moh "
+            "(missing: both ends of a band reported), "
+            f"{', '.join(c for c, spec in COLUMNS.items() if spec[4:])} (missing: the paper's "
+            "steel). Others are carried through. Warnings name inputs outside the tested ranges.",
+            width=79,
+        ),
         epilog="models:\n"
         + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
         + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
