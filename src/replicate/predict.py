@@ -83,20 +83,6 @@ class RangeWarning(UserWarning):
     """An input outside the range where a formula was fitted or the models were tested."""
 
 
-def _numbers(df: pd.DataFrame, column: str, required: bool) -> np.ndarray:
-    """The column as floats (NaN where blank or absent); ValueError naming column and row for a bad
-    value."""
-    raw = df.get(column, pd.Series("", index=df.index))
-    values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
-    blank = raw.isna().to_numpy() | raw.astype(str).str.strip().eq("").to_numpy()
-    bad = ~blank & ~(np.isfinite(values) & (values > 0)) | (blank & required)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        what = "is missing" if blank[i] else f"{str(raw.iloc[i])!r} is not a finite number > 0"
-        raise ValueError(f"column {column}, row {i + 1}: {what}")
-    return values
-
-
 def predict(
     shots: pd.DataFrame,
     models=("tunnel", "forrestal", "li_chen", "abrasion"),
@@ -153,7 +139,14 @@ def predict(
         )
     si, flags = {}, [[] for _ in range(len(shots))]
     for c, (_, _, factor, default, *code) in COLUMNS.items():
-        values = _numbers(shots, c, default is None)
+        raw = shots.get(c, pd.Series("", index=shots.index))  # absent: blank
+        values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
+        blank = raw.isna().to_numpy() | raw.astype(str).str.strip().eq("").to_numpy()
+        bad = ~blank & ~(np.isfinite(values) & (values > 0)) | (blank & (default is None))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            what = "is missing" if blank[i] else f"{str(raw.iloc[i])!r} is not a finite number > 0"
+            raise ValueError(f"column {c}, row {i + 1}: {what}")
         if code:  # the paper's steel where blank, flagged
             for i in np.flatnonzero(np.isnan(values)):
                 flags[i] += code
