@@ -264,11 +264,8 @@ def _predict(args: argparse.Namespace) -> int:
     if len(summary):
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
     for r in summary.itertuples(index=False):
-        print(
-            f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
-            f"bias {r.bias_pct:+6.1f} %",
-            file=stream,
-        )
+        row = f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
+        print(row + f"bias {r.bias_pct:+6.1f} %", file=stream)
     return 0
 
 
