@@ -4,6 +4,7 @@ Behaviour is tested in-process through ``replicate.cli.main`` (the same code ``p
 replicate`` runs); a few subprocess tests check the real entry point, exit status and stderr.
 """
 
+import io
 import json
 import re
 import subprocess
@@ -222,6 +223,17 @@ def test_input_file_equals_the_command_line(tmp_path, capsys, suffix):
     assert from_file == json.loads(capsys.readouterr().out)
     assert main(["simulate", "--input", str(path), "--crh", "3", "--json"]) == 0  # line wins
     assert json.loads(capsys.readouterr().out)["inputs"]["projectile"]["crh"] == 3.0
+
+
+@pytest.mark.parametrize("velocities", [[400, 800], "400:800:400", 400])
+def test_sweep_reads_velocities_from_an_input_file_as_a_list_text_or_number(
+    tmp_path, capsys, velocities
+):
+    path = tmp_path / "shots.json"
+    path.write_text(json.dumps({"case": 5, "velocity_m_s": 1, "velocities_m_s": velocities}))
+    assert main(["sweep", "--input", str(path), "--no-abrasion"]) == 0
+    rows = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert list(rows["striking_velocity_m_s"]) == [400.0, 800.0][: 1 if velocities == 400 else 2]
 
 
 def test_scheme_options_reach_the_scheme_and_the_other_scheme_refuses_them(capsys):
