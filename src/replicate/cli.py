@@ -30,7 +30,7 @@ from . import _validate as check
 from .cases import case
 from .forcing import Forcing
 from .geometry import Projectile
-from .predict import MODELS, OPTIONAL, PRESETS, REQUIRED, RangeWarning, error_summary, predict
+from .predict import COLUMNS, MODELS, PRESETS, REQUIRED, RangeWarning, error_summary, predict
 from .procedure import LAWS, LOADS, MAX_RUNS, SCHEMES, Numerics, simulate, sweep
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes.base import Range
@@ -58,11 +58,9 @@ def parse_velocities(text: str) -> np.ndarray:
         parts = [float(x) for x in text.split(":" if ranged else ",")]
     except ValueError:
         parts = []
+    if parts and not ranged and len(parts) > MAX_RUNS:
+        raise ValueError(f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}")
     if parts and not ranged:
-        if len(parts) > MAX_RUNS:
-            raise ValueError(
-                f"--velocities-m-s lists {len(parts):,} values, more than {MAX_RUNS:,}"
-            )
         return np.array(parts)
     if len(parts) != 3 or not all(np.isfinite(parts)) or not parts[2] > 0 or parts[1] < parts[0]:
         raise ValueError(
@@ -80,11 +78,9 @@ def parse_velocities(text: str) -> np.ndarray:
     return np.arange(int(count)) * step + start
 
 
-def _writable(path: str | None) -> Path | None:
+def _writable(path: str) -> Path:
     """Refuse an output path that cannot be written, before any run, by opening it (an existing
     file for appending, else a temporary file beside it): ``os.access`` says yes to root."""
-    if path is None:
-        return None
     path = Path(path)
     name = f"--out {str(path)!r}"
     if path.is_dir():
@@ -92,20 +88,15 @@ def _writable(path: str | None) -> Path | None:
     if not path.parent.is_dir():
         raise ValueError(f"{name}: the folder {str(path.parent)!r} does not exist")
     try:
-        path.open("ab").close() if path.exists() else tempfile.TemporaryFile(
-            dir=path.parent
-        ).close()
+        with path.open("ab") if path.exists() else tempfile.TemporaryFile(dir=path.parent):
+            pass
     except OSError as exc:
         raise ValueError(f"{name} cannot be written ({exc.strerror})") from None
     return path
 
 
 #: Values taken where a projectile input is not given (predict's defaults, in the options' units).
-DEFAULTS = {
-    "projectile_density_kg_m3": OPTIONAL["projectile_density_kg_m3"][1],
-    "yield_mpa": OPTIONAL["yield_MPa"][1],
-    "tip_radius_mm": 0.0,
-}
+DEFAULTS = {c.lower(): spec[3] for c, spec in COLUMNS.items() if spec[4:]} | {"tip_radius_mm": 0.0}
 #: Model inputs given as options or input-file keys: key -> (object, field, factor to SI, help).
 INPUTS = {
     "mass_kg": ("projectile", "mass", 1.0, "projectile mass in kg"),
@@ -128,8 +119,8 @@ INPUTS = {
 _OPTIONS = {
     n: p for n, p in inspect.signature(simulate).parameters.items() if p.kind == p.KEYWORD_ONLY
 }
-#: Every scheme's own options (simulate refuses one that the chosen scheme does not declare).
-_SCHEME_OPTIONS = {n: s for method in SCHEME_CLASSES.values() for n, s in method.options.items()}
+#: Every scheme's own options: name -> (scheme, spec); simulate refuses those of another scheme.
+_SCHEME_OPTIONS = {n: (s, spec) for s, m in SCHEME_CLASSES.items() for n, spec in m.options.items()}
 #: simulate's and sweep's velocity options: command -> (key, example, help).
 _VELOCITY = {
     "simulate": ("velocity_m_s", "800", "striking velocity in m/s"),
@@ -143,61 +134,32 @@ _EXAMPLES = """examples:
 """
 
 
-def _model_args(parser: argparse.ArgumentParser) -> None:
-    """The options of simulate and sweep, generated from :data:`INPUTS` and simulate's signature."""
-    add = parser.add_argument
-    add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
-    add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
-    for key, (*_, text) in INPUTS.items():
-        text += f" (default {DEFAULTS[key]:g})" if key in DEFAULTS else ""
-        add("--" + key.replace("_", "-"), type=float, metavar="X", help=text)
-    add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
-    add("--crater", action="store_const", const=True, help="Forrestal's crater")
-    default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
-    for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
-        add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
-    for name, text in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
-        add(f"--{name}", type=float, metavar="X", help=f"{text} (default {default[name]:g})")
-    for name, spec in _SCHEME_OPTIONS.items():
-        scheme = next(s for s, m in SCHEME_CLASSES.items() if name in m.options)
-        kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
-        add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
-    for name in ("nodes", "max_steps"):
-        add("--" + name.replace("_", "-"), type=int, metavar="N", help=f"(default {default[name]})")
-    add("--json", action="store_true", help="print JSON")
-
-
-def _read_input(path: Path) -> dict:
-    """The flat table of an input file (.toml or .json), keys normalised like option names."""
-    try:
-        text = path.read_text(encoding="utf-8")
-        table = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"--input {str(path)!r}: {exc}") from None
-    if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
-        raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
-    return {k.lower().replace("-", "_"): v for k, v in table.items()}
-
-
 def _setup(args: argparse.Namespace) -> tuple:
     """(projectile, target, keyword arguments of simulate, inputs in the options' units, velocity):
     from the command line, else the input file, else the case, else the defaults."""
-    given = _read_input(args.input) if args.input else {}
-    for other in {key for key, *_ in _VELOCITY.values()} - set(vars(args)):
-        given.pop(other, None)  # one input file serves simulate and sweep alike
-    unknown = [k for k in given if k not in vars(args)]
-    if unknown:
-        raise ValueError(f"--input: unknown key {unknown[0]!r} (see --help for the keys)")
-    for key, value in given.items():
-        if getattr(args, key) is None:
+    table, path = {}, args.input
+    if path:  # a flat table (.toml or .json), keys normalised like option names
+        try:
+            text = path.read_text(encoding="utf-8")
+            table = tomllib.loads(text) if path.suffix == ".toml" else json.loads(text)
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+            raise ValueError(f"--input {str(path)!r}: {exc}") from None
+        if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
+            raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
+    velocities = {key for key, *_ in _VELOCITY.values()}  # one input file serves both commands
+    for key, value in table.items():
+        key = key.lower().replace("-", "_")
+        if key not in vars(args) and key not in velocities:
+            raise ValueError(f"--input: unknown key {key!r} (see --help for the keys)")
+        if getattr(args, key, 0) is None:  # the command line wins
             setattr(args, key, value)
     values = dict(DEFAULTS)
     if args.case is not None:
         c = case(args.case)
         for key, (obj, field, factor, _) in INPUTS.items():
-            source = getattr(c, obj, None)
-            if source is not None and getattr(source, field) is not None:
-                values[key] = getattr(source, field) / factor
+            value = getattr(getattr(c, obj, None), field, None)  # a Case has no numerics
+            if value is not None:
+                values[key] = value / factor
     values.update({k: getattr(args, k) for k in INPUTS if getattr(args, k) is not None})
     for key in [c.lower() for c in REQUIRED if c != "velocity_m_s"]:
         if key not in values:
@@ -217,9 +179,13 @@ def _setup(args: argparse.Namespace) -> tuple:
     kwargs["numerics"] = Numerics(**{k: v for k, v in numerics.items() if v is not None})
     inputs = {**values, **{k: v for k, v in vars(args).items() if k in _OPTIONS and v is not None}}
     key, _, text = _VELOCITY[args.command]
-    if getattr(args, key) is None:
+    velocity = getattr(args, key)
+    if velocity is None:
         raise ValueError(f"--{key.replace('_', '-')} is required ({text})")
-    return projectile, target, kwargs, inputs, getattr(args, key)
+    if args.command == "sweep":  # text, or a number or list from an input file
+        velocity = parse_velocities(",".join(map(str, np.atleast_1d(velocity))))
+    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    return projectile, target, kwargs, inputs, velocity
 
 
 def _announce_compile(scheme: str) -> None:
@@ -236,7 +202,6 @@ def _announce_compile(scheme: str) -> None:
 
 def _simulate(args: argparse.Namespace) -> int:
     projectile, target, kwargs, _, velocity = _setup(args)
-    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
     res = simulate(projectile, target, velocity, **kwargs)
     for text in res.warnings:  # a valid run the numerics or the scheme may misrepresent
         _say(text, "warning")
@@ -257,18 +222,15 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    projectile, target, kwargs, inputs, text = _setup(args)
-    velocities = parse_velocities(",".join(map(str, text)) if isinstance(text, list) else str(text))
-    out = _writable(args.out)
-    _announce_compile(kwargs.get("scheme", _OPTIONS["scheme"].default))
+    projectile, target, kwargs, inputs, velocities = _setup(args)
     table = sweep(projectile, target, velocities, **kwargs)
     if args.case is not None:
         table.insert(0, "case", args.case)
+    text = table.to_csv(index=False)
     if args.json:
         runs = json.loads(table.to_json(orient="records"))
-        _write(json.dumps({"inputs": inputs, "runs": runs}) + "\n", out, len(table))
-    else:
-        _write(table.to_csv(index=False), out, len(table))
+        text = json.dumps({"inputs": inputs, "runs": runs}) + "\n"
+    _write(text, args.out, len(table))
     invalid = int((~table["valid"]).sum())
     if invalid:
         _say(f"{invalid} of {len(table)} runs are not valid (column valid, reason)", "warning")
@@ -287,7 +249,6 @@ def _predict(args: argparse.Namespace) -> int:
     path = args.shots
     if not path.is_file():
         raise ValueError(f"{str(path)!r}: {'is a directory' if path.is_dir() else 'no such file'}")
-    out = _writable(args.out)
     try:
         shots = pd.read_csv(path, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
@@ -297,17 +258,14 @@ def _predict(args: argparse.Namespace) -> int:
     if any(MODELS[m][1] for m in [*models, *PRESETS.get(preset, ())] if m in MODELS):
         _announce_compile("godunov")
     table = predict(shots, models, preset=preset)
-    _write(table.to_csv(index=False), out, len(table))
+    _write(table.to_csv(index=False), args.out, len(table))
     summary = error_summary(table)
-    stream = sys.stdout if out is not None else sys.stderr
+    stream = sys.stdout if args.out is not None else sys.stderr
     if len(summary):
         print("errors against depth_mm (100 (predicted - measured) / measured):", file=stream)
     for r in summary.itertuples(index=False):
-        print(
-            f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
-            f"bias {r.bias_pct:+6.1f} %",
-            file=stream,
-        )
+        row = f"  {r.column:<32} n = {r.n:<4} mean |error| {r.mean_abs_error_pct:6.1f} %  "
+        print(row + f"bias {r.bias_pct:+6.1f} %", file=stream)
     return 0
 
 
@@ -331,15 +289,6 @@ def _data(args: argparse.Namespace) -> int:
     return 0
 
 
-_PREDICT = (
-    "Predict the depth of every shot of a CSV file with several models (replicate.predict: the "
-    f"same numbers from Python). Columns, units in their names: required {', '.join(REQUIRED)}"
-    "; optional id, depth_mm (measured: prints the errors), moh (missing: both ends of a band "
-    f"reported), {', '.join(k for k, v in OPTIONAL.items() if v[1])} (missing: the paper's "
-    "steel). Others are carried through. Warnings name inputs outside the tested ranges."
-)
-
-
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``python -m replicate`` with its four subcommands."""
     parser = _Parser(
@@ -352,17 +301,34 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     raw = {"formatter_class": argparse.RawDescriptionHelpFormatter, "allow_abbrev": False}
-    for cmd, what, func in (
-        ("simulate", "one penetration of any projectile and target (or a paper case)", _simulate),
-        ("sweep", "penetrations over a range of striking velocities", _sweep),
+    for cmd, what in (
+        ("simulate", "one penetration of any projectile and target (or a paper case)"),
+        ("sweep", "penetrations over a range of striking velocities"),
     ):
         key, example, text = _VELOCITY[cmd]
         flag = "--" + key.replace("_", "-")
         epilog = _EXAMPLES.format(cmd=cmd, v=f"{flag} {example}")
         p = sub.add_parser(cmd, help=what, epilog=epilog, **raw)
-        _model_args(p)
-        p.add_argument(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
-        p.set_defaults(func=func)
+        add = p.add_argument  # the options from INPUTS and simulate's signature
+        add("--case", type=int, metavar="N", help="start from the paper's case 3 or 5")
+        add("--input", type=Path, metavar="FILE", help="TOML or JSON file of inputs")
+        for name, (*_, info) in INPUTS.items():
+            info += f" (default {DEFAULTS[name]:g})" if name in DEFAULTS else ""
+            add("--" + name.replace("_", "-"), type=float, metavar="X", help=info)
+        add("--no-abrasion", dest="abrasion", action="store_const", const=False, help="rigid nose")
+        add("--crater", action="store_const", const=True, help="Forrestal's crater")
+        default = {k: p.default for k, p in _OPTIONS.items()} | vars(Numerics())
+        for name, allowed in {"scheme": SCHEMES, "law": LAWS, "load": LOADS}.items():
+            add(f"--{name}", choices=allowed, help=f"(default {default[name]})")
+        for name, info in {"p": "Eq. (2) p", "q": "Eq. (2) q", "friction": "mu"}.items():
+            add(f"--{name}", type=float, metavar="X", help=f"{info} (default {default[name]:g})")
+        for name, (scheme, spec) in _SCHEME_OPTIONS.items():
+            kind = {"type": float, "metavar": "X"} if isinstance(spec, Range) else {"choices": spec}
+            add(f"--{name}", help=f"option of --scheme {scheme} (default {spec[0]})", **kind)
+        for n in ("nodes", "max_steps"):
+            add(f"--{n}".replace("_", "-"), type=int, metavar="N", help=f"(default {default[n]})")
+        add("--json", action="store_true", help="print JSON")
+        add(flag, type=float if cmd == "simulate" else str, metavar="V", help=text)
     sub.choices["simulate"].add_argument(
         "--history", action="store_true", help="with --json: histories"
     )
@@ -370,7 +336,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "predict",
         help="depth predictions for a CSV of your own shots",
-        description=textwrap.fill(_PREDICT, width=79),
+        description=textwrap.fill(
+            "Predict the depth of every shot of a CSV file with several models (replicate.predict: "
+            "the same numbers from Python). Columns, units in their names: required "
+            f"{', '.join(REQUIRED)}; optional id, depth_mm (measured: prints the errors), moh "
+            "(missing: both ends of a band reported), "
+            f"{', '.join(c for c, spec in COLUMNS.items() if spec[4:])} (missing: the paper's "
+            "steel). Others are carried through. Warnings name inputs outside the tested ranges.",
+            width=79,
+        ),
         epilog="models:\n"
         + "".join(f"  {k:<16} {d}\n" for k, (d, _) in MODELS.items())
         + "\nexample:\n  python -m replicate predict shots.csv --out predictions.csv "
@@ -387,7 +361,6 @@ def build_parser() -> argparse.ArgumentParser:
         default="design",
         help="recommended_depth_mm: 'design', the deepest of the credible models (default)",
     )
-    p.set_defaults(func=_predict)
     p = sub.add_parser(
         "data",
         help="list the data tables (rows, sources) or check them",
@@ -397,7 +370,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--check", action="store_true", help="validate; exit status 1 on any problem")
     p.add_argument("--data-dir", type=Path, metavar="DIR", help="default: the package's data")
-    p.set_defaults(func=_data)
     return parser
 
 
@@ -409,7 +381,9 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", RangeWarning)
             args = build_parser().parse_args([a for a in argv if a != "--debug"])
-            status = args.func(args)
+            if getattr(args, "out", None) is not None:  # before any run
+                args.out = _writable(args.out)
+            status = globals()[f"_{args.command}"](args)  # _simulate, _sweep, _predict, _data
         for w in caught:
             _say(w.message, "warning")
         return status
