@@ -1,25 +1,20 @@
 """The book's headline quantities: one definition each, called by every chapter that quotes one.
 
-Each function below defines one quantity; :func:`glue_headline` glues them under keys with one
-meaning each (``h_...``, :data:`UNITS`), so that two chapters quoting a quantity quote the same
-number (tests/test_prose_numbers.py checks it across the committed chapters). A variant of a
-quantity (another depth, another yield strength, refined numerics) is glued under its own key by
-the chapter that shows it, never under these.
+:func:`glue_headline` glues them under keys with one meaning each (``h_...``, :data:`UNITS`), so
+that two chapters quoting a quantity quote the same number (tests/test_prose_numbers.py checks
+it); a variant (another depth, refined numerics) is glued under its own key by its chapter.
 
 The definitions (chosen):
 
 * the *fastest shot* of a case: its highest measured striking velocity;
 * a case's *yield strength*: the projectile yield strength the paper gives for it;
 * the *numerics level*: every headline number uses the default numerics (:class:`Numerics`);
-* the *abrasion effect on depth*: ``1 - depth / rigid depth`` at a striking velocity, the depth
-  being the body's displacement (the paper's depth, Eq. (8)) with abrasion and the rigid depth
-  the closed form of the rigid projectile (:func:`replicate.rigid_depth`); positive when abrasion
-  makes the penetration shallower; NaN (shown "n/a") for a run that is not valid;
-* where a scheme *converges*: the top of the velocity range, from the lowest velocity of the
-  convergence map, over which every velocity converges, and the first that does not
-  (:func:`converged_range`);
-* a scheme's *mass loss against the exact law*: the largest ``|mass loss / Eq. (4)'s exact
-  integral - 1|`` over the velocities of the convergence map at which that scheme converges.
+* the *abrasion effect on depth*: ``1 - depth / rigid depth``, the depth being the body's
+  displacement (the paper's depth, Eq. (8)) with abrasion and the rigid depth the closed form
+  (:func:`replicate.rigid_depth`); positive when abrasion makes the penetration shallower; NaN
+  (shown "n/a") for a run that is not valid;
+* where a scheme *converges* (:func:`converged_range`) and its *mass loss against the exact law*
+  over that range (:func:`exact_gap`).
 
 Everything is SI (m/s, Pa) and fractions; :func:`glue_headline` converts for display (m/s, MPa,
 percent).
@@ -29,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from myst_nb import glue as _glue
 
 from replicate.cases import case
 from replicate.closed_form import rigid_depth
@@ -59,13 +55,19 @@ def stable(value, digits: int = 6):
     return float(f"{float(value):.{digits}g}")
 
 
+def glue(key: str, value) -> None:
+    """myst-nb's glue (display=False) of :func:`stable` ``value`` for the prose, numpy scalars as
+    Python numbers (so that {glue:text}`key:.2f` can format them)."""
+    _glue(key, stable(value.item() if isinstance(value, np.generic) else value), display=False)
+
+
 def fastest_shot(case_number: int) -> float:
     """The highest measured striking velocity of a case, in m/s."""
     return float(case(case_number).shots()["striking_velocity_m_s"].max())
 
 
 def abrasion_effect(depth_m, rigid_depth_m):
-    """The abrasion effect on depth, ``1 - depth / rigid depth`` (fraction; positive: shallower)."""
+    """The abrasion effect on depth (a fraction)."""
     return 1.0 - np.asarray(depth_m, dtype=float) / np.asarray(rigid_depth_m, dtype=float)
 
 
@@ -80,8 +82,7 @@ def run_at(case_number: int, scheme: str, velocity_m_s: float | None = None):
     at ``velocity_m_s`` (default: the case's :func:`fastest_shot`)."""
     c = case(case_number)
     v = fastest_shot(case_number) if velocity_m_s is None else float(velocity_m_s)
-    run = simulate(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)
-    return run, float(rigid_depth(c.projectile, c.forcing, v))
+    return simulate(c, v, scheme=scheme), float(rigid_depth(c.projectile, c.forcing, v))
 
 
 def effect_at(case_number: int, scheme: str) -> float:
@@ -91,13 +92,9 @@ def effect_at(case_number: int, scheme: str) -> float:
 
 
 def converged_range(cmap: pd.DataFrame) -> pd.DataFrame:
-    """Per case and scheme of a convergence map, where the scheme converges.
-
-    ``cmap`` is :func:`analysis.studies.artefact.convergence_map`. Columns ``case``, ``scheme``,
-    ``from_m_s`` (the map's lowest velocity), ``converged_to_m_s`` (the top of the range from it
-    over which every velocity converges; NaN if the lowest does not) and ``first_failure_m_s``
-    (the lowest velocity that does not; NaN if none).
-    """
+    """Per case and scheme of a convergence map (:func:`analysis.studies.artefact.convergence_map`)
+    where the scheme converges: from the map's lowest velocity to ``converged_to_m_s`` (NaN if the
+    lowest does not), and ``first_failure_m_s``, the lowest that does not (NaN if none)."""
     out = []
     for (n, scheme), g in cmap.sort_values("striking_velocity_m_s").groupby(["case", "scheme"]):
         v, bad = g["striking_velocity_m_s"].to_numpy(), np.flatnonzero(~g["converged"].to_numpy())
@@ -113,23 +110,19 @@ def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
     """Largest ``|mass loss / exact integral of Eq. (4) - 1|`` (fraction, default numerics) over
     the velocities of ``cmap`` up to where ``scheme`` converges (:func:`converged_range`)."""
     c = case(case_number)
-    ranges = converged_range(cmap).set_index(["case", "scheme"])
-    top = ranges.loc[(case_number, scheme), "converged_to_m_s"]
-    v = np.sort(cmap.loc[cmap["case"] == case_number, "striking_velocity_m_s"].unique())
-    v = v[v <= top]
-    loss = sweep(c.projectile, c.target, v, forcing=c.forcing, scheme=scheme)["mass_loss"]
-    return float(np.max(np.abs(loss.to_numpy() / mass_loss_exact(v, c.projectile, c.target) - 1)))
+    top = converged_range(cmap).set_index(["case", "scheme"]).loc[(c.number, scheme)]
+    v = np.sort(cmap.loc[cmap["case"] == c.number, "striking_velocity_m_s"].unique())
+    v = v[v <= top["converged_to_m_s"]]
+    loss = sweep(c, v, scheme=scheme)["mass_loss"].to_numpy()
+    return float(np.max(np.abs(loss / mass_loss_exact(v, c.projectile, c.target) - 1)))
 
 
 def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
     """Glue the headline quantities with ``glue`` (:func:`myst_nb.glue`) in display units
-    (:data:`UNITS`): the fastest shots, the yield strengths and the default node count; with
-    ``runs`` the abrasion effects (:func:`effect_at`, a run per case and scheme); with ``cmap``
-    (:func:`analysis.studies.artefact.convergence_map`) each scheme's mass loss against the exact
-    law and, where it stops converging within the map, where (else there is no breakdown to quote
-    and no key). A NaN (a run that is not valid) is not glued. A chapter that quotes a headline
-    number calls this once and uses its keys.
-    """
+    (:data:`UNITS`): the fastest shots, the yield strengths, the default node count; with ``runs``
+    the abrasion effects; with ``cmap`` (:func:`analysis.studies.artefact.convergence_map`) each
+    scheme's mass loss against the exact law and where it stops converging within the map (no key
+    if it does not). A NaN (a run that is not valid) is not glued."""
     values = {"h_nodes_default": Numerics().nodes}
     ranges = None if cmap is None else converged_range(cmap).set_index(["case", "scheme"])
     for n in (3, 5):
@@ -145,4 +138,4 @@ def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
                 values[f"h_exact_gap_{s}_{n}"] = 100 * exact_gap(n, s, cmap)
     for key, value in values.items():
         if not (isinstance(value, float) and np.isnan(value)):
-            glue(key, stable(float(value)) if isinstance(value, float) else value, display=False)
+            glue(key, stable(value), display=False)

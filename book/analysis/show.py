@@ -11,8 +11,6 @@ import html
 import pandas as pd
 from IPython.display import HTML
 
-__all__ = ["facts", "sentences"]
-
 
 def sentences(*lines: str) -> HTML:
     """Each line as a paragraph (the text is escaped)."""
