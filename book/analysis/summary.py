@@ -1,11 +1,8 @@
 """The book's "results at a glance": each claim of the paper, what the replication finds, a verdict.
 
-:func:`case_numbers` computes the headline numbers of one paper case, :func:`at_a_glance` the
-table (claim | paper | replicated | verdict) from them and from the depth verdict
-(:mod:`analysis.studies.verdict`). Runs that are not valid or whose default numerics do not
-converge (:func:`analysis.studies.artefact.convergence_map`) are never quoted: the table says
-over which velocities each scheme converges. The table carries a ``key`` per claim; the book
-maps keys to its pages (this module knows no page names).
+Runs that are not valid or whose default numerics do not converge
+(:func:`analysis.studies.artefact.convergence_map`) are never quoted: the table says over which
+velocities each scheme converges. Each claim has a ``key``; the book maps keys to its pages.
 """
 
 from __future__ import annotations
@@ -47,37 +44,28 @@ FEW_PERCENT = artefact.FEW_PERCENT
 
 
 def case_numbers(case, convergence: pd.DataFrame) -> dict:
-    """Headline numbers of one paper case (fractions, not percent), from converged runs only.
-
-    Over the velocities of ``convergence`` (:func:`analysis.studies.artefact.convergence_map`):
-    ``converged_to`` per scheme (m/s, :func:`analysis.headline.converged_range`) and
-    ``not_converged`` (velocities above it that do not); ``eq2_gap`` per scheme: the largest
-    |numerical/Eq. (2) - 1| over that range; ``exact_gap`` per scheme
-    (:func:`analysis.headline.exact_gap`); ``rigid_gap``: the largest |rigid depth/closed form -
-    1| over the map's velocities; ``abrasion_effect`` per scheme at the fastest shot
-    (:func:`analysis.headline.effect_at`, NaN if not valid or above the converged range);
-    ``v_max`` (m/s, :func:`analysis.headline.fastest_shot`).
-    """
-    proj, targ, forcing, n = case.projectile, case.target, case.forcing, case.number
-    v_max = headline.fastest_shot(n)
+    """Headline numbers of one paper case (fractions, velocities in m/s) over the velocities of
+    ``convergence`` (:func:`analysis.studies.artefact.convergence_map`), per scheme up to where it
+    converges (:func:`analysis.headline.converged_range`): the largest |mass loss / Eq. (2) - 1|
+    (``eq2_gap``) and the abrasion effect at the fastest shot (NaN above that range)."""
+    n, v_max = case.number, headline.fastest_shot(case.number)
     cmap = convergence[convergence["case"] == n]
     ranges = headline.converged_range(cmap).set_index("scheme")
     v = np.sort(cmap["striking_velocity_m_s"].unique())
-    rigid = sweep(proj, targ, v, forcing=forcing, abrasion=False)["depth_m"]
-    out = {
-        "v_max": v_max,
-        "rigid_gap": float(np.max(np.abs(rigid / rigid_depth(proj, forcing, v) - 1))),
-    }
-    out |= {
-        k: {} for k in ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect")
-    }
+    rigid = sweep(case, v, abrasion=False)["depth_m"] / rigid_depth(
+        case.projectile, case.forcing, v
+    )
+    out = {"v_max": v_max, "rigid_gap": float(np.max(np.abs(rigid - 1)))}
+    keys = ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect")
+    out |= {k: {} for k in keys}
     for scheme in SCHEMES:
         top = float(ranges.loc[scheme, "converged_to_m_s"])
         ok = v <= top
         out["converged_to"][scheme] = top
         out["not_converged"][scheme] = v[~ok]
-        worn = sweep(proj, targ, v[ok], forcing=forcing, scheme=scheme)["mass_loss"].to_numpy()
-        out["eq2_gap"][scheme] = float(np.max(np.abs(worn / mass_loss_eq2(v[ok], proj, targ) - 1)))
+        worn = sweep(case, v[ok], scheme=scheme)["mass_loss"].to_numpy()
+        eq2 = mass_loss_eq2(v[ok], case.projectile, case.target)
+        out["eq2_gap"][scheme] = float(np.max(np.abs(worn / eq2 - 1)))
         out["exact_gap"][scheme] = headline.exact_gap(n, scheme, cmap)
         out["abrasion_effect"][scheme] = headline.effect_at(n, scheme) if v_max <= top else np.nan
     return out
@@ -103,15 +91,9 @@ def _pct(x: float) -> str:
 
 
 def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
-    """One row per claim of the paper: the claim, the paper's statement, the replication, a verdict.
-
-    From ``vs``, :func:`analysis.studies.verdict.verdict`, and ``n``, case
-    number -> :func:`case_numbers`. Columns ``key`` (one of :data:`CLAIMS`), ``claim``, ``paper``,
-    ``replicated``, ``verdict`` ("holds", "does not hold" or "not testable", with a short
-    qualifier where it holds only in part). Percentages have two significant digits; the
-    criteria of the verdicts are :data:`ALMOST_IDENTICAL`, :data:`GOOD_AGREEMENT`,
-    :data:`FEW_PERCENT` and :data:`RIGID_TOLERANCE`.
-    """
+    """One row per claim of the paper (:data:`CLAIMS`): the claim, the paper's statement, the
+    replication (two significant digits) and a verdict, from ``vs``
+    (:func:`analysis.studies.verdict.verdict`) and ``n``, case number -> :func:`case_numbers`."""
 
     def both(fmt):
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
@@ -126,9 +108,8 @@ def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
         return both(lambda v: ", ".join(cell(v, s) for s in SCHEMES))
 
     paper_a = depth_verdict.FORCINGS[0]
-    mae = vs[(vs["forcing"] == paper_a) & (vs["subset"] == "all shots")].set_index(
-        ["case", "model"]
-    )["mean_abs_err_pct"]
+    sel = vs.query("forcing == @paper_a and subset == 'all shots'")
+    mae = sel.set_index(["case", "model"])["mean_abs_err_pct"]
     best = best_models(vs, paper_a)
     best_refit = best_models(vs, depth_verdict.FORCINGS[1], depth_verdict.SUBSETS[2])
 

@@ -1,17 +1,10 @@
 """The depth verdict: which model fits the measured depths of the paper's cases 3 and 5.
 
-For each case and each model of :data:`MODELS` (rigid, Forrestal's closed form with its crater,
-the paper scheme and the default scheme), :func:`verdict` gives the mean absolute error and the
-bias of the predicted depth against the measured one, over all shots, over the shots whose
-measured depth is not flagged (:data:`replicate.adapters.DEPTH_FLAGS`) and above
-:data:`FAST` m/s; once with the paper's forcing constant A (Eq. (17)) and once with A refitted,
-per model, on the shots at or below :data:`FIT_MAX_VELOCITY` (so that the high-velocity
-comparison isolates abrasion from the forcing function).
-
-A measured depth of penetration is where the nose tip ended up, so every prediction is the tip
-depth (:attr:`replicate.Result.tip_depth`, sweep column ``tip_depth_m``), not the body's
-displacement. Runs that are not valid (:attr:`replicate.Result.valid` False) are left out of
-the statistics and counted in ``n_invalid``. SI units; errors in percent.
+Errors of each model's predicted depth, with the paper's forcing constant A (Eq. (17)) and with A
+refitted per model on the slow shots (so that the fast shots isolate abrasion from the forcing
+function). A measured depth is where the nose tip ended up, so every prediction is the tip depth
+(:attr:`replicate.Result.tip_depth`), not the body's displacement. Runs that are not valid are
+left out of the statistics and counted. SI units; errors in percent.
 """
 
 from __future__ import annotations
@@ -24,21 +17,17 @@ from replicate.adapters import depth_flagged
 from replicate.cases import case
 from replicate.closed_form import forrestal_depth
 from replicate.forcing import Forcing
-from replicate.geometry import Projectile
-from replicate.procedure import Numerics, sweep
-from replicate.target import Target
+from replicate.procedure import sweep
 
-#: Models compared: display label -> keyword arguments of :func:`replicate.sweep` (None:
-#: Forrestal's closed form, :func:`replicate.forrestal_depth`). A new model is one entry here.
+#: Models compared: label -> keyword arguments of :func:`replicate.sweep` (None: Forrestal's
+#: closed form, :func:`replicate.forrestal_depth`).
 MODELS: dict[str, dict | None] = {
     "rigid": {"abrasion": False},
     "Forrestal (crater)": None,
     "paper scheme": {"scheme": "paper"},
     "default scheme": {"scheme": "godunov"},
 }
-#: Model-form variants (tip rules, wear laws and Forrestal's crater phase of the solver,
-#: :data:`replicate.procedure.TIP_RULES`, :data:`replicate.procedure.LAWS`, ``crater=True``),
-#: compared like :data:`MODELS`.
+#: Model-form variants (tip rules, wear laws, Forrestal's crater phase), compared like MODELS.
 VARIANTS: dict[str, dict] = {
     "paper scheme, pinned junction": {"scheme": "paper", "junction": "pinned"},
     "paper scheme, one-sided tip": {"scheme": "paper", "tip": "one-sided"},
@@ -67,17 +56,8 @@ SUBSETS = ("all shots", "unflagged shots", f"Vs > {FAST:.0f} m/s")
 _A_BOUNDS = (0.3, 3.0)
 
 
-def predict(
-    model: dict | None,
-    projectile: Projectile,
-    target: Target,
-    velocities_m_s,
-    forcing: Forcing,
-    numerics: Numerics | None = None,
-) -> pd.DataFrame:
-    """Predicted tip depths of one model (an entry of :data:`MODELS`) at the given velocities:
-    ``tip_depth_m`` (m) and ``valid`` (closed-form depths are always valid), one row per velocity.
-    """
+def predict(model, projectile, target, velocities_m_s, forcing, numerics=None) -> pd.DataFrame:
+    """Tip depths (m) of one model (an entry of :data:`MODELS`) and ``valid``, per velocity."""
     v = np.atleast_1d(np.asarray(velocities_m_s, dtype=float))
     if model is None:
         depth = np.atleast_1d(forrestal_depth(projectile, target, v, forcing=forcing))
@@ -86,14 +66,10 @@ def predict(
     return runs[["tip_depth_m", "valid"]]
 
 
-def fit_A(
-    model: dict | None, projectile: Projectile, target: Target, velocities_m_s, depths_m, forcing
-) -> float:
-    """The forcing constant A in Pa (Eq. (17)) that fits the model to the measured depths.
-
-    Least squares on the relative residuals predicted/measured - 1 of the valid runs, over
-    log A within 0.3-3 times ``forcing.A`` (bounded Brent); B and C are kept.
-    """
+def fit_A(model, projectile, target, velocities_m_s, depths_m, forcing) -> float:
+    """The forcing constant A in Pa (Eq. (17)) that fits the model to the measured depths: least
+    squares of predicted/measured - 1 of the valid runs, log A within :data:`_A_BOUNDS` times
+    ``forcing.A`` (bounded Brent), B and C kept."""
     v = np.asarray(velocities_m_s, dtype=float)
     depth = np.asarray(depths_m, dtype=float)
     if v.size == 0 or v.shape != depth.shape:
@@ -115,15 +91,9 @@ def fit_A(
 
 
 def verdict(case_numbers=(3, 5), models: dict | None = None) -> pd.DataFrame:
-    """Errors of each model's tip depth against the measured depths of the paper's cases
-    (:func:`replicate.cases.case`, with their projectile, target and forcing), each scheme at its
-    default numerics; ``models``: label -> :func:`predict` model, default :data:`MODELS` and
-    :data:`VARIANTS`.
-
-    One row per case, forcing (:data:`FORCINGS`), model and subset of shots (:data:`SUBSETS`):
-    ``case``, ``forcing``, ``model``, ``A_Pa``, ``subset``, ``n`` (valid runs), ``n_invalid``,
-    ``mean_abs_err_pct`` and ``bias_pct`` of the errors 100 (predicted/measured - 1).
-    """
+    """Errors 100 (predicted/measured - 1) of each model's tip depth (default numerics) against
+    the paper's cases, ``models`` default :data:`MODELS` and :data:`VARIANTS`: one row per case,
+    forcing (:data:`FORCINGS`), model and subset (:data:`SUBSETS`), with ``n`` valid runs."""
     models = {**MODELS, **VARIANTS} if models is None else models
     summary = []
     for number in case_numbers:
@@ -140,29 +110,21 @@ def verdict(case_numbers=(3, 5), models: dict | None = None) -> pd.DataFrame:
             for forcing_label, a in zip(FORCINGS, (c.forcing.A, refit)):
                 forcing = Forcing(A=a, B=c.forcing.B, C=c.forcing.C)
                 pred = predict(model, c.projectile, c.target, v, forcing)
-                valid = pred["valid"].to_numpy()
-                tip = pred["tip_depth_m"].to_numpy()
+                valid, tip = (pred[k].to_numpy() for k in ("valid", "tip_depth_m"))
                 err = pd.Series(np.where(valid, 100.0 * (tip / depth - 1.0), np.nan))
                 keys = {"case": number, "forcing": forcing_label, "model": label, "A_Pa": a}
                 for subset, mask in subsets.items():
                     e = err[mask]
-                    summary.append(
-                        keys
-                        | {"subset": subset, "n_invalid": int((mask & ~valid).sum())}
-                        | {"n": int(e.notna().sum()), "mean_abs_err_pct": float(e.abs().mean())}
-                        | {"bias_pct": float(e.mean())}
-                    )
+                    row = {"subset": subset, "n_invalid": int((mask & ~valid).sum())}
+                    row |= {"n": int(e.notna().sum()), "mean_abs_err_pct": float(e.abs().mean())}
+                    summary.append(keys | row | {"bias_pct": float(e.mean())})
     return pd.DataFrame(summary)
 
 
 def table(summary: pd.DataFrame, forcing: str = FORCINGS[0]) -> pd.DataFrame:
-    """The verdict as a compact table of strings: one row per model, one column per case and subset.
-
-    Each cell reads "mean |error| / bias" in percent ("11.3 / +6.9"); where runs were left out
-    as invalid it adds how many of the subset's shots remain ("(2 of 3)"). A subset with the
-    same shots as all of the case's shots (case 5 has no flagged shot) gets no column of its own.
-    Columns are named "case N: <subset> (shots)".
-    """
+    """The verdict as strings, one row per model, one column "case N: <subset> (shots)" per case
+    and subset (none for a subset with all of the case's shots): "mean |error| / bias" in
+    percent, and "(2 of 3)" shots left where runs were invalid."""
     sel = summary[summary["forcing"] == forcing]
     columns, every = {}, {}
     for (number, subset), g in sel.groupby(["case", "subset"], sort=False):
