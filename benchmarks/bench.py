@@ -1,12 +1,9 @@
 """``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
 
-What the performance appendix reports (case 3 at 1000 m/s with abrasion unless said otherwise,
-every scheme at its defaults, through the public API): the cold start, one run of each scheme and
-of the plain-Python baseline (``benchmarks/baseline.py``) at the paper scheme's dt and nodes, the
-sweeps behind Figs. 4 and 5, work-precision over dt, the default run's error at the check points,
-the cost's growth in nodes and steps. Run times are medians of repeats of CPU seconds
-(:class:`timeit.Timer` on ``time.process_time``), what is compared timed in turn and reported as a
-ratio; cold starts are wall times. :func:`provenance` records what was timed.
+What the performance appendix reports, case 3 at 1000 m/s with abrasion unless said otherwise,
+every scheme at its defaults, through the public API. Run times are medians of repeats of CPU
+seconds (:class:`timeit.Timer` on ``time.process_time``), what is compared timed in turn and
+reported as a ratio; cold starts are wall times. :func:`provenance` records what was timed.
 """
 
 from __future__ import annotations
@@ -52,9 +49,8 @@ SCALE_NODES, SCALE_DT = [16, 32, 64, 128, 256, 512, 1024], 1e-6  # s (the baseli
 
 
 def kernel_modules() -> list[str]:
-    """The modules the timed code is built from: the baseline, that of ``simulate`` and ``sweep``,
-    each scheme's in the registry :data:`replicate.schemes.SCHEMES` and, transitively, every
-    ``replicate`` module whose objects they use. Other files may change or move freely."""
+    """The modules the timed code is built from: the baseline, those of ``simulate``, ``sweep``
+    and each scheme and, transitively, of every ``replicate`` object they use."""
     todo = [rp.simulate.__module__, rp.sweep.__module__, *(s.__module__ for s in SCHEMES.values())]
     todo.append(baseline.__name__)
     seen = set()
@@ -86,11 +82,9 @@ def provenance() -> dict:
         done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
         return done.stdout.splitlines()
 
+    changed = [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
     out = {"commit": git("rev-parse", "HEAD")[0], "kernel_modules": kernel_modules()}
-    out["kernel_sha256"] = kernel_sha256()
-    return out | {
-        "kernels_uncommitted": [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
-    }
+    return out | {"kernel_sha256": kernel_sha256(), "kernels_uncommitted": changed}
 
 
 def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) -> dict:
@@ -116,9 +110,8 @@ def timed(call, repeats=SERIES_REPEATS) -> tuple:
 
 def run(n, v, scheme="godunov", abrasion=True, fn=rp.simulate, **numerics):
     """``fn`` (:func:`replicate.simulate` or ``sweep``) of paper case ``n`` at ``v`` m/s."""
-    c, num = case(n), rp.Numerics(**numerics) if numerics else None
-    kw = {"forcing": c.forcing, "abrasion": abrasion, "scheme": scheme, "numerics": num}
-    return fn(c.projectile, c.target, v, **kw)
+    num = rp.Numerics(**numerics) if numerics else None
+    return fn(case(n), v, abrasion=abrasion, scheme=scheme, numerics=num)
 
 
 def base(v=VELOCITY, **numerics):
@@ -188,8 +181,7 @@ def cold_start() -> dict:
 
 
 def single_run() -> dict:
-    """One run of each scheme at its defaults, and the baseline at the paper scheme's dt and
-    nodes, timed in turn."""
+    """Each scheme's run at its defaults and the baseline's at the paper scheme's dt and nodes."""
     dt, nodes = float(run(CASE, VELOCITY, "paper").t[1]), rp.Numerics().nodes  # Eq. (22)'s step
     calls = {
         "paper": lambda: run(CASE, VELOCITY, "paper"),
@@ -205,9 +197,8 @@ def single_run() -> dict:
 
 
 def figure_sweeps() -> list[tuple]:
-    """The ``rp.sweep`` calls of the book's Figs. 4 (mass loss with abrasion, both schemes) and 5
-    (rigid depth, default scheme; depth with abrasion, both schemes), as (figure, case, scheme,
-    abrasion, velocities in m/s)."""
+    """The ``rp.sweep`` calls of the book's Figs. 4 and 5: (figure, case, scheme, abrasion,
+    velocities in m/s)."""
     kinds = [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)]
     kinds += [(5, s, True) for s in SCHEMES]
     v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
@@ -221,17 +212,16 @@ def sweeps() -> dict:
         return [run(n, v, s, a, rp.sweep) for _, n, s, a, v in calls if s == scheme]
 
     timed = measure({s: lambda s=s: every(s) for s in SCHEMES}, number=1)
-    out = {"cpu_s": {s: t["s"] for s, t in timed.items()}, "runs": {}, "invalid_runs": {}}
-    for s in SCHEMES:
-        out["runs"][s] = sum(len(c[-1]) for c in calls if c[2] == s)
-        out["invalid_runs"][s] = int(sum((~r["valid"]).sum() for r in every(s)))
+    out = {"cpu_s": {s: t["s"] for s, t in timed.items()}}
+    out["runs"] = {s: sum(len(c[-1]) for c in calls if c[2] == s) for s in SCHEMES}
+    out["invalid_runs"] = {s: int(sum((~r["valid"]).sum() for r in every(s))) for s in SCHEMES}
     out["runs_per_figure"] = {f: sum(len(c[-1]) for c in calls if c[0] == f) for f in (4, 5)}
     return out
 
 
 def work_precision(single: dict) -> dict:
-    """Each scheme over :data:`DTS` at 128 nodes, and its default run, against the reference
-    extrapolated in dt; the exponent of the cost per run in the number of steps (>= 500)."""
+    """Each scheme over :data:`DTS` and its default run against the reference extrapolated in dt;
+    the exponent of the cost per run in the number of steps (>= 500)."""
     out = {}
     for s, dts in DTS.items():
         series = [
@@ -241,16 +231,14 @@ def work_precision(single: dict) -> dict:
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
         big = [r for r in rows if r["steps"] >= 500]
-        exponent = slope([r["steps"] for r in big], [r["cpu_s"] for r in big])
         out[s] = {"rows": rows, "reference": ref, "default": add_errors(default, ref)}
-        out[s]["steps_exponent"] = exponent
+        out[s]["steps_exponent"] = slope([r["steps"] for r in big], [r["cpu_s"] for r in big])
     return out
 
 
 def spatial() -> list[dict]:
-    """The default run at the check points (cases 3 and 5 at :data:`CHECK_VELOCITIES`) against
-    the reference extrapolated in the node count from runs over :data:`SPACE_NODES` at
-    :data:`SPACE_DT` (which it carries), and the rigid run at 1500 m/s against the exact depth."""
+    """The default run at the check points against the reference extrapolated in the node count
+    (runs over :data:`SPACE_NODES` at :data:`SPACE_DT`), the rigid run against the exact depth."""
     points = []
     for n in (3, 5):
         c = case(n)
@@ -270,14 +258,13 @@ def spatial() -> list[dict]:
 def scaling() -> dict:
     """CPU time per step against the node count at :data:`SCALE_DT`, with the power-law exponent
     fitted over 64 nodes and more."""
+    calls = {s: lambda n, s=s: run(CASE, VELOCITY, s, dt=SCALE_DT, nodes=n) for s in SCHEMES}
+    calls["baseline"] = lambda n: base(dt=SCALE_DT, nodes=n)
     out = {}
-    for impl in (*SCHEMES, "baseline"):
+    for impl, call in calls.items():
         rows = []
         for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
-            if impl == "baseline":
-                res, cpu = timed(lambda n=n: base(dt=SCALE_DT, nodes=n))
-            else:
-                res, cpu = timed(lambda n=n, i=impl: run(CASE, VELOCITY, i, dt=SCALE_DT, nodes=n))
+            res, cpu = timed(functools.partial(call, n))
             rows.append({"nodes": n, "steps": res.steps, "cpu_s": cpu})
             rows[-1]["cpu_s_per_step"] = cpu / res.steps
         big = [r for r in rows if r["nodes"] >= 64]

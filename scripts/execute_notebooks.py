@@ -5,24 +5,15 @@ Usage:
     python scripts/execute_notebooks.py [--jobs N] --check [book/ | NOTEBOOK.ipynb ...]  (compare)
 
 Each notebook runs top to bottom in a fresh "python3" kernel with book/ as the working directory
-(so book/matplotlibrc applies), execution counts come out as 1..N, and volatile metadata
-(timestamps, interpreter version) is removed so that an unchanged notebook re-executes to an
-unchanged file. The notebook metadata kept are the kernelspec and the book's own "replicate" entry
-(the typed-numbers list of tests/test_prose_numbers.py). ``--jobs N`` executes N notebooks at a
-time, each in its own worker process and kernel; the files written are the same as with one.
+(so book/matplotlibrc applies); volatile metadata (timestamps, interpreter version) is removed so
+that an unchanged notebook re-executes to an unchanged file. ``--jobs N`` executes N notebooks at
+a time, each in its own process; the files written are the same. A code cell tagged
+"install-package" gets INSTALL_CELL with the repository URL and branch of _config.yml.
 
-A code cell tagged "install-package" gets the source of INSTALL_CELL, with the repository URL and
-branch of _config.yml: the chapter's first (hidden) cell, which pip-installs the package when the
-chapter runs where it is missing (Binder, Colab) and does nothing, printing nothing, where it is
-installed (make book, nbval).
-
---check executes into memory and compares with the committed file: it exits 1 at the first
-notebook (in path order) that differs, naming the first differing cell and field, or whose
-execution rewrites a file of book/figures/ (the CSV downloads); outputs of cells tagged
-nbval-ignore-output (machine facts) are not compared, as under nbval. It runs in a scratch copy of
-book/ and writes nothing to the working tree, so CI can require that the committed outputs are the
-executor's own (`make notebooks` then leaves `git status` clean).
-
+--check executes in a scratch copy of book/, writes nothing, and exits 1 at the first notebook (in
+path order) that differs from the committed file (naming the first differing cell and field;
+outputs of cells tagged nbval-ignore-output are not compared, as under nbval) or whose execution
+rewrites a file of book/figures/. So CI can require that the committed outputs are the executor's.
 Stops with the notebook's name and the error on the first failing cell.
 """
 
@@ -84,13 +75,8 @@ def clean(nb: nbformat.NotebookNode) -> None:
         if cell.cell_type == "code":
             merged = []
             for out in cell.outputs:
-                prev = merged[-1] if merged else None
-                if (
-                    prev
-                    and out.output_type == prev.output_type == "stream"
-                    and out.name == prev.name
-                ):
-                    prev.text += out.text
+                if merged and out.output_type == "stream" and merged[-1].get("name") == out.name:
+                    merged[-1].text += out.text
                 else:
                     merged.append(out)
             cell.outputs = merged

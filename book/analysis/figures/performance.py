@@ -1,11 +1,7 @@
-"""Tables and figures of the performance appendix, from the parsed ``benchmarks/results.json``.
-
-``make bench`` (``benchmarks/bench.py``) writes the file; the caller passes the parsed dict. Table
-functions return DataFrames of display strings (two or three significant digits); figure
-functions return ``(fig, data)``, ``data`` a DataFrame of what was drawn with unit-suffixed
-columns. Times are CPU seconds of one single-threaded run (``cpu_s``), errors relative. An error
-of exactly zero (the reference level) or of a run that is not valid (:attr:`replicate.Result.valid`)
-is not drawn: it is NaN in ``data``.
+"""Tables (display strings) and figures ``(fig, data)`` of the performance appendix, from the
+parsed ``benchmarks/results.json`` (``make bench``). Times are CPU seconds of one run, errors
+relative; an error of exactly zero (the reference) or of a run that is not valid is not drawn
+(NaN in ``data``).
 """
 
 from __future__ import annotations
@@ -45,8 +41,7 @@ def _t(seconds: float) -> str:
 
 
 def check_errors(results: dict) -> dict:
-    """The default run's worst relative errors at the check points (against the references
-    extrapolated in the node count, or the exact rigid depth) and whether every run was valid."""
+    """The default run's worst relative errors at the check points and whether all were valid."""
     points = results["spatial"]
     worst = {q: max(p[q + "_error"] for p in points) for q in ("depth_m", "mass_loss")}
     return worst | {"points": len(points), "valid": all(p["valid"] for p in points)}
@@ -81,8 +76,8 @@ def speed_table(results: dict) -> pd.DataFrame:
 
 
 def cold_start_table(results: dict) -> pd.DataFrame:
-    """Times of a fresh process: importing the package, and the first call of each scheme with an
-    empty numba cache (wall and CPU time), with the cache that process filled, and the second."""
+    """Times of a fresh process: the import, each scheme's first call with an empty numba cache
+    (wall and CPU time), with the cache filled, and its second call."""
     columns = ["scheme", "import", "first call, empty cache", "its CPU time", "cache filled"]
     rows = []
     for k, c in results["cold_start"].items():
@@ -115,9 +110,8 @@ def _drawn(rows: pd.DataFrame, column: str) -> pd.Series:
 
 
 def fig_work_precision(results: dict):
-    """Relative error in depth and in mass loss against CPU time per run, case 3 at 1000 m/s,
-    128 nodes, over dt, against each scheme's reference extrapolated in dt; open symbols: each
-    scheme's default run."""
+    """Relative error in depth and mass loss against CPU time per run over dt (128 nodes), against
+    each scheme's reference extrapolated in dt; open symbols: the default runs."""
     frames = []
     for k, m in results["work_precision"].items():
         rows = pd.DataFrame([*m["rows"], {**m["default"], "dt_s": np.nan}]).assign(scheme=k)
@@ -144,9 +138,8 @@ def fig_work_precision(results: dict):
 
 
 def fig_spatial(results: dict):
-    """Relative error of the default scheme against the node count, case 3 at 1000 m/s, at a
-    small dt: depth and mass loss against the reference extrapolated in the node count, and the
-    mass loss against the exact integral of Eq. (4)."""
+    """Relative error of the default scheme against the node count at a small dt, against the
+    reference extrapolated in the node count and (mass loss) the exact integral of Eq. (4)."""
     point = spatial_point(results)
     data = pd.DataFrame(point["rows"])
     data["mass_loss_error_vs_exact"] = (data["mass_loss"] / point["mass_loss_exact"] - 1).abs()
@@ -154,9 +147,8 @@ def fig_spatial(results: dict):
     for q in drawn:
         data[q] = _drawn(data, q)
     fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 4.3))
-    for q, fmt, label in zip(
-        drawn, ("o-", "s-", "v:"), ("depth", "mass loss", "mass loss vs Eq. (4)")
-    ):
+    styles = zip(drawn, ("o-", "s-", "v:"), ("depth", "mass loss", "mass loss vs Eq. (4)"))
+    for q, fmt, label in styles:
         ax.loglog(data["nodes"], data[q], fmt, label=label)
     ax.axhline(TOL, color="k", ls="--", lw=1, label="0.1 %")
     ax.set_xscale("log", base=2)
@@ -166,14 +158,13 @@ def fig_spatial(results: dict):
 
 
 def scaling_table(results: dict) -> pd.DataFrame:
-    """Least-squares exponents of the cost: CPU time per step against the node count (64 nodes
-    and more, at a fixed dt), and per run against the number of steps (500 and more, 128 nodes:
-    the work-precision runs)."""
+    """Least-squares exponents of the cost: CPU time per step in the node count (fixed dt), per
+    run in the number of steps (the work-precision runs)."""
     sc, wp = results["scaling"], results["work_precision"]
     rows = []
     for k, scale in sc.items():
         per_step = next(r["cpu_s_per_step"] for r in scale["rows"] if r["nodes"] == 128)
         steps = f"{wp[k]['steps_exponent']:.2f}" if k in wp else "not measured"
         rows.append((_NAME[k], f"{scale['nodes_exponent']:.2f}", steps, _sig(1e9 * per_step / 128)))
-    columns = ["implementation", "in nodes", "in steps", "ns per node and step (128 nodes)"]
-    return pd.DataFrame(rows, columns=columns)
+    columns = ["in nodes", "in steps", "ns per node and step (128 nodes)"]
+    return pd.DataFrame(rows, columns=["implementation", *columns])
