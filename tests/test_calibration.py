@@ -113,7 +113,7 @@ def test_credible_interval_of_uniform_weights():
 
 
 def test_grid_numerics_within_a_tenth_of_a_percent():
-    assert cal.numerics_check("case 5", cal.NUMERICS, kappas=(0.0, 1.0, 2.5)) < 1e-3
+    assert cal.numerics_check("case 5") < 1e-3
 
 
 @pytest.mark.parametrize(

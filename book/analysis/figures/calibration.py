@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ._common import SERIES_COLOURS, figure, legend_below, st
+from ._common import SERIES_COLOURS, _axes, figure, legend_below, st
 
 #: Contours of the relative likelihood L / L_max drawn: Delta ln L = 0.5, 2 and 4.5 (the 1, 2
 #: and 3 standard-deviation levels of a Gaussian likelihood in one parameter).
@@ -14,13 +14,9 @@ LEVELS = (np.exp(-4.5), np.exp(-2.0), np.exp(-0.5))
 
 
 def fig_likelihood(grids):
-    """Relative likelihood L / L_max of (kappa, A) for each series, two panels per row.
-
-    Filled contours at :data:`LEVELS`, kappa = 0 (rigid) and kappa = 1 (the paper's law) as
-    vertical lines, the maximum as a cross and the series' reference A (the paper's, Eq. (17)) as
-    a dotted horizontal line. Grid points with an invalid run (no likelihood) are drawn as grey x.
-    Data: one row per grid point.
-    """
+    """Relative likelihood L / L_max of (kappa, A) for each series, two panels per row: contours
+    at :data:`LEVELS`, the maximum (+), the reference A of Eq. (17) (dotted), grid points with an
+    invalid run (grey x). Data: one row per grid point."""
     ncols = 2 if len(grids) > 1 else 1
     nrows = int(np.ceil(len(grids) / ncols))
     fig, axes = figure(nrows, ncols, 2.9 * nrows, sharex=True)
@@ -43,8 +39,7 @@ def fig_likelihood(grids):
         ax.axhline(
             g.series.forcing.A / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$"
         )
-        ax.set_title(g.series.label)
-        ax.set_ylabel("$A$ (MPa)")
+        ax.set(title=g.series.label, ylabel="$A$ (MPa)")
     for ax in axes.flat:
         ax.set_xlabel(r"abrasion multiplier $\kappa$")
         ax.xaxis.set_tick_params(labelbottom=True)
@@ -67,18 +62,14 @@ def _kappa_lines(ax):
 
 def fig_kappa(grids):
     """Marginal posterior density of kappa (per unit kappa) for each series, flat priors."""
-    frames = []
-    fig, axes = figure(height=4.6)
-    ax = axes[0, 0]
+    frames, (fig, ax) = [], _axes(None, 4.6)
     for g, colour in zip(grids, SERIES_COLOURS):
         density = g.marginal_kappa() / np.gradient(g.kappa)
         row = {"series": g.series.label, "kappa": g.kappa, "posterior_density": density}
         frames.append(pd.DataFrame(row))
         ax.plot(g.kappa, density, lw=1.8, color=colour, label=g.series.label)
     _kappa_lines(ax)
-    ax.set_xlabel(r"abrasion multiplier $\kappa$")
-    ax.set_ylabel("posterior density")
-    ax.set_xlim(g.kappa[0], g.kappa[-1])
-    ax.set_ylim(bottom=0)
+    ax.set(xlabel=r"abrasion multiplier $\kappa$", ylabel="posterior density")
+    ax.set(xlim=(g.kappa[0], g.kappa[-1]), ylim=(0, None))
     legend_below(fig)
     return fig, pd.concat(frames, ignore_index=True)

@@ -13,11 +13,8 @@ the same likelihood ratios and, with flat priors on A and kappa over the grid, t
 A grid point where any run is not valid (:attr:`replicate.Result.valid`) gets no likelihood
 (log L = -inf) and is counted.
 
-Series (:data:`SERIES`): case 3 (all shots, and without the two whose depth is flagged), case 5,
-the 1.62 kg 4340 shots into the 58.7 MPa concrete (the compilation's strength; the paper gives
-58.4 MPa for case 5's concrete) and the AerMet 100 shots (0.478 kg and 1.62 kg) into the same
-concrete. The last two use case 5's target (density, Moh 3) and forcing as the reference; A is
-free anyway.
+The 58.7 MPa series (:data:`SERIES`) take case 5's target (density, Moh 3) and forcing as the
+reference (58.7 MPa is the compilation's strength; the paper gives 58.4 MPa): A is free anyway.
 """
 
 from __future__ import annotations
@@ -36,9 +33,8 @@ from replicate.laws import P_PAPER
 from replicate.procedure import Numerics, sweep
 from replicate.target import Target
 
-#: Series of the calibration: label -> (paper case whose target and forcing are the reference,
-#: ``set`` values of ``data/shots.csv`` or None for the case's own shots, whether shots with a
-#: flagged measured depth (:func:`~replicate.adapters.depth_flagged`) are left out).
+#: label -> (paper case whose target and forcing are the reference, ``set`` values of
+#: ``data/shots.csv`` or None for the case's shots, whether flagged depths are left out).
 SERIES = {
     "case 3": (3, None, False),
     "case 3, unflagged shots": (3, None, True),
@@ -61,12 +57,8 @@ NUMERICS = Numerics(nodes=64, dt=2e-5)
 
 @dataclass(frozen=True)
 class Series:
-    """Shots of one calibration series.
-
-    ``target`` has the aggregate's Mohs hardness (Eq. (2)); ``forcing`` is the reference of
-    Eq. (17) (A is scaled on the grid, B and C are kept); ``groups`` has one entry per projectile:
-    (projectile, striking velocities in m/s, measured depths in m).
-    """
+    """Shots of one calibration series: ``forcing`` is the reference of Eq. (17) (A scaled on the
+    grid, B and C kept); ``groups`` one (projectile, velocities in m/s, depths in m) each."""
 
     label: str
     target: Target
@@ -85,11 +77,7 @@ def series(label: str) -> Series:
         raise ValueError(f"series must be one of {', '.join(map(repr, SERIES))}, got {label!r}")
     number, sets, unflagged = SERIES[label]
     c = case(number)
-    if sets is None:
-        shots = c.shots()
-    else:
-        shots = data.load("shots")
-        shots = shots[shots["set"].isin(sets)]
+    shots = c.shots() if sets is None else data.load("shots").query("set in @sets")
     if unflagged:
         shots = shots[~depth_flagged(shots).to_numpy()]
     shots = shots.sort_values(PROJECTILE_KEYS + ["striking_velocity_m_s"])
@@ -111,12 +99,8 @@ def _row(s: Series, A: float, kappas, numerics: Numerics | None):
     tip, valid = [], []
     for k in map(float, kappas):
         kw = {"abrasion": False} if k == 0 else {"p": k * P_PAPER}
-        runs = pd.concat(
-            [
-                sweep(p, s.target, v, forcing=forcing, numerics=numerics, **kw)
-                for p, v, _ in s.groups
-            ]
-        )
+        kw |= {"forcing": forcing, "numerics": numerics}
+        runs = pd.concat([sweep(p, s.target, v, **kw) for p, v, _ in s.groups])
         tip.append(runs["tip_depth_m"].to_numpy())
         valid.append(runs["valid"].to_numpy())
     return np.array(tip), np.array(valid)
@@ -150,10 +134,8 @@ def likelihood_grid(
     s: Series | str, A_values_Pa, kappas, *, numerics: Numerics | None = None, pool=None
 ) -> LikelihoodGrid:
     """Predicted tip depths and log-likelihood of one series (or a key of :data:`SERIES`) on an
-    (A, kappa) grid: A of Eq. (17) in Pa (> 0), kappa >= 0 (Eq. (2)'s p = kappa P_PAPER; 0 runs
-    the rigid projectile). The rows of A run on ``pool`` (a :class:`concurrent.futures.Executor`),
-    or in this process without one.
-    """
+    (A, kappa) grid: A of Eq. (17) in Pa (> 0), kappa >= 0 (0 runs the rigid projectile), the
+    rows of A on ``pool`` (a :class:`concurrent.futures.Executor`) or in this process."""
     s = series(s) if isinstance(s, str) else s
     A = np.asarray(A_values_Pa, dtype=float).ravel()
     k = np.asarray(kappas, dtype=float).ravel()
@@ -161,13 +143,9 @@ def likelihood_grid(
         raise ValueError(f"A_values_Pa must be finite numbers > 0 Pa, got {A_values_Pa!r}")
     if k.size == 0 or not np.all(np.isfinite(k) & (k >= 0)):
         raise ValueError(f"kappas must be finite numbers >= 0, got {kappas!r}")
-    rows = list(
-        (map if pool is None else pool.map)(
-            _row, [s] * A.size, A, [k] * A.size, [numerics] * A.size
-        )
-    )
-    tip = np.array([r[0] for r in rows])
-    valid = np.array([r[1] for r in rows])
+    run = map if pool is None else pool.map
+    rows = list(run(_row, [s] * A.size, A, [k] * A.size, [numerics] * A.size))
+    tip, valid = map(np.array, zip(*rows))
     sq = np.sum((tip / s.depths - 1.0) ** 2, axis=-1)
     # a perfect fit (S = 0) would give log L = +inf and no posterior: floor S at the tiniest float
     sq = np.maximum(sq, np.finfo(float).tiny)
@@ -176,11 +154,8 @@ def likelihood_grid(
 
 
 def credible_interval(kappa: np.ndarray, weights: np.ndarray, level: float = 0.95):
-    """Equal-tailed credible interval of kappa from grid weights (linear interpolation of the CDF).
-
-    The weights are treated as the probability of cells centred on the grid points; the interval
-    is clipped to the grid's ends (the lower end is 0 if the posterior piles up at kappa = 0).
-    """
+    """Equal-tailed credible interval of kappa from grid weights, each the probability of a cell
+    centred on its grid point (the CDF interpolated linearly, clipped to the grid's ends)."""
     if not 0 < level < 1:
         raise ValueError(f"level must be a number between 0 and 1, got {level!r}")
     w = np.asarray(weights, dtype=float) / np.sum(weights)
@@ -191,47 +166,34 @@ def credible_interval(kappa: np.ndarray, weights: np.ndarray, level: float = 0.9
 
 
 def summary(grids: list[LikelihoodGrid]) -> pd.DataFrame:
-    """How strongly each series constrains kappa (kappa = 0 and 1 must be on the grid).
-
-    One row per series: ``series``, ``shots``, ``A_best_Pa``, ``kappa_best`` (maximum likelihood
-    on the grid), ``rms_rel_err_best`` (root-mean-square relative residual there, a fraction),
-    ``lr_1_vs_0`` (profile likelihood ratio max_A L(kappa=1) / max_A L(kappa=0)), ``kappa_lo``,
-    ``kappa_hi`` (95 % equal-tailed credible interval of the marginal posterior),
-    ``p_kappa_below_half`` (posterior probability of kappa < 0.5), ``invalid_points`` (grid points
-    left out).
-    """
+    """How strongly each series constrains kappa (kappa = 0 and 1 must be on the grid): per
+    series the grid's maximum, its root-mean-square relative residual (a fraction), the profile
+    likelihood ratio max_A L(kappa=1) / max_A L(kappa=0), the 95 % equal-tailed credible interval
+    of kappa, P(kappa < 0.5) and the number of grid points left out."""
     rows = []
     for g in grids:
-        k = g.kappa
+        k, marginal = g.kappa, g.marginal_kappa()
         if not (np.any(k == 0) and np.any(k == 1)):
             raise ValueError("the kappa grid must contain 0 and 1")
         prof = np.max(g.log_likelihood, axis=0)
         i, j = np.unravel_index(np.argmax(g.log_likelihood), g.log_likelihood.shape)
         n = g.series.depths.size
-        lo, hi = credible_interval(k, g.marginal_kappa())
-        rows.append(
-            {
-                "series": g.series.label,
-                "shots": n,
-                "A_best_Pa": float(g.A_Pa[i]),
-                "kappa_best": float(k[j]),
-                "rms_rel_err_best": float(np.sqrt(np.exp(-2.0 * g.log_likelihood[i, j] / n) / n)),
-                "lr_1_vs_0": float(np.exp(prof[k == 1][0] - prof[k == 0][0])),
-                "kappa_lo": lo,
-                "kappa_hi": hi,
-                "p_kappa_below_half": float(g.marginal_kappa()[k < 0.5].sum()),
-                "invalid_points": int((~g.valid.all(axis=-1)).sum()),
-            }
-        )
+        lo, hi = credible_interval(k, marginal)
+        rms = np.sqrt(np.exp(-2.0 * g.log_likelihood[i, j] / n) / n)
+        row = {"series": g.series.label, "shots": n, "A_best_Pa": float(g.A_Pa[i])}
+        row |= {"kappa_best": float(k[j]), "rms_rel_err_best": float(rms)}
+        row |= {"lr_1_vs_0": float(np.exp(prof[k == 1][0] - prof[k == 0][0])), "kappa_lo": lo}
+        row |= {"kappa_hi": hi, "p_kappa_below_half": float(marginal[k < 0.5].sum())}
+        rows.append(row | {"invalid_points": int((~g.valid.all(axis=-1)).sum())})
     return pd.DataFrame(rows)
 
 
-def numerics_check(s: Series | str, numerics: Numerics, A: float | None = None, kappas=(0, 1, 3)):
-    """Largest relative change (a fraction) of the series' tip depths with ``numerics`` against
-    the defaults, at the reference A (or ``A``, Pa) and each of ``kappas``."""
+def numerics_check(s: Series | str, a_factor: float = 1.0, kappas=(0.0, 1.0, 2.5)) -> float:
+    """Largest relative change (a fraction) of the series' tip depths with :data:`NUMERICS`
+    against the defaults, at ``a_factor`` times the reference A and each of ``kappas``."""
     s = series(s) if isinstance(s, str) else s
-    a = s.forcing.A if A is None else A
-    return float(np.max(np.abs(_row(s, a, kappas, numerics)[0] / _row(s, a, kappas, None)[0] - 1)))
+    a = a_factor * s.forcing.A
+    return float(np.max(np.abs(_row(s, a, kappas, NUMERICS)[0] / _row(s, a, kappas, None)[0] - 1)))
 
 
 def calibrate() -> list[LikelihoodGrid]:
