@@ -31,6 +31,7 @@ import re
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 from analysis.headline import UNITS as HEADLINE_UNITS
 
@@ -402,3 +403,16 @@ def test_selfcheck_conflicts_and_typed_headlines():
         "6.11 % (= h_effect_paper_3 6.11444)",
         "200-1024 m/s (= h_v_fastest_3 1024.0)",
     ]
+
+
+def test_headline_glue_stores_stable_python_numbers(monkeypatch):
+    from analysis import headline
+
+    calls = []
+    monkeypatch.setattr(headline, "_glue", lambda *a, **kw: calls.append((a, kw)))
+    headline.glue("x", np.float64(1.23456789))
+    headline.glue("n", np.int64(11))
+    headline.glue("s", "holds")
+    kw = {"display": False}
+    assert calls == [(("x", 1.23457), kw), (("n", 11), kw), (("s", "holds"), kw)]
+    assert type(calls[0][0][1]) is float and type(calls[1][0][1]) is int

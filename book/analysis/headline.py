@@ -45,11 +45,9 @@ UNITS = {
 
 
 def stable(value, digits: int = 6):
-    """``value`` rounded to ``digits`` significant digits (integers and non-numbers unchanged).
-
-    For numbers the book stores (myst-nb glue): the last bits of a float move with harmless
-    changes of the arithmetic, and the stored outputs must not.
-    """
+    """``value`` rounded to ``digits`` significant digits (integers and non-numbers unchanged), for
+    the numbers the book stores: the last bits of a float move with harmless changes of the
+    arithmetic, and the stored outputs must not."""
     if isinstance(value, bool) or not isinstance(value, float | np.floating):
         return value
     return float(f"{float(value):.{digits}g}")
@@ -72,8 +70,7 @@ def abrasion_effect(depth_m, rigid_depth_m):
 
 
 def valid_tip_depth(runs: pd.DataFrame) -> pd.Series:
-    """The tip depth in m of each run of a :func:`replicate.sweep` frame, NaN where not valid
-    (a run that is not valid is never a result)."""
+    """The tip depth in m of each run of a :func:`replicate.sweep` frame, NaN where not valid."""
     return runs["tip_depth_m"].where(runs["valid"])
 
 

@@ -23,30 +23,23 @@ from replicate.procedure import sweep
 #: Colour, line style, marker and legend label (mathtext where it has maths) of each scheme and
 #: model: the only place where they are defined.
 STYLES = {
-    "godunov": {
-        "color": "tab:red",
-        "ls": "-",
-        "marker": "o",
-        "label": "admissible (Godunov) scheme",
-    },
-    "paper": {"color": "tab:blue", "ls": "-.", "marker": "x", "label": "paper's scheme as printed"},
-    "paper_one_sided": {"color": "tab:cyan", "ls": "--", "marker": "+", "label": "one-sided tip"},
-    "paper_remesh": {"color": "tab:pink", "ls": ":", "marker": "d", "label": "remeshed tip"},
-    "eq7": {"color": "0.25", "ls": "-", "marker": "", "label": "Eq. (7), the paper's wear law"},
-    "sliding": {"color": "tab:olive", "ls": "--", "marker": "^", "label": "sliding law"},
-    "rigid": {"color": "black", "ls": "--", "marker": "", "label": "rigid projectile"},
-    "forrestal": {"color": "0.45", "ls": ":", "marker": "", "label": "Forrestal's closed form"},
-    "eq1": {"color": "tab:brown", "ls": ":", "marker": "s", "label": "Eq. (1), $c_0 V_s^2/2$"},
-    "eq2": {"color": "tab:green", "ls": "--", "marker": "o", "label": "Eq. (2), $p X^q$"},
-    "exact": {
-        "color": "tab:purple",
-        "ls": "-",
-        "marker": "",
-        "label": r"exact, $1 - \exp(-p X^q)$",
-    },
-    "measured": {"color": "black", "ls": "none", "marker": "o", "label": "measured"},
-    "flagged": {"color": "black", "ls": "none", "marker": "o", "label": "flagged (circled)"},
-    "invalid": {"color": "0.55", "ls": ":", "marker": "x", "label": "invalid run"},
+    key: {"color": color, "ls": ls, "marker": marker, "label": label}
+    for key, color, ls, marker, label in (
+        ("godunov", "tab:red", "-", "o", "admissible (Godunov) scheme"),
+        ("paper", "tab:blue", "-.", "x", "paper's scheme as printed"),
+        ("paper_one_sided", "tab:cyan", "--", "+", "one-sided tip"),
+        ("paper_remesh", "tab:pink", ":", "d", "remeshed tip"),
+        ("eq7", "0.25", "-", "", "Eq. (7), the paper's wear law"),
+        ("sliding", "tab:olive", "--", "^", "sliding law"),
+        ("rigid", "black", "--", "", "rigid projectile"),
+        ("forrestal", "0.45", ":", "", "Forrestal's closed form"),
+        ("eq1", "tab:brown", ":", "s", "Eq. (1), $c_0 V_s^2/2$"),
+        ("eq2", "tab:green", "--", "o", "Eq. (2), $p X^q$"),
+        ("exact", "tab:purple", "-", "", r"exact, $1 - \exp(-p X^q)$"),
+        ("measured", "black", "none", "o", "measured"),
+        ("flagged", "black", "none", "o", "flagged (circled)"),
+        ("invalid", "0.55", ":", "x", "invalid run"),
+    )
 }
 #: Marker of each paper case (with a scheme's colour).
 CASE_MARKER = {3: "o", 5: "s"}
@@ -93,9 +86,8 @@ def figure(nrows=1, ncols=1, height=3.6, **kw):
 
 
 def legend_below(fig, handles=None, ncols=1, labels=None, **kw):
-    """One legend under all panels (inside them legends hid data); ``handles`` default: the
-    labelled artists of the first axes; a tuple of handles is one entry (e.g. one shade of each
-    scheme); ``labels`` default: the handles' labels."""
+    """One legend under all panels (inside them legends hid data) of ``handles`` (default: the
+    first axes' labelled artists; a tuple of handles is one entry) and their ``labels``."""
     handles = handles if handles is not None else fig.axes[0].get_legend_handles_labels()[0]
     if labels is None:
         labels = [h.get_label() for h in handles]
