@@ -125,17 +125,6 @@ def snapshot(folder: Path) -> dict[str, bytes]:
     return {f.name: f.read_bytes() for f in sorted(folder.glob("*")) if f.is_file()}
 
 
-def scratch_copy(book: Path, tmp: Path) -> Path:
-    """A copy of `book` (the chapters' folder) in `tmp`, beside links to the rest of the
-    repository, so that --check runs a notebook exactly as in place without touching the tree."""
-    root = book.resolve().parent
-    for entry in root.iterdir():
-        if entry.name != book.name:
-            (tmp / entry.name).symlink_to(entry)
-    shutil.copytree(book, tmp / book.name, ignore=shutil.ignore_patterns("*.ipynb", "_build"))
-    return tmp / book.name
-
-
 def process(path: Path, check: bool) -> str | None:
     """Execute one notebook (write it, or with `check` compare it); None or the error message."""
     start = time.perf_counter()
@@ -145,7 +134,13 @@ def process(path: Path, check: bool) -> str | None:
             print(f"executed {path} in {time.perf_counter() - start:.1f} s", flush=True)
             return None
         with tempfile.TemporaryDirectory() as tmp:
-            workdir = scratch_copy(path.parent, Path(tmp))
+            # a copy of the chapters' folder beside links to the rest of the repository: the
+            # notebook runs exactly as in place, without touching the tree
+            book, workdir = path.parent, Path(tmp) / path.parent.name
+            for entry in book.resolve().parent.iterdir():
+                if entry.name != book.name:
+                    (Path(tmp) / entry.name).symlink_to(entry)
+            shutil.copytree(book, workdir, ignore=shutil.ignore_patterns("*.ipynb", "_build"))
             before = snapshot(workdir / "figures")
             nb = executed(path, workdir)
             after = snapshot(workdir / "figures")
