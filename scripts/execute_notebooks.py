@@ -136,8 +136,9 @@ def process(path: Path, check: bool) -> str | None:
         with tempfile.TemporaryDirectory() as tmp:
             # a copy of the chapters' folder beside links to the rest of the repository: the
             # notebook runs exactly as in place, without touching the tree
-            book, workdir = path.parent, Path(tmp) / path.parent.name
-            for entry in book.resolve().parent.iterdir():
+            book = path.resolve().parent  # also for a bare name given from inside book/
+            workdir = Path(tmp) / book.name
+            for entry in book.parent.iterdir():
                 if entry.name != book.name:
                     (Path(tmp) / entry.name).symlink_to(entry)
             shutil.copytree(book, workdir, ignore=shutil.ignore_patterns("*.ipynb", "_build"))
