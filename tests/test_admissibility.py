@@ -125,6 +125,7 @@ def test_nose_factor_of_the_schemes(scheme, options):
         assert worn.nose.r[-1] < c.projectile.radius
         with pytest.raises(ValueError, match="junction 'printed'"):
             ad.nose_factor_history(worn)
+        assert np.isnan(ad.mean_nose_factor(worn))
         return
     hist = ad.nose_factor_history(worn)
     # the deceleration's N at the last moving instant is the scheme's own N of the final nose

@@ -34,13 +34,11 @@ import pandas as pd
 
 from replicate import _validate as check
 from replicate.abrasion import sliding_ratio, velocity_power
-from replicate.forcing import Forcing, intact_integrals
-from replicate.geometry import Projectile
+from replicate.forcing import intact_integrals
 from replicate.laws import Q_PAPER, abrasion_coefficient
 from replicate.procedure import LAWS, Result
 from replicate.schemes.godunov import RadialGrid, eno2_slopes, godunov_load, surface_load, wear_load
 from replicate.schemes.paper import node_angles
-from replicate.target import Target
 
 #: The local wear laws analysed here: Eq. (7) (the paper's) and the sliding-work law.
 LOCAL_LAWS = LAWS
@@ -48,21 +46,12 @@ LOCAL_LAWS = LAWS
 SAMPLES = 2001
 
 
-def tip_slope(projectile: Projectile) -> float:
+def tip_slope(projectile) -> float:
     """The ogive's slope s0 = dh/dr = cot(theta_0) at its tip (dimensionless; 0 for a rounded tip)."""
     return float(1.0 / np.tan(projectile.tip_angle))
 
 
-def hamiltonian(
-    s,
-    velocity: float,
-    projectile: Projectile,
-    target: Target,
-    forcing: Forcing,
-    *,
-    friction: float = 0.0,
-    law: str = "paper",
-):
+def hamiltonian(s, velocity, projectile, target, forcing, *, friction=0.0, law="paper"):
     """Axial recession speed H(s) = f_t in m/s of a surface element of slope s = |f_r|.
 
     The solver's own load (:func:`replicate.schemes.godunov.wear_load`) times k Vz^(2q-1).
@@ -80,67 +69,45 @@ def hamiltonian(
     return kv * wear_load(s, v, A, B, C, friction, LAWS.index(law), ratio)
 
 
-def _tip_check(h, s0: float) -> dict:
-    """Oleinik's check of a Hamiltonian ``h`` at the sharp tip of slope s0, on :data:`SAMPLES`
-    slopes in [0, s0]: ``oleinik_margin`` (max over |u| < s0 of H(u)/H(s0) - 1: <= 0 admits the
-    tip, a positive margin says by how much a blunter orientation outruns the flank),
-    ``sharp_admissible`` and ``entropy_tip_slope``. The entropy solution from the sharp tip
-    follows the lower convex envelope of G = -H on [-s0, s0]; with H even it holds the
-    stationary jump from -s* to s*, s* the (first) slope at which H is largest on [0, s0]:
-    s* = s0, the tip stays; 0 < s* < s0, a blunter cone; s* = 0, a face normal to the axis
-    appears and spreads (an expansion fan through u = 0)."""
-    s = np.linspace(0.0, s0, SAMPLES)
-    hs = np.asarray(h(s), dtype=float)
-    margin = float(hs[:-1].max() / hs[-1] - 1.0)
-    return {
-        "oleinik_margin": margin,
-        "sharp_admissible": bool(margin <= 0.0),
-        "entropy_tip_slope": float(s[int(np.argmax(hs))]),
-    }
-
-
 def tip_admissibility(
-    projectile: Projectile,
-    target: Target,
-    forcing: Forcing,
-    velocities_m_s,
-    *,
-    friction: float = 0.0,
-    law: str = "paper",
+    projectile, target, forcing, velocities_m_s, *, friction=0.0, law="paper"
 ) -> pd.DataFrame:
     """Characteristic speeds and Oleinik's check at the sharp tip, one row per striking velocity.
 
     Columns: ``striking_velocity_m_s``, ``tip_slope`` (s0), ``speed_left_m_s`` (G'(-s0)) and
     ``speed_right_m_s`` (G'(s0)), with G'(u) = -sign(u) H'(|u|) by a central difference of
     relative step 1e-6, ``expansion`` (the speeds diverge; converging ones would be a
-    compression), the columns of :func:`_tip_check`, ``tip_rate_m_s`` (H(0), the recession
-    speed of a face normal to the axis) and ``flank_rate_m_s`` (H(s0)).
+    compression), ``oleinik_margin`` (max over |u| < s0 of H(u)/H(s0) - 1, on :data:`SAMPLES`
+    slopes: <= 0 admits the tip, a positive margin says by how much a blunter orientation
+    outruns the flank), ``sharp_admissible``, ``entropy_tip_slope``, ``tip_rate_m_s`` (H(0), the
+    recession speed of a face normal to the axis) and ``flank_rate_m_s`` (H(s0)).
+
+    The entropy solution from the sharp tip follows the lower convex envelope of G = -H on
+    [-s0, s0]; with H even it holds the stationary jump from -s* to s*, s* the (first) slope at
+    which H is largest on [0, s0]: s* = s0, the tip stays; 0 < s* < s0, a blunter cone; s* = 0, a
+    face normal to the axis appears and spreads (an expansion fan through u = 0).
     """
     s0 = tip_slope(projectile)
     step = 1e-6 * max(s0, 1.0)
+    s = np.linspace(0.0, s0, SAMPLES)
     rows = []
     for v in np.atleast_1d(np.asarray(velocities_m_s, dtype=float)):
 
-        def h(s, v=v):
-            return hamiltonian(s, v, projectile, target, forcing, friction=friction, law=law)
+        def h(x, v=v):
+            return hamiltonian(x, v, projectile, target, forcing, friction=friction, law=law)
 
         left = float((h(s0 + step) - h(s0 - step)) / (2.0 * step))
-        rows.append(
-            {
-                "striking_velocity_m_s": float(v),
-                "tip_slope": s0,
-                "speed_left_m_s": left,
-                "speed_right_m_s": -left,
-                "expansion": bool(left < -left),
-                **_tip_check(h, s0),
-                "tip_rate_m_s": float(h(0.0)),
-                "flank_rate_m_s": float(h(s0)),
-            }
-        )
+        hs = h(s)
+        margin = float(hs[:-1].max() / hs[-1] - 1.0)
+        row = {"striking_velocity_m_s": float(v), "tip_slope": s0, "speed_left_m_s": left}
+        row |= {"speed_right_m_s": -left, "expansion": bool(left < -left)}
+        row |= {"oleinik_margin": margin, "sharp_admissible": bool(margin <= 0.0)}
+        row |= {"entropy_tip_slope": float(s[int(np.argmax(hs))])}
+        rows.append(row | {"tip_rate_m_s": float(h(0.0)), "flank_rate_m_s": float(h(s0))})
     return pd.DataFrame(rows)
 
 
-def friction_threshold(s0: float, velocity: float, forcing: Forcing) -> float:
+def friction_threshold(s0, velocity, forcing) -> float:
     """Smallest friction coefficient mu at which Eq. (7)'s law admits a sharp tip of slope s0.
 
     g(s) = sigma(s)(1 + mu s) <= g(s0) for all s < s0 is sigma(s) - sigma(s0) <= mu (sigma(s0) s0
@@ -158,34 +125,24 @@ def friction_threshold(s0: float, velocity: float, forcing: Forcing) -> float:
     return float(np.max(np.where(need, num / np.where(den > 0.0, den, 1.0), 0.0)))
 
 
-def wear_laws(
-    projectile: Projectile, target: Target, forcing: Forcing, velocities_m_s
-) -> pd.DataFrame:
+def wear_laws(projectile, target, forcing, velocities_m_s) -> pd.DataFrame:
     """Which frictionless local wear law keeps the tip sharp: one row per law and velocity.
 
     Columns: ``law``, ``striking_velocity_m_s``, ``increasing`` (H rises with |f_r| over
-    [0, s_max], s_max = 20, about 3 degrees from the axis), the columns of :func:`_tip_check`
-    and ``face_rate_ratio`` (H(0)/H(s0): how fast a face normal to the axis recedes against the
-    flank at the tip).
+    [0, s_max], s_max = 20, about 3 degrees from the axis), Oleinik's check of
+    :func:`tip_admissibility` and ``face_rate_ratio`` (H(0)/H(s0): how fast a face normal to the
+    axis recedes against the flank at the tip).
     """
-    s0 = tip_slope(projectile)
-    rows = []
+    s = np.linspace(0.0, 20.0, SAMPLES)
+    frames = []
     for law in LOCAL_LAWS:
-        for v in np.atleast_1d(np.asarray(velocities_m_s, dtype=float)):
-
-            def h(x, v=v, law=law):
-                return hamiltonian(x, v, projectile, target, forcing, law=law)
-
-            rows.append(
-                {
-                    "law": law,
-                    "striking_velocity_m_s": float(v),
-                    "increasing": bool(np.all(np.diff(h(np.linspace(0.0, 20.0, SAMPLES))) > 0.0)),
-                    **_tip_check(h, s0),
-                    "face_rate_ratio": float(h(0.0) / h(s0)),
-                }
-            )
-    return pd.DataFrame(rows)
+        t = tip_admissibility(projectile, target, forcing, velocities_m_s, law=law)
+        t.insert(0, "law", law)
+        h = (hamiltonian(s, v, projectile, target, forcing, law=law) for v in t.iloc[:, 1])
+        t.insert(2, "increasing", [bool(np.all(np.diff(x) > 0.0)) for x in h])
+        frames.append(t.assign(face_rate_ratio=t["tip_rate_m_s"] / t["flank_rate_m_s"]))
+    cols = ["law", "striking_velocity_m_s", "increasing", "oleinik_margin", "sharp_admissible"]
+    return pd.concat(frames, ignore_index=True)[[*cols, "entropy_tip_slope", "face_rate_ratio"]]
 
 
 def effective_nose_factor(r, h, radius: float) -> float:
@@ -270,7 +227,10 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
 
 
 def mean_nose_factor(result: Result) -> float:
-    """Depth-weighted mean of :func:`nose_factor_history` over the penetration (dimensionless)."""
+    """Depth-weighted mean of :func:`nose_factor_history` over the penetration (dimensionless);
+    NaN for a worn run of the printed junction, whose static load is not recorded."""
+    if result.abrasion and result.inputs.get("junction") == "printed":
+        return np.nan
     hist = nose_factor_history(result)
     z = hist["depth_m"].to_numpy()
     return float(np.trapezoid(hist["nose_factor"].to_numpy(), z) / (z[-1] - z[0]))

@@ -234,18 +234,14 @@ def steps_table(runs: pd.DataFrame) -> pd.DataFrame:
             lv = g[g["step"] == s.key].sort_values("level")
             fin = lv.iloc[-1]
             st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"])
-            ok = st == "converged"
             row = {"case": n, "step": s.key, "label": s.label, "role": s.role, "parent": s.parent}
             row |= {"scheme": s.scheme} | fin[["striking_velocity_m_s", "nodes", "dt_s"]].to_dict()
-            row |= {
-                "status": st,
-                "last_change": abs(lv["depth_m"].iloc[-1] / lv["depth_m"].iloc[-2] - 1),
-            }
-            row["effect"] = float(effect(fin["depth_m"], fin["rigid_depth_m"])) if ok else np.nan
-            row["tip_effect"] = (
-                float(effect(fin["tip_depth_m"], fin["rigid_tip_depth_m"])) if ok else np.nan
-            )
-            row["mass_loss"] = fin["mass_loss"] if ok else np.nan
+            d = lv["depth_m"].to_numpy()
+            row |= {"status": st, "last_change": abs(d[-1] / d[-2] - 1)}
+            depths = fin[["depth_m", "tip_depth_m"]].to_numpy(float)
+            eff = effect(depths, fin[["rigid_depth_m", "rigid_tip_depth_m"]].to_numpy(float))
+            quoted = (*eff, fin["mass_loss"]) if st == "converged" else [np.nan] * 3
+            row |= dict(zip(("effect", "tip_effect", "mass_loss"), quoted))
             rows.append(row | fin[["junction_radius_m", "static_load_fraction"]].to_dict())
         t = shares(pd.DataFrame(rows))
         admissible = t.set_index("step")["effect"]["admissible"]

@@ -35,9 +35,7 @@ def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
     in ``formats`` (others as ``str``): stable text, which nbval compares."""
     formats = formats or {}
     formatters = {c: (formats[c].format if c in formats else str) for c in table.columns}
-    return table.to_html(
-        index=False, formatters=formatters, border=0, classes="dataframe", escape=True
-    )
+    return table.to_html(index=False, formatters=formatters, border=0, classes="dataframe")
 
 
 def _silhouette(ax, x0, r, h, length, top_label, bottom_label, **fill):
@@ -85,9 +83,8 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
                 fill = {"facecolor": "0.6", "hatch": "//", "gid": "invalid"}
             r, h = nose["r_m"].to_numpy(), nose["h_m"].to_numpy()
             _silhouette(ax, i * spacing, r, h, p.nose_length, f"({i})", bottom, **fill)
-        ax.set_aspect("equal")
-        ax.set_xlim(-0.5 * spacing, (width - 0.5) * spacing)
-        ax.set_ylim(-(p.nose_length * _MM + _SHANK_MM) - 38.0, 14.0)
+        bottom = -(p.nose_length * _MM + _SHANK_MM) - 38.0
+        ax.set(aspect="equal", xlim=(-0.5 * spacing, (width - 0.5) * spacing), ylim=(bottom, 14.0))
         ax.axis("off")
     variants = [_VARIANTS[v] for v in dict.fromkeys(sel["variant"])]
     handles = [
@@ -116,8 +113,7 @@ def rounded_tip_figure(runs: pd.DataFrame):
             ax.plot(ok["tip_radius_m"] * _MM, ok["depth_m"], **kw)
             kw = st("invalid", ls="none", marker="x", ms=8)
             ax.plot(bad["tip_radius_m"] * _MM, bad["depth_m"], **kw)
-        ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
-        ax.set_ylabel("depth (m)")
+        ax.set(title=f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s", ylabel="depth (m)")
     axes[-1, 0].set_xlabel("tip radius (mm)")
     kw = {"ls": "none", "color": "0.3", "mfc": "none", "gid": None}
     handles = [handle(s) for s in _SCHEMES]

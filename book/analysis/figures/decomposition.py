@@ -6,24 +6,19 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from analysis.decomposition import STEPS
 
 from ._common import STYLES, figure
 from .artefact import html_table
 
-#: Style key (:data:`analysis.figures._common.STYLES`) of each step: the junction repairs are
-#: the paper's scheme, the tip rules and the wear law have their own.
+#: Style key (:data:`analysis.figures._common.STYLES`) of each step: the admissible scheme's or
+#: its wear law's; the paper scheme's, with its tip rule if it has one (not the junction's).
+_TIPS = {"one-sided": "paper_one_sided", "remesh": "paper_remesh"}
 STEP_KEYS = {
-    "printed": "paper",
-    "pinned": "paper",
-    "loaded": "paper",
-    "loaded_one_sided": "paper_one_sided",
-    "loaded_remesh": "paper_remesh",
-    "admissible": "godunov",
-    "sliding": "sliding",
-    "printed_one_sided": "paper_one_sided",
-    "printed_remesh": "paper_remesh",
-    "false_nose": "godunov",
-}
+    s.key: s.options.get("law", "godunov") if s.scheme == "godunov"
+    else _TIPS.get(s.options.get("tip"), "paper")
+    for s in STEPS
+}  # fmt: skip
 _PCT = 100.0
 
 

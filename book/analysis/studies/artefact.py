@@ -20,12 +20,11 @@ import pandas as pd
 from analysis.admissibility import mean_nose_factor, scheme_nose_factor
 from analysis.headline import abrasion_effect, fastest_shot
 
-from replicate import procedure
 from replicate.cases import case
 from replicate.closed_form import rigid_depth
 from replicate.convergence import converged, extrapolate, refined_numerics
 from replicate.laws import mass_loss_exact
-from replicate.procedure import Numerics, simulate, sweep
+from replicate.procedure import LAWS, SCHEMES, TIP_RULES, Numerics, simulate, sweep
 
 #: Node counts of the refinement studies (the default, 128, second).
 NODES = (64, 128, 256)
@@ -56,51 +55,36 @@ def variants() -> pd.DataFrame:
     each tip rule (Eq. (7)'s law): ``variant`` (a label), ``scheme``, ``tip`` ("" for Godunov),
     ``law``."""
     rows = [(f"default, {'Eq. (7)' if law == 'paper' else law + ' law'}", "godunov", "", law)
-            for law in procedure.LAWS]  # fmt: skip
-    rows += [(f"paper, {rule} tip", "paper", rule, "paper") for rule in procedure.TIP_RULES]
+            for law in LAWS]  # fmt: skip
+    rows += [(f"paper, {rule} tip", "paper", rule, "paper") for rule in TIP_RULES]
     return pd.DataFrame(rows, columns=["variant", "scheme", "tip", "law"])
 
 
 def _runs(case_numbers, settings, nodes) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Each case's fastest shot under each of ``settings`` (``(keys, info, tip_radius_m, scheme,
-    options of simulate)``) at each node count: the runs (keys, ``nodes``, info, the velocity,
-    the results; the rigid depth is the exact one of the projectile as started,
-    :func:`replicate.rigid_depth`) and the final noses (keys, ``nodes``, ``valid``, ``r_m``,
-    ``h_m``)."""
+    options of simulate)``) at each node count: the runs and the final noses (``r_m``, ``h_m``).
+    The rigid depth is the exact one of the projectile as started (:func:`replicate.rigid_depth`);
+    the printed junction's mean N is NaN (:func:`analysis.admissibility.mean_nose_factor`)."""
     rows, noses = [], []
     for n in case_numbers:
         c, v = case(n), fastest_shot(n)
         for keys, info, radius, scheme, options in settings:
-            p = replace(c.projectile, tip_radius=radius)
-            rigid = float(rigid_depth(p, c.forcing, v))
+            cr = replace(c, projectile=replace(c.projectile, tip_radius=radius))
+            rigid = float(rigid_depth(cr.projectile, c.forcing, v))
             for count in nodes:
-                numerics = Numerics(nodes=count)
-                res = simulate(
-                    p, c.target, v, forcing=c.forcing, scheme=scheme, numerics=numerics, **options
-                )
+                res = simulate(cr, v, scheme=scheme, numerics=Numerics(nodes=count), **options)
                 key = {"case": n, **keys, "nodes": count}
-                exact = mass_loss_exact(v, p, c.target, p=res.inputs["p"], q=res.inputs["q"])
-                rows.append(
-                    key
-                    | info
-                    | {
-                        "striking_velocity_m_s": v,
-                        "depth_m": res.depth,
-                        "tip_depth_m": res.tip_depth,
-                        "rigid_depth_m": rigid,
-                        "abrasion_effect": float(abrasion_effect(res.depth, rigid)),
-                        "mass_loss": res.mass_loss,
-                        "mass_loss_exact": float(exact),
-                        "tip_recession_m": res.tip_recession,
-                        "nose_factor": scheme_nose_factor(res),
-                        # the printed junction's static load moves with r_J (not recorded): no mean N
-                        "mean_nose_factor": np.nan
-                        if res.abrasion and res.inputs.get("junction") == "printed"
-                        else mean_nose_factor(res),
-                        "valid": res.valid,
-                        "reason": res.reason,
-                    }
-                )
+                row = key | info | {"striking_velocity_m_s": v, "depth_m": res.depth}
+                row |= {"tip_depth_m": res.tip_depth, "rigid_depth_m": rigid}
+                row |= {"abrasion_effect": float(abrasion_effect(res.depth, rigid))}
+                row |= {"mass_loss": res.mass_loss}
+                row |= {"mass_loss_exact": float(mass_loss_exact(v, cr.projectile, c.target))}
+                row |= {
+                    "tip_recession_m": res.tip_recession,
+                    "nose_factor": scheme_nose_factor(res),
+                }
+                row |= {"mean_nose_factor": mean_nose_factor(res), "valid": res.valid}
+                rows.append(row | {"reason": res.reason})
                 nose = {"valid": res.valid, "r_m": res.nose.r, "h_m": res.nose.h}
                 noses.append(pd.DataFrame(key | nose))
     return pd.DataFrame(rows), pd.concat(noses, ignore_index=True)
@@ -109,47 +93,36 @@ def _runs(case_numbers, settings, nodes) -> tuple[pd.DataFrame, pd.DataFrame]:
 def variant_runs(case_numbers=(3, 5), nodes=VARIANT_NODES) -> dict[str, pd.DataFrame]:
     """Every variant (:func:`variants`) on each case's fastest shot at each node count.
 
-    ``"runs"``: one row per case, variant and node count: ``case``, ``variant``, ``nodes``,
-    ``scheme``, ``tip``, ``law``, ``striking_velocity_m_s``, ``depth_m``, ``tip_depth_m``,
-    ``rigid_depth_m``, ``abrasion_effect``, ``mass_loss``, ``mass_loss_exact`` (Eq. (4)),
-    ``tip_recession_m``, ``nose_factor`` (the scheme's own N of the final nose,
-    :func:`analysis.admissibility.scheme_nose_factor`), ``mean_nose_factor`` (depth-weighted
-    mean N over the run, :func:`analysis.admissibility.mean_nose_factor`), ``valid``,
-    ``reason``. ``"noses"``: the final contours, ``case``, ``variant``, ``nodes``, ``r_m``,
-    ``h_m``.
+    ``"runs"``: one row per case, variant and node count, with the variant's ``scheme``, ``tip``
+    and ``law``, the results (depths in m, ``mass_loss_exact`` of Eq. (4), the final nose's
+    ``nose_factor`` as its scheme sees it, :func:`analysis.admissibility.scheme_nose_factor`, and
+    the run's depth-weighted ``mean_nose_factor``), ``valid`` and ``reason``. ``"noses"``: the
+    final contours, ``case``, ``variant``, ``nodes``, ``r_m``, ``h_m``.
     """
-    settings = []
-    for var in variants().itertuples(index=False):
-        info = {"scheme": var.scheme, "tip": var.tip, "law": var.law}
-        options = {"law": var.law} | ({"tip": var.tip} if var.tip else {})
-        settings.append(({"variant": var.variant}, info, 0.0, var.scheme, options))
+    settings = [
+        ({"variant": var.variant}, {"scheme": var.scheme, "tip": var.tip, "law": var.law}, 0.0,
+         var.scheme, {"law": var.law} | ({"tip": var.tip} if var.tip else {}))
+        for var in variants().itertuples(index=False)
+    ]  # fmt: skip
     runs, noses = _runs(case_numbers, settings, nodes)
     return {"runs": runs, "noses": noses.drop(columns="valid")}
 
 
 def _rounded(case_numbers, radii, nodes):
-    """:func:`_runs` of both schemes (today's tip rule, Eq. (7)) from noses rounded with each
-    tip radius."""
-    settings = [
-        ({"scheme": s, "tip_radius_m": b}, {}, b, s, {}) for b in radii for s in procedure.SCHEMES
-    ]
+    """:func:`_runs` of both schemes (today's tip rule, Eq. (7)) from noses rounded by each radius."""
+    settings = [({"scheme": s, "tip_radius_m": b}, {}, b, s, {}) for b in radii for s in SCHEMES]
     return _runs(case_numbers, settings, nodes)
 
 
 def rounded_tip_runs(case_numbers=(3, 5), radii=TIP_RADII, nodes=NODES) -> pd.DataFrame:
-    """One row per case, scheme, tip radius and node count: ``case``, ``scheme``,
-    ``tip_radius_m``, ``nodes`` and the columns of :func:`variant_runs` from
-    ``striking_velocity_m_s`` on (the rigid depth is that of the rounded projectile, whose nose
-    factor is larger)."""
+    """One row per case, scheme, tip radius and node count, columns as :func:`variant_runs`' (the
+    rigid depth is that of the rounded projectile, whose nose factor is larger)."""
     return _rounded(case_numbers, radii, nodes)[0]
 
 
-def rounded_tip_noses(
-    case_number: int = 3, radii=(0.0, 5e-4, 2e-3), nodes: int = 128
-) -> pd.DataFrame:
-    """Final noses of :func:`rounded_tip_runs`' runs of case ``case_number`` at ``nodes``, one
-    row per contour point: ``case``, ``scheme``, ``tip_radius_m``, ``valid``, ``r_m``, ``h_m``
-    (``h`` from the tip of the rounded nose)."""
+def rounded_tip_noses(case_number=3, radii=(0.0, 5e-4, 2e-3), nodes=128) -> pd.DataFrame:
+    """Final noses of :func:`rounded_tip_runs`' runs of case ``case_number`` at ``nodes``:
+    ``case``, ``scheme``, ``tip_radius_m``, ``valid``, ``r_m``, ``h_m`` (from the rounded tip)."""
     return _rounded((case_number,), radii, (nodes,))[1].drop(columns="nodes")
 
 
@@ -189,19 +162,12 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
         loss = refinement_status(g["mass_loss"], g["valid"])
         values = g["depth_m"].to_numpy()
         reference = extrapolate(values).value if depth != "invalid" else np.nan
-        out.append(
-            dict(zip(keys, key))
-            | {c: base[c] for c in _AT_DEFAULT}
-            | {
-                "depth_status": depth,
-                "mass_loss_status": loss,
-                "depth_reference_m": reference,
-                "effect_reference": float(abrasion_effect(reference, base["rigid_depth_m"])),
-                "depth_error": abs(base["depth_m"] / reference - 1.0),
-                "last_change": abs(values[-1] / values[-2] - 1.0),
-                "converged": settled(values, depth) and settled(g["mass_loss"], loss),
-            }
-        )
+        row = dict(zip(keys, key)) | {c: base[c] for c in _AT_DEFAULT}
+        row |= {"depth_status": depth, "mass_loss_status": loss, "depth_reference_m": reference}
+        row |= {"effect_reference": float(abrasion_effect(reference, base["rigid_depth_m"]))}
+        row |= {"depth_error": abs(base["depth_m"] / reference - 1.0)}
+        row |= {"last_change": abs(values[-1] / values[-2] - 1.0)}
+        out.append(row | {"converged": settled(values, depth) and settled(g["mass_loss"], loss)})
     return pd.DataFrame(out)
 
 
@@ -228,19 +194,11 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
     for n in case_numbers:
         c = case(n)
         exact = mass_loss_exact(v, c.projectile, c.target)
-        for scheme in procedure.SCHEMES:
+        for scheme in SCHEMES:
 
             def run(parameter, level, scheme=scheme, c=c):
                 numerics, options = refined_numerics(parameter, level, scheme=scheme)
-                return sweep(
-                    c.projectile,
-                    c.target,
-                    v,
-                    forcing=c.forcing,
-                    scheme=scheme,
-                    numerics=numerics,
-                    **options,
-                )
+                return sweep(c, v, scheme=scheme, numerics=numerics, **options)
 
             base = run("nodes", 0)  # level 0 of both
             runs = [[base] + [run(p, level) for level in range(1, levels)] for p in ("nodes", "dt")]
@@ -254,18 +212,10 @@ def convergence_map(case_numbers=(3, 5), velocities_m_s=None, levels: int = 3) -
                         ok = ok and converged(values, flag, TOLERANCE)
                         found.append(abs(values[0] / extrapolate(values).value - 1.0))
                 finest = [float(seq[-1]["mass_loss"].iloc[i]) / exact[i] - 1.0 for seq in runs]
-                rows.append(
-                    {
-                        "case": n,
-                        "scheme": scheme,
-                        "striking_velocity_m_s": float(vs),
-                        "all_valid": valid,
-                        "depth_error": max(errors["depth_m"]) if ok else np.nan,
-                        "mass_loss_error": max(errors["mass_loss"]) if ok else np.nan,
-                        "mass_loss_exact_error": max(finest, key=abs),
-                        "converged": ok,
-                    }
-                )
+                row = {"case": n, "scheme": scheme, "striking_velocity_m_s": float(vs)}
+                row |= {"all_valid": valid, "depth_error": max(errors["depth_m"]) if ok else np.nan}
+                row |= {"mass_loss_error": max(errors["mass_loss"]) if ok else np.nan}
+                rows.append(row | {"mass_loss_exact_error": max(finest, key=abs), "converged": ok})
     return pd.DataFrame(rows)
 
 
