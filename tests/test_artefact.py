@@ -140,8 +140,11 @@ def test_figures_fit_seven_inches(variants):
 
 
 def test_html_table_formats_and_hides_the_index():
-    html = html_table(pd.DataFrame({"a": [1.23456], "b": ["x"]}), {"a": "{:.2f}"})
-    assert "<td>1.23</td>" in html and "<td>x</td>" in html and "<th></th>" not in html
+    table = pd.DataFrame({"a": [1.23456], "b": ["x"], "c": [0.5]})
+    html = html_table(table, {"a": ("A", "{:.2f}"), "b": "b", "c": ("c (%)", "{:.0f}", 100)})
+    assert "<td>1.23</td>" in html and "<td>x</td>" in html and "<td>50</td>" in html
+    assert "<th>A</th>" in html and "<th></th>" not in html
+    assert "<td>0.5</td>" in html_table(table)
 
 
 def test_hamiltonian_figure_shows_which_law_blunts():

@@ -154,6 +154,7 @@ def test_default_error_adds_both_parameters():
                 "quantity": "depth_m",
                 "default_rel_error": e,
                 "status": st,
+                "all_valid": True,
             }
             for p, e, st in (("dt", 1e-4, "asymptotic"), ("nodes", 3e-4, "converged"))
         ]

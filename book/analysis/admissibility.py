@@ -161,8 +161,7 @@ def effective_nose_factor(r, h, radius: float) -> float:
     a = check.finite("radius", radius, gt=0, unit="m")
     if r.shape != h.shape or r.ndim != 1 or r.size < 2:
         raise ValueError(
-            f"r and h must be 1-D arrays of the same length >= 2, got shapes "
-            f"{r.shape} and {h.shape}"
+            f"r and h must be 1-D arrays of the same length >= 2, got shapes {r.shape} and {h.shape}"
         )
     dr, dh = np.diff(r), np.diff(h)
     length2 = dr * dr + dh * dh
@@ -191,10 +190,8 @@ def scheme_nose_factor(result: Result) -> float:
     grid = RadialGrid(projectile, nose.r.size - 1)
     pm, pp = np.empty(nose.r.size), np.empty(nose.r.size)
     eno2_slopes(nose.h, grid.dr, pm, pp)
-    sin2 = np.array(
-        [godunov_load(m, q, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, np.inf) for m, q in zip(pm, pp)]
-    )
-    return float(np.sum(grid.weights * sin2) / (np.pi * a**2))
+    sin2 = [godunov_load(m, q, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, np.inf) for m, q in zip(pm, pp)]
+    return float(np.sum(grid.weights * np.array(sin2)) / (np.pi * a**2))
 
 
 def nose_factor_history(result: Result) -> pd.DataFrame:
@@ -221,9 +218,8 @@ def nose_factor_history(result: Result) -> pd.DataFrame:
     moving = result.v > 0.0
     v = result.v[moving]
     n = (result.a[moving] * result.m[moving] / (np.pi * a**2) - forcing.A) / (forcing.C * v**2)
-    return pd.DataFrame(
-        {"t_s": result.t[moving], "depth_m": result.z[moving], "velocity_m_s": v, "nose_factor": n}
-    )
+    out = {"t_s": result.t[moving], "depth_m": result.z[moving], "velocity_m_s": v}
+    return pd.DataFrame(out | {"nose_factor": n})
 
 
 def mean_nose_factor(result: Result) -> float:

@@ -34,8 +34,7 @@ def default_error(summary: pd.DataFrame) -> pd.DataFrame:
     """
     keys = ["case", "scheme", "striking_velocity_m_s", "quantity"]
     wide = summary.pivot_table(index=keys, columns="parameter", values="default_rel_error")
-    valid = summary.get("all_valid", True)
-    ok = summary.assign(ok=(summary["status"] != "erratic") & valid).pivot_table(
+    ok = summary.assign(ok=(summary["status"] != "erratic") & summary["all_valid"]).pivot_table(
         index=keys, columns="parameter", values="ok", aggfunc="all"
     )
     out = pd.DataFrame({"dt_rel_error": wide["dt"], "nodes_rel_error": wide["nodes"]})

@@ -110,11 +110,8 @@ def odd_even_load(nose: Nose) -> float:
     smooth = r.copy()
     j = np.arange(max(r.size - 1 - SAWTOOTH_WINDOW, 1), r.size - 2)
     smooth[j] = (r[j - 1] + 2.0 * r[j] + r[j + 1]) / 4.0
-
-    def dynamic(radii):
-        return volume_and_force(np.sin(node_angles(radii, h)) ** 2, radii, h, 0.0)[1]
-
-    return float(dynamic(r) / dynamic(smooth) - 1.0)
+    dynamic = [volume_and_force(np.sin(node_angles(x, h)) ** 2, x, h, 0.0)[1] for x in (r, smooth)]
+    return float(dynamic[0] / dynamic[1] - 1.0)
 
 
 def run_step(task) -> dict:

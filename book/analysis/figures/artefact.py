@@ -2,8 +2,7 @@
 :func:`html_table`, the chapters' compact HTML tables.
 
 Each function returns ``(fig, data)``, ``data`` the DataFrame of what is drawn (SI units in
-unit-suffixed columns); the figures show millimetres for the noses. Invalid runs
-(``valid`` False) are drawn hatched, dotted or as crosses in grey, and say so in the legend.
+unit-suffixed columns); the figures show noses in mm.
 """
 
 from __future__ import annotations
@@ -30,12 +29,17 @@ _VARIANTS = {
 }
 
 
-def html_table(table: pd.DataFrame, formats: dict | None = None) -> str:
-    """``table`` as an HTML table without its index, each column formatted by its format string
-    in ``formats`` (others as ``str``): stable text, which nbval compares."""
-    formats = formats or {}
-    formatters = {c: (formats[c].format if c in formats else str) for c in table.columns}
-    return table.to_html(index=False, formatters=formatters, border=0, classes="dataframe")
+def html_table(table: pd.DataFrame, columns: dict | None = None) -> str:
+    """``table`` as an HTML table without its index, in stable text (which nbval compares).
+
+    ``columns`` (default: every column, as ``str``) maps each column shown to its header, or to
+    ``(header, format string)`` or ``(header, format string, scale)`` (e.g. 100 for percent)."""
+    shown, formatters = pd.DataFrame(index=table.index), {}
+    for name, spec in (columns or {c: c for c in table.columns}).items():
+        header, fmt, *scale = spec if isinstance(spec, tuple) else (spec, None)
+        shown[header] = table[name] * scale[0] if scale else table[name]
+        formatters[header] = fmt.format if fmt else str
+    return shown.to_html(index=False, formatters=formatters, border=0, classes="dataframe")
 
 
 def _silhouette(ax, x0, r, h, length, top_label, bottom_label, **fill):
@@ -50,13 +54,9 @@ def _silhouette(ax, x0, r, h, length, top_label, bottom_label, **fill):
 
 
 def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
-    """Final noses of :func:`analysis.studies.artefact.variant_runs` at ``nodes``, one row per case.
-
-    The intact ogive comes first with the rigid depth; each variant (its colour from
-    :data:`_VARIANTS`, named in the legend) is labelled with its depth (m) and its abrasion
-    effect (depth / rigid depth - 1). Invalid runs are hatched in grey. Data: the drawn rows of
-    ``runs``.
-    """
+    """Final noses of :func:`analysis.studies.artefact.variant_runs` at ``nodes``, one row per case:
+    the intact ogive with the rigid depth, then each variant (colour and legend :data:`_VARIANTS`)
+    with its depth (m) and abrasion effect; invalid runs hatched grey. Data: the drawn rows."""
     sel = runs[runs["nodes"] == nodes].reset_index(drop=True)
     cases = sorted(sel["case"].unique())
     width = 1 + sel.groupby("case").size().max()
@@ -96,11 +96,8 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
 
 
 def rounded_tip_figure(runs: pd.DataFrame):
-    """Depth against tip radius (:func:`analysis.studies.artefact.rounded_tip_runs`).
-
-    One panel per case (stacked); colour and line: the scheme; markers: node counts; grey
-    crosses without a line: invalid runs. Data: ``runs`` as drawn.
-    """
+    """Depth against tip radius (:func:`analysis.studies.artefact.rounded_tip_runs`), one panel
+    per case; colour: the scheme, markers: node counts, grey crosses: invalid runs."""
     cases = sorted(runs["case"].unique())
     fig, axes = figure(len(cases), 1, 2.6 * len(cases) + 1.6, sharex=True)
     for ax, n in zip(axes[:, 0], cases):
@@ -168,12 +165,9 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
 
 
 def rounded_noses_figure(noses: pd.DataFrame):
-    """Final nose contours of :func:`analysis.studies.artefact.rounded_tip_noses`.
-
-    One panel per scheme (Godunov on top), one line per initial tip radius (shades of the scheme's
-    colour, light to dark as the radius grows; grey dotted: invalid runs); r (mm) against h (mm,
-    from the tip of the initial nose). Data: ``noses`` as drawn.
-    """
+    """Final nose contours of :func:`analysis.studies.artefact.rounded_tip_noses`, r against h
+    (mm, from the initial tip): one panel per scheme, one line per initial tip radius (shades of the
+    scheme's colour, darker for larger radii; grey dotted: invalid runs)."""
     fig, axes = figure(2, 1, 5.6, sharex=True, sharey=True)
     radii = sorted(noses["tip_radius_m"].unique())
     for ax, scheme in zip(axes[:, 0], _SCHEMES):
