@@ -72,8 +72,7 @@ def steps_html(table: pd.DataFrame) -> str:
     a step is not quoted; the bound has a survival instead of a share). Every step is quoted at
     the same finest level, so the numerics are left to the caption (narrow enough for the
     column at 1280 px)."""
-    share = table["share"].where(table["role"] != "bound")
-    increment = table["increment"].where(table["role"] != "bound")
+    share, increment = (table[c].where(table["role"] != "bound") for c in ("share", "increment"))
     out = {"case": table["case"], "step": table["label"], "status": table["status"]}
     columns = (
         ("last change (%)", table["last_change"], "{:.2g}"),

@@ -1,14 +1,10 @@
 """Is the paper's small abrasion effect an artefact of its node scheme?
 
 Studies on each case's fastest shot (:func:`analysis.headline.fastest_shot`; the paper's forcing,
-mu = 0): :func:`variant_runs` (each scheme, tip rule and wear law of :func:`replicate.simulate`,
-:func:`variants`), :func:`rounded_tip_runs` (noses whose tip is rounded with radius 0.1-2 mm:
-continuity in the initial data), :func:`convergence_map` (for which striking velocities each
-scheme converges, with :mod:`replicate.convergence`) and :func:`verdict` (the sentence that the
-tables support about "within a few percent"). The abrasion effect is
-:func:`analysis.headline.abrasion_effect` (positive: shallower).
-
-Everything is SI: m, m/s; mass loss, abrasion effect and errors are fractions.
+mu = 0): the variants of scheme, tip rule and wear law, noses with a rounded tip (continuity in
+the initial data), the convergence map over striking velocities and the verdict on "within a few
+percent". Everything is SI: m, m/s; mass loss, abrasion effect (positive: shallower) and errors
+are fractions.
 """
 
 from __future__ import annotations
