@@ -145,6 +145,8 @@ def test_html_table_formats_and_hides_the_index():
     assert "<td>1.23</td>" in html and "<td>x</td>" in html and "<td>50</td>" in html
     assert "<th>A</th>" in html and "<th></th>" not in html
     assert "<td>0.5</td>" in html_table(table)
+    missing = pd.DataFrame({"x": [float("nan")]})
+    assert "<td>n/a</td>" in html_table(missing, {"x": ("x", "{:.1f}")}, na_rep="n/a")
 
 
 def test_hamiltonian_figure_shows_which_law_blunts():

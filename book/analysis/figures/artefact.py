@@ -29,17 +29,19 @@ _VARIANTS = {
 }
 
 
-def html_table(table: pd.DataFrame, columns: dict | None = None) -> str:
+def html_table(table: pd.DataFrame, columns: dict | None = None, na_rep: str = "NaN") -> str:
     """``table`` as an HTML table without its index, in stable text (which nbval compares).
 
     ``columns`` (default: every column, as ``str``) maps each column shown to its header, or to
-    ``(header, format string)`` or ``(header, format string, scale)`` (e.g. 100 for percent)."""
+    ``(header, format string)`` or ``(header, format string, scale)`` (e.g. 100 for percent);
+    a missing value in a formatted column is shown as ``na_rep``."""
     shown, formatters = pd.DataFrame(index=table.index), {}
     for name, spec in (columns or {c: c for c in table.columns}).items():
         header, fmt, *scale = spec if isinstance(spec, tuple) else (spec, None)
         shown[header] = table[name] * scale[0] if scale else table[name]
         formatters[header] = fmt.format if fmt else str
-    return shown.to_html(index=False, formatters=formatters, border=0, classes="dataframe")
+    kw = {"index": False, "border": 0, "classes": "dataframe", "na_rep": na_rep}
+    return shown.to_html(formatters=formatters, **kw)
 
 
 def _silhouette(ax, x0, r, h, length, top_label, bottom_label, **fill):
