@@ -1,8 +1,6 @@
 """Symbolic rederivation of the paper's Eqs. (3)-(7) and (13), and the exact integral of Eq. (4).
 
-Every step is a :class:`Step`: the expression obtained here (``derived``), the one printed in the
-paper (``paper``) and ``residual``, what sympy reduces ``derived - paper`` to (0 when the step
-holds). The chapter "Rederivation of Eqs. (3)-(7)" prints :meth:`Step.report` for each of them;
+Every :class:`Step` holds the expression obtained here (``derived``) and the paper's (``paper``);
 :func:`units_check` checks the units of Eqs. (1) and (2) with :mod:`sympy.physics.units`.
 
 Notation (all symbols positive reals unless said otherwise): ``K = Moh rho_t / (2 Y_p)`` (s^2/m^2)
@@ -41,9 +39,7 @@ def reduce(expr) -> sp.Expr:
 
 @dataclass(frozen=True)
 class Step:
-    """One step of the derivation: its ``name`` (e.g. ``"Eq. (4), first equality"``), the
-    expression it obtains (``derived``) and the one printed in the paper (or the known closed
-    form, ``paper``)."""
+    """One step: the expression it obtains (``derived``) and the paper's (or the closed form)."""
 
     name: str
     derived: sp.Expr
@@ -135,21 +131,16 @@ def eq13_step() -> Step:
     return Step("Eq. (13)", va, paper)
 
 
-def _final_mass_ratio(factor=1) -> sp.Expr:
-    """m_f/m0 from ``dm/dV = 2pq K^q V^(2q-1) m factor`` with m(V_s) = m0, at V -> 0 (dsolve)."""
+def exact_integral(factor=1) -> sp.Expr:
+    """The final mass ratio m_f/m0 from Eq. (4), solved exactly with sympy (dsolve).
+
+    Eq. (4) with F_z = m dV_z/dt is the separable ODE ``dm/dV = 2pq K^q V^(2q-1) m factor`` with
+    m(V_s) = m0; with ``factor`` 1 its solution at V -> 0 is ``m0 exp(-p K^q V_s^(2q))``.
+    """
     V, m = S.V, S.mfun
     ode = sp.Eq(m(V).diff(V), _RATE * V ** (2 * S.q - 1) * m(V) * factor)
     sol = sp.dsolve(ode, m(V), ics={m(S.V_s): S.m_0})
     return sp.limit(sol.rhs, V, 0, "+") / S.m_0
-
-
-def exact_integral() -> sp.Expr:
-    """The final mass ratio m_f/m0 from Eq. (4), solved exactly with sympy.
-
-    Eq. (4) with F_z = m dV_z/dt is the separable ODE ``dm/dV = 2pq K^q V^(2q-1) m`` with
-    m(V_s) = m0; its solution at V -> 0 is ``m0 exp(-p K^q V_s^(2q))``.
-    """
-    return _final_mass_ratio()
 
 
 def exact_step() -> Step:
@@ -159,8 +150,7 @@ def exact_step() -> Step:
 
 
 def expansion_step() -> Step:
-    """Eq. (2) is the first-order expansion of the exact law in x = p (K V_s^2)^q: the series of
-    1 - exp(-x) truncated after x, against Eq. (2), x."""
+    """Eq. (2), x = p (K V_s^2)^q, is the exact law 1 - exp(-x) to first order in x."""
     name = "Eq. (2) as the first-order expansion of the exact law"
     return Step(name, expansion_terms(2), S.x)
 
@@ -177,7 +167,7 @@ def consistent_eq3_step() -> Step:
     ``dm/dV = 2pq K^q V^(2q-1) m / (1 - p K^q V^(2q))``: Eq. (4) times 1/(1 - x), a factor Eq. (4)
     drops (it holds m fixed in the derivative). Its solution is m_f/m0 = 1 - x, Eq. (2).
     """
-    ratio = _final_mass_ratio(1 / (1 - S.p * S.K**S.q * S.V ** (2 * S.q)))
+    ratio = exact_integral(1 / (1 - S.p * S.K**S.q * S.V ** (2 * S.q)))
     return Step("Eq. (3) held at every instant", 1 - ratio, S.p * (S.K * S.V_s**2) ** S.q)
 
 
@@ -201,13 +191,9 @@ def units_check(
     """Check the units of Eq. (1)'s c0 and Eq. (2)'s group with :mod:`sympy.physics.units`.
 
     ``c0_paper``: c0 as printed in the paper, read in s^2/km^2 (0.13 for case 3, 0.067 for case 5);
-    ``velocity`` Vs in m/s, ``mohs`` the aggregate's Mohs hardness, ``target_density`` rho_t in
-    kg/m^3, ``projectile_yield`` Y_p in Pa.
-
-    Returns the dimensions (text) of c0 (from dm/m0 = c0 Vs^2/2 being a number) and of the group,
-    ``group_dimensionless``, ``c0_si`` (c0 in s^2/m^2), ``eq1`` (c0 Vs^2/2, a pure number),
-    ``eq1_misread`` (the same with c0 taken as s^2/m^2, as a reading without unit gives), ``group``
-    (Moh rho_t Vs^2/(2 Y_p)) and ``leftover_units`` (units left after conversion to kg, m, s).
+    ``velocity`` Vs in m/s, ``target_density`` rho_t in kg/m^3, ``projectile_yield`` Y_p in Pa.
+    ``c0_si`` is in s^2/m^2; ``eq1_misread`` is c0 Vs^2/2 with c0 taken as s^2/m^2 (as a reading
+    without unit gives); ``leftover_units``: units left after conversion to kg, m, s.
     """
     group_dim = mass / length**3 * _velocity**2 / pressure  # rho_t Vs^2 / Y_p
 

@@ -46,14 +46,10 @@ def _shot_table(shots: pd.DataFrame) -> pd.DataFrame:
 
 
 def depth_curves(case_number: int, velocities=None) -> pd.DataFrame:
-    """The model curves of Fig. 5: depth against striking velocity for one paper case.
-
-    Without abrasion (rigid nose), with abrasion under each scheme (:func:`replicate.sweep` with
-    the case's forcing) and Forrestal's closed form (:func:`replicate.forrestal_depth` with the
-    case's A and C), at ``velocities`` in m/s (default :data:`FIG5_VELOCITIES`). Per scheme
-    ``depth_<scheme>_m`` (the body's displacement) and ``tip_depth_<scheme>_m`` (NaN for an
-    invalid run), in m.
-    """
+    """The model curves of Fig. 5 for one paper case at ``velocities`` (m/s, default
+    :data:`FIG5_VELOCITIES`): the rigid depth, each scheme's ``depth_<scheme>_m`` (the body's
+    displacement) and ``tip_depth_<scheme>_m`` (NaN for an invalid run), Forrestal's closed form
+    with the case's A and C; in m."""
     c = _case(case_number)
     v = _velocity_array(velocities, FIG5_VELOCITIES)
     rigid = _sweep(c.number, v, "godunov", False)["depth_m"].to_numpy()
@@ -69,13 +65,11 @@ def depth_curves(case_number: int, velocities=None) -> pd.DataFrame:
 
 
 def fig5(case_number: int, curves: pd.DataFrame, ax=None):
-    """One panel of the paper's Fig. 5: depth of penetration against striking velocity.
+    """One panel of the paper's Fig. 5 (case 3: (a), 5: (b)): depth against striking velocity.
 
-    Draws ``curves`` (:func:`depth_curves`): the rigid depth, each scheme's tip depth (invalid
-    runs left out of the line) and Forrestal's closed form. Markers: the case's test shots
-    (:meth:`replicate.cases.Case.shots`); shots with a flag of their own (:func:`marked_flags`,
-    e.g. ``depth_saturation``) are circled and labelled. ``case_number`` 3 is panel (a), 5 panel
-    (b). Data: ``"curves"`` and ``"shots"``.
+    Draws ``curves`` (:func:`depth_curves`; invalid runs left out of the lines) and the case's
+    test shots, those with a flag of their own (:func:`marked_flags`) circled. Data:
+    ``"curves"`` and ``"shots"``.
     """
     c = _case(case_number)
     v = curves["striking_velocity_m_s"].to_numpy()
@@ -99,10 +93,8 @@ def fig5(case_number: int, curves: pd.DataFrame, ax=None):
         label = f"flagged {flag.replace(';', ', ')} (circled), n = {len(d)}"
         ax.plot(d["striking_velocity_m_s"], d["depth_m"], **mk("flagged", label=label))
     title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, {c.target.strength / 1e6:.1f} MPa"
-    ax.set_title(title.strip())
-    ax.set_xlabel(r"striking velocity $V_s$ (m/s)")
-    ax.set_ylabel("depth of penetration (m)")
-    ax.set_xlim(0, v.max())
+    ax.set(title=title.strip(), xlabel=r"striking velocity $V_s$ (m/s)", xlim=(0, v.max()))
+    ax.set(ylabel="depth of penetration (m)")
     ax.set_ylim(bottom=0)
     legend_below(fig, ax.get_legend_handles_labels()[0])
     return fig, {"curves": curves, "shots": table}

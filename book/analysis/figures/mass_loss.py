@@ -133,8 +133,8 @@ def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
         note(ax, NO_DATA_NOTE)
     elif unplaced:
         note(ax, f"{unplaced} measured point(s) of no paper case\nnot shown (Moh unknown)")
-    ax.set_xlabel(r"Moh $\rho_t V_s^2 / (2 Y_p)$" if hardness else r"$V_s^2$ (km$^2$/s$^2$)")
-    ax.set_ylabel(_YLABEL)
+    xlabel = r"Moh $\rho_t V_s^2 / (2 Y_p)$" if hardness else r"$V_s^2$ (km$^2$/s$^2$)"
+    ax.set(xlabel=xlabel, ylabel=_YLABEL)
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.15)  # room for the note
     legend_below(fig, ax.get_legend_handles_labels()[0])
@@ -142,23 +142,20 @@ def _law_figure(ax, velocities, mass_loss, data_dir, hardness: bool):
 
 
 def fig1(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
-    """The paper's Fig. 1: dm/m0 against Vs^2 with Eq. (1) (c0 of cases 3 and 5) and Eq. (2).
+    """The paper's Fig. 1: dm/m0 against Vs^2 (``velocity_squared_km2_s2``), Eqs. (1) and (2).
 
-    ``velocities`` of the lines in m/s (default 10-1500 m/s, 150 points); measured points
+    ``velocities`` of the lines in m/s (default :data:`LINE_VELOCITIES`); measured points
     ``mass_loss`` as ``data.load("mass_loss")`` gives them (read from ``data_dir`` if omitted).
-    The abscissa column is ``velocity_squared_km2_s2``.
     """
     return _law_figure(ax, velocities, mass_loss, data_dir, hardness=False)
 
 
 def fig2(ax=None, velocities=None, mass_loss=None, data_dir: str | Path | None = None):
-    """The paper's Fig. 2: dm/m0 against Moh rho_t Vs^2/(2 Y_p), Eqs. (2) and (1) of both cases.
+    """The paper's Fig. 2: dm/m0 against Moh rho_t Vs^2/(2 Y_p) (``hardness_group_1``).
 
-    Eq. (2) is one curve in these coordinates; it is drawn over each case's range of the group
-    (Vs within ``velocities``). Eq. (1) of each case becomes the straight line
-    dm/m0 = (c0 / (2 K)) X with K = Moh rho_t/(2 Y_p). A test point is placed only if it belongs to
-    case 3 or 5 (``paper_case``), whose Moh, rho_t and Y_p are known; the others are counted on
-    the figure. Parameters: as :func:`fig1`; the abscissa column is ``hardness_group_1``.
+    Eq. (2) is one curve here, drawn over each case's range; Eq. (1) becomes the straight line
+    dm/m0 = (c0 / (2 K)) X. A test point is placed only if its ``paper_case`` (3 or 5) gives its
+    Moh, rho_t and Y_p; the others are counted on the figure. Parameters: as :func:`fig1`.
     """
     return _law_figure(ax, velocities, mass_loss, data_dir, hardness=True)
 
@@ -168,11 +165,9 @@ def fig4(
 ):
     """One panel of the paper's Fig. 4: dm/m0 against Vs for case 3 (panel a) or case 5 (panel b).
 
-    Lines: Eq. (1) with the case's c0, Eq. (2), the exact integral of Eq. (4), and the numerical
-    procedure (:func:`replicate.sweep`, ``abrasion=True``, the paper's forcing of the case) under
-    each scheme of ``schemes``; markers: the case's test points (or a note that there are none).
-    ``velocities`` in m/s (default :data:`FIG4_VELOCITIES`). A new figure has its legend below
-    the panel; on given axes the caller draws one (:func:`fig4_panels`, for both panels).
+    Eqs. (1), (2), the exact integral of Eq. (4) and :func:`replicate.sweep` (abrasion, the
+    case's forcing) under each of ``schemes`` at ``velocities`` (m/s, default
+    :data:`FIG4_VELOCITIES`); the case's test points. On given axes the caller draws the legend.
     """
     c = _case(case_number, data_dir)
     own = ax is None
@@ -202,9 +197,7 @@ def fig4(
     if mine.empty:
         note(ax, f"no measured mass-loss points for case {c.number}:\nsee data appendix")
     title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, Moh {c.target.mohs:g}"
-    ax.set_title(title.strip())
-    ax.set_xlabel(_VS)
-    ax.set_ylabel(_YLABEL)
+    ax.set(title=title.strip(), xlabel=_VS, ylabel=_YLABEL)
     ax.set_ylim(bottom=0, top=ax.get_ylim()[1] * 1.2)  # room for the note
     if own:
         legend_below(fig, ax.get_legend_handles_labels()[0])
@@ -221,9 +214,9 @@ def fig4_panels(**kwargs):
     return fig, pd.concat(data, ignore_index=True)
 
 
-def fig4_summary(data: pd.DataFrame, at=(400.0, 800.0, 1200.0)) -> pd.DataFrame:
-    """Fig. 4's lines (``fig4``'s data) at the striking velocities ``at`` (m/s, each a plotted
-    one): one row per case and velocity, one column of dm/m0 per series, NaN for an invalid run."""
+def fig4_summary(data: pd.DataFrame, at) -> pd.DataFrame:
+    """Fig. 4's lines at the plotted velocities ``at`` (m/s): one row per case and velocity, a
+    column of dm/m0 per series, NaN for an invalid run."""
     lines = data[data["kind"] != "test"].copy()
     lines.loc[~lines["valid"].astype(bool), "mass_loss"] = np.nan  # invalid runs are left out
     keys = ["case", "striking_velocity_m_s"]
@@ -262,11 +255,8 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
 
 
 def eq2_vs_exact(velocities=None):
-    """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper).
-
-    Top: dm/m0 of both laws against Vs; bottom: Eq. (2)/exact - 1 in %. Data:
-    :func:`eq2_vs_exact_table`.
-    """
+    """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper):
+    dm/m0 of both, and Eq. (2)/exact - 1 in %. Data: :func:`eq2_vs_exact_table`."""
     frame = eq2_vs_exact_table(velocities)
     fig, axes = figure(2, 1, 6.4, sharex=True)
     top, bottom = axes[:, 0]
@@ -276,8 +266,7 @@ def eq2_vs_exact(velocities=None):
         _law_line(top, "exact", n, vs, d["exact"], f"exact, case {n}")
         _law_line(bottom, "eq2", n, vs, d["departure_percent"] / 100, f"case {n}")
     top.set_ylabel(_YLABEL)
-    bottom.set_ylabel("Eq. (2) / exact $-$ 1 (%)")
-    bottom.set_xlabel(_VS)
+    bottom.set(ylabel="Eq. (2) / exact $-$ 1 (%)", xlabel=_VS)
     for a in (top, bottom):
         a.set_xlim(0, frame[_V].max())
         a.set_ylim(bottom=0)

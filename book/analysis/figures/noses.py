@@ -23,8 +23,7 @@ _SHANK_TO_M = 0.05  # the shank is drawn up to h = 5 cm
 
 
 def nose_data(case_number: int) -> dict:
-    """The runs behind :func:`nose_shapes`: each scheme at the velocity of each test shot of the
-    case. See :func:`nose_shapes` for the data."""
+    """The runs behind :func:`nose_shapes`: each scheme at each test shot's velocity."""
     c = _case(case_number)
     shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
     a = c.projectile.radius
@@ -52,12 +51,11 @@ def nose_data(case_number: int) -> dict:
 def nose_shapes(case_number: int, data: dict | None = None):
     """Original and predicted nose shapes at the striking velocities of the case's test shots.
 
-    One panel per shot (in order of velocity): the original ogive, the final contour of each
-    scheme, mirrored about the axis and continued by the shank (r = a) to h = 5 cm. ``data``:
-    :func:`nose_data` (computed here if not given), returned as it is: ``"contours"`` (the upper
-    half, h and r in m, of each curve's nose, :attr:`replicate.Result.nose`, and of the two points
-    of its shank) and ``"summary"`` per shot (nose lengths, :attr:`replicate.Nose.length`, and the
-    body's front from the original tip, m; mass losses; depths, m).
+    One panel per shot: the original ogive and each scheme's final contour, mirrored, continued
+    by the shank (r = a) to h = 5 cm. ``data``: :func:`nose_data` (computed if not given):
+    ``"contours"`` (upper half, h and r in m, of each nose and its shank) and ``"summary"`` per
+    shot (nose lengths, :attr:`replicate.Nose.length`, and the body's front from the original
+    tip, m; mass losses; depths, m).
     """
     c = _case(case_number)
     data = nose_data(case_number) if data is None else data
@@ -84,9 +82,8 @@ def nose_shapes(case_number: int, data: dict | None = None):
         # two lines: one is wider than a panel
         ax.set_title(f"{row['shot_id']}, {row['striking_velocity_m_s']:.0f} m/s\n"
                      f"measured depth {row['depth_measured_m']:.2f} m")  # fmt: skip
-        ax.set_aspect("equal")
-        ax.set_xlim(-2.0, _SHANK_TO_M * _MM)
-        ax.set_ylim(-1.25 * a * _MM, 1.25 * a * _MM)
+        lim = 1.25 * a * _MM
+        ax.set(aspect="equal", xlim=(-2.0, _SHANK_TO_M * _MM), ylim=(-lim, lim))
         if k % ncols == 0:
             ax.set_ylabel("$r$ (mm)")
         if k >= n - ncols:

@@ -42,15 +42,10 @@ _SHORT = {"godunov": "Godunov", "paper": "paper"}
 def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     """The paper's Fig. 3: global (X, Z) and local (r, h) coordinates of the CRH-3 ogive nose.
 
-    Draws the projectile of the case (nose and the front of the shank) at the moment its tip has
-    reached a depth of 1.1 nose lengths, the target face Z = 0, the initial node contour of the
-    paper's scheme (:class:`replicate.schemes.paper.Contour` with ``nodes`` segments), the segment
-    j = ``node`` from node j to node j+1 with its angle theta_j to the axis (Eq. (16)), the inward
-    normal at node j+1 (the averaged angle of Eqs. (11)-(12)) along which the node moves at the
-    abrasion velocity v_a (Eqs. (13)-(15)), and the projectile velocity Vz.
-
-    ``node`` is j, 0 <= j < ``nodes`` - 1. Data: ``"contour"`` (the outline, local h, r and global
-    Z, X in m), ``"nodes"`` (with theta_j of Eq. (16) and the mean angle of Eq. (11), rad) and
+    The projectile with its tip at a depth of 1.1 nose lengths, the paper scheme's initial node
+    contour (``nodes`` segments), segment j = ``node`` with its angle theta_j (Eq. (16)) and the
+    inward normal at node j+1 (Eqs. (11)-(12)) along which the node moves at v_a (Eqs. (13)-(15)).
+    Data: ``"contour"``, ``"nodes"`` (h, r, Z, X in m; theta_j and the Eq. (11) angle in rad) and
     ``"vectors"`` (the arrows drawn).
     """
     proj = _case(case_number).projectile
@@ -127,12 +122,9 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     ]  # fmt: skip
     for x, y, text, colour, ha, va in labels:
         ax.text(x, y, text, color=colour, ha=ha, va=va)
-    ax.set_xlim((z_tip - l - shank) * mm - 2.0, zmax)
-    ax.set_ylim(-2.2 * a * mm, 2.3 * a * mm)
-    ax.set_aspect("equal")
-    ax.set_xlabel("$Z$ (mm), depth below the target face")
-    ax.set_ylabel("$X$ (mm)")
+    ax.set(xlim=((z_tip - l - shank) * mm - 2.0, zmax), ylim=(-2.2 * a * mm, 2.3 * a * mm))
     title = f"CRH-{proj.crh:g} ogive, $d$ = {proj.diameter * mm:.1f} mm, $l$ = {l * mm:.1f} mm"
+    ax.set(aspect="equal", xlabel="$Z$ (mm), depth below the target face", ylabel="$X$ (mm)")
     ax.set_title(title)
     legend_below(fig, ax.get_legend_handles_labels()[0])
     vec = pd.DataFrame([v[:5] for v in vectors], columns=["name", "Z_m", "X_m", "dZ_m", "dX_m"])
@@ -140,17 +132,10 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
 
 
 def verification_figure(velocities=None, case_numbers=(3, 5)):
-    """Checks of the procedure against exact results, both schemes, the given cases.
-
-    (a) Without abrasion the procedure must give the exact rigid depth
-    (:func:`replicate.rigid_depth`); (b) with abrasion the mass loss must follow the exact
-    integral of Eq. (4) (:func:`replicate.mass_loss_exact`); (c) depth with abrasion of the paper
-    scheme relative to the default scheme.
-
-    ``velocities`` in m/s (default :data:`CHECK_VELOCITIES`). Data: one row per case, scheme and
-    velocity with both depths in m, mass losses (fractions), relative errors and
-    ``depth_vs_default_percent`` (100 (depth/depth of the default scheme - 1)).
-    """
+    """Checks of both schemes against exact results: (a) without abrasion, the rigid depth
+    (:func:`replicate.rigid_depth`); (b) the mass loss against the exact integral of Eq. (4); (c)
+    the paper scheme's depth against the default's. ``velocities`` in m/s (default
+    :data:`CHECK_VELOCITIES`). Data: one row per case, scheme and velocity; depths in m."""
     v = _velocity_array(velocities, CHECK_VELOCITIES)
     frames = []
     for n in case_numbers:
@@ -186,8 +171,7 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
         ("(c) abrasion: depth, paper's vs Godunov", "paper/Godunov $-$ 1 (%)"),
     )
     for ax, (title, ylabel) in zip(axes, titles):
-        ax.set_title(title)
-        ax.set_ylabel(ylabel)
+        ax.set(title=title, ylabel=ylabel)
     for ax in axes[:2]:
         ax.set_yscale("log")
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
@@ -211,10 +195,9 @@ def scheme_differences(verification: pd.DataFrame) -> pd.DataFrame:
 
 
 def convergence_figure(study: dict):
-    """Relative error |value/reference - 1| of each refinement level of
-    :func:`replicate.convergence.study`'s result, one row per run and quantity (zero errors are not
-    drawn on the log scale). Panel rows: the refined parameter and the quantity; columns: the
-    scheme (its colour; shades: striking velocity, light to dark; markers: case)."""
+    """|value/reference - 1| of each refinement level of :func:`replicate.convergence.study`'s
+    result (zeros not drawn on the log scale). Rows: parameter and quantity; columns: scheme
+    (shades: striking velocity; markers: case)."""
     runs, summary = study["runs"], study["summary"]
     keys = ["case", "scheme", "parameter", "striking_velocity_m_s"]
     ids = keys + ["level", "dt_s", "cfl", "nodes"]
@@ -236,14 +219,13 @@ def convergence_figure(study: dict):
                 kw = st(scheme, color=colour[scheme][v], marker=CASE_MARKER[n], ms=4, lw=1.0)
                 ax.plot(d["dt_s"] * 1e6 if dt else d["nodes"], y, **kw)
             ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
-            ax.set_xscale("log")
-            ax.set_yscale("log")
+            ax.set(xscale="log", yscale="log")
             ticks = sorted(pd.unique(sel["dt_s"] * 1e6 if dt else sel["nodes"]))
             ax.set_xticks(ticks[::2], [f"{x:g}" for x in ticks[::2]])
             ax.xaxis.set_minor_locator(plt.NullLocator())
             what = "depth" if quantity == "depth_m" else "mass loss"
-            ax.set_title(f"{_SHORT[scheme]}: {what}")
-            ax.set_xlabel(r"largest $\Delta t$ ($\mu$s)" if dt else "cells on the nose")
+            xlabel = r"largest $\Delta t$ ($\mu$s)" if dt else "cells on the nose"
+            ax.set(title=f"{_SHORT[scheme]}: {what}", xlabel=xlabel)
         axes[i, 0].set_ylabel("$|f/f^* - 1|$ (%)")
     handles = [tuple(handle(s, color=colour[s][v]) for s in SCHEMES) for v in speeds]
     cases = case_handles(sorted(pd.unique(data["case"])))
@@ -263,16 +245,11 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
     """The tip under the two schemes: final nose contours, one panel per case and striking velocity.
 
     The paper's scheme leaves its tip node in place (with mu = 0 the averaged angle there is 0)
-    and moves the nodes behind it onto the axis (a zero-radius needle; the nodes are clipped at
-    r = 0). At high velocity its contour can also turn backwards (r decreasing towards the tail:
-    there Vn < 0 in Eq. (11) and Eq. (13) gives a negative abrasion velocity, so the node moves
-    outwards) or fold (h decreasing along it: self-intersection). The default scheme's viscosity
-    solution blunts the tip into a face normal to the axis. The r axis is stretched.
-
-    One row of panels per velocity (m/s), one column per case. Data: ``"contours"`` (h, r in m
-    per point with the flags ``on_axis``, ``backward``, ``folded``) and ``"summary"`` (per run:
-    lengths in m of the nose, needle and front face (:attr:`replicate.Nose.front_face_radius`),
-    flag counts, ``valid``, depth and mass loss with the exact Eq. (4)).
+    and moves the nodes behind it onto the axis (a needle; nodes are clipped at r = 0). At high
+    velocity its contour can turn backwards (Vn < 0 in Eq. (11): Eq. (13) moves the node outwards)
+    or fold. The default scheme's viscosity solution blunts the tip into a face normal to the axis.
+    Rows: velocities (m/s), columns: cases; the r axis is stretched. Data: ``"contours"`` (h, r in
+    m, with the flags) and ``"summary"`` (per run, lengths in m, the exact Eq. (4) mass loss).
     """
     v = _velocity_array(velocities, None)
     frames, summary = [], []
@@ -282,9 +259,10 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
             labels = {"case": n, "striking_velocity_m_s": float(vs)}
             res = {s: simulate(c, float(vs), scheme=s) for s in SCHEMES}
             curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
+            exact = float(mass_loss_exact(float(vs), c.projectile, c.target))
             for name, nose in curves.items():
                 flags = {
-                    "on_axis": np.r_[False, nose.r[1:] == 0.0],
+                    "on_axis": nose.on_axis,
                     "backward": np.r_[False, np.diff(nose.r) < 0.0],
                     "folded": np.r_[False, np.diff(nose.h) < 0.0],
                 }
@@ -292,15 +270,12 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
                 frames.append(pd.DataFrame({**labels, "scheme": name} | point | flags))
                 if name == "original":
                     continue
-                off = np.flatnonzero(nose.r > 0)
-                needle = float(nose.h[off[0] - 1] - nose.h[0]) if off.size and off[0] > 0 else 0.0
                 counts = ("nodes_on_axis", "backward_segments", "folds")
                 row = {"scheme": name, "nose_length_m": nose.length, "tip_h_m": float(nose.h[0])}
-                row |= {"needle_length_m": needle}
+                row |= {"needle_length_m": nose.needle_length}
                 row |= {k: int(f.sum()) for k, f in zip(counts, flags.values())}
                 row |= {"valid": nose.valid, "max_r_m": float(nose.r.max())}
                 row |= {"front_face_radius_m": nose.front_face_radius, "depth_m": res[name].depth}
-                exact = float(mass_loss_exact(float(vs), c.projectile, c.target))
                 row |= {"mass_loss": res[name].mass_loss, "mass_loss_exact": exact}
                 summary.append(labels | row)
     contours = pd.concat(frames, ignore_index=True)
@@ -326,8 +301,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
                 sel = p[p[flag]]
                 ax.plot(sel["h_m"] * _MM, sel["r_m"] * _MM, ls="none", color=paper_colour, **style)
             ax.axhline(a * _MM, color="0.6", lw=0.6, ls=":")
-            ax.set_title(f"case {n}, {vs:.0f} m/s")
-            ax.set_ylim(-0.6, 1.15 * a * _MM)
+            ax.set(title=f"case {n}, {vs:.0f} m/s", ylim=(-0.6, 1.15 * a * _MM))
         axes[i, 0].set_ylabel("$r$ (mm)")
     for ax in axes[-1]:
         ax.set_xlabel("$h$ from the tip (mm)")
