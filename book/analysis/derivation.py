@@ -151,8 +151,7 @@ def exact_step() -> Step:
 
 def expansion_step() -> Step:
     """Eq. (2), x = p (K V_s^2)^q, is the exact law 1 - exp(-x) to first order in x."""
-    name = "Eq. (2) as the first-order expansion of the exact law"
-    return Step(name, expansion_terms(2), S.x)
+    return Step("Eq. (2) as the first-order expansion of the exact law", expansion_terms(2), S.x)
 
 
 def expansion_terms(order: int = 3) -> sp.Expr:

@@ -1,9 +1,6 @@
 """Figures and tables of the depth chapter: the paper's Fig. 5 (depth of penetration against
 striking velocity, panel (a) case 3, (b) case 5) and the measured-against-predicted table.
-
-:func:`depth_curves` computes, :func:`fig5` draws what it is given; :func:`depth_comparison`
-tabulates; :func:`marked_flags` names the shots the figure marks. Every comparison with a measured
-depth uses the tip depth (:attr:`replicate.Result.tip_depth`).
+Every comparison with a measured depth uses the tip depth (:attr:`replicate.Result.tip_depth`).
 """
 
 from __future__ import annotations

@@ -256,27 +256,11 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
 
 def eq2_vs_exact(velocities=None):
     """How far Eq. (2) departs from the exact law for cases 3 and 5 (not a figure of the paper):
-    dm/m0 of both, and Eq. (2)/exact - 1 in %. Data: :func:`eq2_vs_exact_table`."""
-    frame = eq2_vs_exact_table(velocities)
+    dm/m0 of both, and Eq. (2)/exact - 1 in %, at ``velocities`` (m/s, default
+    :data:`LINE_VELOCITIES`). Data: one row per case and velocity."""
+    v = _velocity_array(velocities, LINE_VELOCITIES)
     fig, axes = figure(2, 1, 6.4, sharex=True)
     top, bottom = axes[:, 0]
-    for n, d in frame.groupby("case", sort=True):
-        vs = d[_V]
-        _law_line(top, "eq2", n, vs, d["eq2"], f"Eq. (2), case {n}")
-        _law_line(top, "exact", n, vs, d["exact"], f"exact, case {n}")
-        _law_line(bottom, "eq2", n, vs, d["departure_percent"] / 100, f"case {n}")
-    top.set_ylabel(_YLABEL)
-    bottom.set(ylabel="Eq. (2) / exact $-$ 1 (%)", xlabel=_VS)
-    for a in (top, bottom):
-        a.set_xlim(0, frame[_V].max())
-        a.set_ylim(bottom=0)
-        a.legend(loc="upper left")
-    return fig, frame
-
-
-def eq2_vs_exact_table(velocities=None) -> pd.DataFrame:
-    """Eq. (2) and the exact law at ``velocities`` (m/s), cases 3 and 5 (see ``eq2_vs_exact``)."""
-    v = _velocity_array(velocities, LINE_VELOCITIES)
     frames = []
     for n in _CASES:
         c = _case(n)
@@ -285,4 +269,13 @@ def eq2_vs_exact_table(velocities=None) -> pd.DataFrame:
         frame = {"case": n, "striking_velocity_m_s": v, "eq2": eq2, "exact": exact}
         frame |= {"eq2_percent": 100 * eq2, "exact_percent": 100 * exact}
         frames.append(pd.DataFrame(frame | {"departure_percent": 100 * (eq2 / exact - 1.0)}))
-    return pd.concat(frames, ignore_index=True)
+        _law_line(top, "eq2", n, v, eq2, f"Eq. (2), case {n}")
+        _law_line(top, "exact", n, v, exact, f"exact, case {n}")
+        _law_line(bottom, "eq2", n, v, frames[-1]["departure_percent"] / 100, f"case {n}")
+    top.set_ylabel(_YLABEL)
+    bottom.set(ylabel="Eq. (2) / exact $-$ 1 (%)", xlabel=_VS)
+    for a in (top, bottom):
+        a.set_xlim(0, v.max())
+        a.set_ylim(bottom=0)
+        a.legend(loc="upper left")
+    return fig, pd.concat(frames, ignore_index=True)

@@ -1,9 +1,6 @@
 """Figures of the nose-shape chapter: the paper's Figs. 6 and 7 (original and predicted nose shapes
-of cases 3 and 5; the paper's section 3.3 calls them Figs. 7 and 8).
-
-:func:`nose_data` computes the contours, :func:`nose_shapes` draws them; :func:`fig6` and
-:func:`fig7` are the two paper figures. The paper's experimental nose silhouettes (photographs) are
-not available; the figures say so on their face.
+of cases 3 and 5; the paper's section 3.3 calls them Figs. 7 and 8). The paper's experimental nose
+silhouettes (photographs) are not available; the figures say so on their face.
 """
 
 from __future__ import annotations

@@ -35,7 +35,6 @@ from ._common import (
 
 #: Striking velocities of the verification in m/s: 200-1500 m/s by 100.
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
-_VS = r"striking velocity $V_s$ (m/s)"
 _SHORT = {"godunov": "Godunov", "paper": "paper"}
 
 
@@ -176,7 +175,7 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
         ax.set_yscale("log")
         ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
     axes[2].axhline(0.0, color="0.4", lw=0.8)
-    axes[2].set_xlabel(_VS)
+    axes[2].set_xlabel(r"striking velocity $V_s$ (m/s)")
     legend_below(fig, [handle(s) for s in SCHEMES] + case_handles(case_numbers), ncols=2)
     return fig, data
 
@@ -234,6 +233,7 @@ def convergence_figure(study: dict):
     return fig, data
 
 
+_FLAG = {"ls": "none", "color": STYLES["paper"]["color"]}
 _FLAGS = {
     "on_axis": ({"marker": "|", "ms": 8, "mew": 1.4}, "paper node on the axis"),
     "backward": ({"marker": "v", "mfc": "none", "ms": 7, "mew": 1.2}, "paper contour turns back"),
@@ -287,7 +287,6 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
         "godunov": st("godunov", lw=1.6),
         "paper": st("paper", lw=1.0, marker=".", ms=4),
     }
-    paper_colour = STYLES["paper"]["color"]
     a = _case(case_numbers[0]).projectile.radius
     for j, n in enumerate(case_numbers):
         for i, vs in enumerate(v):
@@ -299,7 +298,7 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
             p = d[d["scheme"] == "paper"]
             for flag, (style, label) in _FLAGS.items():
                 sel = p[p[flag]]
-                ax.plot(sel["h_m"] * _MM, sel["r_m"] * _MM, ls="none", color=paper_colour, **style)
+                ax.plot(sel["h_m"] * _MM, sel["r_m"] * _MM, **_FLAG, **style)
             ax.axhline(a * _MM, color="0.6", lw=0.6, ls=":")
             ax.set(title=f"case {n}, {vs:.0f} m/s", ylim=(-0.6, 1.15 * a * _MM))
         axes[i, 0].set_ylabel("$r$ (mm)")
@@ -307,9 +306,6 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
         ax.set_xlabel("$h$ from the tip (mm)")
     handles = [Line2D([], [], **s) for s in styles.values()]
     handles.append(Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius $a$"))
-    handles += [
-        Line2D([], [], ls="none", color=paper_colour, label=label, **style)
-        for style, label in _FLAGS.values()
-    ]
+    handles += [Line2D([], [], label=label, **_FLAG, **s) for s, label in _FLAGS.values()]
     legend_below(fig, handles, ncols=1)
     return fig, {"contours": contours, "summary": summary}
