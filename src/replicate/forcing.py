@@ -25,7 +25,7 @@ STRESS_MAX = 1e14
 def normal_stress(vz, sin_theta, sin2_theta, A, B, C):
     """Eq. (17): sigma_n = A + B Vn + C Vn^2 in Pa, with Vn = Vz sin(theta) (Eq. (11)).
 
-    The one definition, called by both kernels. ``vz`` in m/s, ``sin_theta`` and its square
+    The one definition, called by both kernels and :meth:`Forcing.stress`. ``vz`` in m/s, ``sin_theta`` and its square
     (passed apart: the default scheme squares no root), A in Pa, B in Pa s/m, C in kg/m^3.
     """
     return A + B * vz * sin_theta + C * vz * vz * sin2_theta
@@ -107,3 +107,7 @@ class Forcing:
         """
         check.instance("target", target, Target)
         return cls(A=forrestal_s(target.strength) * target.strength, B=0.0, C=target.density)
+
+    def stress(self, vn):
+        """Normal stress sigma_n in Pa of Eq. (17) at normal velocity ``vn`` in m/s."""
+        return normal_stress(np.asarray(vn, dtype=float), 1.0, 1.0, self.A, self.B, self.C)
