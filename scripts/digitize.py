@@ -68,10 +68,9 @@ def read_wpd(path: Path) -> list[tuple[int, str, str, float, float]]:
     WebPlotDigitizer's (``X,Y``, optionally after a line naming the data set); blank lines are
     ignored. ``ValueError`` for anything else, or a cell that is no finite number >= 0.
     """
-    if path.is_dir():
-        raise ValueError(f"{path}: is a directory (expected a WebPlotDigitizer CSV export)")
     if not path.is_file():
-        raise ValueError(f"{path}: no such file (expected a WebPlotDigitizer CSV export)")
+        wrong = "is a directory" if path.is_dir() else "no such file"
+        raise ValueError(f"{path}: {wrong} (expected a WebPlotDigitizer CSV export)")
     if path.stat().st_size > MAX_INPUT_BYTES:
         raise ValueError(
             f"{path}: {path.stat().st_size:,} bytes, more than the {MAX_INPUT_BYTES:,} a "

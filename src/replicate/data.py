@@ -129,13 +129,9 @@ def read_descriptor(data_dir: str | Path | None = None) -> dict:
             wrong = None
         if wrong:
             raise ValueError(f"{DESCRIPTOR} resource {res['name']}: {wrong}")
-        for fld in fields:  # numeric: a unit of UNITS, the one its name ends in
-            unit, place = (
-                fld.get("unit"),
-                f"{DESCRIPTOR} resource {res['name']}, field {fld['name']}",
-            )
-            if fld.get("type") not in ("integer", "number"):
-                continue
+        for fld in (f for f in fields if f.get("type") in ("integer", "number")):
+            place = f"{DESCRIPTOR} resource {res['name']}, field {fld['name']}"
+            unit = fld.get("unit")
             if not isinstance(unit, str) or not unit.strip():
                 raise ValueError(f"{place}: numeric field without a 'unit'")
             if res["name"] == "paper_constants" and unit.startswith("per row: see field "):
