@@ -169,17 +169,15 @@ def import_wpd(
     ``mass_loss.csv``; returns the new rows as :func:`replicate.data.load` gives them.
 
     ``set_name`` is a set of ``shots.csv``; ``source`` one line saying where the numbers were
-    digitized from (figure, article, who, which tool); ``x`` the plot's x axis (``"velocity"``
-    in ``"m/s"`` or ``"km/s"``, ``"velocity_squared"`` in ``"m^2/s^2"`` or ``"km^2/s^2"``);
-    ``y_unit`` that of dm/m0 (``"fraction"`` or ``"percent"``); ``paper_case`` and
-    ``reference_key`` default to the set's; ``data_dir`` to :data:`replicate.data.DATA_DIR`;
-    ``figure`` fills ``digitized_from``. ``dry_run`` checks without writing or locking.
+    digitized from (figure, article, who, which tool); ``x``, ``x_unit`` the plot's x axis and its
+    unit (:data:`X_UNITS`), ``y_unit`` that of dm/m0 (:data:`Y_UNITS`); ``paper_case`` and
+    ``reference_key`` default to the set's; ``figure`` fills ``digitized_from``. ``dry_run``
+    checks without writing or locking.
 
-    ``TypeError`` for a path, text or case of the wrong type; ``ValueError`` for malformed input,
-    an unknown set, quantity or unit, points the set already holds or the file repeats
-    (:data:`TOLERANCE`), or any problem :func:`replicate.data.validate` finds with the new rows
-    (a mass loss above 1, a velocity above the schema's maximum, a case that contradicts the
-    set, ...: the message names the point's input line). Nothing is written then.
+    ``TypeError`` for an argument of the wrong type; ``ValueError`` for malformed input, an
+    unknown set, quantity or unit, a point repeated (:data:`TOLERANCE`), or any problem
+    :func:`replicate.data.validate` finds with the new rows (naming the point's input line).
+    Nothing is written then.
     """
     if not isinstance(path, (str, os.PathLike)):
         raise check.InputTypeError(f"path must be a file path (str or Path), got {path!r:.60}")
