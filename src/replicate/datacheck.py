@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterator
 
 import pandas as pd
 
@@ -46,83 +47,75 @@ def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     per set, the schemas' sets, each case's shots and constants, the mass-loss points' cases, the
     second transcription)."""
     res = {r["name"]: r for r in desc["resources"]}
-    return (
-        _descriptor(desc)
-        + _vocabulary(res["shots"], tables["shots"])
-        + [p for name, r in res.items() for p in _repeated_rows(r, tables[name])]
-        + _plausibility(res, tables)
-        + _paper_constants(tables["paper_constants"])
-        + _cross_tables(res, tables)
-        + _transcription(tables["shots"], tables["second_transcription"])
-    )
+    return [
+        *_descriptor(desc),
+        *_vocabulary(res["shots"], tables["shots"]),
+        *(p for name, r in res.items() for p in _repeated_rows(r, tables[name])),
+        *_plausibility(res, tables),
+        *_paper_constants(tables["paper_constants"]),
+        *_cross_tables(res, tables),
+        *_transcription(tables["shots"], tables["second_transcription"]),
+    ]
 
 
-def _descriptor(desc: dict) -> list[str]:
-    out = []
+def _descriptor(desc: dict) -> Iterator[str]:
     for r in desc["resources"]:
         place = f"datapackage.json resource {r['name']}"
         if not r.get("schema", {}).get("primaryKey"):
-            out.append(f"{place}: schema has no primaryKey")
+            yield f"{place}: schema has no primaryKey"
         if not isinstance(r.get("sources"), list) or not r["sources"]:
-            out.append(f"{place}: 'sources' is missing or empty (every resource needs a source)")
+            yield f"{place}: 'sources' is missing or empty (every resource needs a source)"
             continue
         for k, src in enumerate(r["sources"], 1):
             title = src.get("title") if isinstance(src, dict) else None
             if not isinstance(title, str) or not title.strip():
-                out.append(f"{place}, source {k}: needs a non-empty 'title'")
+                yield f"{place}, source {k}: needs a non-empty 'title'"
                 continue
             for key, (pattern, shape) in _HEX.items():
                 if key in src and not pattern.fullmatch(str(src[key])):
-                    out.append(f"{place}, source {k}: {key} {src[key]!r} is not {shape}")
-    return out
+                    yield f"{place}, source {k}: {key} {src[key]!r} is not {shape}"
 
 
-def _vocabulary(res: dict, shots: pd.DataFrame) -> list[str]:
+def _vocabulary(res: dict, shots: pd.DataFrame) -> Iterator[str]:
     """The flags' pattern (checked by frictionless) admits exactly the vocabulary's tags; no tag
     is given twice."""
     fld = field(res, "flags")
     sep, tags = fld.get("separator", ";"), "|".join(v["value"] for v in fld["vocabulary"])
-    out = []
     if fld.get("constraints", {}).get("pattern") != f"({tags})({sep}({tags}))*":
-        out.append("datapackage.json resource shots, field flags: the pattern is not the tags of "
-                   f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
+        yield ("datapackage.json resource shots, field flags: the pattern is not the tags of "
+               f"the vocabulary joined by {sep!r}: ({tags})({sep}({tags}))*")  # fmt: skip
     for i, text in shots["flags"].items():
         tags = text.split(sep) if text else []
-        out += [f"{where('shots.csv', i + 2, 'flags')}: {t!r} appears more than once"
-                for t in dict.fromkeys(tags) if tags.count(t) > 1]  # fmt: skip
-    return out
+        yield from (f"{where('shots.csv', i + 2, 'flags')}: {t!r} appears more than once"
+                    for t in dict.fromkeys(tags) if tags.count(t) > 1)  # fmt: skip
 
 
-def _repeated_rows(res: dict, table: pd.DataFrame) -> list[str]:
+def _repeated_rows(res: dict, table: pd.DataFrame) -> Iterator[str]:
     """Rows equal in every column but the primary key: a row pasted twice under a new key."""
     pk = res["schema"].get("primaryKey", [])
     pk = [pk] if isinstance(pk, str) else list(pk)
     first: dict[tuple, int] = {}
-    out = []
-    for i, cells in (
-        table.drop(columns=pk, errors="ignore").astype(str).apply(tuple, axis=1).items()
-    ):
+    rows = table.drop(columns=pk, errors="ignore").astype(str).apply(tuple, axis=1)
+    for i, cells in rows.items():
         if (j := first.setdefault(cells, i)) != i:
-            out.append(
+            yield (
                 f"{where(res['path'], i + 2, ','.join(pk))}: the row repeats row {j + 1} in every "
                 "column but the primary key (a duplicated row)"
             )
-    return out
 
 
-def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
-    out = []
+def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> Iterator[str]:
     for name in ("shots", "mass_loss"):
         for i, v in tables[name]["striking_velocity_m_s"].items():
             place = where(f"{name}.csv", i + 2, "striking_velocity_m_s")
             if v == 0:
-                out.append(f"{place}: 0 m/s; a shot needs a striking velocity > 0")
+                yield f"{place}: 0 m/s; a shot needs a striking velocity > 0"
             elif v < KM_S_BELOW:
-                out.append(f"{place}: {_fmt(v)} m/s looks like km/s (values are in m/s; did you "
-                           f"mean {_fmt(v * 1e3)}?)")  # fmt: skip
+                yield (f"{place}: {_fmt(v)} m/s looks like km/s (values are in m/s; did you "
+                       f"mean {_fmt(v * 1e3)}?)")  # fmt: skip
     for i, d in tables["shots"]["depth_m"].items():
         if d * 1e3 < M_IN_MM_BELOW:
-            out.append(
+            yield (
                 f"{where('shots.csv', i + 2, 'penetration_depth_mm')}: {_fmt(d * 1e3)} mm looks "
                 f"like metres (values are in mm; did you mean {_fmt(d * 1e6)}?)"
             )
@@ -136,41 +129,37 @@ def _plausibility(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                 shot_projectile(row)
             except ValueError as exc:
                 place = where(f"{name}.csv", i + 2, column[str(exc).split(" ", 1)[0]])
-                out.append(f"{place}: {exc} (the row in SI units)")
-    return out
+                yield f"{place}: {exc} (the row in SI units)"
 
 
-def _paper_constants(pc: pd.DataFrame) -> list[str]:
-    out = []
+def _paper_constants(pc: pd.DataFrame) -> Iterator[str]:
     for i, r in pc.iterrows():
         si_unit, factor = PAPER_UNITS.get(r.paper_unit, (r.unit, 1.0))
         if r.paper_unit and r.paper_unit not in PAPER_UNITS:
-            out.append(
+            yield (
                 f"{where('paper_constants.csv', i + 2, 'paper_unit')}: {r.paper_unit!r} is not a "
                 f"known paper unit ({', '.join(PAPER_UNITS)}, or empty)"
             )
         elif si_unit != r.unit:
-            out.append(
+            yield (
                 f"{where('paper_constants.csv', i + 2, 'unit')}: {r.unit!r} does not match "
                 f"paper_unit {r.paper_unit!r} (expected {si_unit!r})"
             )
         elif not _close(r.value, r.paper_value * factor):
-            out.append(
+            yield (
                 f"{where('paper_constants.csv', i + 2, 'value')}: {_fmt(r.value)} is not "
                 f"paper_value {_fmt(r.paper_value)} {r.paper_unit} in {r.unit} "
                 f"({_fmt(r.paper_value * factor)})"
             )
-    return out
 
 
-def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
+def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> Iterator[str]:
     shots, cases, ml = tables["shots"], tables["cases"], tables["mass_loss"]
-    out = []
     for key in ("paper_case", "reference_key"):
         for set_name, grp in shots.groupby("set", sort=False):
             vals = grp[key].astype(object).where(grp[key].notna(), "")
             if vals.nunique() > 1:
-                out.append(
+                yield (
                     f"{where('shots.csv', vals.index[vals != vals.iloc[0]][0] + 2, key)}: set "
                     f"{set_name!r} mixes values {', '.join(map(str, vals.unique()))}; one value "
                     "per set"
@@ -179,19 +168,19 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     for name, fld in (("shots", "set"), ("cases", "shots_set"), ("mass_loss", "set")):
         enum = sorted(field(res[name], fld).get("constraints", {}).get("enum", []))
         if enum != present:
-            out.append(
+            yield (
                 f"datapackage.json resource {name}, field {fld}: enum {enum} differs from "
                 f"the sets present in shots.csv {present}"
             )
     for i, c in cases.iterrows():
         if not (shots.loc[shots["set"] == c.shots_set, "paper_case"] == c.case).all():
-            out.append(
+            yield (
                 f"{where('cases.csv', i + 2, 'shots_set')}: the shots of set {c.shots_set!r} "
                 f"do not all have paper_case {c.case} in shots.csv"
             )
     stray = shots[shots["paper_case"].notna() & ~shots["set"].isin(cases["shots_set"])]
     for i, r in stray.iterrows():
-        out.append(
+        yield (
             f"{where('shots.csv', i + 2, 'paper_case')}: {r.paper_case} but set {r.set!r} is "
             "no case's shots_set in cases.csv"
         )
@@ -201,11 +190,11 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
                            ("forcing_C_kg_m3", "C"), ("c0_s2_m2", "c0")):  # fmt: skip
             key = f"{const}_case{c.case}"
             if key not in by_name:
-                out.append(
+                yield (
                     f"paper_constants.csv: no row named {key!r} (needed by cases.csv row {i + 1})"
                 )
             elif not _close(c[col], by_name[key]):
-                out.append(
+                yield (
                     f"{where('cases.csv', i + 2, col)}: {_fmt(c[col])} differs from {key} = "
                     f"{_fmt(by_name[key])} in paper_constants.csv"
                 )
@@ -213,33 +202,31 @@ def _cross_tables(res: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
     for i, p in ml.iterrows():
         expected = set_case.get(p.set)
         if not pd.isna(p.paper_case) and (pd.isna(expected) or int(p.paper_case) != int(expected)):
-            out.append(
+            yield (
                 f"{where('mass_loss.csv', i + 2, 'paper_case')}: {p.paper_case} but the shots of "
                 f"set {p.set!r} have paper_case {'empty' if pd.isna(expected) else int(expected)}"
             )
-    return out
 
 
-def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
-    out = []
+def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> Iterator[str]:
     by_row = shots.set_index("compilation_row")
     for i, t in tr.iterrows():
         place = where("second_transcription.csv", i + 2, "compilation_row")
         if t.compilation_row not in by_row.index:
-            out.append(f"{place}: {t.compilation_row} is no compilation_row of shots.csv")
+            yield f"{place}: {t.compilation_row} is no compilation_row of shots.csv"
             continue
         s = by_row.loc[t.compilation_row]
         if not (
             _close(s.striking_velocity_m_s, t.striking_velocity_m_s)
             and _close(s.depth_m, t.depth_m)
         ):
-            out.append(
+            yield (
                 f"{place}: shot {t.shot} ({_fmt(t.striking_velocity_m_s)} m/s, "
                 f"{_fmt(t.depth_m)} m) does not match shots.csv row {t.compilation_row} "
                 f"({_fmt(s.striking_velocity_m_s)} m/s, {_fmt(s.depth_m)} m)"
             )
         if (s.original_shot, s.original_table) != (t.shot, t.original_table):
-            out.append(
+            yield (
                 f"shots.csv compilation_row {t.compilation_row}, column original_shot: "
                 f"{s.original_shot!r} ({s.original_table!r}), but second_transcription.csv "
                 f"row {i + 1} gives {t.shot!r} ({t.original_table!r})"
@@ -247,8 +234,7 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> list[str]:
     listed = set(tr["compilation_row"])
     for i, s in shots[shots["original_shot"].ne("") | shots["original_table"].ne("")].iterrows():
         if s.compilation_row not in listed:
-            out.append(
+            yield (
                 f"{where('shots.csv', i + 2, 'original_shot')}: {s.original_shot!r} but "
                 "second_transcription.csv has no row for this shot"
             )
-    return out
