@@ -31,13 +31,9 @@ UNITS = {"mm": ("m", 1e-3), "MPa": ("Pa", 1e6)} | {
     u: (u, 1.0) for u in ("1", "m", "m^2", "kg", "kg/m^3", "Pa", "Pa s/m", "m/s", "s^2/m^2")
 }
 # Columns whose loaded name is not the CSV name with its unit suffix made SI.
-_RENAME = {
-    "projectile_yield_MPa": "projectile_yield_strength_Pa",
-    "target_fc_MPa": "target_strength_Pa",
-    "penetration_depth_mm": "depth_m",
-    "penetration_depth_m": "depth_m",
-    "compilation_target_label": "target_label",
-}
+_RENAME = {"projectile_yield_MPa": "projectile_yield_strength_Pa",
+           "target_fc_MPa": "target_strength_Pa", "compilation_target_label": "target_label",
+           "penetration_depth_mm": "depth_m", "penetration_depth_m": "depth_m"}  # fmt: skip
 # Column order of the loaded shots table.
 # fmt: off
 _SHOTS_ORDER = [
@@ -129,13 +125,9 @@ def read_descriptor(data_dir: str | Path | None = None) -> dict:
             wrong = None
         if wrong:
             raise ValueError(f"{DESCRIPTOR} resource {res['name']}: {wrong}")
-        for fld in fields:  # numeric: a unit of UNITS, the one its name ends in
-            unit, place = (
-                fld.get("unit"),
-                f"{DESCRIPTOR} resource {res['name']}, field {fld['name']}",
-            )
-            if fld.get("type") not in ("integer", "number"):
-                continue
+        for fld in (f for f in fields if f.get("type") in ("integer", "number")):
+            place = f"{DESCRIPTOR} resource {res['name']}, field {fld['name']}"
+            unit = fld.get("unit")
             if not isinstance(unit, str) or not unit.strip():
                 raise ValueError(f"{place}: numeric field without a 'unit'")
             if res["name"] == "paper_constants" and unit.startswith("per row: see field "):
