@@ -10,8 +10,14 @@ from .geometry import Projectile
 from .target import Target
 
 #: Columns of ``data/shots.csv`` that define a shot's projectile (SI units).
-PROJECTILE_KEYS = ["projectile_mass_kg", "projectile_diameter_m", "projectile_length_m", "crh",
-                   "projectile_density_kg_m3", "projectile_yield_strength_Pa"]  # fmt: skip
+PROJECTILE_KEYS = [
+    "projectile_mass_kg",
+    "projectile_diameter_m",
+    "projectile_length_m",
+    "crh",
+    "projectile_density_kg_m3",
+    "projectile_yield_strength_Pa",
+]
 #: The :class:`~replicate.Projectile` fields of :data:`PROJECTILE_KEYS`, in their order.
 PROJECTILE_FIELDS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
 #: Columns of ``data/shots.csv`` that define a shot's target (SI units).

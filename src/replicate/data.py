@@ -31,9 +31,13 @@ UNITS = {"mm": ("m", 1e-3), "MPa": ("Pa", 1e6)} | {
     u: (u, 1.0) for u in ("1", "m", "m^2", "kg", "kg/m^3", "Pa", "Pa s/m", "m/s", "s^2/m^2")
 }
 # Columns whose loaded name is not the CSV name with its unit suffix made SI.
-_RENAME = {"projectile_yield_MPa": "projectile_yield_strength_Pa",
-           "target_fc_MPa": "target_strength_Pa", "compilation_target_label": "target_label",
-           "penetration_depth_mm": "depth_m", "penetration_depth_m": "depth_m"}  # fmt: skip
+_RENAME = {
+    "projectile_yield_MPa": "projectile_yield_strength_Pa",
+    "target_fc_MPa": "target_strength_Pa",
+    "penetration_depth_mm": "depth_m",
+    "penetration_depth_m": "depth_m",
+    "compilation_target_label": "target_label",
+}
 # Column order of the loaded shots table.
 # fmt: off
 _SHOTS_ORDER = [

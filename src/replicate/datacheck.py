@@ -19,8 +19,12 @@ KM_S_BELOW = 20.0
 #: A depth below this (mm) in a mm column is a depth written in m: the shallowest shot is 110 mm.
 M_IN_MM_BELOW = 10.0
 #: paper_constants: unit as printed -> (SI unit, factor); value == paper_value * factor.
-PAPER_UNITS = {"MPa": ("Pa", 1e6), "s^2/km^2": ("s^2/m^2", 1e-6), "kg/m^3": ("kg/m^3", 1.0),
-               "1": ("1", 1.0)}  # fmt: skip
+PAPER_UNITS = {
+    "MPa": ("Pa", 1e6),
+    "s^2/km^2": ("s^2/m^2", 1e-6),
+    "kg/m^3": ("kg/m^3", 1.0),
+    "1": ("1", 1.0),
+}
 _HEX = {"commit": (re.compile(r"[0-9a-f]{40}"), "a 40-digit hash"),
         "sha256": (re.compile(r"[0-9a-f]{64}"), "64 hex digits")}  # fmt: skip
 
