@@ -114,8 +114,8 @@ def exact_gap(case_number: int, scheme: str, cmap: pd.DataFrame) -> float:
     return float(np.max(np.abs(loss / mass_loss_exact(v, c.projectile, c.target) - 1)))
 
 
-def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
-    """Glue the headline quantities with ``glue`` (:func:`myst_nb.glue`) in display units
+def glue_headline(cmap: pd.DataFrame | None = None, runs: bool = True):
+    """Glue (:func:`glue`) the headline quantities in display units
     (:data:`UNITS`): the fastest shots, the yield strengths, the default node count; with ``runs``
     the abrasion effects; with ``cmap`` (:func:`analysis.studies.artefact.convergence_map`) each
     scheme's mass loss against the exact law and where it stops converging within the map (no key
@@ -135,4 +135,4 @@ def glue_headline(glue, cmap: pd.DataFrame | None = None, runs: bool = True):
                 values[f"h_exact_gap_{s}_{n}"] = 100 * exact_gap(n, s, cmap)
     for key, value in values.items():
         if not (isinstance(value, float) and np.isnan(value)):
-            glue(key, stable(value), display=False)
+            glue(key, value)
