@@ -34,7 +34,7 @@ html:
 
 # Launch buttons (Binder, Colab) on every chapter. They are links, not requests: the build and the
 # built pages stay offline. No repository URL of this project is recorded yet, and none may be
-# invented, so they are off (book/_ext/launch_buttons.py switches a service off while it cannot
+# invented, so they are off (book/_ext/book_fixes.py switches a service off while it cannot
 # be served). THE ONE STEP that turns them on: set `url:` below to the public repository, e.g.
 # https://github.com/ORG/REPO (Colab needs GitHub; Binder takes any git host), and `branch:` to the
 # branch the book is published from; then run `make notebooks` so that each chapter's first,
@@ -59,19 +59,17 @@ latex:
 sphinx:
   extra_extensions:
     - sphinx-mathjax-offline
-  # book/_ext (see each module's docstring): book_fixes removes two browser-console errors of
-  # JB1 + Sphinx 7.4; numbering removes Sphinx's automatic figure/table numbers (JB1 forces numfig
-  # on, so `numfig: false` has no effect) and numbers the book's own equations (B.n) so that only the
-  # paper's equations (their \tag{1}-\tag{22}) and figures ("Paper Fig. N:" captions) carry plain
-  # numbers; launch_buttons keeps the launch buttons off until `repository: url:` is set;
-  # bib_style gives the bibliography author-year labels matching the author-year citations;
-  # layout adds book/_ext/static/book.css (display math and tables that fit a phone's column).
+  # book/_ext (see each module's docstring): book_fixes removes a browser-console error of JB1 +
+  # Sphinx 7.4 and keeps the launch buttons off until `repository: url:` is set; numbering removes
+  # Sphinx's automatic figure/table numbers (JB1 forces numfig on, so `numfig: false` has no effect)
+  # and numbers the book's own equations (B.n) so that only the paper's equations (their
+  # \tag{1}-\tag{22}) and figures ("Paper Fig. N:" captions) carry plain numbers; bib_style gives
+  # the bibliography author-year labels matching the author-year citations;
+  # book/_ext/static/book.css makes display math and tables fit a phone's column.
   local_extensions:
     book_fixes: book/_ext
     numbering: book/_ext
-    launch_buttons: book/_ext
     bib_style: book/_ext
-    layout: book/_ext
   config:
     bibtex_reference_style: author_year
     bibtex_default_style: authoryear
@@ -81,3 +79,8 @@ sphinx:
     suppress_warnings: ["mystnb.unknown_mime_type"]
     html_show_copyright: false
     html_last_updated_fmt: ""
+    html_static_path: [book/_ext/static]
+    html_css_files: [book.css]
+    # pydata-sphinx-theme logs "Got invalid theme mode: ." when a page has no default_mode (JB1).
+    html_context: {default_mode: light}
+    math_numfig: false  # else Sphinx prints its running numbers, not those of book/_ext/numbering

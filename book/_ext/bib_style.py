@@ -1,10 +1,9 @@
 """Author-year labels in the bibliography, to match the author-year citations of the text.
 
-The text cites with ``bibtex_reference_style: author_year`` ("Silling and Forrestal (2007)");
-pybtex's default list style ("alpha") would label the same entry [SF07]. The style registered here,
-``authoryear`` (set as ``bibtex_default_style`` in _config.yml), labels it "Silling and Forrestal,
-2007" ("Forrestal et al., 1996" for three or more authors, the title for an entry without
-authors) and sorts the list by author, year and title.
+pybtex's default list style ("alpha") would label "Silling and Forrestal (2007)" [SF07]. The style
+``authoryear`` (``bibtex_default_style`` in _config.yml) labels it "Silling and Forrestal, 2007"
+("Forrestal et al., 1996" for three or more authors, the title for an entry without authors) and
+sorts the list by author, year and title.
 """
 
 from __future__ import annotations
@@ -16,31 +15,25 @@ from pybtex.style.formatting.unsrt import Style as UnsrtStyle
 from pybtex.style.labels import BaseLabelStyle
 
 
-def _names(entry) -> str:
+def _label(entry) -> str:
     people = entry.persons.get("author") or entry.persons.get("editor") or []
     last = [" ".join(p.last_names) for p in people]
     if not last:
-        return entry.fields.get("title", entry.key).replace("{", "").replace("}", "")
-    if len(last) == 1:
-        return last[0]
-    if len(last) == 2:
-        return f"{last[0]} and {last[1]}"
-    return f"{last[0]} et al."
+        names = entry.fields.get("title", entry.key).replace("{", "").replace("}", "")
+    else:
+        names = " and ".join(last) if len(last) <= 2 else f"{last[0]} et al."
+    year = entry.fields.get("year")
+    return f"{names}, {year}" if year else names
 
 
 class AuthorYearLabels(BaseLabelStyle):
     def format_labels(self, sorted_entries):
-        labels = []
-        for entry in sorted_entries:
-            year = entry.fields.get("year")
-            labels.append(f"{_names(entry)}, {year}" if year else _names(entry))
+        labels = [_label(entry) for entry in sorted_entries]
         count, seen = Counter(labels), Counter()
         for label in labels:
-            if count[label] == 1:
-                yield label
-            else:  # "Wen, 2000a", "Wen, 2000b"
-                yield label + chr(ord("a") + seen[label])
-                seen[label] += 1
+            # "Wen, 2000a", "Wen, 2000b"
+            yield label + chr(ord("a") + seen[label]) if count[label] > 1 else label
+            seen[label] += 1
 
 
 class AuthorYearStyle(UnsrtStyle):

@@ -1,14 +1,25 @@
-"""Fixes for two browser-console errors of Jupyter Book 1.0.4 + Sphinx 7.4 + pydata-sphinx-theme 0.17.
+"""Fixes for Jupyter Book 1.0.4 + Sphinx 7.4 + pydata-sphinx-theme 0.17 + sphinx-book-theme 1.3.
 
 1. Inline <script> blocks registered after builder-inited (sphinx-thebe's `const THEBE_JS_URL`,
    sphinx-togglebutton's selector) are written twice into every page; the second `const` raises
-   "Identifier 'THEBE_JS_URL' has already been declared". Keep the first copy of each script.
-2. pydata-sphinx-theme logs "Got invalid theme mode: . Resetting to auto." when the page context has
-   no default_mode, as under Jupyter Book 1. Give it one (unless html_context sets it).
+   "Identifier 'THEBE_JS_URL' has already been declared" in the browser. Keep the first copy.
+2. Launch buttons: sphinx-book-theme crashes (TypeError in add_launch_buttons) when a launch service
+   is set and ``repository: url`` is empty, and warns (failing a -W build) when Colab is asked for a
+   repository not on GitHub. So the services that cannot be served are switched off before the
+   theme reads them: all without a repository URL, Colab but for a GitHub URL. Setting
+   ``repository: url:`` in _config.yml is then the one step that turns the buttons on (links only:
+   no request when the book is built or read).
+
+(pydata-sphinx-theme's console error "Got invalid theme mode" is fixed by html_context's
+default_mode in _config.yml.)
 """
 
+from sphinx.util import logging
 
-def _fix_page(app, pagename, templatename, context, doctree):
+logger = logging.getLogger(__name__)
+
+
+def _dedup_scripts(app, pagename, templatename, context, doctree):
     seen, kept = set(), []
     for js in context.get("script_files", []):
         key = (js.filename or "", tuple(sorted(js.attributes.items())))
@@ -16,10 +27,34 @@ def _fix_page(app, pagename, templatename, context, doctree):
             seen.add(key)
             kept.append(js)
     context["script_files"] = kept
-    if not context.get("default_mode"):
-        context["default_mode"] = "light"
+
+
+def _usable_services(app, config):
+    options = config.html_theme_options
+    buttons = dict(options.get("launch_buttons") or {})
+    url = (options.get("repository_url") or "").strip()
+    if not url:
+        off = [
+            s
+            for s in (
+                "binderhub_url",
+                "jupyterhub_url",
+                "colab_url",
+                "deepnote_url",
+                "jupyterlite_url",
+            )
+            if buttons.get(s)
+        ]
+        buttons |= dict.fromkeys(off, "")
+        if off:
+            logger.info("launch buttons off until _config.yml sets repository: url: (%s)", off)
+    elif buttons.get("colab_url") and not url.startswith("https://github.com/"):
+        buttons["colab_url"] = ""
+        logger.info("Colab button off: Colab opens notebooks from GitHub only, not %s", url)
+    options["launch_buttons"] = buttons
 
 
 def setup(app):
-    app.connect("html-page-context", _fix_page, priority=900)
+    app.connect("html-page-context", _dedup_scripts, priority=900)
+    app.connect("config-inited", _usable_services, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
