@@ -3,7 +3,7 @@
 What the performance appendix reports, case 3 at 1000 m/s with abrasion unless said otherwise,
 every scheme at its defaults, through the public API. Run times are medians of repeats of CPU
 seconds (:class:`timeit.Timer` on ``time.process_time``), what is compared timed in turn and
-reported as a ratio; cold starts are wall times. :func:`provenance` records what was timed.
+reported as a ratio; cold starts are wall times. ``main`` records what was timed.
 """
 
 from __future__ import annotations
@@ -44,8 +44,8 @@ DTS = {  # s, coarsest first, around each scheme's default step
 }
 SPACE_NODES, SPACE_DT = [16, 32, 64, 128, 256, 512], 2.5e-7  # s
 CHECK_VELOCITIES = [200.0, 1000.0, 1500.0]  # m/s
-case = functools.cache(rp.case)  # the paper's cases, loaded once (outside every timing)
 SCALE_NODES, SCALE_DT = [16, 32, 64, 128, 256, 512, 1024], 1e-6  # s (the baseline: up to 256)
+case = functools.cache(rp.case)  # the paper's cases, loaded once (outside every timing)
 
 
 def kernel_modules() -> list[str]:
@@ -73,18 +73,9 @@ def kernel_sha256() -> str:
     return digest.hexdigest()
 
 
-def provenance() -> dict:
-    """The commit, the kernel modules, :func:`kernel_sha256` and which of the kernel modules'
-    files differ from the commit."""
-    files = [sys.modules[name].__file__ for name in kernel_modules()]
-
-    def git(*args):
-        done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
-        return done.stdout.splitlines()
-
-    changed = [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
-    out = {"commit": git("rev-parse", "HEAD")[0], "kernel_modules": kernel_modules()}
-    return out | {"kernel_sha256": kernel_sha256(), "kernels_uncommitted": changed}
+def git(*args) -> list[str]:
+    done = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True)
+    return done.stdout.splitlines()
 
 
 def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) -> dict:
@@ -99,24 +90,23 @@ def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) 
     return {k: {"s": float(np.median(s)), "samples_s": s} for k, s in samples.items()}
 
 
-def timed(call, repeats=SERIES_REPEATS) -> tuple:
+def timed(call) -> tuple:
     """``call()`` and its median CPU seconds per call, in repeats of at least
     :data:`SERIES_REPEAT_S` (shorter than ``autorange``'s, so that a series stays quick)."""
     start = time.process_time()
     res = call()
     number = math.ceil(SERIES_REPEAT_S / max(time.process_time() - start, 1e-6))
-    return res, measure({"run": call}, repeats, number)["run"]["s"]
+    return res, measure({"run": call}, SERIES_REPEATS, number)["run"]["s"]
 
 
 def run(n, v, scheme="godunov", abrasion=True, fn=rp.simulate, **numerics):
-    """``fn`` (:func:`replicate.simulate` or ``sweep``) of paper case ``n`` at ``v`` m/s."""
+    """``fn`` (:func:`replicate.simulate` or ``sweep``) of paper case ``n`` at ``v`` m/s; the
+    baseline's run for ``scheme="baseline"``."""
+    c = case(n)
+    if scheme == "baseline":
+        return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
     num = rp.Numerics(**numerics) if numerics else None
-    return fn(case(n), v, abrasion=abrasion, scheme=scheme, numerics=num)
-
-
-def base(v=VELOCITY, **numerics):
-    c = case(CASE)
-    return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
+    return fn(c, v, abrasion=abrasion, scheme=scheme, numerics=num)
 
 
 FIELDS = {"steps": "steps", "depth_m": "depth", "mass_loss": "mass_loss"}  # key: Result attribute
@@ -127,13 +117,13 @@ def row(res, **extra) -> dict:
 
 
 def add_errors(r: dict, ref: dict) -> dict:
-    """Adds ``depth_m_error`` and ``mass_loss_error`` of ``r`` against ``ref`` (relative)."""
+    """``r`` with the relative errors of its ``depth_m`` and ``mass_loss`` against ``ref``."""
     return r.update({q + "_error": abs(r[q] / ref[q]["value"] - 1) for q in ref}) or r
 
 
 def reference(rows: list[dict]) -> dict:
-    """The reference of ``depth_m`` and ``mass_loss`` over ``rows`` (coarsest first), extrapolated
-    with the book's :func:`~replicate.convergence.extrapolate`; adds each row's errors."""
+    """The reference of ``depth_m`` and ``mass_loss`` over ``rows`` (coarsest first), the book's
+    :func:`~replicate.convergence.extrapolate`; adds each row's errors."""
     ref = {}
     for q in ("depth_m", "mass_loss"):
         ex = extrapolate([r[q] for r in rows], RATIO)
@@ -144,9 +134,10 @@ def reference(rows: list[dict]) -> dict:
     return ref
 
 
-def slope(x, y) -> float:
-    """Least-squares exponent of y against x (log-log)."""
-    return float(np.polyfit(np.log(x), np.log(y), 1)[0])
+def slope(rows, x, y, start) -> float:
+    """Least-squares exponent of ``y`` against ``x`` over the ``rows`` where ``x`` >= ``start``."""
+    big = [r for r in rows if r[x] >= start]
+    return float(np.polyfit(np.log([r[x] for r in big]), np.log([r[y] for r in big]), 1)[0])
 
 
 COLD = """import json, sys, time
@@ -185,7 +176,7 @@ def single_run() -> dict:
     dt, nodes = float(run(CASE, VELOCITY, "paper").t[1]), rp.Numerics().nodes  # Eq. (22)'s step
     calls = {
         "paper": lambda: run(CASE, VELOCITY, "paper"),
-        "baseline": lambda: base(dt=dt, nodes=nodes),
+        "baseline": lambda: run(CASE, VELOCITY, "baseline", dt=dt, nodes=nodes),
         "godunov": lambda: run(CASE, VELOCITY),
     }
     timed, runs = measure(calls), {k: f() for k, f in calls.items()}
@@ -225,14 +216,13 @@ def work_precision(single: dict) -> dict:
     out = {}
     for s, dts in DTS.items():
         series = [
-            timed(lambda dt=dt, s=s: run(CASE, VELOCITY, s, dt=dt, nodes=NODES)) for dt in dts
+            timed(functools.partial(run, CASE, VELOCITY, s, dt=dt, nodes=NODES)) for dt in dts
         ]
         rows = [row(res, dt_s=dt, cpu_s=cpu) for dt, (res, cpu) in zip(dts, series)]
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
-        big = [r for r in rows if r["steps"] >= 500]
         out[s] = {"rows": rows, "reference": ref, "default": add_errors(default, ref)}
-        out[s]["steps_exponent"] = slope([r["steps"] for r in big], [r["cpu_s"] for r in big])
+        out[s]["steps_exponent"] = slope(rows, "steps", "cpu_s", 500)
     return out
 
 
@@ -258,23 +248,23 @@ def spatial() -> list[dict]:
 def scaling() -> dict:
     """CPU time per step against the node count at :data:`SCALE_DT`, with the power-law exponent
     fitted over 64 nodes and more."""
-    calls = {s: lambda n, s=s: run(CASE, VELOCITY, s, dt=SCALE_DT, nodes=n) for s in SCHEMES}
-    calls["baseline"] = lambda n: base(dt=SCALE_DT, nodes=n)
     out = {}
-    for impl, call in calls.items():
+    for impl in (*SCHEMES, "baseline"):
         rows = []
         for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
-            res, cpu = timed(functools.partial(call, n))
+            res, cpu = timed(functools.partial(run, CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n))
             rows.append({"nodes": n, "steps": res.steps, "cpu_s": cpu})
             rows[-1]["cpu_s_per_step"] = cpu / res.steps
-        big = [r for r in rows if r["nodes"] >= 64]
-        exponent = slope([r["nodes"] for r in big], [r["cpu_s_per_step"] for r in big])
-        out[impl] = {"rows": rows, "nodes_exponent": exponent}
+        out[impl] = {"rows": rows, "nodes_exponent": slope(rows, "nodes", "cpu_s_per_step", 64)}
     return out
 
 
 def main() -> int:
-    start, record = time.perf_counter(), provenance()
+    start, files = time.perf_counter(), [sys.modules[n].__file__ for n in kernel_modules()]
+    # what was timed: the commit, the kernel modules, their hash, those that differ from the commit
+    record = {"commit": git("rev-parse", "HEAD")[0], "kernel_modules": kernel_modules()}
+    record["kernel_sha256"] = kernel_sha256()
+    record["kernels_uncommitted"] = [ln[3:] for ln in git("status", "--porcelain", "--", *files)]
     cpu = [ln for ln in Path("/proc/cpuinfo").read_text().splitlines() if "model name" in ln]
     machine = {"cpu_model": cpu[0].split(":", 1)[1].strip() if cpu else "unknown"}
     machine |= {"cores": os.cpu_count(), "python": platform.python_version()}
