@@ -1,8 +1,6 @@
 """Tables (display strings) and figures ``(fig, data)`` of the performance appendix, from the
-parsed ``benchmarks/results.json`` (``make bench``). Times are CPU seconds of one run, errors
-relative; an error of exactly zero (the reference) or of a run that is not valid is not drawn
-(NaN in ``data``).
-"""
+parsed ``benchmarks/results.json``. An error (relative) of exactly zero (the reference) or of a run
+that is not valid is not drawn (NaN in ``data``)."""
 
 from __future__ import annotations
 
@@ -36,7 +34,7 @@ def _sig(x: float, n: int = 2) -> str:
     return f"{x:#.{n}g}".rstrip(".")
 
 
-def _t(seconds: float) -> str:
+def _t(seconds: float) -> str:  # in ms below 0.1 s
     return f"{_sig(1e3 * seconds)} ms" if seconds < 0.1 else f"{_sig(seconds)} s"
 
 
@@ -48,7 +46,6 @@ def check_errors(results: dict) -> dict:
 
 
 def targets(results: dict) -> pd.DataFrame:
-    """The targets, the measured values and the verdicts."""
     err, cpu, sweep = check_errors(results), results["single_run"]["cpu_s"], results["sweeps"]
     run, speedup, sweep = cpu["godunov"], cpu["baseline"] / cpu["paper"], sweep["cpu_s"]["godunov"]
     converged = err["valid"] and max(err["depth_m"], err["mass_loss"]) <= TOL
@@ -105,10 +102,6 @@ def order_table(results: dict) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["scheme", "refined", "depth", "mass loss"])
 
 
-def _drawn(rows: pd.DataFrame, column: str) -> pd.Series:
-    return rows[column].where((rows[column] > 0) & rows["valid"])
-
-
 def fig_work_precision(results: dict):
     """Relative error in depth and mass loss against CPU time per run over dt (128 nodes), against
     each scheme's reference extrapolated in dt; open symbols: the default runs."""
@@ -118,7 +111,7 @@ def fig_work_precision(results: dict):
         frames.append(rows.assign(default=rows["dt_s"].isna()))
     data = pd.concat(frames, ignore_index=True)
     for q in ("depth_m_error", "mass_loss_error"):
-        data[q] = _drawn(data, q)
+        data[q] = data[q].where((data[q] > 0) & data["valid"])
     fig, axes = plt.subplots(1, 2, figsize=(FIG_WIDTH_IN, 4.6), sharex=True, sharey=True)
     for ax, q, title in zip(axes, ("depth_m_error", "mass_loss_error"), ("depth", "mass loss")):
         for k, d in data.groupby("scheme", sort=False):
@@ -145,7 +138,7 @@ def fig_spatial(results: dict):
     data["mass_loss_error_vs_exact"] = (data["mass_loss"] / point["mass_loss_exact"] - 1).abs()
     drawn = ("depth_m_error", "mass_loss_error", "mass_loss_error_vs_exact")
     for q in drawn:
-        data[q] = _drawn(data, q)
+        data[q] = data[q].where((data[q] > 0) & data["valid"])
     fig, ax = plt.subplots(figsize=(FIG_WIDTH_IN, 4.3))
     styles = zip(drawn, ("o-", "s-", "v:"), ("depth", "mass loss", "mass loss vs Eq. (4)"))
     for q, fmt, label in styles:
