@@ -1,9 +1,8 @@
-"""``make bench``: time the solver, write ``benchmarks/results.json``, print a summary.
+"""``make bench``: time what the performance appendix reports, write ``benchmarks/results.json``.
 
-What the performance appendix reports, case 3 at 1000 m/s with abrasion unless said otherwise,
-every scheme at its defaults, through the public API. Run times are medians of repeats of CPU
-seconds (:class:`timeit.Timer` on ``time.process_time``), what is compared timed in turn and
-reported as a ratio; cold starts are wall times. ``main`` records what was timed.
+Case 3 at 1000 m/s with abrasion unless said otherwise, every scheme at its defaults, through the
+public API. Run times are medians of repeats of CPU seconds (``timeit`` on ``time.process_time``),
+what is compared timed in turn and reported as a ratio; cold starts are wall times.
 """
 
 from __future__ import annotations
@@ -91,8 +90,8 @@ def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) 
 
 
 def timed(call) -> tuple:
-    """``call()`` and its median CPU seconds per call, in repeats of at least
-    :data:`SERIES_REPEAT_S` (shorter than ``autorange``'s, so that a series stays quick)."""
+    """``call()`` and its median CPU seconds, in repeats of at least :data:`SERIES_REPEAT_S`
+    (shorter than ``autorange``'s, so that a series stays quick)."""
     start = time.process_time()
     res = call()
     number = math.ceil(SERIES_REPEAT_S / max(time.process_time() - start, 1e-6))
@@ -188,8 +187,7 @@ def single_run() -> dict:
 
 
 def figure_sweeps() -> list[tuple]:
-    """The ``rp.sweep`` calls of the book's Figs. 4 and 5: (figure, case, scheme, abrasion,
-    velocities in m/s)."""
+    """The ``rp.sweep`` calls of Figs. 4 and 5: (figure, case, scheme, abrasion, velocities m/s)."""
     kinds = [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)]
     kinds += [(5, s, True) for s in SCHEMES]
     v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
@@ -246,8 +244,7 @@ def spatial() -> list[dict]:
 
 
 def scaling() -> dict:
-    """CPU time per step against the node count at :data:`SCALE_DT`, with the power-law exponent
-    fitted over 64 nodes and more."""
+    """CPU time per step against the node count at :data:`SCALE_DT`, exponent over >= 64 nodes."""
     out = {}
     for impl in (*SCHEMES, "baseline"):
         rows = []
@@ -284,8 +281,7 @@ def main() -> int:
     print(f"wrote {OUT.relative_to(ROOT)} in {res['bench_s']:.0f} s")
     cpu = res["single_run"]["cpu_s"]
     for s in SCHEMES:
-        cold = res["cold_start"][s]["empty_cache"]["first_call_s"]
-        ratio = cpu["baseline"] / cpu[s]
+        cold, ratio = res["cold_start"][s]["empty_cache"]["first_call_s"], cpu["baseline"] / cpu[s]
         print(f"{s}: cold start {cold:.2g} s, one run {cpu[s]:.2g} s, baseline/{s} {ratio:.0f}x")
     if kernel_sha256() != record["kernel_sha256"]:
         print("error: the kernel sources changed during the run: run make bench again")
