@@ -20,13 +20,10 @@ logger = logging.getLogger(__name__)
 
 
 def _dedup_scripts(app, pagename, templatename, context, doctree):
-    seen, kept = set(), []
+    first = {}
     for js in context.get("script_files", []):
-        key = (js.filename or "", tuple(sorted(js.attributes.items())))
-        if key not in seen:
-            seen.add(key)
-            kept.append(js)
-    context["script_files"] = kept
+        first.setdefault((js.filename or "", tuple(sorted(js.attributes.items()))), js)
+    context["script_files"] = list(first.values())
 
 
 def _usable_services(app, config):
@@ -34,17 +31,7 @@ def _usable_services(app, config):
     buttons = dict(options.get("launch_buttons") or {})
     url = (options.get("repository_url") or "").strip()
     if not url:
-        off = [
-            s
-            for s in (
-                "binderhub_url",
-                "jupyterhub_url",
-                "colab_url",
-                "deepnote_url",
-                "jupyterlite_url",
-            )
-            if buttons.get(s)
-        ]
+        off = [s for s, service_url in buttons.items() if s.endswith("_url") and service_url]
         buttons |= dict.fromkeys(off, "")
         if off:
             logger.info("launch buttons off until _config.yml sets repository: url: (%s)", off)
