@@ -1,17 +1,12 @@
-"""Fixes for Jupyter Book 1.0.4 + Sphinx 7.4 + pydata-sphinx-theme 0.17 + sphinx-book-theme 1.3.
+"""Fixes for Jupyter Book 1.0.4 + Sphinx 7.4 + sphinx-book-theme 1.3 (see also html_context).
 
 1. Inline <script> blocks registered after builder-inited (sphinx-thebe's `const THEBE_JS_URL`,
    sphinx-togglebutton's selector) are written twice into every page; the second `const` raises
    "Identifier 'THEBE_JS_URL' has already been declared" in the browser. Keep the first copy.
-2. Launch buttons: sphinx-book-theme crashes (TypeError in add_launch_buttons) when a launch service
-   is set and ``repository: url`` is empty, and warns (failing a -W build) when Colab is asked for a
-   repository not on GitHub. So the services that cannot be served are switched off before the
-   theme reads them: all without a repository URL, Colab but for a GitHub URL. Setting
-   ``repository: url:`` in _config.yml is then the one step that turns the buttons on (links only:
-   no request when the book is built or read).
-
-(pydata-sphinx-theme's console error "Got invalid theme mode" is fixed by html_context's
-default_mode in _config.yml.)
+2. sphinx-book-theme crashes (TypeError in add_launch_buttons) when a launch service is set and
+   ``repository: url`` is empty, and warns (failing a -W build) when Colab is asked for a repository
+   not on GitHub. So those services are switched off before the theme reads them; setting
+   ``repository: url:`` is the one step that turns the buttons on (links: they make no request).
 """
 
 from sphinx.util import logging
