@@ -17,7 +17,6 @@ def test_richardson_is_exact_on_a_sequence_of_known_order(order, ratio):
     h = h0 / ratio ** np.arange(4)
     f = exact + c * h**order
     assert cv.observed_order(*f[-3:], ratio=ratio) == pytest.approx(order, rel=1e-9)
-    assert cv.richardson(f[-2], f[-1], ratio, order) == pytest.approx(exact, rel=1e-12)
     ex = cv.extrapolate(f, ratio, rtol=0.0)
     assert ex.status == "asymptotic"
     assert ex.order == pytest.approx(order, rel=1e-9)
@@ -52,11 +51,9 @@ def test_extrapolate_rejects_bad_sequences(bad):
         cv.extrapolate(bad)
 
 
-def test_richardson_and_order_reject_bad_ratio_and_order():
+def test_order_rejects_a_bad_ratio():
     with pytest.raises(ValueError, match="ratio"):
         cv.observed_order(1, 2, 3, ratio=1.0)
-    with pytest.raises(ValueError, match="order"):
-        cv.richardson(1.0, 2.0, 2.0, 0.0)
 
 
 def test_refined_numerics():

@@ -49,17 +49,10 @@ def observed_order(coarse: float, medium: float, fine: float, ratio: float = 2.0
     return math.log(d1 / d2) / math.log(r)
 
 
-def richardson(medium: float, fine: float, ratio: float, order: float) -> float:
-    """Richardson extrapolation f* = f_fine + (f_fine - f_medium) / (r^p - 1), ratio r > 1 and
-    order p > 0: exact when the error is C h^p."""
-    r = check.finite("ratio", ratio, gt=1)
-    p = check.finite("order", order, gt=0)
-    return float(fine) + (float(fine) - float(medium)) / (r**p - 1.0)
-
-
 def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation:
     """Reference value and observed order of three or more ``values`` refined by ``ratio``,
-    coarsest first (:class:`Extrapolation`; :func:`observed_order`, :func:`richardson`).
+    coarsest first (:class:`Extrapolation`, :func:`observed_order`): Richardson's
+    f* = f_fine + (f_fine - f_medium) / (r^p - 1), exact when the error is C h^p.
 
     ``rtol`` is the noise floor, the relative change below which the sequence counts as
     converged: a converged run still changes by about 1e-7 between levels, with no trend.
@@ -79,7 +72,8 @@ def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7)
     p = observed_order(*f[-3:], ratio)
     if math.isnan(p):
         return Extrapolation(float(f[-1]), math.nan, "erratic")
-    return Extrapolation(richardson(f[-2], f[-1], ratio, p), p, "asymptotic")
+    value = float(f[-1]) + (float(f[-1]) - float(f[-2])) / (float(ratio) ** p - 1.0)
+    return Extrapolation(value, p, "asymptotic")
 
 
 def refined_numerics(parameter, level, *, scheme="godunov", ratio=2.0, base=None, options=None):
