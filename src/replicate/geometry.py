@@ -51,20 +51,15 @@ class Projectile:
     tip_radius: float = 0.0
 
     def __post_init__(self):
-        for name, unit in (
-            ("mass", "kg"),
-            ("diameter", "m"),
-            ("length", "m"),
-            ("density", "kg/m^3"),
-            ("yield_strength", "Pa"),
-        ):
+        for name, unit in (("mass", "kg"), ("diameter", "m"), ("length", "m")):
             object.__setattr__(self, name, check.finite(name, getattr(self, name), gt=0, unit=unit))
+        ranges = {"density": (*DENSITY_RANGE, "kg/m^3"), "yield_strength": (*YIELD_RANGE, "Pa")}
+        for name, (lo, hi, unit) in ranges.items():
+            object.__setattr__(self, name, check.physical(name, getattr(self, name), lo, hi, unit))
         object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5, le=CRH_MAX))
         tip = check.finite("tip_radius", self.tip_radius, ge=0, unit="m")
         object.__setattr__(self, "tip_radius", tip)
         check.physical("diameter", self.diameter, 0.0, DIAMETER_MAX, "m")
-        check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
-        check.physical("yield_strength", self.yield_strength, *YIELD_RANGE, "Pa")
         if tip >= self.radius:
             raise ValueError(
                 f"tip_radius must be >= 0 m and below the shank radius {self.radius:g} m, "
