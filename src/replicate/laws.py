@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as check
+from ._validate import V_MAX
 from .abrasion import surface_speed
 from .forcing import STRESS_MAX
 from .geometry import Projectile
 from .target import Target
-
-V_MAX = check.V_MAX
 
 #: Eq. (2) constants fitted by the paper (section 2), dimensionless.
 P_PAPER = 0.0162
