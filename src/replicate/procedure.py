@@ -177,13 +177,9 @@ class Result:
         }
 
     def to_dict(self, history: bool = False) -> dict:
-        """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
-
-        Keys: those of :meth:`summary`, ``scheme``, ``abrasion``, ``warnings``, ``inputs``
-        (projectile, target and forcing as dicts of their fields, and every other option of the
-        run) and ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2, m_kg) and
-        the contours ``nose`` and ``nose_initial`` (r_m, h_m).
-        """
+        """The run as JSON-serialisable plain values, units in the keys (SI): :meth:`summary`'s
+        keys, ``scheme``, ``abrasion``, ``warnings``, ``inputs`` (the model objects as dicts of
+        their fields), ``numerics``; with ``history=True`` also the histories and both contours."""
 
         def plain(value):
             if is_dataclass(value):
@@ -315,14 +311,11 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     :func:`replicate.forcing.intact_force`); V1 is :func:`replicate.closed_form.crater_exit_velocity`
     (0 where the projectile stops in the crater). Returns (c, V1); ``velocity`` in m/s.
     """
-    check.instance("projectile", projectile, Projectile)
-    check.instance("forcing", forcing, Forcing)
-    vs = float(velocities(velocity, "velocity"))
-    j = intact_integrals(projectile, friction)[:3]  # checks friction
+    j = intact_integrals(projectile, friction)[:3]  # simulate has checked the inputs
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
     # D times each coefficient, then a crater of unit depth: the same equation
     coefficients = (depth * forcing.A * j[0], depth * forcing.B * j[1], depth * forcing.C * j[2])
-    v1 = crater_exit_velocity(m, 1.0, *coefficients, vs)
+    v1 = crater_exit_velocity(m, 1.0, *coefficients, velocity)
     return intact_force(forcing, j, v1) / depth, v1
 
 
@@ -409,25 +402,10 @@ def _batch(
                 f"{method.name} is first order and took only {n} steps (fewer than "
                 + f"{FIRST_ORDER_MIN_STEPS}): its error may exceed 0.1 %; use a smaller dt",
             )
-        results.append(
-            Result(
-                velocity=vs,
-                depth=float(z[-1]),
-                mass_loss=float(1.0 - m[-1] / projectile.mass),
-                reason=REASONS[reason],
-                valid=valid,
-                tip_recession=nose.front - method.nose_initial.front,
-                t=t,
-                z=z,
-                v=v,
-                a=a,
-                m=m,
-                nose=nose,
-                steps=int(n),
-                warnings=warnings,
-                **fixed,
-            )
-        )
+        run = {"velocity": vs, "depth": float(z[-1]), "reason": REASONS[reason], "valid": valid}
+        run.update(mass_loss=float(1.0 - m[-1] / projectile.mass), steps=int(n), nose=nose)
+        run.update(tip_recession=nose.front - method.nose_initial.front, warnings=warnings)
+        results.append(Result(t=t, z=z, v=v, a=a, m=m, **run, **fixed))
     return results
 
 
