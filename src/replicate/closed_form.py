@@ -94,13 +94,7 @@ def _rigid_inputs(
     return m, d, n, length, forcing.A, forcing.C
 
 
-def forrestal_depth(
-    projectile: Projectile | None = None,
-    target: Target | None = None,
-    velocity=None,
-    forcing: Forcing | None = None,
-    **quantities,
-):
+def forrestal_depth(projectile=None, target=None, velocity=None, forcing=None, **quantities):
     """Forrestal's closed-form depth (refs. [5], [6]): a crater of depth 4a, then a tunnel, in m.
 
     P = m / (2 pi a^2 rho_t N*) ln(1 + N* rho_t V1^2 / (S f_c)) + 4a, V1 the velocity at the end

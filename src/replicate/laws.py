@@ -64,9 +64,7 @@ def mass_loss_eq1(velocity, c0: float):
     return _scalar(0.5 * c0 * v**2)
 
 
-def mass_loss_eq2(
-    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-):
+def mass_loss_eq2(velocity, projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER):
     """The paper's dimensionless mass-loss law, Eq. (2): dm/m0 = p (Moh rho_t Vs^2 / (2 Y_p))^q.
 
     ``velocity`` Vs in m/s; the projectile and target supply Y_p (Pa), rho_t (kg/m^3) and Moh;
@@ -78,9 +76,7 @@ def mass_loss_eq2(
     return _scalar(p * (hardness_group(projectile, target) * v**2) ** q)
 
 
-def mass_loss_exact(
-    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-):
+def mass_loss_exact(velocity, projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER):
     """Exact integral of Eq. (4) over the whole penetration: dm/m0 = 1 - exp(-p (Moh rho_t Vs^2/(2 Y_p))^q).
 
     Eq. (4) states dm/m = p (Moh rho_t/(2 Y_p))^q d(Vz^(2q)); integrating from Vs to 0 gives this
@@ -89,9 +85,7 @@ def mass_loss_exact(
     return _scalar(-np.expm1(-np.asarray(mass_loss_eq2(velocity, projectile, target, p=p, q=q))))
 
 
-def abrasion_coefficient(
-    projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-) -> float:
+def abrasion_coefficient(projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER) -> float:
     """The factor k = (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in
     m^3/kg (s/m)^(2q): times Vz^(2q-1) sigma_n (sin theta + mu cos theta) the abrasion velocity."""
     p, q = check_pq(p, q)
@@ -100,15 +94,7 @@ def abrasion_coefficient(
 
 
 def abrasion_velocity(
-    vz,
-    sigma_n,
-    theta,
-    projectile: Projectile,
-    target: Target,
-    *,
-    p: float = P_PAPER,
-    q: float = Q_PAPER,
-    friction: float = 0.0,
+    vz, sigma_n, theta, projectile, target, *, p=P_PAPER, q=Q_PAPER, friction=0.0
 ):
     """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.surface_speed`
     (Eqs. (7)/(13)) with the coefficient of :func:`abrasion_coefficient`.
@@ -118,19 +104,13 @@ def abrasion_velocity(
     ``friction`` mu, 0 <= mu <= 1.
     """
     mu = check.friction(friction)
-    vz, sigma_n, theta = (
-        check.array(n, x) for n, x in (("vz", vz), ("sigma_n", sigma_n), ("theta", theta))
-    )
-    for name, x, hi, unit in (
-        ("vz", vz, V_MAX, "m/s"),
-        ("sigma_n", sigma_n, STRESS_MAX, "Pa"),
-        ("theta", theta, 0.5 * np.pi, "rad"),
-    ):
-        ok = np.isfinite(x) & (x >= 0) & (x <= hi)
-        if not np.all(ok):
-            bad = x[~ok].ravel()[0]
+    limits = {"vz": (V_MAX, "m/s"), "sigma_n": (STRESS_MAX, "Pa"), "theta": (0.5 * np.pi, "rad")}
+    vz, sigma_n, theta = (check.array(n, x) for n, x in zip(limits, (vz, sigma_n, theta)))
+    for (name, (hi, unit)), x in zip(limits.items(), (vz, sigma_n, theta)):
+        bad = x[~(np.isfinite(x) & (x >= 0) & (x <= hi))].ravel()
+        if bad.size:
             raise ValueError(
-                f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad:g}"
+                f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad[0]:g}"
             )
     k = abrasion_coefficient(projectile, target, p=p, q=q)
     with np.errstate(divide="ignore"):  # Vz^(2q-1) is taken as 0 at Vz = 0, as in the kernels
