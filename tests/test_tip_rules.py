@@ -125,9 +125,9 @@ def test_paper_cases_are_valid_or_flagged(c, velocities, tip):
 def test_remesh_keeps_nodes_off_the_axis_and_moves_the_tip(c, v):
     mirror, remesh = run(c, v, "mirror"), run(c, v, "remesh")
     # the mirror rule grows a zero-radius needle of nodes on the axis; remesh keeps one tip node
-    assert mirror.nose.on_axis.sum() >= 5
-    assert remesh.nose.on_axis.sum() == 0
-    assert remesh.nose.needle_length == 0.0
+    assert np.count_nonzero(mirror.nose.r[1:] == 0.0) >= 5
+    assert np.count_nonzero(remesh.nose.r[1:] == 0.0) == 0
+    assert remesh.nose.front == remesh.nose.h[0]  # no needle in front of the material
     seg = np.hypot(np.diff(remesh.nose.r), np.diff(remesh.nose.h))
     assert seg[:-1].min() > 0.5 * seg[:-1].mean()  # evenly spread, up to the last remesh
     assert remesh.tip_recession > mirror.tip_recession

@@ -71,16 +71,6 @@ class Nose:
         """True if the contour is not :func:`folded` (h non-decreasing, 0 <= r <= junction radius)."""
         return not folded(self.r, self.h, float(self.r[-1]))
 
-    @property
-    def on_axis(self) -> np.ndarray:
-        """Per point: True where r = 0 behind the first point (the paper scheme's needle)."""
-        return np.r_[False, self.r[1:] == 0.0]
-
-    @property
-    def needle_length(self) -> float:
-        """Length in m of the zero-radius needle in front of :attr:`front` (0 if there is none)."""
-        return float(self.front - self.h[0])
-
     def sawtooth(self, last: int = 20, order: int = 1) -> int:
         """Sign changes of the radius differences of ``order`` over the ``last`` segments before
         the junction: 0 on a smooth nose, about ``last - order`` on an odd-even pattern."""

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _validate as check
+from .procedure import Result
+
 
 def plot_nose(result, ax=None):
     """Draw the initial and final nose contours of ``result``, mirrored about the axis, in mm.
@@ -11,10 +14,7 @@ def plot_nose(result, ax=None):
     On ``ax`` (default: a new figure's), which it returns: h from the original tip on x, r on y,
     equal scales, with a legend.
     """
-    from .procedure import Result
-
-    if not isinstance(result, Result):
-        raise TypeError(f"result must be a replicate.Result, got {type(result).__name__}")
+    check.instance("result", result, Result)
     if ax is None:
         import matplotlib.pyplot as plt
 
