@@ -23,16 +23,6 @@ def velocity_power(v, q):
 
 
 @njit(cache=True)
-def surface_speed(kv, sigma_n, sin_theta, cos_theta, mu):
-    """Eqs. (7)/(13): the abrasion velocity v_a = kv sigma_n (sin theta + mu cos theta), in m/s.
-
-    ``kv`` = k Vz^(2q-1) in m/s per Pa (times dt: the displacement in a step), ``sigma_n`` in Pa.
-    Homogeneous in (sin theta, cos theta): with (1, cot theta) it is the axial recession rate.
-    """
-    return kv * sigma_n * (sin_theta + mu * cos_theta)
-
-
-@njit(cache=True)
 def sliding_ratio(v, A, B, C, intact):
     """c(Vz) of the sliding law: Eq. (7)'s rate of mass loss on the intact nose over the sliding law's.
 
@@ -48,9 +38,11 @@ def sliding_ratio(v, A, B, C, intact):
 def wear_speed(kv, sigma_n, sin_theta, cos_theta, mu, law, ratio):
     """The recession speed of the nose surface under wear law ``law``, in m/s.
 
-    ``PAPER``: Eq. (7), :func:`surface_speed`. ``SLIDING``: kv ``ratio`` sigma_n cos theta, with
-    ``ratio`` = :func:`sliding_ratio`. Arguments and homogeneity as :func:`surface_speed`'s.
+    ``PAPER``: Eqs. (7)/(13), the abrasion velocity v_a = kv sigma_n (sin theta + mu cos theta).
+    ``SLIDING``: kv ``ratio`` sigma_n cos theta, ``ratio`` = :func:`sliding_ratio`. ``kv`` =
+    k Vz^(2q-1) in m/s per Pa (times dt: the displacement in a step), ``sigma_n`` in Pa.
+    Homogeneous in (sin theta, cos theta): with (1, cot theta) it is the axial recession rate.
     """
     if law == SLIDING:
         return kv * ratio * sigma_n * cos_theta
-    return surface_speed(kv, sigma_n, sin_theta, cos_theta, mu)
+    return kv * sigma_n * (sin_theta + mu * cos_theta)

@@ -6,7 +6,7 @@ import numpy as np
 
 from . import _validate as check
 from ._validate import V_MAX
-from .abrasion import surface_speed
+from .abrasion import PAPER, wear_speed
 from .forcing import STRESS_MAX
 from .geometry import Projectile
 from .target import Target
@@ -96,7 +96,7 @@ def abrasion_coefficient(projectile: Projectile, target: Target, *, p=P_PAPER, q
 def abrasion_velocity(
     vz, sigma_n, theta, projectile, target, *, p=P_PAPER, q=Q_PAPER, friction=0.0
 ):
-    """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.surface_speed`
+    """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.wear_speed`
     (Eqs. (7)/(13)) with the coefficient of :func:`abrasion_coefficient`.
 
     ``vz`` Vz in m/s (>= 0), ``sigma_n`` in Pa (0 to :data:`replicate.forcing.STRESS_MAX`),
@@ -117,8 +117,8 @@ def abrasion_velocity(
         kv = k * np.where(vz > 0, vz ** (2 * q - 1), 0.0)
     args = np.broadcast_arrays(kv, sigma_n, np.sin(theta), np.cos(theta))
     if args[0].ndim == 0:
-        return float(surface_speed(*(float(x) for x in args), mu))
-    return surface_speed(*(np.ascontiguousarray(x) for x in args), mu)
+        return float(wear_speed(*(float(x) for x in args), mu, PAPER, 1.0))
+    return wear_speed(*(np.ascontiguousarray(x) for x in args), mu, PAPER, 1.0)
 
 
 def _scalar(x):
