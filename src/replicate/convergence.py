@@ -62,12 +62,8 @@ def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7)
         raise ValueError(f"values must be three or more finite numbers, got {values!r}")
     floor = rtol * max(abs(f[-1]), 1e-300)
     if abs(f[-1] - f[-2]) <= floor:
-        order = math.nan
-        for k in range(f.size - 1, 1, -1):
-            f1, f2, f3 = f[k - 2 : k + 1]
-            if abs(f3 - f2) > floor:
-                order = observed_order(f1, f2, f3, ratio)
-                break
+        moved = [k for k in range(f.size - 1, 1, -1) if abs(f[k] - f[k - 1]) > floor]
+        order = observed_order(*f[moved[0] - 2 : moved[0] + 1], ratio) if moved else math.nan
         return Extrapolation(float(f[-1]), order, "converged")
     p = observed_order(*f[-3:], ratio)
     if math.isnan(p):
@@ -155,19 +151,10 @@ def summarize(runs: pd.DataFrame, ratio: float = 2.0, rtol: float = 1e-3) -> pd.
             values = group[quantity].to_numpy()
             valid = group["valid"].to_numpy() if "valid" in group else np.ones(len(values), bool)
             ex = extrapolate(values, ratio)
-            rows.append(
-                dict(
-                    zip(keys, key),
-                    quantity=quantity,
-                    levels=len(values),
-                    default_value=float(values[0]),
-                    finest_value=float(values[-1]),
-                    reference_value=ex.value,
-                    observed_order=ex.order,
-                    status=ex.status,
-                    default_rel_error=abs(values[0] - ex.value) / abs(ex.value),
-                    all_valid=bool(np.all(valid)),
-                    converged=converged(values, valid, rtol),
-                )
-            )
+            row = dict(zip(keys, key), quantity=quantity, levels=len(values))
+            row |= {"default_value": float(values[0]), "finest_value": float(values[-1])}
+            row |= {"reference_value": ex.value, "observed_order": ex.order, "status": ex.status}
+            row |= {"default_rel_error": abs(values[0] - ex.value) / abs(ex.value)}
+            row |= {"all_valid": bool(np.all(valid)), "converged": converged(values, valid, rtol)}
+            rows.append(row)
     return pd.DataFrame(rows)
