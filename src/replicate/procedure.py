@@ -183,10 +183,7 @@ class Result:
 
         def plain(value):
             if is_dataclass(value):
-                fields = asdict(value)
-                if isinstance(value, (Projectile, Target)):
-                    fields["density_kg_m3"] = fields.pop("density")
-                return {_UNITS.get(k, k): plain(v) for k, v in fields.items()}
+                return {_UNITS.get(k, k): plain(v) for k, v in asdict(value).items()}
             return value.item() if isinstance(value, np.generic) else value
 
         out = self.summary() | {"scheme": self.scheme, "abrasion": self.abrasion}
@@ -205,7 +202,7 @@ class Result:
 _UNITS = {"mass": "mass_kg", "diameter": "diameter_m", "length": "length_m",
           "tip_radius": "tip_radius_m", "yield_strength": "yield_strength_Pa",
           "strength": "strength_Pa", "A": "A_Pa", "B": "B_Pa_s_m", "C": "C_kg_m3", "dt": "dt_s",
-          "t_max": "t_max_s"}  # fmt: skip
+          "t_max": "t_max_s", "density": "density_kg_m3"}  # fmt: skip
 
 
 def simulate(
