@@ -219,11 +219,7 @@ def _rates(body, model, v, z, f, pm, pp, load):
 
 @njit(cache=True)
 def run(body, model, control, v0):
-    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
-
-    ``body`` is a :class:`Grid`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s.
-    """
+    """One penetration at ``v0`` m/s of the :class:`Grid` ``body``: (history, steps, reason, f)."""
     k, q, dr = model.k, model.q, body.dr
     n = body.f0.size
     f, f_half = body.f0.copy(), body.f0.copy()

@@ -162,12 +162,8 @@ class Nodes(NamedTuple):
 
 @njit(cache=True)
 def run(body, model, control, v0):
-    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, r, h).
-
-    ``body`` is a :class:`Nodes`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s; options as in the module
-    docstring, the crater by :func:`replicate.stepping.crater_factor`.
-    """
+    """One penetration at ``v0`` m/s of the :class:`Nodes` ``body``: (history, steps, reason, r, h),
+    options as in the module docstring, the crater by :func:`replicate.stepping.crater_factor`."""
     r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, body.tip
     junction, cap = body.junction, model.sin_cap
     n = r0.size
