@@ -55,16 +55,14 @@ def case(number: int, data_dir: str | Path | None = None) -> Case:
     if rows.empty:
         raise ValueError(f"case must be one of {allowed}, got {number!r}")
     row = rows.iloc[0]
+    text = {key: str(row[key]) for key in ("label", "aggregate", "shots_set", "source")}
     return Case(
         number=int(row["case"]),
-        label=str(row["label"]),
-        aggregate=str(row["aggregate"]),
         projectile=shot_projectile(row),  # cases.csv names its columns like shots.csv
         target=shot_target(row, mohs=float(row["mohs"])),
         forcing=Forcing(*(float(row[f"forcing_{k}"]) for k in ("A_Pa", "B_Pa_s_m", "C_kg_m3"))),
         c0=float(row["c0_s2_m2"]),
-        shots_set=str(row["shots_set"]),
-        source=str(row["source"]),
+        **text,
     )
 
 
