@@ -220,8 +220,7 @@ def _rates(body, model, v, z, f, pm, pp, load):
 @njit(cache=True)
 def run(body, model, control, v0):
     """One penetration at ``v0`` m/s of the :class:`Grid` ``body``: (history, steps, reason, f)."""
-    k, q, dr = model.k, model.q, body.dr
-    n = body.f0.size
+    k, q, dr, n = model.k, model.q, body.dr, body.f0.size
     f, f_half = body.f0.copy(), body.f0.copy()
     pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     z, v, t, steps, reason = 0.0, v0, 0.0, 0, RUNNING

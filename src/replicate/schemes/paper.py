@@ -166,8 +166,7 @@ def run(body, model, control, v0):
     options as in the module docstring, the crater by :func:`replicate.stepping.crater_factor`."""
     r0, h0, rho, mu, law, tip = body.r0, body.h0, body.rho, model.mu, model.law, body.tip
     junction, cap = body.junction, model.sin_cap
-    n = r0.size
-    radius = r0[n - 1]
+    n, radius = r0.size, r0[-1]
     shank_area = np.pi * radius * radius
     r, h = r0.copy(), h0.copy()
     cos_phi, sin_phi, sigma = np.empty(n), np.empty(n), np.zeros(n)
