@@ -32,9 +32,8 @@ class Target:
     mohs: float | None = None
 
     def __post_init__(self):
-        density = check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
-        strength = check.physical("strength", self.strength, *STRENGTH_RANGE, "Pa")
-        object.__setattr__(self, "density", density)
-        object.__setattr__(self, "strength", strength)
+        ranges = {"density": (*DENSITY_RANGE, "kg/m^3"), "strength": (*STRENGTH_RANGE, "Pa")}
+        for name, (lo, hi, unit) in ranges.items():
+            object.__setattr__(self, name, check.physical(name, getattr(self, name), lo, hi, unit))
         if self.mohs is not None:
             object.__setattr__(self, "mohs", check.finite("mohs", self.mohs, ge=1, le=10))
