@@ -89,7 +89,7 @@ def test_both_schemes_start_from_the_rounded_nose():
     contour = lg.Contour(p, 512)
     assert contour.h[-1] == pytest.approx(p.nose_length)
     assert np.allclose(contour.r, p.nose_radius(contour.h), atol=1e-12)
-    assert rp.Nose(contour.r, contour.h).volume == pytest.approx(p.nose_volume, rel=1e-4)
+    assert lg.frustum_volume(contour.r, contour.h) == pytest.approx(p.nose_volume, rel=1e-4)
     target = rp.Target(density=2300.0, strength=63e6, mohs=7.0)
     res = rp.simulate(p, target, 800.0, numerics=rp.Numerics(nodes=64))
     assert res.valid and res.nose_initial.h[0] == pytest.approx(0.0, abs=1e-15)

@@ -64,7 +64,7 @@ class Contour:
         self.h = np.linspace(0.0, projectile.nose_length, nodes + 1)
         self.r = projectile.nose_radius(self.h)
         self.r[-1] = projectile.radius
-        self.shank_mass = projectile.mass - projectile.density * Nose(self.r, self.h).volume
+        self.shank_mass = projectile.mass - projectile.density * frustum_volume(self.r, self.h)
 
 
 @njit(cache=True)
@@ -128,6 +128,12 @@ def remesh(r, h, arc, target):
     new_r, new_h = np.interp(target, arc, r), np.interp(target, arc, h)
     for j in range(1, n - 1):
         r[j], h[j] = new_r[j], new_h[j]
+
+
+def frustum_volume(r, h) -> float:
+    """Eq. (18) (fixed) without rho_p: the sum of frustum volumes between nodes, in m^3."""
+    r, h = np.asarray(r, float), np.asarray(h, float)
+    return volume_and_force(np.zeros(r.size), r, h, 0.0)[0]
 
 
 @njit(cache=True)
