@@ -22,7 +22,7 @@ from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes import Scheme
 from .schemes.godunov import load_slope_bound
-from .stepping import MESSAGES, Control, Model
+from .stepping import MESSAGES, STOPPED, Control, Model
 from .target import Target
 
 SCHEMES = tuple(SCHEME_CLASSES)
@@ -287,9 +287,7 @@ def simulate(
     return _batch(True, **locals())[0]
 
 
-def sweep(
-    projectile: Projectile | Case, target=None, velocities_m_s=None, **kwargs
-) -> pd.DataFrame:
+def sweep(projectile, target=None, velocities_m_s=None, **kwargs) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
     Parameters as :func:`simulate`'s, ``velocities_m_s`` at most :data:`MAX_RUNS` velocities in
@@ -386,13 +384,8 @@ def _batch(
         control = Control(dt, numerics.t_max, numerics.max_steps, record, tolerance)
         hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
-        valid = bool(
-            REASONS[reason] == "stopped"
-            and nose.valid
-            and np.isfinite(z[-1])
-            and np.all(np.diff(v) <= 0.0)
-            and np.all(np.diff(m) <= tolerance)
-        )
+        monotone = np.all(np.diff(v) <= 0.0) and np.all(np.diff(m) <= tolerance)  # neither rises
+        valid = bool(reason == STOPPED and nose.valid and np.isfinite(z[-1]) and monotone)
         warnings = method.warnings(nose)
         if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
             warnings += (

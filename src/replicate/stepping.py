@@ -21,10 +21,7 @@ MESSAGES = {
     FOLDED: ("folded contour", "h decreases along the contour, or a radius leaves [0, r_J]"),
     THRUST: ("thrust", "the resisting force is not positive while the projectile moves"),
     MASS_GAIN: ("mass gain", "the mass grew by more than rounding in a step"),
-    COLLAPSED_MOVING: (
-        "collapsed while moving",
-        "every node but the junction is within 1 % of a of the axis while the projectile moves",
-    ),
+    COLLAPSED_MOVING: ("collapsed while moving", "all radii but the junction's below 1 % of a"),
 }
 
 
