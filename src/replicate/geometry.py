@@ -162,9 +162,7 @@ class Projectile:
         sqrt(s^2 - (l - h)^2) - (s - a), behind the cap sqrt(b^2 - (h - b)^2) of a rounded tip."""
         h = np.asarray(h, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
-        if self.tip_radius == 0.0:
-            return np.sqrt(np.maximum(s**2 - (l - h) ** 2, 0.0)) - (s - a)
-        b, offset = self.tip_radius, self.tip_offset
+        b, offset = self.tip_radius, self.tip_offset  # 0, 0 for a sharp tip: the ogive alone
         ogive = np.sqrt(np.maximum(s**2 - (l - h - offset) ** 2, 0.0)) - (s - a)
         cap = np.sqrt(np.maximum(h * (2.0 * b - h), 0.0))  # b^2 - (h - b)^2, exact at the tip
         return np.where(h < self.cap[2] - offset, cap, ogive)

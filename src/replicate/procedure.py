@@ -42,9 +42,7 @@ DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()
 #: Bounded work: the most cells on the nose, the most node-steps one run may be expected to take
 #: (estimated up front from dt, the CFL condition and the rigid penetration time; 10-30 s on one
 #: core) and the most striking velocities in one :func:`sweep`.
-MAX_NODES = 4096
-MAX_WORK = 2e9
-MAX_RUNS = 10_000
+MAX_NODES, MAX_WORK, MAX_RUNS = 4096, 2e9, 10_000
 #: A valid run of a first-order integrator (the paper scheme, "euler") with fewer steps than
 #: this carries a warning: its depth error, about 1-2/steps, may exceed the book's 0.1 %.
 FIRST_ORDER_MIN_STEPS = 2000
