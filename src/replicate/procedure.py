@@ -160,19 +160,11 @@ class Result:
 
     def summary(self) -> dict:
         """The final values, units in the keys (SI): one row of :func:`sweep`."""
-        return {
-            "striking_velocity_m_s": self.velocity,
-            "depth_m": self.depth,
-            "tip_depth_m": self.tip_depth,
-            "tip_recession_m": self.tip_recession,
-            "mass_loss": self.mass_loss,
-            "final_mass_kg": float(self.m[-1]),
-            "nose_length_m": self.nose.length,
-            "duration_s": self.duration,
-            "steps": self.steps,
-            "reason": self.reason,
-            "valid": self.valid,
-        }
+        out = {"striking_velocity_m_s": self.velocity, "depth_m": self.depth}
+        out |= {"tip_depth_m": self.tip_depth, "tip_recession_m": self.tip_recession}
+        out |= {"mass_loss": self.mass_loss, "final_mass_kg": float(self.m[-1])}
+        out |= {"nose_length_m": self.nose.length, "duration_s": self.duration}
+        return out | {"steps": self.steps, "reason": self.reason, "valid": self.valid}
 
     def to_dict(self, history: bool = False) -> dict:
         """The run as JSON-serialisable plain values, units in the keys (SI): :meth:`summary`'s
