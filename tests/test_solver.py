@@ -7,6 +7,7 @@ import pytest
 from scipy import integrate
 
 import replicate as rp
+from replicate.abrasion import PAPER
 from replicate.cases import case
 from replicate.procedure import DEFAULT_DT
 from replicate.schemes import godunov as hj
@@ -93,7 +94,7 @@ def test_godunov_load_is_the_extreme_over_the_slope_interval():
         lo, hi = min(pm, pp), max(pm, pp)
         inside = (s >= lo) & (s <= hi)
         expected = g[inside].max() if pm <= pp else g[inside].min()
-        got = hj.godunov_load(pm, pp, v, A, B, C, mu, s_max[-1], s_min[-1])
+        got = hj.godunov_flux(pm, pp, v, A, B, C, mu, PAPER, 1.0, s_max[-1], s_min[-1])
         assert got == pytest.approx(expected, rel=1e-6)
 
 

@@ -33,12 +33,12 @@ import numpy as np
 import pandas as pd
 
 from replicate import _validate as check
-from replicate.abrasion import sliding_ratio, velocity_power
+from replicate.abrasion import PAPER, sliding_ratio, velocity_power
 from replicate.forcing import Forcing, intact_integrals
 from replicate.geometry import Projectile
 from replicate.laws import Q_PAPER, abrasion_coefficient
 from replicate.procedure import LAWS, Result
-from replicate.schemes.godunov import RadialGrid, eno2_slopes, godunov_load, surface_load, wear_load
+from replicate.schemes.godunov import RadialGrid, eno2_slopes, godunov_flux, surface_load, wear_load
 from replicate.schemes.paper import node_angles
 from replicate.target import Target
 
@@ -234,9 +234,8 @@ def scheme_nose_factor(result: Result) -> float:
     grid = RadialGrid(projectile, nose.r.size - 1)
     pm, pp = np.empty(nose.r.size), np.empty(nose.r.size)
     eno2_slopes(nose.h, grid.dr, pm, pp)
-    sin2 = np.array(
-        [godunov_load(m, q, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, np.inf) for m, q in zip(pm, pp)]
-    )
+    load = (1.0, 0.0, 0.0, 1.0, 0.0, PAPER, 1.0, 0.0, np.inf)  # V, A, B, C, mu, law, c, extrema
+    sin2 = np.array([godunov_flux(m, q, *load) for m, q in zip(pm, pp)])
     return float(np.sum(grid.weights * sin2) / (np.pi * a**2))
 
 

@@ -118,12 +118,6 @@ def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min, cap2=1.0):
     return min(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio, cap2))
 
 
-@njit(cache=True)
-def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
-    """:func:`godunov_flux` under Eq. (7) (the paper's law), in Pa."""
-    return godunov_flux(pm, pp, v, A, B, C, mu, PAPER, 1.0, s_max, s_min)
-
-
 def load_extrema(v_max, forcing, friction, samples=129, resolution=4096, law=PAPER, cap2=1.0):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
