@@ -173,9 +173,7 @@ class Projectile:
         r = np.asarray(r, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
         ogive = l - np.sqrt(np.maximum(s**2 - (r + s - a) ** 2, 0.0))
-        if self.tip_radius == 0.0:
-            return ogive
-        b = self.tip_radius
+        b = self.tip_radius  # 0 for a sharp tip: no r < 0 lies on the cap, the offset is 0
         cap = b - np.sqrt(np.maximum(b**2 - r**2, 0.0))
         return np.where(r < self.cap[1], cap, ogive - self.tip_offset)
 
