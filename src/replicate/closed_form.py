@@ -1,9 +1,5 @@
-"""Closed-form depths of penetration for a rigid projectile, for comparison with the procedure.
-
-:func:`rigid_depth` (tunnel only), :func:`forrestal_depth` (Forrestal's crater, then the tunnel)
-and :func:`li_chen_depth` (Li and Chen's dimensionless formula); :func:`crater_exit_velocity` is
-the one definition of the velocity V1 at the end of Forrestal's crater.
-"""
+"""Closed-form depths of penetration for a rigid projectile (the tunnel alone, Forrestal's crater
+and tunnel, Li and Chen's formula), for comparison with the procedure."""
 
 from __future__ import annotations
 
@@ -54,7 +50,7 @@ def _rigid(projectile, forcing, velocity):
 
 
 def crater_exit_velocity(mass, crater_depth, f0, f1, f2, velocity):
-    """Velocity V1 in m/s at the end of Forrestal's crater (refs. [5], [6]).
+    """Velocity V1 in m/s at the end of Forrestal's crater (refs. [5], [6]); its one definition.
 
     Over the crater of depth D (m) the force F = c z meets the tunnel force
     F0(V1) = f0 + f1 V1 + f2 V1^2 (N, N s/m, N s^2/m^2) and takes the kinetic energy
