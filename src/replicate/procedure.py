@@ -361,7 +361,29 @@ def _batch(
     method = scheme(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
     inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
     inputs.update(friction=mu, law=law, crater=crater, load=load, **method.settings)
-    steps = [_time_step(method, model, projectile, forcing, numerics, float(vs)) for vs in v0]
+    steps = []  # the largest step in s of each run, all before the first run starts
+    for vs in v0.tolist():
+        duration = rigid_duration(projectile, forcing, vs)
+        limit = method.dt_fraction * duration
+        if numerics.dt is not None and numerics.dt > limit:
+            raise ValueError(
+                f"dt {numerics.dt:g} s is too large for scheme={method.name!r} at {vs:g} m/s: it "
+                f"must be at most {method.dt_fraction:g} of the rigid penetration time, "
+                f"{limit:.3g} s (or pass dt=None for the scheme's default)"
+            )
+        steps.append(min(method.default_dt, limit) if numerics.dt is None else numerics.dt)
+        step = steps[-1]  # the step the CFL condition allows, for the work estimate
+        if "cfl" in method.settings and model.k > 0.0:
+            speed = model.k * velocity_power(vs, model.q)
+            speed *= load_slope_bound(vs, model.A, model.B, model.C, model.mu)
+            step = min(step, method.settings["cfl"] * projectile.radius / numerics.nodes / speed)
+        count = min(min(numerics.t_max, duration) / step, numerics.max_steps)
+        if count * (numerics.nodes + 1) > MAX_WORK:
+            raise ValueError(
+                f"the run at {vs:g} m/s would take about {count:.3g} steps of {numerics.nodes + 1} "
+                f"nodes ({count * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
+                "raise dt or cfl, or lower nodes, t_max or max_steps"
+            )
     first_order = method.name == "paper" or method.settings.get("integrator") == "euler"
     fixed = {"nose_initial": method.nose_initial, "scheme": method.name, "abrasion": abrasion}
     fixed.update(numerics=numerics, inputs=inputs)
@@ -387,30 +409,3 @@ def _batch(
         run.update(tip_recession=nose.front - method.nose_initial.front, warnings=warnings)
         results.append(Result(t=t, z=z, v=v, a=a, m=m, **run, **fixed))
     return results
-
-
-def _time_step(method, model, projectile, forcing, numerics, vs) -> float:
-    """The largest step in s at ``vs`` m/s: ``numerics.dt`` (at most ``method.dt_fraction`` of the
-    rigid penetration time) or the default capped there; refuses more work than :data:`MAX_WORK`."""
-    duration = rigid_duration(projectile, forcing, vs)
-    limit = method.dt_fraction * duration
-    if numerics.dt is not None and numerics.dt > limit:
-        raise ValueError(
-            f"dt {numerics.dt:g} s is too large for scheme={method.name!r} at {vs:g} m/s: it must "
-            f"be at most {method.dt_fraction:g} of the rigid penetration time, {limit:.3g} s "
-            "(or pass dt=None for the scheme's default)"
-        )
-    dt = min(method.default_dt, limit) if numerics.dt is None else numerics.dt
-    step = dt
-    if "cfl" in method.settings and model.k > 0.0:
-        speed = model.k * velocity_power(vs, model.q)
-        speed *= load_slope_bound(vs, model.A, model.B, model.C, model.mu)
-        step = min(dt, method.settings["cfl"] * projectile.radius / numerics.nodes / speed)
-    steps = min(min(numerics.t_max, duration) / step, numerics.max_steps)
-    if steps * (numerics.nodes + 1) > MAX_WORK:
-        raise ValueError(
-            f"the run at {vs:g} m/s would take about {steps:.3g} steps of {numerics.nodes + 1} "
-            f"nodes ({steps * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
-            "raise dt or cfl, or lower nodes, t_max or max_steps"
-        )
-    return dt
