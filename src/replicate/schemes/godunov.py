@@ -153,7 +153,7 @@ def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
 
 class Grid(NamedTuple):
     """The kernel's body: :class:`RadialGrid`'s f0 (m), weights (m^2), dr (m); m0 (kg), rho_p
-    (kg/m^3), L (m); the :func:`load_extrema` table; ``cfl``; ``midpoint`` (else Euler)."""
+    (kg/m^3), L (m); the :func:`load_extrema` table, rows V, s_max, s_min; ``cfl``; ``midpoint``."""
 
     f0: np.ndarray
     weights: np.ndarray
@@ -161,9 +161,7 @@ class Grid(NamedTuple):
     m0: float
     rho: float
     length: float
-    tab_v: np.ndarray
-    tab_max: np.ndarray
-    tab_min: np.ndarray
+    table: np.ndarray
     cfl: float
     midpoint: bool
 
@@ -192,8 +190,8 @@ def _rates(body, model, v, z, f, pm, pp, load):
     cap2 = model.sin_cap * model.sin_cap
     eno2_slopes(f, body.dr, pm, pp)
     tabulated = mu > 0.0 or model.law != PAPER
-    s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
-    s_min = np.interp(v, body.tab_v, body.tab_min) if tabulated else np.inf
+    s_max = np.interp(v, body.table[0], body.table[1]) if tabulated else 0.0
+    s_min = np.interp(v, body.table[0], body.table[2]) if tabulated else np.inf
     force, volume = 0.0, 0.0
     ratio = 1.0 if model.law == PAPER else sliding_ratio(v, A, B, C, model.intact)
     for j in range(f.size):
@@ -271,7 +269,7 @@ class Scheme(Base):
         grid, p = RadialGrid(projectile, nodes), projectile
         table = load_extrema(v_max, forcing, model.mu, law=model.law, cap2=model.sin_cap**2)
         midpoint = self.settings["integrator"] == "midpoint"
-        body = (grid.f0, grid.weights, grid.dr, p.mass, p.density, p.length, *table)
+        body = (grid.f0, grid.weights, grid.dr, p.mass, p.density, p.length, np.array(table))
         self.r, self.body = grid.r, Grid(*body, self.settings["cfl"], midpoint)
         self.nose_initial = Nose(grid.r.copy(), grid.f0.copy())
 
