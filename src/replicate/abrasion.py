@@ -36,13 +36,9 @@ def sliding_ratio(v, A, B, C, intact):
 
 @njit(cache=True)
 def wear_speed(kv, sigma_n, sin_theta, cos_theta, mu, law, ratio):
-    """The recession speed of the nose surface under wear law ``law``, in m/s.
-
-    ``PAPER``: Eqs. (7)/(13), the abrasion velocity v_a = kv sigma_n (sin theta + mu cos theta).
-    ``SLIDING``: kv ``ratio`` sigma_n cos theta, ``ratio`` = :func:`sliding_ratio`. ``kv`` =
-    k Vz^(2q-1) in m/s per Pa (times dt: the displacement in a step), ``sigma_n`` in Pa.
-    Homogeneous in (sin theta, cos theta): with (1, cot theta) it is the axial recession rate.
-    """
+    """The recession speed in m/s of the nose surface under wear law ``law`` (the module docstring;
+    ``ratio`` = :func:`sliding_ratio`): ``kv`` = k Vz^(2q-1) in m/s per Pa (times dt: the step's
+    displacement), ``sigma_n`` in Pa. With (sin, cos) = (1, cot theta) the axial recession rate."""
     if law == SLIDING:
         return kv * ratio * sigma_n * cos_theta
     return kv * sigma_n * (sin_theta + mu * cos_theta)
