@@ -49,17 +49,10 @@ def observed_order(coarse: float, medium: float, fine: float, ratio: float = 2.0
     return math.log(d1 / d2) / math.log(r)
 
 
-def richardson(medium: float, fine: float, ratio: float, order: float) -> float:
-    """Richardson extrapolation f* = f_fine + (f_fine - f_medium) / (r^p - 1), ratio r > 1 and
-    order p > 0: exact when the error is C h^p."""
-    r = check.finite("ratio", ratio, gt=1)
-    p = check.finite("order", order, gt=0)
-    return float(fine) + (float(fine) - float(medium)) / (r**p - 1.0)
-
-
 def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7) -> Extrapolation:
     """Reference value and observed order of three or more ``values`` refined by ``ratio``,
-    coarsest first (:class:`Extrapolation`; :func:`observed_order`, :func:`richardson`).
+    coarsest first (:class:`Extrapolation`, :func:`observed_order`): Richardson's
+    f* = f_fine + (f_fine - f_medium) / (r^p - 1), exact when the error is C h^p.
 
     ``rtol`` is the noise floor, the relative change below which the sequence counts as
     converged: a converged run still changes by about 1e-7 between levels, with no trend.
@@ -69,17 +62,14 @@ def extrapolate(values: Sequence[float], ratio: float = 2.0, rtol: float = 1e-7)
         raise ValueError(f"values must be three or more finite numbers, got {values!r}")
     floor = rtol * max(abs(f[-1]), 1e-300)
     if abs(f[-1] - f[-2]) <= floor:
-        order = math.nan
-        for k in range(f.size - 1, 1, -1):
-            f1, f2, f3 = f[k - 2 : k + 1]
-            if abs(f3 - f2) > floor:
-                order = observed_order(f1, f2, f3, ratio)
-                break
+        moved = [k for k in range(f.size - 1, 1, -1) if abs(f[k] - f[k - 1]) > floor]
+        order = observed_order(*f[moved[0] - 2 : moved[0] + 1], ratio) if moved else math.nan
         return Extrapolation(float(f[-1]), order, "converged")
     p = observed_order(*f[-3:], ratio)
     if math.isnan(p):
         return Extrapolation(float(f[-1]), math.nan, "erratic")
-    return Extrapolation(richardson(f[-2], f[-1], ratio, p), p, "asymptotic")
+    value = float(f[-1]) + (float(f[-1]) - float(f[-2])) / (float(ratio) ** p - 1.0)
+    return Extrapolation(value, p, "asymptotic")
 
 
 def refined_numerics(parameter, level, *, scheme="godunov", ratio=2.0, base=None, options=None):
@@ -161,19 +151,10 @@ def summarize(runs: pd.DataFrame, ratio: float = 2.0, rtol: float = 1e-3) -> pd.
             values = group[quantity].to_numpy()
             valid = group["valid"].to_numpy() if "valid" in group else np.ones(len(values), bool)
             ex = extrapolate(values, ratio)
-            rows.append(
-                dict(
-                    zip(keys, key),
-                    quantity=quantity,
-                    levels=len(values),
-                    default_value=float(values[0]),
-                    finest_value=float(values[-1]),
-                    reference_value=ex.value,
-                    observed_order=ex.order,
-                    status=ex.status,
-                    default_rel_error=abs(values[0] - ex.value) / abs(ex.value),
-                    all_valid=bool(np.all(valid)),
-                    converged=converged(values, valid, rtol),
-                )
-            )
+            row = dict(zip(keys, key), quantity=quantity, levels=len(values))
+            row |= {"default_value": float(values[0]), "finest_value": float(values[-1])}
+            row |= {"reference_value": ex.value, "observed_order": ex.order, "status": ex.status}
+            row |= {"default_rel_error": abs(values[0] - ex.value) / abs(ex.value)}
+            row |= {"all_valid": bool(np.all(valid)), "converged": converged(values, valid, rtol)}
+            rows.append(row)
     return pd.DataFrame(rows)

@@ -51,20 +51,15 @@ class Projectile:
     tip_radius: float = 0.0
 
     def __post_init__(self):
-        for name, unit in (
-            ("mass", "kg"),
-            ("diameter", "m"),
-            ("length", "m"),
-            ("density", "kg/m^3"),
-            ("yield_strength", "Pa"),
-        ):
+        for name, unit in (("mass", "kg"), ("diameter", "m"), ("length", "m")):
             object.__setattr__(self, name, check.finite(name, getattr(self, name), gt=0, unit=unit))
+        ranges = {"density": (*DENSITY_RANGE, "kg/m^3"), "yield_strength": (*YIELD_RANGE, "Pa")}
+        for name, (lo, hi, unit) in ranges.items():
+            object.__setattr__(self, name, check.physical(name, getattr(self, name), lo, hi, unit))
         object.__setattr__(self, "crh", check.finite("crh", self.crh, ge=0.5, le=CRH_MAX))
         tip = check.finite("tip_radius", self.tip_radius, ge=0, unit="m")
         object.__setattr__(self, "tip_radius", tip)
         check.physical("diameter", self.diameter, 0.0, DIAMETER_MAX, "m")
-        check.physical("density", self.density, *DENSITY_RANGE, "kg/m^3")
-        check.physical("yield_strength", self.yield_strength, *YIELD_RANGE, "Pa")
         if tip >= self.radius:
             raise ValueError(
                 f"tip_radius must be >= 0 m and below the shank radius {self.radius:g} m, "
@@ -167,9 +162,7 @@ class Projectile:
         sqrt(s^2 - (l - h)^2) - (s - a), behind the cap sqrt(b^2 - (h - b)^2) of a rounded tip."""
         h = np.asarray(h, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
-        if self.tip_radius == 0.0:
-            return np.sqrt(np.maximum(s**2 - (l - h) ** 2, 0.0)) - (s - a)
-        b, offset = self.tip_radius, self.tip_offset
+        b, offset = self.tip_radius, self.tip_offset  # 0, 0 for a sharp tip: the ogive alone
         ogive = np.sqrt(np.maximum(s**2 - (l - h - offset) ** 2, 0.0)) - (s - a)
         cap = np.sqrt(np.maximum(h * (2.0 * b - h), 0.0))  # b^2 - (h - b)^2, exact at the tip
         return np.where(h < self.cap[2] - offset, cap, ogive)
@@ -180,9 +173,7 @@ class Projectile:
         r = np.asarray(r, dtype=float)
         s, a, l = self.ogive_radius, self.radius, self.sharp_nose_length
         ogive = l - np.sqrt(np.maximum(s**2 - (r + s - a) ** 2, 0.0))
-        if self.tip_radius == 0.0:
-            return ogive
-        b = self.tip_radius
+        b = self.tip_radius  # 0 for a sharp tip: no r < 0 lies on the cap, the offset is 0
         cap = b - np.sqrt(np.maximum(b**2 - r**2, 0.0))
         return np.where(r < self.cap[1], cap, ogive - self.tip_offset)
 

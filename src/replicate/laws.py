@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as check
-from .abrasion import surface_speed
+from ._validate import V_MAX
+from .abrasion import PAPER, wear_speed
 from .forcing import STRESS_MAX
 from .geometry import Projectile
 from .target import Target
-
-V_MAX = check.V_MAX
 
 #: Eq. (2) constants fitted by the paper (section 2), dimensionless.
 P_PAPER = 0.0162
@@ -65,9 +64,7 @@ def mass_loss_eq1(velocity, c0: float):
     return _scalar(0.5 * c0 * v**2)
 
 
-def mass_loss_eq2(
-    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-):
+def mass_loss_eq2(velocity, projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER):
     """The paper's dimensionless mass-loss law, Eq. (2): dm/m0 = p (Moh rho_t Vs^2 / (2 Y_p))^q.
 
     ``velocity`` Vs in m/s; the projectile and target supply Y_p (Pa), rho_t (kg/m^3) and Moh;
@@ -79,9 +76,7 @@ def mass_loss_eq2(
     return _scalar(p * (hardness_group(projectile, target) * v**2) ** q)
 
 
-def mass_loss_exact(
-    velocity, projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-):
+def mass_loss_exact(velocity, projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER):
     """Exact integral of Eq. (4) over the whole penetration: dm/m0 = 1 - exp(-p (Moh rho_t Vs^2/(2 Y_p))^q).
 
     Eq. (4) states dm/m = p (Moh rho_t/(2 Y_p))^q d(Vz^(2q)); integrating from Vs to 0 gives this
@@ -90,9 +85,7 @@ def mass_loss_exact(
     return _scalar(-np.expm1(-np.asarray(mass_loss_eq2(velocity, projectile, target, p=p, q=q))))
 
 
-def abrasion_coefficient(
-    projectile: Projectile, target: Target, *, p: float = P_PAPER, q: float = Q_PAPER
-) -> float:
+def abrasion_coefficient(projectile: Projectile, target: Target, *, p=P_PAPER, q=Q_PAPER) -> float:
     """The factor k = (2 p q / rho_p) (Moh rho_t / (2 Y_p))^q of Eqs. (7) and (13), in
     m^3/kg (s/m)^(2q): times Vz^(2q-1) sigma_n (sin theta + mu cos theta) the abrasion velocity."""
     p, q = check_pq(p, q)
@@ -101,17 +94,9 @@ def abrasion_coefficient(
 
 
 def abrasion_velocity(
-    vz,
-    sigma_n,
-    theta,
-    projectile: Projectile,
-    target: Target,
-    *,
-    p: float = P_PAPER,
-    q: float = Q_PAPER,
-    friction: float = 0.0,
+    vz, sigma_n, theta, projectile, target, *, p=P_PAPER, q=Q_PAPER, friction=0.0
 ):
-    """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.surface_speed`
+    """Abrasion velocity of the nose surface in m/s: :func:`replicate.abrasion.wear_speed`
     (Eqs. (7)/(13)) with the coefficient of :func:`abrasion_coefficient`.
 
     ``vz`` Vz in m/s (>= 0), ``sigma_n`` in Pa (0 to :data:`replicate.forcing.STRESS_MAX`),
@@ -119,27 +104,21 @@ def abrasion_velocity(
     ``friction`` mu, 0 <= mu <= 1.
     """
     mu = check.friction(friction)
-    vz, sigma_n, theta = (
-        check.array(n, x) for n, x in (("vz", vz), ("sigma_n", sigma_n), ("theta", theta))
-    )
-    for name, x, hi, unit in (
-        ("vz", vz, V_MAX, "m/s"),
-        ("sigma_n", sigma_n, STRESS_MAX, "Pa"),
-        ("theta", theta, 0.5 * np.pi, "rad"),
-    ):
-        ok = np.isfinite(x) & (x >= 0) & (x <= hi)
-        if not np.all(ok):
-            bad = x[~ok].ravel()[0]
+    limits = {"vz": (V_MAX, "m/s"), "sigma_n": (STRESS_MAX, "Pa"), "theta": (0.5 * np.pi, "rad")}
+    vz, sigma_n, theta = (check.array(n, x) for n, x in zip(limits, (vz, sigma_n, theta)))
+    for (name, (hi, unit)), x in zip(limits.items(), (vz, sigma_n, theta)):
+        bad = x[~(np.isfinite(x) & (x >= 0) & (x <= hi))].ravel()
+        if bad.size:
             raise ValueError(
-                f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad:g}"
+                f"{name} must be finite numbers >= 0 and <= {hi:g} {unit}, got {bad[0]:g}"
             )
     k = abrasion_coefficient(projectile, target, p=p, q=q)
     with np.errstate(divide="ignore"):  # Vz^(2q-1) is taken as 0 at Vz = 0, as in the kernels
         kv = k * np.where(vz > 0, vz ** (2 * q - 1), 0.0)
     args = np.broadcast_arrays(kv, sigma_n, np.sin(theta), np.cos(theta))
     if args[0].ndim == 0:
-        return float(surface_speed(*(float(x) for x in args), mu))
-    return surface_speed(*(np.ascontiguousarray(x) for x in args), mu)
+        return float(wear_speed(*(float(x) for x in args), mu, PAPER, 1.0))
+    return wear_speed(*(np.ascontiguousarray(x) for x in args), mu, PAPER, 1.0)
 
 
 def _scalar(x):

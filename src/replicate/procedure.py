@@ -22,7 +22,7 @@ from .laws import P_PAPER, Q_PAPER, abrasion_coefficient, check_pq, velocities
 from .schemes import SCHEMES as SCHEME_CLASSES
 from .schemes import Scheme
 from .schemes.godunov import load_slope_bound
-from .stepping import MESSAGES, Control, Model
+from .stepping import MESSAGES, STOPPED, Control, Model
 from .target import Target
 
 SCHEMES = tuple(SCHEME_CLASSES)
@@ -42,9 +42,7 @@ DEFAULT_DT = {name: method.default_dt for name, method in SCHEME_CLASSES.items()
 #: Bounded work: the most cells on the nose, the most node-steps one run may be expected to take
 #: (estimated up front from dt, the CFL condition and the rigid penetration time; 10-30 s on one
 #: core) and the most striking velocities in one :func:`sweep`.
-MAX_NODES = 4096
-MAX_WORK = 2e9
-MAX_RUNS = 10_000
+MAX_NODES, MAX_WORK, MAX_RUNS = 4096, 2e9, 10_000
 #: A valid run of a first-order integrator (the paper scheme, "euler") with fewer steps than
 #: this carries a warning: its depth error, about 1-2/steps, may exceed the book's 0.1 %.
 FIRST_ORDER_MIN_STEPS = 2000
@@ -162,35 +160,20 @@ class Result:
 
     def summary(self) -> dict:
         """The final values, units in the keys (SI): one row of :func:`sweep`."""
-        return {
-            "striking_velocity_m_s": self.velocity,
-            "depth_m": self.depth,
-            "tip_depth_m": self.tip_depth,
-            "tip_recession_m": self.tip_recession,
-            "mass_loss": self.mass_loss,
-            "final_mass_kg": float(self.m[-1]),
-            "nose_length_m": self.nose.length,
-            "duration_s": self.duration,
-            "steps": self.steps,
-            "reason": self.reason,
-            "valid": self.valid,
-        }
+        out = {"striking_velocity_m_s": self.velocity, "depth_m": self.depth}
+        out |= {"tip_depth_m": self.tip_depth, "tip_recession_m": self.tip_recession}
+        out |= {"mass_loss": self.mass_loss, "final_mass_kg": float(self.m[-1])}
+        out |= {"nose_length_m": self.nose.length, "duration_s": self.duration}
+        return out | {"steps": self.steps, "reason": self.reason, "valid": self.valid}
 
     def to_dict(self, history: bool = False) -> dict:
-        """The run as JSON-serialisable plain numbers, strings and lists, units in the keys (SI).
-
-        Keys: those of :meth:`summary`, ``scheme``, ``abrasion``, ``warnings``, ``inputs``
-        (projectile, target and forcing as dicts of their fields, and every other option of the
-        run) and ``numerics``. With ``history=True`` also ``history`` (t_s, z_m, v_m_s, a_m_s2, m_kg) and
-        the contours ``nose`` and ``nose_initial`` (r_m, h_m).
-        """
+        """The run as JSON-serialisable plain values, units in the keys (SI): :meth:`summary`'s
+        keys, ``scheme``, ``abrasion``, ``warnings``, ``inputs`` (the model objects as dicts of
+        their fields), ``numerics``; with ``history=True`` also the histories and both contours."""
 
         def plain(value):
             if is_dataclass(value):
-                fields = asdict(value)
-                if isinstance(value, (Projectile, Target)):
-                    fields["density_kg_m3"] = fields.pop("density")
-                return {_UNITS.get(k, k): plain(v) for k, v in fields.items()}
+                return {_UNITS.get(k, k): plain(v) for k, v in asdict(value).items()}
             return value.item() if isinstance(value, np.generic) else value
 
         out = self.summary() | {"scheme": self.scheme, "abrasion": self.abrasion}
@@ -209,7 +192,7 @@ class Result:
 _UNITS = {"mass": "mass_kg", "diameter": "diameter_m", "length": "length_m",
           "tip_radius": "tip_radius_m", "yield_strength": "yield_strength_Pa",
           "strength": "strength_Pa", "A": "A_Pa", "B": "B_Pa_s_m", "C": "C_kg_m3", "dt": "dt_s",
-          "t_max": "t_max_s"}  # fmt: skip
+          "t_max": "t_max_s", "density": "density_kg_m3"}  # fmt: skip
 
 
 def simulate(
@@ -294,9 +277,7 @@ def simulate(
     return _batch(True, **locals())[0]
 
 
-def sweep(
-    projectile: Projectile | Case, target=None, velocities_m_s=None, **kwargs
-) -> pd.DataFrame:
+def sweep(projectile, target=None, velocities_m_s=None, **kwargs) -> pd.DataFrame:
     """Run the procedure for many striking velocities at once (batched), one row per velocity.
 
     Parameters as :func:`simulate`'s, ``velocities_m_s`` at most :data:`MAX_RUNS` velocities in
@@ -315,14 +296,11 @@ def crater_slope(projectile: Projectile, forcing: Forcing, velocity: float, fric
     :func:`replicate.forcing.intact_force`); V1 is :func:`replicate.closed_form.crater_exit_velocity`
     (0 where the projectile stops in the crater). Returns (c, V1); ``velocity`` in m/s.
     """
-    check.instance("projectile", projectile, Projectile)
-    check.instance("forcing", forcing, Forcing)
-    vs = float(velocities(velocity, "velocity"))
-    j = intact_integrals(projectile, friction)[:3]  # checks friction
+    j = intact_integrals(projectile, friction)[:3]  # simulate has checked the inputs
     m, depth = projectile.mass, CRATER_RADII * projectile.radius
     # D times each coefficient, then a crater of unit depth: the same equation
     coefficients = (depth * forcing.A * j[0], depth * forcing.B * j[1], depth * forcing.C * j[2])
-    v1 = crater_exit_velocity(m, 1.0, *coefficients, vs)
+    v1 = crater_exit_velocity(m, 1.0, *coefficients, velocity)
     return intact_force(forcing, j, v1) / depth, v1
 
 
@@ -383,7 +361,29 @@ def _batch(
     method = scheme(projectile, numerics.nodes, forcing, model, float(np.max(v0)), **options)
     inputs = {"projectile": projectile, "target": target, "forcing": forcing, "p": p, "q": q}
     inputs.update(friction=mu, law=law, crater=crater, load=load, **method.settings)
-    steps = [_time_step(method, model, projectile, forcing, numerics, float(vs)) for vs in v0]
+    steps = []  # the largest step in s of each run, all before the first run starts
+    for vs in v0.tolist():
+        duration = rigid_duration(projectile, forcing, vs)
+        limit = method.dt_fraction * duration
+        if numerics.dt is not None and numerics.dt > limit:
+            raise ValueError(
+                f"dt {numerics.dt:g} s is too large for scheme={method.name!r} at {vs:g} m/s: it "
+                f"must be at most {method.dt_fraction:g} of the rigid penetration time, "
+                f"{limit:.3g} s (or pass dt=None for the scheme's default)"
+            )
+        steps.append(min(method.default_dt, limit) if numerics.dt is None else numerics.dt)
+        step = steps[-1]  # the step the CFL condition allows, for the work estimate
+        if "cfl" in method.settings and model.k > 0.0:
+            speed = model.k * velocity_power(vs, model.q)
+            speed *= load_slope_bound(vs, model.A, model.B, model.C, model.mu)
+            step = min(step, method.settings["cfl"] * projectile.radius / numerics.nodes / speed)
+        count = min(min(numerics.t_max, duration) / step, numerics.max_steps)
+        if count * (numerics.nodes + 1) > MAX_WORK:
+            raise ValueError(
+                f"the run at {vs:g} m/s would take about {count:.3g} steps of {numerics.nodes + 1} "
+                f"nodes ({count * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
+                "raise dt or cfl, or lower nodes, t_max or max_steps"
+            )
     first_order = method.name == "paper" or method.settings.get("integrator") == "euler"
     fixed = {"nose_initial": method.nose_initial, "scheme": method.name, "abrasion": abrasion}
     fixed.update(numerics=numerics, inputs=inputs)
@@ -396,63 +396,16 @@ def _batch(
         control = Control(dt, numerics.t_max, numerics.max_steps, record, tolerance)
         hist, n, reason, nose = method.run(model, control, vs)
         t, z, v, a, m = hist.T.copy()
-        valid = bool(
-            REASONS[reason] == "stopped"
-            and nose.valid
-            and np.isfinite(z[-1])
-            and np.all(np.diff(v) <= 0.0)
-            and np.all(np.diff(m) <= tolerance)
-        )
+        monotone = np.all(np.diff(v) <= 0.0) and np.all(np.diff(m) <= tolerance)  # neither rises
+        valid = bool(reason == STOPPED and nose.valid and np.isfinite(z[-1]) and monotone)
         warnings = method.warnings(nose)
         if valid and first_order and n < FIRST_ORDER_MIN_STEPS:
             warnings += (
                 f"{method.name} is first order and took only {n} steps (fewer than "
                 + f"{FIRST_ORDER_MIN_STEPS}): its error may exceed 0.1 %; use a smaller dt",
             )
-        results.append(
-            Result(
-                velocity=vs,
-                depth=float(z[-1]),
-                mass_loss=float(1.0 - m[-1] / projectile.mass),
-                reason=REASONS[reason],
-                valid=valid,
-                tip_recession=nose.front - method.nose_initial.front,
-                t=t,
-                z=z,
-                v=v,
-                a=a,
-                m=m,
-                nose=nose,
-                steps=int(n),
-                warnings=warnings,
-                **fixed,
-            )
-        )
+        run = {"velocity": vs, "depth": float(z[-1]), "reason": REASONS[reason], "valid": valid}
+        run.update(mass_loss=float(1.0 - m[-1] / projectile.mass), steps=int(n), nose=nose)
+        run.update(tip_recession=nose.front - method.nose_initial.front, warnings=warnings)
+        results.append(Result(t=t, z=z, v=v, a=a, m=m, **run, **fixed))
     return results
-
-
-def _time_step(method, model, projectile, forcing, numerics, vs) -> float:
-    """The largest step in s at ``vs`` m/s: ``numerics.dt`` (at most ``method.dt_fraction`` of the
-    rigid penetration time) or the default capped there; refuses more work than :data:`MAX_WORK`."""
-    duration = rigid_duration(projectile, forcing, vs)
-    limit = method.dt_fraction * duration
-    if numerics.dt is not None and numerics.dt > limit:
-        raise ValueError(
-            f"dt {numerics.dt:g} s is too large for scheme={method.name!r} at {vs:g} m/s: it must "
-            f"be at most {method.dt_fraction:g} of the rigid penetration time, {limit:.3g} s "
-            "(or pass dt=None for the scheme's default)"
-        )
-    dt = min(method.default_dt, limit) if numerics.dt is None else numerics.dt
-    step = dt
-    if "cfl" in method.settings and model.k > 0.0:
-        speed = model.k * velocity_power(vs, model.q)
-        speed *= load_slope_bound(vs, model.A, model.B, model.C, model.mu)
-        step = min(dt, method.settings["cfl"] * projectile.radius / numerics.nodes / speed)
-    steps = min(min(numerics.t_max, duration) / step, numerics.max_steps)
-    if steps * (numerics.nodes + 1) > MAX_WORK:
-        raise ValueError(
-            f"the run at {vs:g} m/s would take about {steps:.3g} steps of {numerics.nodes + 1} "
-            f"nodes ({steps * (numerics.nodes + 1):.3g} node-steps, more than {MAX_WORK:.3g}): "
-            "raise dt or cfl, or lower nodes, t_max or max_steps"
-        )
-    return dt

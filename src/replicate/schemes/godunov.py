@@ -118,12 +118,6 @@ def godunov_flux(pm, pp, v, A, B, C, mu, law, ratio, s_max, s_min, cap2=1.0):
     return min(g_lo, g_hi, wear_load(s_in, v, A, B, C, mu, law, ratio, cap2))
 
 
-@njit(cache=True)
-def godunov_load(pm, pp, v, A, B, C, mu, s_max, s_min):
-    """:func:`godunov_flux` under Eq. (7) (the paper's law), in Pa."""
-    return godunov_flux(pm, pp, v, A, B, C, mu, PAPER, 1.0, s_max, s_min)
-
-
 def load_extrema(v_max, forcing, friction, samples=129, resolution=4096, law=PAPER, cap2=1.0):
     """Table (V, s_max(V), s_min(V)) of the interior local maximum and minimum of g(s, V) over s >= 0.
 
@@ -159,7 +153,7 @@ def load_slope_bound(v, A, B, C, mu, law=PAPER, ratio=1.0):
 
 class Grid(NamedTuple):
     """The kernel's body: :class:`RadialGrid`'s f0 (m), weights (m^2), dr (m); m0 (kg), rho_p
-    (kg/m^3), L (m); the :func:`load_extrema` table; ``cfl``; ``midpoint`` (else Euler)."""
+    (kg/m^3), L (m); the :func:`load_extrema` table, rows V, s_max, s_min; ``cfl``; ``midpoint``."""
 
     f0: np.ndarray
     weights: np.ndarray
@@ -167,9 +161,7 @@ class Grid(NamedTuple):
     m0: float
     rho: float
     length: float
-    tab_v: np.ndarray
-    tab_max: np.ndarray
-    tab_min: np.ndarray
+    table: np.ndarray
     cfl: float
     midpoint: bool
 
@@ -198,8 +190,8 @@ def _rates(body, model, v, z, f, pm, pp, load):
     cap2 = model.sin_cap * model.sin_cap
     eno2_slopes(f, body.dr, pm, pp)
     tabulated = mu > 0.0 or model.law != PAPER
-    s_max = np.interp(v, body.tab_v, body.tab_max) if tabulated else 0.0
-    s_min = np.interp(v, body.tab_v, body.tab_min) if tabulated else np.inf
+    s_max = np.interp(v, body.table[0], body.table[1]) if tabulated else 0.0
+    s_min = np.interp(v, body.table[0], body.table[2]) if tabulated else np.inf
     force, volume = 0.0, 0.0
     ratio = 1.0 if model.law == PAPER else sliding_ratio(v, A, B, C, model.intact)
     for j in range(f.size):
@@ -219,13 +211,8 @@ def _rates(body, model, v, z, f, pm, pp, load):
 
 @njit(cache=True)
 def run(body, model, control, v0):
-    """Integrate one penetration; returns (history rows (t, z, v, deceleration, m), steps, reason, f).
-
-    ``body`` is a :class:`Grid`, ``model`` and ``control`` the records of
-    :mod:`replicate.stepping`, ``v0`` the striking velocity in m/s.
-    """
-    k, q, dr = model.k, model.q, body.dr
-    n = body.f0.size
+    """One penetration at ``v0`` m/s of the :class:`Grid` ``body``: (history, steps, reason, f)."""
+    k, q, dr, n = model.k, model.q, body.dr, body.f0.size
     f, f_half = body.f0.copy(), body.f0.copy()
     pm, pp, load, load_half = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     z, v, t, steps, reason = 0.0, v0, 0.0, 0, RUNNING
@@ -282,7 +269,7 @@ class Scheme(Base):
         grid, p = RadialGrid(projectile, nodes), projectile
         table = load_extrema(v_max, forcing, model.mu, law=model.law, cap2=model.sin_cap**2)
         midpoint = self.settings["integrator"] == "midpoint"
-        body = (grid.f0, grid.weights, grid.dr, p.mass, p.density, p.length, *table)
+        body = (grid.f0, grid.weights, grid.dr, p.mass, p.density, p.length, np.array(table))
         self.r, self.body = grid.r, Grid(*body, self.settings["cfl"], midpoint)
         self.nose_initial = Nose(grid.r.copy(), grid.f0.copy())
 
