@@ -322,8 +322,10 @@ def test_mass_loss_elasticity_exact_is_the_derivative():
     numeric = (math.log(ml(values["p"] * (1 + h))) - math.log(ml(values["p"] * (1 - h)))) / (
         math.log1p(h) - math.log1p(-h)
     )
-    assert sensitivity.mass_loss_elasticity_exact("p", 3, v) == pytest.approx(numeric, rel=1e-6)
-    assert sensitivity.mass_loss_elasticity_exact("A", 3, v) == 0.0
+    assert sensitivity.mass_loss_elasticity_exact("p", 3, v, values) == pytest.approx(
+        numeric, rel=1e-6
+    )
+    assert sensitivity.mass_loss_elasticity_exact("A", 3, v, values) == 0.0
 
 
 # ---------------------------------------------------------------------------------------------

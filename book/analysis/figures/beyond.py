@@ -105,22 +105,17 @@ def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
     shots = []
     for ax, name in zip(axes.ravel(), curves["set"].unique()):
         c = curves[curves["set"] == name]
+        line = c.pivot(index="striking_velocity_m_s", columns="model", values="depth_m")
         sub = pred[pred["set"] == name]
-        moh = sub["mohs"].iloc[0]
-
-        def line(model, c=c):
-            return c[c["model"] == model]["depth_m"].to_numpy()
-
-        v = c[c["model"] == val.MODELS["rigid"]]["striking_velocity_m_s"].to_numpy()
-        d3, d7 = line("procedure, abrasion, Moh 3"), line("procedure, abrasion, Moh 7")
+        moh, v = sub["mohs"].iloc[0], line.index.to_numpy()
+        d3, d7 = line["procedure, abrasion, Moh 3"], line["procedure, abrasion, Moh 7"]
         ax.fill_between(v, d7, d3, **styles["band"])
         for m, d in ((3, d3), (7, d7)):
             ax.plot(v, d, **styles["known" if m == moh else "bound"])
-        ax.plot(v, line(val.MODELS["rigid"]), **styles["rigid"])
-        ax.plot(v, line(val.MODELS["forrestal"]), **styles["forrestal"])
-        paper = c[c["model"].str.startswith("paper scheme")]
-        if not paper.empty:
-            ax.plot(v, paper["depth_m"], **styles["paper"])
+        ax.plot(v, line[val.MODELS["rigid"]], **styles["rigid"])
+        ax.plot(v, line[val.MODELS["forrestal"]], **styles["forrestal"])
+        for paper in line.columns[line.columns.str.startswith("paper scheme")]:
+            ax.plot(v, line[paper], **styles["paper"])
         flagged = sub[sub["mark"] == "*"]
         ax.plot(sub["striking_velocity_m_s"], sub["depth_m"], zorder=4, **styles["measured"])
         ax.plot(flagged["striking_velocity_m_s"], flagged["depth_m"], zorder=4, **styles["flagged"])
@@ -166,8 +161,8 @@ def fig_peer_laws(peer: pd.DataFrame, noses: dict):
         worn = sub[sub["law"] != "intact"]
         for (ml, law), s in worn.groupby(["target_mass_loss", "law"], sort=False):
             ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(key(law), lw=width[ml]))
-        ax.set(xlabel="$h$ from the original tip (mm)", ylabel="$r$ (mm)")
-        ax.set_title(f"{tag} case {number}, equal mass loss")
+        title = f"{tag} case {number}, equal mass loss"
+        ax.set(xlabel="$h$ from the original tip (mm)", ylabel="$r$ (mm)", title=title)
     handles = [handle("eq1", label="Eq. (1), $q$ = 1"), handle("eq2", label="Eq. (2)")]
     handles += case_handles((3, 5)) + [handle("rigid", lw=1.0, label="intact nose")]
     handles += [

@@ -5,6 +5,8 @@ SI units; mass losses are fractions.
 
 from __future__ import annotations
 
+from itertools import product
+
 import numpy as np
 import pandas as pd
 
@@ -43,9 +45,8 @@ def friction_study(
             exact = mass_loss_exact(v, c.projectile, c.target)
             base = None
             for mu in frictions:
-                kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme}
-                ab = sweep(c.projectile, c.target, v, **kw)
-                rg = sweep(c.projectile, c.target, v, abrasion=False, **kw)
+                kw = {"friction": mu, "scheme": scheme}
+                ab, rg = sweep(c, v, **kw), sweep(c, v, abrasion=False, **kw)
                 d, d_rigid = ab["depth_m"].to_numpy(), rg["depth_m"].to_numpy()
                 base = (d, d_rigid) if base is None else base
                 labels = {"scheme": scheme, "case": number, "friction": mu}
@@ -55,7 +56,7 @@ def friction_study(
                 row |= {"depth_ratio": d / base[0], "depth_rigid_ratio": d_rigid / base[1]}
                 rows.append(pd.DataFrame(row | {"abrasion_depth_ratio": d / d_rigid}))
                 labels["striking_velocity_m_s"] = nose_velocity
-                res = simulate(c.projectile, c.target, nose_velocity, **kw)
+                res = simulate(c, nose_velocity, **kw)
                 noses.append(labels | nose_metrics(res, c.projectile))
                 profiles.append(nose_frame(res.nose, **labels))
             profiles.append(nose_frame(res.nose_initial, **labels | {"friction": np.nan}))
@@ -82,11 +83,8 @@ def friction_convergence(
     """
     c = case(number)
     rows = []
-    for scheme in schemes:
-        for mu in frictions:
-            for n in nodes:
-                kw = {"forcing": c.forcing, "friction": mu, "scheme": scheme}
-                res = simulate(c.projectile, c.target, velocity, numerics=Numerics(nodes=n), **kw)
-                row = {"case": number, "striking_velocity_m_s": velocity, "scheme": scheme}
-                rows.append(row | {"friction": mu, "nodes": n} | nose_metrics(res, c.projectile))
+    for scheme, mu, n in product(schemes, frictions, nodes):
+        res = simulate(c, velocity, friction=mu, scheme=scheme, numerics=Numerics(nodes=n))
+        row = {"case": number, "striking_velocity_m_s": velocity, "scheme": scheme}
+        rows.append(row | {"friction": mu, "nodes": n} | nose_metrics(res, c.projectile))
     return pd.DataFrame(rows)

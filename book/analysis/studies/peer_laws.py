@@ -58,7 +58,7 @@ def peer_mass_loss(case_numbers=(3, 5), velocities_m_s=None) -> pd.DataFrame:
     for number in case_numbers:
         c = case(number)
         for label, p, q in _laws(number):
-            r = sweep(c.projectile, c.target, v, forcing=c.forcing, p=p, q=q)
+            r = sweep(c, v, p=p, q=q)
             frame = {"case": number, "law": label, "p": p, "q": q, "striking_velocity_m_s": v}
             frame["mass_loss"] = r["mass_loss"].to_numpy()
             frame["mass_loss_exact"] = laws.mass_loss_exact(v, c.projectile, c.target, p=p, q=q)
@@ -74,14 +74,13 @@ def equal_mass_loss_velocity(number: int, p: float, q: float, mass_loss: float) 
     over 50-3000 m/s.
     """
     c, grid = case(number), np.linspace(50.0, 3000.0, 30)
-    kw = {"forcing": c.forcing, "p": p, "q": q}
-    coarse = sweep(c.projectile, c.target, grid, **kw)["mass_loss"].to_numpy() - mass_loss
+    coarse = sweep(c, grid, p=p, q=q)["mass_loss"].to_numpy() - mass_loss
     change = np.flatnonzero(np.diff(np.sign(coarse)))
     if change.size == 0:
         raise ValueError(f"mass loss {mass_loss:g} is not reached in 50-3000 m/s for case {number}")
 
     def excess(v):
-        return simulate(c.projectile, c.target, v, **kw).mass_loss - mass_loss
+        return simulate(c, v, p=p, q=q).mass_loss - mass_loss
 
     return float(brentq(excess, grid[change[0]], grid[change[0] + 1], xtol=1e-6, rtol=1e-12))
 
@@ -120,7 +119,7 @@ def equal_mass_loss_noses(case_numbers=(3, 5), mass_losses=(0.02, 0.05)) -> dict
             noses = []
             for label, p, q in _laws(number):
                 vs = equal_mass_loss_velocity(number, p, q, target)
-                res = simulate(c.projectile, c.target, vs, forcing=c.forcing, p=p, q=q)
+                res = simulate(c, vs, p=p, q=q)
                 noses.append(res.nose.h)
                 labels = {"case": number, "target_mass_loss": target, "law": label}
                 run = labels | {"striking_velocity_m_s": vs}

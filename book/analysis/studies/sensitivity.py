@@ -47,16 +47,13 @@ def _evaluate(number: int, velocity: float, x: dict, scheme: str) -> tuple[float
     return float(res["depth_m"].iloc[0]), float(res["mass_loss"].iloc[0])
 
 
-def mass_loss_elasticity_exact(
-    name: str, number: int, velocity: float, values: dict | None = None
-) -> float:
+def mass_loss_elasticity_exact(name: str, number: int, velocity: float, values: dict) -> float:
     """Analytic d ln(dm/m0) / d ln x of the exact mass loss 1 - exp(-u), u = p X^q of Eq. (2).
 
     E_p = u e^-u / (1 - e^-u), E_Moh = q E_p, E_q = ln(X^q) E_p, and 0 for every input that does
-    not enter Eq. (4)'s integral (A, C, mu, CRH, d, m).
+    not enter Eq. (4)'s integral (A, C, mu, CRH, d, m); ``values`` as :func:`base_inputs`.
     """
     c = case(number)
-    values = base_inputs(number) if values is None else values
     target = dataclasses.replace(c.target, mohs=values["Moh"])
     u = mass_loss_eq2(velocity, c.projectile, target, p=values["p"], q=values["q"])
     e_p = u / math.expm1(u)
@@ -64,11 +61,7 @@ def mass_loss_elasticity_exact(
 
 
 def elasticities(
-    case_numbers=(3, 5),
-    velocity: float = 1000.0,
-    steps=(0.01, 0.02),
-    *,
-    schemes=("godunov", "paper"),
+    case_numbers=(3, 5), velocity: float = 1000.0, steps=(0.01, 0.02), schemes=("godunov", "paper")
 ) -> pd.DataFrame:
     """Elasticities d ln y / d ln x of depth and mass loss at ``velocity``, by central differences.
 

@@ -139,17 +139,16 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
         record(idx, "rigid", sweep(proj, targ, v, forcing=forcing, abrasion=False))
         for m in MOH_BAND:
             record(idx, f"moh{m:.0f}", sweep(proj, shot_target(first, m), v, forcing=forcing))
-        out.loc[idx, "depth_forrestal_m"] = np.atleast_1d(forrestal_depth(proj, targ, v))
+        out.loc[idx, "depth_forrestal_m"] = forrestal_depth(proj, targ, v)
         # inverts P = m / (2 pi a^2 C N) ln(1 + N C Vs^2 / A) of replicate.rigid_depth for A
         n, c, depth = proj.nose_factor, forcing.C, group["depth_m"].to_numpy(float)
         needed = n * c * v**2 / np.expm1(2 * np.pi * proj.radius**2 * c * n * depth / proj.mass)
         out.loc[idx, "A_needed_over_recipe"] = needed / forcing.A
         known = out.loc[idx, "mohs"].dropna()
-        for m, sub in known.groupby(known):
-            if paper_scheme:
-                vs = out.loc[sub.index, "striking_velocity_m_s"]
-                res = sweep(proj, shot_target(first, m), vs, forcing=forcing, scheme="paper")
-                record(sub.index.to_numpy(), "paper_scheme", res)
+        for m, sub in known.groupby(known) if paper_scheme else ():
+            vs = out.loc[sub.index, "striking_velocity_m_s"]
+            res = sweep(proj, shot_target(first, m), vs, forcing=forcing, scheme="paper")
+            record(sub.index.to_numpy(), "paper_scheme", res)
     # a known Moh is an end of the band (cases 3 and 5), else the column lookup fails
     for m in out["mohs"].dropna().unique():
         sel = out["mohs"] == m
@@ -186,17 +185,10 @@ def error_summary(
             err = sub[f"err_{model}_pct"].dropna()
             if not err.empty:
                 band = float(sub.loc[err.index, "in_band"].sum()) if model == "band" else np.nan
-                rows.append(
-                    {
-                        "group": g,
-                        "model": MODELS[model],
-                        "n": int(err.size),
-                        "mean_abs_err_pct": float(err.abs().mean()),
-                        "max_abs_err_pct": float(err.abs().max()),
-                        "bias_pct": float(err.mean()),
-                        "in_band": band,
-                    }
-                )
+                row = {"group": g, "model": MODELS[model], "n": int(err.size)}
+                row |= {"mean_abs_err_pct": float(err.abs().mean())}
+                row |= {"max_abs_err_pct": float(err.abs().max()), "bias_pct": float(err.mean())}
+                rows.append(row | {"in_band": band})
     return pd.DataFrame(rows)
 
 
@@ -229,29 +221,27 @@ def shot_table(pred: pd.DataFrame) -> pd.DataFrame:
     of :data:`FLAG_CODES`, ``*`` a flagged measured depth. Missing values print as "n/a".
     """
 
-    def mm(col):
-        return pred[col].map(lambda x: "n/a" if pd.isna(x) else f"{1e3 * x:.0f}")
+    def fmt(col, spec="+.1f", scale=1.0):
+        return pred[col].map(lambda x: "n/a" if pd.isna(x) else format(scale * x, spec))
 
-    def pct(col):
-        return pred[col].map(lambda x: "n/a" if pd.isna(x) else f"{x:+.1f}")
-
+    mm = {"spec": ".0f", "scale": 1e3}
     known = pred["mohs"].notna()
-    band = pct("err_band_pct").where(~pred["in_band"], "in band")
+    band = fmt("err_band_pct").where(~pred["in_band"], "in band")
     return pd.DataFrame(
         {
             "shot": pred["shot_id"],
             "set": pred["set"],
             "Vs m/s": pred["striking_velocity_m_s"].map("{:.0f}".format),
-            "measured mm": mm("depth_m"),
-            "rigid mm": mm("depth_rigid_m"),
-            "abrasion mm": mm("depth_known_m").where(
-                known, mm("band_low_m") + "-" + mm("band_high_m")
+            "measured mm": fmt("depth_m", **mm),
+            "rigid mm": fmt("depth_rigid_m", **mm),
+            "abrasion mm": fmt("depth_known_m", **mm).where(
+                known, fmt("band_low_m", **mm) + "-" + fmt("band_high_m", **mm)
             ),
-            "paper sch. mm": mm("depth_paper_scheme_m"),
-            "Forrestal mm": mm("depth_forrestal_m"),
-            "err rigid %": pct("err_rigid_pct"),
-            "err abr. %": pct("err_known_pct").where(known, band),
-            "err Forr. %": pct("err_forrestal_pct"),
+            "paper sch. mm": fmt("depth_paper_scheme_m", **mm),
+            "Forrestal mm": fmt("depth_forrestal_m", **mm),
+            "err rigid %": fmt("err_rigid_pct"),
+            "err abr. %": fmt("err_known_pct").where(known, band),
+            "err Forr. %": fmt("err_forrestal_pct"),
             "Moh": pred["mohs"].map(lambda x: "3-7" if pd.isna(x) else f"{x:.0f}"),
             "flags": pred["flag_codes"],
             "*": pred["mark"],
@@ -287,9 +277,7 @@ def velocity_curves(sets=None, points: int = 16) -> pd.DataFrame:
             res = sweep(proj, shot_target(row, known), v, scheme="paper", **kw)
             runs.append((f"paper scheme, abrasion, Moh {known:.0f}", known, res))
         runs = [(model, m, valid_tip_depth(r), r["mass_loss"]) for model, m, r in runs]
-        runs.append(
-            (MODELS["forrestal"], np.nan, np.atleast_1d(forrestal_depth(proj, targ, v)), 0.0)
-        )
+        runs.append((MODELS["forrestal"], np.nan, forrestal_depth(proj, targ, v), 0.0))
         for model, m, depth, ml in runs:
             labels = {"set": name, "model": model, "mohs": m, "striking_velocity_m_s": v}
             frames.append(pd.DataFrame(labels | {"depth_m": depth, "mass_loss": ml}))
