@@ -194,9 +194,8 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     cases = sorted(summ["case"].unique())
 
     ax = axes[0, 0]
-    for number in cases:
-        for mu in mus[1:]:
-            s = runs[("paper", number, mu)]
+    for (scheme, number, mu), s in runs.items():
+        if scheme == "paper" and mu != mus[0]:
             v = s["striking_velocity_m_s"]
             kw = st("paper", color=shade["paper"][mu], marker=CASE_MARKER[number], ms=4)
             ax.plot(v, s["depth_ratio"], **kw)
@@ -215,10 +214,8 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     p3 = prof[prof["case"] == 3]
     intact = p3[p3["friction"].isna() & (p3["scheme"] == "godunov")]
     ax.plot(1e3 * intact["h_m"], 1e3 * intact["r_m"], **st("rigid", lw=1.0))
-    for scheme in ("godunov", "paper"):
-        for mu in mus:
-            s = p3[(p3["scheme"] == scheme) & (p3["friction"] == mu)]
-            ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
+    for (scheme, mu), s in p3.groupby(["scheme", "friction"]):  # the intact nose (NaN) left out
+        ax.plot(1e3 * s["h_m"], 1e3 * s["r_m"], **st(scheme, color=shade[scheme][mu], lw=1.0))
     v_nose = p3["striking_velocity_m_s"].iloc[0]
     ax.set(xlabel="$h$ from the tip (mm)", ylabel="$r$ (mm)", title=f"(c) case 3, {v_nose:.0f} m/s")
     ax = axes[1, 1]

@@ -78,9 +78,8 @@ def known_mohs(shots: pd.DataFrame) -> pd.DataFrame:
         mohs = case(number).target.mohs
         own = shots["paper_case"].eq(number).fillna(False).astype(bool)
         for _, r in shots.loc[own, ["reference_key"] + TARGET_KEYS].drop_duplicates().iterrows():
-            same = (shots["reference_key"] == r["reference_key"]) & ~own
-            for key in TARGET_KEYS:
-                same &= np.isclose(shots[key], r[key])
+            same = np.isclose(shots[TARGET_KEYS], r[TARGET_KEYS].to_numpy(float)).all(axis=1)
+            same &= (shots["reference_key"] == r["reference_key"]) & ~own
             out.loc[same, ["mohs", "mohs_source"]] = mohs, f"same concrete as case {number}"
         out.loc[own, ["mohs", "mohs_source"]] = mohs, f"case {number}"
     return out
