@@ -108,7 +108,7 @@ def fig_depth_curves(pred: pd.DataFrame, curves: pd.DataFrame):
         line = c.pivot(index="striking_velocity_m_s", columns="model", values="depth_m")
         sub = pred[pred["set"] == name]
         moh, v = sub["mohs"].iloc[0], line.index.to_numpy()
-        d3, d7 = line["procedure, abrasion, Moh 3"], line["procedure, abrasion, Moh 7"]
+        d3, d7 = line[val.MODELS["moh3"]], line[val.MODELS["moh7"]]
         ax.fill_between(v, d7, d3, **styles["band"])
         for m, d in ((3, d3), (7, d7)):
             ax.plot(v, d, **styles["known" if m == moh else "bound"])

@@ -270,8 +270,7 @@ def velocity_curves(sets=None, points: int = 16) -> pd.DataFrame:
         kw = {"forcing": Forcing.forrestal(targ)}
         runs = [(MODELS["rigid"], np.nan, sweep(proj, targ, v, abrasion=False, **kw))]
         for m in MOH_BAND:
-            res = sweep(proj, shot_target(row, m), v, **kw)
-            runs.append((f"procedure, abrasion, Moh {m:.0f}", m, res))
+            runs.append((MODELS[f"moh{m:.0f}"], m, sweep(proj, shot_target(row, m), v, **kw)))
         if not np.isnan(known):
             res = sweep(proj, shot_target(row, known), v, scheme="paper", **kw)
             runs.append((f"paper scheme, abrasion, Moh {known:.0f}", known, res))
