@@ -5,6 +5,7 @@ the file, the data row (1-based, header not counted) and its line, and the colum
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Iterator
@@ -29,12 +30,8 @@ _HEX = {"commit": (re.compile(r"[0-9a-f]{40}"), "a 40-digit hash"),
         "sha256": (re.compile(r"[0-9a-f]{64}"), "64 hex digits")}  # fmt: skip
 
 
-def _fmt(value: float) -> str:
-    return format(value, ".12g")
-
-
-def _close(a: float, b: float) -> bool:
-    return math.isclose(a, b, rel_tol=1e-12, abs_tol=0.0)
+_fmt = "{:.12g}".format
+_close = functools.partial(math.isclose, rel_tol=1e-12, abs_tol=0.0)
 
 
 def project_problems(desc: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
@@ -216,10 +213,7 @@ def _transcription(shots: pd.DataFrame, tr: pd.DataFrame) -> Iterator[str]:
             yield f"{place}: {t.compilation_row} is no compilation_row of shots.csv"
             continue
         s = by_row.loc[t.compilation_row]
-        if not (
-            _close(s.striking_velocity_m_s, t.striking_velocity_m_s)
-            and _close(s.depth_m, t.depth_m)
-        ):
+        if not all(_close(s[k], t[k]) for k in ("striking_velocity_m_s", "depth_m")):
             yield (
                 f"{place}: shot {t.shot} ({_fmt(t.striking_velocity_m_s)} m/s, "
                 f"{_fmt(t.depth_m)} m) does not match shots.csv row {t.compilation_row} "
