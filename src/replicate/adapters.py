@@ -20,7 +20,7 @@ PROJECTILE_KEYS = [
 ]
 #: The :class:`~replicate.Projectile` fields of :data:`PROJECTILE_KEYS`, in their order.
 PROJECTILE_FIELDS = ("mass", "diameter", "length", "crh", "density", "yield_strength")
-#: Columns of ``data/shots.csv`` that define a shot's target (SI units).
+#: Columns of ``data/shots.csv`` that define a shot's target (SI units): density, strength.
 TARGET_KEYS = ["target_density_kg_m3", "target_strength_Pa"]
 #: Flags of ``data/shots.csv`` that question the measured depth itself (not only its source).
 DEPTH_FLAGS = ("suspicious", "depth_saturation")
@@ -41,11 +41,7 @@ def shot_projectile(row) -> Projectile:
 
 def shot_target(row, mohs: float | None = None) -> Target:
     """The :class:`~replicate.Target` of one shot with aggregate Mohs hardness ``mohs`` (1-10)."""
-    return Target(
-        density=float(row["target_density_kg_m3"]),
-        strength=float(row["target_strength_Pa"]),
-        mohs=mohs,
-    )
+    return Target(*(float(row[k]) for k in TARGET_KEYS), mohs=mohs)
 
 
 def depth_flagged(shots: pd.DataFrame) -> pd.Series:
