@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from analysis.studies import verdict as depth_verdict
+from analysis.studies.verdict import MODELS, predict
 
 from replicate.cases import case as _case
 from replicate.closed_form import forrestal_depth
@@ -106,9 +106,7 @@ def depth_comparison(case_number: int) -> pd.DataFrame:
     v = shots["striking_velocity_m_s"].to_numpy(float)
     out = _shot_table(shots)
     for key, label in _VERDICT_MODELS.items():
-        model = depth_verdict.MODELS[label]
-        pred = depth_verdict.predict(model, c.projectile, c.target, v, c.forcing)
-        out[f"depth_{key}_m"] = _tip(pred)
+        out[f"depth_{key}_m"] = _tip(predict(MODELS[label], c.projectile, c.target, v, c.forcing))
     for model in _VERDICT_MODELS:
         out[f"error_{model}_percent"] = 100.0 * (out[f"depth_{model}_m"] / out["depth_m"] - 1.0)
     return out

@@ -82,8 +82,7 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     label = f"nodes of the paper's scheme ({nodes} segments)"
     ax.plot(node_table["Z_m"] * mm, node_table["X_m"] * mm, "o", color=blue, ms=4.5, zorder=3,
             gid="paper", label=label)  # fmt: skip
-    j = node
-    pj, pk = node_table.iloc[j], node_table.iloc[j + 1]
+    pj, pk = node_table.iloc[node], node_table.iloc[node + 1]
     zj, xj, zk, xk = pj["Z_m"] * mm, pj["X_m"] * mm, pk["Z_m"] * mm, pk["X_m"] * mm
     ax.plot([zj, zk], [xj, xk], color=blue, lw=2.4, zorder=2)
     line = {"arrowstyle": "-", "color": blue, "lw": 0.6}
@@ -92,11 +91,11 @@ def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
     # theta_j: between the segment j -> j+1 and the axis direction towards the tail (-Z)
     ref = 1.15 * (zj - zk)
     ax.plot([zj, zj - ref], [xj, xj], color=blue, lw=0.8, ls="--")
-    th = np.degrees(theta[j])
+    th = np.degrees(theta[node])
     ax.add_patch(Arc((zj, xj), 1.5 * ref, 1.5 * ref, theta1=180.0 - th, theta2=180.0, color=blue))
     ax.text(zj - 0.6 * ref, xj - 0.4, r"$\theta_j$", color=blue, ha="center", va="top")
     # inward normal at node j+1: (dh, dr) = (sin phi, -cos phi), so dZ = -sin phi, dX = -cos phi
-    nz, nx = -np.sin(phi[j + 1]) * 0.5 * a, -np.cos(phi[j + 1]) * 0.5 * a
+    nz, nx = -np.sin(phi[node + 1]) * 0.5 * a, -np.cos(phi[node + 1]) * 0.5 * a
     vectors = [
         ("inward normal, v_a", pk["Z_m"], pk["X_m"], nz, nx, "tab:red"),
         ("local h", z_tip, 0.0, -0.5 * l, 0.0, "tab:green"),
