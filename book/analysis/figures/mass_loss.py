@@ -250,8 +250,7 @@ def fig4_differences(data: pd.DataFrame) -> pd.DataFrame:
                 out[f"max_rel_diff_{key}"] = float(rel.max())
                 out[f"at_{key}_m_s"] = float(rel.idxmax())
             rows.append(out | {"invalid_runs": int((~runs["valid"]).sum())})
-    cols = ["case", "scheme", "max_rel_diff_eq2", "at_eq2_m_s", "max_rel_diff_exact"]
-    return pd.DataFrame(rows, columns=cols + ["at_exact_m_s", "invalid_runs"])
+    return pd.DataFrame(rows)
 
 
 def eq2_vs_exact(velocities=None):
