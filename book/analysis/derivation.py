@@ -47,7 +47,6 @@ class Step:
 
     @property
     def residual(self) -> sp.Expr:
-        """``derived - paper`` as reduced by :func:`reduce`."""
         return reduce(self.derived - self.paper)
 
     @property

@@ -50,7 +50,6 @@ _V = "striking_velocity_m_s"
 
 
 def _mass_loss_table(mass_loss, data_dir) -> pd.DataFrame:
-    """The measured points: the given DataFrame, or ``data.load("mass_loss", data_dir)``."""
     table = _data.load("mass_loss", data_dir) if mass_loss is None else mass_loss
     if not isinstance(table, pd.DataFrame):
         kind = type(table).__name__  # a ValueError, as for every bad input of the package
@@ -72,7 +71,6 @@ def _rows(series, kind, case, v, loss, scheme="", set_name="", valid=True, **ext
 
 
 def _law_line(ax, law, n, x, loss, label):
-    """A law's line for case n: the law's style, the case's marker every 15 points."""
     kw = st(law, label=label, marker=CASE_MARKER[n], markevery=15, ms=5, mfc="none")
     ax.plot(x, 100 * loss, **kw)
 
