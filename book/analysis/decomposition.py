@@ -34,10 +34,9 @@ from replicate.schemes.paper import node_angles
 
 
 class Step(NamedTuple):
-    """One configuration of the decomposition: ``scheme`` and keyword ``options`` of
-    :func:`replicate.simulate`, the ``parent`` step it modifies ("" for the printed scheme), its
-    ``label`` and the ``role``: "ladder" (the way from printed to admissible and beyond), "check"
-    (a tip rule on the printed junction) or "bound" (the false-nose load)."""
+    """``scheme`` and ``options`` of :func:`replicate.simulate`, the ``parent`` step modified ("" for
+    the printed scheme) and the ``role``: "ladder" (from printed to admissible and beyond),
+    "check" (a tip rule on the printed junction) or "bound" (the false-nose load)."""
 
     key: str
     label: str
@@ -119,20 +118,17 @@ def run_step(task) -> dict:
     numerics). ``task`` is ``(case_number, velocity_m_s, step_key, level)``; returns a row of
     :func:`compute`'s ``"runs"``."""
     n, v, key, level = task
-    step = STEP[key]
+    step, c = STEP[key], case(n)
     num, opts = level_numerics(step.scheme, level)
     kw = {"scheme": step.scheme, "numerics": num, **opts, **step.options}
-    res = simulate(case(n), v, **kw)
-    rigid = simulate(case(n), v, abrasion=False, **kw)
-    radius = case(n).projectile.radius
-    dt = num.dt if num.dt is not None else np.nan
-    row = {"case": n, "step": key, "level": level, "nodes": num.nodes, "dt_s": dt}
-    row |= {"striking_velocity_m_s": v, "depth_m": res.depth, "tip_depth_m": res.tip_depth}
-    row |= {"rigid_depth_m": rigid.depth, "rigid_tip_depth_m": rigid.tip_depth}
-    row |= {"mass_loss": res.mass_loss, "valid": res.valid and rigid.valid}
-    row["reason"] = res.reason if not res.valid else rigid.reason
+    res, rigid = simulate(c, v, **kw), simulate(c, v, abrasion=False, **kw)
     r_j = float(res.nose.r[-1])
-    row |= {"junction_radius_m": r_j, "static_load_fraction": (r_j / radius) ** 2}
+    row = {"case": n, "step": key, "level": level, "nodes": num.nodes}
+    row |= {"dt_s": np.nan if num.dt is None else num.dt, "striking_velocity_m_s": v}
+    row |= {"depth_m": res.depth, "tip_depth_m": res.tip_depth, "rigid_depth_m": rigid.depth}
+    row |= {"rigid_tip_depth_m": rigid.tip_depth, "mass_loss": res.mass_loss}
+    row |= {"valid": res.valid and rigid.valid, "reason": (rigid if res.valid else res).reason}
+    row |= {"junction_radius_m": r_j, "static_load_fraction": (r_j / c.projectile.radius) ** 2}
     row |= {"sawtooth": res.nose.sawtooth(SAWTOOTH_WINDOW, 1)}
     row |= {"staircase": res.nose.sawtooth(SAWTOOTH_WINDOW, 2)}
     return row | {"odd_even_load": odd_even_load(res.nose) if step.scheme == "paper" else np.nan}
@@ -169,11 +165,8 @@ def breakdown_velocity(task) -> dict:
 
 
 def compute() -> dict[str, pd.DataFrame]:
-    """Every step at every level for each case, and the printed scheme's breakdown velocity at
-    the finest level, over :data:`WORKERS` processes (independent runs): ``"runs"`` (one row per
-    case, step and level, :func:`run_step`) and ``"breakdown"`` (per case,
-    :func:`breakdown_velocity`).
-    """
+    """``"runs"`` (:func:`run_step` of every case, step and level) and ``"breakdown"``
+    (:func:`breakdown_velocity` of each case at the finest level), over :data:`WORKERS` processes."""
     levels_down = reversed(range(LEVELS))
     tasks = [(n, fastest_shot(n), s.key, k) for k in levels_down for n in CASES for s in STEPS]
     with ProcessPoolExecutor(WORKERS, mp_context=multiprocessing.get_context("fork")) as pool:
@@ -233,8 +226,7 @@ def steps_table(runs: pd.DataFrame) -> pd.DataFrame:
             st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"])
             row = {"case": n, "step": s.key, "label": s.label, "role": s.role, "parent": s.parent}
             row |= {"scheme": s.scheme} | fin[["striking_velocity_m_s", "nodes", "dt_s"]].to_dict()
-            d = lv["depth_m"].to_numpy()
-            row |= {"status": st, "last_change": abs(d[-1] / d[-2] - 1)}
+            row |= {"status": st, "last_change": abs(fin["depth_m"] / lv["depth_m"].iloc[-2] - 1)}
             depths = fin[["depth_m", "tip_depth_m"]].to_numpy(float)
             eff = effect(depths, fin[["rigid_depth_m", "rigid_tip_depth_m"]].to_numpy(float))
             quoted = (*eff, fin["mass_loss"]) if st == "converged" else [np.nan] * 3
@@ -296,13 +288,11 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
         for key in ("printed", "loaded"):
             out[f"{c}_{key}_rj_mm"] = 1e3 * t.loc[key, "junction_radius_m"]
             out[f"{c}_{key}_load_drop_pct"] = 100 * (1 - t.loc[key, "static_load_fraction"])
-        b = breakdown[breakdown["case"] == n].sort_values("level")
-        for row in b.itertuples():
+        for row in breakdown[breakdown["case"] == n].sort_values("level").itertuples():
             out[f"{c}_breakdown_{row.nodes}_valid_to"] = row.valid_to_m_s
             out[f"{c}_breakdown_{row.nodes}_invalid_from"] = row.invalid_from_m_s
             out[f"{c}_breakdown_{row.nodes}_reason"] = row.reason
-        s = saw[saw["case"] == n]
-        for j, gj in s.groupby("junction"):
+        for j, gj in saw[saw["case"] == n].groupby("junction"):
             for col in ("sawtooth", "staircase"):
                 out[f"{c}_{j}_{col}_min"] = int(gj[col].min())
                 out[f"{c}_{j}_{col}_max"] = int(gj[col].max())

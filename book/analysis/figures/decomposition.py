@@ -19,7 +19,6 @@ STEP_KEYS = {
     else _TIPS.get(s.options.get("tip"), "paper")
     for s in STEPS
 }  # fmt: skip
-_PCT = 100.0
 
 
 def ladder_figure(table: pd.DataFrame):
@@ -35,10 +34,10 @@ def ladder_figure(table: pd.DataFrame):
     fig, axes = figure(len(cases), 1, height=len(cases) * (0.42 * rows_per + 1.0), sharex=True)
     drawn = []
     for ax, (n, g) in zip(axes[:, 0], sel.groupby("case", sort=True)):
-        effects = g.set_index("step")["effect"] * _PCT
+        effects = g.set_index("step")["effect"] * 100.0
         for y, row in enumerate(g.itertuples()):
             start = effects.get(row.parent, 0.0) if row.parent else 0.0
-            end = row.effect * _PCT
+            end = row.effect * 100.0
             key = STEP_KEYS[row.step]
             shown = row.status == "converged" and np.isfinite(start)
             out = {"case": n, "step": row.step, "label": row.label, "from_pct": start}
@@ -62,37 +61,23 @@ def ladder_figure(table: pd.DataFrame):
     return fig, pd.DataFrame(drawn)
 
 
-def _cells(values, spec: str) -> list[str]:
-    """``values`` formatted by ``spec``, blank where NaN (not quoted, not applicable)."""
-    return ["" if not np.isfinite(x) else spec.format(x) for x in np.asarray(values, float)]
-
-
 def steps_html(table: pd.DataFrame) -> str:
-    """The steps table for the chapter: case, step, status, effects and shares in % (blank where
-    a step is not quoted; the bound has a survival instead of a share). Every step is quoted at
-    the same finest level, so the numerics are left to the caption (narrow enough for the
-    column at 1280 px)."""
+    """The steps table for the chapter, effects and shares in % (blank where a step is not quoted;
+    the bound has a survival instead of a share). Every step is quoted at the same finest level, so
+    the numerics are left to the caption (narrow enough for the column at 1280 px)."""
     share, increment = (table[c].where(table["role"] != "bound") for c in ("share", "increment"))
-    out = {"case": table["case"], "step": table["label"], "status": table["status"]}
-    columns = (
-        ("last change (%)", table["last_change"], "{:.2g}"),
-        ("effect (%)", table["effect"], "{:+.2f}"),
-        ("tip-depth effect (%)", table["tip_effect"], "{:+.2f}"),
-        ("share (%)", share, "{:.1f}"),
-        ("increment (%)", increment, "{:+.1f}"),
-        ("survival (%)", table["survival"], "{:.0f}"),
-    )
-    out |= {name: _cells(x * _PCT, spec) for name, x, spec in columns}
-    return html_table(pd.DataFrame(out))
+    return html_table(table.assign(share=share, increment=increment), {
+        "case": "case", "label": "step", "status": "status",
+        "last_change": ("last change (%)", "{:.2g}", 100), "effect": ("effect (%)", "{:+.2f}", 100),
+        "tip_effect": ("tip-depth effect (%)", "{:+.2f}", 100), "share": ("share (%)", "{:.1f}", 100),
+        "increment": ("increment (%)", "{:+.1f}", 100), "survival": ("survival (%)", "{:.0f}", 100),
+    }, na_rep="")  # fmt: skip
 
 
 def sawtooth_html(saw: pd.DataFrame) -> str:
-    """The table of :func:`analysis.decomposition.sawtooth_table` for the chapter (dt in ns, the
-    dynamic load change in %)."""
-    out = saw.assign(
-        dt_s=_cells(saw["dt_s"] * 1e9, "{:.3g}"),
-        odd_even_load=_cells(saw["odd_even_load"] * _PCT, "{:+.2g}"),
-    )
-    return html_table(
-        out.rename(columns={"dt_s": "dt (ns)", "odd_even_load": "dynamic load change (%)"})
-    )
+    """The table of :func:`analysis.decomposition.sawtooth_table` for the chapter."""
+    return html_table(saw, {
+        "case": "case", "junction": "junction", "nodes": "nodes", "dt_s": ("dt (ns)", "{:.3g}", 1e9),
+        "sawtooth": "sawtooth", "staircase": "staircase",
+        "odd_even_load": ("dynamic load change (%)", "{:+.2g}", 100),
+    }, na_rep="")  # fmt: skip
