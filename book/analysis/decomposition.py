@@ -1,16 +1,13 @@
 """From the paper's "few percent" to the admissible solution, step by step (issue 18).
 
-At the fastest test shot of each paper case the abrasion effect on depth
-(:func:`analysis.headline.abrasion_effect`: 1 - depth with abrasion / rigid depth, positive:
-shallower; the rigid depth by the same scheme, options and numerics with ``abrasion=False``; the
-same ratio of tip depths beside it) is computed for each step of :data:`STEPS`: the paper's scheme
-as printed, each repair of its junction, each tip rule (on the loaded junction, and on the printed
-one as a check), the admissible (Godunov) scheme, the sliding wear law on it, and, as a bound
-rather than a step, the false-nose load. Each step runs at :data:`LEVELS` numerics levels and is
-quoted at the finest only if every level is valid and the last two agree within :data:`RTOL`
-(:func:`status`). Its share (:func:`shares`) is the fraction of the way from the printed scheme's
-effect to the admissible one that it reaches; shares outside [0, 1] are kept (never clipped), so
-the increments along the ladder still add up to 1.
+At the fastest test shot of each paper case, the abrasion effect on depth and on the tip depth
+(:func:`analysis.headline.abrasion_effect`) against the rigid run of the same scheme, options and
+numerics (``abrasion=False``), for each step of :data:`STEPS`: the printed scheme, its junction
+repairs, the tip rules, the admissible scheme, its sliding law and, as a bound, the false-nose load.
+A step is quoted at the finest of :data:`LEVELS` levels only if :func:`status` is "converged". Its
+share (:func:`shares`) is the fraction of the way from the printed scheme's effect to the
+admissible one; shares outside [0, 1] are kept (never clipped), so the increments along the ladder
+still add up to 1.
 
 Everything is SI (m, s, m/s); effects, shares and load fractions are fractions.
 """
@@ -202,12 +199,9 @@ def shares(table: pd.DataFrame) -> pd.DataFrame:
     span = e.get("admissible", np.nan) - start
     if not np.isfinite(span) or span == 0.0:
         span = np.nan
-    out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
-    by_step = out.set_index("step")["share"]
-    out["increment"] = out["share"] - out["parent"].map(by_step).astype(float)
-    out["overshoot"] = np.select(
-        [out["share"] > 1.0, out["share"] < 0.0], ["beyond", "backwards"], ""
-    )
+    share = out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
+    out["increment"] = share - out["parent"].map(out.set_index("step")["share"]).astype(float)
+    out["overshoot"] = np.select([share > 1.0, share < 0.0], ["beyond", "backwards"], "")
     return out
 
 
@@ -254,14 +248,11 @@ def sawtooth_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> dict:
-    """The numbers the chapter quotes, keyed ``decomp_*`` for myst-nb glue, at 3 significant
-    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4).
-
-    Effects are given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` =
-    100 effect); shares, increments and survivals in percent; ``_factor``: a step's effect over
-    the printed scheme's; radii in mm; velocities in m/s. A step that is not quoted has no key
-    (so prose that quotes it fails to build), only its ``_status`` and ``_change_pct`` (the last
-    change).
+    """The numbers the chapter quotes, keyed ``decomp_*``, at 3 significant digits
+    (:func:`analysis.headline.stable`; velocities and the shank radius 4): effects, shares,
+    increments and survivals in percent; ``_factor``: a step's effect over the printed scheme's;
+    radii in mm; velocities in m/s. A step that is not quoted has no key (so prose that quotes it
+    fails to build), only its ``_status`` and ``_change_pct`` (the last change).
     """
     out = {"decomp_rtol_pct": 100 * RTOL, "decomp_window": SAWTOOTH_WINDOW}
     for n, g in table.groupby("case", sort=True):
