@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
@@ -142,9 +143,7 @@ def breakdown_velocity(task) -> dict:
     n, level = task
     num, opts = level_numerics("paper", level)
 
-    def trial(v):
-        return simulate(case(n), v, scheme="paper", numerics=num, **opts)
-
+    trial = partial(simulate, case(n), scheme="paper", numerics=num, **opts)
     lo, hi = fastest_shot(n), V_UPPER
     top = trial(hi)
     if not trial(lo).valid or top.valid:

@@ -29,9 +29,8 @@ def ladder_figure(table: pd.DataFrame):
     converged or not valid has no bar, only its status. Data: the drawn rows, effects in %.
     """
     sel = table[table["role"].isin(("ladder", "bound"))]
-    cases = sorted(sel["case"].unique())
-    rows_per = sel.groupby("case").size().max()
-    fig, axes = figure(len(cases), 1, height=len(cases) * (0.42 * rows_per + 1.0), sharex=True)
+    n_cases, rows_per = sel["case"].nunique(), sel.groupby("case").size().max()
+    fig, axes = figure(n_cases, 1, height=n_cases * (0.42 * rows_per + 1.0), sharex=True)
     drawn = []
     for ax, (n, g) in zip(axes[:, 0], sel.groupby("case", sort=True)):
         effects = g.set_index("step")["effect"] * 100.0
@@ -54,9 +53,8 @@ def ladder_figure(table: pd.DataFrame):
                     ha="left" if right else "right")  # fmt: skip
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_yticks(range(len(g)), g["label"])
-        ax.set_ylim(len(g) - 0.4, -0.6)
         ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
-        ax.set_xlim(-6.0, 30.0)  # effects are positive (shallower than rigid); room for labels
+        ax.set(ylim=(len(g) - 0.4, -0.6), xlim=(-6.0, 30.0))  # effects > 0; room for labels
     axes[-1, 0].set_xlabel("depth shallower than rigid (%)")
     return fig, pd.DataFrame(drawn)
 
