@@ -115,12 +115,12 @@ def rounded_tip_figure(runs: pd.DataFrame):
         ax.set(title=f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s", ylabel="depth (m)")
     axes[-1, 0].set_xlabel("tip radius (mm)")
     kw = {"ls": "none", "color": "0.3", "mfc": "none", "gid": None}
-    handles = [handle(s) for s in _SCHEMES]
-    handles += [
+    schemes = [handle(s) for s in _SCHEMES]
+    nodes = [
         handle("invalid", marker=m, label=f"{k} nodes", **kw) for k, m in _NODE_MARKERS.items()
     ]
-    handles.append(handle("invalid", ls="none", marker="x", label="invalid run"))
-    legend_below(fig, handles, ncols=2)
+    invalid = handle("invalid", ls="none", marker="x", label="invalid run")
+    legend_below(fig, [*schemes, *nodes, invalid], ncols=2)
     return fig, runs
 
 
@@ -155,8 +155,7 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
         ax.axvline(np.degrees(float(p.tip_angle)), color="0.3", ls=":", lw=1)
         ax.axhline(1.0, color="0.3", lw=0.8)
         ax.set_title(title, loc="left")
-        ax.set_ylabel(r"$H / H(\theta_0)$")
-        ax.set_ylim(0.0, 3.0)  # the sliding law's rise towards the axis is cut off
+        ax.set(ylabel=r"$H / H(\theta_0)$", ylim=(0.0, 3.0))  # the sliding law's rise cut off
     axes[-1, 0].set_xlabel(r"angle $\theta$ to the axis (deg)")
     keys = [_LAW[law][0] for law in LOCAL_LAWS]
     handles = [tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
