@@ -41,21 +41,19 @@ class Step(NamedTuple):
     scheme: str
     options: dict
     parent: str
-    role: str
+    role: str = "ladder"
 
 
 _LOADED, _ONE_SIDED, _REMESH = {"junction": "loaded"}, {"tip": "one-sided"}, {"tip": "remesh"}
 #: The steps, in the ladder's order.
 STEPS = (
-    Step("printed", "scheme as printed", "paper", {}, "", "ladder"),
-    Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed", "ladder"),
-    Step("loaded", "junction loaded", "paper", _LOADED, "printed", "ladder"),
-    Step("loaded_one_sided", "loaded + one-sided tip", "paper", _LOADED | _ONE_SIDED, "loaded",
-         "ladder"),
-    Step("loaded_remesh", "loaded + remeshed tip", "paper", _LOADED | _REMESH, "loaded", "ladder"),
-    Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh", "ladder"),
-    Step("sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible",
-         "ladder"),
+    Step("printed", "scheme as printed", "paper", {}, ""),
+    Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed"),
+    Step("loaded", "junction loaded", "paper", _LOADED, "printed"),
+    Step("loaded_one_sided", "loaded + one-sided tip", "paper", _LOADED | _ONE_SIDED, "loaded"),
+    Step("loaded_remesh", "loaded + remeshed tip", "paper", _LOADED | _REMESH, "loaded"),
+    Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh"),
+    Step("sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible"),
     Step("printed_one_sided", "printed + one-sided tip", "paper", _ONE_SIDED, "printed", "check"),
     Step("printed_remesh", "printed + remeshed tip", "paper", _REMESH, "printed", "check"),
     Step("false_nose", "admissible, false-nose load", "godunov", {"load": "false-nose"},
