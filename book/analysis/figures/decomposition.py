@@ -42,8 +42,7 @@ def ladder_figure(table: pd.DataFrame):
             out = {"case": n, "step": row.step, "label": row.label, "from_pct": start}
             drawn.append(out | {"to_pct": end if shown else np.nan, "status": row.status})
             if not shown:
-                x = start if np.isfinite(start) else 0.0
-                ax.text(x, y, f" {row.status}", va="center", color="0.3")
+                ax.text(np.nan_to_num(start), y, f" {row.status}", va="center", color="0.3")
                 continue
             hatch = "//" if row.role == "bound" else None
             ax.barh(y, end - start, left=start, height=0.6, color=STYLES[key]["color"], hatch=hatch,
