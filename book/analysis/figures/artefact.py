@@ -68,8 +68,7 @@ def noses_figure(runs: pd.DataFrame, noses: pd.DataFrame, nodes: int = 128):
     extent = (p0.nose_length * _MM + _SHANK_MM + 58.0) / (width * spacing)
     fig, axes = figure(len(cases), 1, len(cases) * 5.4 * extent + 1.0)
     for ax, n in zip(axes[:, 0], cases):
-        p = case(n).projectile
-        g = sel[sel["case"] == n]
+        p, g = case(n).projectile, sel[sel["case"] == n]
         h0 = np.linspace(0.0, p.nose_length, 200)
         rigid = f"intact\n{g['rigid_depth_m'].iloc[0]:.2f} m"
         speed = f"case {n}\n{g['striking_velocity_m_s'].iloc[0]:.0f} m/s"
