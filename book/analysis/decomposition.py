@@ -140,7 +140,6 @@ def breakdown_velocity(task) -> dict:
     """
     n, level = task
     num, opts = level_numerics("paper", level)
-
     trial = partial(simulate, case(n), scheme="paper", numerics=num, **opts)
     lo, hi = fastest_shot(n), V_UPPER
     top = trial(hi)
