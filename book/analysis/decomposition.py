@@ -1,16 +1,13 @@
 """From the paper's "few percent" to the admissible solution, step by step (issue 18).
 
-At the fastest test shot of each paper case the abrasion effect on depth
-(:func:`analysis.headline.abrasion_effect`: 1 - depth with abrasion / rigid depth, positive:
-shallower; the rigid depth by the same scheme, options and numerics with ``abrasion=False``; the
-same ratio of tip depths beside it) is computed for each step of :data:`STEPS`: the paper's scheme
-as printed, each repair of its junction, each tip rule (on the loaded junction, and on the printed
-one as a check), the admissible (Godunov) scheme, the sliding wear law on it, and, as a bound
-rather than a step, the false-nose load. Each step runs at :data:`LEVELS` numerics levels and is
-quoted at the finest only if every level is valid and the last two agree within :data:`RTOL`
-(:func:`status`). Its share (:func:`shares`) is the fraction of the way from the printed scheme's
-effect to the admissible one that it reaches; shares outside [0, 1] are kept (never clipped), so
-the increments along the ladder still add up to 1.
+At the fastest test shot of each paper case, the abrasion effect on depth and on the tip depth
+(:func:`analysis.headline.abrasion_effect`) against the rigid run of the same scheme, options and
+numerics (``abrasion=False``), for each step of :data:`STEPS`: the printed scheme, its junction
+repairs, the tip rules, the admissible scheme, its sliding law and, as a bound, the false-nose load.
+A step is quoted at the finest of :data:`LEVELS` levels only if :func:`status` is "converged". Its
+share (:func:`shares`) is the fraction of the way from the printed scheme's effect to the
+admissible one; shares outside [0, 1] are kept (never clipped), so the increments along the ladder
+still add up to 1.
 
 Everything is SI (m, s, m/s); effects, shares and load fractions are fractions.
 """
@@ -19,6 +16,7 @@ from __future__ import annotations
 
 import multiprocessing
 from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
@@ -34,31 +32,28 @@ from replicate.schemes.paper import node_angles
 
 
 class Step(NamedTuple):
-    """One configuration of the decomposition: ``scheme`` and keyword ``options`` of
-    :func:`replicate.simulate`, the ``parent`` step it modifies ("" for the printed scheme), its
-    ``label`` and the ``role``: "ladder" (the way from printed to admissible and beyond), "check"
-    (a tip rule on the printed junction) or "bound" (the false-nose load)."""
+    """``scheme`` and ``options`` of :func:`replicate.simulate`, the ``parent`` step modified ("" for
+    the printed scheme) and the ``role``: "ladder" (from printed to admissible and beyond),
+    "check" (a tip rule on the printed junction) or "bound" (the false-nose load)."""
 
     key: str
     label: str
     scheme: str
     options: dict
     parent: str
-    role: str
+    role: str = "ladder"
 
 
 _LOADED, _ONE_SIDED, _REMESH = {"junction": "loaded"}, {"tip": "one-sided"}, {"tip": "remesh"}
 #: The steps, in the ladder's order.
 STEPS = (
-    Step("printed", "scheme as printed", "paper", {}, "", "ladder"),
-    Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed", "ladder"),
-    Step("loaded", "junction loaded", "paper", _LOADED, "printed", "ladder"),
-    Step("loaded_one_sided", "loaded + one-sided tip", "paper", _LOADED | _ONE_SIDED, "loaded",
-         "ladder"),
-    Step("loaded_remesh", "loaded + remeshed tip", "paper", _LOADED | _REMESH, "loaded", "ladder"),
-    Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh", "ladder"),
-    Step("sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible",
-         "ladder"),
+    Step("printed", "scheme as printed", "paper", {}, ""),
+    Step("pinned", "junction pinned", "paper", {"junction": "pinned"}, "printed"),
+    Step("loaded", "junction loaded", "paper", _LOADED, "printed"),
+    Step("loaded_one_sided", "loaded + one-sided tip", "paper", _LOADED | _ONE_SIDED, "loaded"),
+    Step("loaded_remesh", "loaded + remeshed tip", "paper", _LOADED | _REMESH, "loaded"),
+    Step("admissible", "admissible scheme", "godunov", {}, "loaded_remesh"),
+    Step("sliding", "admissible + sliding law", "godunov", {"law": "sliding"}, "admissible"),
     Step("printed_one_sided", "printed + one-sided tip", "paper", _ONE_SIDED, "printed", "check"),
     Step("printed_remesh", "printed + remeshed tip", "paper", _REMESH, "printed", "check"),
     Step("false_nose", "admissible, false-nose load", "godunov", {"load": "false-nose"},
@@ -119,20 +114,17 @@ def run_step(task) -> dict:
     numerics). ``task`` is ``(case_number, velocity_m_s, step_key, level)``; returns a row of
     :func:`compute`'s ``"runs"``."""
     n, v, key, level = task
-    step = STEP[key]
+    step, c = STEP[key], case(n)
     num, opts = level_numerics(step.scheme, level)
     kw = {"scheme": step.scheme, "numerics": num, **opts, **step.options}
-    res = simulate(case(n), v, **kw)
-    rigid = simulate(case(n), v, abrasion=False, **kw)
-    radius = case(n).projectile.radius
-    dt = num.dt if num.dt is not None else np.nan
-    row = {"case": n, "step": key, "level": level, "nodes": num.nodes, "dt_s": dt}
-    row |= {"striking_velocity_m_s": v, "depth_m": res.depth, "tip_depth_m": res.tip_depth}
-    row |= {"rigid_depth_m": rigid.depth, "rigid_tip_depth_m": rigid.tip_depth}
-    row |= {"mass_loss": res.mass_loss, "valid": res.valid and rigid.valid}
-    row["reason"] = res.reason if not res.valid else rigid.reason
+    res, rigid = simulate(c, v, **kw), simulate(c, v, abrasion=False, **kw)
     r_j = float(res.nose.r[-1])
-    row |= {"junction_radius_m": r_j, "static_load_fraction": (r_j / radius) ** 2}
+    row = {"case": n, "step": key, "level": level, "nodes": num.nodes}
+    row |= {"dt_s": np.nan if num.dt is None else num.dt, "striking_velocity_m_s": v}
+    row |= {"depth_m": res.depth, "tip_depth_m": res.tip_depth, "rigid_depth_m": rigid.depth}
+    row |= {"rigid_tip_depth_m": rigid.tip_depth, "mass_loss": res.mass_loss}
+    row |= {"valid": res.valid and rigid.valid, "reason": (rigid if res.valid else res).reason}
+    row |= {"junction_radius_m": r_j, "static_load_fraction": (r_j / c.projectile.radius) ** 2}
     row |= {"sawtooth": res.nose.sawtooth(SAWTOOTH_WINDOW, 1)}
     row |= {"staircase": res.nose.sawtooth(SAWTOOTH_WINDOW, 2)}
     return row | {"odd_even_load": odd_even_load(res.nose) if step.scheme == "paper" else np.nan}
@@ -148,10 +140,7 @@ def breakdown_velocity(task) -> dict:
     """
     n, level = task
     num, opts = level_numerics("paper", level)
-
-    def trial(v):
-        return simulate(case(n), v, scheme="paper", numerics=num, **opts)
-
+    trial = partial(simulate, case(n), scheme="paper", numerics=num, **opts)
     lo, hi = fastest_shot(n), V_UPPER
     top = trial(hi)
     if not trial(lo).valid or top.valid:
@@ -169,11 +158,8 @@ def breakdown_velocity(task) -> dict:
 
 
 def compute() -> dict[str, pd.DataFrame]:
-    """Every step at every level for each case, and the printed scheme's breakdown velocity at
-    the finest level, over :data:`WORKERS` processes (independent runs): ``"runs"`` (one row per
-    case, step and level, :func:`run_step`) and ``"breakdown"`` (per case,
-    :func:`breakdown_velocity`).
-    """
+    """``"runs"`` (:func:`run_step` of every case, step and level) and ``"breakdown"``
+    (:func:`breakdown_velocity` of each case at the finest level), over :data:`WORKERS` processes."""
     levels_down = reversed(range(LEVELS))
     tasks = [(n, fastest_shot(n), s.key, k) for k in levels_down for n in CASES for s in STEPS]
     with ProcessPoolExecutor(WORKERS, mp_context=multiprocessing.get_context("fork")) as pool:
@@ -209,12 +195,9 @@ def shares(table: pd.DataFrame) -> pd.DataFrame:
     span = e.get("admissible", np.nan) - start
     if not np.isfinite(span) or span == 0.0:
         span = np.nan
-    out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
-    by_step = out.set_index("step")["share"]
-    out["increment"] = out["share"] - out["parent"].map(by_step).astype(float)
-    out["overshoot"] = np.select(
-        [out["share"] > 1.0, out["share"] < 0.0], ["beyond", "backwards"], ""
-    )
+    share = out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
+    out["increment"] = share - out["parent"].map(out.set_index("step")["share"]).astype(float)
+    out["overshoot"] = np.select([share > 1.0, share < 0.0], ["beyond", "backwards"], "")
     return out
 
 
@@ -233,8 +216,7 @@ def steps_table(runs: pd.DataFrame) -> pd.DataFrame:
             st = status(lv["depth_m"], lv["rigid_depth_m"], lv["valid"])
             row = {"case": n, "step": s.key, "label": s.label, "role": s.role, "parent": s.parent}
             row |= {"scheme": s.scheme} | fin[["striking_velocity_m_s", "nodes", "dt_s"]].to_dict()
-            d = lv["depth_m"].to_numpy()
-            row |= {"status": st, "last_change": abs(d[-1] / d[-2] - 1)}
+            row |= {"status": st, "last_change": abs(fin["depth_m"] / lv["depth_m"].iloc[-2] - 1)}
             depths = fin[["depth_m", "tip_depth_m"]].to_numpy(float)
             eff = effect(depths, fin[["rigid_depth_m", "rigid_tip_depth_m"]].to_numpy(float))
             quoted = (*eff, fin["mass_loss"]) if st == "converged" else [np.nan] * 3
@@ -262,14 +244,11 @@ def sawtooth_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> dict:
-    """The numbers the chapter quotes, keyed ``decomp_*`` for myst-nb glue, at 3 significant
-    digits (:func:`analysis.summary.stable`; velocities and the shank radius 4).
-
-    Effects are given as how much shallower than rigid, in percent (``decomp_c3_printed_pct`` =
-    100 effect); shares, increments and survivals in percent; ``_factor``: a step's effect over
-    the printed scheme's; radii in mm; velocities in m/s. A step that is not quoted has no key
-    (so prose that quotes it fails to build), only its ``_status`` and ``_change_pct`` (the last
-    change).
+    """The numbers the chapter quotes, keyed ``decomp_*``, at 3 significant digits
+    (:func:`analysis.headline.stable`; velocities and the shank radius 4): effects, shares,
+    increments and survivals in percent; ``_factor``: a step's effect over the printed scheme's;
+    radii in mm; velocities in m/s. A step that is not quoted has no key (so prose that quotes it
+    fails to build), only its ``_status`` and ``_change_pct`` (the last change).
     """
     out = {"decomp_rtol_pct": 100 * RTOL, "decomp_window": SAWTOOTH_WINDOW}
     for n, g in table.groupby("case", sort=True):
@@ -296,13 +275,11 @@ def numbers(table: pd.DataFrame, breakdown: pd.DataFrame, saw: pd.DataFrame) -> 
         for key in ("printed", "loaded"):
             out[f"{c}_{key}_rj_mm"] = 1e3 * t.loc[key, "junction_radius_m"]
             out[f"{c}_{key}_load_drop_pct"] = 100 * (1 - t.loc[key, "static_load_fraction"])
-        b = breakdown[breakdown["case"] == n].sort_values("level")
-        for row in b.itertuples():
+        for row in breakdown[breakdown["case"] == n].sort_values("level").itertuples():
             out[f"{c}_breakdown_{row.nodes}_valid_to"] = row.valid_to_m_s
             out[f"{c}_breakdown_{row.nodes}_invalid_from"] = row.invalid_from_m_s
             out[f"{c}_breakdown_{row.nodes}_reason"] = row.reason
-        s = saw[saw["case"] == n]
-        for j, gj in s.groupby("junction"):
+        for j, gj in saw[saw["case"] == n].groupby("junction"):
             for col in ("sawtooth", "staircase"):
                 out[f"{c}_{j}_{col}_min"] = int(gj[col].min())
                 out[f"{c}_{j}_{col}_max"] = int(gj[col].max())

@@ -19,7 +19,6 @@ STEP_KEYS = {
     else _TIPS.get(s.options.get("tip"), "paper")
     for s in STEPS
 }  # fmt: skip
-_PCT = 100.0
 
 
 def ladder_figure(table: pd.DataFrame):
@@ -30,22 +29,20 @@ def ladder_figure(table: pd.DataFrame):
     converged or not valid has no bar, only its status. Data: the drawn rows, effects in %.
     """
     sel = table[table["role"].isin(("ladder", "bound"))]
-    cases = sorted(sel["case"].unique())
-    rows_per = sel.groupby("case").size().max()
-    fig, axes = figure(len(cases), 1, height=len(cases) * (0.42 * rows_per + 1.0), sharex=True)
+    n_cases, rows_per = sel["case"].nunique(), sel.groupby("case").size().max()
+    fig, axes = figure(n_cases, 1, height=n_cases * (0.42 * rows_per + 1.0), sharex=True)
     drawn = []
     for ax, (n, g) in zip(axes[:, 0], sel.groupby("case", sort=True)):
-        effects = g.set_index("step")["effect"] * _PCT
+        effects = g.set_index("step")["effect"] * 100.0
         for y, row in enumerate(g.itertuples()):
             start = effects.get(row.parent, 0.0) if row.parent else 0.0
-            end = row.effect * _PCT
+            end = row.effect * 100.0
             key = STEP_KEYS[row.step]
             shown = row.status == "converged" and np.isfinite(start)
             out = {"case": n, "step": row.step, "label": row.label, "from_pct": start}
             drawn.append(out | {"to_pct": end if shown else np.nan, "status": row.status})
             if not shown:
-                x = start if np.isfinite(start) else 0.0
-                ax.text(x, y, f" {row.status}", va="center", color="0.3")
+                ax.text(np.nan_to_num(start), y, f" {row.status}", va="center", color="0.3")
                 continue
             hatch = "//" if row.role == "bound" else None
             ax.barh(y, end - start, left=start, height=0.6, color=STYLES[key]["color"], hatch=hatch,
@@ -55,44 +52,29 @@ def ladder_figure(table: pd.DataFrame):
                     ha="left" if right else "right")  # fmt: skip
         ax.axvline(0.0, color="black", lw=0.8)
         ax.set_yticks(range(len(g)), g["label"])
-        ax.set_ylim(len(g) - 0.4, -0.6)
         ax.set_title(f"case {n}, {g['striking_velocity_m_s'].iloc[0]:.0f} m/s")
-        ax.set_xlim(-6.0, 30.0)  # effects are positive (shallower than rigid); room for labels
+        ax.set(ylim=(len(g) - 0.4, -0.6), xlim=(-6.0, 30.0))  # effects > 0; room for labels
     axes[-1, 0].set_xlabel("depth shallower than rigid (%)")
     return fig, pd.DataFrame(drawn)
 
 
-def _cells(values, spec: str) -> list[str]:
-    """``values`` formatted by ``spec``, blank where NaN (not quoted, not applicable)."""
-    return ["" if not np.isfinite(x) else spec.format(x) for x in np.asarray(values, float)]
-
-
 def steps_html(table: pd.DataFrame) -> str:
-    """The steps table for the chapter: case, step, status, effects and shares in % (blank where
-    a step is not quoted; the bound has a survival instead of a share). Every step is quoted at
-    the same finest level, so the numerics are left to the caption (narrow enough for the
-    column at 1280 px)."""
+    """The steps table for the chapter, effects and shares in % (blank where a step is not quoted;
+    the bound has a survival instead of a share). Every step is quoted at the same finest level, so
+    the numerics are left to the caption (narrow enough for the column at 1280 px)."""
     share, increment = (table[c].where(table["role"] != "bound") for c in ("share", "increment"))
-    out = {"case": table["case"], "step": table["label"], "status": table["status"]}
-    columns = (
-        ("last change (%)", table["last_change"], "{:.2g}"),
-        ("effect (%)", table["effect"], "{:+.2f}"),
-        ("tip-depth effect (%)", table["tip_effect"], "{:+.2f}"),
-        ("share (%)", share, "{:.1f}"),
-        ("increment (%)", increment, "{:+.1f}"),
-        ("survival (%)", table["survival"], "{:.0f}"),
-    )
-    out |= {name: _cells(x * _PCT, spec) for name, x, spec in columns}
-    return html_table(pd.DataFrame(out))
+    return html_table(table.assign(share=share, increment=increment), {
+        "case": "case", "label": "step", "status": "status",
+        "last_change": ("last change (%)", "{:.2g}", 100), "effect": ("effect (%)", "{:+.2f}", 100),
+        "tip_effect": ("tip-depth effect (%)", "{:+.2f}", 100), "share": ("share (%)", "{:.1f}", 100),
+        "increment": ("increment (%)", "{:+.1f}", 100), "survival": ("survival (%)", "{:.0f}", 100),
+    }, na_rep="")  # fmt: skip
 
 
 def sawtooth_html(saw: pd.DataFrame) -> str:
-    """The table of :func:`analysis.decomposition.sawtooth_table` for the chapter (dt in ns, the
-    dynamic load change in %)."""
-    out = saw.assign(
-        dt_s=_cells(saw["dt_s"] * 1e9, "{:.3g}"),
-        odd_even_load=_cells(saw["odd_even_load"] * _PCT, "{:+.2g}"),
-    )
-    return html_table(
-        out.rename(columns={"dt_s": "dt (ns)", "odd_even_load": "dynamic load change (%)"})
-    )
+    """The table of :func:`analysis.decomposition.sawtooth_table` for the chapter."""
+    return html_table(saw, {
+        "case": "case", "junction": "junction", "nodes": "nodes", "dt_s": ("dt (ns)", "{:.3g}", 1e9),
+        "sawtooth": "sawtooth", "staircase": "staircase",
+        "odd_even_load": ("dynamic load change (%)", "{:+.2g}", 100),
+    }, na_rep="")  # fmt: skip
