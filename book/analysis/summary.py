@@ -52,9 +52,8 @@ def case_numbers(case, convergence: pd.DataFrame) -> dict:
     cmap = convergence[convergence["case"] == n]
     ranges = headline.converged_range(cmap).set_index("scheme")
     v = np.sort(cmap["striking_velocity_m_s"].unique())
-    rigid = sweep(case, v, abrasion=False)["depth_m"] / rigid_depth(
-        case.projectile, case.forcing, v
-    )
+    rigid = sweep(case, v, abrasion=False)["depth_m"].to_numpy()
+    rigid = rigid / rigid_depth(case.projectile, case.forcing, v)
     out = {"v_max": v_max, "rigid_gap": float(np.max(np.abs(rigid - 1)))}
     keys = ("converged_to", "not_converged", "eq2_gap", "exact_gap", "abrasion_effect")
     out |= {k: {} for k in keys}

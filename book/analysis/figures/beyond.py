@@ -232,14 +232,14 @@ def fig_friction(study: dict, convergence: pd.DataFrame):
     return fig, {"summary": summ, "profiles": p3, "convergence": convergence}
 
 
-def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
+def fig_sensitivity(el: pd.DataFrame):
     """Ranked elasticities ``el`` (:func:`analysis.studies.sensitivity.elasticities`, at the
-    relative ``step``) of depth (a) and mass loss (b), both cases and schemes, stacked panels.
+    relative step 0.01) of depth (a) and mass loss (b), both cases and schemes, stacked panels.
 
     Bars in the scheme's colour, case 5 hatched, inputs ranked by the largest absolute elasticity
     of the panel. Data: the plotted elasticities in rank order within a panel.
     """
-    sub = el[np.isclose(el["step"], step)]
+    sub = el[np.isclose(el["step"], 0.01)]
     fig, axes = figure(2, 1, 9.0)
     combos = [(s, c) for s in sub["scheme"].unique() for c in sorted(sub["case"].unique())]
     width = 0.8 / len(combos)
@@ -256,7 +256,7 @@ def fig_sensitivity(el: pd.DataFrame, step: float = 0.01):
             ax.barh(y, s[col], height=width, color=STYLES[scheme]["color"], gid=scheme,
                     hatch="///" if number != combos[0][1] else None, edgecolor="black", lw=0.3,
                     label=f"case {number}, {STYLES[scheme]['label']}")  # fmt: skip
-            row = {"panel": title, "input": order, "scheme": scheme, "case": number, "step": step}
+            row = {"panel": title, "input": order, "scheme": scheme, "case": number, "step": 0.01}
             rows.append(pd.DataFrame(row | {"elasticity": s[col].to_numpy()}))
         ax.set_yticks(np.arange(len(order)), [{"mu": r"$\mu$"}.get(x, x) for x in order])
         ax.axvline(0.0, color="black", lw=0.8)

@@ -36,9 +36,8 @@ def fig_likelihood(grids):
         if bad.any():
             ax.plot(k[bad], A[bad] / 1e6, **st("invalid", ls="none", marker="x", ms=4))
         _kappa_lines(ax)
-        ax.axhline(
-            g.series.forcing.A / 1e6, color="0.3", lw=0.9, ls=(0, (1, 3)), label="reference $A$"
-        )
+        ref = {"color": "0.3", "lw": 0.9, "ls": (0, (1, 3)), "label": "reference $A$"}
+        ax.axhline(g.series.forcing.A / 1e6, **ref)
         ax.set(title=g.series.label, ylabel="$A$ (MPa)")
     for ax in axes.flat:
         ax.set_xlabel(r"abrasion multiplier $\kappa$")

@@ -56,13 +56,13 @@ SUBSETS = ("all shots", "unflagged shots", f"Vs > {FAST:.0f} m/s")
 _A_BOUNDS = (0.3, 3.0)
 
 
-def predict(model, projectile, target, velocities_m_s, forcing, numerics=None) -> pd.DataFrame:
+def predict(model, projectile, target, velocities_m_s, forcing) -> pd.DataFrame:
     """Tip depths (m) of one model (an entry of :data:`MODELS`) and ``valid``, per velocity."""
     v = np.atleast_1d(np.asarray(velocities_m_s, dtype=float))
     if model is None:
         depth = np.atleast_1d(forrestal_depth(projectile, target, v, forcing=forcing))
         return pd.DataFrame({"tip_depth_m": depth, "valid": np.ones(v.size, dtype=bool)})
-    runs = sweep(projectile, target, v, forcing=forcing, numerics=numerics, **model)
+    runs = sweep(projectile, target, v, forcing=forcing, **model)
     return runs[["tip_depth_m", "valid"]]
 
 
@@ -102,9 +102,8 @@ def verdict(case_numbers=(3, 5), models: dict | None = None) -> pd.DataFrame:
         v = shots["striking_velocity_m_s"].to_numpy(float)
         depth = shots["depth_m"].to_numpy(float)
         slow = v <= FIT_MAX_VELOCITY
-        subsets = dict(
-            zip(SUBSETS, (np.ones(v.size, bool), ~depth_flagged(shots).to_numpy(), v > FAST))
-        )
+        masks = (np.ones(v.size, bool), ~depth_flagged(shots).to_numpy(), v > FAST)
+        subsets = dict(zip(SUBSETS, masks))
         for label, model in models.items():
             refit = fit_A(model, c.projectile, c.target, v[slow], depth[slow], c.forcing)
             for forcing_label, a in zip(FORCINGS, (c.forcing.A, refit)):
