@@ -4,20 +4,13 @@
 that two chapters quoting a quantity quote the same number (tests/test_prose_numbers.py checks
 it); a variant (another depth, refined numerics) is glued under its own key by its chapter.
 
-The definitions (chosen):
-
-* the *fastest shot* of a case: its highest measured striking velocity;
-* a case's *yield strength*: the projectile yield strength the paper gives for it;
-* the *numerics level*: every headline number uses the default numerics (:class:`Numerics`);
-* the *abrasion effect on depth*: ``1 - depth / rigid depth``, the depth being the body's
-  displacement (the paper's depth, Eq. (8)) with abrasion and the rigid depth the closed form
-  (:func:`replicate.rigid_depth`); positive when abrasion makes the penetration shallower; NaN
-  (shown "n/a") for a run that is not valid;
-* where a scheme *converges* (:func:`converged_range`) and its *mass loss against the exact law*
-  over that range (:func:`exact_gap`).
-
-Everything is SI (m/s, Pa) and fractions; :func:`glue_headline` converts for display (m/s, MPa,
-percent).
+The definitions (chosen): a case's *fastest shot* is its highest measured striking velocity, its
+*yield strength* the projectile's that the paper gives for it; every headline number uses the
+default numerics (:class:`Numerics`); the *abrasion effect on depth* is ``1 - depth / rigid
+depth``, the body's displacement (the paper's depth, Eq. (8)) with abrasion over the closed form
+(:func:`replicate.rigid_depth`), positive when abrasion makes the penetration shallower, NaN
+(shown "n/a") for a run that is not valid. SI (m/s, Pa) and fractions; :func:`glue_headline`
+converts for display (m/s, MPa, percent).
 """
 
 from __future__ import annotations

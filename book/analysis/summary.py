@@ -98,8 +98,6 @@ def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
         return "; ".join(f"case {k}: {fmt(v)}" for k, v in n.items())
 
     def per_scheme(key):
-        """Each scheme's gap, and where it stops converging (nothing if it converges everywhere)."""
-
         def cell(v, s):
             top = "" if v["not_converged"][s].size == 0 else f" (to {v['converged_to'][s]:.0f} m/s)"
             return f"{CELL[s]} {_pct(v[key][s])}{top}"
@@ -135,12 +133,11 @@ def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
     fits = "; ".join(f"case {k}: {label(best[k])} ({err(k, best[k])})" for k in n)
     fits += f"; {depth_verdict.SUBSETS[2]} with A refitted: "
     fits += ", ".join(f"case {k} {label(best_refit[k])}" for k in n)
-    effect = both(
-        lambda v: (
-            ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
-            + f" at {v['v_max']:.0f} m/s (body depth)"
-        )
-    )
+
+    def effect(v):
+        cells = ", ".join(f"{SHORT[s]} {_pct(v['abrasion_effect'][s])}" for s in SCHEMES)
+        return f"{cells} at {v['v_max']:.0f} m/s (body depth)"
+
     rigid_ok = max(v["rigid_gap"] for v in n.values()) <= RIGID_TOLERANCE
     replicated = {
         "mass_law": per_scheme("eq2_gap"),
@@ -148,7 +145,7 @@ def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
         "eq2_data": "per-shot mass-loss data not available",
         "depth": "mean |error| " + depths,
         "one_model": "best fit " + fits,
-        "abrasion_effect": effect,
+        "abrasion_effect": both(effect),
         "rigid": both(lambda v: f"within {_pct(v['rigid_gap'])}"),
         "nose_shapes": "observed silhouettes not available",
     }

@@ -60,11 +60,13 @@ def mass_loss_elasticity_exact(name: str, number: int, velocity: float, values: 
     return {"p": e_p, "Moh": values["q"] * e_p, "q": math.log(u / values["p"]) * e_p}.get(name, 0.0)
 
 
-def elasticities() -> pd.DataFrame:
-    """Elasticities d ln y / d ln x of depth and mass loss at 1000 m/s, by central differences.
+def elasticities(
+    case_numbers=(3, 5), velocity: float = 1000.0, steps=(0.01, 0.02), schemes=("godunov", "paper")
+) -> pd.DataFrame:
+    """Elasticities d ln y / d ln x of depth and mass loss at ``velocity``, by central differences.
 
-    E = [ln y(x (1+h)) - ln y(x (1-h))] / [ln(1+h) - ln(1-h)] for each relative step h = 0.01 and
-    0.02 (the step-size check). Inputs: :data:`SENSITIVITY_INPUTS`, at the paper's values
+    E = [ln y(x (1+h)) - ln y(x (1-h))] / [ln(1+h) - ln(1-h)] for each relative step h in
+    ``steps`` (the step-size check). Inputs: :data:`SENSITIVITY_INPUTS`, at the paper's values
     (:func:`base_inputs`, mu = 0), the paper's forcing, for each scheme. mu = 0 has no elasticity
     (x = 0), so the mu row is taken at mu = 0.1 with the other inputs unchanged. Changing d, CRH
     or m keeps the other two and the length fixed (m changes the shank). Columns ``scheme``,
@@ -72,15 +74,15 @@ def elasticities() -> pd.DataFrame:
     ``elasticity_mass_loss``, ``elasticity_mass_loss_exact`` (:func:`mass_loss_elasticity_exact`),
     ``depth_base_m``, ``mass_loss_base``.
     """
-    rows, velocity = [], 1000.0
-    for scheme in ("godunov", "paper"):
-        for number in (3, 5):
+    rows = []
+    for scheme in schemes:
+        for number in case_numbers:
             bases = {}
             for name, (desc, unit) in SENSITIVITY_INPUTS.items():
                 values = base_inputs(number) | ({"mu": 0.1} if name == "mu" else {})
                 if values["mu"] not in bases:
                     bases[values["mu"]] = _evaluate(number, velocity, values, scheme)
-                for h in (0.01, 0.02):
+                for h in steps:
                     up, dn = (
                         _evaluate(number, velocity, values | {name: values[name] * f}, scheme)
                         for f in (1.0 + h, 1.0 - h)
