@@ -244,10 +244,8 @@ def fig_sensitivity(el: pd.DataFrame):
     combos = [(s, c) for s in sub["scheme"].unique() for c in sorted(sub["case"].unique())]
     width = 0.8 / len(combos)
     rows = []
-    for ax, col, title in (
-        (axes[0, 0], "elasticity_depth", "(a) depth"),
-        (axes[1, 0], "elasticity_mass_loss", "(b) mass loss"),
-    ):
+    panels = {"elasticity_depth": "(a) depth", "elasticity_mass_loss": "(b) mass loss"}
+    for ax, (col, title) in zip(axes[:, 0], panels.items()):
         order = list(sub.groupby("input")[col].apply(lambda x: x.abs().max()).sort_values().index)
         for k, (scheme, number) in enumerate(combos):
             s = sub[(sub["scheme"] == scheme) & (sub["case"] == number)]
