@@ -173,18 +173,15 @@ def predict(
         rows.append((projectile, target, float(v)))
     out = shots.copy()
     for name in wanted:
-        closed, crater, results = _CLOSED_FORMS.get(name), name == "abrasion_crater", []
+        closed, results = _CLOSED_FORMS.get(name), []
+        kw = {"numerics": numerics, "crater": name == "abrasion_crater"}
         for i, (p, t, v) in enumerate(rows):
             mohs = (t.mohs,) if t.mohs is not None else MOH_BAND  # unknown: both ends of the band
             try:
-                results.append(
-                    closed(p, t, v)
-                    if closed
-                    else [
-                        simulate(p, replace(t, mohs=m), v, numerics=numerics, crater=crater)
-                        for m in mohs
-                    ]
-                )
+                if closed:
+                    results.append(closed(p, t, v))
+                else:
+                    results.append([simulate(p, replace(t, mohs=m), v, **kw) for m in mohs])
             except ValueError as exc:  # e.g. a Numerics dt too large for this shot
                 raise ValueError(f"row {i + 1}, model {name}: {exc}") from None
         if closed:
