@@ -146,10 +146,9 @@ def _setup(args: argparse.Namespace) -> tuple:
             raise ValueError(f"--input {str(path)!r}: {exc}") from None
         if path.suffix not in (".toml", ".json") or not isinstance(table, dict):
             raise ValueError(f"--input {str(path)!r} must be a .toml or .json table of key = value")
-    velocities = {key for key, *_ in _VELOCITY.values()}  # one input file serves both commands
-    for key, value in table.items():
+    for key, value in table.items():  # one input file serves both commands' velocity keys
         key = key.lower().replace("-", "_")
-        if key not in vars(args) and key not in velocities:
+        if key not in {*vars(args), *(k for k, *_ in _VELOCITY.values())}:
             raise ValueError(f"--input: unknown key {key!r} (see --help for the keys)")
         if getattr(args, key, 0) is None:  # the command line wins
             setattr(args, key, value)
