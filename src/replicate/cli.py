@@ -193,10 +193,8 @@ def _announce_compile(scheme: str) -> None:
     roots += [Path(os.environ["NUMBA_CACHE_DIR"])] if os.environ.get("NUMBA_CACHE_DIR") else []
     cached = any(next(root.rglob(f"{scheme}.*.nbi"), None) for root in roots if root.is_dir())
     if scheme in SCHEMES and not cached:  # an unknown scheme is refused before any compiling
-        print(
-            "replicate: compiling the numerical kernels (first run only, a few seconds) ...",
-            file=sys.stderr,
-        )
+        note = "compiling the numerical kernels (first run only, a few seconds) ..."
+        print(f"replicate: {note}", file=sys.stderr)
 
 
 def _simulate(args: argparse.Namespace) -> int:
