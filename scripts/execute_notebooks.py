@@ -48,8 +48,7 @@ try:
 except ImportError:
     import os, subprocess, sys
     if not os.path.isfile("../pyproject.toml"):  # Colab: only this notebook is here
-        if not REPOSITORY:
-            raise RuntimeError("_config.yml names no repository (repository: url:) to install from")
+        assert REPOSITORY, "_config.yml names no repository (repository: url:) to install from"
         subprocess.run(["git", "clone", "-q", "-b", BRANCH, REPOSITORY, "repo"], check=True)
         os.chdir("repo/book")  # as in the book build: book/matplotlibrc and book/figures
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", ".."], check=True)
