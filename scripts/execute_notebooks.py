@@ -37,7 +37,6 @@ from nbclient.exceptions import CellExecutionError
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNELSPEC = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
-KEPT_METADATA = ("replicate",)
 INSTALL_TAG = "install-package"
 IGNORE_OUTPUT_TAG = "nbval-ignore-output"
 INSTALL_CELL = """\
@@ -67,7 +66,7 @@ def install_cell_source(config: Path = ROOT / "_config.yml") -> str:
 def clean(nb: nbformat.NotebookNode) -> None:
     """Drop metadata that changes from run to run; join consecutive stdout (or stderr) outputs,
     since how a print is split depends on timing."""
-    kept = {k: nb.metadata[k] for k in KEPT_METADATA if k in nb.metadata}
+    kept = {k: v for k, v in nb.metadata.items() if k == "replicate"}
     nb.metadata = {"kernelspec": KERNELSPEC, "language_info": {"name": "python"}, **kept}
     for cell in nb.cells:
         cell.metadata.pop("execution", None)

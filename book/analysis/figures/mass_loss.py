@@ -91,8 +91,7 @@ def _tests(ax, table, x_of, extra=None):
         rows, x = rows[keep], x[keep].astype(float)
         vs, loss = rows[_V].to_numpy(float), rows["mass_loss"].to_numpy(float)
         ax.plot(x, 100 * loss, **mk("measured", marker=_MARKERS[k % 9], mfc="none", label=label))
-        c = rows["paper_case"].iloc[0]  # every row of a set has its set's case
-        case = None if pd.isna(c) else int(c)
+        case = rows["paper_case"].iloc[0]  # every row of a set has its set's case (or none)
         abscissa = {extra: x} if extra else {}
         frames.append(_rows(label, "test", case, vs, loss, set_name=set_name, **abscissa))
     return frames, unplaced
