@@ -255,8 +255,7 @@ def eq2_vs_exact(velocities=None):
     dm/m0 of both, and Eq. (2)/exact - 1 in %, at ``velocities`` (m/s, default
     :data:`LINE_VELOCITIES`). Data: one row per case and velocity."""
     v = _velocity_array(velocities, LINE_VELOCITIES)
-    fig, axes = figure(2, 1, 6.4, sharex=True)
-    top, bottom = axes[:, 0]
+    fig, ((top,), (bottom,)) = figure(2, 1, 6.4, sharex=True)
     frames = []
     for n in _CASES:
         c = _case(n)
