@@ -105,15 +105,14 @@ def first_difference(committed: str, fresh: str) -> str:
             a.outputs = b.outputs  # differs between machines by design, as nbval is told
     if nbformat.writes(old) == nbformat.writes(new):
         return ""
+    fields = ("cell_type", "source", "metadata", "execution_count", "outputs")
+    pairs = enumerate(zip(old.cells, new.cells))
+    cell = next(((i, a, f) for i, (a, b) in pairs for f in fields if a.get(f) != b.get(f)), None)
     where = "the notebook's metadata or format"
     if len(old.cells) != len(new.cells):
         where = f"number of cells: {len(old.cells)} committed, {len(new.cells)} executed"
-    fields = ("cell_type", "source", "metadata", "execution_count", "outputs")
-    for i, (a, b) in enumerate(zip(old.cells, new.cells)):
-        name = next((f for f in fields if a.get(f) != b.get(f)), None)
-        if name:
-            where = f"cell {i} ({a.cell_type}), field {name!r}"
-            break
+    if cell:
+        where = f"cell {cell[0]} ({cell[1].cell_type}), field {cell[2]!r}"
     lines = difflib.unified_diff(committed.splitlines(), fresh.splitlines(), n=0, lineterm="")
     diff = [ln[:200] for ln in lines if not ln.startswith(("---", "+++", "@@"))][:6]
     return where + "\n" + "\n".join(diff)
