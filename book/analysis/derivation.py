@@ -1,8 +1,5 @@
 """Symbolic rederivation of the paper's Eqs. (3)-(7) and (13), and the exact integral of Eq. (4).
 
-Every :class:`Step` holds the expression obtained here (``derived``) and the paper's (``paper``);
-:func:`units_check` checks the units of Eqs. (1) and (2) with :mod:`sympy.physics.units`.
-
 Notation (all symbols positive reals unless said otherwise): ``K = Moh rho_t / (2 Y_p)`` (s^2/m^2)
 is the hardness group of Eq. (2), ``x = p (K V^2)^q`` Eq. (2)'s mass loss at velocity V;
 ``F_z = m dV_z/dt`` is the signed axial force on the projectile (negative while it decelerates),
@@ -143,13 +140,11 @@ def exact_integral(factor=1) -> sp.Expr:
 
 
 def exact_step() -> Step:
-    """The exact integral of Eq. (4): dm/m0 = 1 - exp(-p (Moh rho_t V_s^2/(2 Y_p))^q)."""
     exact = 1 - sp.exp(-S.p * (S.K * S.V_s**2) ** S.q)
     return Step("Exact integral of Eq. (4)", 1 - exact_integral(), exact)
 
 
 def expansion_step() -> Step:
-    """Eq. (2), x = p (K V_s^2)^q, is the exact law 1 - exp(-x) to first order in x."""
     return Step("Eq. (2) as the first-order expansion of the exact law", expansion_terms(2), S.x)
 
 
@@ -175,11 +170,9 @@ def all_steps(crh: float = 3.0) -> list[Step]:
     return [*eq4_steps(), *steps, expansion_step(), consistent_eq3_step()]
 
 
-def dimension_text(dimension) -> str:
+def dimension_text(dim) -> str:
     """A sympy Dimension in SI base dimensions as text (``"length^-2 time^2"``, ``"1"`` if none)."""
-    deps = sorted(
-        (str(k.name), v) for k, v in dimsys_SI.get_dimensional_dependencies(dimension).items()
-    )
+    deps = sorted((str(k.name), v) for k, v in dimsys_SI.get_dimensional_dependencies(dim).items())
     return " ".join(f"{name}^{sp.sstr(v)}" for name, v in deps) or "1"
 
 
