@@ -113,7 +113,6 @@ def _velocity_array(velocities, default) -> np.ndarray:
 
 
 def _sweep(case_number, velocities, scheme, abrasion, numerics=None) -> pd.DataFrame:
-    """:func:`replicate.sweep` of a paper case with its forcing."""
     v = np.atleast_1d(velocities)
     return sweep(_case(case_number), v, abrasion=abrasion, scheme=scheme, numerics=numerics)
 

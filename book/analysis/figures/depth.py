@@ -61,7 +61,7 @@ def depth_curves(case_number: int, velocities=None) -> pd.DataFrame:
     return curves
 
 
-def fig5(case_number: int, curves: pd.DataFrame, ax=None):
+def fig5(case_number: int, curves: pd.DataFrame):
     """One panel of the paper's Fig. 5 (case 3: (a), 5: (b)): depth against striking velocity.
 
     Draws ``curves`` (:func:`depth_curves`; invalid runs left out of the lines) and the case's
@@ -73,7 +73,7 @@ def fig5(case_number: int, curves: pd.DataFrame, ax=None):
     shots = c.shots()
     table = _shot_table(shots)
     table["marked"] = table["marked_flags"] != ""
-    fig, ax = _axes(ax, 6.2)
+    fig, ax = _axes(None, 6.2)
     label = "rigid projectile (no abrasion)"
     ax.plot(v, curves["depth_rigid_m"], **st("rigid", lw=1.3, label=label))
     for scheme in SCHEMES:
@@ -91,9 +91,8 @@ def fig5(case_number: int, curves: pd.DataFrame, ax=None):
         ax.plot(d["striking_velocity_m_s"], d["depth_m"], **mk("flagged", label=label))
     title = f"{_panel(c.number)} case {c.number}: {c.aggregate}, {c.target.strength / 1e6:.1f} MPa"
     ax.set(title=title.strip(), xlabel=r"striking velocity $V_s$ (m/s)", xlim=(0, v.max()))
-    ax.set(ylabel="depth of penetration (m)")
-    ax.set_ylim(bottom=0)
-    legend_below(fig, ax.get_legend_handles_labels()[0])
+    ax.set(ylabel="depth of penetration (m)", ylim=(0, None))
+    legend_below(fig)
     return fig, {"curves": curves, "shots": table}
 
 
