@@ -164,9 +164,9 @@ def consistent_eq3_step() -> Step:
     return Step("Eq. (3) held at every instant", 1 - ratio, S.p * (S.K * S.V_s**2) ** S.q)
 
 
-def all_steps(crh: float = 3.0) -> list[Step]:
+def all_steps() -> list[Step]:
     """Every step, in the order of the book's chapter."""
-    steps = [eq5_step(), ogive_projected_area_step(crh), eq7_step(), eq13_step(), exact_step()]
+    steps = [eq5_step(), ogive_projected_area_step(3.0), eq7_step(), eq13_step(), exact_step()]
     return [*eq4_steps(), *steps, expansion_step(), consistent_eq3_step()]
 
 
