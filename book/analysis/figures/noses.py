@@ -60,11 +60,9 @@ def nose_shapes(case_number: int, data: dict | None = None):
     a, n, ncols = c.projectile.radius, len(summary), 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = figure(nrows, ncols, 1.95 * nrows + 1.9, sharex=True, sharey=True)
-    styles = {
-        "original": st("rigid", lw=1.1, label="original nose"),
-        "paper": st("paper", lw=1.6, label=f"predicted, {STYLES['paper']['label']}"),
-        "godunov": st("godunov", lw=1.3, label=f"predicted, {STYLES['godunov']['label']}"),
-    }
+    styles = {"original": st("rigid", lw=1.1, label="original nose")}
+    for s, lw in (("paper", 1.6), ("godunov", 1.3)):
+        styles[s] = st(s, lw=lw, label=f"predicted, {STYLES[s]['label']}")
     for k, ax in enumerate(axes.flat):
         if k >= n:
             ax.set_axis_off()
