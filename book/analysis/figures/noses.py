@@ -19,45 +19,42 @@ NO_SILHOUETTES_NOTE = "experimental nose silhouettes\n(the paper's photographs) 
 _SHANK_TO_M = 0.05  # the shank is drawn up to h = 5 cm
 
 
-def nose_data(case_number: int) -> dict:
-    """The runs behind :func:`nose_shapes`: each scheme at each test shot's velocity."""
-    c = _case(case_number)
-    shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
-    a = c.projectile.radius
-    frames, summary = [], []
-    for _, shot in shots.iterrows():
-        vs = float(shot["striking_velocity_m_s"])
-        labels = {"shot_id": shot["shot_id"], "striking_velocity_m_s": vs}
-        res = {s: simulate(c, vs, scheme=s) for s in SCHEMES}
-        curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
-        for name, nose in curves.items():
-            points = {"point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
-            frames.append(pd.DataFrame(labels | {"curve": name, "part": "nose"} | points))
-            h = [float(nose.h[-1]), max(_SHANK_TO_M, float(nose.h[-1]))]
-            shank = {"curve": name, "part": "shank", "point": [0, 1], "h_m": h, "r_m": [a, a]}
-            frames.append(pd.DataFrame(labels | shank))
-        row = labels | {"depth_measured_m": float(shot["depth_m"])}
-        row["nose_length_original_m"] = curves["original"].length
-        row |= {f"nose_length_{s}_m": res[s].nose.length for s in SCHEMES}
-        row |= {f"body_front_{s}_m": float(res[s].nose.h[-1]) - res[s].nose.length for s in SCHEMES}
-        row |= {f"mass_loss_{s}": res[s].mass_loss for s in SCHEMES}
-        summary.append(row | {f"depth_{s}_m": res[s].depth for s in SCHEMES})
-    return {"contours": pd.concat(frames, ignore_index=True), "summary": pd.DataFrame(summary)}
-
-
 def nose_shapes(case_number: int, data: dict | None = None):
     """Original and predicted nose shapes at the striking velocities of the case's test shots.
 
     One panel per shot: the original ogive and each scheme's final contour, mirrored, continued
-    by the shank (r = a) to h = 5 cm. ``data``: :func:`nose_data` (computed if not given):
+    by the shank (r = a) to h = 5 cm. ``data`` (computed if not given):
     ``"contours"`` (upper half, h and r in m, of each nose and its shank) and ``"summary"`` per
     shot (nose lengths, :attr:`replicate.Nose.length`, and the body's front from the original
     tip, m; mass losses; depths, m).
     """
     c = _case(case_number)
-    data = nose_data(case_number) if data is None else data
+    a = c.projectile.radius
+    if data is None:  # each scheme at each test shot's velocity
+        shots = c.shots().sort_values("striking_velocity_m_s").reset_index(drop=True)
+        frames, summary = [], []
+        for _, shot in shots.iterrows():
+            vs = float(shot["striking_velocity_m_s"])
+            labels = {"shot_id": shot["shot_id"], "striking_velocity_m_s": vs}
+            res = {s: simulate(c, vs, scheme=s) for s in SCHEMES}
+            curves = {"original": res["godunov"].nose_initial, **{s: res[s].nose for s in SCHEMES}}
+            for name, nose in curves.items():
+                points = {"point": np.arange(nose.r.size), "h_m": nose.h, "r_m": nose.r}
+                frames.append(pd.DataFrame(labels | {"curve": name, "part": "nose"} | points))
+                h = [float(nose.h[-1]), max(_SHANK_TO_M, float(nose.h[-1]))]
+                shank = {"curve": name, "part": "shank", "point": [0, 1], "h_m": h, "r_m": [a, a]}
+                frames.append(pd.DataFrame(labels | shank))
+            row = labels | {"depth_measured_m": float(shot["depth_m"])}
+            row["nose_length_original_m"] = curves["original"].length
+            row |= {f"nose_length_{s}_m": res[s].nose.length for s in SCHEMES}
+            row |= {
+                f"body_front_{s}_m": float(res[s].nose.h[-1]) - res[s].nose.length for s in SCHEMES
+            }
+            row |= {f"mass_loss_{s}": res[s].mass_loss for s in SCHEMES}
+            summary.append(row | {f"depth_{s}_m": res[s].depth for s in SCHEMES})
+        data = {"contours": pd.concat(frames, ignore_index=True), "summary": pd.DataFrame(summary)}
     contours, summary = data["contours"], data["summary"]
-    a, n, ncols = c.projectile.radius, len(summary), 2
+    n, ncols = len(summary), 2
     nrows = int(np.ceil(n / ncols))
     fig, axes = figure(nrows, ncols, 1.95 * nrows + 1.9, sharex=True, sharey=True)
     styles = {"original": st("rigid", lw=1.1, label="original nose")}
