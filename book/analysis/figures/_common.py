@@ -89,8 +89,7 @@ def legend_below(fig, handles=None, ncols=1, labels=None, **kw):
     """One legend under all panels (inside them legends hid data) of ``handles`` (default: the
     first axes' labelled artists; a tuple of handles is one entry) and their ``labels``."""
     handles = handles if handles is not None else fig.axes[0].get_legend_handles_labels()[0]
-    if labels is None:
-        labels = [h.get_label() for h in handles]
+    labels = [h.get_label() for h in handles] if labels is None else labels
     kw |= {"handler_map": {tuple: HandlerTuple(ndivide=None)}}
     return fig.legend(handles, labels, loc="outside lower center", ncols=ncols, **kw)
 
@@ -112,9 +111,8 @@ def _velocity_array(velocities, default) -> np.ndarray:
     return np.atleast_1d(_check_velocities(v, "velocities")).astype(float)
 
 
-def _sweep(case_number, velocities, scheme, abrasion, numerics=None) -> pd.DataFrame:
-    v = np.atleast_1d(velocities)
-    return sweep(_case(case_number), v, abrasion=abrasion, scheme=scheme, numerics=numerics)
+def _sweep(case_number, velocities, scheme, abrasion) -> pd.DataFrame:
+    return sweep(_case(case_number), velocities, abrasion=abrasion, scheme=scheme)
 
 
 def _tip(runs: pd.DataFrame) -> np.ndarray:
@@ -122,7 +120,7 @@ def _tip(runs: pd.DataFrame) -> np.ndarray:
     return runs["tip_depth_m"].where(runs["valid"]).to_numpy()
 
 
-def _axes(ax, height=3.6):
+def _axes(ax, height):
     if ax is None:
         ax = figure(height=height)[1][0, 0]
     return ax.figure, ax
