@@ -69,9 +69,9 @@ def mk(key: str, **kw) -> dict:
     return out | {"gid": key} | kw
 
 
-def handle(key: str, markers: bool = False, **kw) -> Line2D:
-    """A legend entry of ``key``: its line, or with ``markers`` its markers."""
-    return Line2D([], [], **(mk if markers else st)(key, **kw))
+def handle(key: str, **kw) -> Line2D:
+    """A legend entry of ``key``'s line."""
+    return Line2D([], [], **st(key, **kw))
 
 
 def shades(key: str, n: int) -> list:
