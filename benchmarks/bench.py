@@ -48,8 +48,7 @@ case = functools.cache(rp.case)  # the paper's cases, loaded once (outside every
 
 
 def kernel_modules() -> list[str]:
-    """The modules the timed code is built from: the baseline, those of ``simulate``, ``sweep``
-    and each scheme and, transitively, of every ``replicate`` object they use."""
+    """The baseline's, ``simulate``'s, ``sweep``'s, the schemes' modules and what they use."""
     todo = [rp.simulate.__module__, rp.sweep.__module__, *(s.__module__ for s in SCHEMES.values())]
     todo.append(baseline.__name__)
     seen = set()
@@ -78,8 +77,7 @@ def git(*args) -> list[str]:
 
 
 def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) -> dict:
-    """Seconds per call of each of ``calls`` (name -> function), timed in turn within every
-    repeat: ``{name: {"s": median, "samples_s": [one per repeat]}}``."""
+    """Seconds per call of each of ``calls``, timed in turn within every repeat."""
     timers = {k: timeit.Timer(f, timer=clock) for k, f in calls.items()}
     loops = {k: number or t.autorange()[0] for k, t in timers.items()}
     samples = {k: [] for k in calls}
@@ -89,9 +87,9 @@ def measure(calls: dict, repeats=REPEATS, number=None, clock=time.process_time) 
     return {k: {"s": float(np.median(s)), "samples_s": s} for k, s in samples.items()}
 
 
-def timed(call) -> tuple:
-    """``call()`` and its median CPU seconds, in repeats of at least :data:`SERIES_REPEAT_S`
-    (shorter than ``autorange``'s, so that a series stays quick)."""
+def timed(scheme, dt, nodes) -> tuple:
+    """The run and its median CPU s in repeats of >= :data:`SERIES_REPEAT_S` (< ``autorange``'s)."""
+    call = functools.partial(run, CASE, VELOCITY, scheme, dt=dt, nodes=nodes)
     start = time.process_time()
     res = call()
     number = math.ceil(SERIES_REPEAT_S / max(time.process_time() - start, 1e-6))
@@ -99,8 +97,7 @@ def timed(call) -> tuple:
 
 
 def run(n, v, scheme="godunov", abrasion=True, fn=rp.simulate, **numerics):
-    """``fn`` (:func:`replicate.simulate` or ``sweep``) of paper case ``n`` at ``v`` m/s; the
-    baseline's run for ``scheme="baseline"``."""
+    """``fn`` (``simulate`` or ``sweep``) of paper case ``n`` at ``v`` m/s, or the baseline's."""
     c = case(n)
     if scheme == "baseline":
         return baseline.simulate(c.projectile, c.target, v, forcing=c.forcing, **numerics)
@@ -121,8 +118,7 @@ def add_errors(r: dict, ref: dict) -> dict:
 
 
 def reference(rows: list[dict]) -> dict:
-    """The reference of ``depth_m`` and ``mass_loss`` over ``rows`` (coarsest first), the book's
-    :func:`~replicate.convergence.extrapolate`; adds each row's errors."""
+    """The book's extrapolation of ``rows`` (coarsest first); adds each row's errors."""
     ref = {}
     for q in ("depth_m", "mass_loss"):
         ex = extrapolate([r[q] for r in rows], RATIO)
@@ -153,8 +149,7 @@ print(json.dumps({"import_s": t[0] - t0, "first_call_s": t[1] - t[0], "second_ca
 
 
 def cold_start() -> dict:
-    """Per scheme: a fresh process with an empty numba cache, then one with that cache filled;
-    wall times (and the first call's CPU time, which the machine's load does not inflate)."""
+    """Fresh processes with an empty, then a filled numba cache (the CPU time resists load)."""
     env = dict(os.environ, PYTHONPATH=str(Path(rp.__file__).parents[1]))
     runs = {s: {"empty_cache": [], "filled_cache": []} for s in SCHEMES}
     for _ in range(COLD_REPEATS):
@@ -209,14 +204,10 @@ def sweeps() -> dict:
 
 
 def work_precision(single: dict) -> dict:
-    """Each scheme over :data:`DTS` and its default run against the reference extrapolated in dt;
-    the exponent of the cost per run in the number of steps (>= 500)."""
+    """Each scheme's :data:`DTS` series and default run against its extrapolation in dt."""
     out = {}
     for s, dts in DTS.items():
-        series = [
-            timed(functools.partial(run, CASE, VELOCITY, s, dt=dt, nodes=NODES)) for dt in dts
-        ]
-        rows = [row(res, dt_s=dt, cpu_s=cpu) for dt, (res, cpu) in zip(dts, series)]
+        rows = [row(res, dt_s=dt, cpu_s=cpu) for dt in dts for res, cpu in [timed(s, dt, NODES)]]
         ref = reference(rows)
         default = {k: single[k][s] for k in ("steps", "depth_m", "mass_loss", "valid", "cpu_s")}
         out[s] = {"rows": rows, "reference": ref, "default": add_errors(default, ref)}
@@ -225,8 +216,7 @@ def work_precision(single: dict) -> dict:
 
 
 def spatial() -> list[dict]:
-    """The default run at the check points against the reference extrapolated in the node count
-    (runs over :data:`SPACE_NODES` at :data:`SPACE_DT`), the rigid run against the exact depth."""
+    """The default run against its extrapolation in nodes, the rigid one against the exact depth."""
     points = []
     for n in (3, 5):
         c = case(n)
@@ -249,7 +239,7 @@ def scaling() -> dict:
     for impl in (*SCHEMES, "baseline"):
         rows = []
         for n in SCALE_NODES[:5] if impl == "baseline" else SCALE_NODES:
-            res, cpu = timed(functools.partial(run, CASE, VELOCITY, impl, dt=SCALE_DT, nodes=n))
+            res, cpu = timed(impl, SCALE_DT, n)
             rows.append({"nodes": n, "steps": res.steps, "cpu_s": cpu})
             rows[-1]["cpu_s_per_step"] = cpu / res.steps
         out[impl] = {"rows": rows, "nodes_exponent": slope(rows, "nodes", "cpu_s_per_step", 64)}
