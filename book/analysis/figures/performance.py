@@ -73,8 +73,7 @@ def speed_table(results: dict) -> pd.DataFrame:
 
 
 def cold_start_table(results: dict) -> pd.DataFrame:
-    """Times of a fresh process: the import, each scheme's first call with an empty numba cache
-    (wall and CPU time), with the cache filled, and its second call."""
+    """Times of a fresh process, with an empty and a filled numba cache."""
     columns = ["scheme", "import", "first call, empty cache", "its CPU time", "cache filled"]
     rows = []
     for k, c in results["cold_start"].items():
@@ -103,8 +102,7 @@ def order_table(results: dict) -> pd.DataFrame:
 
 
 def fig_work_precision(results: dict):
-    """Relative error in depth and mass loss against CPU time per run over dt (128 nodes), against
-    each scheme's reference extrapolated in dt; open symbols: the default runs."""
+    """Relative errors against CPU time per run over dt (128 nodes); open symbols: default runs."""
     frames = []
     for k, m in results["work_precision"].items():
         rows = pd.DataFrame([*m["rows"], {**m["default"], "dt_s": np.nan}]).assign(scheme=k)
@@ -131,8 +129,7 @@ def fig_work_precision(results: dict):
 
 
 def fig_spatial(results: dict):
-    """Relative error of the default scheme against the node count at a small dt, against the
-    reference extrapolated in the node count and (mass loss) the exact integral of Eq. (4)."""
+    """Default scheme's relative errors against the node count; mass loss also vs Eq. (4)."""
     point = spatial_point(results)
     data = pd.DataFrame(point["rows"])
     data["mass_loss_error_vs_exact"] = (data["mass_loss"] / point["mass_loss_exact"] - 1).abs()
@@ -151,8 +148,7 @@ def fig_spatial(results: dict):
 
 
 def scaling_table(results: dict) -> pd.DataFrame:
-    """Least-squares exponents of the cost: CPU time per step in the node count (fixed dt), per
-    run in the number of steps (the work-precision runs)."""
+    """Least-squares exponents of the CPU time per step in nodes and per run in steps."""
     sc, wp = results["scaling"], results["work_precision"]
     rows = []
     for k, scale in sc.items():
