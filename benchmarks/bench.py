@@ -183,8 +183,7 @@ def single_run() -> dict:
 
 def figure_sweeps() -> list[tuple]:
     """The ``rp.sweep`` calls of Figs. 4 and 5: (figure, case, scheme, abrasion, velocities m/s)."""
-    kinds = [(4, s, True) for s in SCHEMES] + [(5, "godunov", False)]
-    kinds += [(5, s, True) for s in SCHEMES]
+    kinds = [(f, s, True) for f in (4, 5) for s in SCHEMES] + [(5, "godunov", False)]
     v = {4: FIG4_VELOCITIES, 5: FIG5_VELOCITIES}
     return [(f, n, s, a, v[f]) for n in (3, 5) for f, s, a in kinds]
 
