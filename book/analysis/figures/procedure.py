@@ -35,7 +35,6 @@ from ._common import (
 
 #: Striking velocities of the verification in m/s: 200-1500 m/s by 100.
 CHECK_VELOCITIES = np.linspace(200.0, 1500.0, 14)
-_SHORT = {"godunov": "Godunov", "paper": "paper"}
 
 
 def fig3(case_number: int = 3, nodes: int = 6, node: int = 2):
@@ -163,17 +162,14 @@ def verification_figure(velocities=None, case_numbers=(3, 5)):
         axes[1].plot(x, 100 * d["mass_loss_rel_error"].abs(), **kw)
         if scheme != "godunov":
             axes[2].plot(x, d["depth_vs_default_percent"], **kw)
-    titles = (
-        ("(a) no abrasion: depth vs exact rigid depth", "|depth/exact $-$ 1| (%)"),
-        ("(b) abrasion: mass loss vs Eq. (4)", r"$|\Delta m/m_0$/exact $-$ 1| (%)"),
-        ("(c) abrasion: depth, paper's vs Godunov", "paper/Godunov $-$ 1 (%)"),
+    panels = (  # title, y label, y scale, reference line
+        ("(a) no abrasion: depth vs exact rigid depth", "|depth/exact $-$ 1| (%)", "log", 0.1),
+        ("(b) abrasion: mass loss vs Eq. (4)", r"$|\Delta m/m_0$/exact $-$ 1| (%)", "log", 0.1),
+        ("(c) abrasion: depth, paper's vs Godunov", "paper/Godunov $-$ 1 (%)", "linear", 0.0),
     )
-    for ax, (title, ylabel) in zip(axes, titles):
-        ax.set(title=title, ylabel=ylabel)
-    for ax in axes[:2]:
-        ax.set_yscale("log")
-        ax.axhline(0.1, color="0.4", lw=0.8, ls=":")
-    axes[2].axhline(0.0, color="0.4", lw=0.8)
+    for ax, (title, ylabel, scale, y0) in zip(axes, panels):
+        ax.set(title=title, ylabel=ylabel, yscale=scale)
+        ax.axhline(y0, color="0.4", lw=0.8, ls=":" if y0 else "-")
     axes[2].set_xlabel(r"striking velocity $V_s$ (m/s)")
     legend_below(fig, [handle(s) for s in SCHEMES] + case_handles(case_numbers), ncols=2)
     return fig, data
@@ -223,7 +219,7 @@ def convergence_figure(study: dict):
             ax.xaxis.set_minor_locator(plt.NullLocator())
             what = "depth" if quantity == "depth_m" else "mass loss"
             xlabel = r"largest $\Delta t$ ($\mu$s)" if dt else "cells on the nose"
-            ax.set(title=f"{_SHORT[scheme]}: {what}", xlabel=xlabel)
+            ax.set(title=f"{scheme.replace('godunov', 'Godunov')}: {what}", xlabel=xlabel)
         axes[i, 0].set_ylabel("$|f/f^* - 1|$ (%)")
     handles = [tuple(handle(s, color=colour[s][v]) for s in SCHEMES) for v in speeds]
     cases = case_handles(sorted(pd.unique(data["case"])))

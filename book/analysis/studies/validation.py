@@ -164,9 +164,7 @@ def predict_shots(shots: pd.DataFrame | None = None, *, paper_scheme: bool = Tru
     return out.drop(columns="depth_band_m")
 
 
-def error_summary(
-    pred: pd.DataFrame, by: str = "series", models=None, heavy_kg: float | None = 5.0
-) -> pd.DataFrame:
+def error_summary(pred: pd.DataFrame, by="series", models=None, heavy_kg=5.0) -> pd.DataFrame:
     """Error statistics of :func:`predict_shots` per group of ``by`` and model (long format).
 
     Groups: each value of ``by``, then "all", then (if ``heavy_kg``) "all below <heavy_kg> kg",
