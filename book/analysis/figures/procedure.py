@@ -274,7 +274,6 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
                 row |= {"mass_loss": res[name].mass_loss, "mass_loss_exact": exact}
                 summary.append(labels | row)
     contours = pd.concat(frames, ignore_index=True)
-    summary = pd.DataFrame(summary)
 
     fig, axes = figure(v.size, len(case_numbers), 2.0 * v.size + 2.4, sharex=True, sharey=True)
     styles = {
@@ -303,4 +302,4 @@ def tip_figure(velocities=(1000.0, 1500.0), case_numbers=(3, 5)):
     handles.append(Line2D([], [], color="0.6", lw=0.6, ls=":", label="shank radius $a$"))
     handles += [Line2D([], [], label=label, **_FLAG, **s) for s, label in _FLAGS.values()]
     legend_below(fig, handles, ncols=1)
-    return fig, {"contours": contours, "summary": summary}
+    return fig, {"contours": contours, "summary": pd.DataFrame(summary)}
