@@ -67,18 +67,16 @@ def _runs(case_numbers, settings, nodes) -> tuple[pd.DataFrame, pd.DataFrame]:
         for keys, info, radius, scheme, options in settings:
             cr = replace(c, projectile=replace(c.projectile, tip_radius=radius))
             rigid = float(rigid_depth(cr.projectile, c.forcing, v))
+            exact = float(mass_loss_exact(v, cr.projectile, c.target))
             for count in nodes:
                 res = simulate(cr, v, scheme=scheme, numerics=Numerics(nodes=count), **options)
                 key = {"case": n, **keys, "nodes": count}
                 row = key | info | {"striking_velocity_m_s": v, "depth_m": res.depth}
                 row |= {"tip_depth_m": res.tip_depth, "rigid_depth_m": rigid}
                 row |= {"abrasion_effect": float(abrasion_effect(res.depth, rigid))}
-                row |= {"mass_loss": res.mass_loss}
-                row |= {"mass_loss_exact": float(mass_loss_exact(v, cr.projectile, c.target))}
-                row |= {
-                    "tip_recession_m": res.tip_recession,
-                    "nose_factor": scheme_nose_factor(res),
-                }
+                row |= {"mass_loss": res.mass_loss, "mass_loss_exact": exact}
+                row |= {"tip_recession_m": res.tip_recession}
+                row |= {"nose_factor": scheme_nose_factor(res)}
                 row |= {"mean_nose_factor": mean_nose_factor(res), "valid": res.valid}
                 rows.append(row | {"reason": res.reason})
                 nose = {"valid": res.valid, "r_m": res.nose.r, "h_m": res.nose.h}
