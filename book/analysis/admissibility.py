@@ -90,20 +90,17 @@ def tip_admissibility(
     s0 = tip_slope(projectile)
     step = 1e-6 * max(s0, 1.0)
     s = np.linspace(0.0, s0, SAMPLES)
+    grid = np.r_[s, s0 + step, s0 - step]  # the samples, then the central difference at s0
     rows = []
     for v in np.atleast_1d(np.asarray(velocities_m_s, dtype=float)):
-
-        def h(x, v=v):
-            return hamiltonian(x, v, projectile, target, forcing, friction=friction, law=law)
-
-        left = float((h(s0 + step) - h(s0 - step)) / (2.0 * step))
-        hs = h(s)
+        hv = hamiltonian(grid, v, projectile, target, forcing, friction=friction, law=law)
+        hs, left = hv[:-2], float((hv[-2] - hv[-1]) / (2.0 * step))
         margin = float(hs[:-1].max() / hs[-1] - 1.0)
         row = {"striking_velocity_m_s": float(v), "tip_slope": s0, "speed_left_m_s": left}
         row |= {"speed_right_m_s": -left, "expansion": bool(left < -left)}
         row |= {"oleinik_margin": margin, "sharp_admissible": bool(margin <= 0.0)}
         row |= {"entropy_tip_slope": float(s[int(np.argmax(hs))])}
-        rows.append(row | {"tip_rate_m_s": float(h(0.0)), "flank_rate_m_s": float(h(s0))})
+        rows.append(row | {"tip_rate_m_s": float(hs[0]), "flank_rate_m_s": float(hs[-1])})
     return pd.DataFrame(rows)
 
 
