@@ -134,10 +134,9 @@ def refinement_status(values, valid) -> str:
 def settled(values, status: str) -> bool:
     """True if a sequence counts as converged for the verdict: its :func:`refinement_status` is
     "converged", or "erratic" with its last change within :data:`TOLERANCE` (relative)."""
-    if status == "converged":
-        return True
-    values = np.asarray(values, dtype=float)
-    return bool(status == "erratic" and abs(values[-1] / values[-2] - 1.0) <= TOLERANCE)
+    v = np.asarray(values, dtype=float)
+    last = abs(v[-1] / v[-2] - 1.0)
+    return status == "converged" or bool(status == "erratic" and last <= TOLERANCE)
 
 
 def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
