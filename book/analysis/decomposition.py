@@ -192,9 +192,8 @@ def shares(table: pd.DataFrame) -> pd.DataFrame:
     out = table.copy()
     e = out.set_index("step")["effect"]
     start = e.get("printed", np.nan)
-    span = e.get("admissible", np.nan) - start
-    if not np.isfinite(span) or span == 0.0:
-        span = np.nan
+    span = e.get("admissible", np.nan) - start  # NaN if either end is not quoted
+    span = np.nan if span == 0.0 else span
     share = out["share"] = (out["effect"] - start) / span + 0.0  # no -0.0 at the start
     out["increment"] = share - out["parent"].map(out.set_index("step")["share"]).astype(float)
     out["overshoot"] = np.select([share > 1.0, share < 0.0], ["beyond", "backwards"], "")
