@@ -225,10 +225,8 @@ def verdict(summary: pd.DataFrame) -> str:
     for n, g in ok.groupby("case", sort=True):
         parts = ", ".join(f"{r.variant} {100 * r.effect_reference:+.1f} %" for r in g.itertuples())
         lines.append(f"case {n}: {parts}")
-    head = (
-        f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
-        f"depth: {len(small)} of {len(ok)}"
-    )
+    head = f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
+    head += f"depth: {len(small)} of {len(ok)}"
     if len(small):
         head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
     head += ". Converged abrasion effects (refined): " + "; ".join(lines) + "."
