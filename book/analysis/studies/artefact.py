@@ -151,8 +151,7 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     out = []
     for key, g in runs.sort_values("nodes", kind="stable").groupby(list(keys), sort=False):
         base = g[g["nodes"] == Numerics().nodes].iloc[0]
-        depth = refinement_status(g["depth_m"], g["valid"])
-        loss = refinement_status(g["mass_loss"], g["valid"])
+        depth, loss = (refinement_status(g[q], g["valid"]) for q in ("depth_m", "mass_loss"))
         values = g["depth_m"].to_numpy()
         reference = extrapolate(values).value if depth != "invalid" else np.nan
         row = dict(zip(keys, key)) | {c: base[c] for c in _AT_DEFAULT}
