@@ -67,18 +67,16 @@ def _runs(case_numbers, settings, nodes) -> tuple[pd.DataFrame, pd.DataFrame]:
         for keys, info, radius, scheme, options in settings:
             cr = replace(c, projectile=replace(c.projectile, tip_radius=radius))
             rigid = float(rigid_depth(cr.projectile, c.forcing, v))
+            exact = float(mass_loss_exact(v, cr.projectile, c.target))
             for count in nodes:
                 res = simulate(cr, v, scheme=scheme, numerics=Numerics(nodes=count), **options)
                 key = {"case": n, **keys, "nodes": count}
                 row = key | info | {"striking_velocity_m_s": v, "depth_m": res.depth}
                 row |= {"tip_depth_m": res.tip_depth, "rigid_depth_m": rigid}
                 row |= {"abrasion_effect": float(abrasion_effect(res.depth, rigid))}
-                row |= {"mass_loss": res.mass_loss}
-                row |= {"mass_loss_exact": float(mass_loss_exact(v, cr.projectile, c.target))}
-                row |= {
-                    "tip_recession_m": res.tip_recession,
-                    "nose_factor": scheme_nose_factor(res),
-                }
+                row |= {"mass_loss": res.mass_loss, "mass_loss_exact": exact}
+                row |= {"tip_recession_m": res.tip_recession}
+                row |= {"nose_factor": scheme_nose_factor(res)}
                 row |= {"mean_nose_factor": mean_nose_factor(res), "valid": res.valid}
                 rows.append(row | {"reason": res.reason})
                 nose = {"valid": res.valid, "r_m": res.nose.r, "h_m": res.nose.h}
@@ -136,10 +134,9 @@ def refinement_status(values, valid) -> str:
 def settled(values, status: str) -> bool:
     """True if a sequence counts as converged for the verdict: its :func:`refinement_status` is
     "converged", or "erratic" with its last change within :data:`TOLERANCE` (relative)."""
-    if status == "converged":
-        return True
-    values = np.asarray(values, dtype=float)
-    return bool(status == "erratic" and abs(values[-1] / values[-2] - 1.0) <= TOLERANCE)
+    v = np.asarray(values, dtype=float)
+    last = abs(v[-1] / v[-2] - 1.0)
+    return status == "converged" or bool(status == "erratic" and last <= TOLERANCE)
 
 
 def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
@@ -154,8 +151,7 @@ def summarize_refinement(runs: pd.DataFrame, keys) -> pd.DataFrame:
     out = []
     for key, g in runs.sort_values("nodes", kind="stable").groupby(list(keys), sort=False):
         base = g[g["nodes"] == Numerics().nodes].iloc[0]
-        depth = refinement_status(g["depth_m"], g["valid"])
-        loss = refinement_status(g["mass_loss"], g["valid"])
+        depth, loss = (refinement_status(g[q], g["valid"]) for q in ("depth_m", "mass_loss"))
         values = g["depth_m"].to_numpy()
         reference = extrapolate(values).value if depth != "invalid" else np.nan
         row = dict(zip(keys, key)) | {c: base[c] for c in _AT_DEFAULT}
@@ -228,10 +224,8 @@ def verdict(summary: pd.DataFrame) -> str:
     for n, g in ok.groupby("case", sort=True):
         parts = ", ".join(f"{r.variant} {100 * r.effect_reference:+.1f} %" for r in g.itertuples())
         lines.append(f"case {n}: {parts}")
-    head = (
-        f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
-        f"depth: {len(small)} of {len(ok)}"
-    )
+    head = f"Converged variants whose depth stays within {100 * FEW_PERCENT:.0f} % of the rigid "
+    head += f"depth: {len(small)} of {len(ok)}"
     if len(small):
         head += " (" + "; ".join(f"case {r.case}, {r.variant}" for r in small.itertuples()) + ")"
     head += ". Converged abrasion effects (refined): " + "; ".join(lines) + "."
