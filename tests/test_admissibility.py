@@ -82,7 +82,7 @@ def test_sliding_law_gives_eq4_rate_on_the_intact_nose(v):
     s = np.abs(np.gradient(c.projectile.nose_height(r), r))
     rates = [
         np.trapezoid(r * ad.hamiltonian(s, v, c.projectile, c.target, c.forcing, law=law), r)
-        for law in ad.LOCAL_LAWS
+        for law in ad.LAWS
     ]
     assert rates[1] == pytest.approx(rates[0], rel=1e-3)
 

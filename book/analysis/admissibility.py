@@ -40,8 +40,6 @@ from replicate.procedure import LAWS, Result
 from replicate.schemes.godunov import RadialGrid, eno2_slopes, godunov_flux, surface_load, wear_load
 from replicate.schemes.paper import node_angles
 
-#: The local wear laws analysed here: Eq. (7) (the paper's) and the sliding-work law.
-LOCAL_LAWS = LAWS
 #: Slopes |u| between 0 and s0 on which Oleinik's condition is checked.
 SAMPLES = 2001
 
@@ -60,7 +58,7 @@ def hamiltonian(s, velocity, projectile, target, forcing, *, friction=0.0, law="
     normal to the axis), scaled by :func:`replicate.abrasion.sliding_ratio` so that the intact
     nose loses mass at Eq. (4)'s rate; friction does not enter it.
     """
-    check.choice("law", law, LOCAL_LAWS)
+    check.choice("law", law, LAWS)
     v = check.finite("velocity", velocity, gt=0, unit="m/s")
     A, B, C = forcing.A, forcing.B, forcing.C
     ratio = sliding_ratio(v, A, B, C, intact_integrals(projectile)) if law == "sliding" else 1.0
@@ -132,7 +130,7 @@ def wear_laws(projectile, target, forcing, velocities_m_s) -> pd.DataFrame:
     """
     s = np.linspace(0.0, 20.0, SAMPLES)
     frames = []
-    for law in LOCAL_LAWS:
+    for law in LAWS:
         t = tip_admissibility(projectile, target, forcing, velocities_m_s, law=law)
         t.insert(0, "law", law)
         h = (hamiltonian(s, v, projectile, target, forcing, law=law) for v in t.iloc[:, 1])

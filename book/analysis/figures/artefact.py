@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from analysis.admissibility import LOCAL_LAWS, hamiltonian, tip_slope
+from analysis.admissibility import hamiltonian, tip_slope
 from matplotlib.patches import Patch
 
 from replicate.cases import case
+from replicate.procedure import LAWS
 from replicate.procedure import SCHEMES as _SCHEMES
 
 from ._common import _MM, STYLES, figure, handle, legend_below, shades, st
@@ -142,8 +143,8 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
     slope = 1.0 / np.tan(theta)
     slope[-1] = 0.0
     rows = []
-    fig, axes = figure(len(LOCAL_LAWS), 1, 2.7 * len(LOCAL_LAWS) + 0.6, sharex=True)
-    for ax, law in zip(axes[:, 0], LOCAL_LAWS):
+    fig, axes = figure(len(LAWS), 1, 2.7 * len(LAWS) + 0.6, sharex=True)
+    for ax, law in zip(axes[:, 0], LAWS):
         key, title = _LAW[law]
         for v, colour in zip(velocities, shades(key, len(velocities))):
             h = hamiltonian(slope, v, p, c.target, c.forcing, law=law)
@@ -156,7 +157,7 @@ def hamiltonian_figure(case_number: int = 3, velocities=(200.0, 600.0, 1000.0)):
         ax.set_title(title, loc="left")
         ax.set(ylabel=r"$H / H(\theta_0)$", ylim=(0.0, 3.0))  # the sliding law's rise cut off
     axes[-1, 0].set_xlabel(r"angle $\theta$ to the axis (deg)")
-    keys = [_LAW[law][0] for law in LOCAL_LAWS]
+    keys = [_LAW[law][0] for law in LAWS]
     handles = [tuple(handle(k, color=shades(k, len(velocities))[i]) for k in keys)
                for i in range(len(velocities))]  # fmt: skip
     labels = [f"{v:.0f} m/s" for v in velocities]
