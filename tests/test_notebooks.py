@@ -163,9 +163,11 @@ CHATTER = re.compile(
 def test_chapter_has_install_cell_and_one_code_rule(path):
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code"]
-    assert code and executor.INSTALL_TAG in code[0].metadata.get("tags", []), (
+    # a page that runs no code (the landing page shows other pages' glued numbers) installs nothing
+    assert not code or executor.INSTALL_TAG in code[0].metadata.get("tags", []), (
         f"{path.name}: the first code cell must be the install cell (tag {executor.INSTALL_TAG})"
     )
+    assert code or path.name == "intro.ipynb", f"{path.name}: a chapter without code"
     if path.name not in CODE_OPEN:
         shown = [
             c.source.splitlines()[0]

@@ -195,10 +195,14 @@ def test_best_models_and_the_glance_table():
     assert sm.at_a_glance(far, numbers).set_index("key").loc["depth", "verdict"] == "does not hold"
     # "a few percent": the verdict follows the criterion, scheme by scheme
     for paper, default, expected in (
-        (0.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "holds for the paper's scheme only"),
-        (0.5 * sm.FEW_PERCENT, 0.5 * sm.FEW_PERCENT, "holds"),
-        (1.5 * sm.FEW_PERCENT, 2 * sm.FEW_PERCENT, "does not hold"),
-        (np.nan, 0.5 * sm.FEW_PERCENT, "not testable"),
+        (
+            0.5 * sm.artefact.FEW_PERCENT,
+            2 * sm.artefact.FEW_PERCENT,
+            "holds for the paper's scheme only",
+        ),
+        (0.5 * sm.artefact.FEW_PERCENT, 0.5 * sm.artefact.FEW_PERCENT, "holds"),
+        (1.5 * sm.artefact.FEW_PERCENT, 2 * sm.artefact.FEW_PERCENT, "does not hold"),
+        (np.nan, 0.5 * sm.artefact.FEW_PERCENT, "not testable"),
     ):
         for v in numbers.values():
             v["abrasion_effect"] = {"paper": paper, "godunov": default}

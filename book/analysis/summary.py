@@ -40,7 +40,6 @@ CLAIMS = {
 #: agreement" of depth a mean absolute error within 10 % in both cases, the rigid limit within
 #: 0.1 %; "within a few percent" is :data:`analysis.studies.artefact.FEW_PERCENT`.
 ALMOST_IDENTICAL, GOOD_AGREEMENT, RIGID_TOLERANCE = 0.10, 10.0, 1e-3
-FEW_PERCENT = artefact.FEW_PERCENT
 
 
 def case_numbers(case, convergence: pd.DataFrame) -> dict:
@@ -117,7 +116,8 @@ def at_a_glance(vs: pd.DataFrame, n: dict) -> pd.DataFrame:
     paper_depth = max(mae[(k, "paper scheme")] for k in n)
     effects = [v["abrasion_effect"][s] for v in n.values() for s in SCHEMES]
     small = {
-        s: all(abs(v["abrasion_effect"][s]) <= FEW_PERCENT for v in n.values()) for s in SCHEMES
+        s: all(abs(v["abrasion_effect"][s]) <= artefact.FEW_PERCENT for v in n.values())
+        for s in SCHEMES
     }
     if any(np.isnan(effects)):
         effect_verdict = "not testable"
